@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{218acbaa-0c20-5eb1-a0af-02ade6ed7aa9}" description="ADHDP(lambda) learning controller (action-dependent heuristic dynamic programming with an eligibility-trace critic) with bang-bang torque output, trained online from the plant's state and reward" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{92b184cb-4944-56a3-85aa-8068d8fa6d4a}" description="ADHDP(lambda) learning controller (action-dependent heuristic dynamic programming with an eligibility-trace critic) with bang-bang torque output, trained online from the plant's state and reward" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ADHDPController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -132,7 +132,7 @@
     <ScalarVariable name="learning" valueReference="47" description="Train the networks; false freezes them (evaluation)" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="weights_file" valueReference="48" description="JSON weights file: loaded at initialization when it exists, saved at fmi2Terminate and on save_weights; empty for none" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="weights_file" valueReference="48" description="JSON weights file: loaded at initialization when it exists, saved at fmi2Terminate and on save_weights; empty for none; tunable: set after initialization, it only moves where the next save goes" causality="parameter" variability="tunable" initial="exact">
       <String start=""/>
     </ScalarVariable>
     <ScalarVariable name="init_range" valueReference="49" description="Initial weights uniform in [-init_range, init_range)" causality="parameter" variability="fixed" initial="exact">

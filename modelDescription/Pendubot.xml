@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Pendubot" guid="{1e552db3-1fd7-556f-a6df-1b1be99d3e3b}" description="Pendubot (two-link arm, torque on joint 1) balanced around upright, eq. 21 of the ADHDP(lambda) paper; trials restart from a seeded random state after leaving the failure box" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Pendubot" guid="{1859345d-415a-5256-b216-26a687f5dfd5}" description="Pendubot (two-link arm, torque on joint 1) balanced around upright, eq. 21 of the ADHDP(lambda) paper; trials restart from a seeded random state after leaving the failure box" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Pendubot" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -114,6 +114,9 @@
     </ScalarVariable>
     <ScalarVariable name="seed" valueReference="26" description="Seed of the trial-start random stream (ChaCha8)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="max_substeps" valueReference="27" description="Most integrator substeps one fmi2DoStep may take; a longer step is refused with fmi2Error and no effect" causality="parameter" variability="tunable" initial="exact">
+      <Integer min="1" max="1000000000" start="10000000"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -3,7 +3,7 @@
 //! validation runs through the same FMUs and master as the pendubot.
 
 use cartpole::{CartPole, CartPoleConfig, State};
-use fmi2_cs::model::units;
+use fmi2_cs::model::{units, work};
 use fmi2_cs::{Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, VarType, Variability, Variable};
 use serde::{Deserialize, Serialize};
 
@@ -30,6 +30,7 @@ pub mod vr {
     pub const ACTUATOR_NOISE: u32 = 20;
     pub const SENSOR_NOISE: u32 = 21;
     pub const SEED: u32 = 22;
+    pub const MAX_SUBSTEPS: u32 = 23;
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -39,6 +40,8 @@ pub struct CartPoleSlave {
     /// What the sensors reported after the last step (drawn once per step).
     observed: State,
     force: f64,
+    /// The bound on one fmi2DoStep's RK4 substeps ([`work`]).
+    max_substeps: i32,
 }
 
 impl CartPoleSlave {
@@ -92,6 +95,7 @@ impl Model for CartPoleSlave {
             Variable::real_parameter("actuator_noise", ACTUATOR_NOISE, d.actuator_noise, None, "Relative amplitude of uniform noise on the applied force").real_range(Some(0.0), None),
             Variable::real_parameter("sensor_noise", SENSOR_NOISE, d.sensor_noise, None, "Relative amplitude of uniform noise on each measured output").real_range(Some(0.0), None),
             Variable::integer_parameter("seed", SEED, d.seed as i32, "Seed of trial starts (stream 0) and noise (stream 2)").integer_range(Some(0), None),
+            work::max_substeps_parameter(MAX_SUBSTEPS),
         ];
         for v in &mut vars {
             if v.causality == fmi2_cs::Causality::Output {
@@ -103,7 +107,7 @@ impl Model for CartPoleSlave {
 
     fn instantiate(_: &InstantiateContext) -> Result<Self, String> {
         let config = CartPoleConfig::default();
-        let mut s = Self { config, plant: CartPole::new(config), observed: State::zeros(), force: 0.0 };
+        let mut s = Self { config, plant: CartPole::new(config), observed: State::zeros(), force: 0.0, max_substeps: work::DEFAULT_MAX_SUBSTEPS };
         s.rebuild();
         Ok(s)
     }
@@ -135,6 +139,7 @@ impl Model for CartPoleSlave {
             vr::TRIAL => self.plant.trial() as i32,
             vr::TRIAL_STEPS => self.plant.trial_steps().min(i32::MAX as u64) as i32,
             vr::SEED => self.config.seed as i32,
+            vr::MAX_SUBSTEPS => self.max_substeps,
             _ => unreachable!("Integer value reference {vr} is not in the table"),
         }
     }
@@ -166,6 +171,10 @@ impl Model for CartPoleSlave {
     }
 
     fn set_integer(&mut self, vr: u32, v: i32) {
+        if vr == vr::MAX_SUBSTEPS {
+            self.max_substeps = v; // min 1 is enforced by the layer
+            return;
+        }
         assert_eq!(vr, vr::SEED);
         self.config.seed = v as u64;
         self.rebuild();
@@ -175,6 +184,11 @@ impl Model for CartPoleSlave {
         self.config.validate()?;
         self.rebuild();
         Ok(())
+    }
+
+    fn check_step_work(&self, h: f64) -> Result<(), String> {
+        let max_step = self.config.max_step;
+        work::check_substeps(h, max_step, rk4::substeps(h, max_step), self.max_substeps)
     }
 
     fn do_step(&mut self, t: f64, h: f64, log: &Log) -> Result<(), StepError> {

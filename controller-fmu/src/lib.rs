@@ -176,7 +176,14 @@ impl Model for ControllerSlave {
             real("tau_max", TAU_MAX, d.tau_max, Some("N.m"), "Magnitude of the bang-bang torque").real_range(Some(0.0), None),
             int("seed", SEED, d.seed as i32, 0, None, "Seed of the initial weights and re-initialisations (ChaCha8, stream 1)"),
             Variable::boolean_parameter("learning", LEARNING, d.learning, "Train the networks; false freezes them (evaluation)").tunable(),
-            Variable::string_parameter("weights_file", WEIGHTS_FILE, "", "JSON weights file: loaded at initialization when it exists, saved at fmi2Terminate and on save_weights; empty for none"),
+            Variable::string_parameter(
+                "weights_file",
+                WEIGHTS_FILE,
+                "",
+                "JSON weights file: loaded at initialization when it exists, saved at fmi2Terminate and on save_weights; empty for none; \
+                 tunable: set after initialization, it only moves where the next save goes",
+            )
+            .tunable(),
             real("init_range", INIT_RANGE, d.init_range, None, "Initial weights uniform in [-init_range, init_range)").real_range(Some(0.0), None),
             Variable::boolean_parameter("biases", BIASES, d.biases, "Biases in the hidden layers and outputs"),
         ];

@@ -2,7 +2,7 @@
 //!
 //! Variables and their value references are listed in [`variables`]; README documents them.
 
-use fmi2_cs::model::units;
+use fmi2_cs::model::{units, work};
 use fmi2_cs::{Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, VarType, Variability, Variable};
 use pendubot::{Plant, PlantConfig, StepOutcome};
 use serde::{Deserialize, Serialize};
@@ -31,6 +31,7 @@ pub mod vr {
     pub const MAX_STEP: u32 = 24;
     pub const RESET_ON_FAILURE: u32 = 25;
     pub const SEED: u32 = 26;
+    pub const MAX_SUBSTEPS: u32 = 27;
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -39,6 +40,8 @@ pub struct PendubotSlave {
     config: PlantConfig,
     plant: Plant,
     tau: f64,
+    /// The bound on one fmi2DoStep's RK4 substeps ([`work`]).
+    max_substeps: i32,
 }
 
 impl PendubotSlave {
@@ -134,6 +137,7 @@ impl Model for PendubotSlave {
                 "After a failed step, the next step starts a new trial from a fresh random state instead of integrating",
             ),
             Variable::integer_parameter("seed", SEED, start.seed as i32, "Seed of the trial-start random stream (ChaCha8)").integer_range(Some(0), None),
+            work::max_substeps_parameter(MAX_SUBSTEPS),
         ]);
         for v in &mut vars {
             if v.causality == fmi2_cs::Causality::Output {
@@ -146,7 +150,7 @@ impl Model for PendubotSlave {
 
     fn instantiate(_ctx: &InstantiateContext) -> Result<Self, String> {
         let config = PlantConfig::default();
-        Ok(Self { plant: Plant::new(config.clone()), config, tau: 0.0 })
+        Ok(Self { plant: Plant::new(config.clone()), config, tau: 0.0, max_substeps: work::DEFAULT_MAX_SUBSTEPS })
     }
 
     fn get_real(&self, vr: u32) -> f64 {
@@ -179,6 +183,7 @@ impl Model for PendubotSlave {
             vr::TRIAL => self.plant.trial() as i32,
             vr::TRIAL_STEPS => self.plant.trial_steps().min(i32::MAX as u64) as i32,
             vr::SEED => self.config.seed as i32,
+            vr::MAX_SUBSTEPS => self.max_substeps,
             _ => unreachable!("Integer value reference {vr} is not in the table"),
         }
     }
@@ -212,7 +217,11 @@ impl Model for PendubotSlave {
     }
 
     fn set_integer(&mut self, vr: u32, value: i32) {
-        assert_eq!(vr, vr::SEED, "only the seed is a settable Integer");
+        if vr == vr::MAX_SUBSTEPS {
+            self.max_substeps = value; // min 1 is enforced by the layer
+            return;
+        }
+        assert_eq!(vr, vr::SEED, "only the seed and max_substeps are settable Integers");
         self.config.seed = value as u64; // min 0 is enforced by the layer
         self.config_changed();
     }
@@ -229,6 +238,11 @@ impl Model for PendubotSlave {
         let x = self.plant.state();
         log.event(&format!("trial 1 starts at q1 = {:.6} rad, dq1 = {:.6} rad/s, q2 = {:.6} rad, dq2 = {:.6} rad/s", x[0], x[1], x[2], x[3]));
         Ok(())
+    }
+
+    fn check_step_work(&self, h: f64) -> Result<(), String> {
+        let max_step = self.config.max_step;
+        work::check_substeps(h, max_step, rk4::substeps(h, max_step), self.max_substeps)
     }
 
     fn do_step(&mut self, t: f64, h: f64, log: &Log) -> Result<(), StepError> {

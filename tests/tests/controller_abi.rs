@@ -114,7 +114,29 @@ fn a_save_that_cannot_be_written_reports_an_error_and_training_goes_on() {
     assert!(e[0].contains("/nonexistent-directory/w.json") && e[0].contains("kept in memory"), "{e:?}");
     assert_eq!(f.step(c, 0.02), Fmi2Status::Ok, "the step stood and the next one runs");
     assert_eq!(f.call("fmi2Terminate", c), Fmi2Status::Error, "the save at termination fails too");
-    assert!(f.errors()[0].contains("cannot write weights file"));
+    let e = f.errors();
+    assert!(e[0].contains("cannot write weights file") && e[0].contains("stays in state Step Complete"), "{e:?}");
+    f.free(c);
+}
+
+#[test]
+fn a_refused_terminate_leaves_the_instance_where_it_was() {
+    let f = Ctrl::open();
+    let dir = tempfile::tempdir().unwrap();
+    let c = f.instantiate();
+    assert_eq!(f.set_string(c, WEIGHTS_FILE, "/nonexistent-directory/w.json"), Fmi2Status::Ok);
+    assert_eq!(f.call("fmi2EnterInitializationMode", c), Fmi2Status::Ok);
+    assert_eq!(f.call("fmi2ExitInitializationMode", c), Fmi2Status::Ok);
+    assert_eq!(f.step(c, 0.0), Fmi2Status::Ok);
+    assert_eq!(f.call("fmi2Terminate", c), Fmi2Status::Error);
+    // Still in Step Complete: it steps on, a tunable parameter can be set, and once the save
+    // can be written it terminates.
+    assert_eq!(f.step(c, 0.01), Fmi2Status::Ok, "{:?}", f.errors());
+    let path = dir.path().join("w.json");
+    assert_eq!(f.set_string(c, WEIGHTS_FILE, path.to_str().unwrap()), Fmi2Status::Ok, "{:?}", f.errors());
+    assert_eq!(f.call("fmi2Terminate", c), Fmi2Status::Ok, "{:?}", f.errors());
+    assert!(path.exists());
+    assert_eq!(f.step(c, 0.02), Fmi2Status::Error, "terminated now");
     f.free(c);
 }
 

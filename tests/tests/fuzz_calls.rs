@@ -1,15 +1,23 @@
 //! A randomized FMI call-sequence fuzzer over the C ABI of all three FMUs: random sequences of
 //! fmi2* calls in random states with random arguments (null pointers, wrong sizes, unknown value
 //! references, NaN/inf/huge values, non-UTF-8 strings, garbage and mutated state blobs, foreign
-//! state pointers, wrong communication points and step sizes). Every call must return a status
-//! and none may crash; afterwards a well-formed sequence must still work.
+//! state pointers, wrong communication points, and step sizes from subnormal to 1e9 s). Every call
+//! must return fmi2OK, fmi2Warning, fmi2Discard, fmi2Error or fmi2Pending: fmi2Fatal only comes
+//! from a panic caught at the boundary, so it fails the test like a crash does, and so does a
+//! sequence that runs longer than `FMI_FUZZ_TIMEOUT` seconds (default 20): a hang must fail, not
+//! stall CI. A failure prints the calls of its sequence. Afterwards a well-formed sequence must
+//! still work.
 //!
+//! Sequence k is drawn from its own seed, so `FMI_FUZZ_FIRST=k FMI_FUZZ_SEQUENCES=1` replays it.
 //! CI runs 10 000 sequences; `FMI_FUZZ_SEQUENCES=1000000 cargo test --release -p importer-tests
 //! --test fuzz_calls` runs a long campaign. Non-null garbage *instance* pointers are out of scope:
 //! no FMU can check memory it does not own without a process-wide registry.
 
 use std::ffi::{CString, c_char, c_int, c_void};
 use std::ptr::{null, null_mut};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::{Duration, Instant};
 
 use importer_tests::{Capture, Fmi2CallbackFunctions, RawFmu};
 use rand_chacha::ChaCha8Rng;
@@ -49,10 +57,7 @@ impl Api {
         Self {
             instantiate: raw.sym("fmi2Instantiate"),
             free: raw.sym("fmi2FreeInstance"),
-            simple: ["fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset", "fmi2CancelStep"]
-                .iter()
-                .map(|n| raw.sym(n))
-                .collect(),
+            simple: SIMPLE.iter().map(|n| raw.sym(n)).collect(),
             setup: raw.sym("fmi2SetupExperiment"),
             get_real: raw.sym("fmi2GetReal"),
             set_real: raw.sym("fmi2SetReal"),
@@ -77,6 +82,13 @@ impl Api {
     }
 }
 
+const SIMPLE: [&str; 5] = ["fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset", "fmi2CancelStep"];
+
+/// Communication step sizes: the usual ones, invalid ones, a whole DefaultExperiment (60 s) and
+/// more (100 s), runaway ones that must be refused (1e9 s, infinity), and tiny, subnormal and
+/// smallest-normal ones.
+const STEP_SIZES: &[f64] = &[0.01, 0.01, 0.005, 0.0, -0.01, f64::NAN, f64::INFINITY, 1e9, 100.0, 60.0, 1e-9, 1e-300, 5e-324, f64::MIN_POSITIVE];
+
 fn pick<T: Copy>(rng: &mut ChaCha8Rng, xs: &[T]) -> T {
     xs[(rng.next_u32() as usize) % xs.len()]
 }
@@ -93,27 +105,73 @@ fn real(rng: &mut ChaCha8Rng) -> f64 {
     }
 }
 
-fn check(status: St, what: &str) {
-    assert!((0..=5).contains(&status), "{what} returned {status}, not an fmi2Status");
+/// The calls of the running sequence, for the failure message and the watchdog.
+static TRACE: Mutex<Vec<String>> = Mutex::new(Vec::new());
+/// Milliseconds since `EPOCH` at which the running sequence started, and its number.
+static STARTED_MS: AtomicU64 = AtomicU64::new(u64::MAX);
+static RUNNING: AtomicU64 = AtomicU64::new(0);
+
+fn trace_text() -> String {
+    TRACE.lock().map(|t| t.join("\n  ")).unwrap_or_else(|_| "(trace unavailable)".into())
+}
+
+/// Records a call and fails on anything but OK, Warning, Discard, Error or Pending.
+fn check(status: St, what: impl AsRef<str>) {
+    let what = what.as_ref();
+    if let Ok(mut t) = TRACE.lock() {
+        t.push(format!("{what} -> {status}"));
+    }
+    if !(0..=4).contains(&status) {
+        let kind = if status == 5 { "fmi2Fatal (a panic caught at the boundary: a bug)" } else { "not an fmi2Status" };
+        panic!("sequence {}: {what} returned {status}, {kind}; its calls:\n  {}", RUNNING.load(Ordering::SeqCst), trace_text());
+    }
+}
+
+fn note(what: impl Into<String>) {
+    if let Ok(mut t) = TRACE.lock() {
+        t.push(what.into());
+    }
+}
+
+/// Exits the test process with the running sequence's calls when one sequence takes too long.
+fn start_watchdog(epoch: Instant, limit: Duration) {
+    std::thread::spawn(move || {
+        loop {
+            std::thread::sleep(Duration::from_millis(200));
+            let started = STARTED_MS.load(Ordering::SeqCst);
+            let now = epoch.elapsed().as_millis() as u64;
+            if started != u64::MAX && now.saturating_sub(started) > limit.as_millis() as u64 {
+                eprintln!(
+                    "sequence {} still running after {:?}: a call does unbounded work; its calls so far:\n  {}",
+                    RUNNING.load(Ordering::SeqCst),
+                    limit,
+                    trace_text()
+                );
+                std::process::exit(101);
+            }
+        }
+    });
 }
 
 struct Target {
-    raw: RawFmu,
+    // Keeps the library loaded for as long as its function pointers are used.
+    _raw: RawFmu,
     api: Api,
     guid: CString,
     capture: Capture,
     callbacks: Box<Fmi2CallbackFunctions>,
     max_vr: u32,
+    name: &'static str,
 }
 
 impl Target {
-    fn open(name: &str, max_vr: u32) -> Self {
+    fn open(name: &'static str, max_vr: u32) -> Self {
         let raw = RawFmu::open(name);
         let api = Api::load(&raw);
         let guid = CString::new(raw.guid.clone()).unwrap();
         let capture = Capture::default();
         let callbacks = Box::new(capture.callbacks());
-        Self { raw, api, guid, capture, callbacks, max_vr }
+        Self { _raw: raw, api, guid, capture, callbacks, max_vr, name }
     }
 
     fn instantiate(&self, rng: &mut ChaCha8Rng) -> C {
@@ -129,6 +187,7 @@ impl Target {
     fn sequence(&self, rng: &mut ChaCha8Rng) -> usize {
         let a = &self.api;
         let mut c = self.instantiate(rng);
+        note(format!("{}: fmi2Instantiate -> {}", self.name, if c.is_null() { "null" } else { "an instance" }));
         let mut states: Vec<*mut c_void> = Vec::new();
         let mut blob: Vec<u8> = Vec::new();
         let mut t = 0.0;
@@ -142,46 +201,52 @@ impl Target {
             let vr_ptr = if null_arrays { null() } else { vrs.as_ptr() };
             unsafe {
                 match rng.next_u32() % 24 {
-                    0..=4 => check((a.simple[rng.next_u32() as usize % a.simple.len()])(target), "a state transition"),
-                    5 => check((a.setup)(target, (rng.next_u32() % 2) as c_int, real(rng), real(rng), (rng.next_u32() % 2) as c_int, real(rng)), "fmi2SetupExperiment"),
+                    0..=4 => {
+                        let i = rng.next_u32() as usize % a.simple.len();
+                        check((a.simple[i])(target), SIMPLE[i])
+                    },
+                    5 => {
+                        let (tol_on, tol, start, stop_on, stop) = ((rng.next_u32() % 2) as c_int, real(rng), real(rng), (rng.next_u32() % 2) as c_int, real(rng));
+                        check((a.setup)(target, tol_on, tol, start, stop_on, stop), format!("fmi2SetupExperiment({tol_on}, {tol}, {start}, {stop_on}, {stop})"))
+                    },
                     6 => {
                         let v: Vec<f64> = (0..n).map(|_| real(rng)).collect();
-                        check((a.set_real)(target, vr_ptr, n, if null_arrays { null() } else { v.as_ptr() }), "fmi2SetReal")
+                        check((a.set_real)(target, vr_ptr, n, if null_arrays { null() } else { v.as_ptr() }), format!("fmi2SetReal({vrs:?}, {v:?}, null arrays {null_arrays})"))
                     }
                     7 => {
                         let mut v = vec![0.0; n];
-                        check((a.get_real)(target, vr_ptr, n, if null_arrays { null_mut() } else { v.as_mut_ptr() }), "fmi2GetReal")
+                        check((a.get_real)(target, vr_ptr, n, if null_arrays { null_mut() } else { v.as_mut_ptr() }), format!("fmi2GetReal({vrs:?}, null arrays {null_arrays})"))
                     }
                     8 => {
                         let v: Vec<c_int> = (0..n).map(|_| pick(rng, &[0, 1, 2, -5, 6, i32::MAX, i32::MIN])).collect();
-                        check((a.set_int)(target, vr_ptr, n, v.as_ptr()), "fmi2SetInteger")
+                        check((a.set_int)(target, vr_ptr, n, v.as_ptr()), format!("fmi2SetInteger({vrs:?}, {v:?})"))
                     }
                     9 => {
                         let mut v = vec![0; n];
-                        check((a.get_int)(target, vr_ptr, n, v.as_mut_ptr()), "fmi2GetInteger")
+                        check((a.get_int)(target, vr_ptr, n, v.as_mut_ptr()), format!("fmi2GetInteger({vrs:?})"))
                     }
                     10 => {
                         let v: Vec<c_int> = (0..n).map(|_| pick(rng, &[0, 1, 2, -1])).collect();
-                        check((a.set_bool)(target, vr_ptr, n, v.as_ptr()), "fmi2SetBoolean")
+                        check((a.set_bool)(target, vr_ptr, n, v.as_ptr()), format!("fmi2SetBoolean({vrs:?}, {v:?})"))
                     }
                     11 => {
                         let mut v = vec![0; n];
-                        check((a.get_bool)(target, vr_ptr, n, v.as_mut_ptr()), "fmi2GetBoolean")
+                        check((a.get_bool)(target, vr_ptr, n, v.as_mut_ptr()), format!("fmi2GetBoolean({vrs:?})"))
                     }
                     12 => {
                         let bad = [0xffu8, 0xfe, 0];
                         let strings: Vec<*const c_char> = (0..n).map(|_| pick(rng, &[c"/tmp/fuzz-weights.json".as_ptr(), bad.as_ptr() as *const c_char, null(), c"".as_ptr()])).collect();
-                        check((a.set_string)(target, vr_ptr, n, strings.as_ptr()), "fmi2SetString")
+                        check((a.set_string)(target, vr_ptr, n, strings.as_ptr()), format!("fmi2SetString({vrs:?})"))
                     }
                     13 => {
                         let mut v = vec![null(); n];
-                        check((a.get_string)(target, vr_ptr, n, v.as_mut_ptr()), "fmi2GetString")
+                        check((a.get_string)(target, vr_ptr, n, v.as_mut_ptr()), format!("fmi2GetString({vrs:?})"))
                     }
                     14 | 15 => {
                         let tc = pick(rng, &[t, t, t, 0.0, t + 0.01, f64::NAN, -1.0]);
-                        let h = pick(rng, &[0.01, 0.01, 0.005, 0.0, -0.01, f64::NAN, f64::INFINITY, 1e-9]);
+                        let h = pick(rng, STEP_SIZES);
                         let s = (a.do_step)(target, tc, h, 1);
-                        check(s, "fmi2DoStep");
+                        check(s, format!("fmi2DoStep({tc:e}, {h:e})"));
                         if s <= 1 {
                             t = tc + h;
                         }
@@ -258,6 +323,7 @@ impl Target {
                         (a.free)(c);
                         states.clear();
                         c = self.instantiate(rng);
+                        note(format!("fmi2FreeInstance, then fmi2Instantiate -> {}", if c.is_null() { "null" } else { "an instance" }));
                         t = 0.0;
                     }
                 }
@@ -297,22 +363,29 @@ impl Target {
 }
 
 #[test]
-fn random_call_sequences_never_crash_and_leave_the_fmus_usable() {
-    let total: usize = std::env::var("FMI_FUZZ_SEQUENCES").ok().and_then(|s| s.parse().ok()).unwrap_or(10_000);
+fn random_call_sequences_never_crash_hang_or_go_fatal_and_leave_the_fmus_usable() {
+    let env = |name: &str, default: u64| std::env::var(name).ok().and_then(|s| s.parse().ok()).unwrap_or(default);
+    let total = env("FMI_FUZZ_SEQUENCES", 10_000) as usize;
+    let first = env("FMI_FUZZ_FIRST", 0) as usize;
+    let epoch = Instant::now();
+    start_watchdog(epoch, Duration::from_secs(env("FMI_FUZZ_TIMEOUT", 20)));
     // Value references go a little past each model's largest.
     let targets = [Target::open("Pendubot", 30), Target::open("ADHDPController", 70), Target::open("CartPole", 25)];
-    let mut rng = ChaCha8Rng::seed_from_u64(2026);
     let mut calls = 0;
-    for k in 0..total {
+    for k in first..first + total {
         let target = &targets[k % targets.len()];
+        let mut rng = ChaCha8Rng::seed_from_u64(2026u64.wrapping_mul(1_000_003).wrapping_add(k as u64));
+        TRACE.lock().unwrap().clear();
+        RUNNING.store(k as u64, Ordering::SeqCst);
+        STARTED_MS.store(epoch.elapsed().as_millis() as u64, Ordering::SeqCst);
         calls += target.sequence(&mut rng);
         if k % 500 == 0 {
             target.well_formed();
         }
+        STARTED_MS.store(u64::MAX, Ordering::SeqCst);
     }
     for t in &targets {
         t.well_formed();
-        drop(&t.raw);
     }
-    eprintln!("{total} sequences, {calls} calls");
+    eprintln!("{total} sequences from {first}, {calls} calls, {:.1} s", epoch.elapsed().as_secs_f64());
 }

@@ -30,6 +30,7 @@ const TRIAL: u32 = 7;
 const THETA1: u32 = 10;
 const Q_SPREAD: u32 = 20;
 const SEED: u32 = 26;
+const MAX_SUBSTEPS: u32 = 27;
 const OUTPUTS: [u32; 5] = [1, 2, 3, 4, 5];
 
 /// All 34 functions of an FMI 2.0 Co-Simulation FMU.
@@ -341,6 +342,34 @@ fn step_arguments_are_checked_and_the_instance_stays_usable() {
     let mut t = 0.0;
     assert_eq!(unsafe { fmu.raw.sym::<StatusOf<f64>>("fmi2GetRealStatus")(c, 2, &mut t) }, Fmi2Status::Ok);
     assert!((t - 0.02).abs() < 1e-15);
+    fmu.free(c);
+}
+
+#[test]
+fn runaway_steps_are_refused_without_effect_and_long_ones_work() {
+    let fmu = Fmu::open();
+    let c = fmu.initialized();
+    let state = |c| {
+        let mut x = [0.0; 5];
+        unsafe { assert_eq!(fmu.raw.sym::<GetReal>("fmi2GetReal")(c, OUTPUTS.as_ptr(), 5, x.as_mut_ptr()), Fmi2Status::Ok) };
+        x
+    };
+    let before = state(c);
+    // 1e9 s at the 1 ms substep would be 1e12 RK4 steps: refused at once, nothing changes.
+    assert_eq!(fmu.step(c, 0.0, 1e9), Fmi2Status::Error);
+    fmu.expect_error(&["a step of 1000000000 s needs", "max_step = 0.001 s", "max_substeps = 10000000", "raise max_substeps"]);
+    assert_eq!(state(c), before);
+    // A whole DefaultExperiment (60 s) and more in one call is legitimate and works.
+    assert_eq!(fmu.step(c, 0.0, 100.0), Fmi2Status::Ok, "{:?}", fmu.capture.errors());
+    // The bound is a tunable parameter: lowered, a 100 s step is refused; raised, it is not.
+    let set_int: SetInt = fmu.raw.sym("fmi2SetInteger");
+    assert_eq!(unsafe { set_int(c, &MAX_SUBSTEPS, 1, &50_000) }, Fmi2Status::Ok);
+    assert_eq!(fmu.step(c, 100.0, 100.0), Fmi2Status::Error);
+    fmu.expect_error(&["100000 substeps", "max_substeps = 50000"]);
+    assert_eq!(unsafe { set_int(c, &MAX_SUBSTEPS, 1, &200_000) }, Fmi2Status::Ok);
+    assert_eq!(fmu.step(c, 100.0, 100.0), Fmi2Status::Ok);
+    assert_eq!(unsafe { set_int(c, &MAX_SUBSTEPS, 1, &0) }, Fmi2Status::Error, "at least one substep");
+    assert_eq!(unsafe { set_int(c, &MAX_SUBSTEPS, 1, &i32::MAX) }, Fmi2Status::Error, "at most a minute of work");
     fmu.free(c);
 }
 

@@ -315,6 +315,7 @@ impl<M: Model> Core<M> {
         if let Some(stop) = self.experiment.stop_time.filter(|stop| t + h > stop + slack) {
             return Err(log.error(&format!("a step to {} would pass stopTime {stop}", t + h)));
         }
+        self.model.check_step_work(h).map_err(|m| log.error(&m))?;
         match self.model.do_step(t, h, log) {
             Ok(()) => {
                 self.time = t + h;
@@ -337,8 +338,10 @@ impl<M: Model> Core<M> {
 
     pub fn terminate(&mut self, log: &Log) -> CallResult {
         require(log, self.phase, &[StepComplete, StepFailed])?;
+        // The state changes only once the model accepted: a refused terminate leaves the instance
+        // usable where it was.
+        self.model.terminate(log).map_err(|m| log.error(&format!("{m}; the instance stays in state {}", self.phase.name())))?;
         self.phase = Terminated;
-        self.model.terminate(log).map_err(|m| log.error(&m))?;
         log.event(&format!("terminated at t = {}", self.time));
         Ok(())
     }

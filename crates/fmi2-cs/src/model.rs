@@ -332,6 +332,13 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// Initialization Mode, so the host can correct a parameter and try again.
     fn exit_initialization(&mut self, experiment: &Experiment, log: &Log) -> Result<(), String>;
 
+    /// Whether one communication step of `h` seconds is within the work this model allows a single
+    /// call; checked by the layer before `do_step`. `Err` refuses the step with fmi2Error and no
+    /// effect, so that no call can run unbounded work in its host (see [`work`]).
+    fn check_step_work(&self, _h: f64) -> Result<(), String> {
+        Ok(())
+    }
+
     /// One communication step from `t` to `t + h`. On error the model must be left as it was.
     fn do_step(&mut self, t: f64, h: f64, log: &Log) -> Result<(), StepError>;
 
@@ -342,5 +349,58 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// Consistency check of a deserialized state beyond what its types guarantee.
     fn check_restored(&self) -> Result<(), String> {
         Ok(())
+    }
+}
+
+/// The bound on the work of one fmi2DoStep, shared by every FMU that integrates in substeps.
+///
+/// A step of `h` seconds takes ceil(h / max_step) substeps, a cost linear in `h`. A step needing
+/// more than `max_substeps` of them is refused before anything changes; the default allows a
+/// single step over 10^4 s of the pendubot's 1 ms substeps (about a second of CPU), far beyond
+/// every DefaultExperiment, and `max_substeps` raises it for a master that wants longer steps.
+pub mod work {
+    use super::Variable;
+
+    /// Name of the Integer parameter that raises the bound.
+    pub const MAX_SUBSTEPS: &str = "max_substeps";
+    /// Its start value.
+    pub const DEFAULT_MAX_SUBSTEPS: i32 = 10_000_000;
+    /// Its maximum: about a minute of CPU for the pendubot's RK4, the longest one call may ever take.
+    pub const MAX_MAX_SUBSTEPS: i32 = 1_000_000_000;
+
+    /// The `max_substeps` parameter, at value reference `vr`.
+    pub fn max_substeps_parameter(vr: u32) -> Variable {
+        Variable::integer_parameter(
+            MAX_SUBSTEPS,
+            vr,
+            DEFAULT_MAX_SUBSTEPS,
+            "Most integrator substeps one fmi2DoStep may take; a longer step is refused with fmi2Error and no effect",
+        )
+        .integer_range(Some(1), Some(MAX_MAX_SUBSTEPS))
+        .tunable()
+    }
+
+    /// Ok when `substeps` (of at most `max_step` seconds, for a step of `h`) is within `max_substeps`.
+    pub fn check_substeps(h: f64, max_step: f64, substeps: u64, max_substeps: i32) -> Result<(), String> {
+        let limit = u64::try_from(max_substeps).unwrap_or(0);
+        if substeps <= limit {
+            return Ok(());
+        }
+        Err(format!(
+            "a step of {h} s needs {substeps} substeps of at most max_step = {max_step} s, more than \
+             {MAX_SUBSTEPS} = {max_substeps}; take shorter steps, or raise {MAX_SUBSTEPS} (or max_step)"
+        ))
+    }
+
+    #[cfg(test)]
+    mod tests {
+        use super::*;
+
+        #[test]
+        fn the_bound_names_the_limit_and_the_parameter() {
+            assert!(check_substeps(60.0, 1e-3, 60_000, DEFAULT_MAX_SUBSTEPS).is_ok());
+            let e = check_substeps(1e9, 1e-3, 1_000_000_000_000, DEFAULT_MAX_SUBSTEPS).unwrap_err();
+            assert!(e.contains("max_substeps = 10000000") && e.contains("1000000000000 substeps"), "{e}");
+        }
     }
 }
