@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{92b184cb-4944-56a3-85aa-8068d8fa6d4a}" description="ADHDP(lambda) learning controller (action-dependent heuristic dynamic programming with an eligibility-trace critic) with bang-bang torque output, trained online from the plant's state and reward" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{1de5a2ea-7f60-5845-ae3a-97348b694a71}" description="ADHDP(lambda) learning controller (action-dependent heuristic dynamic programming with an eligibility-trace critic) with bang-bang torque output, trained online from the plant's state and reward" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ADHDPController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -182,6 +182,36 @@
     </ScalarVariable>
     <ScalarVariable name="critic_rule" valueReference="64" description="Critic update: 0 = through J(t) as eq. 19-20 print it (Si &amp; Wang), 1 = temporal difference, J(t-1) toward r + gamma J(t)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="critic_action" valueReference="65" description="Critic's action input: 0 = the actor's continuous u, 1 = the applied action +-1" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="actor_rule" valueReference="66" description="Actor update: 0 = gradient of J - Uc through dJ/du (eq. 3, 5), 1 = toward the better of J(x, +1) and J(x, -1)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="compare_margin" valueReference="67" description="With actor_rule = 1: the agreement u a* the actor is trained to" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="1" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="trace_kind" valueReference="68" description="Eligibility trace: 0 = accumulating (eq. 20), 1 = replacing, 2 = dutch" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="explore_sigma" valueReference="69" description="Exploration: standard deviation of the correlated noise added to u before the sign (0: none)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="explore_rho" valueReference="70" description="Exploration: step-to-step correlation of the noise" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="1" start="0.9"/>
+    </ScalarVariable>
+    <ScalarVariable name="explore_decay" valueReference="71" description="Exploration: factor on explore_sigma after every failed trial" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="1" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="forward_view" valueReference="72" description="At each failure, also fit the critic to the recorded trial's lambda-returns (eq. 17-18, offline)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="forward_view_rate" valueReference="73" description="Critic learning rate of the offline forward-view fit" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="forward_view_passes" valueReference="74" description="Passes of the offline forward-view fit over the trial" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" start="1"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -45,6 +45,27 @@ PENDUBOT_READINGS = [
 ]
 
 LITERAL = ROOT / "presets" / "literal.toml"
+SEARCHED = ROOT / "presets" / "searched.toml"
+
+SPEEDS_240 = "input_scale=[0.6981317007977318,4.1887902047863905,0.20943951023931956,4.1887902047863905]"
+# Remedies for what the diagnosis shows (scripts/diagnose): each off by default, each a named option.
+REMEDIES = [
+    ("speeds scaled by 240°/s (both)", [SPEEDS_240]),
+    ("forward view offline at each failure (eq. 17-18), rate 0.05", ["forward_view.enabled=true"]),
+    ("forward view offline, rate 0.01", ["forward_view.enabled=true", "forward_view.rate=0.01"]),
+    ("replacing traces", ["trace_kind=replacing"]),
+    ("dutch traces", ["trace_kind=dutch"]),
+    ("exploration σ = 0.3, ρ = 0.9", ["exploration.sigma=0.3"]),
+    ("exploration σ = 1, ρ = 0.9, σ × 0.98 per trial", ["exploration.sigma=1.0", "exploration.decay=0.98"]),
+    ("critic fed the applied action ±1", ["critic_action=applied"]),
+    ("actor toward the better of J(x, +1), J(x, −1)", ["actor_rule=compare"]),
+    ("applied action + comparison actor", ["critic_action=applied", "actor_rule=compare"]),
+    ("16 hidden neurons (a larger critic; the actor grows with it)", ["n_hidden=16"]),
+    ("TD critic + applied action + exploration σ = 1 + comparison actor",
+     ["critic_rule=temporal_difference", "failure_value=zero", "biases=true", "critic_action=applied", "exploration.sigma=1.0", "actor_rule=compare"]),
+    ("speeds 240°/s + forward view rate 0.01", [SPEEDS_240, "forward_view.enabled=true", "forward_view.rate=0.01"]),
+    ("speeds 240°/s + γ = 0.95", [SPEEDS_240, "gamma=0.95"]),
+]
 
 
 CACHE = ROOT / "results" / "reproduction"
@@ -111,15 +132,28 @@ def main():
             "| reading | ADHDP, θ2 = 0.0306 | ADHDP(λ), θ2 = 0.0306 | ADHDP, θ2 = 0.0106 | ADHDP(λ), θ2 = 0.0106 |",
             "|---|---|---|---|---|"]
     best = None
-    for label, sets in PENDUBOT_READINGS:
-        progress(f"pendubot: {label}")
-        printed = table(n, sets)
-        lab = table(n, sets + ["theta2=0.0106"])
-        out.append(f"| {label} | {cell(printed['ADHDP'])} | {cell(printed['ADHDP(λ)'])} | {cell(lab['ADHDP'])} | {cell(lab['ADHDP(λ)'])} |")
-        score = printed["ADHDP(λ)"]["success_rate"]
-        if best is None or score > best[0]:
-            best = (score, label)
-    out += ["", f"Highest ADHDP(λ) success on the printed pendubot: {100 * best[0]:.0f} % ({best[1]}). The paper reports ADHDP 24 % in 168.7 trials and ADHDP(λ) 89 % in 100.3.", ""]
+
+    def rows(readings, config=None):
+        nonlocal best
+        for label, sets in readings:
+            progress(f"pendubot: {label}")
+            printed = table(n, sets, config)
+            lab = table(n, sets + ["theta2=0.0106"], config)
+            out.append(f"| {label} | {cell(printed['ADHDP'])} | {cell(printed['ADHDP(λ)'])} | {cell(lab['ADHDP'])} | {cell(lab['ADHDP(λ)'])} |")
+            score = printed["ADHDP(λ)"]["success_rate"]
+            if best is None or score > best[0]:
+                best = (score, label)
+
+    head = ["| reading | ADHDP, θ2 = 0.0306 | ADHDP(λ), θ2 = 0.0306 | ADHDP, θ2 = 0.0106 | ADHDP(λ), θ2 = 0.0106 |", "|---|---|---|---|---|"]
+    rows(PENDUBOT_READINGS)
+    out += ["", "### Pendubot: remedies for what the diagnosis shows (each from the defaults)", "", *head]
+    rows(REMEDIES)
+    if SEARCHED.exists():
+        out += ["", "### Pendubot: the searched configuration (`presets/searched.toml`, from `scripts/search`)", "", *head]
+        rows([("`searched` preset", []), ("`searched` preset, no-learning baseline", ["learning=false"]),
+              ("`searched` preset + forward view rate 0.01", ["forward_view.enabled=true", "forward_view.rate=0.01"]),
+              ("`searched` preset + replacing traces", ["trace_kind=replacing"])], SEARCHED)
+    out.append("")
 
     lams = [0.0, 0.25, 0.5, 0.75, 0.85, 1.0] if args.quick else [round(0.1 * k, 1) for k in range(11)] + [0.85]
     lams = sorted(set(lams))
@@ -130,12 +164,14 @@ def main():
             progress(f"λ curve: {system}, λ = {lam}")
             r = table(n, sets, config, lam)["ADHDP(λ)"]
             curve[system].append((lam, r))
+            if system == "pendubot θ2 = 0.0306" and lam > 0 and r["success_rate"] > best[0]:
+                best = (r["success_rate"], f"λ curve, λ = {lam}")
     out += ["### The λ curve (defaults; cart-pole with its preset)", "", "| λ | " + " | ".join(curve) + " |", "|---" * (len(curve) + 1) + "|"]
     for i, lam in enumerate(lams):
         out.append(f"| {lam} | " + " | ".join(cell(curve[s][i][1]) for s in curve) + " |")
     out.append("")
-
     out.append("![λ curve](img/lambda_curve.png)")
+    out += ["", f"Highest ADHDP(λ) success on the printed pendubot over every cell above: {100 * best[0]:.0f} % ({best[1]}). The paper reports ADHDP 24 % in 168.7 trials and ADHDP(λ) 89 % in 100.3."]
     text = DOC.read_text()
     head, rest = text.split(BEGIN, 1)
     _, tail = rest.split(END, 1)

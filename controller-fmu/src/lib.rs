@@ -6,7 +6,7 @@
 
 use std::path::PathBuf;
 
-use adhdp::{Activation, AnyLearner, CriticRule, FailureValue, LearnerConfig, StepReport, StopRule, TraceCycles, WeightsFile};
+use adhdp::{ActorRule, Activation, AnyLearner, CriticAction, CriticRule, FailureValue, LearnerConfig, StepReport, StopRule, TraceCycles, TraceKind, WeightsFile};
 use fmi2_cs::model::units;
 use fmi2_cs::{Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, VarType, Variability, Variable};
 use serde::{Deserialize, Serialize};
@@ -63,6 +63,16 @@ pub mod vr {
     pub const STUCK_TOLERANCE: u32 = 62;
     pub const ACTIVATION: u32 = 63;
     pub const CRITIC_RULE: u32 = 64;
+    pub const CRITIC_ACTION: u32 = 65;
+    pub const ACTOR_RULE: u32 = 66;
+    pub const COMPARE_MARGIN: u32 = 67;
+    pub const TRACE_KIND: u32 = 68;
+    pub const EXPLORE_SIGMA: u32 = 69;
+    pub const EXPLORE_RHO: u32 = 70;
+    pub const EXPLORE_DECAY: u32 = 71;
+    pub const FORWARD_VIEW: u32 = 72;
+    pub const FORWARD_VIEW_RATE: u32 = 73;
+    pub const FORWARD_VIEW_PASSES: u32 = 74;
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -206,6 +216,16 @@ impl Model for ControllerSlave {
             int("stuck_tolerance", STUCK_TOLERANCE, d.stuck.tolerance as i32, 0, None, "Trial lengths within this many steps count as equal"),
             int("activation", ACTIVATION, 0, 0, Some(1), "Hidden activation: 0 = bipolar sigmoid (1 - e^-z)/(1 + e^-z), 1 = tanh"),
             int("critic_rule", CRITIC_RULE, 0, 0, Some(1), "Critic update: 0 = through J(t) as eq. 19-20 print it (Si & Wang), 1 = temporal difference, J(t-1) toward r + gamma J(t)"),
+            int("critic_action", CRITIC_ACTION, 0, 0, Some(1), "Critic's action input: 0 = the actor's continuous u, 1 = the applied action +-1"),
+            int("actor_rule", ACTOR_RULE, 0, 0, Some(1), "Actor update: 0 = gradient of J - Uc through dJ/du (eq. 3, 5), 1 = toward the better of J(x, +1) and J(x, -1)"),
+            real("compare_margin", COMPARE_MARGIN, d.compare_margin, None, "With actor_rule = 1: the agreement u a* the actor is trained to").real_range(Some(0.0), Some(1.0)),
+            int("trace_kind", TRACE_KIND, 0, 0, Some(2), "Eligibility trace: 0 = accumulating (eq. 20), 1 = replacing, 2 = dutch"),
+            real("explore_sigma", EXPLORE_SIGMA, d.exploration.sigma, None, "Exploration: standard deviation of the correlated noise added to u before the sign (0: none)").real_range(Some(0.0), None),
+            real("explore_rho", EXPLORE_RHO, d.exploration.rho, None, "Exploration: step-to-step correlation of the noise").real_range(Some(0.0), Some(1.0)),
+            real("explore_decay", EXPLORE_DECAY, d.exploration.decay, None, "Exploration: factor on explore_sigma after every failed trial").real_range(Some(0.0), Some(1.0)),
+            Variable::boolean_parameter("forward_view", FORWARD_VIEW, d.forward_view.enabled, "At each failure, also fit the critic to the recorded trial's lambda-returns (eq. 17-18, offline)"),
+            real("forward_view_rate", FORWARD_VIEW_RATE, d.forward_view.rate, None, "Critic learning rate of the offline forward-view fit").real_range(Some(0.0), None),
+            int("forward_view_passes", FORWARD_VIEW_PASSES, d.forward_view.passes as i32, 1, None, "Passes of the offline forward-view fit over the trial"),
         ]);
         for v in &mut vars {
             if v.causality == fmi2_cs::Causality::Output {
@@ -254,6 +274,11 @@ impl Model for ControllerSlave {
             vr::INIT_RANGE => c.init_range,
             vr::CRITIC_RENORM => c.critic_renorm,
             51..=54 => c.input_scale[(vr - vr::SCALE_Q1) as usize],
+            vr::COMPARE_MARGIN => c.compare_margin,
+            vr::EXPLORE_SIGMA => c.exploration.sigma,
+            vr::EXPLORE_RHO => c.exploration.rho,
+            vr::EXPLORE_DECAY => c.exploration.decay,
+            vr::FORWARD_VIEW_RATE => c.forward_view.rate,
             _ => unreachable!("Real value reference {vr} is not in the table"),
         }
     }
@@ -284,6 +309,14 @@ impl Model for ControllerSlave {
             vr::STUCK_TOLERANCE => clamp(c.stuck.tolerance),
             vr::ACTIVATION => (c.activation == Activation::Tanh) as i32,
             vr::CRITIC_RULE => (c.critic_rule == CriticRule::TemporalDifference) as i32,
+            vr::CRITIC_ACTION => (c.critic_action == CriticAction::Applied) as i32,
+            vr::ACTOR_RULE => (c.actor_rule == ActorRule::Compare) as i32,
+            vr::TRACE_KIND => match c.trace_kind {
+                TraceKind::Accumulating => 0,
+                TraceKind::Replacing => 1,
+                TraceKind::Dutch => 2,
+            },
+            vr::FORWARD_VIEW_PASSES => c.forward_view.passes as i32,
             _ => unreachable!("Integer value reference {vr} is not in the table"),
         }
     }
@@ -297,6 +330,7 @@ impl Model for ControllerSlave {
             vr::BIASES => c.biases,
             vr::GAMMA_IN_CRITIC_GRADIENT => c.gamma_in_critic_gradient,
             vr::STUCK_REINIT => c.stuck.enabled,
+            vr::FORWARD_VIEW => c.forward_view.enabled,
             _ => unreachable!("Boolean value reference {vr} is not in the table"),
         }
     }
@@ -324,6 +358,11 @@ impl Model for ControllerSlave {
             vr::INIT_RANGE => c.init_range = v,
             vr::CRITIC_RENORM => c.critic_renorm = v,
             51..=54 => c.input_scale[(vr - vr::SCALE_Q1) as usize] = v,
+            vr::COMPARE_MARGIN => c.compare_margin = v,
+            vr::EXPLORE_SIGMA => c.exploration.sigma = v,
+            vr::EXPLORE_RHO => c.exploration.rho = v,
+            vr::EXPLORE_DECAY => c.exploration.decay = v,
+            vr::FORWARD_VIEW_RATE => c.forward_view.rate = v,
             _ => unreachable!("Real value reference {vr} cannot be set"),
         }
     }
@@ -350,6 +389,16 @@ impl Model for ControllerSlave {
             vr::STUCK_TOLERANCE => c.stuck.tolerance = v as u64,
             vr::ACTIVATION => c.activation = if v == 1 { Activation::Tanh } else { Activation::BipolarSigmoid },
             vr::CRITIC_RULE => c.critic_rule = if v == 1 { CriticRule::TemporalDifference } else { CriticRule::ThroughCurrent },
+            vr::CRITIC_ACTION => c.critic_action = if v == 1 { CriticAction::Applied } else { CriticAction::Continuous },
+            vr::ACTOR_RULE => c.actor_rule = if v == 1 { ActorRule::Compare } else { ActorRule::Gradient },
+            vr::TRACE_KIND => {
+                c.trace_kind = match v {
+                    1 => TraceKind::Replacing,
+                    2 => TraceKind::Dutch,
+                    _ => TraceKind::Accumulating,
+                }
+            }
+            vr::FORWARD_VIEW_PASSES => c.forward_view.passes = v as u32,
             _ => unreachable!("Integer value reference {vr} cannot be set"),
         }
     }
@@ -368,6 +417,7 @@ impl Model for ControllerSlave {
             vr::BIASES => c.biases = v,
             vr::GAMMA_IN_CRITIC_GRADIENT => c.gamma_in_critic_gradient = v,
             vr::STUCK_REINIT => c.stuck.enabled = v,
+            vr::FORWARD_VIEW => c.forward_view.enabled = v,
             _ => unreachable!("Boolean value reference {vr} cannot be set"),
         }
     }

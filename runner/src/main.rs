@@ -1,6 +1,7 @@
 //! `adhdp-run`: the paper's experiment in-process (no FMI), on the same crates as the FMUs.
 
 mod bench;
+mod diagnose;
 mod options;
 mod table;
 
@@ -74,6 +75,24 @@ enum Command {
         config: Option<PathBuf>,
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
+    },
+    /// Records runs for scripts/diagnose: every step, the oracle's true advantage at sampled
+    /// states, and the final actor on state-space slices; writes <out>/seed<k>.json.
+    Diagnose {
+        #[arg(long, value_delimiter = ',', default_value = "0")]
+        seeds: Vec<u64>,
+        #[arg(long)]
+        config: Option<PathBuf>,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Run the oracle every this many steps (0: never).
+        #[arg(long, default_value_t = 20)]
+        oracle_every: u64,
+        /// Longest oracle roll-out (steps).
+        #[arg(long, default_value_t = 1000)]
+        horizon: u64,
+        #[arg(long, default_value = "results/diagnose")]
+        out: PathBuf,
     },
     /// Measures the learner's speed; prints figures and writes <out>/bench.json.
     Bench {
@@ -165,6 +184,17 @@ fn main_result() -> Result<(), String> {
             let cfg = options::load(config.as_deref(), &sets)?;
             for line in options::all(&cfg) {
                 println!("{line}");
+            }
+            Ok(())
+        }
+        Command::Diagnose { seeds, config, sets, oracle_every, horizon, out } => {
+            let cfg = options::load(config.as_deref(), &sets)?;
+            std::fs::create_dir_all(&out).map_err(|e| e.to_string())?;
+            for seed in seeds {
+                let rec = diagnose::record(&cfg, seed, oracle_every, horizon)?;
+                let path = out.join(format!("seed{seed}.json"));
+                std::fs::write(&path, serde_json::to_string(&rec).expect("serializes")).map_err(|e| e.to_string())?;
+                println!("seed {seed}: {} trials, success {}, {} oracle samples; wrote {}", rec.trial_lengths.len(), rec.success, rec.oracle.len(), path.display());
             }
             Ok(())
         }

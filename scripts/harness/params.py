@@ -8,6 +8,9 @@ _ENUM = {
     "failure_value": ("critic", "zero"),
     "activation": ("bipolar_sigmoid", "tanh"),
     "critic_rule": ("through_current", "temporal_difference"),
+    "critic_action": ("continuous", "applied"),
+    "actor_rule": ("gradient", "compare"),
+    "trace_kind": ("accumulating", "replacing", "dutch"),
 }
 
 CONTROLLER = {
@@ -22,7 +25,11 @@ CONTROLLER = {
     "failure_value": "learner.failure_value", "gamma_in_critic_gradient": "learner.gamma_in_critic_gradient",
     "critic_renorm": "learner.critic_renorm", "stuck_reinit": "learner.stuck.enabled",
     "stuck_trials": "learner.stuck.trials", "stuck_tolerance": "learner.stuck.tolerance", "activation": "learner.activation",
-    "critic_rule": "learner.critic_rule",
+    "critic_rule": "learner.critic_rule", "critic_action": "learner.critic_action", "actor_rule": "learner.actor_rule",
+    "compare_margin": "learner.compare_margin", "trace_kind": "learner.trace_kind", "explore_sigma": "learner.exploration.sigma",
+    "explore_rho": "learner.exploration.rho", "explore_decay": "learner.exploration.decay",
+    "forward_view": "learner.forward_view.enabled", "forward_view_rate": "learner.forward_view.rate",
+    "forward_view_passes": "learner.forward_view.passes",
 }
 
 PLANT = {

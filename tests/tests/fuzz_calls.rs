@@ -370,7 +370,7 @@ fn random_call_sequences_never_crash_hang_or_go_fatal_and_leave_the_fmus_usable(
     let epoch = Instant::now();
     start_watchdog(epoch, Duration::from_secs(env("FMI_FUZZ_TIMEOUT", 20)));
     // Value references go a little past each model's largest.
-    let targets = [Target::open("Pendubot", 30), Target::open("ADHDPController", 70), Target::open("CartPole", 25)];
+    let targets = [Target::open("Pendubot", 30), Target::open("ADHDPController", 80), Target::open("CartPole", 25)];
     let mut calls = 0;
     for k in first..first + total {
         let target = &targets[k % targets.len()];

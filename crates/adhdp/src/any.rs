@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::config::{LearnerConfig, MAX_HIDDEN};
-use crate::learner::{Counters, Learner, StepReport};
+use crate::learner::{Counters, Learner, Probe, StepReport};
 use crate::weights::{WeightsError, WeightsFile};
 
 macro_rules! sizes {
@@ -42,6 +42,9 @@ impl AnyLearner {
     }
     pub fn act(&self, x: &[f64; 4]) -> (f64, f64) {
         dispatch!(self, l => l.act(x))
+    }
+    pub fn probe(&self, x: &[f64; 4]) -> Probe {
+        dispatch!(self, l => l.probe(x))
     }
     pub fn config(&self) -> &LearnerConfig {
         dispatch!(self, l => l.config())

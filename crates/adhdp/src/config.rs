@@ -67,6 +67,81 @@ pub enum FailureValue {
     Zero,
 }
 
+/// Which action the critic sees as its fifth input.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CriticAction {
+    /// The actor's continuous output u in (-1, 1) (the paper, Si & Wang).
+    Continuous,
+    /// The action the plant received: +1 or -1 (the sign of u, after exploration). The plant only
+    /// sees the sign, so this is the input J(x, a) can be learned from; the actor's gradient rule
+    /// then takes dJ/du at the applied action (straight through the sign).
+    Applied,
+}
+
+/// How the actor is trained.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ActorRule {
+    /// Gradient descent on e_a = J - U_c through dJ/du (eq. 3 and 5).
+    Gradient,
+    /// Toward the better action of the critic's comparison J(x, +1) against J(x, -1): u is moved
+    /// toward that action until it agrees with it by `compare_margin`, at most N_a cycles.
+    Compare,
+}
+
+/// How the eligibility trace takes in each step's gradient g = dJ/dWc (eq. 20 is `accumulating`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TraceKind {
+    /// e = gamma lambda e + g (eq. 20).
+    Accumulating,
+    /// Per weight, the larger in magnitude of gamma lambda e and g (Singh & Sutton's replacing trace,
+    /// for real-valued gradients).
+    Replacing,
+    /// e = gamma lambda e + (1 - l_c gamma lambda e.g) g (van Seijen & Sutton's dutch trace).
+    Dutch,
+}
+
+/// Exploration: temporally correlated noise added to u before the sign, during learning only.
+/// n(t) = rho n(t-1) + sigma_k sqrt(1 - rho^2) w(t), w uniform with unit variance, reset to 0 at
+/// every trial start; sigma_k = sigma decay^(k-1) in trial k.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Exploration {
+    /// Standard deviation of the noise (0 = none, nothing is drawn).
+    pub sigma: f64,
+    /// Step-to-step correlation rho in [0, 1).
+    pub rho: f64,
+    /// Factor on sigma after every failed trial, in (0, 1].
+    pub decay: f64,
+}
+
+impl Default for Exploration {
+    fn default() -> Self {
+        Self { sigma: 0.0, rho: 0.9, decay: 1.0 }
+    }
+}
+
+/// The paper's forward view (eq. 17-18) played offline: at each failure the critic is also fitted,
+/// over the recorded trial, to the lambda-returns G(t) = r(t+1) + gamma ((1 - lambda) J(t+1) +
+/// lambda G(t+1)), with G = r at the failure.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ForwardView {
+    pub enabled: bool,
+    /// Critic learning rate of the offline fit.
+    pub rate: f64,
+    /// Passes over the trial, last step first.
+    pub passes: u32,
+}
+
+impl Default for ForwardView {
+    fn default() -> Self {
+        Self { enabled: false, rate: 0.05, passes: 1 }
+    }
+}
+
 /// Learning rates l_c(t) and l_a(t).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -169,6 +244,13 @@ pub struct LearnerConfig {
     /// Divide a critic layer by its largest |weight| when that exceeds this (0 = never).
     pub critic_renorm: f64,
     pub stuck: StuckRule,
+    pub critic_action: CriticAction,
+    pub actor_rule: ActorRule,
+    /// With `actor_rule = compare`: the agreement u * a* the actor is trained to.
+    pub compare_margin: f64,
+    pub trace_kind: TraceKind,
+    pub exploration: Exploration,
+    pub forward_view: ForwardView,
     /// Train the networks; off freezes them (evaluation, no-learning baselines).
     pub learning: bool,
     /// Bang-bang torque magnitude (N.m): +tau_max if u > 0, else -tau_max.
@@ -206,6 +288,12 @@ impl Default for LearnerConfig {
             gamma_in_critic_gradient: false,
             critic_renorm: 1.5,
             stuck: StuckRule::default(),
+            critic_action: CriticAction::Continuous,
+            actor_rule: ActorRule::Gradient,
+            compare_margin: 0.1,
+            trace_kind: TraceKind::Accumulating,
+            exploration: Exploration::default(),
+            forward_view: ForwardView::default(),
             learning: true,
             tau_max: 0.5,
             seed: 0,
@@ -256,6 +344,18 @@ impl LearnerConfig {
             return Err(format!("stuck_trials = {} must be >= 2 to compare trial lengths", self.stuck.trials));
         }
         positive("tau_max", self.tau_max)?;
+        if !(0.0..1.0).contains(&self.compare_margin) {
+            return Err(format!("compare_margin = {} must be in [0, 1)", self.compare_margin));
+        }
+        let e = &self.exploration;
+        non_negative("explore_sigma", e.sigma)?;
+        if !(0.0..1.0).contains(&e.rho) {
+            return Err(format!("explore_rho = {} must be in [0, 1)", e.rho));
+        }
+        if !(e.decay > 0.0 && e.decay <= 1.0) {
+            return Err(format!("explore_decay = {} must be in (0, 1]", e.decay));
+        }
+        positive("forward_view_rate", self.forward_view.rate)?;
         Ok(())
     }
 }

@@ -19,7 +19,7 @@ use std::collections::VecDeque;
 use nalgebra::Vector4;
 use serde::{Deserialize, Serialize};
 
-use crate::config::{CriticRule, FailureValue, LearnerConfig, TraceCycles};
+use crate::config::{ActorRule, CriticAction, CriticRule, FailureValue, LearnerConfig, TraceCycles, TraceKind};
 use crate::net::{Actor, Critic, CriticPass};
 use crate::rng::LearnerRng;
 
@@ -44,6 +44,20 @@ pub struct StepReport {
     pub reinitialized: bool,
     /// Training produced non-finite values; the weights of the start of the step were restored.
     pub diverged: bool,
+}
+
+/// What the networks say at a state, without training: for diagnosis.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Probe {
+    /// Actor output u(x).
+    pub u: f64,
+    /// J(x, u) with the critic's action input for u (no exploration).
+    pub j: f64,
+    /// dJ/du there: the direction the gradient actor rule moves u.
+    pub d_j_d_u: f64,
+    /// J(x, +1) and J(x, -1): the comparison the compare actor rule follows.
+    pub j_plus: f64,
+    pub j_minus: f64,
 }
 
 /// Counters over a learner's life.
@@ -78,7 +92,19 @@ pub struct Learner<const N: usize> {
     recent_failures: VecDeque<u64>,
     rng: LearnerRng,
     counters: Counters,
+    /// Exploration: the correlated noise n(t) and the current sigma.
+    #[serde(default)]
+    noise: f64,
+    #[serde(default)]
+    explore_sigma: f64,
+    /// The trial's critic inputs (scaled x, critic action), for the offline forward view.
+    #[serde(default)]
+    record: VecDeque<(Vector4<f64>, f64)>,
 }
+
+/// The offline forward view keeps at most this many of a trial's last steps: older ones carry
+/// gamma^20000 of the failure, nothing.
+const MAX_RECORD: usize = 20_000;
 
 impl<const N: usize> Learner<N> {
     /// A learner with fresh random weights. `cfg` must be valid and have `n_hidden == N`.
@@ -101,6 +127,9 @@ impl<const N: usize> Learner<N> {
             recent_failures: VecDeque::new(),
             rng,
             counters: Counters::default(),
+            noise: 0.0,
+            explore_sigma: cfg.exploration.sigma,
+            record: VecDeque::new(),
             cfg,
         }
     }
@@ -143,6 +172,7 @@ impl<const N: usize> Learner<N> {
         self.trace = Critic::zeros();
         self.j_prev = None;
         self.prev_input = None;
+        self.record.clear();
     }
 
     fn scaled(&self, x: &[f64; 4]) -> Vector4<f64> {
@@ -154,10 +184,43 @@ impl<const N: usize> Learner<N> {
         if u > 0.0 { self.cfg.tau_max } else { -self.cfg.tau_max }
     }
 
+    /// The critic's action input for actor output `u` with exploration noise `noise`.
+    fn critic_u(&self, u: f64, noise: f64) -> f64 {
+        match self.cfg.critic_action {
+            CriticAction::Continuous => u + noise,
+            CriticAction::Applied => sign(u + noise),
+        }
+    }
+
+    /// Draws this step's exploration noise (nothing is drawn when sigma is 0).
+    fn draw_noise(&mut self) -> f64 {
+        let e = self.cfg.exploration;
+        if !self.cfg.learning || self.explore_sigma == 0.0 {
+            return 0.0;
+        }
+        self.noise = e.rho * self.noise + self.explore_sigma * (1.0 - e.rho * e.rho).sqrt() * self.rng.unit_variance();
+        self.noise
+    }
+
     /// The action for a state without any learning or bookkeeping.
     pub fn act(&self, x: &[f64; 4]) -> (f64, f64) {
         let u = self.actor.forward(self.cfg.activation, &self.scaled(x)).u;
         (u, self.torque(u))
+    }
+
+    /// The networks at state `x`, untouched.
+    pub fn probe(&self, x: &[f64; 4]) -> Probe {
+        let act = self.cfg.activation;
+        let xs = self.scaled(x);
+        let u = self.actor.forward(act, &xs).u;
+        let pass = self.critic.forward(act, &xs, self.critic_u(u, 0.0));
+        Probe {
+            u,
+            j: pass.j,
+            d_j_d_u: self.critic.d_j_d_u(&pass),
+            j_plus: self.critic.forward(act, &xs, 1.0).j,
+            j_minus: self.critic.forward(act, &xs, -1.0).j,
+        }
     }
 
     /// One time step with state `x` (rad, rad/s) and reward `r` (0, or -1 at a failure).
@@ -168,7 +231,8 @@ impl<const N: usize> Learner<N> {
         let backup = learning.then(|| (self.actor.clone(), self.critic.clone()));
         let mut rep = StepReport { failure, ..StepReport::default() };
         let act = self.cfg.activation;
-        let u0 = self.actor.forward(act, &xs).u;
+        let noise = if failure { 0.0 } else { self.draw_noise() };
+        let u0 = self.critic_u(self.actor.forward(act, &xs).u, noise);
         if learning {
             if let Some(j_prev) = self.j_prev {
                 match (self.cfg.critic_rule, self.prev_input) {
@@ -176,12 +240,16 @@ impl<const N: usize> Learner<N> {
                     _ => self.train_critic(&xs, u0, r, j_prev, failure, &mut rep),
                 }
                 if !failure {
-                    self.train_actor(&xs, &mut rep);
+                    self.train_actor(&xs, noise, &mut rep);
                 }
+            }
+            if failure && self.cfg.forward_view.enabled {
+                self.fit_forward_view(r);
             }
         }
         rep.u = self.actor.forward(act, &xs).u;
-        rep.j = self.critic.forward(act, &xs, rep.u).j;
+        let applied = self.critic_u(rep.u, noise);
+        rep.j = self.critic.forward(act, &xs, applied).j;
         let finite = rep.j.is_finite() && self.actor.is_finite() && self.critic.is_finite() && self.trace.is_finite();
         if !finite {
             let (actor, critic) = backup.expect("only training can produce non-finite values");
@@ -189,7 +257,7 @@ impl<const N: usize> Learner<N> {
             self.critic = critic;
             self.trace = Critic::zeros();
             rep.u = self.actor.forward(act, &xs).u;
-            rep.j = self.critic.forward(act, &xs, rep.u).j;
+            rep.j = self.critic.forward(act, &xs, self.critic_u(rep.u, noise)).j;
             rep.diverged = true;
             self.counters.divergences += 1;
         }
@@ -198,7 +266,14 @@ impl<const N: usize> Learner<N> {
             self.end_trial(&mut rep);
         } else {
             self.j_prev = if rep.diverged { None } else { Some(rep.j) };
-            self.prev_input = if rep.diverged { None } else { Some((xs, rep.u)) };
+            let input = (xs, self.critic_u(rep.u, noise));
+            self.prev_input = if rep.diverged { None } else { Some(input) };
+            if self.cfg.forward_view.enabled && learning {
+                if self.record.len() == MAX_RECORD {
+                    self.record.pop_front();
+                }
+                self.record.push_back(input);
+            }
             self.trial_steps += 1;
             self.schedule_steps += 1;
             let s = self.cfg.schedule;
@@ -207,7 +282,7 @@ impl<const N: usize> Learner<N> {
                 self.lr_a = s.next(self.lr_a);
             }
         }
-        rep.tau = self.torque(rep.u);
+        rep.tau = self.torque(rep.u + noise);
         rep
     }
 
@@ -224,7 +299,7 @@ impl<const N: usize> Learner<N> {
         let j_of = |pass: &Option<CriticPass<N>>| pass.as_ref().map_or(0.0, |p| p.j);
         let mut grad = gradient(&self.critic, &pass);
         // e(t) = gamma lambda e(t-1) + dJ(t)/dWc; with lambda = 0 exactly the gradient.
-        let (decayed, trace) = advance_trace(&mut self.trace, decay, &grad);
+        let (decayed, trace) = advance_trace(&mut self.trace, decay, &grad, cfg.trace_kind, self.lr_c);
         let mut e_c = r + gamma * j_of(&pass) - j_prev;
         let mut cycles = 0;
         while cycles < cfg.nc && !cfg.stop_rule.done(e_c, cfg.tc) {
@@ -258,7 +333,7 @@ impl<const N: usize> Learner<N> {
         let target = |critic: &Critic<N>| r + if terminal_zero { 0.0 } else { gamma * critic.forward(act, xs, u).j };
         let mut pass = self.critic.forward(act, x_prev, u_prev);
         let mut grad = self.critic.gradient(&pass);
-        let (decayed, trace) = advance_trace(&mut self.trace, decay, &grad);
+        let (decayed, trace) = advance_trace(&mut self.trace, decay, &grad, cfg.trace_kind, self.lr_c);
         let mut delta = target(&self.critic) - pass.j;
         let mut cycles = 0;
         while cycles < cfg.nc && !cfg.stop_rule.done(delta, cfg.tc) {
@@ -279,11 +354,14 @@ impl<const N: usize> Learner<N> {
         rep.critic_cycles = cycles;
     }
 
-    fn train_actor(&mut self, xs: &Vector4<f64>, rep: &mut StepReport) {
+    fn train_actor(&mut self, xs: &Vector4<f64>, noise: f64, rep: &mut StepReport) {
+        if self.cfg.actor_rule == ActorRule::Compare {
+            return self.train_actor_compare(xs, rep);
+        }
         let cfg = &self.cfg;
         let act = cfg.activation;
         let mut pa = self.actor.forward(act, xs);
-        let mut pc = self.critic.forward(act, xs, pa.u);
+        let mut pc = self.critic.forward(act, xs, self.critic_u(pa.u, noise));
         let mut e_a = pc.j - cfg.uc;
         let mut cycles = 0;
         while cycles < cfg.na && !cfg.stop_rule.done(e_a, cfg.ta) {
@@ -292,7 +370,7 @@ impl<const N: usize> Learner<N> {
             self.actor.add_scaled(-self.lr_a * e_a * d_j_d_u, &grad, cfg.biases);
             cycles += 1;
             pa = self.actor.forward(act, xs);
-            pc = self.critic.forward(act, xs, pa.u);
+            pc = self.critic.forward(act, xs, self.critic_u(pa.u, noise));
             e_a = pc.j - cfg.uc;
             if !e_a.is_finite() {
                 break;
@@ -300,6 +378,52 @@ impl<const N: usize> Learner<N> {
         }
         rep.e_a = e_a;
         rep.actor_cycles = cycles;
+    }
+
+    /// The actor moves toward the action the critic rates higher, a* = sign(J(x, +1) - J(x, -1)),
+    /// until u a* > compare_margin; e_a is reported as u - a*.
+    fn train_actor_compare(&mut self, xs: &Vector4<f64>, rep: &mut StepReport) {
+        let cfg = &self.cfg;
+        let act = cfg.activation;
+        let better = if self.critic.forward(act, xs, 1.0).j >= self.critic.forward(act, xs, -1.0).j { 1.0 } else { -1.0 };
+        let mut pa = self.actor.forward(act, xs);
+        let mut cycles = 0;
+        while cycles < cfg.na && pa.u * better <= cfg.compare_margin {
+            let grad = self.actor.gradient(&pa, xs);
+            self.actor.add_scaled(-self.lr_a * (pa.u - better), &grad, cfg.biases);
+            cycles += 1;
+            pa = self.actor.forward(act, xs);
+            if !pa.u.is_finite() {
+                break;
+            }
+        }
+        rep.e_a = pa.u - better;
+        rep.actor_cycles = cycles;
+    }
+
+    /// The forward view offline (eq. 17-18): at a failure with reward `r`, the recorded trial's
+    /// critic values are fitted to their lambda-returns, last step first, `passes` times.
+    fn fit_forward_view(&mut self, r: f64) {
+        let cfg = &self.cfg;
+        let (act, gamma, lambda) = (cfg.activation, cfg.gamma, cfg.lambda);
+        let fv = cfg.forward_view;
+        for _ in 0..fv.passes {
+            // G for the last recorded step: its successor is the failure, a terminal 0 value.
+            let mut g_next = r;
+            let mut j_next = 0.0;
+            for (k, (x, a)) in self.record.iter().enumerate().rev() {
+                let target = if k + 1 == self.record.len() { r } else { gamma * ((1.0 - lambda) * j_next + lambda * g_next) };
+                let pass = self.critic.forward(act, x, *a);
+                let grad = self.critic.gradient(&pass);
+                self.critic.add_scaled(fv.rate * (target - pass.j), &grad, cfg.biases);
+                if cfg.critic_renorm > 0.0 {
+                    self.critic.renormalize(cfg.critic_renorm);
+                }
+                g_next = target;
+                j_next = pass.j;
+            }
+        }
+        self.record.clear();
     }
 
     fn end_trial(&mut self, rep: &mut StepReport) {
@@ -321,6 +445,9 @@ impl<const N: usize> Learner<N> {
         self.trace = Critic::zeros();
         self.j_prev = None;
         self.prev_input = None;
+        self.record.clear();
+        self.noise = 0.0;
+        self.explore_sigma *= self.cfg.exploration.decay;
         self.trial += 1;
         self.trial_steps = 0;
         if self.cfg.schedule.reset_each_trial {
@@ -331,17 +458,25 @@ impl<const N: usize> Learner<N> {
     }
 }
 
-/// Decays the trace and adds this step's gradient: returns (gamma lambda e(t-1), e(t)), leaving
-/// zeros behind. With lambda = 0, e(t) is exactly the gradient, so that ADHDP is reproduced bit
-/// for bit.
-fn advance_trace<const N: usize>(trace: &mut Critic<N>, decay: f64, grad: &Critic<N>) -> (Critic<N>, Critic<N>) {
+fn sign(v: f64) -> f64 {
+    if v > 0.0 { 1.0 } else { -1.0 }
+}
+
+/// Decays the trace and takes in this step's gradient as `kind` says: returns (gamma lambda e(t-1),
+/// e(t)), leaving zeros behind. With lambda = 0, e(t) is exactly the gradient for every kind, so
+/// that ADHDP is reproduced bit for bit. `lr_c` is the dutch trace's step size.
+fn advance_trace<const N: usize>(trace: &mut Critic<N>, decay: f64, grad: &Critic<N>, kind: TraceKind, lr_c: f64) -> (Critic<N>, Critic<N>) {
     let mut decayed = std::mem::replace(trace, Critic::zeros());
     if decay == 0.0 {
         return (decayed, grad.clone());
     }
     decayed.scale(decay);
     let mut next = decayed.clone();
-    next.add_scaled(1.0, grad, true);
+    match kind {
+        TraceKind::Accumulating => next.add_scaled(1.0, grad, true),
+        TraceKind::Replacing => next.keep_larger(grad),
+        TraceKind::Dutch => next.add_scaled(1.0 - lr_c * decayed.dot(grad), grad, true),
+    }
     (decayed, next)
 }
 

@@ -17,8 +17,11 @@ pub mod views;
 pub mod weights;
 
 pub use any::AnyLearner;
-pub use config::{CriticRule, FailureValue, LearnerConfig, MAX_HIDDEN, Schedule, StopRule, StuckRule, TraceCycles};
-pub use learner::{Counters, Learner, StepReport};
+pub use config::{
+    ActorRule, CriticAction, CriticRule, Exploration, FailureValue, ForwardView, LearnerConfig, MAX_HIDDEN, Schedule, StopRule, StuckRule, TraceCycles,
+    TraceKind,
+};
+pub use learner::{Counters, Learner, Probe, StepReport};
 pub use net::Activation;
 pub use rng::LearnerRng;
 pub use weights::{WeightsError, WeightsFile};

@@ -200,6 +200,24 @@ impl<const N: usize> Critic<N> {
         }
     }
 
+    /// Sum of the products of corresponding weights (biases included).
+    pub fn dot(&self, other: &Self) -> f64 {
+        self.v1.dot(&other.v1) + self.c1.dot(&other.c1) + self.v2.dot(&other.v2) + self.c2 * other.c2
+    }
+
+    /// Per weight, `g` where |g| >= |self|, else `self` unchanged (a replacing trace).
+    pub fn keep_larger(&mut self, g: &Self) {
+        let pick = |a: &mut f64, b: &f64| {
+            if b.abs() >= a.abs() {
+                *a = *b
+            }
+        };
+        self.v1.zip_apply(&g.v1, |a, b| pick(a, &b));
+        self.c1.zip_apply(&g.c1, |a, b| pick(a, &b));
+        self.v2.zip_apply(&g.v2, |a, b| pick(a, &b));
+        pick(&mut self.c2, &g.c2);
+    }
+
     /// `self = k * self` (trace decay).
     #[inline]
     pub fn scale(&mut self, k: f64) {

@@ -22,4 +22,9 @@ impl LearnerRng {
         let unit = (self.0.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
         2.0 * unit - 1.0
     }
+
+    /// Uniform with mean 0 and variance 1: sqrt(3) times [`Self::symmetric_unit`].
+    pub fn unit_variance(&mut self) -> f64 {
+        3f64.sqrt() * self.symmetric_unit()
+    }
 }

@@ -1,0 +1,175 @@
+#!/usr/bin/env python3
+"""A staged search of the open choices that move the pendubot result most, on the Dask sweep.
+
+Each stage is one sweep (scripts/sweep.py, a LocalCluster unless --scheduler) of 100 runs per
+cell on the selection seeds (0-99), every cell for ADHDP (λ = 0) and ADHDP(λ = 0.85) on the
+printed pendubot; the stage keeps the values of its best ADHDP(λ) cell (highest success, then
+fewest trials) and the next stage starts from them:
+
+  A. speed scales (scale_dq1 x scale_dq2)
+  B. angle scales (scale_q1 x scale_q2)
+  C. initial weight range x hidden neurons
+  D. initial learning rates x schedule (Si & Wang's per trial, once per run, constant)
+  E. gamma x lambda
+
+The chosen configuration is then confirmed on seeds it was not chosen on (100-199), for λ = 0 and
+its λ, on both θ2 values, and written to presets/searched.toml. Results: results/search/ (every
+stage's sweep, search.json, search.md). Run it through scripts/search; about 20 minutes on 2 cores.
+"""
+
+import argparse
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+DEG = math.pi / 180
+
+STAGES = [
+    ("A-speed-scales", "speed scales", {"learner.input_scale.1": [2.0, 3.0, 4.1887902047863905, 6.0], "learner.input_scale.3": [2.0, 4.0, 4.1887902047863905, 6.0]}),
+    ("B-angle-scales", "angle scales", {"learner.input_scale.0": [20 * DEG, 40 * DEG, 80 * DEG], "learner.input_scale.2": [6 * DEG, 12 * DEG, 24 * DEG]}),
+    ("C-init-hidden", "initial weights and hidden neurons", {"learner.init_range": [0.25, 0.5, 1.0, 2.0], "learner.n_hidden": [4, 6, 10]}),
+    ("D-learning-rates", "learning rates and schedule", {"rates": [0.1, 0.3, 0.6], "schedule": ["per_trial", "per_run", "constant"]}),
+    ("E-gamma-lambda", "discount and trace decay", {"learner.gamma": [0.85, 0.9, 0.95, 0.98], "learner.lambda": [0.0, 0.5, 0.85, 0.95]}),
+]
+# Grid entries that stand for several options.
+COMPOUND = {
+    "rates": lambda v: {"learner.schedule.lc0": v, "learner.schedule.la0": v},
+    "schedule": lambda v: {
+        "per_trial": {"learner.schedule.reset_each_trial": True, "learner.schedule.every": 5},
+        "per_run": {"learner.schedule.reset_each_trial": False, "learner.schedule.every": 5},
+        "constant": {"learner.schedule.every": 0},
+    }[v],
+}
+LAB_THETA2 = 0.0106
+
+
+def expand(values):
+    out = {}
+    for k, v in values.items():
+        out.update(COMPOUND[k](v) if k in COMPOUND else {k: v})
+    return out
+
+
+def as_set(chosen):
+    return [f"{k}={json.dumps(v)}" for k, v in chosen.items()]
+
+
+def sweep(name, grid, fixed, args, first_seed=0, lambdas=True):
+    """Runs one sweep; returns its summary rows. Compound grid keys are expanded per cell by
+    sweeping over their option keys in lockstep (one sweep cell per compound value)."""
+    out = ROOT / "results" / "search" / name
+    spec = {"name": name, "runs": args.runs, "first_seed": first_seed, "batch": args.batch, "set": fixed, "grid": {}}
+    compound = {k: v for k, v in grid.items() if k in COMPOUND}
+    plain = {k: v for k, v in grid.items() if k not in COMPOUND}
+    if lambdas and "learner.lambda" not in grid:
+        plain["learner.lambda"] = [0.0, 0.85]
+    rows = []
+    combos = [{}]
+    for k, vs in compound.items():
+        combos = [{**c, k: v} for c in combos for v in vs]
+    for combo in combos:
+        cell_name = name + "".join(f"-{k}={v}" for k, v in combo.items())
+        spec_c = {**spec, "name": cell_name, "set": fixed + as_set(expand(combo)), "grid": plain}
+        path = ROOT / "results" / "search" / f"{cell_name}.toml"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(toml_dump(spec_c))
+        cmd = [sys.executable, str(ROOT / "scripts" / "sweep.py"), "--file", str(path), "--out", str(out / cell_name.removeprefix(name + "-") if combo else out), "--no-plots"]
+        if args.scheduler:
+            cmd += ["--scheduler", args.scheduler]
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL if args.quiet else None)
+        summary_dir = out / cell_name.removeprefix(name + "-") if combo else out
+        for row in json.loads((summary_dir / "summary.json").read_text()):
+            rows.append({**row, "values": {**combo, **row["values"]}})
+    return rows
+
+
+def toml_dump(spec):
+    def val(v):
+        return json.dumps(v)
+
+    lines = [f"{k} = {val(spec[k])}" for k in ("name", "runs", "first_seed", "batch")]
+    lines.append("set = [" + ", ".join(val(s) for s in spec["set"]) + "]")
+    lines.append("[grid]")
+    lines += [f'"{k}" = [{", ".join(val(v) for v in vs)}]' for k, vs in spec["grid"].items()]
+    return "\n".join(lines) + "\n"
+
+
+def best(rows, lambda_fixed=True):
+    """The best ADHDP(λ) cell: λ = 0.85 where the stage does not vary λ, else any λ > 0."""
+    cands = [r for r in rows if (r["values"].get("learner.lambda") == 0.85 if lambda_fixed else r["values"].get("learner.lambda", 0) > 0)]
+    return max(cands, key=lambda r: (r["successes"], -(r["trials_mean"] or 1e9)))
+
+
+def fmt(row):
+    lo, hi = row["success_ci95"]
+    trials = "–" if row["trials_mean"] is None else f"{row['trials_mean']:.1f}"
+    return f"{100 * row['success_rate']:.0f} % [{100 * lo:.0f}, {100 * hi:.0f}] · {trials}"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--runs", type=int, default=100)
+    ap.add_argument("--batch", type=int, default=25)
+    ap.add_argument("--scheduler")
+    ap.add_argument("--quiet", action="store_true")
+    args = ap.parse_args()
+    chosen = {}
+    report = {"stages": [], "selection_seeds": [0, args.runs - 1], "confirmation_seeds": [100, 100 + args.runs - 1]}
+    md = ["| stage | cells | best ADHDP(λ) cell (seeds 0–99) | its success · trials | ADHDP (λ = 0) with the same values |", "|---|---|---|---|---|"]
+    for name, title, grid in STAGES:
+        rows = sweep(name, grid, as_set(chosen), args)
+        top = best(rows, lambda_fixed="learner.lambda" not in grid)
+        values = {k: v for k, v in top["values"].items() if k in grid or k == "learner.lambda" and "learner.lambda" in grid}
+        chosen.update(expand(values))
+        twin = next((r for r in rows if r["values"] == {**top["values"], "learner.lambda": 0.0}), None)
+        report["stages"].append({"stage": name, "title": title, "grid": grid, "rows": rows, "chosen": values})
+        md.append(f"| {name} ({title}) | {len(rows)} | {', '.join(f'{k}={v}' for k, v in values.items())} | {fmt(top)} | {fmt(twin) if twin else '–'} |")
+        print(f"{name}: best {values} -> {fmt(top)}", flush=True)
+    lam = chosen.get("learner.lambda", 0.85)
+    confirm = {}
+    for theta2 in (0.0306, LAB_THETA2):
+        fixed = as_set({k: v for k, v in chosen.items() if k != "learner.lambda"}) + [f"plant.params.theta.1={theta2}"]
+        rows = sweep(f"confirm-theta2={theta2}", {"learner.lambda": [0.0, lam]}, fixed, args, first_seed=100, lambdas=False)
+        confirm[theta2] = rows
+    report["chosen"] = chosen
+    report["confirmation"] = {str(k): v for k, v in confirm.items()}
+    (ROOT / "results" / "search" / "search.json").write_text(json.dumps(report, indent=1))
+    md += ["", "Confirmation on seeds 100–199 (not used for any choice):", "",
+           "| plant | ADHDP (λ = 0) | ADHDP(λ = %s) |" % lam, "|---|---|---|"]
+    for theta2, rows in confirm.items():
+        by = {r["values"]["learner.lambda"]: r for r in rows}
+        md.append(f"| θ2 = {theta2} | {fmt(by[0.0])} | {fmt(by[lam])} |")
+    (ROOT / "results" / "search" / "search.md").write_text("\n".join(md) + "\n")
+    write_preset(chosen)
+    print("\n".join(md))
+
+
+def runner_options(sets):
+    """Every option of the runner's configuration with `sets` applied, as key -> value text."""
+    cmd = [str(ROOT / "target" / "release" / "adhdp-run"), "options"]
+    for item in sets:
+        cmd += ["--set", item]
+    lines = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout.splitlines()
+    return dict(line.split("=", 1) for line in lines)
+
+
+def write_preset(chosen):
+    """presets/searched.toml: the options the chosen values change, as adhdp-run resolves them."""
+    default, mine = runner_options([]), runner_options(as_set(chosen))
+    tables = {}
+    for key, value in mine.items():
+        if default[key] != value:
+            table, _, leaf = key.rpartition(".")
+            tables.setdefault(table, []).append(f"{leaf} = {value}")
+    lines = ["# The configuration chosen by scripts/search (a staged sweep on seeds 0-99, confirmed on seeds",
+             "# 100-199) and rewritten by it. Only the options that differ from the defaults are set."]
+    for table in sorted(tables):
+        lines += ["", f"[{table}]", *tables[table]]
+    (ROOT / "presets" / "searched.toml").write_text("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    main()
