@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{1de5a2ea-7f60-5845-ae3a-97348b694a71}" description="ADHDP(lambda) learning controller (action-dependent heuristic dynamic programming with an eligibility-trace critic) with bang-bang torque output, trained online from the plant's state and reward" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{73097e86-28d3-57d0-8e01-a136a5addb38}" description="ADHDP(lambda) learning controller (action-dependent heuristic dynamic programming with an eligibility-trace critic) with bang-bang torque output, trained online from the plant's state and reward" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ADHDPController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -204,6 +204,9 @@
     <ScalarVariable name="explore_decay" valueReference="71" description="Exploration: factor on explore_sigma after every failed trial" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="1" start="1"/>
     </ScalarVariable>
+    <ScalarVariable name="pretrained" valueReference="75" description="Start from the weights packed in this FMU's resources/ (trained by the project's learner; held-out rate in README), unless weights_file names an existing file" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
     <ScalarVariable name="forward_view" valueReference="72" description="At each failure, also fit the critic to the recorded trial's lambda-returns (eq. 17-18, offline)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
@@ -216,18 +219,18 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="7" dependencies=""/>
-      <Unknown index="8" dependencies=""/>
-      <Unknown index="9" dependencies=""/>
-      <Unknown index="10" dependencies=""/>
-      <Unknown index="11" dependencies=""/>
-      <Unknown index="12" dependencies=""/>
-      <Unknown index="13" dependencies=""/>
-      <Unknown index="14" dependencies=""/>
-      <Unknown index="15" dependencies=""/>
-      <Unknown index="16" dependencies=""/>
-      <Unknown index="17" dependencies=""/>
-      <Unknown index="18" dependencies=""/>
+      <Unknown index="7" dependencies="1 2 3 4 5"/>
+      <Unknown index="8" dependencies="1 2 3 4 5"/>
+      <Unknown index="9" dependencies="1 2 3 4 5"/>
+      <Unknown index="10" dependencies="1 2 3 4 5"/>
+      <Unknown index="11" dependencies="1 2 3 4 5"/>
+      <Unknown index="12" dependencies="1 2 3 4 5"/>
+      <Unknown index="13" dependencies="1 2 3 4 5"/>
+      <Unknown index="14" dependencies="1 2 3 4 5"/>
+      <Unknown index="15" dependencies="1 2 3 4 5"/>
+      <Unknown index="16" dependencies="1 2 3 4 5"/>
+      <Unknown index="17" dependencies="1 2 3 4 5"/>
+      <Unknown index="18" dependencies="1 2 3 4 5"/>
     </Outputs>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,8 +1,12 @@
 //! ADHDPController.fmu: the [`adhdp::AnyLearner`] behind the FMI 2.0 Co-Simulation layer.
 //!
-//! Timing: at a communication point t the master sets the plant's outputs x(t) and r(t) as this
-//! FMU's inputs; `fmi2DoStep(t, h)` trains on them and sets u(t) and tau(t), which the plant's
-//! `fmi2DoStep(t, h)` then holds over [t, t + h] (Gauss-Seidel order, as the paper's loop).
+//! Timing: every output depends directly on the inputs q1, dq1, q2, dq2, r (declared in
+//! ModelStructure). At a communication point t the learner trains on x(t), r(t) exactly once, when
+//! first needed: on the first fmi2Get after inputs were set at t, or in fmi2DoStep if nothing was
+//! read. Inputs set again at the same t re-evaluate from the learner as it was at t, reading again
+//! changes nothing, and fmi2DoStep then only advances time. So a Gauss-Seidel master and a master
+//! that orders its exchange by the declared dependencies both play the paper's loop: u(t) from
+//! x(t), held by the plant over [t, t + h].
 
 use std::path::PathBuf;
 
@@ -73,7 +77,11 @@ pub mod vr {
     pub const FORWARD_VIEW: u32 = 72;
     pub const FORWARD_VIEW_RATE: u32 = 73;
     pub const FORWARD_VIEW_PASSES: u32 = 74;
+    pub const PRETRAINED: u32 = 75;
 }
+
+/// The packaged weights `pretrained` starts from, in the FMU's resources/ (scripts/pretrain).
+pub const PRETRAINED_FILE: &str = "pretrained.json";
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ControllerSlave {
@@ -87,7 +95,20 @@ pub struct ControllerSlave {
     /// Built at the end of initialization.
     learner: Option<AnyLearner>,
     last: StepReport,
+    /// The learner as it was at the current communication point, before its evaluation there;
+    /// None until the outputs are evaluated at this point.
+    at_point: Option<Box<AnyLearner>>,
+    /// Inputs were set since the outputs were last evaluated.
+    inputs_changed: bool,
+    /// Start from the packaged weights in `resources/`.
+    pretrained: bool,
+    /// The FMU's resources/ directory, from fmuResourceLocation.
+    resource_dir: Option<PathBuf>,
 }
+
+/// Outputs: every one is computed by the learner's step at a communication point.
+const OUTPUTS: std::ops::RangeInclusive<u32> = vr::U..=vr::REINITIALIZATIONS;
+const INPUTS: [u32; 5] = [vr::Q1, vr::DQ1, vr::Q2, vr::DQ2, vr::R];
 
 const SCALE_NAMES: [&str; 4] = ["scale_q1", "scale_dq1", "scale_q2", "scale_dq2"];
 
@@ -111,6 +132,29 @@ fn output_int(name: &'static str, vr: u32, start: i32, description: &'static str
 impl ControllerSlave {
     fn learner(&self) -> Option<&AnyLearner> {
         self.learner.as_ref()
+    }
+
+    /// Trains on the inputs at the current communication point: from the learner as it was at
+    /// this point, so that inputs set again at the same point re-evaluate instead of training twice.
+    fn evaluate(&mut self, log: &Log) {
+        let Some(learner) = self.learner.as_mut() else { return };
+        match &self.at_point {
+            Some(before) => learner.clone_from(before),
+            None => self.at_point = Some(Box::new(learner.clone())),
+        }
+        let [q1, dq1, q2, dq2, r] = self.inputs;
+        let (trial, steps) = (learner.trial(), learner.trial_steps());
+        self.last = learner.step(&[q1, dq1, q2, dq2], r);
+        self.inputs_changed = false;
+        if self.last.failure {
+            log.event(&format!("trial {trial} ended by a failure after {steps} steps"));
+        }
+        if self.last.reinitialized {
+            log.event("the last failed trials had nearly equal lengths: all weights re-initialised (stuck rule)");
+        }
+        if self.last.diverged {
+            log.warning("training produced non-finite values: this step's weight changes were rolled back");
+        }
     }
 
     fn save(&self, log: &Log) -> Result<(), String> {
@@ -223,21 +267,29 @@ impl Model for ControllerSlave {
             real("explore_sigma", EXPLORE_SIGMA, d.exploration.sigma, None, "Exploration: standard deviation of the correlated noise added to u before the sign (0: none)").real_range(Some(0.0), None),
             real("explore_rho", EXPLORE_RHO, d.exploration.rho, None, "Exploration: step-to-step correlation of the noise").real_range(Some(0.0), Some(1.0)),
             real("explore_decay", EXPLORE_DECAY, d.exploration.decay, None, "Exploration: factor on explore_sigma after every failed trial").real_range(Some(0.0), Some(1.0)),
+            Variable::boolean_parameter(
+                "pretrained",
+                PRETRAINED,
+                false,
+                "Start from the weights packed in this FMU's resources/ (trained by the project's learner; held-out rate in README), unless weights_file names an existing file",
+            ),
             Variable::boolean_parameter("forward_view", FORWARD_VIEW, d.forward_view.enabled, "At each failure, also fit the critic to the recorded trial's lambda-returns (eq. 17-18, offline)"),
             real("forward_view_rate", FORWARD_VIEW_RATE, d.forward_view.rate, None, "Critic learning rate of the offline forward-view fit").real_range(Some(0.0), None),
             int("forward_view_passes", FORWARD_VIEW_PASSES, d.forward_view.passes as i32, 1, None, "Passes of the offline forward-view fit over the trial"),
         ]);
         for v in &mut vars {
             if v.causality == fmi2_cs::Causality::Output {
-                // Outputs change only in fmi2DoStep.
-                v.output_dependencies = Some(vec![]);
+                // Direct feedthrough: each output is computed from the inputs at the same point.
+                v.output_dependencies = Some(INPUTS.to_vec());
             }
         }
         vars
     }
 
-    fn instantiate(_ctx: &InstantiateContext) -> Result<Self, String> {
+    fn instantiate(ctx: &InstantiateContext) -> Result<Self, String> {
         Ok(Self {
+            pretrained: false,
+            resource_dir: ctx.resource_dir.clone(),
             cfg: LearnerConfig::default(),
             weights_file: String::new(),
             inputs: [0.0; 5],
@@ -245,6 +297,8 @@ impl Model for ControllerSlave {
             save_weights_before: false,
             learner: None,
             last: StepReport::default(),
+            at_point: None,
+            inputs_changed: false,
         })
     }
 
@@ -331,6 +385,7 @@ impl Model for ControllerSlave {
             vr::GAMMA_IN_CRITIC_GRADIENT => c.gamma_in_critic_gradient,
             vr::STUCK_REINIT => c.stuck.enabled,
             vr::FORWARD_VIEW => c.forward_view.enabled,
+            vr::PRETRAINED => self.pretrained,
             _ => unreachable!("Boolean value reference {vr} is not in the table"),
         }
     }
@@ -343,7 +398,10 @@ impl Model for ControllerSlave {
     fn set_real(&mut self, vr: u32, v: f64) {
         let c = &mut self.cfg;
         match vr {
-            vr::Q1..=vr::R => self.inputs[vr as usize] = v,
+            vr::Q1..=vr::R => {
+                self.inputs[vr as usize] = v;
+                self.inputs_changed = true;
+            }
             vr::LAMBDA => c.lambda = v,
             vr::GAMMA => c.gamma = v,
             vr::LC0 => c.schedule.lc0 = v,
@@ -410,7 +468,7 @@ impl Model for ControllerSlave {
             vr::LR_RESET_EACH_TRIAL => c.schedule.reset_each_trial = v,
             vr::LEARNING => {
                 c.learning = v;
-                if let Some(l) = &mut self.learner {
+                for l in self.learner.iter_mut().chain(self.at_point.as_deref_mut()) {
                     l.set_learning(v);
                 }
             }
@@ -418,6 +476,7 @@ impl Model for ControllerSlave {
             vr::GAMMA_IN_CRITIC_GRADIENT => c.gamma_in_critic_gradient = v,
             vr::STUCK_REINIT => c.stuck.enabled = v,
             vr::FORWARD_VIEW => c.forward_view.enabled = v,
+            vr::PRETRAINED => self.pretrained = v,
             _ => unreachable!("Boolean value reference {vr} cannot be set"),
         }
     }
@@ -429,34 +488,46 @@ impl Model for ControllerSlave {
 
     fn exit_initialization(&mut self, _experiment: &Experiment, log: &Log) -> Result<(), String> {
         let mut learner = AnyLearner::new(self.cfg.clone())?;
-        if !self.weights_file.is_empty() {
-            let path = PathBuf::from(&self.weights_file);
-            if path.exists() {
-                let file = WeightsFile::load(&path).map_err(|e| e.to_string())?;
-                learner.load_weights(&file).map_err(|e| format!("{}: {e}", path.display()))?;
-                log.event(&format!("weights loaded from {} (trained for {} trials)", path.display(), file.trials));
-            } else {
-                log.event(&format!("no weights file at {} yet: starting from fresh weights (seed {})", path.display(), self.cfg.seed));
+        let own = (!self.weights_file.is_empty()).then(|| PathBuf::from(&self.weights_file));
+        let load = |learner: &mut AnyLearner, path: &PathBuf| -> Result<u32, String> {
+            let file = WeightsFile::load(path).map_err(|e| e.to_string())?;
+            learner.load_weights(&file).map_err(|e| format!("{}: {e}", path.display()))?;
+            Ok(file.trials)
+        };
+        match own.filter(|p| p.exists()) {
+            Some(path) => {
+                let trials = load(&mut learner, &path)?;
+                log.event(&format!("weights loaded from {} (trained for {trials} trials)", path.display()));
+            }
+            None if self.pretrained => {
+                let dir = self.resource_dir.as_ref().ok_or("pretrained = true needs the FMU's resources/ directory, but the host gave no fmuResourceLocation")?;
+                let path = dir.join(PRETRAINED_FILE);
+                let trials = load(&mut learner, &path).map_err(|e| format!("pretrained weights: {e}; they fit the default network shape and input scaling"))?;
+                log.event(&format!("pretrained weights loaded from {} (trained for {trials} trials)", path.display()));
+            }
+            None => {
+                if !self.weights_file.is_empty() {
+                    log.event(&format!("no weights file at {} yet: starting from fresh weights (seed {})", self.weights_file, self.cfg.seed));
+                }
             }
         }
         self.learner = Some(learner);
         Ok(())
     }
 
+    fn evaluate_outputs(&mut self, vrs: &[u32], log: &Log) -> Result<(), String> {
+        if self.inputs_changed && vrs.iter().any(|vr| OUTPUTS.contains(vr)) {
+            self.evaluate(log);
+        }
+        Ok(())
+    }
+
     fn do_step(&mut self, _t: f64, _h: f64, log: &Log) -> Result<(), StepError> {
-        let [q1, dq1, q2, dq2, r] = self.inputs;
-        let learner = self.learner.as_mut().expect("built at initialization");
-        let (trial, steps) = (learner.trial(), learner.trial_steps());
-        self.last = learner.step(&[q1, dq1, q2, dq2], r);
-        if self.last.failure {
-            log.event(&format!("trial {trial} ended by a failure after {steps} steps"));
+        if self.at_point.is_none() || self.inputs_changed {
+            self.evaluate(log);
         }
-        if self.last.reinitialized {
-            log.event("the last failed trials had nearly equal lengths: all weights re-initialised (stuck rule)");
-        }
-        if self.last.diverged {
-            log.warning("training produced non-finite values: this step's weight changes were rolled back");
-        }
+        // Time moves on: the next communication point evaluates afresh.
+        self.at_point = None;
         if self.save_weights && !self.save_weights_before {
             if let Err(m) = self.save(log) {
                 // Reported as an error, but the step stands and training goes on in memory.

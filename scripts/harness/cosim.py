@@ -8,6 +8,17 @@ h = 0.01 s, one run per (plant, controller) pair, in exactly the order of the na
         plant.tau   <- controller.tau           (fmi2SetReal)
         plant.doStep(t, h)                      integrates, or starts the next trial after a failure
 
+Two Jacobi masters step both FMUs with the same communication point instead:
+
+    "dependencies" (ordered by the declared dependencies; ADHDPController.fmu's outputs depend
+    directly on its inputs, Pendubot.fmu's on none):
+        x(t), r(t) <- plant; controller inputs <- x(t), r(t); tau <- controller (evaluates at t);
+        plant.tau <- tau; controller.doStep(t, h); plant.doStep(t, h)
+    "jacobi" (blind to dependencies, as fmpy's simulate_ssp and many generic masters):
+        controller inputs <- x(t), r(t); plant.tau <- the tau read at the previous point;
+        controller.doStep(t, h); plant.doStep(t, h); then read x(t + h) and tau
+so the plant holds over [t, t + h] the torque computed from x(t - h): a one-step delay.
+
 The plant restarts trials itself (reset_on_failure = true): the master only reads the failure
 from r, so any generic master would see the same run. The master counts each trial's steps and
 checks the count against the plant's trial_steps at every failure.
@@ -29,13 +40,14 @@ def _check(status, what):
         raise FmuError(f"{what} returned status {status}")
 
 
+MASTERS = ("gauss_seidel", "dependencies", "jacobi")
 PENDUBOT_IO = (("q1", "dq1", "q2", "dq2", "r"), "tau")
 CARTPOLE_IO = (("theta", "dtheta", "x", "dx", "r"), "F")
 
 
 def coupled_run(plant_fmu: Fmu, ctrl_fmu: Fmu, seed: int, plant_start=None, ctrl_start=None,
                 max_trials=300, success_steps=6000, h=0.01, keep_controller=False, record_trial=None,
-                plant_io=PENDUBOT_IO):
+                plant_io=PENDUBOT_IO, master="gauss_seidel"):
     """Plays one run; returns a dict with success, trials, trial_lengths and steps.
 
     `plant_start` and `ctrl_start` map parameter names to values; both FMUs get `seed`. With
@@ -43,7 +55,9 @@ def coupled_run(plant_fmu: Fmu, ctrl_fmu: Fmu, seed: int, plant_start=None, ctrl
     With `record_trial` = k, the states (q1, dq1, q2, dq2) of trial k are returned under
     "trajectory", one row per communication point. `plant_io` names the plant's four state
     outputs and reward, and its actuator input (the pendubot's by default; CARTPOLE_IO for
-    CartPole.fmu)."""
+    CartPole.fmu). `master` is "gauss_seidel", "dependencies" or "jacobi" (module docstring)."""
+    if master not in MASTERS:
+        raise ValueError(f"master {master!r}: choose one of {', '.join(MASTERS)}")
     outputs, actuator = plant_io
     auto_reset = {"reset_on_failure": True} if "reset_on_failure" in plant_fmu.vars else {}
     plant = plant_fmu.instance("plant", seed=seed, **auto_reset, **(plant_start or {}))
@@ -74,8 +88,14 @@ def coupled_run(plant_fmu: Fmu, ctrl_fmu: Fmu, seed: int, plant_start=None, ctrl
             if trajectory is not None and len(lengths) + 1 == record_trial and x[4] == 0.0:
                 trajectory.append((x[0], x[1], x[2], x[3]))
             s |= c_set_real(cc, x_in, five, x)
-            s |= c_step(cc, tc, hc, true)
-            s |= c_get_real(cc, tau_out, one, tau)
+            if master == "gauss_seidel":
+                s |= c_step(cc, tc, hc, true)
+                s |= c_get_real(cc, tau_out, one, tau)
+            elif master == "dependencies":
+                s |= c_get_real(cc, tau_out, one, tau)
+                s |= c_step(cc, tc, hc, true)
+            else:  # jacobi: the plant gets the torque read at the previous point
+                s |= c_step(cc, tc, hc, true)
             ctrl_time = t + h
             if x[4] < 0.0:  # r = -1: the trial has failed; the plant's next step starts a new one
                 s |= p_get_int(pc, steps_ref, one, trial_steps)
@@ -88,6 +108,8 @@ def coupled_run(plant_fmu: Fmu, ctrl_fmu: Fmu, seed: int, plant_start=None, ctrl
                     break
             s |= p_set_real(pc, tau_in, one, tau)
             s |= p_step(pc, tc, hc, true)
+            if master == "jacobi":
+                s |= c_get_real(cc, tau_out, one, tau)
             if s > 1:
                 _check(s, f"a coupled step at t = {t}")
             t += h

@@ -54,6 +54,57 @@ def test_coupled_fmus_agree_with_the_native_runner(fmus, lam):
         assert len(fmu_run["trial_lengths"]) >= 2
 
 
+@pytest.mark.parametrize("lam", [0.0, 0.85])
+def test_dependency_ordered_jacobi_master_plays_the_native_runs(fmus, lam):
+    plant, ctrl = fmus
+    for seed in (0, 1, 2, 3):
+        runs = {m: coupled_run(plant, ctrl, seed, ctrl_start={"lambda": lam}, max_trials=8, success_steps=1500, master=m)["trial_lengths"]
+                for m in ("gauss_seidel", "dependencies")}
+        native = native_run(seed, f"lambda={lam}", "max_trials=8", "success_steps=1500")["trial_lengths"]
+        assert runs["dependencies"] == runs["gauss_seidel"] == native, f"seed {seed}"
+
+
+def test_a_master_blind_to_dependencies_delays_the_torque_and_changes_the_run(fmus):
+    plant, ctrl = fmus
+    jacobi = coupled_run(plant, ctrl, 0, max_trials=8, success_steps=1500, master="jacobi")["trial_lengths"]
+    native = native_run(0, "max_trials=8", "success_steps=1500")["trial_lengths"]
+    assert len(jacobi) == 8 and jacobi != native
+
+
+def test_feedthrough_evaluates_once_per_point_and_reevaluates_on_new_inputs(fmus):
+    """Reading twice changes nothing; inputs set again at the same point re-evaluate from the
+    learner as it was there; fmi2DoStep after a read only advances time."""
+    _, ctrl = fmus
+    names = ("q1", "dq1", "q2", "dq2", "r")
+    outs = [ctrl.vr(n) for n in ("u", "tau", "J", "e_c", "critic_cycles")]
+
+    def play(points, reads):
+        inst = ctrl.instance("feedthrough", seed=4)
+        seen = []
+        for k, xs in enumerate(points):
+            for x in xs:
+                inst.slave.setReal([ctrl.vr(n) for n in names], list(x))
+                if reads:
+                    seen.append(tuple(inst.slave.getReal(outs[:4])) + tuple(inst.slave.getInteger(outs[4:])))
+            if reads:
+                assert tuple(inst.slave.getReal(outs[:4])) == seen[-1][:4], "a second read changed nothing"
+            inst.step(0.01)
+            seen.append(tuple(inst.slave.getReal(outs[:4])))
+        inst.close()
+        return seen
+
+    a = (0.02, 0.1, -0.01, 0.3, 0.0)
+    b = (-0.01, 0.2, 0.02, -0.1, 0.0)
+    c = (0.03, -0.1, 0.0, 0.2, 0.0)
+    plain = play([[a], [b], [c]], reads=False)
+    read_first = play([[a], [b], [c]], reads=True)
+    # Read before the step: the same outputs as the step computes, and the step adds nothing.
+    assert [read_first[i][:4] for i in (0, 2, 4)] == plain == [read_first[i] for i in (1, 3, 5)]
+    # Inputs set again at the second point: the outputs are those of the last inputs, trained once.
+    iterated = play([[a], [c, b], [c]], reads=True)
+    assert iterated[-1] == plain[-1] and iterated[2][:4] != iterated[3][:4]
+
+
 def test_options_reach_the_learner(fmus):
     plant, ctrl = fmus
     runs = [coupled_run(plant, ctrl, 3, ctrl_start=start, max_trials=4, success_steps=800)["trial_lengths"]

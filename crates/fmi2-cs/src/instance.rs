@@ -250,6 +250,9 @@ impl<M: Model> Core<M> {
         for &vr in vrs {
             self.table.lookup(log, vr, base)?;
         }
+        if self.phase == StepComplete {
+            self.model.evaluate_outputs(vrs, log).map_err(|m| log.error(&m))?;
+        }
         if let Outgoing::String(_) = out {
             self.string_buffer.clear();
         }

@@ -332,6 +332,13 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// Initialization Mode, so the host can correct a parameter and try again.
     fn exit_initialization(&mut self, experiment: &Experiment, log: &Log) -> Result<(), String>;
 
+    /// Called before the values of `vrs` are read in Step Complete: a model whose outputs depend
+    /// directly on its inputs (declared in ModelStructure) computes them here from the inputs set
+    /// at the current communication point. `Err` refuses the read with fmi2Error.
+    fn evaluate_outputs(&mut self, _vrs: &[u32], _log: &Log) -> Result<(), String> {
+        Ok(())
+    }
+
     /// Whether one communication step of `h` seconds is within the work this model allows a single
     /// call; checked by the layer before `do_step`. `Err` refuses the step with fmi2Error and no
     /// effect, so that no call can run unbounded work in its host (see [`work`]).

@@ -1,11 +1,11 @@
 //! Packs a modelDescription.xml and a shared library into an FMI 2.0 .fmu archive:
 //!
 //! ```text
-//! fmu-pack <modelDescription.xml> <shared library> <output.fmu>
+//! fmu-pack <modelDescription.xml> <shared library> <output.fmu> [--resource <file>]...
 //! ```
 //!
 //! The library is stored as `binaries/<platform>/<modelIdentifier>.<ext>`, with the model
-//! identifier read from the XML. Entries carry a fixed timestamp so that equal inputs give
+//! identifier read from the XML, and each `--resource` file as `resources/<file name>`. Entries carry a fixed timestamp so that equal inputs give
 //! byte-identical archives.
 
 use std::io::Write;
@@ -16,7 +16,7 @@ use zip::write::SimpleFileOptions;
 
 #[derive(Debug, thiserror::Error)]
 enum PackError {
-    #[error("usage: fmu-pack <modelDescription.xml> <shared library> <output.fmu>")]
+    #[error("usage: fmu-pack <modelDescription.xml> <shared library> <output.fmu> [--resource <file>]...")]
     Usage,
     #[error("{0}: {1}")]
     Io(PathBuf, std::io::Error),
@@ -61,7 +61,11 @@ fn platform() -> Result<&'static str, PackError> {
 
 fn run() -> Result<PathBuf, PackError> {
     let args: Vec<PathBuf> = std::env::args_os().skip(1).map(PathBuf::from).collect();
-    let [xml_path, lib_path, out_path] = args.as_slice() else { return Err(PackError::Usage) };
+    let (Some([xml_path, lib_path, out_path]), rest) = (args.get(..3), args.get(3..).unwrap_or_default()) else { return Err(PackError::Usage) };
+    if rest.len() % 2 != 0 || rest.chunks(2).any(|c| c[0] != Path::new("--resource")) {
+        return Err(PackError::Usage);
+    }
+    let resources: Vec<&PathBuf> = rest.chunks(2).map(|c| &c[1]).collect();
     let xml = std::fs::read_to_string(xml_path).map_err(|e| PackError::Io(xml_path.clone(), e))?;
     let lib = std::fs::read(lib_path).map_err(|e| PackError::Io(lib_path.clone(), e))?;
     let id = model_identifier(xml_path, &xml)?;
@@ -81,6 +85,12 @@ fn run() -> Result<PathBuf, PackError> {
     zip.write_all(xml.as_bytes()).map_err(|e| PackError::Io(tmp.clone(), e))?;
     zip.start_file(&entry, options.unix_permissions(0o755))?;
     zip.write_all(&lib).map_err(|e| PackError::Io(tmp.clone(), e))?;
+    for path in resources {
+        let bytes = std::fs::read(path).map_err(|e| PackError::Io(path.clone(), e))?;
+        let name = path.file_name().ok_or(PackError::Usage)?.to_string_lossy();
+        zip.start_file(format!("resources/{name}"), options)?;
+        zip.write_all(&bytes).map_err(|e| PackError::Io(tmp.clone(), e))?;
+    }
     zip.finish()?;
     std::fs::rename(&tmp, out_path).map_err(|e| PackError::Io(out_path.clone(), e))?;
     Ok(out_path.clone())

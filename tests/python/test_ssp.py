@@ -1,0 +1,66 @@
+"""dist/PendubotADHDP.ssp: the paper's closed loop as an SSP 1.0 system. It validates against the
+SSP schemas shipped in fmpy, its connectors match the FMUs it packs, and fmpy's simulate_ssp (a
+Jacobi master blind to dependencies) plays it."""
+
+import zipfile
+
+import numpy as np
+import pytest
+from fmpy import read_model_description
+from fmpy.ssp.simulation import simulate_ssp
+from fmpy.ssp.ssd import ParameterSet, read_ssd, read_ssv
+
+from conftest import DIST
+
+SSP = DIST / "PendubotADHDP.ssp"
+
+
+@pytest.fixture(scope="module")
+def ssp():
+    if not SSP.is_file():
+        pytest.fail(f"{SSP} is missing: run scripts/build first")
+    return str(SSP)
+
+
+def test_ssd_and_ssv_validate_against_the_ssp_schemas(ssp):
+    ssd = read_ssd(ssp, validate=True)
+    assert ssd.version == "1.0" and ssd.name == "PendubotADHDP"
+    for name in ("plant", "controller"):
+        read_ssv(ssp, resource=f"resources/{name}.ssv", validate=True)
+
+
+def test_connectors_match_the_packed_fmus_and_the_loop_is_wired(ssp):
+    ssd = read_ssd(ssp)
+    with zipfile.ZipFile(ssp) as z:
+        text = z.read("SystemStructure.ssd").decode()
+        assert 'oms:FixedStepMaster description="oms-ma" stepSize="0.01"' in text
+        assert "String" not in text, "OMSimulator refuses String connectors"
+        names = set(z.namelist())
+    assert {"resources/Pendubot.fmu", "resources/ADHDPController.fmu"} <= names
+    kinds = {"input": "input", "output": "output", "parameter": "parameter"}
+    for component in ssd.system.elements:
+        md = read_model_description(str(DIST / component.source.split("/")[-1]))
+        variables = {v.name: v for v in md.modelVariables}
+        for c in component.connectors:
+            assert kinds[variables[c.name].causality] == c.kind, (component.name, c.name)
+    wired = {(c.startElement, c.startConnector, c.endElement, c.endConnector) for c in ssd.system.connections}
+    assert ("controller", "tau", "plant", "tau") in wired
+    assert {("plant", n, "controller", n) for n in ("q1", "dq1", "q2", "dq2", "r")} <= wired
+
+
+def test_simulate_ssp_plays_the_loop(ssp):
+    # fmpy applies no ParameterBindings itself: hand it the packed parameter files, prefixed, with
+    # typed values (its set_value would take the string "false" for true).
+    typed = {"Real": float, "Integer": int, "Boolean": lambda v: v == "true"}
+    params = ParameterSet(name="packed")
+    for name in ("plant", "controller"):
+        for p in read_ssv(ssp, resource=f"resources/{name}.ssv").parameters:
+            p.name, p.value = f"{name}.{p.name}", typed[p.type](p.value)
+            params.parameters.append(p)
+    result = simulate_ssp(ssp, stop_time=3.0, step_size=0.01, parameter_set=params)
+    assert len(result) >= 300
+    tau = result["controller.tau"]
+    assert set(np.unique(tau[1:])) <= {-0.5, 0.5}
+    trials = result["plant.trial"]
+    assert trials[-1] > trials[0], "trials fail and restart"
+    assert np.all(np.abs(result["plant.q2"]) < 0.5)
