@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{73097e86-28d3-57d0-8e01-a136a5addb38}" description="ADHDP(lambda) learning controller (action-dependent heuristic dynamic programming with an eligibility-trace critic) with bang-bang torque output, trained online from the plant's state and reward" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{869dfe60-033d-5dd3-9158-d1c9dd55159e}" description="ADHDP(lambda) learning controller (action-dependent heuristic dynamic programming with an eligibility-trace critic) with bang-bang torque output, trained online from the plant's state and reward" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ADHDPController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -186,8 +186,8 @@
     <ScalarVariable name="critic_action" valueReference="65" description="Critic's action input: 0 = the actor's continuous u, 1 = the applied action +-1" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="actor_rule" valueReference="66" description="Actor update: 0 = gradient of J - Uc through dJ/du (eq. 3, 5), 1 = toward the better of J(x, +1) and J(x, -1)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="1" start="0"/>
+    <ScalarVariable name="actor_rule" valueReference="66" description="Actor update: 0 = gradient of J - Uc through dJ/du (eq. 3, 5), 1 = toward the better of J(x, +1) and J(x, -1), 2 = dJ/du with a random sign (a diagnostic control)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="2" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="compare_margin" valueReference="67" description="With actor_rule = 1: the agreement u a* the actor is trained to" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="1" start="0.1"/>

@@ -8,7 +8,8 @@ same seeded start states of the benchmark's start distribution through the same 
   - each LQR design as the learner's actuator, bang-bang 0.5 sign(-Kx), and saturated,
     clip(-Kx, +-0.5);
   - ADHDP(λ) and ADHDP trained by the benchmark's protocol and frozen (learning = false, loaded
-    from their weights files; trained first when the files are absent).
+    from their weights files; trained first when the files are absent);
+  - the pretrained controller packed in ADHDPController.fmu (pretrained = true, learning = false).
 
 Writes results/compare/ (JSON, CSV, Markdown, PNG) and prints the table. Run it through
 scripts/compare."""
@@ -65,7 +66,8 @@ def episode(job):
     tau_vr, failed_vr = plant.fmu.vr("tau"), plant.fmu.vr("failed")
     ctrl = None
     if contestant["kind"] == "learned":
-        ctrl = _w["ctrl"].instance("ctrl", learning=False, weights_file=contestant["weights"], seed=0)
+        source = {"pretrained": True} if contestant["weights"] == "pretrained" else {"weights_file": contestant["weights"]}
+        ctrl = _w["ctrl"].instance("ctrl", learning=False, seed=0, **source)
         cv = [ctrl.fmu.vr(n) for n in ("q1", "dq1", "q2", "dq2", "r")]
         ctau = ctrl.fmu.vr("tau")
     K = np.array(contestant.get("K", [0, 0, 0, 0]))
@@ -150,6 +152,8 @@ def main():
             training[name] = train(path, lam, range(args.train_seeds))
             print(f"  {training[name]}")
         learned.append({"name": f"{name} (frozen)", "kind": "learned", "weights": str(path)})
+    # The weights packed in ADHDPController.fmu (scripts/pretrain), as a user gets them.
+    learned.append({"name": "pretrained (packaged, frozen)", "kind": "learned", "weights": "pretrained"})
     contestants = [
         {"name": "LQR bang-bang", "kind": "lqr", "K": K_c.tolist(), "actuator": "bang-bang"},
         {"name": "LQR saturated", "kind": "lqr", "K": K_c.tolist(), "actuator": "saturated"},

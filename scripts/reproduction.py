@@ -65,6 +65,7 @@ REMEDIES = [
      ["critic_rule=temporal_difference", "failure_value=zero", "biases=true", "critic_action=applied", "exploration.sigma=1.0", "actor_rule=compare"]),
     ("speeds 240°/s + forward view rate 0.01", [SPEEDS_240, "forward_view.enabled=true", "forward_view.rate=0.01"]),
     ("speeds 240°/s + γ = 0.95", [SPEEDS_240, "gamma=0.95"]),
+    ("control: the actor's dJ/du with a random sign (not a remedy)", ["actor_rule=random_sign"]),
 ]
 
 
@@ -152,7 +153,8 @@ def main():
         out += ["", "### Pendubot: the searched configuration (`presets/searched.toml`, from `scripts/search`)", "", *head]
         rows([("`searched` preset", []), ("`searched` preset, no-learning baseline", ["learning=false"]),
               ("`searched` preset + forward view rate 0.01", ["forward_view.enabled=true", "forward_view.rate=0.01"]),
-              ("`searched` preset + replacing traces", ["trace_kind=replacing"])], SEARCHED)
+              ("`searched` preset + replacing traces", ["trace_kind=replacing"]),
+              ("`searched` preset, control: dJ/du with a random sign", ["actor_rule=random_sign"])], SEARCHED)
     out.append("")
 
     lams = [0.0, 0.25, 0.5, 0.75, 0.85, 1.0] if args.quick else [round(0.1 * k, 1) for k in range(11)] + [0.85]

@@ -261,7 +261,7 @@ impl Model for ControllerSlave {
             int("activation", ACTIVATION, 0, 0, Some(1), "Hidden activation: 0 = bipolar sigmoid (1 - e^-z)/(1 + e^-z), 1 = tanh"),
             int("critic_rule", CRITIC_RULE, 0, 0, Some(1), "Critic update: 0 = through J(t) as eq. 19-20 print it (Si & Wang), 1 = temporal difference, J(t-1) toward r + gamma J(t)"),
             int("critic_action", CRITIC_ACTION, 0, 0, Some(1), "Critic's action input: 0 = the actor's continuous u, 1 = the applied action +-1"),
-            int("actor_rule", ACTOR_RULE, 0, 0, Some(1), "Actor update: 0 = gradient of J - Uc through dJ/du (eq. 3, 5), 1 = toward the better of J(x, +1) and J(x, -1)"),
+            int("actor_rule", ACTOR_RULE, 0, 0, Some(2), "Actor update: 0 = gradient of J - Uc through dJ/du (eq. 3, 5), 1 = toward the better of J(x, +1) and J(x, -1), 2 = dJ/du with a random sign (a diagnostic control)"),
             real("compare_margin", COMPARE_MARGIN, d.compare_margin, None, "With actor_rule = 1: the agreement u a* the actor is trained to").real_range(Some(0.0), Some(1.0)),
             int("trace_kind", TRACE_KIND, 0, 0, Some(2), "Eligibility trace: 0 = accumulating (eq. 20), 1 = replacing, 2 = dutch"),
             real("explore_sigma", EXPLORE_SIGMA, d.exploration.sigma, None, "Exploration: standard deviation of the correlated noise added to u before the sign (0: none)").real_range(Some(0.0), None),
@@ -364,7 +364,11 @@ impl Model for ControllerSlave {
             vr::ACTIVATION => (c.activation == Activation::Tanh) as i32,
             vr::CRITIC_RULE => (c.critic_rule == CriticRule::TemporalDifference) as i32,
             vr::CRITIC_ACTION => (c.critic_action == CriticAction::Applied) as i32,
-            vr::ACTOR_RULE => (c.actor_rule == ActorRule::Compare) as i32,
+            vr::ACTOR_RULE => match c.actor_rule {
+                ActorRule::Gradient => 0,
+                ActorRule::Compare => 1,
+                ActorRule::RandomSign => 2,
+            },
             vr::TRACE_KIND => match c.trace_kind {
                 TraceKind::Accumulating => 0,
                 TraceKind::Replacing => 1,
@@ -448,7 +452,13 @@ impl Model for ControllerSlave {
             vr::ACTIVATION => c.activation = if v == 1 { Activation::Tanh } else { Activation::BipolarSigmoid },
             vr::CRITIC_RULE => c.critic_rule = if v == 1 { CriticRule::TemporalDifference } else { CriticRule::ThroughCurrent },
             vr::CRITIC_ACTION => c.critic_action = if v == 1 { CriticAction::Applied } else { CriticAction::Continuous },
-            vr::ACTOR_RULE => c.actor_rule = if v == 1 { ActorRule::Compare } else { ActorRule::Gradient },
+            vr::ACTOR_RULE => {
+                c.actor_rule = match v {
+                    1 => ActorRule::Compare,
+                    2 => ActorRule::RandomSign,
+                    _ => ActorRule::Gradient,
+                }
+            }
             vr::TRACE_KIND => {
                 c.trace_kind = match v {
                     1 => TraceKind::Replacing,

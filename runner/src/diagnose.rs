@@ -1,10 +1,10 @@
-//! Recordings for `scripts/diagnose`: every step of one pendubot run, the oracle's true advantage
-//! of +tau_max over -tau_max at sampled states, and the actor's sign on slices of the state space
-//! at the end of the run. The run is exactly `experiment::run`'s (same seeds, same coupling).
+//! Recordings for `scripts/diagnose`: every step of one run, the oracle's true advantage of
+//! +tau_max over -tau_max at sampled states, and (on the pendubot) the actor's sign on slices of
+//! the state space at the end of the run. The run is exactly `experiment::run`'s (same seeds, same
+//! coupling), on either system.
 
-use adhdp::{AnyLearner, LearnerConfig};
-use experiment::ExperimentConfig;
-use pendubot::{Plant, PlantConfig};
+use adhdp::AnyLearner;
+use experiment::{Environment, ExperimentConfig};
 use serde::Serialize;
 
 /// Every step of a run, column by column.
@@ -18,6 +18,7 @@ pub struct Steps {
     pub tau: Vec<f64>,
     pub j: Vec<f64>,
     /// The networks before training at this step (the policy that chose the previous action).
+    pub j_before: Vec<f64>,
     pub d_j_d_u: Vec<f64>,
     pub j_plus: Vec<f64>,
     pub j_minus: Vec<f64>,
@@ -32,6 +33,9 @@ pub struct OracleSample {
     pub x: [f64; 4],
     pub survive_plus: u64,
     pub survive_minus: u64,
+    /// J(x, u) before training: the actor's error e_a = J - U_c, so the actor moves u along
+    /// -(J - U_c) dJ/du.
+    pub j: f64,
     pub d_j_d_u: f64,
     pub j_plus: f64,
     pub j_minus: f64,
@@ -60,28 +64,22 @@ pub struct Recording {
     pub slices: Vec<Slice>,
 }
 
-/// Steps survived from `plant` after `first` torque, then `learner`'s frozen policy, up to `horizon`.
-fn survival(plant: &Plant, learner: &AnyLearner, first: f64, h: f64, horizon: u64) -> u64 {
-    let mut p = plant.clone();
-    let mut tau = first;
+/// Steps survived from `env` after `first` action, then `learner`'s frozen policy, up to `horizon`.
+fn survival(env: &dyn Environment, learner: &AnyLearner, first: f64, h: f64, horizon: u64) -> u64 {
+    let mut p = env.boxed_clone();
+    let mut action = first;
     for n in 0..horizon {
-        if p.step(tau, h).is_err() || p.failed() {
+        if p.advance(action, h).is_err() || p.failed() {
             return n;
         }
-        let x = p.state();
-        tau = learner.act(&[x[0], x[1], x[2], x[3]]).1;
+        action = learner.act(&p.observe()).1;
     }
     horizon
 }
 
 /// Plays the run of `seed`, recording it; the oracle runs every `oracle_every` steps (0: never).
 pub fn record(cfg: &ExperimentConfig, seed: u64, oracle_every: u64, horizon: u64) -> Result<Recording, String> {
-    cfg.validate()?;
-    if cfg.system != experiment::System::Pendubot {
-        return Err("diagnose records pendubot runs only".into());
-    }
-    let mut plant = Plant::new(PlantConfig { seed, reset_on_failure: true, ..cfg.plant.clone() });
-    let mut learner = AnyLearner::new(LearnerConfig { seed, ..cfg.learner.clone() })?;
+    let (mut plant, mut learner) = cfg.instantiate(seed)?;
     let mut frozen = learner.clone();
     let (p, h) = (cfg.protocol, cfg.protocol.step_size);
     let tau_max = cfg.learner.tau_max;
@@ -90,8 +88,9 @@ pub fn record(cfg: &ExperimentConfig, seed: u64, oracle_every: u64, horizon: u64
     let mut lengths = Vec::new();
     let mut k = 0u64;
     let success = loop {
-        let s = plant.state();
-        let x = [s[0], s[1], s[2], s[3]];
+        // Before the observation: a copy for the oracle that has not drawn this step's sensor noise.
+        let before = plant.boxed_clone();
+        let x = plant.observe();
         let r = plant.reward();
         let probe = learner.probe(&x);
         if oracle_every > 0 && k % oracle_every == 0 && !plant.failed() {
@@ -101,8 +100,9 @@ pub fn record(cfg: &ExperimentConfig, seed: u64, oracle_every: u64, horizon: u64
                 trial: learner.trial(),
                 step_in_trial: plant.trial_steps(),
                 x,
-                survive_plus: survival(&plant, &frozen, tau_max, h, horizon),
-                survive_minus: survival(&plant, &frozen, -tau_max, h, horizon),
+                survive_plus: survival(&*before, &frozen, tau_max, h, horizon),
+                survive_minus: survival(&*before, &frozen, -tau_max, h, horizon),
+                j: probe.j,
                 d_j_d_u: probe.d_j_d_u,
                 j_plus: probe.j_plus,
                 j_minus: probe.j_minus,
@@ -116,6 +116,7 @@ pub fn record(cfg: &ExperimentConfig, seed: u64, oracle_every: u64, horizon: u64
         steps.u.push(rep.u);
         steps.tau.push(rep.tau);
         steps.j.push(rep.j);
+        steps.j_before.push(probe.j);
         steps.d_j_d_u.push(probe.d_j_d_u);
         steps.j_plus.push(probe.j_plus);
         steps.j_minus.push(probe.j_minus);
@@ -125,13 +126,16 @@ pub fn record(cfg: &ExperimentConfig, seed: u64, oracle_every: u64, horizon: u64
                 break false;
             }
         }
-        plant.step(rep.tau, h).map_err(|e| e.to_string())?;
+        plant.advance(rep.tau, h)?;
         k += 1;
         if plant.trial_steps() >= p.success_steps {
             lengths.push(plant.trial_steps());
             break true;
         }
     };
+    if cfg.system != experiment::System::Pendubot {
+        return Ok(Recording { seed, config: cfg.clone(), success, trial_lengths: lengths, steps, oracle, slices: vec![] });
+    }
     let bounds = [cfg.plant.failure.q1_max, 4.0 * std::f64::consts::PI / 3.0, cfg.plant.failure.q2_max, 4.0 * std::f64::consts::PI / 3.0];
     let grid = |i: usize| -> Vec<f64> { (0..61).map(|n| bounds[i] * (n as f64 / 30.0 - 1.0)).collect() };
     let slices = [[0, 2], [1, 3], [0, 1], [2, 3]]

@@ -9,7 +9,7 @@ _ENUM = {
     "activation": ("bipolar_sigmoid", "tanh"),
     "critic_rule": ("through_current", "temporal_difference"),
     "critic_action": ("continuous", "applied"),
-    "actor_rule": ("gradient", "compare"),
+    "actor_rule": ("gradient", "compare", "random_sign"),
     "trace_kind": ("accumulating", "replacing", "dutch"),
 }
 

@@ -42,7 +42,7 @@ def test_a_short_comparison_runs_end_to_end(tmp_path):
     doc = json.loads((out / "compare.json").read_text())
     rows = {r["contestant"]: r for r in doc["rows"]}
     assert set(rows) == {"LQR bang-bang", "LQR saturated", "discrete LQR bang-bang", "discrete LQR saturated",
-                         "ADHDP(λ) (frozen)", "ADHDP (frozen)"}
+                         "ADHDP(λ) (frozen)", "ADHDP (frozen)", "pretrained (packaged, frozen)"}
     # From 1° starts the saturated continuous LQR holds the plant (README's start-region table).
     assert rows["LQR saturated"]["balanced"] >= 3
     assert (weights / "adhdp_lambda.json").exists() and (weights / "adhdp.json").exists()

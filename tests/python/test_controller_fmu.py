@@ -105,6 +105,36 @@ def test_feedthrough_evaluates_once_per_point_and_reevaluates_on_new_inputs(fmus
     assert iterated[-1] == plain[-1] and iterated[2][:4] != iterated[3][:4]
 
 
+def test_the_pretrained_controller_balances_out_of_the_box_and_keeps_learning(fmus):
+    """pretrained = true starts from the weights packed in resources/; frozen, they hold most
+    held-out starts (plant seeds 2000-2199 were used by no candidate; scripts/pretrain measures
+    all 200), and with learning on the controller trains on from them."""
+    plant, ctrl = fmus
+    held_out = range(2000, 2020)
+    frozen = [coupled_run(plant, ctrl, s, {}, {"pretrained": True, "learning": False}, max_trials=1, success_steps=6000)["success"] for s in held_out]
+    assert sum(frozen) >= 16, f"{sum(frozen)}/20 held-out starts balanced for 60 s"
+    fresh = [coupled_run(plant, ctrl, s, {}, {"learning": False}, max_trials=1, success_steps=6000)["success"] for s in held_out]
+    assert sum(fresh) <= 2, "random initial weights do not balance"
+    # Learning on: from the packaged weights the controller trains where its errors are large, here
+    # at a failure (near upright they already meet both stop rules); frozen, it never does.
+    names = [ctrl.vr(n) for n in ("q1", "dq1", "q2", "dq2", "r")]
+    cycles = []
+    for learning in (True, False):
+        inst = ctrl.instance("pretrained", pretrained=True, learning=learning)
+        for x in ([0.01, 0.0, -0.005, 0.0, 0.0], [0.3, 2.0, 0.22, 3.0, -1.0]):
+            inst.slave.setReal(names, x)
+            inst.step(0.01)
+        cycles.append(inst.slave.getInteger([ctrl.vr("critic_cycles")])[0])
+        inst.close(terminate=False)
+    assert cycles[0] > 0 and cycles[1] == 0, cycles
+
+
+def test_pretrained_weights_for_another_network_shape_are_refused(fmus):
+    _, ctrl = fmus
+    with pytest.raises(FMICallException):
+        ctrl.instance("no-resources", pretrained=True, n_hidden=5)
+
+
 def test_options_reach_the_learner(fmus):
     plant, ctrl = fmus
     runs = [coupled_run(plant, ctrl, 3, ctrl_start=start, max_trials=4, success_steps=800)["trial_lengths"]

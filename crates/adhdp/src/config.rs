@@ -88,6 +88,10 @@ pub enum ActorRule {
     /// Toward the better action of the critic's comparison J(x, +1) against J(x, -1): u is moved
     /// toward that action until it agrees with it by `compare_margin`, at most N_a cycles.
     Compare,
+    /// A diagnostic control, not a remedy: `gradient` with dJ/du given a random sign at each step
+    /// (same magnitude). If this learns as often as `gradient`, the critic's action dependence plays
+    /// no part in what success there is.
+    RandomSign,
 }
 
 /// How the eligibility trace takes in each step's gradient g = dJ/dWc (eq. 20 is `accumulating`).

@@ -364,8 +364,9 @@ impl<const N: usize> Learner<N> {
         let mut pc = self.critic.forward(act, xs, self.critic_u(pa.u, noise));
         let mut e_a = pc.j - cfg.uc;
         let mut cycles = 0;
+        let flip = if cfg.actor_rule == ActorRule::RandomSign && self.rng.symmetric_unit() < 0.0 { -1.0 } else { 1.0 };
         while cycles < cfg.na && !cfg.stop_rule.done(e_a, cfg.ta) {
-            let d_j_d_u = self.critic.d_j_d_u(&pc);
+            let d_j_d_u = flip * self.critic.d_j_d_u(&pc);
             let grad = self.actor.gradient(&pa, xs);
             self.actor.add_scaled(-self.lr_a * e_a * d_j_d_u, &grad, cfg.biases);
             cycles += 1;

@@ -71,6 +71,8 @@ pub trait Environment {
     fn trial_steps(&self) -> u64;
     /// One step with the learner's torque or force; after a failure, the next trial's start.
     fn advance(&mut self, action: f64, h: f64) -> Result<(), String>;
+    /// A copy, for what-if roll-outs (diagnosis).
+    fn boxed_clone(&self) -> Box<dyn Environment>;
 }
 
 impl Environment for Plant {
@@ -90,6 +92,9 @@ impl Environment for Plant {
     fn advance(&mut self, action: f64, h: f64) -> Result<(), String> {
         self.step(action, h).map(|_| ()).map_err(|e| e.to_string())
     }
+    fn boxed_clone(&self) -> Box<dyn Environment> {
+        Box::new(self.clone())
+    }
 }
 
 impl Environment for CartPole {
@@ -108,6 +113,9 @@ impl Environment for CartPole {
     }
     fn advance(&mut self, action: f64, h: f64) -> Result<(), String> {
         self.step(action, h)
+    }
+    fn boxed_clone(&self) -> Box<dyn Environment> {
+        Box::new(self.clone())
     }
 }
 
