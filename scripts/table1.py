@@ -19,7 +19,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from harness import params  # noqa: E402
 from harness.stats import summarize  # noqa: E402
-from harness.cosim import CARTPOLE_IO, PENDUBOT_IO, coupled_run  # noqa: E402
+from harness.cosim import CARTPOLE_IO, MASTERS, PENDUBOT_IO, coupled_run  # noqa: E402
 from harness.fmu import DIST, ROOT, Fmu, refs, reals  # noqa: E402
 
 PAPER = {"pendubot": {"ADHDP": ("24 %", "168.7"), "ADHDP(λ)": ("89 %", "100.3")},
@@ -34,9 +34,9 @@ def _init_worker(plant_path, ctrl_path):
 
 
 def _run_job(job):
-    algorithm, seed, plant_start, ctrl_start, max_trials, success_steps, h, io = job
+    algorithm, seed, plant_start, ctrl_start, max_trials, success_steps, h, io, master = job
     t = time.perf_counter()
-    r = coupled_run(_fmus["plant"], _fmus["ctrl"], seed, plant_start, ctrl_start, max_trials, success_steps, h, plant_io=io)
+    r = coupled_run(_fmus["plant"], _fmus["ctrl"], seed, plant_start, ctrl_start, max_trials, success_steps, h, plant_io=io, master=master)
     r["algorithm"], r["wall_s"] = algorithm, time.perf_counter() - t
     return r
 
@@ -198,6 +198,9 @@ def main():
     ap.add_argument("--native", action="store_true", help="also run the same seeds through the native runner and check run-by-run agreement")
     ap.add_argument("--out", type=Path, default=ROOT / "results")
     ap.add_argument("--no-plots", action="store_true")
+    ap.add_argument("--master", choices=MASTERS, default="gauss_seidel",
+                    help="coupling of the two FMUs: gauss_seidel (default), dependencies (Jacobi ordered by the declared "
+                         "dependencies; the same runs), jacobi (blind to dependencies: the torque lags one step)")
     args = ap.parse_args()
 
     setup = {"plant_fmu": DIST / "Pendubot.fmu", "io": PENDUBOT_IO, "h": 0.01, "config": None, "preset": "defaults"}
@@ -218,14 +221,14 @@ def main():
     nsets = params.native_sets(set_plant, set_ctrl, cartpole=preset["system"] == "cartpole")
     seeds = list(range(args.first_seed, args.first_seed + args.runs))
     names = ["ADHDP", "ADHDP(λ)"]
-    jobs = [(name, seed, plant_start, {**ctrl_start, "lambda": lam}, args.max_trials, args.success_steps, setup["h"], setup["io"])
+    jobs = [(name, seed, plant_start, {**ctrl_start, "lambda": lam}, args.max_trials, args.success_steps, setup["h"], setup["io"], args.master)
             for name, lam in zip(names, (0.0, args.lam)) for seed in seeds]
     args.out.mkdir(parents=True, exist_ok=True)
     options = {"preset": setup["preset"], "system": preset["system"], "runs": args.runs, "seeds": [seeds[0], seeds[-1]],
                "lambda": args.lam, "max_trials": args.max_trials, "success_steps": args.success_steps, "step_size": setup["h"],
-               "plant": plant_start, "controller": ctrl_start, "set": args.sets, "master": "fmpy, Gauss-Seidel, plant restarts trials itself"}
+               "plant": plant_start, "controller": ctrl_start, "set": args.sets, "master": f"fmpy, {args.master}, plant restarts trials itself"}
 
-    print(f"Table I through fmpy ({preset['system']}, preset: {setup['preset']}{', set ' + ' '.join(args.sets) if args.sets else ''}): "
+    print(f"Table I through fmpy ({preset['system']}, preset: {setup['preset']}, master: {args.master}{', set ' + ' '.join(args.sets) if args.sets else ''}): "
           f"{args.runs} runs per algorithm, seeds {seeds[0]}..{seeds[-1]}, {args.jobs} processes")
     t = time.perf_counter()
     results = play(jobs, args.jobs, "fmpy runs", setup["plant_fmu"])
