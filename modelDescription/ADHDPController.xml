@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{869dfe60-033d-5dd3-9158-d1c9dd55159e}" description="ADHDP(lambda) learning controller (action-dependent heuristic dynamic programming with an eligibility-trace critic) with bang-bang torque output, trained online from the plant's state and reward" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{1b0edd27-9f8d-549a-b6e8-d52489dc27c2}" description="ADHDP(lambda) learning controller (action-dependent heuristic dynamic programming with an eligibility-trace critic) with bang-bang torque output, trained online from the plant's state and reward" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ADHDPController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -145,13 +145,13 @@
       <Real unit="rad" min="0" start="0.6981317007977318"/>
     </ScalarVariable>
     <ScalarVariable name="scale_dq1" valueReference="52" description="Input scaling: the network sees the state divided by this (speed)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0" start="2"/>
+      <Real unit="rad/s" min="0" start="4.1887902047863905"/>
     </ScalarVariable>
     <ScalarVariable name="scale_q2" valueReference="53" description="Input scaling: the network sees the state divided by this (angle)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" min="0" start="0.20943951023931956"/>
     </ScalarVariable>
     <ScalarVariable name="scale_dq2" valueReference="54" description="Input scaling: the network sees the state divided by this (speed)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0" start="4"/>
+      <Real unit="rad/s" min="0" start="4.1887902047863905"/>
     </ScalarVariable>
     <ScalarVariable name="stop_rule" valueReference="55" description="Inner-loop stop rule: 0 = E = e^2/2 &lt; T (Si &amp; Wang), 1 = |e| &lt; T (the paper)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="0"/>

@@ -224,8 +224,8 @@ pub struct LearnerConfig {
     pub biases: bool,
     /// Initial weights uniform in [-init_range, init_range).
     pub init_range: f64,
-    /// Network inputs are x_i / input_scale_i: the failure bounds for the angles and typical
-    /// speeds for the velocities (rad, rad/s). All ones feeds raw SI values.
+    /// Network inputs are x_i / input_scale_i: the failure bounds for the angles and 240 deg/s for
+    /// both velocities (rad, rad/s). All ones feeds raw SI values.
     pub input_scale: [f64; 4],
     /// At most this many critic cycles per step ...
     pub nc: u32,
@@ -263,11 +263,11 @@ pub struct LearnerConfig {
     pub seed: u64,
 }
 
-/// Typical speeds of the pendubot inside the failure box, for input scaling: starting within 1°
-/// of upright under +-0.5 N.m, |dq1| stays below about 3 rad/s and |dq2| below about 4-5 rad/s
-/// until failure.
-const SPEED_SCALE_DQ1: f64 = 2.0;
-const SPEED_SCALE_DQ2: f64 = 4.0;
+/// The speed scale of both links: 240 deg/s (4 pi / 3 rad/s). The paper is silent on input
+/// scaling; the staged search (docs/REPRODUCTION.md, `scripts/search`) found dividing both speeds by
+/// this best among scales from 2 to 8 rad/s, and it stayed 3-4 times better than the former
+/// typical speeds (2 and 4 rad/s, `presets/typical-speeds.toml`) on seeds the search did not use.
+const SPEED_SCALE: f64 = 4.0 * std::f64::consts::PI / 3.0;
 
 impl Default for LearnerConfig {
     fn default() -> Self {
@@ -278,7 +278,7 @@ impl Default for LearnerConfig {
             activation: Activation::BipolarSigmoid,
             biases: false,
             init_range: 1.0,
-            input_scale: [40f64.to_radians(), SPEED_SCALE_DQ1, 12f64.to_radians(), SPEED_SCALE_DQ2],
+            input_scale: [40f64.to_radians(), SPEED_SCALE, 12f64.to_radians(), SPEED_SCALE],
             nc: 50,
             tc: 0.05,
             na: 100,

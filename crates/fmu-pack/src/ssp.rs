@@ -196,6 +196,8 @@ fn ssd(plant: &Description, ctrl: &Description, plant_path: &Path, ctrl_path: &P
         let attrs: String = base.iter().map(|(k, v)| format!(" {k}=\"{v}\"")).collect();
         out += &format!("    <ssc:Unit name=\"{u}\"><ssc:BaseUnit{attrs}/></ssc:Unit>\n");
     }
+    // No OpenModelica annotation here: OMSimulator 3.0 then warns of "deprecated content" but
+    // loads the file; with one it also requires a signal-filter resource.
     out += &format!("  </ssd:Units>\n  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{STOP_TIME}\"/>\n</ssd:SystemStructureDescription>\n");
     Ok(out)
 }

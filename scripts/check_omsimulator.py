@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+"""Plays dist/PendubotADHDP.ssp in OMSimulator for several seeds and both algorithms and checks
+that every trial ended within the simulated time has the native runner's length. OMSimulator is
+not a dependency of the project (CI cannot install it); give the path of an OMSimulator binary:
+
+    scripts/check-omsimulator /opt/OMSimulator/bin/OMSimulator --seeds 0,1,2,3 --stop-time 60
+
+For each (seed, λ) a copy of the SSP gets those values in resources/plant.ssv and
+resources/controller.ssv; OMSimulator writes a CSV result file, and a trial's length is the
+plant's trial_steps at each sample with r = -1. Exits non-zero on any difference."""
+
+import argparse
+import csv
+import json
+import re
+import subprocess
+import sys
+import tempfile
+import zipfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+SSP = ROOT / "dist" / "PendubotADHDP.ssp"
+RUNNER = ROOT / "target" / "release" / "adhdp-run"
+
+
+def with_values(src, dst, values):
+    """A copy of the SSP whose .ssv files carry `values` ({(component, name): text})."""
+    with zipfile.ZipFile(src) as zin, zipfile.ZipFile(dst, "w", zipfile.ZIP_DEFLATED) as zout:
+        for item in zin.infolist():
+            data = zin.read(item.filename)
+            for (component, name), value in values.items():
+                if item.filename == f"resources/{component}.ssv":
+                    text = data.decode()
+                    text, n = re.subn(rf'(<ssv:Parameter name="{name}"><ssv:\w+ value=")[^"]*"', rf'\g<1>{value}"', text)
+                    assert n == 1, f"{component}.ssv has no parameter {name}"
+                    data = text.encode()
+            zout.writestr(item, data)
+
+
+def oms_lengths(oms, ssp, stop_time, workdir):
+    result = workdir / "result.csv"
+    proc = subprocess.run([oms, str(ssp), f"--stopTime={stop_time}", f"--resultFile={result}"], capture_output=True, text=True, cwd=workdir)
+    if proc.returncode != 0 or not result.exists():
+        raise SystemExit(f"OMSimulator failed:\n{proc.stdout}\n{proc.stderr}")
+    rows = list(csv.DictReader(open(result)))
+    last = {}
+    for r in rows:  # OMSimulator may write a point twice; keep its last row
+        last[r["time"]] = r
+    prefix = next(k for k in rows[0] if k.endswith("plant.trial_steps"))[: -len("trial_steps")]
+    points = sorted(last.values(), key=lambda r: float(r["time"]))
+    return [int(float(r[prefix + "trial_steps"])) for r in points if float(r[prefix + "r"]) < 0]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("omsimulator", help="path of the OMSimulator binary")
+    ap.add_argument("--seeds", type=lambda s: [int(v) for v in s.split(",")], default=[0, 1, 2, 3])
+    ap.add_argument("--stop-time", type=float, default=60.0)
+    args = ap.parse_args()
+    failures = 0
+    for lam in (0.0, 0.85):
+        for seed in args.seeds:
+            with tempfile.TemporaryDirectory() as tmp:
+                tmp = Path(tmp)
+                ssp = tmp / "PendubotADHDP.ssp"
+                with_values(SSP, ssp, {("plant", "seed"): seed, ("controller", "seed"): seed, ("controller", "lambda"): lam})
+                got = oms_lengths(args.omsimulator, ssp, args.stop_time, tmp)
+            run = json.loads(subprocess.run([str(RUNNER), "run", "--seed", str(seed), "--set", f"lambda={lam}"],
+                                            check=True, capture_output=True, text=True).stdout)
+            # The native run stops after 300 trials or at its successful trial, which never fails;
+            # the co-simulation goes on until the stop time. Compare the trials both ended.
+            native = run["trial_lengths"][:-1] if run["success"] else run["trial_lengths"]
+            n = min(len(got), len(native))
+            same = got[:n] == native[:n] and (not run["success"] or len(got) == n or got[n] >= run["trial_lengths"][-1])
+            failures += not same
+            ended = "succeeded" if run["success"] else "failed"
+            print(f"λ = {lam}, seed {seed}: {len(got)} trials ended in {args.stop_time:g} s; the first {n} identical to the native run "
+                  f"(which {ended} after {run['trials']} trials)" if same else f"λ = {lam}, seed {seed}: DIFFERENT: {got[:8]} against {native[:8]}", flush=True)
+    sys.exit(1 if failures else 0)
+
+
+if __name__ == "__main__":
+    main()
