@@ -62,7 +62,7 @@ def trial_ends(recs, V, W, unstable, window=100):
     dominant = {"fast": 0, "slow": 0}
     traces = []
     for rec in recs:
-        q1_max, q2_max = rec["config"]["plant"]["failure"]["q1_max"], rec["config"]["plant"]["failure"]["q2_max"]
+        q1_max = rec["config"]["plant"]["failure"]["q1_max"]
         x = np.array(rec["steps"]["x"])
         r = np.array(rec["steps"]["r"])
         start = 0

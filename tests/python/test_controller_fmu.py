@@ -105,6 +105,39 @@ def test_feedthrough_evaluates_once_per_point_and_reevaluates_on_new_inputs(fmus
     assert iterated[-1] == plain[-1] and iterated[2][:4] != iterated[3][:4]
 
 
+def test_fmu_state_carries_the_evaluation_at_a_communication_point(fmus):
+    """A state saved after an evaluation restores its outputs, and inputs set again after the
+    restore re-evaluate from the learner as it was at that point, as in an instance that saw them
+    first."""
+    _, ctrl = fmus
+    names = [ctrl.vr(n) for n in ("q1", "dq1", "q2", "dq2", "r")]
+    outs = [ctrl.vr(n) for n in ("u", "J", "e_c")]
+    first, a, b = [0.01, 0.0, -0.005, 0.0, 0.0], [0.02, 0.3, -0.01, 0.2, 0.0], [-0.02, -0.3, 0.015, -0.1, 0.0]
+
+    def at_second_point(inst, x):
+        inst.slave.setReal(names, x)
+        return inst.slave.getReal(outs)
+
+    def started():
+        inst = ctrl.instance("state", seed=9)
+        inst.slave.setReal(names, first)
+        inst.step(0.01)
+        return inst
+
+    one = started()
+    out_a = at_second_point(one, a)
+    saved = one.slave.getFMUstate()
+    out_b = at_second_point(one, b)
+    other = started()
+    assert at_second_point(other, b) == out_b, "re-evaluated from the learner at the point"
+    one.slave.setFMUstate(saved)
+    assert one.slave.getReal(outs) == out_a, "the restored outputs"
+    assert at_second_point(one, b) == out_b
+    one.slave.freeFMUstate(saved)
+    one.close(terminate=False)
+    other.close(terminate=False)
+
+
 def test_the_pretrained_controller_balances_out_of_the_box_and_keeps_learning(fmus):
     """pretrained = true starts from the weights packed in resources/; frozen, they hold most
     held-out starts (plant seeds 2000-2199 were used by no candidate; scripts/pretrain measures
