@@ -26,7 +26,6 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts"))
-from harness import sweeptask  # noqa: E402
 from harness.stats import summarize  # noqa: E402
 
 
@@ -139,6 +138,38 @@ def plots(spec, summary, out):
     return files
 
 
+def ship(client, mode, runner):
+    """Makes the task code and its inputs available to every worker, and to the scheduler, which
+    unpickles the task graph: harness/sweeptask.py is uploaded and imported as the top-level
+    module `sweeptask` (here too, so that tasks refer to it by that name); the runner binary and,
+    in fmpy mode, the FMUs and a zip of the harness are scattered to every worker once (workers
+    that join later fetch them from a peer). Returns the module and the scattered payload."""
+    import importlib.util
+    import io
+    import zipfile
+
+    source = ROOT / "scripts" / "harness" / "sweeptask.py"
+    client.upload_file(str(source))
+    spec = importlib.util.spec_from_file_location("sweeptask", source)
+    task = importlib.util.module_from_spec(spec)
+    sys.modules["sweeptask"] = task
+    spec.loader.exec_module(task)
+    payload = {"runner": None, "files": None}
+    if mode == "native":
+        if not runner.is_file():
+            raise SystemExit(f"sweep: no runner binary at {runner}: run scripts/build")
+        payload["runner"] = client.scatter(runner.read_bytes(), broadcast=True)
+    else:
+        harness = io.BytesIO()
+        with zipfile.ZipFile(harness, "w") as z:
+            for f in sorted((ROOT / "scripts" / "harness").glob("*.py")):
+                z.write(f, f"harness/{f.name}")
+        files = {name: (ROOT / "dist" / name).read_bytes() for name in ("Pendubot.fmu", "ADHDPController.fmu")}
+        files["harness.zip"] = harness.getvalue()
+        payload["files"] = client.scatter(files, broadcast=True)
+    return task, payload
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--grid", action="append", default=[], metavar="KEY=V1,V2,...")
@@ -152,7 +183,7 @@ def main():
     ap.add_argument("--name")
     ap.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a LocalCluster)")
     ap.add_argument("--workers", type=int, default=os.cpu_count(), help="LocalCluster workers (default: all cores)")
-    ap.add_argument("--runner", default=str(ROOT / "target" / "release" / "adhdp-run"), help="the runner binary's path on the workers")
+    ap.add_argument("--runner", default=str(ROOT / "target" / "release" / "adhdp-run"), help="the runner binary to ship to the workers (native mode)")
     ap.add_argument("--out", type=Path)
     ap.add_argument("--no-plots", action="store_true")
     args = ap.parse_args()
@@ -167,22 +198,21 @@ def main():
     print(f"sweep {spec['name']}: {total} tasks ({len(done)} already done in {log}), {spec['runs']} runs per cell in batches of {spec['batch']}")
 
     if todo:
-        import cloudpickle
         from dask.distributed import Client, LocalCluster, as_completed
         from tqdm import tqdm
 
-        cloudpickle.register_pickle_by_value(sweeptask)
         if args.scheduler:
             client = Client(args.scheduler)
         else:
             cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=":0")
             client = Client(cluster)
         print(f"Dask dashboard: {client.dashboard_link}")
-        config = str(Path(spec["config"]).resolve()) if spec["config"] else None
+        task, payload = ship(client, spec["mode"], Path(args.runner))
+        config = Path(spec["config"]).read_text() if spec["config"] else None
         futures = {}
         for t in todo:
             sets = list(spec["set"]) + [f"{k}={json.dumps(v) if not isinstance(v, str) else v}" for k, v in t["values"].items()]
-            f = client.submit(sweeptask.run_batch, args.runner, config, sets, t["seeds"], spec["mode"], str(ROOT / "dist"), pure=False)
+            f = client.submit(task.run_batch, payload["runner"], config, sets, t["seeds"], spec["mode"], payload["files"], pure=False)
             futures[f] = t
         with open(log, "a") as sink, tqdm(total=total, initial=len(done), unit="task", disable=None) as bar:
             for f in as_completed(futures):

@@ -1,33 +1,59 @@
 """The unit of work of a sweep: one batch of seeds of one cell, run by the native runner (or by
-the fmpy master). Shipped to Dask workers by value, so workers need the runner binary (or the
-FMUs), not this repository's Python code."""
+the fmpy master). Self-contained, so that workers started anywhere can run it: scripts/sweep.py
+uploads this file to the scheduler and every worker (`Client.upload_file`), where it is imported
+as the top-level module `sweeptask`; the runner binary, a preset's text and, in fmpy mode, the
+FMUs and a zip of the harness arrive as bytes through Dask and are cached per worker under their
+content hash. A worker needs only Python with `dask[distributed]` (and fmpy and numpy for the
+fmpy mode), the same Python version as the client; nothing of the repository."""
 
+import hashlib
 import json
+import os
 import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+CACHE = Path(tempfile.gettempdir()) / "pendubot-adhdp-sweep"
 
 
-def run_batch(runner, config, sets, seeds, mode="native", dist=None):
+def cached(name, data, executable=False):
+    """`data` as a file of this worker, written once per content (atomically, so that
+    concurrent tasks of one worker never see a partial file)."""
+    path = CACHE / hashlib.sha256(data).hexdigest()[:20] / name
+    if not path.exists():
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(f".{name}.{os.getpid()}.tmp")
+        tmp.write_bytes(data)
+        if executable:
+            tmp.chmod(0o755)
+        os.replace(tmp, path)
+    return path
+
+
+def run_batch(runner, config, sets, seeds, mode="native", files=None):
     """Runs `seeds` of one cell; returns one dict per run (seed, success, trials, trial_lengths,
-    steps, divergences)."""
+    steps, divergences). `runner` is the adhdp-run binary's bytes, `config` a preset's TOML text
+    or None; in fmpy mode `files` maps "Pendubot.fmu", "ADHDPController.fmu" and "harness.zip" to
+    their bytes and `sets` are FMU parameter names."""
     if mode == "native":
-        out = []
-        for seed in seeds:
-            args = [runner, "run", "--seed", str(seed)] + (["--config", config] if config else [])
-            for s in sets:
-                args += ["--set", s]
-            out.append(json.loads(subprocess.run(args, check=True, capture_output=True, text=True).stdout))
-        return out
-    # fmpy: the coupled FMUs; `sets` are FMU parameter names.
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(dist).parent / "scripts"))
+        exe = cached("adhdp-run", runner, executable=True)
+        args = [str(exe), "run"] + (["--config", str(cached("preset.toml", config.encode()))] if config else [])
+        for s in sets:
+            args += ["--set", s]
+        return [json.loads(subprocess.run(args + ["--seed", str(seed)], check=True, capture_output=True, text=True).stdout) for seed in seeds]
+    paths = {name: cached(name, data) for name, data in files.items()}
+    if str(paths["harness.zip"]) not in sys.path:
+        sys.path.insert(0, str(paths["harness.zip"]))
     from harness import params
     from harness.cosim import coupled_run
     from harness.fmu import Fmu
 
-    plant_start, ctrl_start = params.split(sets)
-    plant, ctrl = Fmu(Path(dist) / "Pendubot.fmu"), Fmu(Path(dist) / "ADHDPController.fmu")
+    try:
+        plant_start, ctrl_start = params.split(sets)
+    except SystemExit as e:  # a bad name must fail the task, not end the worker process
+        raise ValueError(str(e)) from None
+    plant, ctrl = Fmu(paths["Pendubot.fmu"]), Fmu(paths["ADHDPController.fmu"])
     try:
         return [{**coupled_run(plant, ctrl, seed, plant_start, ctrl_start), "divergences": None} for seed in seeds]
     finally:
