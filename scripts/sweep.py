@@ -139,20 +139,18 @@ def plots(spec, summary, out):
 
 
 def ship(client, mode, runner):
-    """Makes the task code and its inputs available to every worker, and to the scheduler, which
-    unpickles the task graph: harness/sweeptask.py is uploaded and imported as the top-level
-    module `sweeptask` (here too, so that tasks refer to it by that name); the runner binary and,
-    in fmpy mode, the FMUs and a zip of the harness are scattered to every worker once (workers
-    that join later fetch them from a peer). Returns the module and the scattered payload."""
+    """Makes the task and its inputs reach the workers through Dask alone. The task module
+    (harness/sweeptask.py) is loaded under a name no other process can import, so its function is
+    pickled by value with each task: neither the scheduler, which unpickles the task graph, nor
+    the workers need any of this repository. The runner binary and, in fmpy mode, the FMUs and a
+    zip of the harness are scattered to every worker once (a worker that joins later fetches them
+    from a peer). Returns the module and the scattered payload."""
     import importlib.util
     import io
     import zipfile
 
-    source = ROOT / "scripts" / "harness" / "sweeptask.py"
-    client.upload_file(str(source))
-    spec = importlib.util.spec_from_file_location("sweeptask", source)
+    spec = importlib.util.spec_from_file_location("pendubot_adhdp_sweeptask", ROOT / "scripts" / "harness" / "sweeptask.py")
     task = importlib.util.module_from_spec(spec)
-    sys.modules["sweeptask"] = task
     spec.loader.exec_module(task)
     payload = {"runner": None, "files": None}
     if mode == "native":

@@ -1,9 +1,9 @@
 """The unit of work of a sweep: one batch of seeds of one cell, run by the native runner (or by
-the fmpy master). Self-contained, so that workers started anywhere can run it: scripts/sweep.py
-uploads this file to the scheduler and every worker (`Client.upload_file`), where it is imported
-as the top-level module `sweeptask`; the runner binary, a preset's text and, in fmpy mode, the
-FMUs and a zip of the harness arrive as bytes through Dask and are cached per worker under their
-content hash. A worker needs only Python with `dask[distributed]` (and fmpy and numpy for the
+the fmpy master). Self-contained (standard library only at import), so that workers started
+anywhere can run it: scripts/sweep.py loads this file under a name no other process can import,
+so that Dask pickles `run_batch` by value with each task; the runner binary, a preset's text and,
+in fmpy mode, the FMUs and a zip of the harness arrive as bytes through Dask and are cached per
+worker under their content hash. A worker needs only Python with `dask[distributed]` (and fmpy and numpy for the
 fmpy mode), the same Python version as the client; nothing of the repository."""
 
 import hashlib
