@@ -11,6 +11,7 @@ import json
 import os
 import subprocess
 import sys
+import tempfile
 import time
 from multiprocessing import Pool
 from pathlib import Path
@@ -246,6 +247,12 @@ def main():
         probe = seeds[:2]
         report["master_overhead"] = master_overhead(probe, args.lam, plant_start, ctrl_start, nsets, args.max_trials, args.success_steps, setup)
         report["raw_ctypes_us_per_6_calls"] = raw_ctypes_cost()
+        if not args.preset and not args.sets:
+            # The Table I workload's native cost per step, split into learner and plant (one core).
+            with tempfile.TemporaryDirectory() as tmp:
+                subprocess.run([str(ROOT / "target" / "release" / "adhdp-run"), "bench", "--workload-only", "--workload-runs", str(args.runs),
+                                "--out", tmp], check=True, capture_output=True)
+                report["table_i_workload"] = json.loads((Path(tmp) / "bench.json").read_text())["table_i_workload"]
 
     # Fig. 3: replay a successful run (ADHDP(λ) first) and record its successful trial; without
     # any success, the longest trial of all runs.
@@ -283,6 +290,9 @@ def main():
         print(f"native runner, same seeds: {native_wall:.1f} s wall ({steps / native_wall:,.0f} steps/s): fmpy/native = {report['fmpy_over_native']:.2f} (target <= 2.5)")
         print(f"per coupled step, one process, seeds {o['seeds']}: fmpy {o['fmpy_us_per_step']:.2f} µs, native {o['native_us_per_step']:.2f} µs, "
               f"master overhead {o['overhead_us_per_step']:.2f} µs (target <= 4.5; the 6 ctypes calls of a step cost {report['raw_ctypes_us_per_6_calls']:.2f} µs here on their own)")
+        for w in report.get("table_i_workload", []):
+            print(f"Table I workload, native, one core, {w['algorithm']}: {w['cycles_per_step']:.2f} cycles/step, learner {w['learner_us_per_step']:.2f} µs, "
+                  f"plant {w['plant_us_per_step']:.2f} µs, native step {w['step_us']:.2f} µs")
         bad = agreement["mismatches"]
         print(f"agreement with the native runner: {len(results) - len(bad)}/{len(results)} runs with identical per-trial lengths" + (f"; differing: {bad}" if bad else ""))
     print("wrote " + ", ".join(str(p.relative_to(ROOT)) if p.is_relative_to(ROOT) else str(p) for p in files))

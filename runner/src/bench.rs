@@ -26,11 +26,76 @@ pub struct LearnerSpeed {
     pub rss_kib_end: u64,
 }
 
+/// The Table I workload (defaults, the given seeds, one core): every run played as
+/// `experiment::run` plays it, then its plant replayed alone with the same torques.
+#[derive(Serialize)]
+pub struct Workload {
+    pub algorithm: String,
+    pub runs: u64,
+    pub steps: u64,
+    pub cycles_per_step: f64,
+    pub learner_us_per_step: f64,
+    pub plant_us_per_step: f64,
+    /// Learner and plant: one native coupled step.
+    pub step_us: f64,
+    pub wall_s: f64,
+}
+
 #[derive(Serialize)]
 pub struct Report {
     pub critic_cycle_ns: f64,
     pub actor_cycle_ns: f64,
     pub algorithms: Vec<LearnerSpeed>,
+    pub table_i_workload: Vec<Workload>,
+}
+
+fn workload(name: &str, lambda: f64, runs: u64) -> Workload {
+    let cfg = ExperimentConfig { learner: LearnerConfig { lambda, ..LearnerConfig::default() }, ..ExperimentConfig::default() };
+    let p = cfg.protocol;
+    let (mut steps, mut cycles, mut total, mut plant_only) = (0u64, 0u64, 0.0, 0.0);
+    let mut torques = Vec::new();
+    for seed in 0..runs {
+        let (mut env, mut learner) = cfg.instantiate(seed).expect("defaults are valid");
+        torques.clear();
+        let mut failures = 0u32;
+        let t = Instant::now();
+        loop {
+            let x = env.observe();
+            let rep = learner.step(&x, env.reward());
+            cycles += (rep.critic_cycles + rep.actor_cycles) as u64;
+            if env.failed() {
+                failures += 1;
+                if failures >= p.max_trials {
+                    break;
+                }
+            }
+            torques.push(rep.tau);
+            env.advance(rep.tau, p.step_size).expect("finite");
+            if env.trial_steps() >= p.success_steps {
+                break;
+            }
+        }
+        total += t.elapsed().as_secs_f64();
+        steps += torques.len() as u64;
+        let (mut replay, _) = cfg.instantiate(seed).expect("defaults are valid");
+        let t = Instant::now();
+        for &tau in &torques {
+            black_box(replay.observe());
+            replay.advance(tau, p.step_size).expect("finite");
+        }
+        plant_only += t.elapsed().as_secs_f64();
+    }
+    let per_step = |s: f64| s / steps.max(1) as f64 * 1e6;
+    Workload {
+        algorithm: name.into(),
+        runs,
+        steps,
+        cycles_per_step: cycles as f64 / steps.max(1) as f64,
+        learner_us_per_step: per_step((total - plant_only).max(0.0)),
+        plant_us_per_step: per_step(plant_only),
+        step_us: per_step(total),
+        wall_s: total,
+    }
 }
 
 fn rss_kib() -> u64 {
@@ -115,18 +180,37 @@ fn learner_speed(name: &str, lambda: f64, steps: u64, runs: u64) -> LearnerSpeed
     }
 }
 
-pub fn run(steps: u64, runs: u64) -> Report {
-    let (critic_cycle_ns, actor_cycle_ns) = cycles(2_000_000);
-    let algorithms = vec![learner_speed("ADHDP", 0.0, steps, runs), learner_speed("ADHDP(λ)", LearnerConfig::default().lambda, steps, runs)];
-    Report { critic_cycle_ns, actor_cycle_ns, algorithms }
+/// Everything, or (`workload_only`) only the Table I workload over seeds 0 .. workload_runs - 1.
+pub fn run(steps: u64, runs: u64, workload_runs: u64, workload_only: bool) -> Report {
+    let lambda = LearnerConfig::default().lambda;
+    let (critic_cycle_ns, actor_cycle_ns) = if workload_only { (f64::NAN, f64::NAN) } else { cycles(2_000_000) };
+    let algorithms =
+        if workload_only { vec![] } else { vec![learner_speed("ADHDP", 0.0, steps, runs), learner_speed("ADHDP(λ)", lambda, steps, runs)] };
+    let table_i_workload = vec![workload("ADHDP", 0.0, workload_runs), workload("ADHDP(λ)", lambda, workload_runs)];
+    Report { critic_cycle_ns, actor_cycle_ns, algorithms, table_i_workload }
 }
 
 pub fn print(r: &Report) {
-    println!("network update cycle (n_hidden 6, isolated): critic {:.0} ns, actor {:.0} ns", r.critic_cycle_ns, r.actor_cycle_ns);
+    if r.critic_cycle_ns.is_finite() {
+        println!("network update cycle (n_hidden 6, isolated): critic {:.0} ns, actor {:.0} ns", r.critic_cycle_ns, r.actor_cycle_ns);
+    }
     for a in &r.algorithms {
         println!(
             "{:<9} closed loop over {} steps: {:.2} cycles/step, learner {:.3} µs/step ({:.0} ns/cycle), plant {:.3} µs/step, {:.2} full runs/s on one core, RSS {} -> {} KiB",
             a.algorithm, a.steps, a.cycles_per_step, a.learner_us_per_step, a.ns_per_cycle_in_loop, a.plant_us_per_step, a.runs_per_second, a.rss_kib_start, a.rss_kib_end
+        );
+    }
+    for w in &r.table_i_workload {
+        println!(
+            "{:<9} Table I workload (defaults, seeds 0-{}, one core): {} steps in {:.2} s, {:.2} cycles/step, learner {:.3} µs/step, plant {:.3} µs/step, native step {:.3} µs",
+            w.algorithm,
+            w.runs - 1,
+            w.steps,
+            w.wall_s,
+            w.cycles_per_step,
+            w.learner_us_per_step,
+            w.plant_us_per_step,
+            w.step_us
         );
     }
 }

@@ -102,6 +102,12 @@ enum Command {
         /// Full runs per algorithm for the runs-per-second figure.
         #[arg(long, default_value_t = 8)]
         runs: u64,
+        /// Runs per algorithm of the Table I workload (seeds 0 .. N-1, defaults).
+        #[arg(long, default_value_t = 100)]
+        workload_runs: u64,
+        /// Measure only the Table I workload.
+        #[arg(long)]
+        workload_only: bool,
         #[arg(long, default_value = "results/native")]
         out: PathBuf,
     },
@@ -198,8 +204,8 @@ fn main_result() -> Result<(), String> {
             }
             Ok(())
         }
-        Command::Bench { steps, runs, out } => {
-            let r = bench::run(steps, runs);
+        Command::Bench { steps, runs, workload_runs, workload_only, out } => {
+            let r = bench::run(steps, runs, workload_runs.max(1), workload_only);
             bench::print(&r);
             std::fs::create_dir_all(&out).map_err(|e| e.to_string())?;
             let path = out.join("bench.json");
