@@ -242,7 +242,7 @@ impl Model for PendubotSlave {
 
     fn check_step_work(&self, h: f64) -> Result<(), String> {
         let max_step = self.config.max_step;
-        work::check_substeps(h, max_step, rk4::substeps(h, max_step), self.max_substeps)
+        work::check_substeps(h, max_step, rk4::integration_substeps(h, max_step), self.max_substeps)
     }
 
     fn do_step(&mut self, t: f64, h: f64, log: &Log) -> Result<(), StepError> {

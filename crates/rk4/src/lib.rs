@@ -22,8 +22,8 @@ pub fn step(f: impl Fn(&State) -> State, x: &State, dt: f64) -> State {
 /// Integrates over `h`, rounded to the picosecond ([`communication_step`]), in the fewest equal
 /// substeps no longer than `max_step`.
 pub fn integrate(f: impl Fn(&State) -> State, x: &State, h: f64, max_step: f64) -> State {
+    let n = integration_substeps(h, max_step);
     let h = communication_step(h);
-    let n = substeps(h, max_step);
     let dt = h / n as f64;
     let mut x = *x;
     for _ in 0..n {
@@ -43,6 +43,12 @@ pub fn communication_step(h: f64) -> f64 {
     const TICKS: f64 = 1e12;
     let rounded = (h * TICKS).round() / TICKS;
     if rounded > 0.0 && rounded.is_finite() { rounded } else { h }
+}
+
+/// The substeps [`integrate`] takes for a communication step `h`: what a bound on one call's
+/// work must count.
+pub fn integration_substeps(h: f64, max_step: f64) -> u64 {
+    substeps(communication_step(h), max_step)
 }
 
 /// Number of substeps: ceil(h / max_step), with a relative slack of 1e-9 so that rounding never
