@@ -110,7 +110,9 @@ def main():
     print(f"numba {numba.__version__}: critic cycle {critic_ns:.0f} ns, actor cycle {actor_ns:.0f} ns")
     if args.json:
         with open(args.json, "w") as f:
-            json.dump({"numba": numba.__version__, "critic_cycle_ns": critic_ns, "actor_cycle_ns": actor_ns}, f, indent=2)
+            json.dump(
+                {"numba": numba.__version__, "critic_cycle_ns": critic_ns, "actor_cycle_ns": actor_ns}, f, indent=2
+            )
 
 
 if __name__ == "__main__":

@@ -32,7 +32,9 @@ def with_values(src, dst, values):
             for (component, name), value in values.items():
                 if item.filename == f"resources/{component}.ssv":
                     text = data.decode()
-                    text, n = re.subn(rf'(<ssv:Parameter name="{name}"><ssv:\w+ value=")[^"]*"', rf'\g<1>{value}"', text)
+                    text, n = re.subn(
+                        rf'(<ssv:Parameter name="{name}"><ssv:\w+ value=")[^"]*"', rf'\g<1>{value}"', text
+                    )
                     assert n == 1, f"{component}.ssv has no parameter {name}"
                     data = text.encode()
             zout.writestr(item, data)
@@ -40,10 +42,16 @@ def with_values(src, dst, values):
 
 def oms_lengths(oms, ssp, stop_time, workdir):
     result = workdir / "result.csv"
-    proc = subprocess.run([oms, str(ssp), f"--stopTime={stop_time}", f"--resultFile={result}"], capture_output=True, text=True, cwd=workdir)
+    proc = subprocess.run(
+        [oms, str(ssp), f"--stopTime={stop_time}", f"--resultFile={result}"],
+        capture_output=True,
+        text=True,
+        cwd=workdir,
+    )
     if proc.returncode != 0 or not result.exists():
         raise SystemExit(f"OMSimulator failed:\n{proc.stdout}\n{proc.stderr}")
-    rows = list(csv.DictReader(open(result)))
+    with open(result) as f:
+        rows = list(csv.DictReader(f))
     last = {}
     for r in rows:  # OMSimulator may write a point twice; keep its last row
         last[r["time"]] = r
@@ -64,10 +72,18 @@ def main():
             with tempfile.TemporaryDirectory() as tmp:
                 tmp = Path(tmp)
                 ssp = tmp / "PendubotADHDP.ssp"
-                with_values(SSP, ssp, {("plant", "seed"): seed, ("controller", "seed"): seed, ("controller", "lambda"): lam})
+                with_values(
+                    SSP, ssp, {("plant", "seed"): seed, ("controller", "seed"): seed, ("controller", "lambda"): lam}
+                )
                 got = oms_lengths(args.omsimulator, ssp, args.stop_time, tmp)
-            run = json.loads(subprocess.run([str(RUNNER), "run", "--seed", str(seed), "--set", f"lambda={lam}"],
-                                            check=True, capture_output=True, text=True).stdout)
+            run = json.loads(
+                subprocess.run(
+                    [str(RUNNER), "run", "--seed", str(seed), "--set", f"lambda={lam}"],
+                    check=True,
+                    capture_output=True,
+                    text=True,
+                ).stdout
+            )
             # The native run stops after 300 trials or at its successful trial, which never fails;
             # the co-simulation goes on until the stop time. Compare the trials both ended.
             native = run["trial_lengths"][:-1] if run["success"] else run["trial_lengths"]
@@ -75,8 +91,14 @@ def main():
             same = got[:n] == native[:n] and (not run["success"] or len(got) == n or got[n] >= run["trial_lengths"][-1])
             failures += not same
             ended = "succeeded" if run["success"] else "failed"
-            print(f"λ = {lam}, seed {seed}: {len(got)} trials ended in {args.stop_time:g} s; the first {n} identical to the native run "
-                  f"(which {ended} after {run['trials']} trials)" if same else f"λ = {lam}, seed {seed}: DIFFERENT: {got[:8]} against {native[:8]}", flush=True)
+            print(
+                f"λ = {lam}, seed {seed}: {len(got)} trials ended in {args.stop_time:g} s; the first {n} identical "
+                "to the native run "
+                f"(which {ended} after {run['trials']} trials)"
+                if same
+                else f"λ = {lam}, seed {seed}: DIFFERENT: {got[:8]} against {native[:8]}",
+                flush=True,
+            )
     sys.exit(1 if failures else 0)
 
 

@@ -17,19 +17,15 @@ scripts/compare."""
 import argparse
 import json
 import math
-import sys
 import time
 from multiprocessing import Pool
 from pathlib import Path
 
 import numpy as np
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from harness.cosim import coupled_run  # noqa: E402
-from harness.fmu import DIST, ROOT, Fmu  # noqa: E402
-from harness.lqr import designs, linearize  # noqa: E402
-from harness.stats import Z95, wilson  # noqa: E402
+from harness.cosim import coupled_run
+from harness.fmu import DIST, ROOT, Fmu
+from harness.lqr import designs, linearize
+from harness.stats import Z95, wilson
 
 Q = np.diag([10.0, 1.0, 10.0, 1.0])
 R = np.array([[1.0]])
@@ -66,7 +62,9 @@ def episode(job):
     tau_vr, failed_vr = plant.fmu.vr("tau"), plant.fmu.vr("failed")
     ctrl = None
     if contestant["kind"] == "learned":
-        source = {"pretrained": True} if contestant["weights"] == "pretrained" else {"weights_file": contestant["weights"]}
+        source = (
+            {"pretrained": True} if contestant["weights"] == "pretrained" else {"weights_file": contestant["weights"]}
+        )
         ctrl = _w["ctrl"].instance("ctrl", learning=False, seed=0, **source)
         cv = [ctrl.fmu.vr(n) for n in ("q1", "dq1", "q2", "dq2", "r")]
         ctau = ctrl.fmu.vr("tau")
@@ -80,7 +78,11 @@ def episode(job):
             tau = ctrl.slave.getReal([ctau])[0]
         else:
             u = -float(K @ np.array(x))
-            tau = float(np.clip(u, -TAU_MAX, TAU_MAX)) if contestant["actuator"] == "saturated" else (TAU_MAX if u > 0 else -TAU_MAX)
+            tau = (
+                float(np.clip(u, -TAU_MAX, TAU_MAX))
+                if contestant["actuator"] == "saturated"
+                else (TAU_MAX if u > 0 else -TAU_MAX)
+            )
         plant.slave.setReal([tau_vr], [tau])
         plant.step(H)
         xs.append(x)
@@ -92,9 +94,15 @@ def episode(job):
     if ctrl is not None:
         ctrl.close(terminate=False)
     xs, taus = np.array(xs), np.array(taus)
-    out = {"contestant": contestant["name"], "start": start, "survived": survived, "balanced": survived >= steps and len(xs) == steps,
-           "rms_q1": float(np.sqrt(np.mean(xs[:, 0] ** 2))), "rms_q2": float(np.sqrt(np.mean(xs[:, 2] ** 2))),
-           "switches_per_s": float(np.count_nonzero(np.diff(np.sign(taus))) / (len(taus) * H)) if len(taus) > 1 else 0.0}
+    out = {
+        "contestant": contestant["name"],
+        "start": start,
+        "survived": survived,
+        "balanced": survived >= steps and len(xs) == steps,
+        "rms_q1": float(np.sqrt(np.mean(xs[:, 0] ** 2))),
+        "rms_q2": float(np.sqrt(np.mean(xs[:, 2] ** 2))),
+        "switches_per_s": float(np.count_nonzero(np.diff(np.sign(taus))) / (len(taus) * H)) if len(taus) > 1 else 0.0,
+    }
     if record:
         out["trajectory"] = np.column_stack([xs[:, 0], xs[:, 2], taus]).tolist()
     return out
@@ -140,8 +148,14 @@ def main():
     A, B = linearize(plant)
     plant.close()
     K_c, K_d, sys_d = designs(A, B, Q, R, H)
-    print(f"linearization at upright through Pendubot.fmu:\nA =\n{np.array2string(A, precision=3)}\nB = {np.array2string(B.ravel(), precision=3)}")
-    print(f"continuous LQR K = {np.array2string(K_c, precision=3)}; discrete LQR (ZOH, 10 ms) K = {np.array2string(K_d, precision=3)}")
+    print(
+        f"linearization at upright through Pendubot.fmu:\nA =\n{np.array2string(A, precision=3)}\nB = "
+        f"{np.array2string(B.ravel(), precision=3)}"
+    )
+    print(
+        f"continuous LQR K = {np.array2string(K_c, precision=3)}; discrete LQR (ZOH, 10 ms) K = "
+        f"{np.array2string(K_d, precision=3)}"
+    )
 
     training = {}
     learned = []
@@ -172,7 +186,9 @@ def main():
     t = time.perf_counter()
     with Pool(args.jobs, initializer=_init, initargs=(str(DIST / "ADHDPController.fmu"),)) as pool:
         episodes = list(tqdm(pool.imap(episode, jobs, chunksize=4), total=len(jobs), desc="starts", disable=None))
-        grid = list(tqdm(pool.imap(episode, grid_jobs, chunksize=8), total=len(grid_jobs), desc="ROA grid", disable=None))
+        grid = list(
+            tqdm(pool.imap(episode, grid_jobs, chunksize=8), total=len(grid_jobs), desc="ROA grid", disable=None)
+        )
         responses = pool.map(episode, response_jobs)
     wall = time.perf_counter() - t
 
@@ -181,32 +197,50 @@ def main():
         es = [e for e in episodes if e["contestant"] == c["name"]]
         k = sum(e["balanced"] for e in es)
         ttf = [e["survived"] for e in es if not e["balanced"]]
-        rows.append({
-            "contestant": c["name"], "balanced": k, "starts": len(es), "balanced_ci95": wilson(k, len(es)),
-            "time_to_failure_s": mean_ci([s * H for s in ttf]) if ttf else (None, None), "failures": len(ttf),
-            "rms_q1_deg": mean_ci([math.degrees(e["rms_q1"]) for e in es]), "rms_q2_deg": mean_ci([math.degrees(e["rms_q2"]) for e in es]),
-            "switches_per_s": mean_ci([e["switches_per_s"] for e in es]),
-        })
+        rows.append(
+            {
+                "contestant": c["name"],
+                "balanced": k,
+                "starts": len(es),
+                "balanced_ci95": wilson(k, len(es)),
+                "time_to_failure_s": mean_ci([s * H for s in ttf]) if ttf else (None, None),
+                "failures": len(ttf),
+                "rms_q1_deg": mean_ci([math.degrees(e["rms_q1"]) for e in es]),
+                "rms_q2_deg": mean_ci([math.degrees(e["rms_q2"]) for e in es]),
+                "switches_per_s": mean_ci([e["switches_per_s"] for e in es]),
+            }
+        )
 
     def fmt(m, digits=2):
         if m[0] is None:
             return "–"
         return f"{m[0]:.{digits}f}" if math.isnan(m[1]) else f"{m[0]:.{digits}f} ± {m[1]:.{digits}f}"
 
-    table = ["| contestant | balanced 60 s (95 % CI) | mean time to failure (s, failures only) | RMS q1 (deg) | RMS q2 (deg) | torque switches per s |",
-             "|---|---|---|---|---|---|"]
+    table = [
+        "| contestant | balanced 60 s (95 % CI) | mean time to failure (s, failures only) | RMS q1 (deg) | RMS q2 "
+        "(deg) | torque switches per s |",
+        "|---|---|---|---|---|---|",
+    ]
     for r in rows:
         lo, hi = r["balanced_ci95"]
-        table.append(f"| {r['contestant']} | {r['balanced']}/{r['starts']} [{100 * lo:.0f} %, {100 * hi:.0f} %] | "
-                     f"{fmt(r['time_to_failure_s'])} ({r['failures']}) | {fmt(r['rms_q1_deg'], 3)} | {fmt(r['rms_q2_deg'], 3)} | {fmt(r['switches_per_s'], 1)} |")
+        table.append(
+            f"| {r['contestant']} | {r['balanced']}/{r['starts']} [{100 * lo:.0f} %, {100 * hi:.0f} %] | "
+            f"{fmt(r['time_to_failure_s'])} ({r['failures']}) | {fmt(r['rms_q1_deg'], 3)} | "
+            f"{fmt(r['rms_q2_deg'], 3)} | {fmt(r['switches_per_s'], 1)} |"
+        )
     table = "\n".join(table) + "\n"
-    note = (f"{args.starts} seeded starts (seeds 0–{args.starts - 1} of the plant's start distribution, q_spread = 1°, zero speed), "
-            f"horizon {args.steps} steps of 10 ms; ± are 95 % intervals of the mean over starts. Q = diag(10, 1, 10, 1), R = 1.")
+    note = (
+        f"{args.starts} seeded starts (seeds 0–{args.starts - 1} of the plant's start distribution, q_spread = 1°, "
+        "zero speed), "
+        f"horizon {args.steps} steps of 10 ms; ± are 95 % intervals of the mean over starts. Q = diag(10, 1, 10, 1), "
+        "R = 1."
+    )
     print()
     print(table)
     print(note)
 
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -214,14 +248,25 @@ def main():
     nrow = math.ceil(len(contestants) / cols)
     fig, axes = plt.subplots(nrow, cols, figsize=(4 * cols, 3.8 * nrow), squeeze=False, layout="constrained")
     extent = [-args.grid_deg, args.grid_deg, -args.grid_deg, args.grid_deg]
-    for ax, c in zip(axes.flat, contestants):
-        img = np.array([[next(g["survived"] for g in grid if g["contestant"] == c["name"] and g["start"] == (float(a), float(b)))
-                         for a in axis] for b in axis])
+    for ax, c in zip(axes.flat, contestants, strict=False):
+        img = np.array(
+            [
+                [
+                    next(
+                        g["survived"]
+                        for g in grid
+                        if g["contestant"] == c["name"] and g["start"] == (float(a), float(b))
+                    )
+                    for a in axis
+                ]
+                for b in axis
+            ]
+        )
         im = ax.imshow(img, origin="lower", extent=extent, vmin=0, vmax=args.grid_steps, cmap="viridis", aspect="auto")
         ax.set_title(c["name"], fontsize=9)
         ax.set_xlabel("q1(0) (deg)")
         ax.set_ylabel("q2(0) (deg)")
-    for ax in list(axes.flat)[len(contestants):]:
+    for ax in list(axes.flat)[len(contestants) :]:
         ax.axis("off")
     fig.colorbar(im, ax=axes.ravel().tolist(), label=f"steps survived (of {args.grid_steps})")
     fig.suptitle("Region of attraction: initial q1 × q2, zero speed")
@@ -238,22 +283,43 @@ def main():
         a3.plot(tt, tr[:, 2], lw=0.6)
     a1.set_ylabel("q1 (deg)"), a2.set_ylabel("q2 (deg)"), a3.set_ylabel("tau (N.m)"), a3.set_xlabel("time (s)")
     a1.legend(fontsize=7, ncol=2)
-    fig.suptitle(f"Time responses from q1 = {math.degrees(common[0]):.1f}°, q2 = {math.degrees(common[1]):.1f}°, zero speed")
+    fig.suptitle(
+        f"Time responses from q1 = {math.degrees(common[0]):.1f}°, q2 = {math.degrees(common[1]):.1f}°, zero speed"
+    )
     fig.tight_layout()
     resp = args.out / "time_responses.png"
     fig.savefig(resp, dpi=110)
     plt.close(fig)
 
-    doc = {"A": A.tolist(), "B": B.ravel().tolist(), "Ad": sys_d.A.tolist(), "Bd": np.asarray(sys_d.B).ravel().tolist(),
-           "Q": Q.tolist(), "R": R.tolist(), "K_continuous": K_c.tolist(), "K_discrete": K_d.tolist(), "training": training,
-           "rows": rows, "episodes": episodes, "grid": grid, "wall_s": wall}
+    doc = {
+        "A": A.tolist(),
+        "B": B.ravel().tolist(),
+        "Ad": sys_d.A.tolist(),
+        "Bd": np.asarray(sys_d.B).ravel().tolist(),
+        "Q": Q.tolist(),
+        "R": R.tolist(),
+        "K_continuous": K_c.tolist(),
+        "K_discrete": K_d.tolist(),
+        "training": training,
+        "rows": rows,
+        "episodes": episodes,
+        "grid": grid,
+        "wall_s": wall,
+    }
     (args.out / "compare.json").write_text(json.dumps(doc, indent=1, ensure_ascii=False))
     (args.out / "compare.md").write_text(f"# Learned vs linear controllers\n\n{table}\n{note}\n")
     with open(args.out / "compare.csv", "w") as f:
         f.write("contestant,start_seed,survived_steps,balanced,rms_q1_rad,rms_q2_rad,switches_per_s\n")
         for e in episodes:
-            f.write(f"{e['contestant']},{e['start']},{e['survived']},{e['balanced']},{e['rms_q1']},{e['rms_q2']},{e['switches_per_s']}\n")
-    print(f"{wall:.0f} s; wrote " + ", ".join(str(p) for p in (args.out / "compare.md", args.out / "compare.json", args.out / "compare.csv", roa, resp)))
+            f.write(
+                f"{e['contestant']},{e['start']},{e['survived']},{e['balanced']},{e['rms_q1']},{e['rms_q2']},{e['switches_per_s']}\n"
+            )
+    print(
+        f"{wall:.0f} s; wrote "
+        + ", ".join(
+            str(p) for p in (args.out / "compare.md", args.out / "compare.json", args.out / "compare.csv", roa, resp)
+        )
+    )
 
 
 if __name__ == "__main__":

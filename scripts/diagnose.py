@@ -18,16 +18,11 @@ failures.png, switching.png, critic_return.png and oracle.png."""
 import argparse
 import json
 import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from harness.doc import replace_block  # noqa: E402
-from harness.fmu import DIST, ROOT, Fmu  # noqa: E402
-from harness.lqr import designs, linearize  # noqa: E402
+from harness.doc import replace_block
+from harness.fmu import DIST, ROOT, Fmu
+from harness.lqr import designs, linearize
 
 Q = np.diag([10.0, 1.0, 10.0, 1.0])
 R = np.array([[1.0]])
@@ -36,8 +31,18 @@ UNITS = ("deg", "deg/s", "deg", "deg/s")
 
 
 def record(args, out):
-    cmd = [str(ROOT / "target/release/adhdp-run"), "diagnose", "--seeds", ",".join(map(str, args.seeds)), "--out", str(out),
-           "--oracle-every", str(args.oracle_every), "--horizon", str(args.horizon)]
+    cmd = [
+        str(ROOT / "target/release/adhdp-run"),
+        "diagnose",
+        "--seeds",
+        ",".join(map(str, args.seeds)),
+        "--out",
+        str(out),
+        "--oracle-every",
+        str(args.oracle_every),
+        "--horizon",
+        str(args.horizon),
+    ]
     if args.config:
         cmd += ["--config", args.config]
     for s in args.set:
@@ -71,7 +76,7 @@ def trial_ends(recs, V, W, unstable, window=100):
             trial_start, start = start, t + 1
             xt = x[t]
             crossed["q1" if abs(xt[0]) >= q1_max else "q2"] += 1
-            z = W[unstable] @ x[max(0, t - window):t + 1].T
+            z = W[unstable] @ x[max(0, t - window) : t + 1].T
             zf = np.abs(z[:, -1])
             # The mode whose share of the crossing component is larger at the failure.
             k = 0 if abs(xt[0]) >= q1_max else 2
@@ -93,7 +98,18 @@ def oracle_table(recs):
                 continue
             uc = rec["config"]["learner"]["uc"]
             push = -(s["j"] - uc) * s["d_j_d_u"]
-            rows.append((s["trial"] / max(n_trials, 1), lengths[s["trial"] - 1] - s["step_in_trial"], adv, s["d_j_d_u"], s["j_plus"] - s["j_minus"], s["u"], push, *s["x"]))
+            rows.append(
+                (
+                    s["trial"] / max(n_trials, 1),
+                    lengths[s["trial"] - 1] - s["step_in_trial"],
+                    adv,
+                    s["d_j_d_u"],
+                    s["j_plus"] - s["j_minus"],
+                    s["u"],
+                    push,
+                    *s["x"],
+                )
+            )
     return np.array(rows, float).reshape(-1, 11)
 
 
@@ -109,8 +125,14 @@ def pendubot_readings(recs, args, out, summary, plt):
     plant.close()
     _, K_d, _ = designs(A, B, Q, R)
     lam, V, W, unstable = modes(A)
-    summary.update({"eigenvalues": sorted(lam.tolist()), "fast_mode": V[:, unstable[0]].tolist(),
-                    "slow_mode": V[:, unstable[1]].tolist(), "lqr_gain": K_d.tolist()})
+    summary.update(
+        {
+            "eigenvalues": sorted(lam.tolist()),
+            "fast_mode": V[:, unstable[0]].tolist(),
+            "slow_mode": V[:, unstable[1]].tolist(),
+            "lqr_gain": K_d.tolist(),
+        }
+    )
 
     # 1. How trials end.
     crossed, dominant, traces = trial_ends(recs, V, W, unstable)
@@ -126,15 +148,20 @@ def pendubot_readings(recs, args, out, summary, plt):
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
     if len(traces):
         steps = np.arange(-traces.shape[2] + 1, 1) * 0.01
-        for m, label in enumerate((f"fast mode (λ = {lam[unstable[0]]:.2f} 1/s)", f"slow mode (λ = {lam[unstable[1]]:.2f} 1/s)")):
+        for m, label in enumerate(
+            (f"fast mode (λ = {lam[unstable[0]]:.2f} 1/s)", f"slow mode (λ = {lam[unstable[1]]:.2f} 1/s)")
+        ):
             med = np.median(traces[:, m, :], axis=0)
             ax[0].semilogy(steps, med, label=label)
         ax[0].set_xlabel("time before the failure (s)")
         ax[0].set_ylabel("median |z| / |z at the failure|")
         ax[0].legend()
         ax[0].set_title(f"Unstable modes before a failure ({len(traces)} trials over {traces.shape[2] - 1} steps)")
-    ax[1].bar(["|q1| bound\ncrossed", "|q2| bound\ncrossed", "fast mode\ndominates", "slow mode\ndominates"],
-              [crossed["q1"], crossed["q2"], dominant["fast"], dominant["slow"]], color=["C0", "C0", "C1", "C1"])
+    ax[1].bar(
+        ["|q1| bound\ncrossed", "|q2| bound\ncrossed", "fast mode\ndominates", "slow mode\ndominates"],
+        [crossed["q1"], crossed["q2"], dominant["fast"], dominant["slow"]],
+        color=["C0", "C0", "C1", "C1"],
+    )
     ax[1].set_title(f"{sum(crossed.values())} failed trials, seeds {args.seeds[0]}–{args.seeds[-1]}")
     fig.tight_layout()
     fig.savefig(out / "failures.png", dpi=110)
@@ -160,7 +187,7 @@ def pendubot_readings(recs, args, out, summary, plt):
         for row in range(2):
             axes[row, j].set_xlabel(f"{NAMES[ia]} ({UNITS[ia]})")
             axes[row, j].set_ylabel(f"{NAMES[ib]} ({UNITS[ib]})")
-    summary["switching_agreement_with_lqr"] = dict(zip(["q1-q2", "dq1-dq2", "q1-dq1", "q2-dq2"], agree))
+    summary["switching_agreement_with_lqr"] = dict(zip(["q1-q2", "dq1-dq2", "q1-dq1", "q2-dq2"], agree, strict=False))
     fig.tight_layout()
     fig.savefig(out / "switching.png", dpi=100)
     plt.close(fig)
@@ -185,11 +212,18 @@ def write_doc(summary, out):
             shutil.copy(out / f"{fig}.png", img / f"diagnose-{name}-{fig}.png")
     o, c = summary["oracle"], summary["critic_return_correlation"]
     pendubot = summary["system"] == "pendubot"
-    what = "the defaults" if not summary["config_sets"] and not summary["config"] else " ".join(filter(None, [summary["config"], *summary["config_sets"]]))
+    what = (
+        "the defaults"
+        if not summary["config_sets"] and not summary["config"]
+        else " ".join(filter(None, [summary["config"], *summary["config_sets"]]))
+    )
     lines = [
-        f"Configuration: {what} ({summary['system']}); seeds {summary['seeds'][0]}–{summary['seeds'][-1]} ({summary['successes']} of {len(summary['seeds'])} runs succeeded); "
-        f"regenerated by `scripts/diagnose --name {name} --doc`" + (f" with `--config {summary['config']}`" if summary["config"] else "")
-        + "".join(f" `--set {x}`" for x in summary["config_sets"]) + ".",
+        f"Configuration: {what} ({summary['system']}); seeds {summary['seeds'][0]}–{summary['seeds'][-1]} "
+        f"({summary['successes']} of {len(summary['seeds'])} runs succeeded); "
+        f"regenerated by `scripts/diagnose --name {name} --doc`"
+        + (f" with `--config {summary['config']}`" if summary["config"] else "")
+        + "".join(f" `--set {x}`" for x in summary["config_sets"])
+        + ".",
         "",
         "| measure | value |",
         "|---|---|",
@@ -198,26 +232,44 @@ def write_doc(summary, out):
         sw = summary["switching_agreement_with_lqr"]
         lines += [
             f"| eigenvalues of A at upright (1/s) | {', '.join(f'{v:.2f}' for v in summary['eigenvalues'])} |",
-            f"| failed trials: \\|q1\\| bound crossed / \\|q2\\| bound crossed | {summary['crossed']['q1']} / {summary['crossed']['q2']} |",
-            f"| failed trials where the fast / slow unstable mode carries more of the crossing angle | {summary['dominant_mode_at_failure']['fast']} / {summary['dominant_mode_at_failure']['slow']} |",
-            f"| growth rate of the slow modal coordinate over the last 0.8 s before a failure (1/s; trials of ≥ 1 s) | {summary.get('closed_loop_growth_rate_per_s', float('nan')):.2f} ({summary.get('growth_rate_trials', 0)} trials) |",
-            f"| learned sign(u) = LQR sign(−Kx) on the slices q1–q2, dq1–dq2, q1–dq1, q2–dq2 | {', '.join(pct(sw[k]) for k in ('q1-q2', 'dq1-dq2', 'q1-dq1', 'q2-dq2'))} |",
+            f"| failed trials: \\|q1\\| bound crossed / \\|q2\\| bound crossed | {summary['crossed']['q1']} / "
+            f"{summary['crossed']['q2']} |",
+            "| failed trials where the fast / slow unstable mode carries more of the crossing angle | "
+            f"{summary['dominant_mode_at_failure']['fast']} / {summary['dominant_mode_at_failure']['slow']} |",
+            "| growth rate of the slow modal coordinate over the last 0.8 s before a failure (1/s; trials of ≥ 1 s) "
+            f"| {summary.get('closed_loop_growth_rate_per_s', float('nan')):.2f} "
+            f"({summary.get('growth_rate_trials', 0)} trials) |",
+            "| learned sign(u) = LQR sign(−Kx) on the slices q1–q2, dq1–dq2, q1–dq1, q2–dq2 | "
+            f"{', '.join(pct(sw[k]) for k in ('q1-q2', 'dq1-dq2', 'q1-dq1', 'q2-dq2'))} |",
         ]
     lines += [
-        f"| correlation of J(t) with the discounted return: all steps / first 10 % / last 10 % of trials | {c['all']:.2f} / {c['early']:.2f} / {c['late']:.2f} |",
-        f"| oracle states where ±τ differ; median \\|advantage\\| | {o['states_with_a_difference']}; {o['median_abs_advantage_steps']:.0f} step(s) |",
-        f"| sign dJ/du right (all / first 20 % / last 20 % of the run) | {pct(o['d_j_d_u_agreement'])} / {pct(o['d_j_d_u_agreement_early'])} / {pct(o['d_j_d_u_agreement_late'])} |",
+        "| correlation of J(t) with the discounted return: all steps / first 10 % / last 10 % of trials | "
+        f"{c['all']:.2f} / {c['early']:.2f} / {c['late']:.2f} |",
+        f"| oracle states where ±τ differ; median \\|advantage\\| | {o['states_with_a_difference']}; "
+        f"{o['median_abs_advantage_steps']:.0f} step(s) |",
+        f"| sign dJ/du right (all / first 20 % / last 20 % of the run) | {pct(o['d_j_d_u_agreement'])} / "
+        f"{pct(o['d_j_d_u_agreement_early'])} / {pct(o['d_j_d_u_agreement_late'])} |",
         f"| sign of the actor's push −(J − U_c) dJ/du right | {pct(o['push_agreement'])} |",
         f"| sign of J(x, +1) − J(x, −1) right | {pct(o['compare_agreement'])} |",
-        f"| the actor's action right (all / ≥ 50 steps before the failure / 10–50 steps before) | {pct(o['actor_agreement'])} / {pct(o['actor_agreement_over_50_steps_before_failure'])} / {pct(o['actor_agreement_10_to_50_steps_before_failure'])} |",
+        "| the actor's action right (all / ≥ 50 steps before the failure / 10–50 steps before) | "
+        f"{pct(o['actor_agreement'])} / {pct(o['actor_agreement_over_50_steps_before_failure'])} / "
+        f"{pct(o['actor_agreement_10_to_50_steps_before_failure'])} |",
     ]
     if pendubot:
         lines.append(f"| LQR's sign(−Kx) right at the same states | {pct(o['lqr_agreement'])} |")
     figures = (("failures", "how trials end"), ("switching", "switching surfaces")) if pendubot else ()
-    lines += [""] + [f"![{alt}](img/diagnose-{name}-{fig}.png)" for fig, alt in figures + (("critic_return", "critic against return"), ("oracle", "oracle"))]
+    lines += [""] + [
+        f"![{alt}](img/diagnose-{name}-{fig}.png)"
+        for fig, alt in figures + (("critic_return", "critic against return"), ("oracle", "oracle"))
+    ]
     doc = ROOT / "docs" / "REPRODUCTION.md"
-    replace_block(doc, f"<!-- diagnose:{name}:begin (generated by scripts/diagnose) -->", f"<!-- diagnose:{name}:end -->",
-                  "\n".join(lines), heading=f"### Diagnosis: {name}")
+    replace_block(
+        doc,
+        f"<!-- diagnose:{name}:begin (generated by scripts/diagnose) -->",
+        f"<!-- diagnose:{name}:end -->",
+        "\n".join(lines),
+        heading=f"### Diagnosis: {name}",
+    )
     print(f"rewrote the {name} block of {doc.relative_to(ROOT)}")
 
 
@@ -229,7 +281,11 @@ def main():
     ap.add_argument("--seeds", type=lambda s: [int(v) for v in s.split(",")], default=list(range(10)))
     ap.add_argument("--oracle-every", type=int, default=20)
     ap.add_argument("--horizon", type=int, default=1000)
-    ap.add_argument("--doc", action="store_true", help="also copy the figures to docs/img/ and rewrite this name's block in docs/REPRODUCTION.md")
+    ap.add_argument(
+        "--doc",
+        action="store_true",
+        help="also copy the figures to docs/img/ and rewrite this name's block in docs/REPRODUCTION.md",
+    )
     args = ap.parse_args()
     out = ROOT / "results" / "diagnose" / args.name
     out.mkdir(parents=True, exist_ok=True)
@@ -241,8 +297,14 @@ def main():
     import matplotlib.pyplot as plt
 
     system = recs[0]["config"]["system"]
-    summary = {"name": args.name, "system": system, "seeds": args.seeds, "config_sets": args.set, "config": args.config,
-               "successes": sum(r["success"] for r in recs)}
+    summary = {
+        "name": args.name,
+        "system": system,
+        "seeds": args.seeds,
+        "config_sets": args.set,
+        "config": args.config,
+        "successes": sum(r["success"] for r in recs),
+    }
     K_d = None
     if system == "pendubot":
         K_d = pendubot_readings(recs, args, out, summary, plt)
@@ -271,13 +333,18 @@ def main():
     ax[0].set_xlabel("discounted return from t")
     ax[0].set_ylabel("critic J(t)")
     ax[0].legend(markerscale=5)
-    corr = {lab: float(np.corrcoef(G[sel], J[sel])[0, 1]) if sel.sum() > 2 else float("nan")
-            for sel, lab in ((phase <= 0.1, "early"), (phase > 0.9, "late"), (phase >= 0, "all"))}
+    corr = {
+        lab: float(np.corrcoef(G[sel], J[sel])[0, 1]) if sel.sum() > 2 else float("nan")
+        for sel, lab in ((phase <= 0.1, "early"), (phase > 0.9, "late"), (phase >= 0, "all"))
+    }
     ax[0].set_title(f"J against the return (correlation early {corr['early']:.2f}, late {corr['late']:.2f})")
     bins = np.linspace(-1, 0, 21)
     idx = np.digitize(G, bins)
-    ax[1].plot([0.5 * (bins[i - 1] + bins[i]) for i in range(1, len(bins)) if np.any(idx == i)],
-               [np.mean(J[idx == i]) for i in range(1, len(bins)) if np.any(idx == i)], "o-")
+    ax[1].plot(
+        [0.5 * (bins[i - 1] + bins[i]) for i in range(1, len(bins)) if np.any(idx == i)],
+        [np.mean(J[idx == i]) for i in range(1, len(bins)) if np.any(idx == i)],
+        "o-",
+    )
     ax[1].plot([-1, 0], [-1, 0], "k--", lw=1)
     ax[1].set_xlabel("discounted return from t (binned)")
     ax[1].set_ylabel("mean J(t)")
@@ -294,13 +361,26 @@ def main():
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
     edges = np.linspace(0, 1, 6)
     centres = 0.5 * (edges[1:] + edges[:-1])
-    series_a = [(djdu, "sign dJ/du"), (push, "the actor's push -(J - Uc) dJ/du"), (cmp, "sign J(x,+1) - J(x,-1)"), (u, "the actor's action")]
+    series_a = [
+        (djdu, "sign dJ/du"),
+        (push, "the actor's push -(J - Uc) dJ/du"),
+        (cmp, "sign J(x,+1) - J(x,-1)"),
+        (u, "the actor's action"),
+    ]
     series_b = [(djdu, "sign dJ/du"), (u, "the actor's action")]
     if lqr_u is not None:
         series_a.append((lqr_u, "LQR's sign(-Kx), same states"))
         series_b.append((lqr_u, "LQR's sign(-Kx)"))
     for series, label in series_a:
-        ax[0].plot(centres, [agreement(series[(phase > lo) & (phase <= hi)], adv[(phase > lo) & (phase <= hi)]) for lo, hi in zip(edges[:-1], edges[1:])], "o-", label=label)
+        ax[0].plot(
+            centres,
+            [
+                agreement(series[(phase > lo) & (phase <= hi)], adv[(phase > lo) & (phase <= hi)])
+                for lo, hi in zip(edges[:-1], edges[1:], strict=False)
+            ],
+            "o-",
+            label=label,
+        )
     ax[0].axhline(0.5, color="k", lw=0.8, ls=":")
     ax[0].set_ylim(0, 1)
     ax[0].set_xlabel("position in the run (trial / trials played)")
@@ -309,7 +389,15 @@ def main():
     tf_edges = [0, 10, 20, 50, 100, 200, 10**9]
     labels = ["<10", "10-20", "20-50", "50-100", "100-200", ">200"]
     for series, label in series_b:
-        ax[1].plot(labels, [agreement(series[(to_fail >= lo) & (to_fail < hi)], adv[(to_fail >= lo) & (to_fail < hi)]) for lo, hi in zip(tf_edges[:-1], tf_edges[1:])], "o-", label=label)
+        ax[1].plot(
+            labels,
+            [
+                agreement(series[(to_fail >= lo) & (to_fail < hi)], adv[(to_fail >= lo) & (to_fail < hi)])
+                for lo, hi in zip(tf_edges[:-1], tf_edges[1:], strict=False)
+            ],
+            "o-",
+            label=label,
+        )
     ax[1].axhline(0.5, color="k", lw=0.8, ls=":")
     ax[1].set_ylim(0, 1)
     ax[1].set_xlabel("steps until the trial's failure")
@@ -324,16 +412,37 @@ def main():
         "median_abs_advantage_steps": float(np.median(np.abs(adv))) if len(adv) else float("nan"),
         "lqr_agreement": agreement(lqr_u, adv) if lqr_u is not None else None,
         "d_j_d_u_agreement": agreement(djdu, adv),
-        "push_agreement": agreement(push, adv), "compare_agreement": agreement(cmp, adv), "actor_agreement": agreement(u, adv),
-        "d_j_d_u_agreement_early": agreement(djdu[early], adv[early]), "d_j_d_u_agreement_late": agreement(djdu[late], adv[late]),
-        "actor_agreement_early": agreement(u[early], adv[early]), "actor_agreement_late": agreement(u[late], adv[late]),
+        "push_agreement": agreement(push, adv),
+        "compare_agreement": agreement(cmp, adv),
+        "actor_agreement": agreement(u, adv),
+        "d_j_d_u_agreement_early": agreement(djdu[early], adv[early]),
+        "d_j_d_u_agreement_late": agreement(djdu[late], adv[late]),
+        "actor_agreement_early": agreement(u[early], adv[early]),
+        "actor_agreement_late": agreement(u[late], adv[late]),
         "actor_agreement_over_50_steps_before_failure": agreement(u[to_fail >= 50], adv[to_fail >= 50]),
-        "actor_agreement_10_to_50_steps_before_failure": agreement(u[(to_fail >= 10) & (to_fail < 50)], adv[(to_fail >= 10) & (to_fail < 50)]),
+        "actor_agreement_10_to_50_steps_before_failure": agreement(
+            u[(to_fail >= 10) & (to_fail < 50)], adv[(to_fail >= 10) & (to_fail < 50)]
+        ),
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
     if args.doc:
         write_doc(summary, out)
-    print(json.dumps({k: summary.get(k) for k in ("successes", "crossed", "dominant_mode_at_failure", "switching_agreement_with_lqr", "critic_return_correlation", "oracle")}, indent=2))
+    print(
+        json.dumps(
+            {
+                k: summary.get(k)
+                for k in (
+                    "successes",
+                    "crossed",
+                    "dominant_mode_at_failure",
+                    "switching_agreement_with_lqr",
+                    "critic_return_correlation",
+                    "oracle",
+                )
+            },
+            indent=2,
+        )
+    )
     print(f"wrote {out}")
 
 

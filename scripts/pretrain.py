@@ -19,16 +19,13 @@ import argparse
 import json
 import shutil
 import subprocess
-import sys
 import tempfile
 from multiprocessing import Pool
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from harness.cosim import coupled_run  # noqa: E402
-from harness.fmu import DIST, ROOT, Fmu  # noqa: E402
-from harness.stats import wilson  # noqa: E402
+from harness.cosim import coupled_run
+from harness.fmu import DIST, ROOT, Fmu
+from harness.stats import wilson
 
 RUNNER = ROOT / "target" / "release" / "adhdp-run"
 OUT = ROOT / "results" / "pretrain"
@@ -61,7 +58,14 @@ def balanced(job):
 def successful_seeds(lam, seeds):
     out = []
     for seed in seeds:
-        r = json.loads(subprocess.run([str(RUNNER), "run", "--seed", str(seed), "--set", f"lambda={lam}"], check=True, capture_output=True, text=True).stdout)
+        r = json.loads(
+            subprocess.run(
+                [str(RUNNER), "run", "--seed", str(seed), "--set", f"lambda={lam}"],
+                check=True,
+                capture_output=True,
+                text=True,
+            ).stdout
+        )
         if r["success"]:
             out.append((seed, r["trials"]))
     return out
@@ -95,7 +99,11 @@ def main():
     with Pool(args.jobs, initializer=_init) as pool:
         for c in candidates:
             c["selection_balanced"], c["selection_starts"] = rate(pool, ROOT / c["weights"], SELECTION)
-            print(f"  λ = {c['lambda']}, seed {c['seed']}: {c['selection_balanced']}/{c['selection_starts']} selection starts balanced for 60 s", flush=True)
+            print(
+                f"  λ = {c['lambda']}, seed {c['seed']}: {c['selection_balanced']}/{c['selection_starts']} selection "
+                "starts balanced for 60 s",
+                flush=True,
+            )
         chosen = max(candidates, key=lambda c: (c["selection_balanced"], -c["trials"]))
         PACKED.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy(ROOT / chosen["weights"], PACKED)
@@ -104,13 +112,26 @@ def main():
     with Pool(args.jobs, initializer=_init) as pool:
         hits, n = rate(pool, "packaged", HELD_OUT)
     lo, hi = wilson(hits, n)
-    report = {"candidates": candidates, "chosen": chosen, "selection_starts": [SELECTION[0], SELECTION[-1]],
-              "held_out_starts": [HELD_OUT[0], HELD_OUT[-1]], "held_out_balanced": hits, "held_out_total": n,
-              "held_out_rate": hits / n, "held_out_ci95": [lo, hi], "balance_seconds": BALANCE_STEPS * 0.01}
+    report = {
+        "candidates": candidates,
+        "chosen": chosen,
+        "selection_starts": [SELECTION[0], SELECTION[-1]],
+        "held_out_starts": [HELD_OUT[0], HELD_OUT[-1]],
+        "held_out_balanced": hits,
+        "held_out_total": n,
+        "held_out_rate": hits / n,
+        "held_out_ci95": [lo, hi],
+        "balance_seconds": BALANCE_STEPS * 0.01,
+    }
     (OUT / "pretrain.json").write_text(json.dumps(report, indent=1))
-    print(f"chosen: λ = {chosen['lambda']}, seed {chosen['seed']} ({chosen['selection_balanced']}/{chosen['selection_starts']} selection starts)")
-    print(f"held out (plant seeds {HELD_OUT[0]}-{HELD_OUT[-1]}), packaged FMU, pretrained = true, learning = false: "
-          f"{hits}/{n} = {100 * hits / n:.0f} % [{100 * lo:.0f}, {100 * hi:.0f}] balanced for 60 s")
+    print(
+        f"chosen: λ = {chosen['lambda']}, seed {chosen['seed']} "
+        f"({chosen['selection_balanced']}/{chosen['selection_starts']} selection starts)"
+    )
+    print(
+        f"held out (plant seeds {HELD_OUT[0]}-{HELD_OUT[-1]}), packaged FMU, pretrained = true, learning = false: "
+        f"{hits}/{n} = {100 * hits / n:.0f} % [{100 * lo:.0f}, {100 * hi:.0f}] balanced for 60 s"
+    )
     print(f"wrote {PACKED.relative_to(ROOT)} and {(OUT / 'pretrain.json').relative_to(ROOT)}")
 
 

@@ -18,9 +18,9 @@ import sys
 import tempfile
 from pathlib import Path
 
+from harness.doc import replace_block
+
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
-from harness.doc import replace_block  # noqa: E402
 
 RUNNER = ROOT / "target" / "release" / "adhdp-run"
 DOC = ROOT / "docs" / "REPRODUCTION.md"
@@ -42,7 +42,10 @@ PENDUBOT_READINGS = [
     ("trace frozen within the cycles", ["trace_cycles=frozen"]),
     ("trace in the first cycle only", ["trace_cycles=first_cycle_only"]),
     ("critic step scaled by (1 − γλ) (lc0 = 0.0833)", ["schedule.lc0=0.0833125"]),
-    ("temporal-difference critic, J = 0 at failure, biases", ["critic_rule=temporal_difference", "failure_value=zero", "biases=true"]),
+    (
+        "temporal-difference critic, J = 0 at failure, biases",
+        ["critic_rule=temporal_difference", "failure_value=zero", "biases=true"],
+    ),
     ("γ = 0.95", ["gamma=0.95"]),
     ("12 hidden neurons", ["n_hidden=12"]),
     ("start spread 0.25°", ["q_spread=0.004363323129985824"]),
@@ -62,8 +65,17 @@ REMEDIES = [
     ("actor toward the better of J(x, +1), J(x, −1)", ["actor_rule=compare"]),
     ("applied action + comparison actor", ["critic_action=applied", "actor_rule=compare"]),
     ("16 hidden neurons (a larger critic; the actor grows with it)", ["n_hidden=16"]),
-    ("TD critic + applied action + exploration σ = 1 + comparison actor",
-     ["critic_rule=temporal_difference", "failure_value=zero", "biases=true", "critic_action=applied", "exploration.sigma=1.0", "actor_rule=compare"]),
+    (
+        "TD critic + applied action + exploration σ = 1 + comparison actor",
+        [
+            "critic_rule=temporal_difference",
+            "failure_value=zero",
+            "biases=true",
+            "critic_action=applied",
+            "exploration.sigma=1.0",
+            "actor_rule=compare",
+        ],
+    ),
     ("control: the actor's dJ/du with a random sign (not a remedy)", ["actor_rule=random_sign"]),
 ]
 
@@ -78,7 +90,11 @@ def table(runs, sets, config=None, lam=0.85):
     presets = [s[1:] for s in sets if s.startswith("@")]
     if presets:
         sets, config = [s for s in sets if not s.startswith("@")], ROOT / "presets" / f"{presets[0]}.toml"
-    opts = [str(RUNNER), "options"] + (["--config", str(config)] if config else []) + [a for s in sets for a in ("--set", s)]
+    opts = (
+        [str(RUNNER), "options"]
+        + (["--config", str(config)] if config else [])
+        + [a for s in sets for a in ("--set", s)]
+    )
     resolved = subprocess.run(opts + ["--set", f"lambda={lam}"], check=True, capture_output=True, text=True).stdout
     key = hashlib.sha256(f"{runs}\n{resolved}".encode()).hexdigest()[:20]
     cached = CACHE / f"{key}.json"
@@ -100,7 +116,11 @@ def table(runs, sets, config=None, lam=0.85):
 
 def cell(s):
     lo, hi = s["success_ci95"]
-    trials = "–" if s["trials_mean"] is None else f"{s['trials_mean']:.1f}" + ("" if s["trials_sd"] is None else f" ± {s['trials_sd']:.1f}")
+    trials = (
+        "–"
+        if s["trials_mean"] is None
+        else f"{s['trials_mean']:.1f}" + ("" if s["trials_sd"] is None else f" ± {s['trials_sd']:.1f}")
+    )
     diverged = f" · {s['divergences']} diverged steps" if s["divergences"] else ""
     return f"{100 * s['success_rate']:.0f} % [{100 * lo:.0f}, {100 * hi:.0f}] · {trials}{diverged}"
 
@@ -111,27 +131,45 @@ def main():
     ap.add_argument("--quick", action="store_true", help="the λ curve in steps of 0.25 instead of 0.1")
     args = ap.parse_args()
     n = args.runs
-    out = [f"All cells: {n} runs, seeds 0–{n - 1}; each cell shows success rate [95 % Wilson interval] · trials to success (mean ± sd over the successful runs), and the number of steps whose training went non-finite and was rolled back, where there were any.", ""]
+    out = [
+        f"All cells: {n} runs, seeds 0–{n - 1}; each cell shows success rate [95 % Wilson interval] · trials to "
+        "success (mean ± sd over the successful runs), and the number of steps whose training went non-finite and "
+        "was rolled back, where there were any.",
+        "",
+    ]
 
     def progress(msg):
         print(msg, file=sys.stderr, flush=True)
 
     progress("cart-pole validation")
-    out += ["### Cart-pole (Si & Wang's program, `presets/cartpole-si.toml`)", "",
-            "| case | ADHDP | ADHDP(λ = 0.85) | published (Si & Wang, ADHDP) |", "|---|---|---|---|"]
+    out += [
+        "### Cart-pole (Si & Wang's program, `presets/cartpole-si.toml`)",
+        "",
+        "| case | ADHDP | ADHDP(λ = 0.85) | published (Si & Wang, ADHDP) |",
+        "|---|---|---|---|",
+    ]
     base = table(n, [], CARTPOLE)
     out.append(f"| noise-free | {cell(base['ADHDP'])} | {cell(base['ADHDP(λ)'])} | 100 %, ≈ 6 trials |")
     nolearn = table(n, ["learning=false"], CARTPOLE)
     out.append(f"| no-learning baseline (same stuck rule) | {cell(nolearn['ADHDP'])} | (same) | |")
-    for label, s in [("actuator noise 5 %", "actuator_noise=0.05"), ("actuator noise 10 %", "actuator_noise=0.1"),
-                     ("sensor noise 5 %", "sensor_noise=0.05"), ("sensor noise 10 %", "sensor_noise=0.1")]:
+    for label, s in [
+        ("actuator noise 5 %", "actuator_noise=0.05"),
+        ("actuator noise 10 %", "actuator_noise=0.1"),
+        ("sensor noise 5 %", "sensor_noise=0.05"),
+        ("sensor noise 10 %", "sensor_noise=0.1"),
+    ]:
         r = table(n, [s], CARTPOLE)
-        out.append(f"| {label} | {cell(r['ADHDP'])} | {cell(r['ADHDP(λ)'])} | 100 % (8-54 trials over the noisy cases) |")
+        out.append(
+            f"| {label} | {cell(r['ADHDP'])} | {cell(r['ADHDP(λ)'])} | 100 % (8-54 trials over the noisy cases) |"
+        )
     out += [""]
 
-    out += ["### Pendubot: one open choice at a time", "",
-            "| reading | ADHDP, θ2 = 0.0306 | ADHDP(λ), θ2 = 0.0306 | ADHDP, θ2 = 0.0106 | ADHDP(λ), θ2 = 0.0106 |",
-            "|---|---|---|---|---|"]
+    out += [
+        "### Pendubot: one open choice at a time",
+        "",
+        "| reading | ADHDP, θ2 = 0.0306 | ADHDP(λ), θ2 = 0.0306 | ADHDP, θ2 = 0.0106 | ADHDP(λ), θ2 = 0.0106 |",
+        "|---|---|---|---|---|",
+    ]
     best = None
 
     def rows(readings, config=None):
@@ -140,27 +178,48 @@ def main():
             progress(f"pendubot: {label}")
             printed = table(n, sets, config)
             lab = table(n, sets + ["theta2=0.0106"], config)
-            out.append(f"| {label} | {cell(printed['ADHDP'])} | {cell(printed['ADHDP(λ)'])} | {cell(lab['ADHDP'])} | {cell(lab['ADHDP(λ)'])} |")
+            out.append(
+                f"| {label} | {cell(printed['ADHDP'])} | {cell(printed['ADHDP(λ)'])} | {cell(lab['ADHDP'])} | "
+                f"{cell(lab['ADHDP(λ)'])} |"
+            )
             score = printed["ADHDP(λ)"]["success_rate"]
             if best is None or score > best[0]:
                 best = (score, label)
 
-    head = ["| reading | ADHDP, θ2 = 0.0306 | ADHDP(λ), θ2 = 0.0306 | ADHDP, θ2 = 0.0106 | ADHDP(λ), θ2 = 0.0106 |", "|---|---|---|---|---|"]
+    head = [
+        "| reading | ADHDP, θ2 = 0.0306 | ADHDP(λ), θ2 = 0.0306 | ADHDP, θ2 = 0.0106 | ADHDP(λ), θ2 = 0.0106 |",
+        "|---|---|---|---|---|",
+    ]
     rows(PENDUBOT_READINGS)
     out += ["", "### Pendubot: remedies for what the diagnosis shows (each from the defaults)", "", *head]
     rows(REMEDIES)
     if SEARCHED.exists():
-        out += ["", "### Pendubot: the searched configuration (`presets/searched.toml`, from `scripts/search`)", "", *head]
-        rows([("`searched` preset", []), ("`searched` preset, no-learning baseline", ["learning=false"]),
-              ("`searched` preset + forward view rate 0.01", ["forward_view.enabled=true", "forward_view.rate=0.01"]),
-              ("`searched` preset + replacing traces", ["trace_kind=replacing"]),
-              ("`searched` preset, control: dJ/du with a random sign", ["actor_rule=random_sign"])], SEARCHED)
+        out += [
+            "",
+            "### Pendubot: the searched configuration (`presets/searched.toml`, from `scripts/search`)",
+            "",
+            *head,
+        ]
+        rows(
+            [
+                ("`searched` preset", []),
+                ("`searched` preset, no-learning baseline", ["learning=false"]),
+                ("`searched` preset + forward view rate 0.01", ["forward_view.enabled=true", "forward_view.rate=0.01"]),
+                ("`searched` preset + replacing traces", ["trace_kind=replacing"]),
+                ("`searched` preset, control: dJ/du with a random sign", ["actor_rule=random_sign"]),
+            ],
+            SEARCHED,
+        )
     out.append("")
 
     lams = [0.0, 0.25, 0.5, 0.75, 0.85, 1.0] if args.quick else [round(0.1 * k, 1) for k in range(11)] + [0.85]
     lams = sorted(set(lams))
     curve = {}
-    for system, config, sets in [("cart-pole", CARTPOLE, []), ("pendubot θ2 = 0.0306", None, []), ("pendubot θ2 = 0.0106", None, ["theta2=0.0106"])]:
+    for system, config, sets in [
+        ("cart-pole", CARTPOLE, []),
+        ("pendubot θ2 = 0.0306", None, []),
+        ("pendubot θ2 = 0.0106", None, ["theta2=0.0106"]),
+    ]:
         curve[system] = []
         for lam in lams:
             progress(f"λ curve: {system}, λ = {lam}")
@@ -168,25 +227,48 @@ def main():
             curve[system].append((lam, r))
             if system == "pendubot θ2 = 0.0306" and lam > 0 and r["success_rate"] > best[0]:
                 best = (r["success_rate"], f"λ curve, λ = {lam}")
-    out += ["### The λ curve (defaults; cart-pole with its preset)", "", "| λ | " + " | ".join(curve) + " |", "|---" * (len(curve) + 1) + "|"]
+    out += [
+        "### The λ curve (defaults; cart-pole with its preset)",
+        "",
+        "| λ | " + " | ".join(curve) + " |",
+        "|---" * (len(curve) + 1) + "|",
+    ]
     for i, lam in enumerate(lams):
         out.append(f"| {lam} | " + " | ".join(cell(curve[s][i][1]) for s in curve) + " |")
     out.append("")
     out.append("![λ curve](img/lambda_curve.png)")
-    out += ["", f"Highest ADHDP(λ) success on the printed pendubot over every cell above: {100 * best[0]:.0f} % ({best[1]}). The paper reports ADHDP 24 % in 168.7 trials and ADHDP(λ) 89 % in 100.3."]
+    out += [
+        "",
+        f"Highest ADHDP(λ) success on the printed pendubot over every cell above: {100 * best[0]:.0f} % ({best[1]}). "
+        "The paper reports ADHDP 24 % in 168.7 trials and ADHDP(λ) 89 % in 100.3.",
+    ]
     replace_block(DOC, BEGIN, END, "\n".join(out))
 
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
     for system, points in curve.items():
         xs = [p[0] for p in points]
-        a.errorbar(xs, [100 * p[1]["success_rate"] for p in points],
-                   yerr=[[max(0.0, 100 * (p[1]["success_rate"] - p[1]["success_ci95"][0])) for p in points],
-                         [max(0.0, 100 * (p[1]["success_ci95"][1] - p[1]["success_rate"])) for p in points]], marker="o", capsize=3, label=system)
-        b.plot(xs, [p[1]["trials_mean"] if p[1]["trials_mean"] is not None else float("nan") for p in points], marker="o", label=system)
+        a.errorbar(
+            xs,
+            [100 * p[1]["success_rate"] for p in points],
+            yerr=[
+                [max(0.0, 100 * (p[1]["success_rate"] - p[1]["success_ci95"][0])) for p in points],
+                [max(0.0, 100 * (p[1]["success_ci95"][1] - p[1]["success_rate"])) for p in points],
+            ],
+            marker="o",
+            capsize=3,
+            label=system,
+        )
+        b.plot(
+            xs,
+            [p[1]["trials_mean"] if p[1]["trials_mean"] is not None else float("nan") for p in points],
+            marker="o",
+            label=system,
+        )
     a.set_xlabel("λ"), a.set_ylabel("success rate (%), 95 % CI"), a.legend(fontsize=8)
     b.set_xlabel("λ"), b.set_ylabel("mean trials to success"), b.set_yscale("log"), b.legend(fontsize=8)
     fig.suptitle(f"ADHDP(λ): success and trials against λ ({n} runs per point)")

@@ -24,18 +24,44 @@ import subprocess
 import sys
 from pathlib import Path
 
+from harness.doc import replace_block
+
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
-from harness.doc import replace_block  # noqa: E402
 
 DEG = math.pi / 180
 
 STAGES = [
-    ("A-speed-scales", "speed scales", {"learner.input_scale.1": [2.0, 3.0, 4.1887902047863905, 6.0], "learner.input_scale.3": [2.0, 4.0, 4.1887902047863905, 6.0]}),
-    ("B-angle-scales", "angle scales", {"learner.input_scale.0": [20 * DEG, 40 * DEG, 80 * DEG], "learner.input_scale.2": [6 * DEG, 12 * DEG, 24 * DEG]}),
-    ("C-init-hidden", "initial weights and hidden neurons", {"learner.init_range": [0.25, 0.5, 1.0, 2.0], "learner.n_hidden": [4, 6, 10]}),
-    ("D-learning-rates", "learning rates and schedule", {"rates": [0.1, 0.3, 0.6], "schedule": ["per_trial", "per_run", "constant"]}),
-    ("E-gamma-lambda", "discount and trace decay", {"learner.gamma": [0.85, 0.9, 0.95, 0.98], "learner.lambda": [0.0, 0.5, 0.85, 0.95]}),
+    (
+        "A-speed-scales",
+        "speed scales",
+        {
+            "learner.input_scale.1": [2.0, 3.0, 4.1887902047863905, 6.0],
+            "learner.input_scale.3": [2.0, 4.0, 4.1887902047863905, 6.0],
+        },
+    ),
+    (
+        "B-angle-scales",
+        "angle scales",
+        {
+            "learner.input_scale.0": [20 * DEG, 40 * DEG, 80 * DEG],
+            "learner.input_scale.2": [6 * DEG, 12 * DEG, 24 * DEG],
+        },
+    ),
+    (
+        "C-init-hidden",
+        "initial weights and hidden neurons",
+        {"learner.init_range": [0.25, 0.5, 1.0, 2.0], "learner.n_hidden": [4, 6, 10]},
+    ),
+    (
+        "D-learning-rates",
+        "learning rates and schedule",
+        {"rates": [0.1, 0.3, 0.6], "schedule": ["per_trial", "per_run", "constant"]},
+    ),
+    (
+        "E-gamma-lambda",
+        "discount and trace decay",
+        {"learner.gamma": [0.85, 0.9, 0.95, 0.98], "learner.lambda": [0.0, 0.5, 0.85, 0.95]},
+    ),
 ]
 # Grid entries that stand for several options.
 COMPOUND = {
@@ -79,7 +105,15 @@ def sweep(name, grid, fixed, args, first_seed=0, lambdas=True):
         path = ROOT / "results" / "search" / f"{cell_name}.toml"
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(toml_dump(spec_c))
-        cmd = [sys.executable, str(ROOT / "scripts" / "sweep.py"), "--file", str(path), "--out", str(out / cell_name.removeprefix(name + "-") if combo else out), "--no-plots"]
+        cmd = [
+            sys.executable,
+            str(ROOT / "scripts" / "sweep.py"),
+            "--file",
+            str(path),
+            "--out",
+            str(out / cell_name.removeprefix(name + "-") if combo else out),
+            "--no-plots",
+        ]
         if args.scheduler:
             cmd += ["--scheduler", args.scheduler]
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL if args.quiet else None)
@@ -102,7 +136,11 @@ def toml_dump(spec):
 
 def best(rows, lambda_fixed=True):
     """The best ADHDP(λ) cell: λ = 0.85 where the stage does not vary λ, else any λ > 0."""
-    cands = [r for r in rows if (r["values"].get("learner.lambda") == 0.85 if lambda_fixed else r["values"].get("learner.lambda", 0) > 0)]
+    cands = [
+        r
+        for r in rows
+        if (r["values"].get("learner.lambda") == 0.85 if lambda_fixed else r["values"].get("learner.lambda", 0) > 0)
+    ]
     return max(cands, key=lambda r: (r["successes"], -(r["trials_mean"] or 1e9)))
 
 
@@ -121,27 +159,43 @@ def main():
     args = ap.parse_args()
     chosen = {}
     report = {"stages": [], "selection_seeds": [0, args.runs - 1], "confirmation_seeds": [100, 100 + args.runs - 1]}
-    md = ["| stage | cells | best ADHDP(λ) cell (seeds 0–99) | its success · trials | ADHDP (λ = 0) with the same values |", "|---|---|---|---|---|"]
+    md = [
+        "| stage | cells | best ADHDP(λ) cell (seeds 0–99) | its success · trials | ADHDP (λ = 0) with the same "
+        "values |",
+        "|---|---|---|---|---|",
+    ]
     for name, title, grid in STAGES:
         rows = sweep(name, grid, as_set(chosen), args)
         top = best(rows, lambda_fixed="learner.lambda" not in grid)
-        values = {k: v for k, v in top["values"].items() if k in grid or k == "learner.lambda" and "learner.lambda" in grid}
+        values = {
+            k: v for k, v in top["values"].items() if k in grid or k == "learner.lambda" and "learner.lambda" in grid
+        }
         chosen.update(expand(values))
         twin = next((r for r in rows if r["values"] == {**top["values"], "learner.lambda": 0.0}), None)
         report["stages"].append({"stage": name, "title": title, "grid": grid, "rows": rows, "chosen": values})
-        md.append(f"| {name} ({title}) | {len(rows)} | {', '.join(f'{k}={v}' for k, v in values.items())} | {fmt(top)} | {fmt(twin) if twin else '–'} |")
+        md.append(
+            f"| {name} ({title}) | {len(rows)} | {', '.join(f'{k}={v}' for k, v in values.items())} | {fmt(top)} | "
+            f"{fmt(twin) if twin else '–'} |"
+        )
         print(f"{name}: best {values} -> {fmt(top)}", flush=True)
     lam = chosen.get("learner.lambda", 0.85)
     confirm = {}
     for theta2 in (0.0306, LAB_THETA2):
         fixed = as_set({k: v for k, v in chosen.items() if k != "learner.lambda"}) + [f"plant.params.theta.1={theta2}"]
-        rows = sweep(f"confirm-theta2={theta2}", {"learner.lambda": [0.0, lam]}, fixed, args, first_seed=100, lambdas=False)
+        rows = sweep(
+            f"confirm-theta2={theta2}", {"learner.lambda": [0.0, lam]}, fixed, args, first_seed=100, lambdas=False
+        )
         confirm[theta2] = rows
     report["chosen"] = chosen
     report["confirmation"] = {str(k): v for k, v in confirm.items()}
     (ROOT / "results" / "search" / "search.json").write_text(json.dumps(report, indent=1))
-    md += ["", "Confirmation on seeds 100–199 (not used for any choice):", "",
-           "| plant | ADHDP (λ = 0) | ADHDP(λ = %s) |" % lam, "|---|---|---|"]
+    md += [
+        "",
+        "Confirmation on seeds 100–199 (not used for any choice):",
+        "",
+        f"| plant | ADHDP (λ = 0) | ADHDP(λ = {lam}) |",
+        "|---|---|---|",
+    ]
     for theta2, rows in confirm.items():
         by = {r["values"]["learner.lambda"]: r for r in rows}
         md.append(f"| θ2 = {theta2} | {fmt(by[0.0])} | {fmt(by[lam])} |")
@@ -153,9 +207,16 @@ def main():
 
 def write_doc(md, args):
     """The search's tables in docs/REPRODUCTION.md, between their markers."""
-    body = "\n".join([f"{args.runs} runs per cell; every stage's full grid is in results/search/<stage>/summary.md.", "", *md])
-    replace_block(ROOT / "docs" / "REPRODUCTION.md", "<!-- search:begin (generated by scripts/search) -->", "<!-- search:end -->",
-                  body, heading="### The systematic search (`scripts/search`)")
+    body = "\n".join(
+        [f"{args.runs} runs per cell; every stage's full grid is in results/search/<stage>/summary.md.", "", *md]
+    )
+    replace_block(
+        ROOT / "docs" / "REPRODUCTION.md",
+        "<!-- search:begin (generated by scripts/search) -->",
+        "<!-- search:end -->",
+        body,
+        heading="### The systematic search (`scripts/search`)",
+    )
 
 
 def runner_options(sets):
@@ -175,8 +236,10 @@ def write_preset(chosen):
         if default[key] != value:
             table, _, leaf = key.rpartition(".")
             tables.setdefault(table, []).append(f"{leaf} = {value}")
-    lines = ["# The configuration chosen by scripts/search (a staged sweep on seeds 0-99, confirmed on seeds",
-             "# 100-199) and rewritten by it. Only the options that differ from the defaults are set."]
+    lines = [
+        "# The configuration chosen by scripts/search (a staged sweep on seeds 0-99, confirmed on seeds",
+        "# 100-199) and rewritten by it. Only the options that differ from the defaults are set.",
+    ]
     for table in sorted(tables):
         lines += ["", f"[{table}]", *tables[table]]
     (ROOT / "presets" / "searched.toml").write_text("\n".join(lines) + "\n")

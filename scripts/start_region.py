@@ -43,7 +43,10 @@ def main():
     vr = {v.name: v.valueReference for v in md.modelVariables}
     unzip = extract(args.fmu)
     x_vr = [vr[n] for n in ("q1", "dq1", "q2", "dq2")]
-    print(f"{'theta2':>7} {'q_spread':>9} {'saturated LQR':>14} {'bang-bang LQR':>14}   ({args.starts} starts, {args.steps} steps)")
+    print(
+        f"{'theta2':>7} {'q_spread':>9} {'saturated LQR':>14} {'bang-bang LQR':>14}   ({args.starts} starts, "
+        f"{args.steps} steps)"
+    )
     for theta2 in (0.0306, 0.0106):
         theta = (0.0308, theta2, 0.0095, 0.2087, 0.0630)
         A, B = linearization(theta)

@@ -20,13 +20,12 @@ import csv
 import itertools
 import json
 import os
-import sys
 import tomllib
 from pathlib import Path
 
+from harness.stats import summarize
+
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
-from harness.stats import summarize  # noqa: E402
 
 
 def parse_values(text):
@@ -41,7 +40,16 @@ def parse_values(text):
 
 
 def spec_from_args(args):
-    spec = {"name": None, "runs": 100, "first_seed": 0, "batch": 10, "config": None, "set": [], "mode": "native", "grid": {}}
+    spec = {
+        "name": None,
+        "runs": 100,
+        "first_seed": 0,
+        "batch": 10,
+        "config": None,
+        "set": [],
+        "mode": "native",
+        "grid": {},
+    }
     if args.file:
         with open(args.file, "rb") as f:
             spec.update(tomllib.load(f))
@@ -61,7 +69,7 @@ def spec_from_args(args):
 def cells(spec):
     keys = list(spec["grid"])
     for values in itertools.product(*(spec["grid"][k] for k in keys)):
-        yield dict(zip(keys, values))
+        yield dict(zip(keys, values, strict=False))
 
 
 def cell_name(cell):
@@ -70,7 +78,7 @@ def cell_name(cell):
 
 def tasks(spec):
     seeds = list(range(spec["first_seed"], spec["first_seed"] + spec["runs"]))
-    batches = [seeds[i:i + spec["batch"]] for i in range(0, len(seeds), spec["batch"])]
+    batches = [seeds[i : i + spec["batch"]] for i in range(0, len(seeds), spec["batch"])]
     for cell in cells(spec):
         for b, batch in enumerate(batches):
             yield {"cell": cell_name(cell), "values": cell, "batch": b, "seeds": batch}
@@ -88,6 +96,7 @@ def done_tasks(path):
 
 def plots(spec, summary, out):
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -102,7 +111,11 @@ def plots(spec, summary, out):
             groups.setdefault(label, []).append(row)
         for label, rows in groups.items():
             rows = sorted(rows, key=lambda r: spec["grid"][key].index(r["values"][key]))
-            xs = list(range(len(rows))) if any(isinstance(r["values"][key], str) for r in rows) else [r["values"][key] for r in rows]
+            xs = (
+                list(range(len(rows)))
+                if any(isinstance(r["values"][key], str) for r in rows)
+                else [r["values"][key] for r in rows]
+            )
             y = [100 * r["success_rate"] for r in rows]
             lo = [max(0.0, 100 * (r["success_rate"] - r["success_ci95"][0])) for r in rows]
             hi = [max(0.0, 100 * (r["success_ci95"][1] - r["success_rate"])) for r in rows]
@@ -118,8 +131,13 @@ def plots(spec, summary, out):
         plt.close(fig)
     if len(keys) == 2:
         a, b = keys
-        grid = [[next(r["success_rate"] for r in summary if r["values"][a] == va and r["values"][b] == vb) * 100
-                 for va in spec["grid"][a]] for vb in spec["grid"][b]]
+        grid = [
+            [
+                next(r["success_rate"] for r in summary if r["values"][a] == va and r["values"][b] == vb) * 100
+                for va in spec["grid"][a]
+            ]
+            for vb in spec["grid"][b]
+        ]
         fig, ax = plt.subplots(figsize=(6, 4.5))
         im = ax.imshow(grid, origin="lower", cmap="viridis", aspect="auto", vmin=0, vmax=100)
         ax.set_xticks(range(len(spec["grid"][a])), [str(v) for v in spec["grid"][a]])
@@ -149,7 +167,9 @@ def ship(client, mode, runner):
     import io
     import zipfile
 
-    spec = importlib.util.spec_from_file_location("pendubot_adhdp_sweeptask", ROOT / "scripts" / "harness" / "sweeptask.py")
+    spec = importlib.util.spec_from_file_location(
+        "pendubot_adhdp_sweeptask", ROOT / "scripts" / "harness" / "sweeptask.py"
+    )
     task = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(task)
     payload = {"runner": None, "files": None}
@@ -181,7 +201,11 @@ def main():
     ap.add_argument("--name")
     ap.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a LocalCluster)")
     ap.add_argument("--workers", type=int, default=os.cpu_count(), help="LocalCluster workers (default: all cores)")
-    ap.add_argument("--runner", default=str(ROOT / "target" / "release" / "adhdp-run"), help="the runner binary to ship to the workers (native mode)")
+    ap.add_argument(
+        "--runner",
+        default=str(ROOT / "target" / "release" / "adhdp-run"),
+        help="the runner binary to ship to the workers (native mode)",
+    )
     ap.add_argument("--out", type=Path)
     ap.add_argument("--no-plots", action="store_true")
     args = ap.parse_args()
@@ -193,7 +217,10 @@ def main():
     done = done_tasks(log)
     todo = [t for t in tasks(spec) if (t["cell"], t["batch"]) not in done]
     total = len(todo) + len(done)
-    print(f"sweep {spec['name']}: {total} tasks ({len(done)} already done in {log}), {spec['runs']} runs per cell in batches of {spec['batch']}")
+    print(
+        f"sweep {spec['name']}: {total} tasks ({len(done)} already done in {log}), {spec['runs']} runs per cell in "
+        f"batches of {spec['batch']}"
+    )
 
     if todo:
         from dask.distributed import Client, LocalCluster, as_completed
@@ -209,13 +236,23 @@ def main():
         config = Path(spec["config"]).read_text() if spec["config"] else None
         futures = {}
         for t in todo:
-            sets = list(spec["set"]) + [f"{k}={json.dumps(v) if not isinstance(v, str) else v}" for k, v in t["values"].items()]
-            f = client.submit(task.run_batch, payload["runner"], config, sets, t["seeds"], spec["mode"], payload["files"], pure=False)
+            sets = list(spec["set"]) + [
+                f"{k}={json.dumps(v) if not isinstance(v, str) else v}" for k, v in t["values"].items()
+            ]
+            f = client.submit(
+                task.run_batch, payload["runner"], config, sets, t["seeds"], spec["mode"], payload["files"], pure=False
+            )
             futures[f] = t
         with open(log, "a") as sink, tqdm(total=total, initial=len(done), unit="task", disable=None) as bar:
             for f in as_completed(futures):
                 t = futures[f]
-                row = {"cell": t["cell"], "values": t["values"], "batch": t["batch"], "seeds": t["seeds"], "runs": f.result()}
+                row = {
+                    "cell": t["cell"],
+                    "values": t["values"],
+                    "batch": t["batch"],
+                    "seeds": t["seeds"],
+                    "runs": f.result(),
+                }
                 sink.write(json.dumps(row) + "\n")
                 sink.flush()
                 done[(t["cell"], t["batch"])] = row
@@ -232,24 +269,73 @@ def main():
         w.writerow(["cell", "seed", "success", "trials", "steps", "divergences", "trial_lengths"])
         for (c, _), row in sorted(done.items()):
             for r in row["runs"]:
-                w.writerow([c, r["seed"], r["success"], r["trials"], r["steps"], r.get("divergences"), ";".join(map(str, r["trial_lengths"]))])
+                w.writerow(
+                    [
+                        c,
+                        r["seed"],
+                        r["success"],
+                        r["trials"],
+                        r["steps"],
+                        r.get("divergences"),
+                        ";".join(map(str, r["trial_lengths"])),
+                    ]
+                )
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     with open(out / "summary.csv", "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["cell", "runs", "successes", "success_rate", "ci95_low", "ci95_high", "trials_mean", "trials_sd", "divergences"])
+        w.writerow(
+            [
+                "cell",
+                "runs",
+                "successes",
+                "success_rate",
+                "ci95_low",
+                "ci95_high",
+                "trials_mean",
+                "trials_sd",
+                "divergences",
+            ]
+        )
         for s in summary:
-            w.writerow([s["cell"], s["runs"], s["successes"], s["success_rate"], *s["success_ci95"], s["trials_mean"], s["trials_sd"], s["divergences"]])
-    lines = ["| cell | success | 95 % CI (Wilson) | trials to success (mean ± sd) | divergences |", "|---|---|---|---|---|"]
+            w.writerow(
+                [
+                    s["cell"],
+                    s["runs"],
+                    s["successes"],
+                    s["success_rate"],
+                    *s["success_ci95"],
+                    s["trials_mean"],
+                    s["trials_sd"],
+                    s["divergences"],
+                ]
+            )
+    lines = [
+        "| cell | success | 95 % CI (Wilson) | trials to success (mean ± sd) | divergences |",
+        "|---|---|---|---|---|",
+    ]
     for s in summary:
         lo, hi = s["success_ci95"]
-        trials = "–" if s["trials_mean"] is None else f"{s['trials_mean']:.1f}" + ("" if s["trials_sd"] is None else f" ± {s['trials_sd']:.1f}")
-        lines.append(f"| {s['cell']} | {100 * s['success_rate']:.0f} % ({s['successes']}/{s['runs']}) | [{100 * lo:.0f} %, {100 * hi:.0f} %] | {trials} | {s['divergences']} |")
+        trials = (
+            "–"
+            if s["trials_mean"] is None
+            else f"{s['trials_mean']:.1f}" + ("" if s["trials_sd"] is None else f" ± {s['trials_sd']:.1f}")
+        )
+        lines.append(
+            f"| {s['cell']} | {100 * s['success_rate']:.0f} % ({s['successes']}/{s['runs']}) | [{100 * lo:.0f} %, "
+            f"{100 * hi:.0f} %] | {trials} | {s['divergences']} |"
+        )
     table = "\n".join(lines) + "\n"
     (out / "summary.md").write_text(f"# Sweep {spec['name']}\n\n{table}")
     print()
     print(table)
     files = [] if args.no_plots else plots(spec, summary, out)
-    print("wrote " + ", ".join(str(p) for p in [log, out / "runs.csv", out / "summary.csv", out / "summary.json", out / "summary.md", *files]))
+    print(
+        "wrote "
+        + ", ".join(
+            str(p)
+            for p in [log, out / "runs.csv", out / "summary.csv", out / "summary.json", out / "summary.md", *files]
+        )
+    )
 
 
 if __name__ == "__main__":

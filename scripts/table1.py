@@ -16,15 +16,15 @@ import time
 from multiprocessing import Pool
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+from harness import params
+from harness.cosim import CARTPOLE_IO, MASTERS, PENDUBOT_IO, coupled_run
+from harness.fmu import DIST, ROOT, Fmu, reals, refs
+from harness.stats import summarize
 
-from harness import params  # noqa: E402
-from harness.stats import summarize  # noqa: E402
-from harness.cosim import CARTPOLE_IO, MASTERS, PENDUBOT_IO, coupled_run  # noqa: E402
-from harness.fmu import DIST, ROOT, Fmu, refs, reals  # noqa: E402
-
-PAPER = {"pendubot": {"ADHDP": ("24 %", "168.7"), "ADHDP(λ)": ("89 %", "100.3")},
-         "cartpole": {"ADHDP": ("100 % (Si & Wang)", "6 (Si & Wang)")}}
+PAPER = {
+    "pendubot": {"ADHDP": ("24 %", "168.7"), "ADHDP(λ)": ("89 %", "100.3")},
+    "cartpole": {"ADHDP": ("100 % (Si & Wang)", "6 (Si & Wang)")},
+}
 RUNNER = ROOT / "target" / "release" / "adhdp-run"
 
 _fmus = {}
@@ -37,14 +37,28 @@ def _init_worker(plant_path, ctrl_path):
 def _run_job(job):
     algorithm, seed, plant_start, ctrl_start, max_trials, success_steps, h, io, master = job
     t = time.perf_counter()
-    r = coupled_run(_fmus["plant"], _fmus["ctrl"], seed, plant_start, ctrl_start, max_trials, success_steps, h, plant_io=io, master=master)
+    r = coupled_run(
+        _fmus["plant"],
+        _fmus["ctrl"],
+        seed,
+        plant_start,
+        ctrl_start,
+        max_trials,
+        success_steps,
+        h,
+        plant_io=io,
+        master=master,
+    )
     r["algorithm"], r["wall_s"] = algorithm, time.perf_counter() - t
     return r
 
 
 def markdown_table(summaries, system="pendubot"):
-    rows = ["| algorithm | success | 95 % CI (Wilson) | trials to success (mean ± sd) | published success | published trials |",
-            "|---|---|---|---|---|---|"]
+    rows = [
+        "| algorithm | success | 95 % CI (Wilson) | trials to success (mean ± sd) | published success | published "
+        "trials |",
+        "|---|---|---|---|---|---|",
+    ]
     for name, s in summaries.items():
         lo, hi = s["success_ci95"]
         if s["trials_mean"] is None:
@@ -54,8 +68,10 @@ def markdown_table(summaries, system="pendubot"):
         else:
             trials = f"{s['trials_mean']:.1f} ± {s['trials_sd']:.1f}"
         ps, pt = PAPER[system].get(name, ("", ""))
-        rows.append(f"| {name} | {100 * s['success_rate']:.0f} % ({s['successes']}/{s['runs']}) | "
-                    f"[{100 * lo:.0f} %, {100 * hi:.0f} %] | {trials} | {ps} | {pt} |")
+        rows.append(
+            f"| {name} | {100 * s['success_rate']:.0f} % ({s['successes']}/{s['runs']}) | "
+            f"[{100 * lo:.0f} %, {100 * hi:.0f} %] | {trials} | {ps} | {pt} |"
+        )
     return "\n".join(rows) + "\n"
 
 
@@ -63,20 +79,36 @@ def play(jobs, workers, label, plant_path):
     from tqdm import tqdm
 
     results, successes = [], 0
-    with Pool(workers, initializer=_init_worker, initargs=(str(plant_path), str(DIST / "ADHDPController.fmu"))) as pool:
-        with tqdm(total=len(jobs), desc=label, unit="run", disable=None) as bar:
-            for r in pool.imap_unordered(_run_job, jobs):
-                results.append(r)
-                successes += r["success"]
-                bar.set_postfix(successes=successes)
-                bar.update()
+    initargs = (str(plant_path), str(DIST / "ADHDPController.fmu"))
+    with (
+        Pool(workers, initializer=_init_worker, initargs=initargs) as pool,
+        tqdm(total=len(jobs), desc=label, unit="run", disable=None) as bar,
+    ):
+        for r in pool.imap_unordered(_run_job, jobs):
+            results.append(r)
+            successes += r["success"]
+            bar.set_postfix(successes=successes)
+            bar.update()
     return sorted(results, key=lambda r: (r["algorithm"] != "ADHDP", r["seed"]))
 
 
 def run_native(seeds, lam, sets, max_trials, success_steps, jobs, out, config=None):
-    args = [str(RUNNER), "table", "--runs", str(len(seeds)), "--first-seed", str(seeds[0]), "--lambda", str(lam)] + (["--config", str(config)] if config else []) + [
-            "--jobs", str(jobs), "--out", str(out), "--quiet", "--set", f"max_trials={max_trials}",
-            "--set", f"success_steps={success_steps}"] + [a for s in sets for a in ("--set", s)]
+    args = (
+        [str(RUNNER), "table", "--runs", str(len(seeds)), "--first-seed", str(seeds[0]), "--lambda", str(lam)]
+        + (["--config", str(config)] if config else [])
+        + [
+            "--jobs",
+            str(jobs),
+            "--out",
+            str(out),
+            "--quiet",
+            "--set",
+            f"max_trials={max_trials}",
+            "--set",
+            f"success_steps={success_steps}",
+        ]
+        + [a for s in sets for a in ("--set", s)]
+    )
     t = time.perf_counter()
     subprocess.run(args, check=True, capture_output=True, text=True)
     wall = time.perf_counter() - t
@@ -95,8 +127,12 @@ def raw_ctypes_cost(n=200_000):
     vr, buf, c, one = refs(plant.vr("q1")), reals(1), ctypes.c_void_p(inst.component), ctypes.c_size_t(1)
     t = time.perf_counter()
     for _ in range(n):
-        get(c, vr, one, buf); get(c, vr, one, buf); get(c, vr, one, buf)
-        get(c, vr, one, buf); get(c, vr, one, buf); get(c, vr, one, buf)
+        get(c, vr, one, buf)
+        get(c, vr, one, buf)
+        get(c, vr, one, buf)
+        get(c, vr, one, buf)
+        get(c, vr, one, buf)
+        get(c, vr, one, buf)
     us = (time.perf_counter() - t) / n * 1e6
     inst.close()
     plant.close()
@@ -109,29 +145,51 @@ def master_overhead(seeds, lam, plant_start, ctrl_start, sets, max_trials, succe
     steps, t = 0, time.perf_counter()
     for algo_lambda in (0.0, lam):
         for seed in seeds:
-            r = coupled_run(plant, ctrl, seed, plant_start, {**ctrl_start, "lambda": algo_lambda}, max_trials, success_steps, setup["h"], plant_io=setup["io"])
+            r = coupled_run(
+                plant,
+                ctrl,
+                seed,
+                plant_start,
+                {**ctrl_start, "lambda": algo_lambda},
+                max_trials,
+                success_steps,
+                setup["h"],
+                plant_io=setup["io"],
+            )
             steps += r["steps"]
     fmpy_s = time.perf_counter() - t
     plant.close()
     ctrl.close()
     out = ROOT / "results" / "native-overhead"
     _, native_s = run_native(seeds, lam, sets, max_trials, success_steps, 1, out, setup["config"])
-    return {"seeds": seeds, "steps": steps, "fmpy_us_per_step": fmpy_s / steps * 1e6,
-            "native_us_per_step": native_s / steps * 1e6, "overhead_us_per_step": (fmpy_s - native_s) / steps * 1e6}
+    return {
+        "seeds": seeds,
+        "steps": steps,
+        "fmpy_us_per_step": fmpy_s / steps * 1e6,
+        "native_us_per_step": native_s / steps * 1e6,
+        "overhead_us_per_step": (fmpy_s - native_s) / steps * 1e6,
+    }
 
 
 def plots(results, names, out, trajectory, trajectory_label, max_trials, success_steps, setup):
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import numpy as np
 
     files = []
     fig, ax = plt.subplots(figsize=(8, 4.5))
-    for name, colour in zip(names, ("tab:blue", "tab:red")):
+    for name, colour in zip(names, ("tab:blue", "tab:red"), strict=False):
         runs = [r for r in results if r["algorithm"] == name]
         # A run that succeeded at trial k keeps balancing: its later trials count as successes.
-        grid = np.array([[r["trial_lengths"][k] if k < len(r["trial_lengths"]) else success_steps for k in range(max_trials)] for r in runs], float)
+        grid = np.array(
+            [
+                [r["trial_lengths"][k] if k < len(r["trial_lengths"]) else success_steps for k in range(max_trials)]
+                for r in runs
+            ],
+            float,
+        )
         k = np.arange(1, max_trials + 1)
         q25, q50, q75 = np.percentile(grid, [25, 50, 75], axis=0)
         ax.plot(k, q50, color=colour, label=f"{name}: median over {len(runs)} runs")
@@ -169,10 +227,12 @@ def plots(results, names, out, trajectory, trajectory_label, max_trials, success
 
     fig, ax = plt.subplots(figsize=(8, 4))
     bins = np.linspace(0, max_trials, 31)
-    for name, colour in zip(names, ("tab:blue", "tab:red")):
+    for name, colour in zip(names, ("tab:blue", "tab:red"), strict=False):
         trials = [r["trials"] for r in results if r["algorithm"] == name and r["success"]]
         failed = sum(1 for r in results if r["algorithm"] == name and not r["success"])
-        ax.hist(trials, bins=bins, alpha=0.5, color=colour, label=f"{name}: {len(trials)} successes, {failed} runs without")
+        ax.hist(
+            trials, bins=bins, alpha=0.5, color=colour, label=f"{name}: {len(trials)} successes, {failed} runs without"
+        )
     ax.set_xlabel("trials to success")
     ax.set_ylabel("runs")
     ax.set_title("Distribution of trials to success")
@@ -190,18 +250,34 @@ def main():
     ap.add_argument("--first-seed", type=int, default=0, help="run k uses seed first_seed + k for plant and controller")
     ap.add_argument("--lambda", dest="lam", type=float, default=0.85, help="lambda of ADHDP(lambda) (default 0.85)")
     ap.add_argument("--gamma", type=float, help="discount gamma of both algorithms (default 0.85)")
-    ap.add_argument("--preset", help="a preset of presets/ by name (literal, cartpole-si) or a TOML path; default: the defaults")
+    ap.add_argument(
+        "--preset", help="a preset of presets/ by name (literal, cartpole-si) or a TOML path; default: the defaults"
+    )
     ap.add_argument("--max-trials", type=int, help="default 300 (or the preset's)")
     ap.add_argument("--success-steps", type=int, help="default 6000 (or the preset's)")
-    ap.add_argument("--set", dest="sets", action="append", default=[], metavar="NAME=VALUE",
-                    help="any plant or controller FMU parameter, e.g. theta2=0.0106 or lc0=0.1 (repeatable)")
+    ap.add_argument(
+        "--set",
+        dest="sets",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="any plant or controller FMU parameter, e.g. theta2=0.0106 or lc0=0.1 (repeatable)",
+    )
     ap.add_argument("--jobs", type=int, default=os.cpu_count(), help="parallel processes (default: all cores)")
-    ap.add_argument("--native", action="store_true", help="also run the same seeds through the native runner and check run-by-run agreement")
+    ap.add_argument(
+        "--native",
+        action="store_true",
+        help="also run the same seeds through the native runner and check run-by-run agreement",
+    )
     ap.add_argument("--out", type=Path, default=ROOT / "results")
     ap.add_argument("--no-plots", action="store_true")
-    ap.add_argument("--master", choices=MASTERS, default="gauss_seidel",
-                    help="coupling of the two FMUs: gauss_seidel (default), dependencies (Jacobi ordered by the declared "
-                         "dependencies; the same runs), jacobi (blind to dependencies: the torque lags one step)")
+    ap.add_argument(
+        "--master",
+        choices=MASTERS,
+        default="gauss_seidel",
+        help="coupling of the two FMUs: gauss_seidel (default), dependencies (Jacobi ordered by the declared "
+        "dependencies; the same runs), jacobi (blind to dependencies: the torque lags one step)",
+    )
     args = ap.parse_args()
 
     setup = {"plant_fmu": DIST / "Pendubot.fmu", "io": PENDUBOT_IO, "h": 0.01, "config": None, "preset": "defaults"}
@@ -222,15 +298,42 @@ def main():
     nsets = params.native_sets(set_plant, set_ctrl, cartpole=preset["system"] == "cartpole")
     seeds = list(range(args.first_seed, args.first_seed + args.runs))
     names = ["ADHDP", "ADHDP(λ)"]
-    jobs = [(name, seed, plant_start, {**ctrl_start, "lambda": lam}, args.max_trials, args.success_steps, setup["h"], setup["io"], args.master)
-            for name, lam in zip(names, (0.0, args.lam)) for seed in seeds]
+    jobs = [
+        (
+            name,
+            seed,
+            plant_start,
+            {**ctrl_start, "lambda": lam},
+            args.max_trials,
+            args.success_steps,
+            setup["h"],
+            setup["io"],
+            args.master,
+        )
+        for name, lam in zip(names, (0.0, args.lam), strict=False)
+        for seed in seeds
+    ]
     args.out.mkdir(parents=True, exist_ok=True)
-    options = {"preset": setup["preset"], "system": preset["system"], "runs": args.runs, "seeds": [seeds[0], seeds[-1]],
-               "lambda": args.lam, "max_trials": args.max_trials, "success_steps": args.success_steps, "step_size": setup["h"],
-               "plant": plant_start, "controller": ctrl_start, "set": args.sets, "master": f"fmpy, {args.master}, plant restarts trials itself"}
+    options = {
+        "preset": setup["preset"],
+        "system": preset["system"],
+        "runs": args.runs,
+        "seeds": [seeds[0], seeds[-1]],
+        "lambda": args.lam,
+        "max_trials": args.max_trials,
+        "success_steps": args.success_steps,
+        "step_size": setup["h"],
+        "plant": plant_start,
+        "controller": ctrl_start,
+        "set": args.sets,
+        "master": f"fmpy, {args.master}, plant restarts trials itself",
+    }
 
-    print(f"Table I through fmpy ({preset['system']}, preset: {setup['preset']}, master: {args.master}{', set ' + ' '.join(args.sets) if args.sets else ''}): "
-          f"{args.runs} runs per algorithm, seeds {seeds[0]}..{seeds[-1]}, {args.jobs} processes")
+    print(
+        f"Table I through fmpy ({preset['system']}, preset: {setup['preset']}, master: "
+        f"{args.master}{', set ' + ' '.join(args.sets) if args.sets else ''}): "
+        f"{args.runs} runs per algorithm, seeds {seeds[0]}..{seeds[-1]}, {args.jobs} processes"
+    )
     t = time.perf_counter()
     results = play(jobs, args.jobs, "fmpy runs", setup["plant_fmu"])
     fmpy_wall = time.perf_counter() - t
@@ -240,61 +343,128 @@ def main():
     report = {"fmpy_wall_s": fmpy_wall, "steps": steps, "fmpy_steps_per_s": steps / fmpy_wall, "jobs": args.jobs}
     agreement = None
     if args.native:
-        native, native_wall = run_native(seeds, args.lam, nsets, args.max_trials, args.success_steps, args.jobs, args.out / "native", setup["config"])
-        mismatches = [(r["algorithm"], r["seed"]) for r in results if native[(r["algorithm"], r["seed"])]["trial_lengths"] != r["trial_lengths"]]
+        native, native_wall = run_native(
+            seeds, args.lam, nsets, args.max_trials, args.success_steps, args.jobs, args.out / "native", setup["config"]
+        )
+        mismatches = [
+            (r["algorithm"], r["seed"])
+            for r in results
+            if native[(r["algorithm"], r["seed"])]["trial_lengths"] != r["trial_lengths"]
+        ]
         agreement = {"runs_compared": len(results), "mismatches": mismatches}
-        report.update({"native_wall_s": native_wall, "native_steps_per_s": steps / native_wall, "fmpy_over_native": fmpy_wall / native_wall})
+        report.update(
+            {
+                "native_wall_s": native_wall,
+                "native_steps_per_s": steps / native_wall,
+                "fmpy_over_native": fmpy_wall / native_wall,
+            }
+        )
         probe = seeds[:2]
-        report["master_overhead"] = master_overhead(probe, args.lam, plant_start, ctrl_start, nsets, args.max_trials, args.success_steps, setup)
+        report["master_overhead"] = master_overhead(
+            probe, args.lam, plant_start, ctrl_start, nsets, args.max_trials, args.success_steps, setup
+        )
         report["raw_ctypes_us_per_6_calls"] = raw_ctypes_cost()
         if not args.preset and not args.sets:
             # The Table I workload's native cost per step, split into learner and plant (one core).
             with tempfile.TemporaryDirectory() as tmp:
-                subprocess.run([str(ROOT / "target" / "release" / "adhdp-run"), "bench", "--workload-only", "--workload-runs", str(args.runs),
-                                "--out", tmp], check=True, capture_output=True)
+                subprocess.run(
+                    [
+                        str(ROOT / "target" / "release" / "adhdp-run"),
+                        "bench",
+                        "--workload-only",
+                        "--workload-runs",
+                        str(args.runs),
+                        "--out",
+                        tmp,
+                    ],
+                    check=True,
+                    capture_output=True,
+                )
                 report["table_i_workload"] = json.loads((Path(tmp) / "bench.json").read_text())["table_i_workload"]
 
     # Fig. 3: replay a successful run (ADHDP(λ) first) and record its successful trial; without
     # any success, the longest trial of all runs.
     succ = [r for r in results if r["success"]]
-    pick = sorted(succ, key=lambda r: (r["algorithm"] != "ADHDP(λ)", r["trials"]))[0] if succ else max(results, key=lambda r: max(r["trial_lengths"]))
+    pick = (
+        sorted(succ, key=lambda r: (r["algorithm"] != "ADHDP(λ)", r["trials"]))[0]
+        if succ
+        else max(results, key=lambda r: max(r["trial_lengths"]))
+    )
     trial_no = pick["trials"] if pick["success"] else 1 + pick["trial_lengths"].index(max(pick["trial_lengths"]))
     lam = 0.0 if pick["algorithm"] == "ADHDP" else args.lam
     plant_fmu, ctrl_fmu = Fmu(setup["plant_fmu"]), Fmu(DIST / "ADHDPController.fmu")
-    replay = coupled_run(plant_fmu, ctrl_fmu, pick["seed"], plant_start, {**ctrl_start, "lambda": lam},
-                         args.max_trials, args.success_steps, setup["h"], record_trial=trial_no, plant_io=setup["io"])
+    replay = coupled_run(
+        plant_fmu,
+        ctrl_fmu,
+        pick["seed"],
+        plant_start,
+        {**ctrl_start, "lambda": lam},
+        args.max_trials,
+        args.success_steps,
+        setup["h"],
+        record_trial=trial_no,
+        plant_io=setup["io"],
+    )
     plant_fmu.close()
     ctrl_fmu.close()
-    label = (f"{pick['algorithm']}, seed {pick['seed']}, trial {trial_no} "
-             f"({'successful' if pick['success'] else 'longest trial, no run succeeded'})")
+    label = (
+        f"{pick['algorithm']}, seed {pick['seed']}, trial {trial_no} "
+        f"({'successful' if pick['success'] else 'longest trial, no run succeeded'})"
+    )
 
     table = markdown_table(summaries, preset["system"])
-    (args.out / "table1.md").write_text(f"# Table I through fmpy\n\n{table}\nOptions: `{json.dumps(options, ensure_ascii=False)}`\n")
-    (args.out / "table1.json").write_text(json.dumps({"options": options, "summaries": summaries, "agreement": agreement,
-                                                       "runs": results}, indent=1, ensure_ascii=False))
+    (args.out / "table1.md").write_text(
+        f"# Table I through fmpy\n\n{table}\nOptions: `{json.dumps(options, ensure_ascii=False)}`\n"
+    )
+    (args.out / "table1.json").write_text(
+        json.dumps(
+            {"options": options, "summaries": summaries, "agreement": agreement, "runs": results},
+            indent=1,
+            ensure_ascii=False,
+        )
+    )
     with open(args.out / "table1.csv", "w") as f:
         f.write("algorithm,seed,success,trials,steps,trial_lengths\n")
         for r in results:
-            f.write(f"{r['algorithm']},{r['seed']},{r['success']},{r['trials']},{r['steps']},{';'.join(map(str, r['trial_lengths']))}\n")
+            lengths = ";".join(map(str, r["trial_lengths"]))
+            f.write(f"{r['algorithm']},{r['seed']},{r['success']},{r['trials']},{r['steps']},{lengths}\n")
     (args.out / "benchmark.json").write_text(json.dumps(report, indent=1))
     files = [args.out / n for n in ("table1.md", "table1.json", "table1.csv", "benchmark.json")]
     if not args.no_plots:
-        files += plots(results, names, args.out, replay.get("trajectory"), label, args.max_trials, args.success_steps, setup)
+        files += plots(
+            results, names, args.out, replay.get("trajectory"), label, args.max_trials, args.success_steps, setup
+        )
 
     print()
     print(table)
     print(f"options: {json.dumps(options, ensure_ascii=False)}")
-    print(f"fmpy-coupled: {fmpy_wall:.1f} s wall for {steps} coupled steps ({steps / fmpy_wall:,.0f} steps/s on {args.jobs} processes)")
+    print(
+        f"fmpy-coupled: {fmpy_wall:.1f} s wall for {steps} coupled steps ({steps / fmpy_wall:,.0f} steps/s on "
+        f"{args.jobs} processes)"
+    )
     if args.native:
         o = report["master_overhead"]
-        print(f"native runner, same seeds: {native_wall:.1f} s wall ({steps / native_wall:,.0f} steps/s): fmpy/native = {report['fmpy_over_native']:.2f} (target <= 2.5)")
-        print(f"per coupled step, one process, seeds {o['seeds']}: fmpy {o['fmpy_us_per_step']:.2f} µs, native {o['native_us_per_step']:.2f} µs, "
-              f"master overhead {o['overhead_us_per_step']:.2f} µs (target <= 4.5; the 6 ctypes calls of a step cost {report['raw_ctypes_us_per_6_calls']:.2f} µs here on their own)")
+        print(
+            f"native runner, same seeds: {native_wall:.1f} s wall ({steps / native_wall:,.0f} steps/s): fmpy/native "
+            f"= {report['fmpy_over_native']:.2f} (target <= 2.5)"
+        )
+        print(
+            f"per coupled step, one process, seeds {o['seeds']}: fmpy {o['fmpy_us_per_step']:.2f} µs, native "
+            f"{o['native_us_per_step']:.2f} µs, "
+            f"master overhead {o['overhead_us_per_step']:.2f} µs (target <= 4.5; the 6 ctypes calls of a step cost "
+            f"{report['raw_ctypes_us_per_6_calls']:.2f} µs here on their own)"
+        )
         for w in report.get("table_i_workload", []):
-            print(f"Table I workload, native, one core, {w['algorithm']}: {w['cycles_per_step']:.2f} cycles/step, learner {w['learner_us_per_step']:.2f} µs, "
-                  f"plant {w['plant_us_per_step']:.2f} µs, native step {w['step_us']:.2f} µs")
+            print(
+                f"Table I workload, native, one core, {w['algorithm']}: {w['cycles_per_step']:.2f} cycles/step, "
+                f"learner {w['learner_us_per_step']:.2f} µs, "
+                f"plant {w['plant_us_per_step']:.2f} µs, native step {w['step_us']:.2f} µs"
+            )
         bad = agreement["mismatches"]
-        print(f"agreement with the native runner: {len(results) - len(bad)}/{len(results)} runs with identical per-trial lengths" + (f"; differing: {bad}" if bad else ""))
+        print(
+            f"agreement with the native runner: {len(results) - len(bad)}/{len(results)} runs with identical "
+            "per-trial lengths" + (f"; differing: {bad}" if bad else "")
+        )
     print("wrote " + ", ".join(str(p.relative_to(ROOT)) if p.is_relative_to(ROOT) else str(p) for p in files))
     if agreement and agreement["mismatches"]:
         sys.exit(1)

@@ -60,7 +60,16 @@ impl Model for CartPoleSlave {
             version: env!("CARGO_PKG_VERSION"),
             author: "pendubot-adhdp",
             license: "MIT OR Apache-2.0",
-            units: vec![units::rad(), units::rad_per_s(), units::metre(), units::metre_per_s(), units::newton(), units::kilogram(), units::m_per_s2(), units::second()],
+            units: vec![
+                units::rad(),
+                units::rad_per_s(),
+                units::metre(),
+                units::metre_per_s(),
+                units::newton(),
+                units::kilogram(),
+                units::m_per_s2(),
+                units::second(),
+            ],
             log_categories: vec![],
             default_step_size: 0.02,
             default_stop_time: Some(120.0),
@@ -74,27 +83,142 @@ impl Model for CartPoleSlave {
         let seen = [THETA_SPREAD, SEED, SENSOR_NOISE];
         let mut vars = vec![
             Variable::real_input("F", F, 0.0, Some("N"), "Force on the cart, held constant over the step"),
-            Variable::real_output("theta", THETA, Variability::Continuous, Some("rad"), "Measured pole angle from upright (with sensor noise)").display_unit("deg").initially_from(&seen),
-            Variable::real_output("dtheta", DTHETA, Variability::Continuous, Some("rad/s"), "Measured pole angular velocity (with sensor noise)").display_unit("deg/s").initially_from(&seen),
-            Variable::real_output("x", X, Variability::Continuous, Some("m"), "Measured cart position (with sensor noise)").initially_from(&seen),
-            Variable::real_output("dx", DX, Variability::Continuous, Some("m/s"), "Measured cart velocity (with sensor noise)").initially_from(&seen),
-            Variable::real_output("r", R, Variability::Discrete, None, "Reward: 0, or -1 when the true state has left the bounds").real_range(Some(-1.0), Some(0.0)).initially_from(&[]),
-            Variable::output("failed", FAILED, Variability::Discrete, VarType::Boolean { start: None }, "The trial has failed").initially_from(&[]),
-            Variable::output("trial", TRIAL, Variability::Discrete, VarType::Integer { min: Some(1), max: None, start: None }, "Trial number, 1 for the first").initially_from(&[]),
-            Variable::output("trial_steps", TRIAL_STEPS, Variability::Discrete, VarType::Integer { min: Some(0), max: None, start: None }, "Steps taken in the current trial, the failing step included").initially_from(&[]),
-            Variable::real_parameter("g", G, p.g, Some("m/s2"), "Gravitational acceleration").real_range(Some(0.0), None),
-            Variable::real_parameter("cart_mass", CART_MASS, p.cart_mass, Some("kg"), "Cart mass").real_range(Some(0.0), None),
-            Variable::real_parameter("pole_mass", POLE_MASS, p.pole_mass, Some("kg"), "Pole mass").real_range(Some(0.0), None),
-            Variable::real_parameter("half_length", HALF_LENGTH, p.half_length, Some("m"), "Half the pole length").real_range(Some(0.0), None),
-            Variable::real_parameter("cart_friction", CART_FRICTION, p.cart_friction, None, "Friction coefficient of the cart on the track").real_range(Some(0.0), None),
-            Variable::real_parameter("pole_friction", POLE_FRICTION, p.pole_friction, None, "Friction coefficient of the pole on the cart").real_range(Some(0.0), None),
-            Variable::real_parameter("theta_max", THETA_MAX, d.theta_max, Some("rad"), "Failure bound on |theta|").display_unit("deg").real_range(Some(0.0), None),
-            Variable::real_parameter("x_max", X_MAX, d.x_max, Some("m"), "Failure bound on |x|").real_range(Some(0.0), None),
-            Variable::real_parameter("theta_spread", THETA_SPREAD, d.theta_spread, Some("rad"), "Half-width of a uniform random offset of theta at each trial start").display_unit("deg").real_range(Some(0.0), None),
-            Variable::real_parameter("max_step", MAX_STEP, d.max_step, Some("s"), "Longest RK4 substep inside one communication step").real_range(Some(0.0), None),
-            Variable::real_parameter("actuator_noise", ACTUATOR_NOISE, d.actuator_noise, None, "Relative amplitude of uniform noise on the applied force").real_range(Some(0.0), None),
-            Variable::real_parameter("sensor_noise", SENSOR_NOISE, d.sensor_noise, None, "Relative amplitude of uniform noise on each measured output").real_range(Some(0.0), None),
-            Variable::integer_parameter("seed", SEED, d.seed as i32, "Seed of trial starts (stream 0) and noise (stream 2)").integer_range(Some(0), None),
+            Variable::real_output(
+                "theta",
+                THETA,
+                Variability::Continuous,
+                Some("rad"),
+                "Measured pole angle from upright (with sensor noise)",
+            )
+            .display_unit("deg")
+            .initially_from(&seen),
+            Variable::real_output(
+                "dtheta",
+                DTHETA,
+                Variability::Continuous,
+                Some("rad/s"),
+                "Measured pole angular velocity (with sensor noise)",
+            )
+            .display_unit("deg/s")
+            .initially_from(&seen),
+            Variable::real_output(
+                "x",
+                X,
+                Variability::Continuous,
+                Some("m"),
+                "Measured cart position (with sensor noise)",
+            )
+            .initially_from(&seen),
+            Variable::real_output(
+                "dx",
+                DX,
+                Variability::Continuous,
+                Some("m/s"),
+                "Measured cart velocity (with sensor noise)",
+            )
+            .initially_from(&seen),
+            Variable::real_output(
+                "r",
+                R,
+                Variability::Discrete,
+                None,
+                "Reward: 0, or -1 when the true state has left the bounds",
+            )
+            .real_range(Some(-1.0), Some(0.0))
+            .initially_from(&[]),
+            Variable::output(
+                "failed",
+                FAILED,
+                Variability::Discrete,
+                VarType::Boolean { start: None },
+                "The trial has failed",
+            )
+            .initially_from(&[]),
+            Variable::output(
+                "trial",
+                TRIAL,
+                Variability::Discrete,
+                VarType::Integer { min: Some(1), max: None, start: None },
+                "Trial number, 1 for the first",
+            )
+            .initially_from(&[]),
+            Variable::output(
+                "trial_steps",
+                TRIAL_STEPS,
+                Variability::Discrete,
+                VarType::Integer { min: Some(0), max: None, start: None },
+                "Steps taken in the current trial, the failing step included",
+            )
+            .initially_from(&[]),
+            Variable::real_parameter("g", G, p.g, Some("m/s2"), "Gravitational acceleration")
+                .real_range(Some(0.0), None),
+            Variable::real_parameter("cart_mass", CART_MASS, p.cart_mass, Some("kg"), "Cart mass")
+                .real_range(Some(0.0), None),
+            Variable::real_parameter("pole_mass", POLE_MASS, p.pole_mass, Some("kg"), "Pole mass")
+                .real_range(Some(0.0), None),
+            Variable::real_parameter("half_length", HALF_LENGTH, p.half_length, Some("m"), "Half the pole length")
+                .real_range(Some(0.0), None),
+            Variable::real_parameter(
+                "cart_friction",
+                CART_FRICTION,
+                p.cart_friction,
+                None,
+                "Friction coefficient of the cart on the track",
+            )
+            .real_range(Some(0.0), None),
+            Variable::real_parameter(
+                "pole_friction",
+                POLE_FRICTION,
+                p.pole_friction,
+                None,
+                "Friction coefficient of the pole on the cart",
+            )
+            .real_range(Some(0.0), None),
+            Variable::real_parameter("theta_max", THETA_MAX, d.theta_max, Some("rad"), "Failure bound on |theta|")
+                .display_unit("deg")
+                .real_range(Some(0.0), None),
+            Variable::real_parameter("x_max", X_MAX, d.x_max, Some("m"), "Failure bound on |x|")
+                .real_range(Some(0.0), None),
+            Variable::real_parameter(
+                "theta_spread",
+                THETA_SPREAD,
+                d.theta_spread,
+                Some("rad"),
+                "Half-width of a uniform random offset of theta at each trial start",
+            )
+            .display_unit("deg")
+            .real_range(Some(0.0), None),
+            Variable::real_parameter(
+                "max_step",
+                MAX_STEP,
+                d.max_step,
+                Some("s"),
+                "Longest RK4 substep inside one communication step",
+            )
+            .real_range(Some(0.0), None),
+            Variable::real_parameter(
+                "actuator_noise",
+                ACTUATOR_NOISE,
+                d.actuator_noise,
+                None,
+                "Relative amplitude of uniform noise on the applied force",
+            )
+            .real_range(Some(0.0), None),
+            Variable::real_parameter(
+                "sensor_noise",
+                SENSOR_NOISE,
+                d.sensor_noise,
+                None,
+                "Relative amplitude of uniform noise on each measured output",
+            )
+            .real_range(Some(0.0), None),
+            Variable::integer_parameter(
+                "seed",
+                SEED,
+                d.seed as i32,
+                "Seed of trial starts (stream 0) and noise (stream 2)",
+            )
+            .integer_range(Some(0), None),
             work::max_substeps_parameter(MAX_SUBSTEPS),
         ];
         for v in &mut vars {
@@ -107,7 +231,13 @@ impl Model for CartPoleSlave {
 
     fn instantiate(_: &InstantiateContext) -> Result<Self, String> {
         let config = CartPoleConfig::default();
-        let mut s = Self { config, plant: CartPole::new(config), observed: State::zeros(), force: 0.0, max_substeps: work::DEFAULT_MAX_SUBSTEPS };
+        let mut s = Self {
+            config,
+            plant: CartPole::new(config),
+            observed: State::zeros(),
+            force: 0.0,
+            max_substeps: work::DEFAULT_MAX_SUBSTEPS,
+        };
         s.rebuild();
         Ok(s)
     }

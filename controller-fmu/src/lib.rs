@@ -10,7 +10,10 @@
 
 use std::path::PathBuf;
 
-use adhdp::{ActorRule, Activation, AnyLearner, CriticAction, CriticRule, FailureValue, LearnerConfig, StepReport, StopRule, TraceCycles, TraceKind, WeightsFile};
+use adhdp::{
+    Activation, ActorRule, AnyLearner, CriticAction, CriticRule, FailureValue, LearnerConfig, StepReport, StopRule,
+    TraceCycles, TraceKind, WeightsFile,
+};
 use fmi2_cs::model::units;
 use fmi2_cs::{Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, VarType, Variability, Variable};
 use serde::{Deserialize, Serialize};
@@ -121,12 +124,32 @@ fn real(name: &'static str, vr: u32, start: f64, unit: Option<&'static str>, des
 }
 
 /// Outputs hold their start values until the first fmi2DoStep computes them (initial = exact).
-fn output_real(name: &'static str, vr: u32, unit: Option<&'static str>, start: f64, description: &'static str) -> Variable {
-    Variable::output(name, vr, Variability::Discrete, VarType::Real { unit, display_unit: None, min: None, max: None, start: Some(start) }, description).exact()
+fn output_real(
+    name: &'static str,
+    vr: u32,
+    unit: Option<&'static str>,
+    start: f64,
+    description: &'static str,
+) -> Variable {
+    Variable::output(
+        name,
+        vr,
+        Variability::Discrete,
+        VarType::Real { unit, display_unit: None, min: None, max: None, start: Some(start) },
+        description,
+    )
+    .exact()
 }
 
 fn output_int(name: &'static str, vr: u32, start: i32, description: &'static str) -> Variable {
-    Variable::output(name, vr, Variability::Discrete, VarType::Integer { min: Some(0), max: None, start: Some(start) }, description).exact()
+    Variable::output(
+        name,
+        vr,
+        Variability::Discrete,
+        VarType::Integer { min: Some(0), max: None, start: Some(start) },
+        description,
+    )
+    .exact()
 }
 
 impl ControllerSlave {
@@ -189,10 +212,20 @@ impl Model for ControllerSlave {
         use vr::*;
         let d = LearnerConfig::default();
         let s = d.schedule;
-        let angle = |name, vr, description| Variable::real_input(name, vr, 0.0, Some("rad"), description).display_unit("deg");
-        let speed = |name, vr, description| Variable::real_input(name, vr, 0.0, Some("rad/s"), description).display_unit("deg/s");
-        let r_input = Variable::real_input("r", R, 0.0, None, "Reward from the plant: 0, or -1 at a failure (ends the trial)").discrete();
-        let save = Variable::boolean_input("save_weights", SAVE_WEIGHTS, false, "Set true to save the weights to weights_file at the next step (on the rising edge)");
+        let angle =
+            |name, vr, description| Variable::real_input(name, vr, 0.0, Some("rad"), description).display_unit("deg");
+        let speed = |name, vr, description| {
+            Variable::real_input(name, vr, 0.0, Some("rad/s"), description).display_unit("deg/s")
+        };
+        let r_input =
+            Variable::real_input("r", R, 0.0, None, "Reward from the plant: 0, or -1 at a failure (ends the trial)")
+                .discrete();
+        let save = Variable::boolean_input(
+            "save_weights",
+            SAVE_WEIGHTS,
+            false,
+            "Set true to save the weights to weights_file at the next step (on the rising edge)",
+        );
         let mut vars = vec![
             angle("q1", Q1, "Plant state: angle of link 1 from upright"),
             speed("dq1", DQ1, "Plant state: angular velocity of link 1"),
@@ -450,8 +483,12 @@ impl Model for ControllerSlave {
             vr::STUCK_TRIALS => c.stuck.trials = v as u32,
             vr::STUCK_TOLERANCE => c.stuck.tolerance = v as u64,
             vr::ACTIVATION => c.activation = if v == 1 { Activation::Tanh } else { Activation::BipolarSigmoid },
-            vr::CRITIC_RULE => c.critic_rule = if v == 1 { CriticRule::TemporalDifference } else { CriticRule::ThroughCurrent },
-            vr::CRITIC_ACTION => c.critic_action = if v == 1 { CriticAction::Applied } else { CriticAction::Continuous },
+            vr::CRITIC_RULE => {
+                c.critic_rule = if v == 1 { CriticRule::TemporalDifference } else { CriticRule::ThroughCurrent }
+            }
+            vr::CRITIC_ACTION => {
+                c.critic_action = if v == 1 { CriticAction::Applied } else { CriticAction::Continuous }
+            }
             vr::ACTOR_RULE => {
                 c.actor_rule = match v {
                     1 => ActorRule::Compare,
@@ -510,14 +547,21 @@ impl Model for ControllerSlave {
                 log.event(&format!("weights loaded from {} (trained for {trials} trials)", path.display()));
             }
             None if self.pretrained => {
-                let dir = self.resource_dir.as_ref().ok_or("pretrained = true needs the FMU's resources/ directory, but the host gave no fmuResourceLocation")?;
+                let dir = self.resource_dir.as_ref().ok_or(
+                    "pretrained = true needs the FMU's resources/ directory, but the host gave no fmuResourceLocation",
+                )?;
                 let path = dir.join(PRETRAINED_FILE);
-                let trials = load(&mut learner, &path).map_err(|e| format!("pretrained weights: {e}; they fit the default network shape and input scaling"))?;
+                let trials = load(&mut learner, &path).map_err(|e| {
+                    format!("pretrained weights: {e}; they fit the default network shape and input scaling")
+                })?;
                 log.event(&format!("pretrained weights loaded from {} (trained for {trials} trials)", path.display()));
             }
             None => {
                 if !self.weights_file.is_empty() {
-                    log.event(&format!("no weights file at {} yet: starting from fresh weights (seed {})", self.weights_file, self.cfg.seed));
+                    log.event(&format!(
+                        "no weights file at {} yet: starting from fresh weights (seed {})",
+                        self.weights_file, self.cfg.seed
+                    ));
                 }
             }
         }
@@ -538,12 +582,11 @@ impl Model for ControllerSlave {
         }
         // Time moves on: the next communication point evaluates afresh.
         self.at_point = None;
-        if self.save_weights && !self.save_weights_before {
-            if let Err(m) = self.save(log) {
+        if self.save_weights && !self.save_weights_before
+            && let Err(m) = self.save(log) {
                 // Reported as an error, but the step stands and training goes on in memory.
                 log.error(&m);
             }
-        }
         self.save_weights_before = self.save_weights;
         Ok(())
     }

@@ -70,7 +70,15 @@ impl Model for PendubotSlave {
             version: env!("CARGO_PKG_VERSION"),
             author: "pendubot-adhdp",
             license: "MIT OR Apache-2.0",
-            units: vec![units::rad(), units::rad_per_s(), units::newton_metre(), units::kg_m2(), units::kg_m(), units::m_per_s2(), units::second()],
+            units: vec![
+                units::rad(),
+                units::rad_per_s(),
+                units::newton_metre(),
+                units::kg_m2(),
+                units::kg_m(),
+                units::m_per_s2(),
+                units::second(),
+            ],
             log_categories: vec![],
             default_step_size: 0.01,
             default_stop_time: Some(60.0),
@@ -80,22 +88,45 @@ impl Model for PendubotSlave {
     fn variables() -> Vec<Variable> {
         use vr::*;
         let start = PlantConfig::default();
-        let angle = |name, vr, description| Variable::real_output(name, vr, Variability::Continuous, Some("rad"), description).display_unit("deg");
-        let speed = |name, vr, description| Variable::real_output(name, vr, Variability::Continuous, Some("rad/s"), description).display_unit("deg/s");
+        let angle = |name, vr, description| {
+            Variable::real_output(name, vr, Variability::Continuous, Some("rad"), description).display_unit("deg")
+        };
+        let speed = |name, vr, description| {
+            Variable::real_output(name, vr, Variability::Continuous, Some("rad/s"), description).display_unit("deg/s")
+        };
         let box_deps = [Q1_0, Q2_0, Q_SPREAD, SEED, Q1_MAX, Q2_MAX];
         let mut vars = vec![
             Variable::real_input("tau", TAU, 0.0, Some("N.m"), "Torque on joint 1, held constant over the step"),
             angle("q1", Q1, "Angle of link 1 from upright").initially_from(&[Q1_0, Q_SPREAD, SEED]),
             speed("dq1", DQ1, "Angular velocity of link 1").initially_from(&[DQ1_0, DQ_SPREAD, SEED]),
             angle("q2", Q2, "Angle of link 2 relative to link 1").initially_from(&[Q2_0, Q_SPREAD, SEED]),
-            speed("dq2", DQ2, "Angular velocity of link 2 relative to link 1").initially_from(&[DQ2_0, DQ_SPREAD, SEED]),
-            Variable::real_output("r", R, Variability::Discrete, None, "Reward (eq. 22): 0 inside the failure box, -1 outside")
-                .real_range(Some(-1.0), Some(0.0))
-                .initially_from(&box_deps),
-            Variable::output("failed", FAILED, Variability::Discrete, VarType::Boolean { start: None }, "The state is outside the failure box: the trial has failed")
-                .initially_from(&box_deps),
-            Variable::output("trial", TRIAL, Variability::Discrete, VarType::Integer { min: Some(1), max: None, start: None }, "Trial number, 1 for the first")
-                .initially_from(&[]),
+            speed("dq2", DQ2, "Angular velocity of link 2 relative to link 1")
+                .initially_from(&[DQ2_0, DQ_SPREAD, SEED]),
+            Variable::real_output(
+                "r",
+                R,
+                Variability::Discrete,
+                None,
+                "Reward (eq. 22): 0 inside the failure box, -1 outside",
+            )
+            .real_range(Some(-1.0), Some(0.0))
+            .initially_from(&box_deps),
+            Variable::output(
+                "failed",
+                FAILED,
+                Variability::Discrete,
+                VarType::Boolean { start: None },
+                "The state is outside the failure box: the trial has failed",
+            )
+            .initially_from(&box_deps),
+            Variable::output(
+                "trial",
+                TRIAL,
+                Variability::Discrete,
+                VarType::Integer { min: Some(1), max: None, start: None },
+                "Trial number, 1 for the first",
+            )
+            .initially_from(&[]),
             Variable::output(
                 "trial_steps",
                 TRIAL_STEPS,
@@ -105,8 +136,13 @@ impl Model for PendubotSlave {
             )
             .initially_from(&[]),
         ];
-        for (i, ((name, doc), unit)) in THETA_NAMES.iter().zip(THETA_DOC).zip(["kg.m2", "kg.m2", "kg.m2", "kg.m", "kg.m"]).enumerate() {
-            vars.push(Variable::real_parameter(name, THETA1 + i as u32, start.params.theta[i], Some(unit), doc).real_range(Some(0.0), None));
+        for (i, ((name, doc), unit)) in
+            THETA_NAMES.iter().zip(THETA_DOC).zip(["kg.m2", "kg.m2", "kg.m2", "kg.m", "kg.m"]).enumerate()
+        {
+            vars.push(
+                Variable::real_parameter(name, THETA1 + i as u32, start.params.theta[i], Some(unit), doc)
+                    .real_range(Some(0.0), None),
+            );
         }
         let c = &start.start;
         vars.extend([
@@ -236,7 +272,10 @@ impl Model for PendubotSlave {
         self.config.validate()?;
         self.config_changed();
         let x = self.plant.state();
-        log.event(&format!("trial 1 starts at q1 = {:.6} rad, dq1 = {:.6} rad/s, q2 = {:.6} rad, dq2 = {:.6} rad/s", x[0], x[1], x[2], x[3]));
+        log.event(&format!(
+            "trial 1 starts at q1 = {:.6} rad, dq1 = {:.6} rad/s, q2 = {:.6} rad, dq2 = {:.6} rad/s",
+            x[0], x[1], x[2], x[3]
+        ));
         Ok(())
     }
 
@@ -249,10 +288,21 @@ impl Model for PendubotSlave {
         let outcome = self.plant.step(self.tau, h).map_err(|e| StepError::Error(e.to_string()))?;
         if log.enabled(fmi2_cs::log::EVENTS) {
             match outcome {
-                StepOutcome::Failed => log.event(&format!("trial {} failed after {} steps at t = {}", self.plant.trial(), self.plant.trial_steps(), t + h)),
+                StepOutcome::Failed => log.event(&format!(
+                    "trial {} failed after {} steps at t = {}",
+                    self.plant.trial(),
+                    self.plant.trial_steps(),
+                    t + h
+                )),
                 StepOutcome::Restarted => {
                     let x = self.plant.state();
-                    log.event(&format!("trial {} starts at t = {} from q1 = {:.6} rad, q2 = {:.6} rad", self.plant.trial(), t + h, x[0], x[2]))
+                    log.event(&format!(
+                        "trial {} starts at t = {} from q1 = {:.6} rad, q2 = {:.6} rad",
+                        self.plant.trial(),
+                        t + h,
+                        x[0],
+                        x[2]
+                    ))
                 }
                 StepOutcome::Inside => {}
             }

@@ -50,7 +50,10 @@ pub struct Report {
 }
 
 fn workload(name: &str, lambda: f64, runs: u64) -> Workload {
-    let cfg = ExperimentConfig { learner: LearnerConfig { lambda, ..LearnerConfig::default() }, ..ExperimentConfig::default() };
+    let cfg = ExperimentConfig {
+        learner: LearnerConfig { lambda, ..LearnerConfig::default() },
+        ..ExperimentConfig::default()
+    };
     let p = cfg.protocol;
     let (mut steps, mut cycles, mut total, mut plant_only) = (0u64, 0u64, 0.0, 0.0);
     let mut torques = Vec::new();
@@ -184,20 +187,34 @@ fn learner_speed(name: &str, lambda: f64, steps: u64, runs: u64) -> LearnerSpeed
 pub fn run(steps: u64, runs: u64, workload_runs: u64, workload_only: bool) -> Report {
     let lambda = LearnerConfig::default().lambda;
     let (critic_cycle_ns, actor_cycle_ns) = if workload_only { (f64::NAN, f64::NAN) } else { cycles(2_000_000) };
-    let algorithms =
-        if workload_only { vec![] } else { vec![learner_speed("ADHDP", 0.0, steps, runs), learner_speed("ADHDP(λ)", lambda, steps, runs)] };
+    let algorithms = if workload_only {
+        vec![]
+    } else {
+        vec![learner_speed("ADHDP", 0.0, steps, runs), learner_speed("ADHDP(λ)", lambda, steps, runs)]
+    };
     let table_i_workload = vec![workload("ADHDP", 0.0, workload_runs), workload("ADHDP(λ)", lambda, workload_runs)];
     Report { critic_cycle_ns, actor_cycle_ns, algorithms, table_i_workload }
 }
 
 pub fn print(r: &Report) {
     if r.critic_cycle_ns.is_finite() {
-        println!("network update cycle (n_hidden 6, isolated): critic {:.0} ns, actor {:.0} ns", r.critic_cycle_ns, r.actor_cycle_ns);
+        println!(
+            "network update cycle (n_hidden 6, isolated): critic {:.0} ns, actor {:.0} ns",
+            r.critic_cycle_ns, r.actor_cycle_ns
+        );
     }
     for a in &r.algorithms {
         println!(
             "{:<9} closed loop over {} steps: {:.2} cycles/step, learner {:.3} µs/step ({:.0} ns/cycle), plant {:.3} µs/step, {:.2} full runs/s on one core, RSS {} -> {} KiB",
-            a.algorithm, a.steps, a.cycles_per_step, a.learner_us_per_step, a.ns_per_cycle_in_loop, a.plant_us_per_step, a.runs_per_second, a.rss_kib_start, a.rss_kib_end
+            a.algorithm,
+            a.steps,
+            a.cycles_per_step,
+            a.learner_us_per_step,
+            a.ns_per_cycle_in_loop,
+            a.plant_us_per_step,
+            a.runs_per_second,
+            a.rss_kib_start,
+            a.rss_kib_end
         );
     }
     for w in &r.table_i_workload {

@@ -93,7 +93,7 @@ pub fn record(cfg: &ExperimentConfig, seed: u64, oracle_every: u64, horizon: u64
         let x = plant.observe();
         let r = plant.reward();
         let probe = learner.probe(&x);
-        if oracle_every > 0 && k % oracle_every == 0 && !plant.failed() {
+        if oracle_every > 0 && k.is_multiple_of(oracle_every) && !plant.failed() {
             frozen.clone_from(&learner);
             frozen.set_learning(false);
             oracle.push(OracleSample {
@@ -134,9 +134,22 @@ pub fn record(cfg: &ExperimentConfig, seed: u64, oracle_every: u64, horizon: u64
         }
     };
     if cfg.system != experiment::System::Pendubot {
-        return Ok(Recording { seed, config: cfg.clone(), success, trial_lengths: lengths, steps, oracle, slices: vec![] });
+        return Ok(Recording {
+            seed,
+            config: cfg.clone(),
+            success,
+            trial_lengths: lengths,
+            steps,
+            oracle,
+            slices: vec![],
+        });
     }
-    let bounds = [cfg.plant.failure.q1_max, 4.0 * std::f64::consts::PI / 3.0, cfg.plant.failure.q2_max, 4.0 * std::f64::consts::PI / 3.0];
+    let bounds = [
+        cfg.plant.failure.q1_max,
+        4.0 * std::f64::consts::PI / 3.0,
+        cfg.plant.failure.q2_max,
+        4.0 * std::f64::consts::PI / 3.0,
+    ];
     let grid = |i: usize| -> Vec<f64> { (0..61).map(|n| bounds[i] * (n as f64 / 30.0 - 1.0)).collect() };
     let slices = [[0, 2], [1, 3], [0, 1], [2, 3]]
         .into_iter()

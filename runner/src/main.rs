@@ -133,7 +133,15 @@ fn describe(cfg: &ExperimentConfig) -> String {
 fn report(title: &str, c: &Common, stem: &str, base: &ExperimentConfig, cells: &[table::Cell]) -> Result<(), String> {
     let seeds = seeds(c);
     println!("{title}");
-    println!("{} runs per configuration, seeds {}..{}, at most {} trials, success = {} steps of {} s", c.runs, c.first_seed, c.first_seed + c.runs - 1, base.protocol.max_trials, base.protocol.success_steps, base.protocol.step_size);
+    println!(
+        "{} runs per configuration, seeds {}..{}, at most {} trials, success = {} steps of {} s",
+        c.runs,
+        c.first_seed,
+        c.first_seed + c.runs - 1,
+        base.protocol.max_trials,
+        base.protocol.success_steps,
+        base.protocol.step_size
+    );
     println!();
     print!("{}", table::markdown(cells));
     println!();
@@ -154,7 +162,11 @@ fn main_result() -> Result<(), String> {
             }
             let mut adhdp = base.clone();
             adhdp.learner.lambda = 0.0;
-            let cells = table::play(vec![("ADHDP".into(), adhdp), ("ADHDP(λ)".into(), base.clone())], &seeds(&common), common.quiet)?;
+            let cells = table::play(
+                vec![("ADHDP".into(), adhdp), ("ADHDP(λ)".into(), base.clone())],
+                &seeds(&common),
+                common.quiet,
+            )?;
             let title = format!("Table I, native runner: ADHDP vs ADHDP(λ = {}) on the pendubot", base.learner.lambda);
             report(&title, &common, "table1", &base, &cells)
         }
@@ -170,7 +182,10 @@ fn main_result() -> Result<(), String> {
                 .collect::<Result<_, String>>()?;
             let mut combos: Vec<Vec<String>> = vec![vec![]];
             for (k, vs) in &axes {
-                combos = combos.into_iter().flat_map(|c| vs.iter().map(move |v| [c.clone(), vec![format!("{k}={v}")]].concat())).collect();
+                combos = combos
+                    .into_iter()
+                    .flat_map(|c| vs.iter().map(move |v| [c.clone(), vec![format!("{k}={v}")]].concat()))
+                    .collect();
             }
             let mut cells = Vec::new();
             for combo in combos {
@@ -200,7 +215,13 @@ fn main_result() -> Result<(), String> {
                 let rec = diagnose::record(&cfg, seed, oracle_every, horizon)?;
                 let path = out.join(format!("seed{seed}.json"));
                 std::fs::write(&path, serde_json::to_string(&rec).expect("serializes")).map_err(|e| e.to_string())?;
-                println!("seed {seed}: {} trials, success {}, {} oracle samples; wrote {}", rec.trial_lengths.len(), rec.success, rec.oracle.len(), path.display());
+                println!(
+                    "seed {seed}: {} trials, success {}, {} oracle samples; wrote {}",
+                    rec.trial_lengths.len(),
+                    rec.success,
+                    rec.oracle.len(),
+                    path.display()
+                );
             }
             Ok(())
         }

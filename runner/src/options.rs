@@ -59,7 +59,10 @@ fn resolve(tree: &Value, key: &str) -> Result<String, String> {
     match matches.as_slice() {
         [one] => Ok((*one).clone()),
         [] => Err(format!("unknown option '{key}'; options are: {}", all.join(", "))),
-        many => Err(format!("option '{key}' is ambiguous: {}", many.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", "))),
+        many => Err(format!(
+            "option '{key}' is ambiguous: {}",
+            many.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", ")
+        )),
     }
 }
 
@@ -85,7 +88,8 @@ pub fn apply(tree: &mut Value, set: &str) -> Result<(), String> {
 
 /// `key=value` for every leaf that differs from the defaults, for printing next to results.
 pub fn differences(cfg: &ExperimentConfig) -> Vec<String> {
-    let (now, default) = (serde_json::to_value(cfg).unwrap(), serde_json::to_value(ExperimentConfig::default()).unwrap());
+    let (now, default) =
+        (serde_json::to_value(cfg).unwrap(), serde_json::to_value(ExperimentConfig::default()).unwrap());
     let mut paths = Vec::new();
     leaves(&now, "", &mut paths);
     paths
@@ -123,7 +127,19 @@ mod tests {
 
     #[test]
     fn keys_resolve_by_path_leaf_name_and_alias() {
-        let cfg = load(None, &["lambda=0.5".into(), "theta2=0.0106".into(), "learner.schedule.lc0=0.1".into(), "stop_rule=absolute".into(), "max_trials=10".into(), "stuck.enabled=false".into(), "input_scale.1=3".into()]).unwrap();
+        let cfg = load(
+            None,
+            &[
+                "lambda=0.5".into(),
+                "theta2=0.0106".into(),
+                "learner.schedule.lc0=0.1".into(),
+                "stop_rule=absolute".into(),
+                "max_trials=10".into(),
+                "stuck.enabled=false".into(),
+                "input_scale.1=3".into(),
+            ],
+        )
+        .unwrap();
         assert_eq!(cfg.learner.input_scale[1], 3.0);
         assert!(!cfg.learner.stuck.enabled);
         assert_eq!(cfg.learner.lambda, 0.5);

@@ -80,7 +80,9 @@ fn paper(system: System, name: &str) -> Option<(&'static str, &'static str)> {
 
 /// The table as Markdown rows (also printed to the terminal).
 pub fn markdown(cells: &[Cell]) -> String {
-    let mut s = String::from("| configuration | success | 95 % CI (Wilson) | trials to success (mean ± sd) | divergences | re-inits | published success | published trials |\n|---|---|---|---|---|---|---|---|\n");
+    let mut s = String::from(
+        "| configuration | success | 95 % CI (Wilson) | trials to success (mean ± sd) | divergences | re-inits | published success | published trials |\n|---|---|---|---|---|---|---|---|\n",
+    );
     for c in cells {
         let m = &c.summary;
         let (ps, pt) = paper(c.config.system, &c.name).unwrap_or(("", ""));
@@ -109,7 +111,14 @@ struct Output<'a> {
 }
 
 /// Writes `<out>/<stem>.json`, `<stem>.csv` and `<stem>.md`.
-pub fn write(out: &Path, stem: &str, title: &str, seeds: &[u64], options: Vec<String>, cells: &[Cell]) -> Result<Vec<String>, String> {
+pub fn write(
+    out: &Path,
+    stem: &str,
+    title: &str,
+    seeds: &[u64],
+    options: Vec<String>,
+    cells: &[Cell],
+) -> Result<Vec<String>, String> {
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let io = |e: std::io::Error| format!("writing results to {}: {e}", out.display());
     let json = out.join(format!("{stem}.json"));
@@ -121,11 +130,29 @@ pub fn write(out: &Path, stem: &str, title: &str, seeds: &[u64], options: Vec<St
     for c in cells {
         for r in &c.runs {
             let lengths: Vec<String> = r.trial_lengths.iter().map(|n| n.to_string()).collect();
-            writeln!(f, "\"{}\",{},{},{},{},{},{},{}", c.name, r.seed, r.success, r.trials, r.steps, r.divergences, r.reinitializations, lengths.join(";")).map_err(io)?;
+            writeln!(
+                f,
+                "\"{}\",{},{},{},{},{},{},{}",
+                c.name,
+                r.seed,
+                r.success,
+                r.trials,
+                r.steps,
+                r.divergences,
+                r.reinitializations,
+                lengths.join(";")
+            )
+            .map_err(io)?;
         }
     }
     let md = out.join(format!("{stem}.md"));
-    let text = format!("# {title}\n\nSeeds {}–{}.\n\n{}\nOptions: `{}`\n", seeds.first().unwrap_or(&0), seeds.last().unwrap_or(&0), markdown(cells), options.join("` `"));
+    let text = format!(
+        "# {title}\n\nSeeds {}–{}.\n\n{}\nOptions: `{}`\n",
+        seeds.first().unwrap_or(&0),
+        seeds.last().unwrap_or(&0),
+        markdown(cells),
+        options.join("` `")
+    );
     std::fs::write(&md, text).map_err(io)?;
     Ok([json, csv, md].iter().map(|p| p.display().to_string()).collect())
 }

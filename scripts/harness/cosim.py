@@ -45,9 +45,20 @@ PENDUBOT_IO = (("q1", "dq1", "q2", "dq2", "r"), "tau")
 CARTPOLE_IO = (("theta", "dtheta", "x", "dx", "r"), "F")
 
 
-def coupled_run(plant_fmu: Fmu, ctrl_fmu: Fmu, seed: int, plant_start=None, ctrl_start=None,
-                max_trials=300, success_steps=6000, h=0.01, keep_controller=False, record_trial=None,
-                plant_io=PENDUBOT_IO, master="gauss_seidel"):
+def coupled_run(
+    plant_fmu: Fmu,
+    ctrl_fmu: Fmu,
+    seed: int,
+    plant_start=None,
+    ctrl_start=None,
+    max_trials=300,
+    success_steps=6000,
+    h=0.01,
+    keep_controller=False,
+    record_trial=None,
+    plant_io=PENDUBOT_IO,
+    master="gauss_seidel",
+):
     """Plays one run; returns a dict with success, trials, trial_lengths and steps.
 
     `plant_start` and `ctrl_start` map parameter names to values; both FMUs get `seed`. With
@@ -100,7 +111,9 @@ def coupled_run(plant_fmu: Fmu, ctrl_fmu: Fmu, seed: int, plant_start=None, ctrl
             if x[4] < 0.0:  # r = -1: the trial has failed; the plant's next step starts a new one
                 s |= p_get_int(pc, steps_ref, one, trial_steps)
                 if trial_steps[0] != in_trial:
-                    raise FmuError(f"the plant reports a trial of {trial_steps[0]} steps, the master counted {in_trial}")
+                    raise FmuError(
+                        f"the plant reports a trial of {trial_steps[0]} steps, the master counted {in_trial}"
+                    )
                 lengths.append(in_trial)
                 in_trial = -1
                 if len(lengths) >= max_trials:

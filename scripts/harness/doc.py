@@ -4,7 +4,9 @@ rewritten by the script that owns it, and everything outside the markers is left
 from pathlib import Path
 
 
-def replace_block(path: Path, begin: str, end: str, body: str, heading: str = None, anchor: str = "## Reading the tables"):
+def replace_block(
+    path: Path, begin: str, end: str, body: str, heading: str = None, anchor: str = "## Reading the tables"
+):
     """Rewrites the text between `begin` and `end` in `path` with `body`. A block not yet in the
     document is added before the line `anchor`, under `heading` when one is given."""
     text = path.read_text()

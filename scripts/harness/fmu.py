@@ -44,8 +44,12 @@ class Instance:
 
     def __init__(self, fmu, name, start):
         self.fmu = fmu
-        self.slave = FMU2Slave(guid=fmu.md.guid, unzipDirectory=fmu.dir,
-                               modelIdentifier=fmu.md.coSimulation.modelIdentifier, instanceName=name)
+        self.slave = FMU2Slave(
+            guid=fmu.md.guid,
+            unzipDirectory=fmu.dir,
+            modelIdentifier=fmu.md.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
         s = self.slave
         s.instantiate()
         s.setupExperiment(startTime=0.0)
@@ -70,8 +74,12 @@ class Instance:
 
     def get(self, name):
         v = self.fmu.vars[name]
-        getter = {"Real": self.slave.getReal, "Integer": self.slave.getInteger,
-                  "Boolean": self.slave.getBoolean, "String": self.slave.getString}[v.type]
+        getter = {
+            "Real": self.slave.getReal,
+            "Integer": self.slave.getInteger,
+            "Boolean": self.slave.getBoolean,
+            "String": self.slave.getString,
+        }[v.type]
         return getter([v.valueReference])[0]
 
     def step(self, h):

@@ -24,5 +24,12 @@ def summarize(runs):
     mean = sum(trials) / k if k else None
     sd = math.sqrt(sum((t - mean) ** 2 for t in trials) / (k - 1)) if k > 1 else None
     div = [r.get("divergences") for r in runs]
-    return {"runs": n, "successes": k, "success_rate": k / n if n else 0.0, "success_ci95": list(wilson(k, n)),
-            "trials_mean": mean, "trials_sd": sd, "divergences": None if None in div else sum(div)}
+    return {
+        "runs": n,
+        "successes": k,
+        "success_rate": k / n if n else 0.0,
+        "success_ci95": list(wilson(k, n)),
+        "trials_mean": mean,
+        "trials_sd": sd,
+        "divergences": None if None in div else sum(div),
+    }

@@ -41,7 +41,10 @@ def run_batch(runner, config, sets, seeds, mode="native", files=None):
         args = [str(exe), "run"] + (["--config", str(cached("preset.toml", config.encode()))] if config else [])
         for s in sets:
             args += ["--set", s]
-        return [json.loads(subprocess.run(args + ["--seed", str(seed)], check=True, capture_output=True, text=True).stdout) for seed in seeds]
+        return [
+            json.loads(subprocess.run(args + ["--seed", str(seed)], check=True, capture_output=True, text=True).stdout)
+            for seed in seeds
+        ]
     paths = {name: cached(name, data) for name, data in files.items()}
     if str(paths["harness.zip"]) not in sys.path:
         sys.path.insert(0, str(paths["harness.zip"]))

@@ -6,13 +6,10 @@ import subprocess
 import sys
 
 import numpy as np
-
 from conftest import ROOT, fmu_file
+from harness.fmu import Fmu
+from harness.lqr import designs, linearize
 from pendubot_reference import linearization
-
-sys.path.insert(0, str(ROOT / "scripts"))
-from harness.fmu import Fmu  # noqa: E402
-from harness.lqr import designs, linearize  # noqa: E402
 
 
 def test_linearization_through_the_fmu_matches_the_analytic_one():
@@ -35,14 +32,42 @@ def test_lqr_designs_stabilize_the_linear_model():
 
 def test_a_short_comparison_runs_end_to_end(tmp_path):
     out, weights = tmp_path / "compare", tmp_path / "weights"
-    proc = subprocess.run([sys.executable, str(ROOT / "scripts" / "compare_lqr.py"), "--starts", "4", "--steps", "300",
-                           "--grid", "3", "--grid-steps", "100", "--train-seeds", "2", "--jobs", "2",
-                           "--out", str(out), "--weights", str(weights)], capture_output=True, text=True)
+    proc = subprocess.run(
+        [
+            sys.executable,
+            str(ROOT / "scripts" / "compare_lqr.py"),
+            "--starts",
+            "4",
+            "--steps",
+            "300",
+            "--grid",
+            "3",
+            "--grid-steps",
+            "100",
+            "--train-seeds",
+            "2",
+            "--jobs",
+            "2",
+            "--out",
+            str(out),
+            "--weights",
+            str(weights),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert proc.returncode == 0, proc.stdout + proc.stderr
     doc = json.loads((out / "compare.json").read_text())
     rows = {r["contestant"]: r for r in doc["rows"]}
-    assert set(rows) == {"LQR bang-bang", "LQR saturated", "discrete LQR bang-bang", "discrete LQR saturated",
-                         "ADHDP(λ) (frozen)", "ADHDP (frozen)", "pretrained (packaged, frozen)"}
+    assert set(rows) == {
+        "LQR bang-bang",
+        "LQR saturated",
+        "discrete LQR bang-bang",
+        "discrete LQR saturated",
+        "ADHDP(λ) (frozen)",
+        "ADHDP (frozen)",
+        "pretrained (packaged, frozen)",
+    }
     # From 1° starts the saturated continuous LQR holds the plant (README's start-region table).
     assert rows["LQR saturated"]["balanced"] >= 3
     assert (weights / "adhdp_lambda.json").exists() and (weights / "adhdp.json").exists()

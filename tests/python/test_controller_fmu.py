@@ -8,14 +8,11 @@ import sys
 import zipfile
 
 import pytest
+from conftest import ROOT, fmu_file
 from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
-
-from conftest import ROOT, fmu_file
-
-sys.path.insert(0, str(ROOT / "scripts"))
-from harness.cosim import coupled_run  # noqa: E402
-from harness.fmu import Fmu  # noqa: E402
+from harness.cosim import coupled_run
+from harness.fmu import Fmu
 
 RUNNER = ROOT / "target" / "release" / "adhdp-run"
 
@@ -58,8 +55,12 @@ def test_coupled_fmus_agree_with_the_native_runner(fmus, lam):
 def test_dependency_ordered_jacobi_master_plays_the_native_runs(fmus, lam):
     plant, ctrl = fmus
     for seed in (0, 1, 2, 3):
-        runs = {m: coupled_run(plant, ctrl, seed, ctrl_start={"lambda": lam}, max_trials=8, success_steps=1500, master=m)["trial_lengths"]
-                for m in ("gauss_seidel", "dependencies")}
+        runs = {
+            m: coupled_run(plant, ctrl, seed, ctrl_start={"lambda": lam}, max_trials=8, success_steps=1500, master=m)[
+                "trial_lengths"
+            ]
+            for m in ("gauss_seidel", "dependencies")
+        }
         native = native_run(seed, f"lambda={lam}", "max_trials=8", "success_steps=1500")["trial_lengths"]
         assert runs["dependencies"] == runs["gauss_seidel"] == native, f"seed {seed}"
 
@@ -81,7 +82,7 @@ def test_feedthrough_evaluates_once_per_point_and_reevaluates_on_new_inputs(fmus
     def play(points, reads):
         inst = ctrl.instance("feedthrough", seed=4)
         seen = []
-        for k, xs in enumerate(points):
+        for xs in points:
             for x in xs:
                 inst.slave.setReal([ctrl.vr(n) for n in names], list(x))
                 if reads:
@@ -144,9 +145,17 @@ def test_the_pretrained_controller_balances_out_of_the_box_and_keeps_learning(fm
     all 200), and with learning on the controller trains on from them."""
     plant, ctrl = fmus
     held_out = range(2000, 2020)
-    frozen = [coupled_run(plant, ctrl, s, {}, {"pretrained": True, "learning": False}, max_trials=1, success_steps=6000)["success"] for s in held_out]
+    frozen = [
+        coupled_run(plant, ctrl, s, {}, {"pretrained": True, "learning": False}, max_trials=1, success_steps=6000)[
+            "success"
+        ]
+        for s in held_out
+    ]
     assert sum(frozen) >= 16, f"{sum(frozen)}/20 held-out starts balanced for 60 s"
-    fresh = [coupled_run(plant, ctrl, s, {}, {"learning": False}, max_trials=1, success_steps=6000)["success"] for s in held_out]
+    fresh = [
+        coupled_run(plant, ctrl, s, {}, {"learning": False}, max_trials=1, success_steps=6000)["success"]
+        for s in held_out
+    ]
     assert sum(fresh) <= 2, "random initial weights do not balance"
     # Learning on: from the packaged weights the controller trains where its errors are large, here
     # at a failure (near upright they already meet both stop rules); frozen, it never does.
@@ -170,8 +179,10 @@ def test_pretrained_weights_for_another_network_shape_are_refused(fmus):
 
 def test_options_reach_the_learner(fmus):
     plant, ctrl = fmus
-    runs = [coupled_run(plant, ctrl, 3, ctrl_start=start, max_trials=4, success_steps=800)["trial_lengths"]
-            for start in ({}, {"stop_rule": 1}, {"n_hidden": 4}, {"learning": False})]
+    runs = [
+        coupled_run(plant, ctrl, 3, ctrl_start=start, max_trials=4, success_steps=800)["trial_lengths"]
+        for start in ({}, {"stop_rule": 1}, {"n_hidden": 4}, {"learning": False})
+    ]
     assert len({tuple(r) for r in runs}) == 4, runs
 
 
@@ -186,7 +197,11 @@ def test_weights_file_round_trip_and_corruption(fmus, tmp_path):
     inst = ctrl.instance("reloaded", weights_file=str(path), seed=77)
     inst.close(terminate=False)
     # Corrupt files are refused at initialization with fmi2Error, never a silent fresh start.
-    for bad in ('{"format": "pendubot-adhdp weights"', path.read_text().replace('"n_hidden": 6', '"n_hidden": 5'), "not json"):
+    for bad in (
+        '{"format": "pendubot-adhdp weights"',
+        path.read_text().replace('"n_hidden": 6', '"n_hidden": 5'),
+        "not json",
+    ):
         broken = tmp_path / "broken.json"
         broken.write_text(bad)
         with pytest.raises(FMICallException):
@@ -196,19 +211,19 @@ def test_weights_file_round_trip_and_corruption(fmus, tmp_path):
 
 RESTORE = r"""
 import sys, json
-sys.path.insert(0, sys.argv[1])
 from harness.fmu import Fmu
-ctrl = Fmu(sys.argv[2])
+ctrl = Fmu(sys.argv[1])
 inst = ctrl.instance("restored")
-state = inst.slave.deSerializeFMUstate(open(sys.argv[3], "rb").read())
+state = inst.slave.deSerializeFMUstate(open(sys.argv[2], "rb").read())
 inst.slave.setFMUstate(state)
 inst.time = inst.slave.getRealStatus(2)  # fmi2LastSuccessfulTime: the restored state's time
-inputs = json.loads(open(sys.argv[4]).read())
+inputs = json.loads(open(sys.argv[3]).read())
 out = []
 for x in inputs:
     inst.slave.setReal([ctrl.vr(n) for n in ("q1", "dq1", "q2", "dq2", "r")], x)
     inst.step(0.01)
-    out.append([v.hex() for v in inst.slave.getReal([ctrl.vr("u"), ctrl.vr("J"), ctrl.vr("e_c")])] + [inst.get("trial")])
+    values = inst.slave.getReal([ctrl.vr("u"), ctrl.vr("J"), ctrl.vr("e_c")])
+    out.append([v.hex() for v in values] + [inst.get("trial")])
 print(json.dumps(out))
 """
 
@@ -226,10 +241,23 @@ def test_serialized_state_continues_bit_identically_in_a_fresh_process(fmus, tmp
     for x in inputs:
         inst.slave.setReal([ctrl.vr(n) for n in ("q1", "dq1", "q2", "dq2", "r")], x)
         inst.step(0.01)
-        expected.append([v.hex() for v in inst.slave.getReal([ctrl.vr("u"), ctrl.vr("J"), ctrl.vr("e_c")])] + [inst.get("trial")])
+        expected.append(
+            [v.hex() for v in inst.slave.getReal([ctrl.vr("u"), ctrl.vr("J"), ctrl.vr("e_c")])] + [inst.get("trial")]
+        )
     inst.close()
-    out = subprocess.run([sys.executable, "-c", RESTORE, str(ROOT / "scripts"), fmu_file("ADHDPController"),
-                          str(tmp_path / "state.bin"), str(tmp_path / "inputs.json")], capture_output=True, text=True, check=True)
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            RESTORE,
+            fmu_file("ADHDPController"),
+            str(tmp_path / "state.bin"),
+            str(tmp_path / "inputs.json"),
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     assert json.loads(out.stdout) == expected
 
 
@@ -253,13 +281,38 @@ def test_table1_script_agrees_with_the_native_runner(tmp_path):
     """The main command's driver end to end on a few short runs: fmpy-coupled and native
     results agree run by run, and the files are written."""
     out = tmp_path / "results"
-    proc = subprocess.run([sys.executable, str(ROOT / "scripts" / "table1.py"), "--runs", "2", "--max-trials", "4",
-                           "--success-steps", "1000", "--native", "--jobs", "2", "--out", str(out), "--set", "theta2=0.0106"],
-                          capture_output=True, text=True)
+    proc = subprocess.run(
+        [
+            sys.executable,
+            str(ROOT / "scripts" / "table1.py"),
+            "--runs",
+            "2",
+            "--max-trials",
+            "4",
+            "--success-steps",
+            "1000",
+            "--native",
+            "--jobs",
+            "2",
+            "--out",
+            str(out),
+            "--set",
+            "theta2=0.0106",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert proc.returncode == 0, proc.stdout + proc.stderr
     doc = json.loads((out / "table1.json").read_text())
     assert doc["agreement"] == {"runs_compared": 4, "mismatches": []}
     assert doc["options"]["plant"] == {"theta2": 0.0106}
     assert "| ADHDP(λ) |" in proc.stdout and "24 %" in proc.stdout
-    for name in ("table1.csv", "table1.md", "benchmark.json", "learning_curves.png", "fig3_angles.png", "trials_to_success.png"):
+    for name in (
+        "table1.csv",
+        "table1.md",
+        "benchmark.json",
+        "learning_curves.png",
+        "fig3_angles.png",
+        "trials_to_success.png",
+    ):
         assert (out / name).stat().st_size > 0, name

@@ -8,16 +8,14 @@ import subprocess
 import sys
 import zipfile
 
-
 import numpy as np
 import pytest
+from conftest import ROOT
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
-from scipy.integrate import solve_ivp
-
-from conftest import ROOT
 from pendubot_reference import derivative, linearization
+from scipy.integrate import solve_ivp
 
 H = 0.01
 
@@ -33,8 +31,12 @@ class Slave:
         self.md = read_model_description(path)
         self.dir = extract(path)
         self.vr = vrs(self.md)
-        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
-                             modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName="plant")
+        self.fmu = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=self.dir,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName="plant",
+        )
         self.fmu.instantiate()
         self.fmu.setupExperiment(startTime=0.0)
         self.fmu.enterInitializationMode()
@@ -79,8 +81,25 @@ def test_model_description_has_units_and_structure(pendubot_fmu):
     by_name = {v.name: v for v in md.modelVariables}
     assert by_name["tau"].causality == "input" and by_name["tau"].unit == "N.m"
     assert by_name["q1"].unit == "rad" and by_name["q1"].displayUnit == "deg"
-    for name in ("theta1", "theta2", "theta3", "theta4", "theta5", "g", "q1_0", "dq1_0", "q2_0", "dq2_0",
-                 "q_spread", "dq_spread", "q1_max", "q2_max", "reset_on_failure", "seed", "max_step"):
+    for name in (
+        "theta1",
+        "theta2",
+        "theta3",
+        "theta4",
+        "theta5",
+        "g",
+        "q1_0",
+        "dq1_0",
+        "q2_0",
+        "dq2_0",
+        "q_spread",
+        "dq_spread",
+        "q1_max",
+        "q2_max",
+        "reset_on_failure",
+        "seed",
+        "max_step",
+    ):
         assert by_name[name].causality == "parameter", name
         assert by_name[name].description, name
     assert [float(by_name[f"theta{i}"].start) for i in range(1, 6)] == [0.0308, 0.0306, 0.0095, 0.2087, 0.0630]
@@ -98,9 +117,13 @@ def test_model_description_has_units_and_structure(pendubot_fmu):
 
 def test_simulate_fmu_runs_whole_learning_runs(pendubot_fmu):
     # A generic master with a constant input: the arm falls, and reset_on_failure restarts trials.
-    result = simulate_fmu(pendubot_fmu, stop_time=5.0, output_interval=H,
-                          start_values={"tau": 0.2, "seed": 4},
-                          output=["q1", "q2", "r", "failed", "trial", "trial_steps"])
+    result = simulate_fmu(
+        pendubot_fmu,
+        stop_time=5.0,
+        output_interval=H,
+        start_values={"tau": 0.2, "seed": 4},
+        output=["q1", "q2", "r", "failed", "trial", "trial_steps"],
+    )
     assert len(result) == 501
     assert result["trial"][0] == 1 and result["trial"][-1] > 3
     failed = result["failed"]
@@ -138,7 +161,9 @@ def test_dynamics_match_a_tight_tolerance_reference(pendubot_fmu):
     for k in range(100):
         tau = 0.5 if k % 2 == 0 else -0.5
         plant.step(tau)
-        sol = solve_ivp(lambda t, x: derivative(x, tau), (0.0, H), x_ref, method="DOP853", rtol=1e-12, atol=1e-12)
+        sol = solve_ivp(
+            lambda t, x, tau=tau: derivative(x, tau), (0.0, H), x_ref, method="DOP853", rtol=1e-12, atol=1e-12
+        )
         x_ref = sol.y[:, -1]
         x = plant.state()
         worst = max(worst, abs(x[0] - x_ref[0]), abs(x[2] - x_ref[2]))
@@ -226,8 +251,12 @@ def test_serialized_state_continues_bit_identically_in_a_fresh_process(pendubot_
         plant.step(-0.5 if x[0] + 0.2 * x[1] > 0 else 0.5)
         rows.append([float(v).hex() for v in x] + [plant.fmu.getInteger([plant.vr["trial"]])[0]])
     plant.close()
-    out = subprocess.run([sys.executable, "-c", RESTORE_SCRIPT, pendubot_fmu, str(tmp_path / "state.bin"), repr(t0)],
-                         capture_output=True, text=True, check=True)
+    out = subprocess.run(
+        [sys.executable, "-c", RESTORE_SCRIPT, pendubot_fmu, str(tmp_path / "state.bin"), repr(t0)],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     assert json.loads(out.stdout) == rows
 
 
@@ -235,7 +264,9 @@ def test_shared_library_exports_only_fmi2_and_needs_only_the_c_runtime(pendubot_
     with zipfile.ZipFile(pendubot_fmu) as z:
         z.extract("binaries/linux64/Pendubot.so", tmp_path)
     so = tmp_path / "binaries/linux64/Pendubot.so"
-    symbols = subprocess.run(["nm", "-D", "--defined-only", str(so)], capture_output=True, text=True, check=True).stdout.split("\n")
+    symbols = subprocess.run(
+        ["nm", "-D", "--defined-only", str(so)], capture_output=True, text=True, check=True
+    ).stdout.split("\n")
     names = [line.split()[-1] for line in symbols if line.strip()]
     assert len(names) == 34 and all(n.startswith("fmi2") for n in names), names
     deps = subprocess.run(["ldd", str(so)], capture_output=True, text=True, check=True).stdout

@@ -6,11 +6,10 @@ import zipfile
 
 import numpy as np
 import pytest
+from conftest import DIST
 from fmpy import read_model_description
 from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import ParameterSet, read_ssd, read_ssv
-
-from conftest import DIST
 
 SSP = DIST / "PendubotADHDP.ssp"
 

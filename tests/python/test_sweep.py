@@ -12,26 +12,52 @@ import time
 from pathlib import Path
 
 import pytest
-
+import sweep
 from conftest import ROOT
 
-sys.path.insert(0, str(ROOT / "scripts"))
-import sweep  # noqa: E402
-
 RUNNER = str(ROOT / "target" / "release" / "adhdp-run")
-GRID = ["--grid", "lambda=0,0.85", "--grid", "theta2=0.0306,0.0106", "--runs", "4", "--batch", "2",
-        "--set", "max_trials=20", "--set", "success_steps=800", "--workers", "2", "--no-plots"]
+GRID = [
+    "--grid",
+    "lambda=0,0.85",
+    "--grid",
+    "theta2=0.0306,0.0106",
+    "--runs",
+    "4",
+    "--batch",
+    "2",
+    "--set",
+    "max_trials=20",
+    "--set",
+    "success_steps=800",
+    "--workers",
+    "2",
+    "--no-plots",
+]
 
 
 def sweep_cmd(out):
-    return subprocess.run([sys.executable, str(ROOT / "scripts" / "sweep.py"), *GRID, "--out", str(out)], capture_output=True, text=True)
+    return subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "sweep.py"), *GRID, "--out", str(out)], capture_output=True, text=True
+    )
 
 
 def serial(lam, theta2):
     runs = []
     for seed in range(4):
-        args = [RUNNER, "run", "--seed", str(seed), "--set", "max_trials=20", "--set", "success_steps=800",
-                "--set", f"lambda={lam}", "--set", f"theta2={theta2}"]
+        args = [
+            RUNNER,
+            "run",
+            "--seed",
+            str(seed),
+            "--set",
+            "max_trials=20",
+            "--set",
+            "success_steps=800",
+            "--set",
+            f"lambda={lam}",
+            "--set",
+            f"theta2={theta2}",
+        ]
         runs.append(json.loads(subprocess.run(args, capture_output=True, text=True, check=True).stdout))
     return runs
 
@@ -72,16 +98,42 @@ def cluster(tmp_path):
     where = tmp_path / "elsewhere"
     where.mkdir()
     scheduler_file = tmp_path / "scheduler.json"
-    procs = [subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", "0", "--dashboard-address", "127.0.0.1:0",
-                               "--scheduler-file", str(scheduler_file)], cwd=where, env=env,
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)]
+    procs = [
+        subprocess.Popen(
+            [
+                dask,
+                "scheduler",
+                "--host",
+                "127.0.0.1",
+                "--port",
+                "0",
+                "--dashboard-address",
+                "127.0.0.1:0",
+                "--scheduler-file",
+                str(scheduler_file),
+            ],
+            cwd=where,
+            env=env,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            start_new_session=True,
+        )
+    ]
     try:
         deadline = time.monotonic() + 60
         while not scheduler_file.exists() and time.monotonic() < deadline:
             time.sleep(0.2)
         address = json.loads(scheduler_file.read_text())["address"]
-        procs.append(subprocess.Popen([dask, "worker", address, "--nworkers", "2", "--nthreads", "1", "--host", "127.0.0.1"],
-                                      cwd=where, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True))
+        procs.append(
+            subprocess.Popen(
+                [dask, "worker", address, "--nworkers", "2", "--nthreads", "1", "--host", "127.0.0.1"],
+                cwd=where,
+                env=env,
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+                start_new_session=True,
+            )
+        )
         client = Client(address, timeout=60)
         client.wait_for_workers(2, timeout=60)
         yield address, client
@@ -95,8 +147,12 @@ def cluster(tmp_path):
 def test_a_real_cluster_runs_both_modes_like_serial_runs(cluster, tmp_path):
     address, _ = cluster
     native = tmp_path / "native"
-    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "sweep.py"), *GRID, "--out", str(native), "--scheduler", address],
-                       capture_output=True, text=True, timeout=300)
+    r = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "sweep.py"), *GRID, "--out", str(native), "--scheduler", address],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode == 0, r.stdout + r.stderr
     summary = {s["cell"]: s for s in json.loads((native / "summary.json").read_text())}
     for lam in (0, 0.85):
@@ -105,8 +161,28 @@ def test_a_real_cluster_runs_both_modes_like_serial_runs(cluster, tmp_path):
             assert {k: summary[f"lambda={lam} theta2={theta2}"][k] for k in expected} == expected
     # fmpy mode: the FMUs and the harness reach the workers through Dask; FMU parameter names.
     fmpy = tmp_path / "fmpy"
-    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "sweep.py"), "--mode", "fmpy", "--grid", "lambda=0,0.85", "--runs", "2",
-                        "--batch", "1", "--no-plots", "--out", str(fmpy), "--scheduler", address], capture_output=True, text=True, timeout=300)
+    r = subprocess.run(
+        [
+            sys.executable,
+            str(ROOT / "scripts" / "sweep.py"),
+            "--mode",
+            "fmpy",
+            "--grid",
+            "lambda=0,0.85",
+            "--runs",
+            "2",
+            "--batch",
+            "1",
+            "--no-plots",
+            "--out",
+            str(fmpy),
+            "--scheduler",
+            address,
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode == 0, r.stdout + r.stderr
     runs = {}
     for line in (fmpy / "tasks.jsonl").read_text().splitlines():
@@ -114,8 +190,14 @@ def test_a_real_cluster_runs_both_modes_like_serial_runs(cluster, tmp_path):
         for run in row["runs"]:
             runs[(row["values"]["lambda"], run["seed"])] = run["trial_lengths"]
     for (lam, seed), lengths in runs.items():
-        native_run = json.loads(subprocess.run([RUNNER, "run", "--seed", str(seed), "--set", f"lambda={lam}"],
-                                               capture_output=True, text=True, check=True).stdout)
+        native_run = json.loads(
+            subprocess.run(
+                [RUNNER, "run", "--seed", str(seed), "--set", f"lambda={lam}"],
+                capture_output=True,
+                text=True,
+                check=True,
+            ).stdout
+        )
         assert lengths == native_run["trial_lengths"], (lam, seed)
     assert len(runs) == 4
 
@@ -124,8 +206,12 @@ def test_a_worker_killed_mid_sweep_costs_only_its_running_tasks(cluster, tmp_pat
     address, client = cluster
     grid = ["--grid", "lambda=0,0.5,0.85", "--runs", "24", "--batch", "2", "--set", "max_trials=60", "--no-plots"]
     killed = tmp_path / "killed"
-    proc = subprocess.Popen([sys.executable, str(ROOT / "scripts" / "sweep.py"), *grid, "--out", str(killed), "--scheduler", address],
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, str(ROOT / "scripts" / "sweep.py"), *grid, "--out", str(killed), "--scheduler", address],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
     log = killed / "tasks.jsonl"
     deadline = time.monotonic() + 120
     while (not log.exists() or len(log.read_text().splitlines()) < 4) and time.monotonic() < deadline:
@@ -141,12 +227,20 @@ def test_a_worker_killed_mid_sweep_costs_only_its_running_tasks(cluster, tmp_pat
     assert len(keys) == 36 and len(set(keys)) == 36, "every task exactly once"
     # The same sweep on a fresh LocalCluster gives the same runs.
     clean = tmp_path / "clean"
-    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "sweep.py"), *grid, "--out", str(clean), "--workers", "2"],
-                       capture_output=True, text=True, timeout=300)
+    r = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "sweep.py"), *grid, "--out", str(clean), "--workers", "2"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode == 0, r.stdout + r.stderr
 
     def runs(path):
-        return {(row["cell"], run["seed"]): run for row in map(json.loads, (path / "tasks.jsonl").read_text().splitlines()) for run in row["runs"]}
+        return {
+            (row["cell"], run["seed"]): run
+            for row in map(json.loads, (path / "tasks.jsonl").read_text().splitlines())
+            for run in row["runs"]
+        }
 
     assert runs(killed) == runs(clean)
     assert json.loads((killed / "summary.json").read_text()) == json.loads((clean / "summary.json").read_text())

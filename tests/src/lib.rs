@@ -9,7 +9,9 @@ pub use fmi2_cs::types::{Fmi2CallbackFunctions, Fmi2Status};
 
 /// `dist/<name>.fmu`, or `$FMU_DIST/<name>.fmu`; panics with the command that builds it.
 pub fn fmu_path(name: &str) -> PathBuf {
-    let dist = std::env::var_os("FMU_DIST").map(PathBuf::from).unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../dist"));
+    let dist = std::env::var_os("FMU_DIST")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../dist"));
     let path = dist.join(format!("{name}.fmu"));
     assert!(path.is_file(), "{} is missing: run scripts/build first", path.display());
     path
@@ -32,16 +34,36 @@ struct CaptureEnv {
 }
 
 unsafe extern "C" {
-    fn capture_logger(env: *mut c_void, instance: *const c_char, status: c_int, category: *const c_char, format: *const c_char, ...);
+    fn capture_logger(
+        env: *mut c_void,
+        instance: *const c_char,
+        status: c_int,
+        category: *const c_char,
+        format: *const c_char,
+        ...
+    );
 }
 
 fn lossy(p: *const c_char) -> String {
     if p.is_null() { "<null>".into() } else { unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned() }
 }
 
-extern "C" fn record(user: *mut c_void, instance: *const c_char, status: c_int, category: *const c_char, format: *const c_char, text: *const c_char) {
+extern "C" fn record(
+    user: *mut c_void,
+    instance: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    format: *const c_char,
+    text: *const c_char,
+) {
     let sink = unsafe { &*(user as *const Mutex<Vec<Message>>) };
-    sink.lock().unwrap().push(Message { instance: lossy(instance), status, category: lossy(category), format: lossy(format), text: lossy(text) });
+    sink.lock().unwrap().push(Message {
+        instance: lossy(instance),
+        status,
+        category: lossy(category),
+        format: lossy(format),
+        text: lossy(text),
+    });
 }
 
 /// A logger that records every message; keep it alive as long as the instance.
@@ -62,7 +84,9 @@ impl Capture {
     pub fn callbacks(&self) -> Fmi2CallbackFunctions {
         Fmi2CallbackFunctions {
             // SAFETY: capture_logger has exactly the fmi2CallbackLogger signature.
-            logger: Some(unsafe { std::mem::transmute::<*const (), fmi2_cs::types::Fmi2CallbackLogger>(capture_logger as *const ()) }),
+            logger: Some(unsafe {
+                std::mem::transmute::<*const (), fmi2_cs::types::Fmi2CallbackLogger>(capture_logger as *const ())
+            }),
             allocate_memory: None,
             free_memory: None,
             step_finished: None,

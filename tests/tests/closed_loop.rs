@@ -31,7 +31,12 @@ fn start(import: &Fmi2Import, name: &str, seed_vr: u32, seed: i32, strings: &[(u
 }
 
 /// Per-trial lengths of a coupled run, ended like the native runner's.
-fn coupled_run(plant: &mut InstanceCS, ctrl: &mut InstanceCS, max_trials: usize, success_steps: i32) -> (bool, Vec<u64>) {
+fn coupled_run(
+    plant: &mut InstanceCS,
+    ctrl: &mut InstanceCS,
+    max_trials: usize,
+    success_steps: i32,
+) -> (bool, Vec<u64>) {
     let (mut t, h) = (0.0, 0.01);
     let mut lengths = Vec::new();
     let mut x = [0.0; 5];

@@ -7,7 +7,15 @@ use std::ptr::null;
 use importer_tests::{Capture, Fmi2CallbackFunctions, Fmi2Status, RawFmu};
 
 type Component = *mut c_void;
-type Instantiate = unsafe extern "C" fn(*const c_char, c_int, *const c_char, *const c_char, *const Fmi2CallbackFunctions, c_int, c_int) -> Component;
+type Instantiate = unsafe extern "C" fn(
+    *const c_char,
+    c_int,
+    *const c_char,
+    *const c_char,
+    *const Fmi2CallbackFunctions,
+    c_int,
+    c_int,
+) -> Component;
 type Simple = unsafe extern "C" fn(Component) -> Fmi2Status;
 type SetReal = unsafe extern "C" fn(Component, *const u32, usize, *const f64) -> Fmi2Status;
 type SetInt = unsafe extern "C" fn(Component, *const u32, usize, *const c_int) -> Fmi2Status;
@@ -34,7 +42,17 @@ impl Ctrl {
     }
     fn instantiate(&self) -> Component {
         let guid = CString::new(self.raw.guid.clone()).unwrap();
-        let c = unsafe { self.raw.sym::<Instantiate>("fmi2Instantiate")(c"ctrl".as_ptr(), 1, guid.as_ptr(), null(), &*self.callbacks, 0, 1) };
+        let c = unsafe {
+            self.raw.sym::<Instantiate>("fmi2Instantiate")(
+                c"ctrl".as_ptr(),
+                1,
+                guid.as_ptr(),
+                null(),
+                &*self.callbacks,
+                0,
+                1,
+            )
+        };
         assert!(!c.is_null());
         c
     }
@@ -156,7 +174,8 @@ fn a_diverging_learner_reports_it_and_never_emits_nan_torque() {
     assert_eq!(f.call("fmi2ExitInitializationMode", c), Fmi2Status::Ok);
     let set: SetReal = f.raw.sym("fmi2SetReal");
     let get: unsafe extern "C" fn(Component, *const u32, usize, *mut f64) -> Fmi2Status = f.raw.sym("fmi2GetReal");
-    let get_int: unsafe extern "C" fn(Component, *const u32, usize, *mut c_int) -> Fmi2Status = f.raw.sym("fmi2GetInteger");
+    let get_int: unsafe extern "C" fn(Component, *const u32, usize, *mut c_int) -> Fmi2Status =
+        f.raw.sym("fmi2GetInteger");
     let mut warnings = 0;
     for k in 0..200 {
         let x = [0.02 * ((k % 9) as f64 - 4.0), 0.1, -0.01, 0.3, if k % 50 == 49 { -1.0 } else { 0.0 }];

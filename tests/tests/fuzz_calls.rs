@@ -27,7 +27,15 @@ type C = *mut c_void;
 type St = c_int; // statuses read as plain ints: an out-of-range value must fail the test, not be UB
 
 struct Api {
-    instantiate: unsafe extern "C" fn(*const c_char, c_int, *const c_char, *const c_char, *const Fmi2CallbackFunctions, c_int, c_int) -> C,
+    instantiate: unsafe extern "C" fn(
+        *const c_char,
+        c_int,
+        *const c_char,
+        *const c_char,
+        *const Fmi2CallbackFunctions,
+        c_int,
+        c_int,
+    ) -> C,
     free: unsafe extern "C" fn(C),
     simple: Vec<unsafe extern "C" fn(C) -> St>,
     setup: unsafe extern "C" fn(C, c_int, f64, f64, c_int, f64) -> St,
@@ -75,19 +83,38 @@ impl Api {
             state_size: raw.sym("fmi2SerializedFMUstateSize"),
             serialize: raw.sym("fmi2SerializeFMUstate"),
             deserialize: raw.sym("fmi2DeSerializeFMUstate"),
-            status_int: ["fmi2GetStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus"].iter().map(|n| raw.sym(n)).collect(),
+            status_int: ["fmi2GetStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus"]
+                .iter()
+                .map(|n| raw.sym(n))
+                .collect(),
             status_real: raw.sym("fmi2GetRealStatus"),
             status_string: raw.sym("fmi2GetStringStatus"),
         }
     }
 }
 
-const SIMPLE: [&str; 5] = ["fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset", "fmi2CancelStep"];
+const SIMPLE: [&str; 5] =
+    ["fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset", "fmi2CancelStep"];
 
 /// Communication step sizes: the usual ones, invalid ones, a whole DefaultExperiment (60 s) and
 /// more (100 s), runaway ones that must be refused (1e9 s, infinity), and tiny, subnormal and
 /// smallest-normal ones.
-const STEP_SIZES: &[f64] = &[0.01, 0.01, 0.005, 0.0, -0.01, f64::NAN, f64::INFINITY, 1e9, 100.0, 60.0, 1e-9, 1e-300, 5e-324, f64::MIN_POSITIVE];
+const STEP_SIZES: &[f64] = &[
+    0.01,
+    0.01,
+    0.005,
+    0.0,
+    -0.01,
+    f64::NAN,
+    f64::INFINITY,
+    1e9,
+    100.0,
+    60.0,
+    1e-9,
+    1e-300,
+    5e-324,
+    f64::MIN_POSITIVE,
+];
 
 fn pick<T: Copy>(rng: &mut ChaCha8Rng, xs: &[T]) -> T {
     xs[(rng.next_u32() as usize) % xs.len()]
@@ -123,7 +150,11 @@ fn check(status: St, what: impl AsRef<str>) {
     }
     if !(0..=4).contains(&status) {
         let kind = if status == 5 { "fmi2Fatal (a panic caught at the boundary: a bug)" } else { "not an fmi2Status" };
-        panic!("sequence {}: {what} returned {status}, {kind}; its calls:\n  {}", RUNNING.load(Ordering::SeqCst), trace_text());
+        panic!(
+            "sequence {}: {what} returned {status}, {kind}; its calls:\n  {}",
+            RUNNING.load(Ordering::SeqCst),
+            trace_text()
+        );
     }
 }
 
@@ -176,9 +207,9 @@ impl Target {
 
     fn instantiate(&self, rng: &mut ChaCha8Rng) -> C {
         let bad_guid = CString::new("{not-the-guid}").unwrap();
-        let guid = if rng.next_u32() % 10 == 0 { &bad_guid } else { &self.guid };
-        let kind = if rng.next_u32() % 10 == 0 { 0 } else { 1 };
-        let name: *const c_char = if rng.next_u32() % 20 == 0 { null() } else { c"fuzz".as_ptr() };
+        let guid = if rng.next_u32().is_multiple_of(10) { &bad_guid } else { &self.guid };
+        let kind = if rng.next_u32().is_multiple_of(10) { 0 } else { 1 };
+        let name: *const c_char = if rng.next_u32().is_multiple_of(20) { null() } else { c"fuzz".as_ptr() };
         let logging = (rng.next_u32() % 2) as c_int;
         unsafe { (self.api.instantiate)(name, kind, guid.as_ptr(), null(), &*self.callbacks, 0, logging) }
     }
@@ -194,28 +225,45 @@ impl Target {
         let len = 1 + rng.next_u32() as usize % 40;
         for _ in 0..len {
             // Now and then the null instance: every function must refuse it.
-            let target = if rng.next_u32() % 25 == 0 { null_mut() } else { c };
+            let target = if rng.next_u32().is_multiple_of(25) { null_mut() } else { c };
             let n = (rng.next_u32() % 4) as usize;
-            let vrs: Vec<u32> = (0..n).map(|_| if rng.next_u32() % 5 == 0 { rng.next_u32() } else { rng.next_u32() % (self.max_vr + 1) }).collect();
-            let null_arrays = rng.next_u32() % 15 == 0;
+            let vrs: Vec<u32> = (0..n)
+                .map(|_| if rng.next_u32().is_multiple_of(5) { rng.next_u32() } else { rng.next_u32() % (self.max_vr + 1) })
+                .collect();
+            let null_arrays = rng.next_u32().is_multiple_of(15);
             let vr_ptr = if null_arrays { null() } else { vrs.as_ptr() };
             unsafe {
                 match rng.next_u32() % 24 {
                     0..=4 => {
                         let i = rng.next_u32() as usize % a.simple.len();
                         check((a.simple[i])(target), SIMPLE[i])
-                    },
+                    }
                     5 => {
-                        let (tol_on, tol, start, stop_on, stop) = ((rng.next_u32() % 2) as c_int, real(rng), real(rng), (rng.next_u32() % 2) as c_int, real(rng));
-                        check((a.setup)(target, tol_on, tol, start, stop_on, stop), format!("fmi2SetupExperiment({tol_on}, {tol}, {start}, {stop_on}, {stop})"))
-                    },
+                        let (tol_on, tol, start, stop_on, stop) = (
+                            (rng.next_u32() % 2) as c_int,
+                            real(rng),
+                            real(rng),
+                            (rng.next_u32() % 2) as c_int,
+                            real(rng),
+                        );
+                        check(
+                            (a.setup)(target, tol_on, tol, start, stop_on, stop),
+                            format!("fmi2SetupExperiment({tol_on}, {tol}, {start}, {stop_on}, {stop})"),
+                        )
+                    }
                     6 => {
                         let v: Vec<f64> = (0..n).map(|_| real(rng)).collect();
-                        check((a.set_real)(target, vr_ptr, n, if null_arrays { null() } else { v.as_ptr() }), format!("fmi2SetReal({vrs:?}, {v:?}, null arrays {null_arrays})"))
+                        check(
+                            (a.set_real)(target, vr_ptr, n, if null_arrays { null() } else { v.as_ptr() }),
+                            format!("fmi2SetReal({vrs:?}, {v:?}, null arrays {null_arrays})"),
+                        )
                     }
                     7 => {
                         let mut v = vec![0.0; n];
-                        check((a.get_real)(target, vr_ptr, n, if null_arrays { null_mut() } else { v.as_mut_ptr() }), format!("fmi2GetReal({vrs:?}, null arrays {null_arrays})"))
+                        check(
+                            (a.get_real)(target, vr_ptr, n, if null_arrays { null_mut() } else { v.as_mut_ptr() }),
+                            format!("fmi2GetReal({vrs:?}, null arrays {null_arrays})"),
+                        )
                     }
                     8 => {
                         let v: Vec<c_int> = (0..n).map(|_| pick(rng, &[0, 1, 2, -5, 6, i32::MAX, i32::MIN])).collect();
@@ -235,7 +283,19 @@ impl Target {
                     }
                     12 => {
                         let bad = [0xffu8, 0xfe, 0];
-                        let strings: Vec<*const c_char> = (0..n).map(|_| pick(rng, &[c"/tmp/fuzz-weights.json".as_ptr(), bad.as_ptr() as *const c_char, null(), c"".as_ptr()])).collect();
+                        let strings: Vec<*const c_char> = (0..n)
+                            .map(|_| {
+                                pick(
+                                    rng,
+                                    &[
+                                        c"/tmp/fuzz-weights.json".as_ptr(),
+                                        bad.as_ptr() as *const c_char,
+                                        null(),
+                                        c"".as_ptr(),
+                                    ],
+                                )
+                            })
+                            .collect();
                         check((a.set_string)(target, vr_ptr, n, strings.as_ptr()), format!("fmi2SetString({vrs:?})"))
                     }
                     13 => {
@@ -253,9 +313,22 @@ impl Target {
                     }
                     16 => {
                         let bad = [0xc3u8, 0];
-                        let cats = [c"logEvents".as_ptr(), c"logAll".as_ptr(), c"nonsense%s".as_ptr(), bad.as_ptr() as *const c_char];
+                        let cats = [
+                            c"logEvents".as_ptr(),
+                            c"logAll".as_ptr(),
+                            c"nonsense%s".as_ptr(),
+                            bad.as_ptr() as *const c_char,
+                        ];
                         let chosen: Vec<*const c_char> = (0..n).map(|_| pick(rng, &cats)).collect();
-                        check((a.debug)(target, (rng.next_u32() % 2) as c_int, n, if null_arrays { null() } else { chosen.as_ptr() }), "fmi2SetDebugLogging")
+                        check(
+                            (a.debug)(
+                                target,
+                                (rng.next_u32() % 2) as c_int,
+                                n,
+                                if null_arrays { null() } else { chosen.as_ptr() },
+                            ),
+                            "fmi2SetDebugLogging",
+                        )
                     }
                     17 => {
                         let mut s = null_mut();
@@ -266,7 +339,11 @@ impl Target {
                         }
                     }
                     18 => {
-                        let s = if !states.is_empty() && rng.next_u32() % 4 != 0 { states[rng.next_u32() as usize % states.len()] } else { pick(rng, &[null_mut(), 0x1000usize as *mut c_void, 0xdead_beefusize as *mut c_void]) };
+                        let s = if !states.is_empty() && !rng.next_u32().is_multiple_of(4) {
+                            states[rng.next_u32() as usize % states.len()]
+                        } else {
+                            pick(rng, &[null_mut(), 0x1000usize as *mut c_void, 0xdead_beefusize as *mut c_void])
+                        };
                         check((a.set_state)(target, s), "fmi2SetFMUstate")
                     }
                     19 => {
@@ -295,16 +372,23 @@ impl Target {
                     }
                     21 => {
                         // A valid blob, a mutated one, a truncated one, or garbage.
-                        let mut bytes = if blob.is_empty() || rng.next_u32() % 4 == 0 { (0..rng.next_u32() % 200).map(|_| rng.next_u32() as u8).collect() } else { blob.clone() };
-                        if !bytes.is_empty() && rng.next_u32() % 2 == 0 {
+                        let mut bytes = if blob.is_empty() || rng.next_u32().is_multiple_of(4) {
+                            (0..rng.next_u32() % 200).map(|_| rng.next_u32() as u8).collect()
+                        } else {
+                            blob.clone()
+                        };
+                        if !bytes.is_empty() && rng.next_u32().is_multiple_of(2) {
                             let i = rng.next_u32() as usize % bytes.len();
                             bytes[i] ^= 1 << (rng.next_u32() % 8);
                         }
-                        if !bytes.is_empty() && rng.next_u32() % 4 == 0 {
+                        if !bytes.is_empty() && rng.next_u32().is_multiple_of(4) {
                             bytes.truncate(rng.next_u32() as usize % bytes.len());
                         }
                         let mut s = null_mut();
-                        check((a.deserialize)(target, bytes.as_ptr() as *const c_char, bytes.len(), &mut s), "fmi2DeSerializeFMUstate");
+                        check(
+                            (a.deserialize)(target, bytes.as_ptr() as *const c_char, bytes.len(), &mut s),
+                            "fmi2DeSerializeFMUstate",
+                        );
                         if !s.is_null() {
                             states.push(s);
                         }
@@ -314,7 +398,14 @@ impl Target {
                         let mut vi = 0;
                         let mut vr = 0.0;
                         let mut vs = null();
-                        check((a.status_int[rng.next_u32() as usize % a.status_int.len()])(target, kind, if null_arrays { null_mut() } else { &mut vi }), "a status");
+                        check(
+                            (a.status_int[rng.next_u32() as usize % a.status_int.len()])(
+                                target,
+                                kind,
+                                if null_arrays { null_mut() } else { &mut vi },
+                            ),
+                            "a status",
+                        );
                         check((a.status_real)(target, kind, &mut vr), "fmi2GetRealStatus");
                         check((a.status_string)(target, kind, &mut vs), "fmi2GetStringStatus");
                     }
@@ -323,7 +414,10 @@ impl Target {
                         (a.free)(c);
                         states.clear();
                         c = self.instantiate(rng);
-                        note(format!("fmi2FreeInstance, then fmi2Instantiate -> {}", if c.is_null() { "null" } else { "an instance" }));
+                        note(format!(
+                            "fmi2FreeInstance, then fmi2Instantiate -> {}",
+                            if c.is_null() { "null" } else { "an instance" }
+                        ));
                         t = 0.0;
                     }
                 }

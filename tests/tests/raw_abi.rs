@@ -7,7 +7,15 @@ use std::ptr::{null, null_mut};
 use importer_tests::{Capture, Fmi2CallbackFunctions, Fmi2Status, RawFmu};
 
 type Component = *mut c_void;
-type Instantiate = unsafe extern "C" fn(*const c_char, c_int, *const c_char, *const c_char, *const Fmi2CallbackFunctions, c_int, c_int) -> Component;
+type Instantiate = unsafe extern "C" fn(
+    *const c_char,
+    c_int,
+    *const c_char,
+    *const c_char,
+    *const Fmi2CallbackFunctions,
+    c_int,
+    c_int,
+) -> Component;
 type Free = unsafe extern "C" fn(Component);
 type Simple = unsafe extern "C" fn(Component) -> Fmi2Status;
 type Setup = unsafe extern "C" fn(Component, c_int, f64, f64, c_int, f64) -> Fmi2Status;
@@ -35,13 +43,40 @@ const OUTPUTS: [u32; 5] = [1, 2, 3, 4, 5];
 
 /// All 34 functions of an FMI 2.0 Co-Simulation FMU.
 const FMI2_CS_FUNCTIONS: [&str; 34] = [
-    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance",
-    "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset",
-    "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal", "fmi2SetInteger",
-    "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate", "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus",
-    "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus", "fmi2GetStringStatus",
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
 ];
 
 struct Fmu {
@@ -62,11 +97,28 @@ impl Fmu {
         Self { raw: RawFmu::open("Pendubot"), capture, callbacks }
     }
 
-    fn instantiate_with(&self, name: &str, fmu_type: c_int, guid: &str, resources: Option<&CString>, logging_on: c_int) -> Component {
+    fn instantiate_with(
+        &self,
+        name: &str,
+        fmu_type: c_int,
+        guid: &str,
+        resources: Option<&CString>,
+        logging_on: c_int,
+    ) -> Component {
         let name = CString::new(name).unwrap();
         let guid = CString::new(guid).unwrap();
         let f: Instantiate = self.raw.sym("fmi2Instantiate");
-        unsafe { f(name.as_ptr(), fmu_type, guid.as_ptr(), resources.map_or(null(), |r| r.as_ptr()), &*self.callbacks, 0, logging_on) }
+        unsafe {
+            f(
+                name.as_ptr(),
+                fmu_type,
+                guid.as_ptr(),
+                resources.map_or(null(), |r| r.as_ptr()),
+                &*self.callbacks,
+                0,
+                logging_on,
+            )
+        }
     }
 
     fn instantiate(&self) -> Component {
@@ -142,10 +194,14 @@ impl Fmu {
 fn exports_all_34_cs_functions() {
     let fmu = Fmu::open();
     for name in FMI2_CS_FUNCTIONS {
-        unsafe { fmu.raw.lib.get::<*const c_void>(name.as_bytes()) }.unwrap_or_else(|e| panic!("{name} is not exported: {e}"));
+        unsafe { fmu.raw.lib.get::<*const c_void>(name.as_bytes()) }
+            .unwrap_or_else(|e| panic!("{name} is not exported: {e}"));
     }
-    let platform = unsafe { std::ffi::CStr::from_ptr(fmu.raw.sym::<unsafe extern "C" fn() -> *const c_char>("fmi2GetTypesPlatform")()) };
-    let version = unsafe { std::ffi::CStr::from_ptr(fmu.raw.sym::<unsafe extern "C" fn() -> *const c_char>("fmi2GetVersion")()) };
+    let platform = unsafe {
+        std::ffi::CStr::from_ptr(fmu.raw.sym::<unsafe extern "C" fn() -> *const c_char>("fmi2GetTypesPlatform")())
+    };
+    let version =
+        unsafe { std::ffi::CStr::from_ptr(fmu.raw.sym::<unsafe extern "C" fn() -> *const c_char>("fmi2GetVersion")()) };
     assert_eq!((platform.to_str().unwrap(), version.to_str().unwrap()), ("default", "2.0"));
 }
 
@@ -186,7 +242,8 @@ fn debug_logging_switches_declared_categories_only() {
         assert_eq!(fmu.step(c, t, 0.01), Fmi2Status::Ok);
         t += 0.01;
     }
-    let texts: Vec<String> = fmu.capture.take().into_iter().filter(|m| m.category == "logEvents").map(|m| m.text).collect();
+    let texts: Vec<String> =
+        fmu.capture.take().into_iter().filter(|m| m.category == "logEvents").map(|m| m.text).collect();
     assert!(texts.iter().any(|t| t.contains("trial 1 failed after")), "{texts:?}");
     assert!(texts.iter().any(|t| t.contains("trial 2 starts")), "{texts:?}");
     // Null array with a nonzero count, and a non-UTF-8 name.
@@ -235,7 +292,9 @@ fn resource_location_is_percent_decoded() {
     let path = CString::new("/plain/path").unwrap();
     let c = fmu.instantiate_with("p", 1, &fmu.raw.guid, Some(&path), 1);
     assert!(!c.is_null());
-    assert!(fmu.capture.take().iter().any(|m| m.status == Fmi2Status::Warning as i32 && m.text.contains("not a file URI")));
+    assert!(
+        fmu.capture.take().iter().any(|m| m.status == Fmi2Status::Warning as i32 && m.text.contains("not a file URI"))
+    );
     fmu.free(c);
 }
 
@@ -246,7 +305,13 @@ fn null_instance_is_an_error_for_every_function() {
     let mut i = 0;
     let mut s: *mut c_void = null_mut();
     unsafe {
-        for name in ["fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset", "fmi2CancelStep"] {
+        for name in [
+            "fmi2EnterInitializationMode",
+            "fmi2ExitInitializationMode",
+            "fmi2Terminate",
+            "fmi2Reset",
+            "fmi2CancelStep",
+        ] {
             assert_eq!(fmu.simple(name, null_mut()), Fmi2Status::Error, "{name}");
         }
         assert_eq!(fmu.raw.sym::<GetReal>("fmi2GetReal")(null_mut(), &Q1, 1, &mut v), Fmi2Status::Error);
@@ -351,13 +416,20 @@ fn runaway_steps_are_refused_without_effect_and_long_ones_work() {
     let c = fmu.initialized();
     let state = |c| {
         let mut x = [0.0; 5];
-        unsafe { assert_eq!(fmu.raw.sym::<GetReal>("fmi2GetReal")(c, OUTPUTS.as_ptr(), 5, x.as_mut_ptr()), Fmi2Status::Ok) };
+        unsafe {
+            assert_eq!(fmu.raw.sym::<GetReal>("fmi2GetReal")(c, OUTPUTS.as_ptr(), 5, x.as_mut_ptr()), Fmi2Status::Ok)
+        };
         x
     };
     let before = state(c);
     // 1e9 s at the 1 ms substep would be 1e12 RK4 steps: refused at once, nothing changes.
     assert_eq!(fmu.step(c, 0.0, 1e9), Fmi2Status::Error);
-    fmu.expect_error(&["a step of 1000000000 s needs", "max_step = 0.001 s", "max_substeps = 10000000", "raise max_substeps"]);
+    fmu.expect_error(&[
+        "a step of 1000000000 s needs",
+        "max_step = 0.001 s",
+        "max_substeps = 10000000",
+        "raise max_substeps",
+    ]);
     assert_eq!(state(c), before);
     // A whole DefaultExperiment (60 s) and more in one call is legitimate and works.
     assert_eq!(fmu.step(c, 0.0, 100.0), Fmi2Status::Ok, "{:?}", fmu.capture.errors());
@@ -440,12 +512,20 @@ fn status_functions_answer() {
         assert_eq!(fmu.raw.sym::<StatusOf<*const c_char>>("fmi2GetStringStatus")(c, 1, &mut p), Fmi2Status::Discard);
         assert_eq!(fmu.raw.sym::<StatusOf<f64>>("fmi2GetRealStatus")(c, 99, &mut t), Fmi2Status::Discard);
         fmu.capture.take();
-        for name in ["fmi2CancelStep"] {
+        {
+            let name = "fmi2CancelStep";
             assert_eq!(fmu.simple(name, c), Fmi2Status::Error);
             fmu.expect_error(&["not supported"]);
         }
-        let dd: unsafe extern "C" fn(Component, *const u32, usize, *const u32, usize, *const f64, *mut f64) -> Fmi2Status =
-            fmu.raw.sym("fmi2GetDirectionalDerivative");
+        let dd: unsafe extern "C" fn(
+            Component,
+            *const u32,
+            usize,
+            *const u32,
+            usize,
+            *const f64,
+            *mut f64,
+        ) -> Fmi2Status = fmu.raw.sym("fmi2GetDirectionalDerivative");
         assert_eq!(dd(c, null(), 0, null(), 0, null(), null_mut()), Fmi2Status::Error);
         fmu.expect_error(&["providesDirectionalDerivative"]);
     }
@@ -503,7 +583,7 @@ fn fmu_state_round_trips_and_bad_states_are_refused() {
         longer.push(0);
         assert_eq!(de(c, longer.as_ptr() as *const c_char, size + 1, &mut fresh), Fmi2Status::Error);
         fmu.expect_error(&["header describes"]);
-        let garbage = vec![7u8; 64];
+        let garbage = [7u8; 64];
         assert_eq!(de(c, garbage.as_ptr() as *const c_char, 64, &mut fresh), Fmi2Status::Error);
         fmu.expect_error(&["not a serialized FMU state"]);
         let mut foreign = blob.clone();

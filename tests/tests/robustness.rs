@@ -36,10 +36,9 @@ fn a_read_only_directory_is_an_error_and_nothing_is_lost() {
     std::fs::set_permissions(&ro, perms).unwrap();
     let err = learner.weights().save(&ro.join("w.json"));
     // root may write anyway; the error path is then covered by a missing directory.
-    if err.is_ok() {
-        assert!(learner.weights().save(&dir.path().join("missing/w.json")).is_err());
-    } else {
-        assert!(err.unwrap_err().to_string().contains("cannot write weights file"));
+    match err {
+        Ok(()) => assert!(learner.weights().save(&dir.path().join("missing/w.json")).is_err()),
+        Err(e) => assert!(e.to_string().contains("cannot write weights file")),
     }
     assert_eq!(adhdp::WeightsFile::load(&good).unwrap(), learner.weights());
 }
@@ -50,7 +49,13 @@ fn fmus_are_clean_under_valgrind() {
         panic!("valgrind is not installed: scripts/setup installs it");
     }
     let out = Command::new("valgrind")
-        .args(["--error-exitcode=99", "--leak-check=full", "--errors-for-leak-kinds=definite,indirect", "--show-leak-kinds=definite,indirect", "--quiet"])
+        .args([
+            "--error-exitcode=99",
+            "--leak-check=full",
+            "--errors-for-leak-kinds=definite,indirect",
+            "--show-leak-kinds=definite,indirect",
+            "--quiet",
+        ])
         .arg(env!("CARGO_BIN_EXE_fmu_soak"))
         .arg("1000")
         .output()

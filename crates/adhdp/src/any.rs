@@ -89,6 +89,23 @@ impl AnyLearner {
         macro_rules! size_of {
             ($($variant:ident = $n:literal),*) => { match self { $(Self::$variant(_) => $n),* } };
         }
-        size_of!(H1 = 1, H2 = 2, H3 = 3, H4 = 4, H5 = 5, H6 = 6, H7 = 7, H8 = 8, H9 = 9, H10 = 10, H11 = 11, H12 = 12, H13 = 13, H14 = 14, H15 = 15, H16 = 16)
+        size_of!(
+            H1 = 1,
+            H2 = 2,
+            H3 = 3,
+            H4 = 4,
+            H5 = 5,
+            H6 = 6,
+            H7 = 7,
+            H8 = 8,
+            H9 = 9,
+            H10 = 10,
+            H11 = 11,
+            H12 = 12,
+            H13 = 13,
+            H14 = 14,
+            H15 = 15,
+            H16 = 16
+        )
     }
 }

@@ -185,7 +185,7 @@ impl Schedule {
 
     /// Whether the rates change after the `steps`-th step of the schedule.
     pub fn due(&self, steps: u64) -> bool {
-        self.every > 0 && steps % self.every as u64 == 0
+        self.every > 0 && steps.is_multiple_of(self.every as u64)
     }
 }
 

@@ -236,7 +236,9 @@ impl<const N: usize> Learner<N> {
         if learning {
             if let Some(j_prev) = self.j_prev {
                 match (self.cfg.critic_rule, self.prev_input) {
-                    (CriticRule::TemporalDifference, Some((x_prev, u_prev))) => self.train_critic_td(&xs, u0, &x_prev, u_prev, r, failure, &mut rep),
+                    (CriticRule::TemporalDifference, Some((x_prev, u_prev))) => {
+                        self.train_critic_td(&xs, u0, &x_prev, u_prev, r, failure, &mut rep)
+                    }
                     _ => self.train_critic(&xs, u0, r, j_prev, failure, &mut rep),
                 }
                 if !failure {
@@ -294,7 +296,9 @@ impl<const N: usize> Learner<N> {
         let step_gain = if cfg.gamma_in_critic_gradient { gamma } else { 1.0 };
         // J(t) at the current critic weights, and dJ(t)/dWc only for cycles that run.
         let value = |critic: &Critic<N>| if terminal_zero { None } else { Some(critic.forward(act, xs, u)) };
-        let gradient = |critic: &Critic<N>, pass: &Option<CriticPass<N>>| pass.as_ref().map_or_else(Critic::zeros, |p| critic.gradient(p));
+        let gradient = |critic: &Critic<N>, pass: &Option<CriticPass<N>>| {
+            pass.as_ref().map_or_else(Critic::zeros, |p| critic.gradient(p))
+        };
         let mut pass = value(&self.critic);
         let j_of = |pass: &Option<CriticPass<N>>| pass.as_ref().map_or(0.0, |p| p.j);
         let mut grad = gradient(&self.critic, &pass);
@@ -325,7 +329,16 @@ impl<const N: usize> Learner<N> {
     /// (x(t), u(t)), or 0 at a failure with `FailureValue::Zero`; it is a target, not
     /// differentiated (semi-gradient TD).
     #[allow(clippy::too_many_arguments)]
-    fn train_critic_td(&mut self, xs: &Vector4<f64>, u: f64, x_prev: &Vector4<f64>, u_prev: f64, r: f64, failure: bool, rep: &mut StepReport) {
+    fn train_critic_td(
+        &mut self,
+        xs: &Vector4<f64>,
+        u: f64,
+        x_prev: &Vector4<f64>,
+        u_prev: f64,
+        r: f64,
+        failure: bool,
+        rep: &mut StepReport,
+    ) {
         let cfg = &self.cfg;
         let (act, gamma) = (cfg.activation, cfg.gamma);
         let decay = gamma * cfg.lambda;
@@ -386,7 +399,8 @@ impl<const N: usize> Learner<N> {
     fn train_actor_compare(&mut self, xs: &Vector4<f64>, rep: &mut StepReport) {
         let cfg = &self.cfg;
         let act = cfg.activation;
-        let better = if self.critic.forward(act, xs, 1.0).j >= self.critic.forward(act, xs, -1.0).j { 1.0 } else { -1.0 };
+        let better =
+            if self.critic.forward(act, xs, 1.0).j >= self.critic.forward(act, xs, -1.0).j { 1.0 } else { -1.0 };
         let mut pa = self.actor.forward(act, xs);
         let mut cycles = 0;
         while cycles < cfg.na && pa.u * better <= cfg.compare_margin {
@@ -413,7 +427,8 @@ impl<const N: usize> Learner<N> {
             let mut g_next = r;
             let mut j_next = 0.0;
             for (k, (x, a)) in self.record.iter().enumerate().rev() {
-                let target = if k + 1 == self.record.len() { r } else { gamma * ((1.0 - lambda) * j_next + lambda * g_next) };
+                let target =
+                    if k + 1 == self.record.len() { r } else { gamma * ((1.0 - lambda) * j_next + lambda * g_next) };
                 let pass = self.critic.forward(act, x, *a);
                 let grad = self.critic.gradient(&pass);
                 self.critic.add_scaled(fv.rate * (target - pass.j), &grad, cfg.biases);
@@ -466,7 +481,13 @@ fn sign(v: f64) -> f64 {
 /// Decays the trace and takes in this step's gradient as `kind` says: returns (gamma lambda e(t-1),
 /// e(t)), leaving zeros behind. With lambda = 0, e(t) is exactly the gradient for every kind, so
 /// that ADHDP is reproduced bit for bit. `lr_c` is the dutch trace's step size.
-fn advance_trace<const N: usize>(trace: &mut Critic<N>, decay: f64, grad: &Critic<N>, kind: TraceKind, lr_c: f64) -> (Critic<N>, Critic<N>) {
+fn advance_trace<const N: usize>(
+    trace: &mut Critic<N>,
+    decay: f64,
+    grad: &Critic<N>,
+    kind: TraceKind,
+    lr_c: f64,
+) -> (Critic<N>, Critic<N>) {
     let mut decayed = std::mem::replace(trace, Critic::zeros());
     if decay == 0.0 {
         return (decayed, grad.clone());
@@ -483,7 +504,14 @@ fn advance_trace<const N: usize>(trace: &mut Critic<N>, decay: f64, grad: &Criti
 
 /// One critic cycle's weight change `k * direction`, the direction (from [trace, gradient, decayed
 /// trace]) chosen by `trace_cycles`, then Si & Wang's renormalisation.
-fn move_critic<const N: usize>(critic: &mut Critic<N>, cfg: &LearnerConfig, k: f64, cycle: u32, [trace, grad, decayed]: [&Critic<N>; 3], decay: f64) {
+fn move_critic<const N: usize>(
+    critic: &mut Critic<N>,
+    cfg: &LearnerConfig,
+    k: f64,
+    cycle: u32,
+    [trace, grad, decayed]: [&Critic<N>; 3],
+    decay: f64,
+) {
     match (cfg.trace_cycles, cycle) {
         (_, 0) | (TraceCycles::Frozen, _) => critic.add_scaled(k, trace, cfg.biases),
         (TraceCycles::FirstCycleOnly, _) => critic.add_scaled(k, grad, cfg.biases),

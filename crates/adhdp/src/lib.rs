@@ -18,8 +18,8 @@ pub mod weights;
 
 pub use any::AnyLearner;
 pub use config::{
-    ActorRule, CriticAction, CriticRule, Exploration, FailureValue, ForwardView, LearnerConfig, MAX_HIDDEN, Schedule, StopRule, StuckRule, TraceCycles,
-    TraceKind,
+    ActorRule, CriticAction, CriticRule, Exploration, FailureValue, ForwardView, LearnerConfig, MAX_HIDDEN, Schedule,
+    StopRule, StuckRule, TraceCycles, TraceKind,
 };
 pub use learner::{Counters, Learner, Probe, StepReport};
 pub use net::Activation;

@@ -258,7 +258,10 @@ mod tests {
     }
 
     fn check(analytic: f64, numeric: f64, what: &str) {
-        assert!((analytic - numeric).abs() <= 1e-7 * (1.0 + numeric.abs()), "{what}: analytic {analytic} vs numeric {numeric}");
+        assert!(
+            (analytic - numeric).abs() <= 1e-7 * (1.0 + numeric.abs()),
+            "{what}: analytic {analytic} vs numeric {numeric}"
+        );
     }
 
     #[test]

@@ -93,8 +93,18 @@ impl WeightsFile {
             biases: cfg.biases,
             input_scale: cfg.input_scale,
             trials,
-            actor: ActorWeights { w1: rows(&actor.w1), b1: actor.b1.iter().copied().collect(), w2: actor.w2.iter().copied().collect(), b2: actor.b2 },
-            critic: CriticWeights { v1: rows(&critic.v1), c1: critic.c1.iter().copied().collect(), v2: critic.v2.iter().copied().collect(), c2: critic.c2 },
+            actor: ActorWeights {
+                w1: rows(&actor.w1),
+                b1: actor.b1.iter().copied().collect(),
+                w2: actor.w2.iter().copied().collect(),
+                b2: actor.b2,
+            },
+            critic: CriticWeights {
+                v1: rows(&critic.v1),
+                c1: critic.c1.iter().copied().collect(),
+                v2: critic.v2.iter().copied().collect(),
+                c2: critic.c2,
+            },
         }
     }
 
@@ -117,8 +127,18 @@ impl WeightsFile {
         }
         let a = &self.actor;
         let c = &self.critic;
-        let actor = Actor { w1: matrix("actor.w1", &a.w1)?, b1: vector("actor.b1", &a.b1)?, w2: vector("actor.w2", &a.w2)?, b2: a.b2 };
-        let critic = Critic { v1: matrix("critic.v1", &c.v1)?, c1: vector("critic.c1", &c.c1)?, v2: vector("critic.v2", &c.v2)?, c2: c.c2 };
+        let actor = Actor {
+            w1: matrix("actor.w1", &a.w1)?,
+            b1: vector("actor.b1", &a.b1)?,
+            w2: vector("actor.w2", &a.w2)?,
+            b2: a.b2,
+        };
+        let critic = Critic {
+            v1: matrix("critic.v1", &c.v1)?,
+            c1: vector("critic.c1", &c.c1)?,
+            v2: vector("critic.v2", &c.v2)?,
+            c2: c.c2,
+        };
         if !actor.is_finite() || !critic.is_finite() {
             return Err(WeightsError::Mismatch("it holds non-finite weights".into()));
         }

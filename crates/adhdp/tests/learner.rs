@@ -9,7 +9,12 @@ use pendubot::{Plant, PlantConfig};
 
 /// Drives a learner on the pendubot for `steps` steps (plant seed = learner seed), calling `each`
 /// after every step.
-fn drive<F: FnMut(&StepReport)>(step: &mut dyn FnMut(&[f64; 4], f64) -> StepReport, seed: u64, steps: usize, mut each: F) {
+fn drive<F: FnMut(&StepReport)>(
+    step: &mut dyn FnMut(&[f64; 4], f64) -> StepReport,
+    seed: u64,
+    steps: usize,
+    mut each: F,
+) {
     let mut plant = Plant::new(PlantConfig { seed, ..PlantConfig::default() });
     for _ in 0..steps {
         let x = plant.state();
@@ -92,7 +97,13 @@ impl PlainAdhdp {
 #[test]
 fn lambda_zero_is_plain_adhdp_bit_for_bit() {
     for trace_cycles in [TraceCycles::Refresh, TraceCycles::FirstCycleOnly] {
-        let cfg = LearnerConfig { lambda: 0.0, trace_cycles, stuck: adhdp::StuckRule { enabled: false, ..Default::default() }, seed: 9, ..Default::default() };
+        let cfg = LearnerConfig {
+            lambda: 0.0,
+            trace_cycles,
+            stuck: adhdp::StuckRule { enabled: false, ..Default::default() },
+            seed: 9,
+            ..Default::default()
+        };
         let mut learner = Learner::<6>::new(cfg.clone());
         let mut plain = PlainAdhdp::new(cfg);
         let mut plant = Plant::new(PlantConfig { seed: 9, ..PlantConfig::default() });
@@ -127,7 +138,8 @@ fn lambda_changes_the_learning() {
 fn eq_11_backward_and_forward_views_agree_offline() {
     // A tabular critic over 5 states (one-hot features) and a linear one over 3 features, on a
     // fixed episode with a failure reward at the end.
-    let tabular: Vec<Vec<f64>> = [0, 1, 2, 1, 3, 4, 2, 0].iter().map(|&s| (0..5).map(|i| f64::from(i == s)).collect()).collect();
+    let tabular: Vec<Vec<f64>> =
+        [0, 1, 2, 1, 3, 4, 2, 0].iter().map(|&s| (0..5).map(|i| f64::from(i == s)).collect()).collect();
     let linear: Vec<Vec<f64>> = (0..9).map(|t| vec![1.0, (t as f64 * 0.7).sin(), (t as f64 * 0.3).cos()]).collect();
     for (features, w) in [(tabular, vec![0.2, -0.1, 0.4, 0.0, -0.3]), (linear, vec![0.5, -0.2, 0.1])] {
         let mut rewards = vec![0.0; features.len()];
@@ -150,7 +162,9 @@ fn seeded_runs_are_deterministic() {
     let trace = |seed| {
         let mut l = AnyLearner::new(LearnerConfig { seed, ..Default::default() }).unwrap();
         let mut out = vec![];
-        drive(&mut |x, r| l.step(x, r), seed, 3000, |rep| out.push((rep.u.to_bits(), rep.j.to_bits(), rep.critic_cycles, rep.actor_cycles)));
+        drive(&mut |x, r| l.step(x, r), seed, 3000, |rep| {
+            out.push((rep.u.to_bits(), rep.j.to_bits(), rep.critic_cycles, rep.actor_cycles))
+        });
         out
     };
     assert_eq!(trace(5), trace(5));
@@ -162,7 +176,11 @@ fn weights_file_save_load_continue_equals_uninterrupted() {
     // The weights file carries the networks: at a trial boundary (trace and J(t-1) cleared, the
     // schedule restarting) with the stuck rule off, loading them into a fresh learner continues
     // exactly as the original.
-    let cfg = LearnerConfig { seed: 12, stuck: adhdp::StuckRule { enabled: false, ..Default::default() }, ..Default::default() };
+    let cfg = LearnerConfig {
+        seed: 12,
+        stuck: adhdp::StuckRule { enabled: false, ..Default::default() },
+        ..Default::default()
+    };
     let mut original = AnyLearner::new(cfg.clone()).unwrap();
     let mut plant = Plant::new(PlantConfig { seed: 12, ..PlantConfig::default() });
     // Train until a failure has just been processed.
@@ -241,7 +259,11 @@ fn divergence_keeps_finite_weights_and_torque() {
 
 #[test]
 fn stuck_rule_reinitializes_after_equal_failures() {
-    let cfg = LearnerConfig { learning: false, stuck: adhdp::StuckRule { enabled: true, ..Default::default() }, ..Default::default() };
+    let cfg = LearnerConfig {
+        learning: false,
+        stuck: adhdp::StuckRule { enabled: true, ..Default::default() },
+        ..Default::default()
+    };
     let mut l = AnyLearner::new(cfg).unwrap();
     let before = l.weights();
     let x = [0.01, 0.0, 0.0, 0.0];
@@ -266,7 +288,12 @@ fn stuck_rule_reinitializes_after_equal_failures() {
 
 #[test]
 fn no_learning_mode_changes_no_weight() {
-    let mut l = AnyLearner::new(LearnerConfig { learning: false, stuck: adhdp::StuckRule { enabled: false, ..Default::default() }, ..Default::default() }).unwrap();
+    let mut l = AnyLearner::new(LearnerConfig {
+        learning: false,
+        stuck: adhdp::StuckRule { enabled: false, ..Default::default() },
+        ..Default::default()
+    })
+    .unwrap();
     let before = l.weights();
     drive(&mut |x, r| l.step(x, r), 2, 2000, |rep| assert_eq!((rep.critic_cycles, rep.actor_cycles), (0, 0)));
     assert!(l.trial() > 2);

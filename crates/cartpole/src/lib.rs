@@ -42,7 +42,9 @@ impl Default for CartPoleParams {
 
 impl CartPoleParams {
     pub fn validate(&self) -> Result<(), String> {
-        for (name, v) in [("cart_mass", self.cart_mass), ("pole_mass", self.pole_mass), ("half_length", self.half_length)] {
+        for (name, v) in
+            [("cart_mass", self.cart_mass), ("pole_mass", self.pole_mass), ("half_length", self.half_length)]
+        {
             if !(v.is_finite() && v > 0.0) {
                 return Err(format!("{name} = {v} must be finite and > 0"));
             }
@@ -61,8 +63,15 @@ impl CartPoleParams {
         let (m, mc, l) = (self.pole_mass, self.cart_mass, self.half_length);
         let total = m + mc;
         let (sin, cos) = theta.sin_cos();
-        let sgn_dx = if dx > 0.0 { 1.0 } else if dx < 0.0 { -1.0 } else { 0.0 };
-        let ddtheta = (self.g * sin + cos * ((-f - m * l * dtheta * dtheta * sin + self.cart_friction * sgn_dx) / total)
+        let sgn_dx = if dx > 0.0 {
+            1.0
+        } else if dx < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        let ddtheta = (self.g * sin
+            + cos * ((-f - m * l * dtheta * dtheta * sin + self.cart_friction * sgn_dx) / total)
             - self.pole_friction * dtheta / (m * l))
             / (l * (4.0 / 3.0 - m * cos * cos / total));
         let ddx = (f + m * l * (dtheta * dtheta * sin - ddtheta * cos) - self.cart_friction * sgn_dx) / total;
@@ -112,7 +121,11 @@ impl CartPoleConfig {
                 return Err(format!("{name} = {v} must be finite and > 0"));
             }
         }
-        for (name, v) in [("theta_spread", self.theta_spread), ("actuator_noise", self.actuator_noise), ("sensor_noise", self.sensor_noise)] {
+        for (name, v) in [
+            ("theta_spread", self.theta_spread),
+            ("actuator_noise", self.actuator_noise),
+            ("sensor_noise", self.sensor_noise),
+        ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(format!("{name} = {v} must be finite and >= 0"));
             }

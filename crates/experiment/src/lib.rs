@@ -156,7 +156,9 @@ impl ExperimentConfig {
     pub fn instantiate(&self, seed: u64) -> Result<(Box<dyn Environment>, AnyLearner), String> {
         self.validate()?;
         let env: Box<dyn Environment> = match self.system {
-            System::Pendubot => Box::new(Plant::new(PlantConfig { seed, reset_on_failure: true, ..self.plant.clone() })),
+            System::Pendubot => {
+                Box::new(Plant::new(PlantConfig { seed, reset_on_failure: true, ..self.plant.clone() }))
+            }
             System::Cartpole => Box::new(CartPole::new(CartPoleConfig { seed, ..self.cartpole })),
         };
         let learner = AnyLearner::new(LearnerConfig { seed, ..self.learner.clone() })?;
@@ -204,7 +206,10 @@ mod tests {
 
     #[test]
     fn runs_are_reproducible_and_end_by_the_protocol() {
-        let cfg = ExperimentConfig { protocol: Protocol { max_trials: 5, success_steps: 400, ..Protocol::default() }, ..Default::default() };
+        let cfg = ExperimentConfig {
+            protocol: Protocol { max_trials: 5, success_steps: 400, ..Protocol::default() },
+            ..Default::default()
+        };
         let a = run(&cfg, 3).unwrap();
         assert_eq!(a, run(&cfg, 3).unwrap());
         assert_eq!(a.trials as usize, a.trial_lengths.len());

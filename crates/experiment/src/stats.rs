@@ -39,7 +39,9 @@ pub fn summarize(results: &[RunResult]) -> Summary {
     let trials: Vec<f64> = results.iter().filter(|r| r.success).map(|r| r.trials as f64).collect();
     let successes = trials.len() as u64;
     let mean = (!trials.is_empty()).then(|| trials.iter().sum::<f64>() / trials.len() as f64);
-    let sd = mean.filter(|_| trials.len() > 1).map(|m| (trials.iter().map(|t| (t - m).powi(2)).sum::<f64>() / (trials.len() - 1) as f64).sqrt());
+    let sd = mean
+        .filter(|_| trials.len() > 1)
+        .map(|m| (trials.iter().map(|t| (t - m).powi(2)).sum::<f64>() / (trials.len() - 1) as f64).sqrt());
     Summary {
         runs,
         successes,
@@ -69,7 +71,15 @@ mod tests {
 
     #[test]
     fn summary_of_runs() {
-        let run = |success, trials| RunResult { seed: 0, success, trials, trial_lengths: vec![], steps: 0, divergences: 1, reinitializations: 0 };
+        let run = |success, trials| RunResult {
+            seed: 0,
+            success,
+            trials,
+            trial_lengths: vec![],
+            steps: 0,
+            divergences: 1,
+            reinitializations: 0,
+        };
         let s = summarize(&[run(true, 10), run(true, 20), run(false, 300)]);
         assert_eq!((s.successes, s.runs), (2, 3));
         assert_eq!(s.trials_mean, Some(15.0));

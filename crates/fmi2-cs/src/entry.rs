@@ -36,7 +36,11 @@ unsafe fn instance<'a, M: Model>(c: Fmi2Component) -> Option<&'a mut Instance<M>
 ///
 /// # Safety
 /// As for [`instance`].
-pub unsafe fn call<M: Model>(c: Fmi2Component, function: &'static str, body: impl FnOnce(&mut Core<M>, &Log) -> CallResult) -> Fmi2Status {
+pub unsafe fn call<M: Model>(
+    c: Fmi2Component,
+    function: &'static str,
+    body: impl FnOnce(&mut Core<M>, &Log) -> CallResult,
+) -> Fmi2Status {
     let Some(inst) = (unsafe { instance::<M>(c) }) else { return Fmi2Status::Error };
     let log = Log::new(&inst.logger, function);
     if inst.fatal {
@@ -48,7 +52,6 @@ pub unsafe fn call<M: Model>(c: Fmi2Component, function: &'static str, body: imp
         Ok(Err(status)) => status.fold(log.status()),
         Err(payload) => {
             log.report(Fmi2Status::Fatal, &format!("internal error (panic): {}", panic_message(&*payload)));
-            drop(log);
             inst.fatal = true;
             Fmi2Status::Fatal
         }
@@ -102,7 +105,10 @@ fn resource_dir(log: &Log, location: &str) -> Result<Option<PathBuf>, String> {
             .map(Some)
             .map_err(|()| format!("fmuResourceLocation '{location}' is a file URI that names no local path")),
         Ok(uri) => {
-            log.warning(&format!("fmuResourceLocation '{location}' has scheme '{}', not file: resources are unavailable", uri.scheme()));
+            log.warning(&format!(
+                "fmuResourceLocation '{location}' has scheme '{}', not file: resources are unavailable",
+                uri.scheme()
+            ));
             Ok(None)
         }
         Err(_) if location.starts_with('/') => {
@@ -134,7 +140,8 @@ pub unsafe fn instantiate<M: Model>(
             Some(unsafe { CStr::from_ptr(instance_name) }.to_string_lossy().into_owned())
         };
         let info = M::info();
-        let logger = Logger::new(callbacks, name.as_deref().unwrap_or("?"), &info.log_categories, logging_on != FMI2_FALSE);
+        let logger =
+            Logger::new(callbacks, name.as_deref().unwrap_or("?"), &info.log_categories, logging_on != FMI2_FALSE);
         let log = Log::new(&logger, "fmi2Instantiate");
         let fail = |m: &str| {
             log.error(m);
@@ -145,7 +152,10 @@ pub unsafe fn instantiate<M: Model>(
             _ => return fail("instanceName must be a non-empty string"),
         };
         if fmu_type != FMI2_CO_SIMULATION {
-            return fail(&format!("fmuType {fmu_type} requested, but {} is a Co-Simulation FMU (fmi2CoSimulation = 1) only", info.model_identifier));
+            return fail(&format!(
+                "fmuType {fmu_type} requested, but {} is a Co-Simulation FMU (fmi2CoSimulation = 1) only",
+                info.model_identifier
+            ));
         }
         let expected = crate::xml::guid::<M>();
         let given = match text(&log, guid, "fmuGUID") {
@@ -166,12 +176,12 @@ pub unsafe fn instantiate<M: Model>(
                 Err(_) => return None,
             }
         };
-        drop(log);
         let ctx = InstantiateContext { instance_name: name, resource_dir };
         match Instance::<M>::new(logger, expected, &ctx) {
             Ok(inst) => {
                 let resources = ctx.resource_dir.as_ref().map_or("none".into(), |d| d.display().to_string());
-                Log::new(&inst.logger, "fmi2Instantiate").event(&format!("instantiated '{}'; resources: {resources}", ctx.instance_name));
+                Log::new(&inst.logger, "fmi2Instantiate")
+                    .event(&format!("instantiated '{}'; resources: {resources}", ctx.instance_name));
                 Some(Box::new(inst))
             }
             Err((logger, message)) => {
@@ -199,11 +209,17 @@ pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
 
 /// # Safety
 /// Pointers as in the FMI 2.0 standard.
-pub unsafe fn set_debug_logging<M: Model>(c: Fmi2Component, on: Fmi2Boolean, n: usize, categories: *const Fmi2String) -> Fmi2Status {
+pub unsafe fn set_debug_logging<M: Model>(
+    c: Fmi2Component,
+    on: Fmi2Boolean,
+    n: usize,
+    categories: *const Fmi2String,
+) -> Fmi2Status {
     let Some(inst) = (unsafe { instance::<M>(c) }) else { return Fmi2Status::Error };
     let names: Result<Vec<String>, Fmi2Status> = {
         let log = Log::new(&inst.logger, "fmi2SetDebugLogging");
-        slice(&log, categories, n, "categories").and_then(|ptrs| ptrs.iter().map(|&p| text(&log, p, "a category")).collect())
+        slice(&log, categories, n, "categories")
+            .and_then(|ptrs| ptrs.iter().map(|&p| text(&log, p, "a category")).collect())
     };
     let Ok(names) = names else { return Fmi2Status::Error };
     match inst.logger.set_debug_logging(on != FMI2_FALSE, &names) {
@@ -216,7 +232,12 @@ macro_rules! getter {
     ($fn_name:ident, $fmi:literal, $t:ty, $variant:ident) => {
         /// # Safety
         /// Pointers as in the FMI 2.0 standard.
-        pub unsafe fn $fn_name<M: Model>(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, values: *mut $t) -> Fmi2Status {
+        pub unsafe fn $fn_name<M: Model>(
+            c: Fmi2Component,
+            vr: *const Fmi2ValueReference,
+            n: usize,
+            values: *mut $t,
+        ) -> Fmi2Status {
             unsafe {
                 call::<M>(c, $fmi, |core, log| {
                     let vrs = slice(log, vr, n, "vr")?;
@@ -237,7 +258,12 @@ macro_rules! setter {
     ($fn_name:ident, $fmi:literal, $t:ty, $variant:ident) => {
         /// # Safety
         /// Pointers as in the FMI 2.0 standard.
-        pub unsafe fn $fn_name<M: Model>(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, values: *const $t) -> Fmi2Status {
+        pub unsafe fn $fn_name<M: Model>(
+            c: Fmi2Component,
+            vr: *const Fmi2ValueReference,
+            n: usize,
+            values: *const $t,
+        ) -> Fmi2Status {
             unsafe {
                 call::<M>(c, $fmi, |core, log| {
                     let vrs = slice(log, vr, n, "vr")?;
@@ -255,7 +281,12 @@ setter!(set_boolean, "fmi2SetBoolean", Fmi2Boolean, Boolean);
 
 /// # Safety
 /// Pointers as in the FMI 2.0 standard.
-pub unsafe fn set_string<M: Model>(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, values: *const Fmi2String) -> Fmi2Status {
+pub unsafe fn set_string<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    values: *const Fmi2String,
+) -> Fmi2Status {
     unsafe {
         call::<M>(c, "fmi2SetString", |core, log| {
             let vrs = slice(log, vr, n, "vr")?;
@@ -270,10 +301,22 @@ pub unsafe fn set_string<M: Model>(c: Fmi2Component, vr: *const Fmi2ValueReferen
 
 /// # Safety
 /// `c` as in the FMI 2.0 standard.
-pub unsafe fn setup_experiment<M: Model>(c: Fmi2Component, tol_defined: Fmi2Boolean, tol: f64, start: f64, stop_defined: Fmi2Boolean, stop: f64) -> Fmi2Status {
+pub unsafe fn setup_experiment<M: Model>(
+    c: Fmi2Component,
+    tol_defined: Fmi2Boolean,
+    tol: f64,
+    start: f64,
+    stop_defined: Fmi2Boolean,
+    stop: f64,
+) -> Fmi2Status {
     unsafe {
         call::<M>(c, "fmi2SetupExperiment", |core, log| {
-            core.setup_experiment(log, (tol_defined != FMI2_FALSE).then_some(tol), start, (stop_defined != FMI2_FALSE).then_some(stop))
+            core.setup_experiment(
+                log,
+                (tol_defined != FMI2_FALSE).then_some(tol),
+                start,
+                (stop_defined != FMI2_FALSE).then_some(stop),
+            )
         })
     }
 }
@@ -315,7 +358,10 @@ pub unsafe fn get_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut c_
             let value = out(log, value, "value")?;
             if kind != FMI2_DO_STEP_STATUS {
                 core.require_status_phase(log)?;
-                log.report(Fmi2Status::Discard, &format!("status kind {kind} has no fmi2Status value; only fmi2DoStepStatus (0) does"));
+                log.report(
+                    Fmi2Status::Discard,
+                    &format!("status kind {kind} has no fmi2Status value; only fmi2DoStepStatus (0) does"),
+                );
                 return Err(Fmi2Status::Discard);
             }
             *value = core.last_step_status(log)? as c_int;
@@ -332,7 +378,10 @@ pub unsafe fn get_real_status<M: Model>(c: Fmi2Component, kind: c_int, value: *m
             let value = out(log, value, "value")?;
             if kind != FMI2_LAST_SUCCESSFUL_TIME {
                 core.require_status_phase(log)?;
-                log.report(Fmi2Status::Discard, &format!("status kind {kind} has no Real value; only fmi2LastSuccessfulTime (2) does"));
+                log.report(
+                    Fmi2Status::Discard,
+                    &format!("status kind {kind} has no Real value; only fmi2LastSuccessfulTime (2) does"),
+                );
                 return Err(Fmi2Status::Discard);
             }
             *value = core.last_successful_time(log)?;
@@ -362,7 +411,10 @@ pub unsafe fn get_boolean_status<M: Model>(c: Fmi2Component, kind: c_int, value:
             let value = out(log, value, "value")?;
             core.require_status_phase(log)?;
             if kind != FMI2_TERMINATED {
-                log.report(Fmi2Status::Discard, &format!("status kind {kind} has no Boolean value; only fmi2Terminated (3) does"));
+                log.report(
+                    Fmi2Status::Discard,
+                    &format!("status kind {kind} has no Boolean value; only fmi2Terminated (3) does"),
+                );
                 return Err(Fmi2Status::Discard);
             }
             // The models of this layer never ask the master to end the simulation.
@@ -379,7 +431,11 @@ pub unsafe fn get_string_status<M: Model>(c: Fmi2Component, kind: c_int, value: 
         call::<M>(c, "fmi2GetStringStatus", |core, log| {
             out(log, value, "value")?;
             core.require_status_phase(log)?;
-            let why = if kind == FMI2_PENDING_STATUS { "no asynchronous step is ever pending" } else { "this status kind has no String value" };
+            let why = if kind == FMI2_PENDING_STATUS {
+                "no asynchronous step is ever pending"
+            } else {
+                "this status kind has no String value"
+            };
             log.report(Fmi2Status::Discard, &format!("status kind {kind}: {why}"));
             Err(Fmi2Status::Discard)
         })
@@ -426,7 +482,11 @@ pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuStat
 
 /// # Safety
 /// Pointers as in the FMI 2.0 standard.
-pub unsafe fn serialized_fmu_state_size<M: Model>(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: Fmi2Component,
+    state: Fmi2FmuState,
+    size: *mut usize,
+) -> Fmi2Status {
     unsafe {
         call::<M>(c, "fmi2SerializedFMUstateSize", |core, log| {
             let size = out(log, size, "size")?;
@@ -438,12 +498,20 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(c: Fmi2Component, state: Fmi2F
 
 /// # Safety
 /// Pointers as in the FMI 2.0 standard.
-pub unsafe fn serialize_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState, bytes: *mut Fmi2Byte, size: usize) -> Fmi2Status {
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: Fmi2Component,
+    state: Fmi2FmuState,
+    bytes: *mut Fmi2Byte,
+    size: usize,
+) -> Fmi2Status {
     unsafe {
         call::<M>(c, "fmi2SerializeFMUstate", |core, log| {
             let blob = core.serialize_state(log, state as usize)?;
             if size < blob.len() {
-                return Err(log.error(&format!("buffer of {size} bytes is too small for the {}-byte state; ask fmi2SerializedFMUstateSize", blob.len())));
+                return Err(log.error(&format!(
+                    "buffer of {size} bytes is too small for the {}-byte state; ask fmi2SerializedFMUstateSize",
+                    blob.len()
+                )));
             }
             let buffer = slice_mut(log, bytes as *mut u8, size, "serializedState")?;
             buffer[..blob.len()].copy_from_slice(&blob);
@@ -454,7 +522,12 @@ pub unsafe fn serialize_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuStat
 
 /// # Safety
 /// Pointers as in the FMI 2.0 standard.
-pub unsafe fn deserialize_fmu_state<M: Model>(c: Fmi2Component, bytes: *const Fmi2Byte, size: usize, state: *mut Fmi2FmuState) -> Fmi2Status {
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: Fmi2Component,
+    bytes: *const Fmi2Byte,
+    size: usize,
+    state: *mut Fmi2FmuState,
+) -> Fmi2Status {
     unsafe {
         call::<M>(c, "fmi2DeSerializeFMUstate", |core, log| {
             let blob = slice(log, bytes as *const u8, size, "serializedState")?;

@@ -8,7 +8,9 @@ use std::collections::HashSet;
 use std::ffi::CString;
 
 use crate::log::{Log, Logger, c_string};
-use crate::model::{BaseType, Causality, Experiment, InstantiateContext, Model, StepError, VarType, Variability, Variable};
+use crate::model::{
+    BaseType, Causality, Experiment, InstantiateContext, Model, StepError, VarType, Variability, Variable,
+};
 use crate::state::{self, Phase, Snapshot};
 use crate::types::Fmi2Status;
 
@@ -130,7 +132,9 @@ const STATUS_PHASES: &[Phase] = &[StepComplete, StepFailed, Terminated, Error];
 fn set_refusal(v: &Variable, phase: Phase) -> Option<String> {
     let what = match v.causality {
         Causality::Output => return Some(format!("'{}' is an output; outputs cannot be set", v.name)),
-        Causality::CalculatedParameter => return Some(format!("'{}' is a calculated parameter and cannot be set", v.name)),
+        Causality::CalculatedParameter => {
+            return Some(format!("'{}' is a calculated parameter and cannot be set", v.name));
+        }
         Causality::Local => return Some(format!("'{}' is a local variable and cannot be set", v.name)),
         _ if v.variability == Variability::Constant => return Some(format!("'{}' is a constant", v.name)),
         Causality::Input => return None,
@@ -295,9 +299,9 @@ impl<M: Model> Core<M> {
     pub fn exit_initialization_mode(&mut self, log: &Log) -> CallResult {
         require(log, self.phase, &[InitializationMode])?;
         let experiment = self.experiment;
-        self.model
-            .exit_initialization(&experiment, log)
-            .map_err(|m| log.error(&format!("{m}; the instance stays in Initialization Mode, correct it and call again")))?;
+        self.model.exit_initialization(&experiment, log).map_err(|m| {
+            log.error(&format!("{m}; the instance stays in Initialization Mode, correct it and call again"))
+        })?;
         self.phase = StepComplete;
         log.event(&format!("initialized at t = {}", self.time));
         Ok(())
@@ -343,7 +347,9 @@ impl<M: Model> Core<M> {
         require(log, self.phase, &[StepComplete, StepFailed])?;
         // The state changes only once the model accepted: a refused terminate leaves the instance
         // usable where it was.
-        self.model.terminate(log).map_err(|m| log.error(&format!("{m}; the instance stays in state {}", self.phase.name())))?;
+        self.model
+            .terminate(log)
+            .map_err(|m| log.error(&format!("{m}; the instance stays in state {}", self.phase.name())))?;
         self.phase = Terminated;
         log.event(&format!("terminated at t = {}", self.time));
         Ok(())
@@ -388,7 +394,9 @@ impl<M: Model> Core<M> {
 
     fn owned_snapshot(&self, log: &Log, addr: usize) -> Result<&Snapshot<M>, Fmi2Status> {
         if !self.snapshots.contains(&addr) {
-            return Err(log.error(&format!("FMU state {addr:#x} was not created by this instance, or was already freed")));
+            return Err(
+                log.error(&format!("FMU state {addr:#x} was not created by this instance, or was already freed"))
+            );
         }
         // SAFETY: the address is in the set, so it is a live Box<Snapshot<M>> owned by this instance.
         Ok(unsafe { &*(addr as *const Snapshot<M>) })

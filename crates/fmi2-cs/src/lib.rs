@@ -25,7 +25,10 @@ pub mod types;
 pub mod xml;
 
 pub use log::Log;
-pub use model::{Causality, Experiment, Initial, InstantiateContext, Model, ModelInfo, StepError, Unit, VarType, Variability, Variable, units};
+pub use model::{
+    Causality, Experiment, Initial, InstantiateContext, Model, ModelInfo, StepError, Unit, VarType, Variability,
+    Variable, units,
+};
 pub use types::Fmi2Status;
 
 /// Exports the FMI 2.0 Co-Simulation functions for a [`Model`]. Invoke it once, in the cdylib of
@@ -50,7 +53,12 @@ macro_rules! export_fmi2 {
                 FMI_VERSION.as_ptr()
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetDebugLogging(c: Fmi2Component, on: Fmi2Boolean, n: usize, cats: *const Fmi2String) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetDebugLogging(
+                c: Fmi2Component,
+                on: Fmi2Boolean,
+                n: usize,
+                cats: *const Fmi2String,
+            ) -> Fmi2Status {
                 unsafe { e::set_debug_logging::<M>(c, on, n, cats) }
             }
             #[unsafe(no_mangle)]
@@ -70,7 +78,14 @@ macro_rules! export_fmi2 {
                 unsafe { e::free_instance::<M>(c) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetupExperiment(c: Fmi2Component, tol_defined: Fmi2Boolean, tol: f64, start: f64, stop_defined: Fmi2Boolean, stop: f64) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetupExperiment(
+                c: Fmi2Component,
+                tol_defined: Fmi2Boolean,
+                tol: f64,
+                start: f64,
+                stop_defined: Fmi2Boolean,
+                stop: f64,
+            ) -> Fmi2Status {
                 unsafe { e::setup_experiment::<M>(c, tol_defined, tol, start, stop_defined, stop) }
             }
             #[unsafe(no_mangle)]
@@ -90,35 +105,75 @@ macro_rules! export_fmi2 {
                 unsafe { e::reset::<M>(c) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut Fmi2Real) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetReal(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut Fmi2Real,
+            ) -> Fmi2Status {
                 unsafe { e::get_real::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut Fmi2Integer) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetInteger(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut Fmi2Integer,
+            ) -> Fmi2Status {
                 unsafe { e::get_integer::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut Fmi2Boolean) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetBoolean(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut Fmi2Boolean,
+            ) -> Fmi2Status {
                 unsafe { e::get_boolean::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetString(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *mut Fmi2String) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetString(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut Fmi2String,
+            ) -> Fmi2Status {
                 unsafe { e::get_string::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const Fmi2Real) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetReal(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const Fmi2Real,
+            ) -> Fmi2Status {
                 unsafe { e::set_real::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const Fmi2Integer) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetInteger(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const Fmi2Integer,
+            ) -> Fmi2Status {
                 unsafe { e::set_integer::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const Fmi2Boolean) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetBoolean(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const Fmi2Boolean,
+            ) -> Fmi2Status {
                 unsafe { e::set_boolean::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, v: *const Fmi2String) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetString(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const Fmi2String,
+            ) -> Fmi2Status {
                 unsafe { e::set_string::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
@@ -134,15 +189,29 @@ macro_rules! export_fmi2 {
                 unsafe { e::free_fmu_state::<M>(c, s) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, s: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+                c: Fmi2Component,
+                s: Fmi2FmuState,
+                size: *mut usize,
+            ) -> Fmi2Status {
                 unsafe { e::serialized_fmu_state_size::<M>(c, s, size) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SerializeFMUstate(c: Fmi2Component, s: Fmi2FmuState, bytes: *mut Fmi2Byte, size: usize) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: Fmi2Component,
+                s: Fmi2FmuState,
+                bytes: *mut Fmi2Byte,
+                size: usize,
+            ) -> Fmi2Status {
                 unsafe { e::serialize_fmu_state::<M>(c, s, bytes, size) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: Fmi2Component, bytes: *const Fmi2Byte, size: usize, s: *mut Fmi2FmuState) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+                c: Fmi2Component,
+                bytes: *const Fmi2Byte,
+                size: usize,
+                s: *mut Fmi2FmuState,
+            ) -> Fmi2Status {
                 unsafe { e::deserialize_fmu_state::<M>(c, bytes, size, s) }
             }
             #[unsafe(no_mangle)]
@@ -155,7 +224,9 @@ macro_rules! export_fmi2 {
                 _dv_known: *const Fmi2Real,
                 _dv_unknown: *mut Fmi2Real,
             ) -> Fmi2Status {
-                unsafe { e::unsupported::<M>(c, "fmi2GetDirectionalDerivative", "providesDirectionalDerivative is false") }
+                unsafe {
+                    e::unsupported::<M>(c, "fmi2GetDirectionalDerivative", "providesDirectionalDerivative is false")
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
@@ -165,7 +236,13 @@ macro_rules! export_fmi2 {
                 _order: *const Fmi2Integer,
                 _value: *const Fmi2Real,
             ) -> Fmi2Status {
-                unsafe { e::unsupported::<M>(c, "fmi2SetRealInputDerivatives", "canInterpolateInputs is false; inputs are held constant over a step") }
+                unsafe {
+                    e::unsupported::<M>(
+                        c,
+                        "fmi2SetRealInputDerivatives",
+                        "canInterpolateInputs is false; inputs are held constant over a step",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
@@ -178,12 +255,23 @@ macro_rules! export_fmi2 {
                 unsafe { e::unsupported::<M>(c, "fmi2GetRealOutputDerivatives", "maxOutputDerivativeOrder is 0") }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2DoStep(c: Fmi2Component, t: f64, h: f64, no_set_prior: Fmi2Boolean) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2DoStep(
+                c: Fmi2Component,
+                t: f64,
+                h: f64,
+                no_set_prior: Fmi2Boolean,
+            ) -> Fmi2Status {
                 unsafe { e::do_step::<M>(c, t, h, no_set_prior) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
-                unsafe { e::unsupported::<M>(c, "fmi2CancelStep", "fmi2DoStep always completes before it returns (canRunAsynchronuously is false)") }
+                unsafe {
+                    e::unsupported::<M>(
+                        c,
+                        "fmi2CancelStep",
+                        "fmi2DoStep always completes before it returns (canRunAsynchronuously is false)",
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: c_int, v: *mut c_int) -> Fmi2Status {
@@ -194,15 +282,27 @@ macro_rules! export_fmi2 {
                 unsafe { e::get_real_status::<M>(c, kind, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, v: *mut Fmi2Integer) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: Fmi2Component,
+                kind: c_int,
+                v: *mut Fmi2Integer,
+            ) -> Fmi2Status {
                 unsafe { e::get_integer_status::<M>(c, kind, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, v: *mut Fmi2Boolean) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: Fmi2Component,
+                kind: c_int,
+                v: *mut Fmi2Boolean,
+            ) -> Fmi2Status {
                 unsafe { e::get_boolean_status::<M>(c, kind, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetStringStatus(c: Fmi2Component, kind: c_int, v: *mut Fmi2String) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: Fmi2Component,
+                kind: c_int,
+                v: *mut Fmi2String,
+            ) -> Fmi2Status {
                 unsafe { e::get_string_status::<M>(c, kind, v) }
             }
         }

@@ -46,7 +46,12 @@ pub fn c_string(text: &str) -> CString {
 }
 
 impl Logger {
-    pub fn new(callbacks: Fmi2CallbackFunctions, instance_name: &str, model_categories: &[(&'static str, &'static str)], logging_on: bool) -> Self {
+    pub fn new(
+        callbacks: Fmi2CallbackFunctions,
+        instance_name: &str,
+        model_categories: &[(&'static str, &'static str)],
+        logging_on: bool,
+    ) -> Self {
         let categories = LAYER_CATEGORIES
             .iter()
             .chain(model_categories)
@@ -63,7 +68,9 @@ impl Logger {
     /// fmi2SetDebugLogging: with no categories, switches all of them; otherwise the named ones.
     /// An unknown name rejects the whole call and changes nothing.
     pub fn set_debug_logging(&mut self, on: bool, names: &[String]) -> Result<(), String> {
-        if let Some(unknown) = names.iter().find(|n| n.as_str() != ALL && !self.categories.iter().any(|(c, _, _)| c == n)) {
+        if let Some(unknown) =
+            names.iter().find(|n| n.as_str() != ALL && !self.categories.iter().any(|(c, _, _)| c == n))
+        {
             let known: Vec<&str> = self.categories.iter().map(|(c, _, _)| *c).chain([ALL]).collect();
             return Err(format!("unknown log category '{unknown}'; this FMU declares: {}", known.join(", ")));
         }

@@ -37,10 +37,24 @@ pub enum Initial {
 /// The type of a variable with its type-specific attributes.
 #[derive(Clone, Debug, PartialEq)]
 pub enum VarType {
-    Real { unit: Option<&'static str>, display_unit: Option<&'static str>, min: Option<f64>, max: Option<f64>, start: Option<f64> },
-    Integer { min: Option<i32>, max: Option<i32>, start: Option<i32> },
-    Boolean { start: Option<bool> },
-    String { start: Option<String> },
+    Real {
+        unit: Option<&'static str>,
+        display_unit: Option<&'static str>,
+        min: Option<f64>,
+        max: Option<f64>,
+        start: Option<f64>,
+    },
+    Integer {
+        min: Option<i32>,
+        max: Option<i32>,
+        start: Option<i32>,
+    },
+    Boolean {
+        start: Option<bool>,
+    },
+    String {
+        start: Option<String>,
+    },
 }
 
 /// The four FMI base types, for value-reference look-ups.
@@ -96,49 +110,118 @@ pub struct Variable {
 }
 
 impl Variable {
-    fn new(name: &'static str, vr: u32, causality: Causality, variability: Variability, ty: VarType, description: &'static str) -> Self {
-        Self { name, vr, description, causality, variability, initial: None, ty, output_dependencies: None, initial_dependencies: None }
+    fn new(
+        name: &'static str,
+        vr: u32,
+        causality: Causality,
+        variability: Variability,
+        ty: VarType,
+        description: &'static str,
+    ) -> Self {
+        Self {
+            name,
+            vr,
+            description,
+            causality,
+            variability,
+            initial: None,
+            ty,
+            output_dependencies: None,
+            initial_dependencies: None,
+        }
     }
 
     /// A Real parameter with a start value; `tunable` parameters may change during the simulation.
-    pub fn real_parameter(name: &'static str, vr: u32, start: f64, unit: Option<&'static str>, description: &'static str) -> Self {
+    pub fn real_parameter(
+        name: &'static str,
+        vr: u32,
+        start: f64,
+        unit: Option<&'static str>,
+        description: &'static str,
+    ) -> Self {
         let ty = VarType::Real { unit, display_unit: None, min: None, max: None, start: Some(start) };
-        Self { initial: Some(Initial::Exact), ..Self::new(name, vr, Causality::Parameter, Variability::Fixed, ty, description) }
+        Self {
+            initial: Some(Initial::Exact),
+            ..Self::new(name, vr, Causality::Parameter, Variability::Fixed, ty, description)
+        }
     }
 
     pub fn integer_parameter(name: &'static str, vr: u32, start: i32, description: &'static str) -> Self {
         let ty = VarType::Integer { min: None, max: None, start: Some(start) };
-        Self { initial: Some(Initial::Exact), ..Self::new(name, vr, Causality::Parameter, Variability::Fixed, ty, description) }
+        Self {
+            initial: Some(Initial::Exact),
+            ..Self::new(name, vr, Causality::Parameter, Variability::Fixed, ty, description)
+        }
     }
 
     pub fn boolean_parameter(name: &'static str, vr: u32, start: bool, description: &'static str) -> Self {
         let ty = VarType::Boolean { start: Some(start) };
-        Self { initial: Some(Initial::Exact), ..Self::new(name, vr, Causality::Parameter, Variability::Fixed, ty, description) }
+        Self {
+            initial: Some(Initial::Exact),
+            ..Self::new(name, vr, Causality::Parameter, Variability::Fixed, ty, description)
+        }
     }
 
     pub fn string_parameter(name: &'static str, vr: u32, start: &str, description: &'static str) -> Self {
         let ty = VarType::String { start: Some(start.to_owned()) };
-        Self { initial: Some(Initial::Exact), ..Self::new(name, vr, Causality::Parameter, Variability::Fixed, ty, description) }
+        Self {
+            initial: Some(Initial::Exact),
+            ..Self::new(name, vr, Causality::Parameter, Variability::Fixed, ty, description)
+        }
     }
 
     /// A continuous Real input with a start value.
-    pub fn real_input(name: &'static str, vr: u32, start: f64, unit: Option<&'static str>, description: &'static str) -> Self {
+    pub fn real_input(
+        name: &'static str,
+        vr: u32,
+        start: f64,
+        unit: Option<&'static str>,
+        description: &'static str,
+    ) -> Self {
         let ty = VarType::Real { unit, display_unit: None, min: None, max: None, start: Some(start) };
         Self::new(name, vr, Causality::Input, Variability::Continuous, ty, description)
     }
 
     /// A calculated output of the given variability.
-    pub fn output(name: &'static str, vr: u32, variability: Variability, ty: VarType, description: &'static str) -> Self {
-        Self { initial: Some(Initial::Calculated), ..Self::new(name, vr, Causality::Output, variability, ty, description) }
+    pub fn output(
+        name: &'static str,
+        vr: u32,
+        variability: Variability,
+        ty: VarType,
+        description: &'static str,
+    ) -> Self {
+        Self {
+            initial: Some(Initial::Calculated),
+            ..Self::new(name, vr, Causality::Output, variability, ty, description)
+        }
     }
 
-    pub fn real_output(name: &'static str, vr: u32, variability: Variability, unit: Option<&'static str>, description: &'static str) -> Self {
-        Self::output(name, vr, variability, VarType::Real { unit, display_unit: None, min: None, max: None, start: None }, description)
+    pub fn real_output(
+        name: &'static str,
+        vr: u32,
+        variability: Variability,
+        unit: Option<&'static str>,
+        description: &'static str,
+    ) -> Self {
+        Self::output(
+            name,
+            vr,
+            variability,
+            VarType::Real { unit, display_unit: None, min: None, max: None, start: None },
+            description,
+        )
     }
 
     /// A Boolean input with a start value (discrete).
     pub fn boolean_input(name: &'static str, vr: u32, start: bool, description: &'static str) -> Self {
-        Self::new(name, vr, Causality::Input, Variability::Discrete, VarType::Boolean { start: Some(start) }, description)
+        Self::new(
+            name,
+            vr,
+            Causality::Input,
+            Variability::Discrete,
+            VarType::Boolean { start: Some(start) },
+            description,
+        )
     }
 
     /// Changes a continuous variable to discrete (piecewise constant).

@@ -61,7 +61,9 @@ pub struct Snapshot<M: Model> {
 pub enum BlobError {
     #[error("the blob is {0} bytes, too short for a serialized FMU state")]
     TooShort(usize),
-    #[error("the blob does not start with this FMU's serialized-state marker: it is not a serialized FMU state of this FMU")]
+    #[error(
+        "the blob does not start with this FMU's serialized-state marker: it is not a serialized FMU state of this FMU"
+    )]
     BadMagic,
     #[error("the blob has format version {0}; this FMU reads version {FORMAT_VERSION}")]
     Version(u32),
@@ -113,7 +115,10 @@ pub fn deserialize<M: Model>(blob: &[u8], guid: &str) -> Result<Snapshot<M>, Blo
     let guid_len = u32::from_le_bytes(take(&mut rest, 4, total)?.try_into().expect("4 bytes")) as usize;
     let found = take(&mut rest, guid_len, total)?;
     if found != guid.as_bytes() {
-        return Err(BlobError::ForeignGuid { found: String::from_utf8_lossy(found).into_owned(), expected: guid.to_owned() });
+        return Err(BlobError::ForeignGuid {
+            found: String::from_utf8_lossy(found).into_owned(),
+            expected: guid.to_owned(),
+        });
     }
     let payload_len = u64::from_le_bytes(take(&mut rest, 8, total)?.try_into().expect("8 bytes"));
     let expected = (total - rest.len()) as u128 + payload_len as u128 + 4;
@@ -125,7 +130,8 @@ pub fn deserialize<M: Model>(blob: &[u8], guid: &str) -> Result<Snapshot<M>, Blo
         return Err(BlobError::Checksum);
     }
     let payload = &rest[..payload_len as usize];
-    let (snapshot, unread): (Snapshot<M>, _) = postcard::take_from_bytes(payload).map_err(|e| BlobError::Payload(e.to_string()))?;
+    let (snapshot, unread): (Snapshot<M>, _) =
+        postcard::take_from_bytes(payload).map_err(|e| BlobError::Payload(e.to_string()))?;
     if !unread.is_empty() {
         return Err(BlobError::Payload(format!("{} bytes left over after the state", unread.len())));
     }

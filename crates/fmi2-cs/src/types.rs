@@ -60,14 +60,8 @@ pub const FMI2_TERMINATED: c_int = 3;
 
 /// `void logger(env, instanceName, status, category, message, ...)`: printf-style, so the layer
 /// always passes "%s" as the format and the message as its argument.
-pub type Fmi2CallbackLogger = unsafe extern "C" fn(
-    Fmi2ComponentEnvironment,
-    Fmi2String,
-    c_int,
-    Fmi2String,
-    Fmi2String,
-    ...
-);
+pub type Fmi2CallbackLogger =
+    unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, c_int, Fmi2String, Fmi2String, ...);
 pub type Fmi2CallbackAllocateMemory = unsafe extern "C" fn(usize, usize) -> *mut c_void;
 pub type Fmi2CallbackFreeMemory = unsafe extern "C" fn(*mut c_void);
 pub type Fmi2StepFinished = unsafe extern "C" fn(Fmi2ComponentEnvironment, c_int);

@@ -282,17 +282,21 @@ pub fn check_variable_table(info: &ModelInfo, vars: &[Variable]) -> Result<(), S
             VarType::Boolean { start } => start.is_some(),
             VarType::String { start } => start.is_some(),
         };
-        let needs_start = v.causality == Causality::Input || matches!(v.initial, Some(Initial::Exact | Initial::Approx));
+        let needs_start =
+            v.causality == Causality::Input || matches!(v.initial, Some(Initial::Exact | Initial::Approx));
         if needs_start != has_start {
             return Err(format!("'{}': a start value is required exactly for inputs and initial exact/approx", v.name));
         }
         if let VarType::Real { unit: Some(u), display_unit, .. } = &v.ty {
-            let unit = info.units.iter().find(|x| x.name == *u).ok_or_else(|| format!("'{}': unit '{u}' is not defined", v.name))?;
-            if let Some(d) = display_unit {
-                if !unit.display_units.iter().any(|(n, _, _)| n == d) {
+            let unit = info
+                .units
+                .iter()
+                .find(|x| x.name == *u)
+                .ok_or_else(|| format!("'{}': unit '{u}' is not defined", v.name))?;
+            if let Some(d) = display_unit
+                && !unit.display_units.iter().any(|(n, _, _)| n == d) {
                     return Err(format!("'{}': display unit '{d}' is not defined for unit '{u}'", v.name));
                 }
-            }
         }
         for dep in v.output_dependencies.iter().flatten().chain(v.initial_dependencies.iter().flatten()) {
             if !vars.iter().any(|w| w.vr == *dep) {
@@ -305,7 +309,8 @@ pub fn check_variable_table(info: &ModelInfo, vars: &[Variable]) -> Result<(), S
 
 fn indices(vars: &[Variable], vrs: &Option<Vec<u32>>) -> Option<String> {
     vrs.as_ref().map(|vrs| {
-        let mut idx: Vec<usize> = vrs.iter().map(|vr| vars.iter().position(|v| v.vr == *vr).expect("checked") + 1).collect();
+        let mut idx: Vec<usize> =
+            vrs.iter().map(|vr| vars.iter().position(|v| v.vr == *vr).expect("checked") + 1).collect();
         idx.sort_unstable();
         idx.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ")
     })
@@ -318,8 +323,21 @@ fn render(info: &ModelInfo, vars: &[Variable], guid: String) -> String {
         .filter(|u| vars.iter().any(|v| matches!(v.ty, VarType::Real { unit: Some(name), .. } if name == u.name)))
         .map(|u| UnitXml {
             name: u.name,
-            base: BaseUnitXml { kg: u.base[0], m: u.base[1], s: u.base[2], a: u.base[3], k: u.base[4], mol: u.base[5], cd: u.base[6], rad: u.base[7] },
-            display: u.display_units.iter().map(|&(name, factor, offset)| DisplayUnitXml { name, factor, offset }).collect(),
+            base: BaseUnitXml {
+                kg: u.base[0],
+                m: u.base[1],
+                s: u.base[2],
+                a: u.base[3],
+                k: u.base[4],
+                mol: u.base[5],
+                cd: u.base[6],
+                rad: u.base[7],
+            },
+            display: u
+                .display_units
+                .iter()
+                .map(|&(name, factor, offset)| DisplayUnitXml { name, factor, offset })
+                .collect(),
         })
         .collect();
     let outputs: Vec<Unknown> = vars
@@ -360,9 +378,17 @@ fn render(info: &ModelInfo, vars: &[Variable], guid: String) -> String {
         },
         unit_definitions: (!used_units.is_empty()).then_some(UnitDefinitions { units: used_units }),
         log_categories: LogCategories {
-            categories: LAYER_CATEGORIES.iter().chain(&info.log_categories).map(|&(name, description)| Category { name, description }).collect(),
+            categories: LAYER_CATEGORIES
+                .iter()
+                .chain(&info.log_categories)
+                .map(|&(name, description)| Category { name, description })
+                .collect(),
         },
-        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: info.default_stop_time, step_size: info.default_step_size },
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: info.default_stop_time,
+            step_size: info.default_step_size,
+        },
         model_variables: ModelVariables {
             variables: vars
                 .iter()
@@ -374,10 +400,16 @@ fn render(info: &ModelInfo, vars: &[Variable], guid: String) -> String {
                     variability: variability(v.variability),
                     initial: v.initial.map(initial),
                     ty: match &v.ty {
-                        VarType::Real { unit, display_unit, min, max, start } => {
-                            TypeXml::Real { unit: *unit, display_unit: *display_unit, min: *min, max: *max, start: *start }
+                        VarType::Real { unit, display_unit, min, max, start } => TypeXml::Real {
+                            unit: *unit,
+                            display_unit: *display_unit,
+                            min: *min,
+                            max: *max,
+                            start: *start,
+                        },
+                        VarType::Integer { min, max, start } => {
+                            TypeXml::Integer { min: *min, max: *max, start: *start }
                         }
-                        VarType::Integer { min, max, start } => TypeXml::Integer { min: *min, max: *max, start: *start },
                         VarType::Boolean { start } => TypeXml::Boolean { start: *start },
                         VarType::String { start } => TypeXml::String { start: start.clone() },
                     },

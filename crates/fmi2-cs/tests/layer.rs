@@ -44,7 +44,9 @@ impl Model for Ramp {
     }
     fn variables() -> Vec<Variable> {
         vec![
-            Variable::real_output("x", X, Variability::Continuous, None, "integral of k").initially_from(&[]).depends_on_inputs(&[]),
+            Variable::real_output("x", X, Variability::Continuous, None, "integral of k")
+                .initially_from(&[])
+                .depends_on_inputs(&[]),
             Variable::real_parameter("k", K, 1.0, None, "gain").tunable(),
             Variable::integer_parameter("mode", MODE, 0, "misbehaviour").tunable(),
             Variable::string_parameter("label", LABEL, "none", "a label"),
@@ -88,7 +90,13 @@ impl Model for Ramp {
 }
 
 fn callbacks() -> Box<Fmi2CallbackFunctions> {
-    Box::new(Fmi2CallbackFunctions { logger: None, allocate_memory: None, free_memory: None, step_finished: None, component_environment: null_mut() })
+    Box::new(Fmi2CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: null_mut(),
+    })
 }
 
 fn start(cb: &Fmi2CallbackFunctions) -> Fmi2Component {
@@ -228,6 +236,7 @@ fn model_description_lists_model_categories_and_checks_the_table() {
     vars[1].vr = X;
     assert!(fmi2_cs::xml::check_variable_table(&info, &vars).unwrap_err().contains("used twice"));
     let mut vars = Ramp::variables();
-    vars[0].ty = fmi2_cs::VarType::Real { unit: Some("furlong"), display_unit: None, min: None, max: None, start: None };
+    vars[0].ty =
+        fmi2_cs::VarType::Real { unit: Some("furlong"), display_unit: None, min: None, max: None, start: None };
     assert!(fmi2_cs::xml::check_variable_table(&info, &vars).unwrap_err().contains("furlong"));
 }

@@ -61,7 +61,9 @@ fn platform() -> Result<&'static str, PackError> {
 
 fn run() -> Result<PathBuf, PackError> {
     let args: Vec<PathBuf> = std::env::args_os().skip(1).map(PathBuf::from).collect();
-    let (Some([xml_path, lib_path, out_path]), rest) = (args.get(..3), args.get(3..).unwrap_or_default()) else { return Err(PackError::Usage) };
+    let (Some([xml_path, lib_path, out_path]), rest) = (args.get(..3), args.get(3..).unwrap_or_default()) else {
+        return Err(PackError::Usage);
+    };
     if rest.len() % 2 != 0 || rest.chunks(2).any(|c| c[0] != Path::new("--resource")) {
         return Err(PackError::Usage);
     }

@@ -26,7 +26,10 @@ const STEP: f64 = 0.01;
 const STOP_TIME: f64 = 600.0;
 
 const PLANT: (&str, &[&str]) = ("plant", &["tau", "q1", "dq1", "q2", "dq2", "r", "trial", "seed"]);
-const CONTROLLER: (&str, &[&str]) = ("controller", &["q1", "dq1", "q2", "dq2", "r", "u", "tau", "J", "trial", "seed", "lambda", "gamma", "learning", "pretrained"]);
+const CONTROLLER: (&str, &[&str]) = (
+    "controller",
+    &["q1", "dq1", "q2", "dq2", "r", "u", "tau", "J", "trial", "seed", "lambda", "gamma", "learning", "pretrained"],
+);
 /// (from element, connector) -> (to element, connector).
 const CONNECTIONS: &[(&str, &str, &str, &str)] = &[
     ("plant", "q1", "controller", "q1"),
@@ -70,7 +73,9 @@ fn attrs(e: &quick_xml::events::BytesStart, path: &Path) -> Result<BTreeMap<Stri
     e.attributes()
         .map(|a| {
             let a = a.map_err(|err| SspError::Xml(path.into(), err.to_string()))?;
-            let value = a.normalized_value(quick_xml::XmlVersion::Explicit1_0).map_err(|err| SspError::Xml(path.into(), err.to_string()))?;
+            let value = a
+                .normalized_value(quick_xml::XmlVersion::Explicit1_0)
+                .map_err(|err| SspError::Xml(path.into(), err.to_string()))?;
             Ok((a.key.as_ref().to_owned(), value.into_owned()))
         })
         .collect()
@@ -140,10 +145,16 @@ fn type_element(v: &Var) -> String {
 }
 
 fn component(name: &str, fmu: &str, desc: &Description, connectors: &[&str], path: &Path) -> Result<String, SspError> {
-    let mut out = format!("      <ssd:Component name=\"{name}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{fmu}\">\n        <ssd:Connectors>\n");
+    let mut out = format!(
+        "      <ssd:Component name=\"{name}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{fmu}\">\n        <ssd:Connectors>\n"
+    );
     for c in connectors {
         let v = desc.vars.get(*c).ok_or_else(|| SspError::NoVariable(path.into(), (*c).into()))?;
-        out += &format!("          <ssd:Connector name=\"{c}\" kind=\"{}\">{}</ssd:Connector>\n", kind(&v.causality), type_element(v));
+        out += &format!(
+            "          <ssd:Connector name=\"{c}\" kind=\"{}\">{}</ssd:Connector>\n",
+            kind(&v.causality),
+            type_element(v)
+        );
     }
     out += &format!(
         "        </ssd:Connectors>\n        <ssd:ParameterBindings>\n          <ssd:ParameterBinding source=\"resources/{name}.ssv\"/>\n        </ssd:ParameterBindings>\n      </ssd:Component>\n"
@@ -163,7 +174,11 @@ fn ssv(name: &str, desc: &Description, connectors: &[&str]) -> String {
             continue;
         }
         let unit = v.unit.as_ref().map(|u| format!(" unit=\"{u}\"")).unwrap_or_default();
-        out += &format!("    <ssv:Parameter name=\"{c}\"><ssv:{} value=\"{}\"{unit}/></ssv:Parameter>\n", v.ty, v.start.as_deref().unwrap_or("0"));
+        out += &format!(
+            "    <ssv:Parameter name=\"{c}\"><ssv:{} value=\"{}\"{unit}/></ssv:Parameter>\n",
+            v.ty,
+            v.start.as_deref().unwrap_or("0")
+        );
     }
     out + "  </ssv:Parameters>\n</ssv:ParameterSet>\n"
 }
@@ -180,7 +195,9 @@ fn ssd(plant: &Description, ctrl: &Description, plant_path: &Path, ctrl_path: &P
     out += &component(CONTROLLER.0, "ADHDPController.fmu", ctrl, CONTROLLER.1, ctrl_path)?;
     out += "    </ssd:Elements>\n    <ssd:Connections>\n";
     for (a, ac, b, bc) in CONNECTIONS {
-        out += &format!("      <ssd:Connection startElement=\"{a}\" startConnector=\"{ac}\" endElement=\"{b}\" endConnector=\"{bc}\"/>\n");
+        out += &format!(
+            "      <ssd:Connection startElement=\"{a}\" startConnector=\"{ac}\" endElement=\"{b}\" endConnector=\"{bc}\"/>\n"
+        );
     }
     out += &format!(
         "    </ssd:Connections>\n    <ssd:Annotations>\n      <ssc:Annotation type=\"org.openmodelica\">\n        <oms:Annotations>\n          <oms:SimulationInformation>\n\
@@ -198,7 +215,9 @@ fn ssd(plant: &Description, ctrl: &Description, plant_path: &Path, ctrl_path: &P
     }
     // No OpenModelica annotation here: OMSimulator 3.0 then warns of "deprecated content" but
     // loads the file; with one it also requires a signal-filter resource.
-    out += &format!("  </ssd:Units>\n  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{STOP_TIME}\"/>\n</ssd:SystemStructureDescription>\n");
+    out += &format!(
+        "  </ssd:Units>\n  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{STOP_TIME}\"/>\n</ssd:SystemStructureDescription>\n"
+    );
     Ok(out)
 }
 
@@ -210,14 +229,22 @@ fn run() -> Result<PathBuf, SspError> {
         ("SystemStructure.ssd".to_string(), ssd(&plant, &ctrl, plant_path, ctrl_path)?.into_bytes()),
         ("resources/plant.ssv".to_string(), ssv(PLANT.0, &plant, PLANT.1).into_bytes()),
         ("resources/controller.ssv".to_string(), ssv(CONTROLLER.0, &ctrl, CONTROLLER.1).into_bytes()),
-        ("resources/Pendubot.fmu".to_string(), std::fs::read(plant_path).map_err(|e| SspError::Io(plant_path.clone(), e))?),
-        ("resources/ADHDPController.fmu".to_string(), std::fs::read(ctrl_path).map_err(|e| SspError::Io(ctrl_path.clone(), e))?),
+        (
+            "resources/Pendubot.fmu".to_string(),
+            std::fs::read(plant_path).map_err(|e| SspError::Io(plant_path.clone(), e))?,
+        ),
+        (
+            "resources/ADHDPController.fmu".to_string(),
+            std::fs::read(ctrl_path).map_err(|e| SspError::Io(ctrl_path.clone(), e))?,
+        ),
     ];
     let tmp = out_path.with_extension("ssp.tmp");
     let zip_err = |e| SspError::Zip(tmp.clone(), e);
     let file = std::fs::File::create(&tmp).map_err(|e| SspError::Io(tmp.clone(), e))?;
     let mut zip = zip::ZipWriter::new(file);
-    let options = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated).last_modified_time(zip::DateTime::default());
+    let options = SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .last_modified_time(zip::DateTime::default());
     for (name, bytes) in &files {
         zip.start_file(name.as_str(), options).map_err(zip_err)?;
         zip.write_all(bytes).map_err(|e| SspError::Io(tmp.clone(), e))?;

@@ -78,10 +78,7 @@ impl PendubotParams {
         let (q1, dq1, q2, dq2) = (x[0], x[1], x[2], x[3]);
         let (s2, s12) = (q2.sin(), (q1 + q2).sin());
         // C(q, dq) dq
-        let coriolis = Vector2::new(
-            -t3 * dq2 * s2 * dq1 - t3 * (dq2 + dq1) * s2 * dq2,
-            t3 * dq1 * s2 * dq1,
-        );
+        let coriolis = Vector2::new(-t3 * dq2 * s2 * dq1 - t3 * (dq2 + dq1) * s2 * dq2, t3 * dq1 * s2 * dq1);
         let gravity = Vector2::new(-t4 * self.g * q1.sin() - t5 * self.g * s12, -t5 * self.g * s12);
         let rhs = Vector2::new(tau, 0.0) - coriolis - gravity;
         let ddq = solve_2x2(&self.inertia(q2), &rhs);
@@ -120,10 +117,7 @@ impl PendubotParams {
 /// cheaper than a general LU in the integrator's inner loop.
 fn solve_2x2(m: &Matrix2<f64>, rhs: &Vector2<f64>) -> Vector2<f64> {
     let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
-    Vector2::new(
-        (m[(1, 1)] * rhs[0] - m[(0, 1)] * rhs[1]) / det,
-        (m[(0, 0)] * rhs[1] - m[(1, 0)] * rhs[0]) / det,
-    )
+    Vector2::new((m[(1, 1)] * rhs[0] - m[(0, 1)] * rhs[1]) / det, (m[(0, 0)] * rhs[1] - m[(1, 0)] * rhs[0]) / det)
 }
 
 #[cfg(test)]

@@ -80,13 +80,16 @@ impl PlantConfig {
                 return Err(format!("{name} = {v} must be finite and >= 0"));
             }
         }
-        for (name, v) in [("q1_0", s.centre[0]), ("dq1_0", s.centre[1]), ("q2_0", s.centre[2]), ("dq2_0", s.centre[3])] {
+        for (name, v) in [("q1_0", s.centre[0]), ("dq1_0", s.centre[1]), ("q2_0", s.centre[2]), ("dq2_0", s.centre[3])]
+        {
             if !v.is_finite() {
                 return Err(format!("{name} = {v} must be finite"));
             }
         }
         // Every start must lie inside the box, or a trial would fail before its first step.
-        for (centre, max, names) in [(s.centre[0], q1_max, "|q1_0| + q_spread < q1_max"), (s.centre[2], q2_max, "|q2_0| + q_spread < q2_max")] {
+        for (centre, max, names) in
+            [(s.centre[0], q1_max, "|q1_0| + q_spread < q1_max"), (s.centre[2], q2_max, "|q2_0| + q_spread < q2_max")]
+        {
             if centre.abs() + s.q_spread >= max {
                 return Err(format!(
                     "start states must lie inside the failure box: {names} is violated ({} + {} >= {max} rad)",
@@ -254,8 +257,7 @@ mod tests {
         let mut c = PlantConfig::default();
         c.start.q_spread = 13f64.to_radians();
         assert!(c.validate().unwrap_err().contains("q2_max"));
-        let mut c = PlantConfig::default();
-        c.max_step = 0.0;
+        let c = PlantConfig { max_step: 0.0, ..Default::default() };
         assert!(c.validate().unwrap_err().contains("max_step"));
         let mut c = PlantConfig::default();
         c.failure.q1_max = -1.0;

@@ -11,11 +11,25 @@ type C = *mut c_void;
 
 fn main() {
     let cycles: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(1000);
-    let callbacks = Fmi2CallbackFunctions { logger: None, allocate_memory: None, free_memory: None, step_finished: None, component_environment: std::ptr::null_mut() };
+    let callbacks = Fmi2CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: std::ptr::null_mut(),
+    };
     let fmus: Vec<RawFmu> = ["Pendubot", "ADHDPController", "CartPole"].iter().map(|n| RawFmu::open(n)).collect();
     unsafe {
         for fmu in &fmus {
-            let inst: unsafe extern "C" fn(*const c_char, c_int, *const c_char, *const c_char, *const Fmi2CallbackFunctions, c_int, c_int) -> C = fmu.sym("fmi2Instantiate");
+            let inst: unsafe extern "C" fn(
+                *const c_char,
+                c_int,
+                *const c_char,
+                *const c_char,
+                *const Fmi2CallbackFunctions,
+                c_int,
+                c_int,
+            ) -> C = fmu.sym("fmi2Instantiate");
             let free: unsafe extern "C" fn(C) = fmu.sym("fmi2FreeInstance");
             let guid = CString::new(fmu.guid.clone()).unwrap();
             for _ in 0..cycles {
@@ -26,8 +40,24 @@ fn main() {
         }
         // A coupled loop with states along the way.
         let (p, k) = (&fmus[0], &fmus[1]);
-        let inst_p: unsafe extern "C" fn(*const c_char, c_int, *const c_char, *const c_char, *const Fmi2CallbackFunctions, c_int, c_int) -> C = p.sym("fmi2Instantiate");
-        let inst_k: unsafe extern "C" fn(*const c_char, c_int, *const c_char, *const c_char, *const Fmi2CallbackFunctions, c_int, c_int) -> C = k.sym("fmi2Instantiate");
+        let inst_p: unsafe extern "C" fn(
+            *const c_char,
+            c_int,
+            *const c_char,
+            *const c_char,
+            *const Fmi2CallbackFunctions,
+            c_int,
+            c_int,
+        ) -> C = p.sym("fmi2Instantiate");
+        let inst_k: unsafe extern "C" fn(
+            *const c_char,
+            c_int,
+            *const c_char,
+            *const c_char,
+            *const Fmi2CallbackFunctions,
+            c_int,
+            c_int,
+        ) -> C = k.sym("fmi2Instantiate");
         let (gp, gk) = (CString::new(p.guid.clone()).unwrap(), CString::new(k.guid.clone()).unwrap());
         let pc = inst_p(c"plant".as_ptr(), 1, gp.as_ptr(), null(), &callbacks, 0, 1);
         let kc = inst_k(c"ctrl".as_ptr(), 1, gk.as_ptr(), null(), &callbacks, 0, 1);
@@ -48,7 +78,8 @@ fn main() {
         let free_state: unsafe extern "C" fn(C, *mut *mut c_void) -> c_int = k.sym("fmi2FreeFMUstate");
         let size: unsafe extern "C" fn(C, *mut c_void, *mut usize) -> c_int = k.sym("fmi2SerializedFMUstateSize");
         let ser: unsafe extern "C" fn(C, *mut c_void, *mut c_char, usize) -> c_int = k.sym("fmi2SerializeFMUstate");
-        let de: unsafe extern "C" fn(C, *const c_char, usize, *mut *mut c_void) -> c_int = k.sym("fmi2DeSerializeFMUstate");
+        let de: unsafe extern "C" fn(C, *const c_char, usize, *mut *mut c_void) -> c_int =
+            k.sym("fmi2DeSerializeFMUstate");
         let (x_out, x_in, tau) = ([1u32, 2, 3, 4, 5], [0u32, 1, 2, 3, 4], [11u32]);
         let mut t = 0.0;
         let mut kept: *mut c_void = std::ptr::null_mut();
