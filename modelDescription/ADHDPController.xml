@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{1b0edd27-9f8d-549a-b6e8-d52489dc27c2}" description="ADHDP(lambda) learning controller (action-dependent heuristic dynamic programming with an eligibility-trace critic) with bang-bang torque output, trained online from the plant's state and reward" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{226bedfe-e22e-57bf-a4ba-09cfcf0ea457}" description="ADHDP(lambda) learning controller (action-dependent heuristic dynamic programming with an eligibility-trace critic) with bang-bang torque output, trained online from the plant's state and reward" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ADHDPController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -153,13 +153,13 @@
     <ScalarVariable name="scale_dq2" valueReference="54" description="Input scaling: the network sees the state divided by this (speed)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" min="0" start="4.1887902047863905"/>
     </ScalarVariable>
-    <ScalarVariable name="stop_rule" valueReference="55" description="Inner-loop stop rule: 0 = E = e^2/2 &lt; T (Si &amp; Wang), 1 = |e| &lt; T (the paper)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="stop_rule" valueReference="55" description="Inner-loop stop rule: 0 = half_square (E = e^2/2 &lt; T, Si &amp; Wang), 1 = absolute (|e| &lt; T, the paper)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="trace_cycles" valueReference="56" description="Trace within the critic cycles: 0 = refreshed gradient each cycle, 1 = frozen, 2 = first cycle only" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="trace_cycles" valueReference="56" description="Trace within the critic cycles: 0 = refresh (refreshed gradient each cycle), 1 = frozen (the first cycle's trace, unchanged), 2 = first_cycle_only (the trace in the first cycle only)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="2" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="failure_value" valueReference="57" description="J(t) at a failure: 0 = the critic's output, 1 = zero" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="failure_value" valueReference="57" description="J(t) at a failure: 0 = critic (the critic's output), 1 = zero" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="gamma_in_critic_gradient" valueReference="58" description="Scale the critic step by gamma (Si &amp; Wang's program)" causality="parameter" variability="fixed" initial="exact">
@@ -177,19 +177,19 @@
     <ScalarVariable name="stuck_tolerance" valueReference="62" description="Trial lengths within this many steps count as equal" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" start="5"/>
     </ScalarVariable>
-    <ScalarVariable name="activation" valueReference="63" description="Hidden activation: 0 = bipolar sigmoid (1 - e^-z)/(1 + e^-z), 1 = tanh" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="activation" valueReference="63" description="Hidden activation: 0 = bipolar_sigmoid ((1 - e^-z)/(1 + e^-z)), 1 = tanh" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="critic_rule" valueReference="64" description="Critic update: 0 = through J(t) as eq. 19-20 print it (Si &amp; Wang), 1 = temporal difference, J(t-1) toward r + gamma J(t)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="critic_rule" valueReference="64" description="Critic update: 0 = through_current (through J(t) as eq. 19-20 print it, Si &amp; Wang), 1 = temporal_difference (J(t-1) toward r + gamma J(t))" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="critic_action" valueReference="65" description="Critic's action input: 0 = the actor's continuous u, 1 = the applied action +-1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="critic_action" valueReference="65" description="Critic's action input: 0 = continuous (the actor's continuous u), 1 = applied (the applied action +-1)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="actor_rule" valueReference="66" description="Actor update: 0 = gradient of J - Uc through dJ/du (eq. 3, 5), 1 = toward the better of J(x, +1) and J(x, -1), 2 = dJ/du with a random sign (a diagnostic control)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="actor_rule" valueReference="66" description="Actor update: 0 = gradient (gradient of J - Uc through dJ/du, eq. 3 and 5), 1 = compare (toward the better of J(x, +1) and J(x, -1)), 2 = random_sign (dJ/du with a random sign, a diagnostic control)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="2" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="compare_margin" valueReference="67" description="With actor_rule = 1: the agreement u a* the actor is trained to" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="compare_margin" valueReference="67" description="With actor_rule = compare: the agreement u a* the actor is trained to" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="1" start="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="trace_kind" valueReference="68" description="Eligibility trace: 0 = accumulating (eq. 20), 1 = replacing, 2 = dutch" causality="parameter" variability="fixed" initial="exact">

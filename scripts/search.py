@@ -35,16 +35,16 @@ STAGES = [
         "A-speed-scales",
         "speed scales",
         {
-            "learner.input_scale.1": [2.0, 3.0, 4.1887902047863905, 6.0],
-            "learner.input_scale.3": [2.0, 4.0, 4.1887902047863905, 6.0],
+            "scale_dq1": [2.0, 3.0, 4.1887902047863905, 6.0],
+            "scale_dq2": [2.0, 4.0, 4.1887902047863905, 6.0],
         },
     ),
     (
         "B-angle-scales",
         "angle scales",
         {
-            "learner.input_scale.0": [20 * DEG, 40 * DEG, 80 * DEG],
-            "learner.input_scale.2": [6 * DEG, 12 * DEG, 24 * DEG],
+            "scale_q1": [20 * DEG, 40 * DEG, 80 * DEG],
+            "scale_q2": [6 * DEG, 12 * DEG, 24 * DEG],
         },
     ),
     (
@@ -67,9 +67,9 @@ STAGES = [
 COMPOUND = {
     "rates": lambda v: {"learner.schedule.lc0": v, "learner.schedule.la0": v},
     "schedule": lambda v: {
-        "per_trial": {"learner.schedule.reset_each_trial": True, "learner.schedule.every": 5},
-        "per_run": {"learner.schedule.reset_each_trial": False, "learner.schedule.every": 5},
-        "constant": {"learner.schedule.every": 0},
+        "per_trial": {"lr_reset_each_trial": True, "lr_every": 5},
+        "per_run": {"lr_reset_each_trial": False, "lr_every": 5},
+        "constant": {"lr_every": 0},
     }[v],
 }
 LAB_THETA2 = 0.0106
@@ -181,7 +181,7 @@ def main():
     lam = chosen.get("learner.lambda", 0.85)
     confirm = {}
     for theta2 in (0.0306, LAB_THETA2):
-        fixed = as_set({k: v for k, v in chosen.items() if k != "learner.lambda"}) + [f"plant.params.theta.1={theta2}"]
+        fixed = as_set({k: v for k, v in chosen.items() if k != "learner.lambda"}) + [f"theta2={theta2}"]
         rows = sweep(
             f"confirm-theta2={theta2}", {"learner.lambda": [0.0, lam]}, fixed, args, first_seed=100, lambdas=False
         )

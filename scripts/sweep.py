@@ -23,20 +23,14 @@ import os
 import tomllib
 from pathlib import Path
 
+from harness.params import parse_value
 from harness.stats import summarize
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def parse_values(text):
-    out = []
-    for v in text.split(","):
-        v = v.strip()
-        try:
-            out.append(json.loads(v))
-        except json.JSONDecodeError:
-            out.append(v)
-    return out
+    return [parse_value(v.strip()) for v in text.split(",")]
 
 
 def spec_from_args(args):

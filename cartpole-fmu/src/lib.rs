@@ -3,35 +3,11 @@
 //! validation runs through the same FMUs and master as the pendubot.
 
 use cartpole::{CartPole, CartPoleConfig, State};
-use fmi2_cs::model::{units, work};
-use fmi2_cs::{Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, VarType, Variability, Variable};
+use fmi2_cs::model::work;
+use fmi2_cs::{Causality, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, VarType, Variability};
 use serde::{Deserialize, Serialize};
 
-pub mod vr {
-    pub const F: u32 = 0;
-    pub const THETA: u32 = 1;
-    pub const DTHETA: u32 = 2;
-    pub const X: u32 = 3;
-    pub const DX: u32 = 4;
-    pub const R: u32 = 5;
-    pub const FAILED: u32 = 6;
-    pub const TRIAL: u32 = 7;
-    pub const TRIAL_STEPS: u32 = 8;
-    pub const G: u32 = 10;
-    pub const CART_MASS: u32 = 11;
-    pub const POLE_MASS: u32 = 12;
-    pub const HALF_LENGTH: u32 = 13;
-    pub const CART_FRICTION: u32 = 14;
-    pub const POLE_FRICTION: u32 = 15;
-    pub const THETA_MAX: u32 = 16;
-    pub const X_MAX: u32 = 17;
-    pub const THETA_SPREAD: u32 = 18;
-    pub const MAX_STEP: u32 = 19;
-    pub const ACTUATOR_NOISE: u32 = 20;
-    pub const SENSOR_NOISE: u32 = 21;
-    pub const SEED: u32 = 22;
-    pub const MAX_SUBSTEPS: u32 = 23;
-}
+type Variable = fmi2_cs::Variable<CartPoleSlave>;
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct CartPoleSlave {
@@ -51,25 +27,28 @@ impl CartPoleSlave {
     }
 }
 
+const MEASURED: [(&str, Option<&str>, Option<&str>, &str); 4] = [
+    ("theta", Some("rad"), Some("deg"), "Measured pole angle from upright (with sensor noise)"),
+    ("dtheta", Some("rad/s"), Some("deg/s"), "Measured pole angular velocity (with sensor noise)"),
+    ("x", Some("m"), None, "Measured cart position (with sensor noise)"),
+    ("dx", Some("m/s"), None, "Measured cart velocity (with sensor noise)"),
+];
+
+/// A Real parameter with minimum 0.
+fn param(name: &'static str, vr: u32, start: f64, unit: Option<&'static str>, doc: &str) -> Variable {
+    Variable::real_parameter(name, vr, start, unit, doc).real_range(Some(0.0), None)
+}
+
 impl Model for CartPoleSlave {
     fn info() -> ModelInfo {
         ModelInfo {
             model_identifier: "CartPole",
-            description: "Cart-pole of Barto, Sutton & Anderson (1983) with friction, as Si & Wang (2001) used it for ADHDP; \
-                          trials restart at zero after |theta| > 12 deg or |x| > 2.4 m; optional actuator and sensor noise",
+            description: "Cart-pole of Barto, Sutton & Anderson (1983) with friction, as Si & Wang (2001) used it for \
+                          ADHDP; trials restart at zero after |theta| > 12 deg or |x| > 2.4 m; optional actuator and sensor noise",
             version: env!("CARGO_PKG_VERSION"),
             author: "pendubot-adhdp",
             license: "MIT OR Apache-2.0",
-            units: vec![
-                units::rad(),
-                units::rad_per_s(),
-                units::metre(),
-                units::metre_per_s(),
-                units::newton(),
-                units::kilogram(),
-                units::m_per_s2(),
-                units::second(),
-            ],
+            units: fmu_common::units::all(),
             log_categories: vec![],
             default_step_size: 0.02,
             default_stop_time: Some(120.0),
@@ -77,152 +56,110 @@ impl Model for CartPoleSlave {
     }
 
     fn variables() -> Vec<Variable> {
-        use vr::*;
         let d = CartPoleConfig::default();
         let p = d.params;
-        let seen = [THETA_SPREAD, SEED, SENSOR_NOISE];
+        let int = |lo| VarType::Integer { min: Some(lo), max: None, start: None };
         let mut vars = vec![
-            Variable::real_input("F", F, 0.0, Some("N"), "Force on the cart, held constant over the step"),
-            Variable::real_output(
-                "theta",
-                THETA,
-                Variability::Continuous,
-                Some("rad"),
-                "Measured pole angle from upright (with sensor noise)",
-            )
-            .display_unit("deg")
-            .initially_from(&seen),
-            Variable::real_output(
-                "dtheta",
-                DTHETA,
-                Variability::Continuous,
-                Some("rad/s"),
-                "Measured pole angular velocity (with sensor noise)",
-            )
-            .display_unit("deg/s")
-            .initially_from(&seen),
-            Variable::real_output(
-                "x",
-                X,
-                Variability::Continuous,
-                Some("m"),
-                "Measured cart position (with sensor noise)",
-            )
-            .initially_from(&seen),
-            Variable::real_output(
-                "dx",
-                DX,
-                Variability::Continuous,
-                Some("m/s"),
-                "Measured cart velocity (with sensor noise)",
-            )
-            .initially_from(&seen),
+            Variable::real_input("F", 0, 0.0, Some("N"), "Force on the cart, held constant over the step")
+                .bind(|s| s.force, |s, v| s.force = v),
+        ];
+        for (i, (name, unit, display, doc)) in MEASURED.into_iter().enumerate() {
+            let mut v = Variable::real_output(name, 1 + i as u32, Variability::Continuous, unit, doc)
+                .initially_from(&["theta_spread", "seed", "sensor_noise"])
+                .read(move |s| s.observed[i]);
+            if let Some(display) = display {
+                v = v.display_unit(display);
+            }
+            vars.push(v);
+        }
+        vars.extend([
             Variable::real_output(
                 "r",
-                R,
+                5,
                 Variability::Discrete,
                 None,
                 "Reward: 0, or -1 when the true state has left the bounds",
             )
             .real_range(Some(-1.0), Some(0.0))
-            .initially_from(&[]),
+            .initially_from(&[])
+            .read(|s| s.plant.reward()),
             Variable::output(
                 "failed",
-                FAILED,
+                6,
                 Variability::Discrete,
                 VarType::Boolean { start: None },
                 "The trial has failed",
             )
-            .initially_from(&[]),
-            Variable::output(
-                "trial",
-                TRIAL,
-                Variability::Discrete,
-                VarType::Integer { min: Some(1), max: None, start: None },
-                "Trial number, 1 for the first",
-            )
-            .initially_from(&[]),
+            .initially_from(&[])
+            .read(|s| s.plant.failed()),
+            Variable::output("trial", 7, Variability::Discrete, int(1), "Trial number, 1 for the first")
+                .initially_from(&[])
+                .read(|s| s.plant.trial() as i32),
             Variable::output(
                 "trial_steps",
-                TRIAL_STEPS,
+                8,
                 Variability::Discrete,
-                VarType::Integer { min: Some(0), max: None, start: None },
+                int(0),
                 "Steps taken in the current trial, the failing step included",
             )
-            .initially_from(&[]),
-            Variable::real_parameter("g", G, p.g, Some("m/s2"), "Gravitational acceleration")
-                .real_range(Some(0.0), None),
-            Variable::real_parameter("cart_mass", CART_MASS, p.cart_mass, Some("kg"), "Cart mass")
-                .real_range(Some(0.0), None),
-            Variable::real_parameter("pole_mass", POLE_MASS, p.pole_mass, Some("kg"), "Pole mass")
-                .real_range(Some(0.0), None),
-            Variable::real_parameter("half_length", HALF_LENGTH, p.half_length, Some("m"), "Half the pole length")
-                .real_range(Some(0.0), None),
-            Variable::real_parameter(
-                "cart_friction",
-                CART_FRICTION,
-                p.cart_friction,
-                None,
-                "Friction coefficient of the cart on the track",
-            )
-            .real_range(Some(0.0), None),
-            Variable::real_parameter(
-                "pole_friction",
-                POLE_FRICTION,
-                p.pole_friction,
-                None,
-                "Friction coefficient of the pole on the cart",
-            )
-            .real_range(Some(0.0), None),
-            Variable::real_parameter("theta_max", THETA_MAX, d.theta_max, Some("rad"), "Failure bound on |theta|")
+            .initially_from(&[])
+            .read(|s| s.plant.trial_steps().min(i32::MAX as u64) as i32),
+            param("g", 10, p.g, Some("m/s2"), "Gravitational acceleration")
+                .bind(|s| s.config.params.g, |s, v| s.config.params.g = v),
+            param("cart_mass", 11, p.cart_mass, Some("kg"), "Cart mass")
+                .bind(|s| s.config.params.cart_mass, |s, v| s.config.params.cart_mass = v),
+            param("pole_mass", 12, p.pole_mass, Some("kg"), "Pole mass")
+                .bind(|s| s.config.params.pole_mass, |s, v| s.config.params.pole_mass = v),
+            param("half_length", 13, p.half_length, Some("m"), "Half the pole length")
+                .bind(|s| s.config.params.half_length, |s, v| s.config.params.half_length = v),
+            param("cart_friction", 14, p.cart_friction, None, "Friction coefficient of the cart on the track")
+                .bind(|s| s.config.params.cart_friction, |s, v| s.config.params.cart_friction = v),
+            param("pole_friction", 15, p.pole_friction, None, "Friction coefficient of the pole on the cart")
+                .bind(|s| s.config.params.pole_friction, |s, v| s.config.params.pole_friction = v),
+            param("theta_max", 16, d.theta_max, Some("rad"), "Failure bound on |theta|")
                 .display_unit("deg")
-                .real_range(Some(0.0), None),
-            Variable::real_parameter("x_max", X_MAX, d.x_max, Some("m"), "Failure bound on |x|")
-                .real_range(Some(0.0), None),
-            Variable::real_parameter(
+                .bind(|s| s.config.theta_max, |s, v| s.config.theta_max = v),
+            param("x_max", 17, d.x_max, Some("m"), "Failure bound on |x|")
+                .bind(|s| s.config.x_max, |s, v| s.config.x_max = v),
+            param(
                 "theta_spread",
-                THETA_SPREAD,
+                18,
                 d.theta_spread,
                 Some("rad"),
                 "Half-width of a uniform random offset of theta at each trial start",
             )
             .display_unit("deg")
-            .real_range(Some(0.0), None),
-            Variable::real_parameter(
-                "max_step",
-                MAX_STEP,
-                d.max_step,
-                Some("s"),
-                "Longest RK4 substep inside one communication step",
-            )
-            .real_range(Some(0.0), None),
-            Variable::real_parameter(
+            .bind(|s| s.config.theta_spread, |s, v| s.config.theta_spread = v),
+            param("max_step", 19, d.max_step, Some("s"), "Longest RK4 substep inside one communication step")
+                .bind(|s| s.config.max_step, |s, v| s.config.max_step = v),
+            param(
                 "actuator_noise",
-                ACTUATOR_NOISE,
+                20,
                 d.actuator_noise,
                 None,
                 "Relative amplitude of uniform noise on the applied force",
             )
-            .real_range(Some(0.0), None),
-            Variable::real_parameter(
+            .bind(|s| s.config.actuator_noise, |s, v| s.config.actuator_noise = v),
+            param(
                 "sensor_noise",
-                SENSOR_NOISE,
+                21,
                 d.sensor_noise,
                 None,
                 "Relative amplitude of uniform noise on each measured output",
             )
-            .real_range(Some(0.0), None),
+            .bind(|s| s.config.sensor_noise, |s, v| s.config.sensor_noise = v),
             Variable::integer_parameter(
                 "seed",
-                SEED,
+                22,
                 d.seed as i32,
                 "Seed of trial starts (stream 0) and noise (stream 2)",
             )
-            .integer_range(Some(0), None),
-            work::max_substeps_parameter(MAX_SUBSTEPS),
-        ];
+            .integer_range(Some(0), None)
+            .bind(|s| s.config.seed as i32, |s, v| s.config.seed = v as u64),
+            work::max_substeps_parameter::<Self>(23).bind(|s| s.max_substeps, |s, v| s.max_substeps = v),
+        ]);
         for v in &mut vars {
-            if v.causality == fmi2_cs::Causality::Output {
+            if v.causality == Causality::Output {
                 v.output_dependencies = Some(vec![]);
             }
         }
@@ -231,83 +168,16 @@ impl Model for CartPoleSlave {
 
     fn instantiate(_: &InstantiateContext) -> Result<Self, String> {
         let config = CartPoleConfig::default();
-        let mut s = Self {
-            config,
-            plant: CartPole::new(config),
-            observed: State::zeros(),
-            force: 0.0,
-            max_substeps: work::DEFAULT_MAX_SUBSTEPS,
-        };
+        let (force, max_substeps) = (0.0, work::DEFAULT_MAX_SUBSTEPS);
+        let mut s = Self { config, plant: CartPole::new(config), observed: State::zeros(), force, max_substeps };
         s.rebuild();
         Ok(s)
     }
 
-    fn get_real(&self, vr: u32) -> f64 {
-        let c = &self.config;
-        match vr {
-            vr::F => self.force,
-            vr::THETA..=vr::DX => self.observed[(vr - vr::THETA) as usize],
-            vr::R => self.plant.reward(),
-            vr::G => c.params.g,
-            vr::CART_MASS => c.params.cart_mass,
-            vr::POLE_MASS => c.params.pole_mass,
-            vr::HALF_LENGTH => c.params.half_length,
-            vr::CART_FRICTION => c.params.cart_friction,
-            vr::POLE_FRICTION => c.params.pole_friction,
-            vr::THETA_MAX => c.theta_max,
-            vr::X_MAX => c.x_max,
-            vr::THETA_SPREAD => c.theta_spread,
-            vr::MAX_STEP => c.max_step,
-            vr::ACTUATOR_NOISE => c.actuator_noise,
-            vr::SENSOR_NOISE => c.sensor_noise,
-            _ => unreachable!("Real value reference {vr} is not in the table"),
+    fn after_set(&mut self, set: &[&Variable]) {
+        if set.iter().any(|v| v.is_fixed_parameter()) {
+            self.rebuild();
         }
-    }
-
-    fn get_integer(&self, vr: u32) -> i32 {
-        match vr {
-            vr::TRIAL => self.plant.trial() as i32,
-            vr::TRIAL_STEPS => self.plant.trial_steps().min(i32::MAX as u64) as i32,
-            vr::SEED => self.config.seed as i32,
-            vr::MAX_SUBSTEPS => self.max_substeps,
-            _ => unreachable!("Integer value reference {vr} is not in the table"),
-        }
-    }
-
-    fn get_boolean(&self, vr: u32) -> bool {
-        assert_eq!(vr, vr::FAILED);
-        self.plant.failed()
-    }
-
-    fn set_real(&mut self, vr: u32, v: f64) {
-        let c = &mut self.config;
-        match vr {
-            vr::F => return self.force = v,
-            vr::G => c.params.g = v,
-            vr::CART_MASS => c.params.cart_mass = v,
-            vr::POLE_MASS => c.params.pole_mass = v,
-            vr::HALF_LENGTH => c.params.half_length = v,
-            vr::CART_FRICTION => c.params.cart_friction = v,
-            vr::POLE_FRICTION => c.params.pole_friction = v,
-            vr::THETA_MAX => c.theta_max = v,
-            vr::X_MAX => c.x_max = v,
-            vr::THETA_SPREAD => c.theta_spread = v,
-            vr::MAX_STEP => c.max_step = v,
-            vr::ACTUATOR_NOISE => c.actuator_noise = v,
-            vr::SENSOR_NOISE => c.sensor_noise = v,
-            _ => unreachable!("Real value reference {vr} cannot be set"),
-        }
-        self.rebuild();
-    }
-
-    fn set_integer(&mut self, vr: u32, v: i32) {
-        if vr == vr::MAX_SUBSTEPS {
-            self.max_substeps = v; // min 1 is enforced by the layer
-            return;
-        }
-        assert_eq!(vr, vr::SEED);
-        self.config.seed = v as u64;
-        self.rebuild();
     }
 
     fn exit_initialization(&mut self, _: &Experiment, _: &Log) -> Result<(), String> {
@@ -318,12 +188,12 @@ impl Model for CartPoleSlave {
 
     fn check_step_work(&self, h: f64) -> Result<(), String> {
         let max_step = self.config.max_step;
-        work::check_substeps(h, max_step, rk4::integration_substeps(h, max_step), self.max_substeps)
+        work::check_substeps(h, max_step, simkit::rk4::integration_substeps(h, max_step), self.max_substeps)
     }
 
     fn do_step(&mut self, t: f64, h: f64, log: &Log) -> Result<(), StepError> {
         let trial = self.plant.trial();
-        self.plant.step(self.force, h).map_err(StepError::Error)?;
+        self.plant.step(self.force, h).map_err(|e| StepError::Error(e.to_string()))?;
         self.observed = self.plant.observe();
         if self.plant.failed() {
             log.event(&format!("trial {trial} failed after {} steps at t = {}", self.plant.trial_steps(), t + h));
@@ -343,11 +213,9 @@ fmi2_cs::export_fmi2!(CartPoleSlave);
 
 #[cfg(test)]
 mod tests {
-    use super::*;
-
     #[test]
-    fn checked_in_model_description_is_current() {
+    fn variable_table_is_consistent_and_model_description_current() {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../modelDescription/CartPole.xml");
-        fmi2_cs::xml::check_checked_in::<CartPoleSlave>(&path).unwrap();
+        fmi2_cs::testing::check_model::<super::CartPoleSlave>(&path).unwrap();
     }
 }

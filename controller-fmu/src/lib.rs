@@ -10,78 +10,9 @@
 
 use std::path::PathBuf;
 
-use adhdp::{
-    Activation, ActorRule, AnyLearner, CriticAction, CriticRule, FailureValue, LearnerConfig, StepReport, StopRule,
-    TraceCycles, TraceKind, WeightsFile,
-};
-use fmi2_cs::model::units;
-use fmi2_cs::{Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, VarType, Variability, Variable};
+use adhdp::{AnyLearner, Choice, InputScale, LearnerConfig, StepReport, WeightsFile};
+use fmi2_cs::{Causality, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, VarType, Variability};
 use serde::{Deserialize, Serialize};
-
-/// Value references, unique across types.
-pub mod vr {
-    pub const Q1: u32 = 0;
-    pub const DQ1: u32 = 1;
-    pub const Q2: u32 = 2;
-    pub const DQ2: u32 = 3;
-    pub const R: u32 = 4;
-    pub const SAVE_WEIGHTS: u32 = 5;
-    pub const U: u32 = 10;
-    pub const TAU: u32 = 11;
-    pub const J: u32 = 12;
-    pub const E_C: u32 = 13;
-    pub const E_A: u32 = 14;
-    pub const TRIAL: u32 = 15;
-    pub const CRITIC_CYCLES: u32 = 16;
-    pub const ACTOR_CYCLES: u32 = 17;
-    pub const LR_C: u32 = 18;
-    pub const LR_A: u32 = 19;
-    pub const DIVERGENCES: u32 = 20;
-    pub const REINITIALIZATIONS: u32 = 21;
-    pub const LAMBDA: u32 = 30;
-    pub const GAMMA: u32 = 31;
-    pub const N_HIDDEN: u32 = 32;
-    pub const LC0: u32 = 33;
-    pub const LA0: u32 = 34;
-    pub const LR_DECREMENT: u32 = 35;
-    pub const LR_EVERY: u32 = 36;
-    pub const LR_THRESHOLD: u32 = 37;
-    pub const LR_FLOOR: u32 = 38;
-    pub const LR_RESET_EACH_TRIAL: u32 = 39;
-    pub const NC: u32 = 40;
-    pub const NA: u32 = 41;
-    pub const TC: u32 = 42;
-    pub const TA: u32 = 43;
-    pub const UC: u32 = 44;
-    pub const TAU_MAX: u32 = 45;
-    pub const SEED: u32 = 46;
-    pub const LEARNING: u32 = 47;
-    pub const WEIGHTS_FILE: u32 = 48;
-    pub const INIT_RANGE: u32 = 49;
-    pub const BIASES: u32 = 50;
-    pub const SCALE_Q1: u32 = 51; // scale_q1, scale_dq1, scale_q2, scale_dq2 are 51..54
-    pub const STOP_RULE: u32 = 55;
-    pub const TRACE_CYCLES: u32 = 56;
-    pub const FAILURE_VALUE: u32 = 57;
-    pub const GAMMA_IN_CRITIC_GRADIENT: u32 = 58;
-    pub const CRITIC_RENORM: u32 = 59;
-    pub const STUCK_REINIT: u32 = 60;
-    pub const STUCK_TRIALS: u32 = 61;
-    pub const STUCK_TOLERANCE: u32 = 62;
-    pub const ACTIVATION: u32 = 63;
-    pub const CRITIC_RULE: u32 = 64;
-    pub const CRITIC_ACTION: u32 = 65;
-    pub const ACTOR_RULE: u32 = 66;
-    pub const COMPARE_MARGIN: u32 = 67;
-    pub const TRACE_KIND: u32 = 68;
-    pub const EXPLORE_SIGMA: u32 = 69;
-    pub const EXPLORE_RHO: u32 = 70;
-    pub const EXPLORE_DECAY: u32 = 71;
-    pub const FORWARD_VIEW: u32 = 72;
-    pub const FORWARD_VIEW_RATE: u32 = 73;
-    pub const FORWARD_VIEW_PASSES: u32 = 74;
-    pub const PRETRAINED: u32 = 75;
-}
 
 /// The packaged weights `pretrained` starts from, in the FMU's resources/ (scripts/pretrain).
 pub const PRETRAINED_FILE: &str = "pretrained.json";
@@ -109,50 +40,83 @@ pub struct ControllerSlave {
     resource_dir: Option<PathBuf>,
 }
 
-/// Outputs: every one is computed by the learner's step at a communication point.
-const OUTPUTS: std::ops::RangeInclusive<u32> = vr::U..=vr::REINITIALIZATIONS;
-const INPUTS: [u32; 5] = [vr::Q1, vr::DQ1, vr::Q2, vr::DQ2, vr::R];
 
-const SCALE_NAMES: [&str; 4] = ["scale_q1", "scale_dq1", "scale_q2", "scale_dq2"];
+type Variable = fmi2_cs::Variable<ControllerSlave>;
 
-fn int(name: &'static str, vr: u32, start: i32, lo: i32, hi: Option<i32>, description: &'static str) -> Variable {
-    Variable::integer_parameter(name, vr, start, description).integer_range(Some(lo), hi)
+const INPUTS: [(&str, &str, &str); 4] = [
+    ("q1", "rad", "Plant state: angle of link 1 from upright"),
+    ("dq1", "rad/s", "Plant state: angular velocity of link 1"),
+    ("q2", "rad", "Plant state: angle of link 2 relative to link 1"),
+    ("dq2", "rad/s", "Plant state: angular velocity of link 2"),
+];
+
+/// Each learner option as a parameter bound to its field of `cfg` (a dotted path), under the
+/// option's one name; the start value is the default.
+macro_rules! real {
+    ($name:literal, $vr:literal, $($f:ident).+, $lo:expr, $hi:expr, $doc:literal $(, $unit:literal)?) => {
+        Variable::real_parameter($name, $vr, LearnerConfig::default().$($f).+, None $(.or(Some($unit)))?, $doc)
+            .real_range($lo, $hi)
+            .bind(|s| s.cfg.$($f).+, |s, v| s.cfg.$($f).+ = v)
+    };
+}
+macro_rules! int {
+    ($name:literal, $vr:literal, $($f:ident).+, $lo:expr, $hi:expr, $doc:literal) => {
+        Variable::integer_parameter($name, $vr, LearnerConfig::default().$($f).+ as i32, $doc)
+            .integer_range(Some($lo), $hi)
+            .bind(|s| s.cfg.$($f).+.min(i32::MAX as _) as i32, |s, v| s.cfg.$($f).+ = v as _)
+    };
+}
+macro_rules! flag {
+    ($name:literal, $vr:literal, $($f:ident).+, $doc:literal) => {
+        Variable::boolean_parameter($name, $vr, LearnerConfig::default().$($f).+, $doc)
+            .bind(|s| s.cfg.$($f).+, |s, v| s.cfg.$($f).+ = v)
+    };
+}
+macro_rules! choice {
+    ($name:literal, $vr:literal, $f:ident, $doc:literal) => {
+        Variable::enumeration_parameter(
+            $name,
+            $vr,
+            LearnerConfig::default().$f.code(),
+            &items(&LearnerConfig::default().$f),
+            $doc,
+        )
+        .bind(|s| s.cfg.$f.code(), |s, v| s.cfg.$f = Choice::from_code(v).unwrap_or(s.cfg.$f))
+    };
 }
 
-fn real(name: &'static str, vr: u32, start: f64, unit: Option<&'static str>, description: &'static str) -> Variable {
-    Variable::real_parameter(name, vr, start, unit, description)
+/// (name, meaning) of every value of a choice, in code order.
+fn items<C: Choice>(_: &C) -> Vec<(&'static str, &'static str)> {
+    C::ITEMS.iter().map(|&(_, name, meaning)| (name, meaning)).collect()
 }
 
-/// Outputs hold their start values until the first fmi2DoStep computes them (initial = exact).
-fn output_real(
-    name: &'static str,
-    vr: u32,
-    unit: Option<&'static str>,
-    start: f64,
-    description: &'static str,
-) -> Variable {
-    Variable::output(
-        name,
-        vr,
-        Variability::Discrete,
-        VarType::Real { unit, display_unit: None, min: None, max: None, start: Some(start) },
-        description,
-    )
-    .exact()
+/// Outputs hold their start values until the first evaluation computes them (initial = exact).
+fn output(name: &'static str, vr: u32, ty: VarType, description: &'static str) -> Variable {
+    Variable::output(name, vr, Variability::Discrete, ty, description).exact()
 }
 
-fn output_int(name: &'static str, vr: u32, start: i32, description: &'static str) -> Variable {
-    Variable::output(
-        name,
-        vr,
-        Variability::Discrete,
-        VarType::Integer { min: Some(0), max: None, start: Some(start) },
-        description,
-    )
-    .exact()
+fn real_out(name: &'static str, vr: u32, unit: Option<&'static str>, start: f64, doc: &'static str) -> Variable {
+    output(name, vr, VarType::Real { unit, display_unit: None, min: None, max: None, start: Some(start) }, doc)
+}
+
+fn int_out(name: &'static str, vr: u32, start: i32, doc: &'static str) -> Variable {
+    output(name, vr, VarType::Integer { min: Some(0), max: None, start: Some(start) }, doc)
 }
 
 impl ControllerSlave {
+    fn set_input(&mut self, i: usize, v: f64) {
+        self.inputs[i] = v;
+        self.inputs_changed = true;
+    }
+
+    /// `learning` is tunable: it reaches the learner now, and the learner as it was at this point.
+    fn set_learning(&mut self, v: bool) {
+        self.cfg.learning = v;
+        for l in self.learner.iter_mut().chain(self.at_point.as_deref_mut()) {
+            l.set_learning(v);
+        }
+    }
+
     fn learner(&self) -> Option<&AnyLearner> {
         self.learner.as_ref()
     }
@@ -196,12 +160,12 @@ impl Model for ControllerSlave {
     fn info() -> ModelInfo {
         ModelInfo {
             model_identifier: "ADHDPController",
-            description: "ADHDP(lambda) learning controller (action-dependent heuristic dynamic programming with an eligibility-trace critic) \
-                          with bang-bang torque output, trained online from the plant's state and reward",
+            description: "ADHDP(lambda) learning controller (action-dependent heuristic dynamic programming with an \
+                          eligibility-trace critic) with bang-bang torque output, trained online from the plant's state and reward",
             version: env!("CARGO_PKG_VERSION"),
             author: "pendubot-adhdp",
             license: "MIT OR Apache-2.0",
-            units: vec![units::rad(), units::rad_per_s(), units::newton_metre()],
+            units: fmu_common::units::all(),
             log_categories: vec![],
             default_step_size: 0.01,
             default_stop_time: Some(60.0),
@@ -209,111 +173,110 @@ impl Model for ControllerSlave {
     }
 
     fn variables() -> Vec<Variable> {
-        use vr::*;
-        let d = LearnerConfig::default();
-        let s = d.schedule;
-        let angle =
-            |name, vr, description| Variable::real_input(name, vr, 0.0, Some("rad"), description).display_unit("deg");
-        let speed = |name, vr, description| {
-            Variable::real_input(name, vr, 0.0, Some("rad/s"), description).display_unit("deg/s")
-        };
-        let r_input =
-            Variable::real_input("r", R, 0.0, None, "Reward from the plant: 0, or -1 at a failure (ends the trial)")
-                .discrete();
-        let save = Variable::boolean_input(
-            "save_weights",
-            SAVE_WEIGHTS,
-            false,
-            "Set true to save the weights to weights_file at the next step (on the rising edge)",
-        );
-        let mut vars = vec![
-            angle("q1", Q1, "Plant state: angle of link 1 from upright"),
-            speed("dq1", DQ1, "Plant state: angular velocity of link 1"),
-            angle("q2", Q2, "Plant state: angle of link 2 relative to link 1"),
-            speed("dq2", DQ2, "Plant state: angular velocity of link 2"),
-            r_input.real_range(Some(-1.0), Some(0.0)),
-            save,
-            output_real("u", U, None, 0.0, "Action network output u(t) in (-1, 1), after this step's training"),
-            output_real("tau", TAU, Some("N.m"), 0.0, "Bang-bang torque: +tau_max if u > 0, else -tau_max (0 before the first step)"),
-            output_real("J", J, None, 0.0, "Critic output J(t): estimated discounted cost-to-go"),
-            output_real("e_c", E_C, None, 0.0, "Critic error r + gamma J(t) - J(t-1) after the last critic cycle"),
-            output_real("e_a", E_A, None, 0.0, "Actor error J(t) - Uc after the last actor cycle"),
-            output_int("trial", TRIAL, 1, "Trial the learner is in: 1 for the first, +1 after each failure"),
-            output_int("critic_cycles", CRITIC_CYCLES, 0, "Critic training cycles used in this step"),
-            output_int("actor_cycles", ACTOR_CYCLES, 0, "Actor training cycles used in this step"),
-            output_real("lr_c", LR_C, None, s.lc0, "Critic learning rate for the next step"),
-            output_real("lr_a", LR_A, None, s.la0, "Actor learning rate for the next step"),
-            output_int("divergences", DIVERGENCES, 0, "Steps whose training went non-finite and was rolled back"),
-            output_int("reinitializations", REINITIALIZATIONS, 0, "Weight re-initialisations by the stuck rule"),
-            real("lambda", LAMBDA, d.lambda, None, "Eligibility-trace decay lambda (0: plain ADHDP)").real_range(Some(0.0), Some(1.0)),
-            real("gamma", GAMMA, d.gamma, None, "Discount factor gamma").real_range(Some(0.0), Some(1.0)),
-            int("n_hidden", N_HIDDEN, d.n_hidden as i32, 1, Some(adhdp::MAX_HIDDEN as i32), "Hidden neurons of both networks (structural)"),
-            real("lc0", LC0, s.lc0, None, "Initial critic learning rate").real_range(Some(0.0), None),
-            real("la0", LA0, s.la0, None, "Initial actor learning rate").real_range(Some(0.0), None),
-            real("lr_decrement", LR_DECREMENT, s.decrement, None, "Subtracted from both learning rates every lr_every steps").real_range(Some(0.0), None),
-            int("lr_every", LR_EVERY, s.every as i32, 0, None, "Steps between learning-rate decrements (0: constant rates)"),
-            real("lr_threshold", LR_THRESHOLD, s.threshold, None, "A rate that falls below this is set to lr_floor").real_range(Some(0.0), None),
-            real("lr_floor", LR_FLOOR, s.floor, None, "Final learning rate").real_range(Some(0.0), None),
-            Variable::boolean_parameter("lr_reset_each_trial", LR_RESET_EACH_TRIAL, s.reset_each_trial, "Restart the learning-rate schedule at every trial (else once per run)"),
-            int("Nc", NC, d.nc as i32, 0, None, "Maximum critic training cycles per step"),
-            int("Na", NA, d.na as i32, 0, None, "Maximum actor training cycles per step"),
-            real("Tc", TC, d.tc, None, "Critic stop threshold (see stop_rule)").real_range(Some(0.0), None),
-            real("Ta", TA, d.ta, None, "Actor stop threshold (see stop_rule)").real_range(Some(0.0), None),
-            real("Uc", UC, d.uc, None, "Desired ultimate objective of the actor error J - Uc"),
-            real("tau_max", TAU_MAX, d.tau_max, Some("N.m"), "Magnitude of the bang-bang torque").real_range(Some(0.0), None),
-            int("seed", SEED, d.seed as i32, 0, None, "Seed of the initial weights and re-initialisations (ChaCha8, stream 1)"),
-            Variable::boolean_parameter("learning", LEARNING, d.learning, "Train the networks; false freezes them (evaluation)").tunable(),
+        let s = LearnerConfig::default().schedule;
+        let counters = |s: &ControllerSlave| s.learner().map(|l| l.counters()).unwrap_or_default();
+        let rates =
+            |s: &ControllerSlave| s.learner().map_or((s.cfg.schedule.lc0, s.cfg.schedule.la0), |l| l.learning_rates());
+        let mut vars = Vec::new();
+        for (i, (name, unit, doc)) in INPUTS.into_iter().enumerate() {
+            vars.push(
+                Variable::real_input(name, i as u32, 0.0, Some(unit), doc)
+                    .display_unit(if unit == "rad" { "deg" } else { "deg/s" })
+                    .bind(move |s| s.inputs[i], move |s, v| s.set_input(i, v)),
+            );
+        }
+        vars.extend([
+            Variable::real_input("r", 4, 0.0, None, "Reward from the plant: 0, or -1 at a failure (ends the trial)")
+                .discrete()
+                .real_range(Some(-1.0), Some(0.0))
+                .bind(|s| s.inputs[4], |s, v| s.set_input(4, v)),
+            Variable::boolean_input("save_weights", 5, false, "Set true to save the weights to weights_file at the next step (on the rising edge)")
+                .bind(|s| s.save_weights, |s, v| s.save_weights = v),
+            real_out("u", 10, None, 0.0, "Action network output u(t) in (-1, 1), after this step's training").read(|s| s.last.u),
+            real_out("tau", 11, Some("N.m"), 0.0, "Bang-bang torque: +tau_max if u > 0, else -tau_max (0 before the first step)").read(|s| s.last.tau),
+            real_out("J", 12, None, 0.0, "Critic output J(t): estimated discounted cost-to-go").read(|s| s.last.j),
+            real_out("e_c", 13, None, 0.0, "Critic error r + gamma J(t) - J(t-1) after the last critic cycle").read(|s| s.last.e_c),
+            real_out("e_a", 14, None, 0.0, "Actor error J(t) - Uc after the last actor cycle").read(|s| s.last.e_a),
+            int_out("trial", 15, 1, "Trial the learner is in: 1 for the first, +1 after each failure").read(|s| s.learner().map_or(1, |l| l.trial() as i32)),
+            int_out("critic_cycles", 16, 0, "Critic training cycles used in this step").read(|s| s.last.critic_cycles as i32),
+            int_out("actor_cycles", 17, 0, "Actor training cycles used in this step").read(|s| s.last.actor_cycles as i32),
+            real_out("lr_c", 18, None, s.lc0, "Critic learning rate for the next step").read(move |s| rates(s).0),
+            real_out("lr_a", 19, None, s.la0, "Actor learning rate for the next step").read(move |s| rates(s).1),
+            int_out("divergences", 20, 0, "Steps whose training went non-finite and was rolled back").read(move |s| counters(s).divergences as i32),
+            int_out("reinitializations", 21, 0, "Weight re-initialisations by the stuck rule").read(move |s| counters(s).reinitializations as i32),
+            real!("lambda", 30, lambda, Some(0.0), Some(1.0), "Eligibility-trace decay lambda (0: plain ADHDP)"),
+            real!("gamma", 31, gamma, Some(0.0), Some(1.0), "Discount factor gamma"),
+            int!("n_hidden", 32, n_hidden, 1, Some(adhdp::MAX_HIDDEN as i32), "Hidden neurons of both networks (structural)"),
+            real!("lc0", 33, schedule.lc0, Some(0.0), None, "Initial critic learning rate"),
+            real!("la0", 34, schedule.la0, Some(0.0), None, "Initial actor learning rate"),
+            real!("lr_decrement", 35, schedule.decrement, Some(0.0), None, "Subtracted from both learning rates every lr_every steps"),
+            int!("lr_every", 36, schedule.every, 0, None, "Steps between learning-rate decrements (0: constant rates)"),
+            real!("lr_threshold", 37, schedule.threshold, Some(0.0), None, "A rate that falls below this is set to lr_floor"),
+            real!("lr_floor", 38, schedule.floor, Some(0.0), None, "Final learning rate"),
+            flag!("lr_reset_each_trial", 39, schedule.reset_each_trial, "Restart the learning-rate schedule at every trial (else once per run)"),
+            int!("Nc", 40, nc, 0, None, "Maximum critic training cycles per step"),
+            int!("Na", 41, na, 0, None, "Maximum actor training cycles per step"),
+            real!("Tc", 42, tc, Some(0.0), None, "Critic stop threshold (see stop_rule)"),
+            real!("Ta", 43, ta, Some(0.0), None, "Actor stop threshold (see stop_rule)"),
+            real!("Uc", 44, uc, None, None, "Desired ultimate objective of the actor error J - Uc"),
+            real!("tau_max", 45, tau_max, Some(0.0), None, "Magnitude of the bang-bang torque", "N.m"),
+            int!("seed", 46, seed, 0, None, "Seed of the initial weights and re-initialisations (ChaCha8, stream 1)"),
+            flag!("learning", 47, learning, "Train the networks; false freezes them (evaluation)").tunable().bind(|s| s.cfg.learning, |s, v| s.set_learning(v)),
             Variable::string_parameter(
                 "weights_file",
-                WEIGHTS_FILE,
+                48,
                 "",
                 "JSON weights file: loaded at initialization when it exists, saved at fmi2Terminate and on save_weights; empty for none; \
                  tunable: set after initialization, it only moves where the next save goes",
             )
-            .tunable(),
-            real("init_range", INIT_RANGE, d.init_range, None, "Initial weights uniform in [-init_range, init_range)").real_range(Some(0.0), None),
-            Variable::boolean_parameter("biases", BIASES, d.biases, "Biases in the hidden layers and outputs"),
-        ];
-        for (i, name) in SCALE_NAMES.iter().enumerate() {
-            let (unit, doc) = if i % 2 == 0 {
-                (Some("rad"), "Input scaling: the network sees the state divided by this (angle)")
-            } else {
-                (Some("rad/s"), "Input scaling: the network sees the state divided by this (speed)")
-            };
-            vars.push(real(name, SCALE_Q1 + i as u32, d.input_scale[i], unit, doc).real_range(Some(0.0), None));
+            .tunable()
+            .bind(|s| s.weights_file.clone(), |s, v| s.weights_file = v),
+            real!("init_range", 49, init_range, Some(0.0), None, "Initial weights uniform in [-init_range, init_range)"),
+            flag!("biases", 50, biases, "Biases in the hidden layers and outputs"),
+        ]);
+        for (i, name) in InputScale::NAMES.into_iter().enumerate() {
+            let (unit, kind) = if i % 2 == 0 { ("rad", "angle") } else { ("rad/s", "speed") };
+            let doc = format!("Input scaling: the network sees the state divided by this ({kind})");
+            vars.push(
+                Variable::real_parameter(name, 51 + i as u32, LearnerConfig::default().input_scale[i], Some(unit), doc)
+                    .real_range(Some(0.0), None)
+                    .bind(move |s| s.cfg.input_scale[i], move |s, v| s.cfg.input_scale[i] = v),
+            );
         }
         vars.extend([
-            int("stop_rule", STOP_RULE, 0, 0, Some(1), "Inner-loop stop rule: 0 = E = e^2/2 < T (Si & Wang), 1 = |e| < T (the paper)"),
-            int("trace_cycles", TRACE_CYCLES, 0, 0, Some(2), "Trace within the critic cycles: 0 = refreshed gradient each cycle, 1 = frozen, 2 = first cycle only"),
-            int("failure_value", FAILURE_VALUE, 0, 0, Some(1), "J(t) at a failure: 0 = the critic's output, 1 = zero"),
-            Variable::boolean_parameter("gamma_in_critic_gradient", GAMMA_IN_CRITIC_GRADIENT, d.gamma_in_critic_gradient, "Scale the critic step by gamma (Si & Wang's program)"),
-            real("critic_renorm", CRITIC_RENORM, d.critic_renorm, None, "Divide a critic layer by its largest |weight| above this (0: never)").real_range(Some(0.0), None),
-            Variable::boolean_parameter("stuck_reinit", STUCK_REINIT, d.stuck.enabled, "Re-initialise all weights when the last failed trials have nearly equal lengths"),
-            int("stuck_trials", STUCK_TRIALS, d.stuck.trials as i32, 0, None, "Failed trials compared by the stuck rule"),
-            int("stuck_tolerance", STUCK_TOLERANCE, d.stuck.tolerance as i32, 0, None, "Trial lengths within this many steps count as equal"),
-            int("activation", ACTIVATION, 0, 0, Some(1), "Hidden activation: 0 = bipolar sigmoid (1 - e^-z)/(1 + e^-z), 1 = tanh"),
-            int("critic_rule", CRITIC_RULE, 0, 0, Some(1), "Critic update: 0 = through J(t) as eq. 19-20 print it (Si & Wang), 1 = temporal difference, J(t-1) toward r + gamma J(t)"),
-            int("critic_action", CRITIC_ACTION, 0, 0, Some(1), "Critic's action input: 0 = the actor's continuous u, 1 = the applied action +-1"),
-            int("actor_rule", ACTOR_RULE, 0, 0, Some(2), "Actor update: 0 = gradient of J - Uc through dJ/du (eq. 3, 5), 1 = toward the better of J(x, +1) and J(x, -1), 2 = dJ/du with a random sign (a diagnostic control)"),
-            real("compare_margin", COMPARE_MARGIN, d.compare_margin, None, "With actor_rule = 1: the agreement u a* the actor is trained to").real_range(Some(0.0), Some(1.0)),
-            int("trace_kind", TRACE_KIND, 0, 0, Some(2), "Eligibility trace: 0 = accumulating (eq. 20), 1 = replacing, 2 = dutch"),
-            real("explore_sigma", EXPLORE_SIGMA, d.exploration.sigma, None, "Exploration: standard deviation of the correlated noise added to u before the sign (0: none)").real_range(Some(0.0), None),
-            real("explore_rho", EXPLORE_RHO, d.exploration.rho, None, "Exploration: step-to-step correlation of the noise").real_range(Some(0.0), Some(1.0)),
-            real("explore_decay", EXPLORE_DECAY, d.exploration.decay, None, "Exploration: factor on explore_sigma after every failed trial").real_range(Some(0.0), Some(1.0)),
+            choice!("stop_rule", 55, stop_rule, "Inner-loop stop rule"),
+            choice!("trace_cycles", 56, trace_cycles, "Trace within the critic cycles"),
+            choice!("failure_value", 57, failure_value, "J(t) at a failure"),
+            flag!("gamma_in_critic_gradient", 58, gamma_in_critic_gradient, "Scale the critic step by gamma (Si & Wang's program)"),
+            real!("critic_renorm", 59, critic_renorm, Some(0.0), None, "Divide a critic layer by its largest |weight| above this (0: never)"),
+            flag!("stuck_reinit", 60, stuck.enabled, "Re-initialise all weights when the last failed trials have nearly equal lengths"),
+            int!("stuck_trials", 61, stuck.trials, 0, None, "Failed trials compared by the stuck rule"),
+            int!("stuck_tolerance", 62, stuck.tolerance, 0, None, "Trial lengths within this many steps count as equal"),
+            choice!("activation", 63, activation, "Hidden activation"),
+            choice!("critic_rule", 64, critic_rule, "Critic update"),
+            choice!("critic_action", 65, critic_action, "Critic's action input"),
+            choice!("actor_rule", 66, actor_rule, "Actor update"),
+            real!("compare_margin", 67, compare_margin, Some(0.0), Some(1.0), "With actor_rule = compare: the agreement u a* the actor is trained to"),
+            choice!("trace_kind", 68, trace_kind, "Eligibility trace"),
+            real!("explore_sigma", 69, exploration.sigma, Some(0.0), None, "Exploration: standard deviation of the correlated noise added to u before the sign (0: none)"),
+            real!("explore_rho", 70, exploration.rho, Some(0.0), Some(1.0), "Exploration: step-to-step correlation of the noise"),
+            real!("explore_decay", 71, exploration.decay, Some(0.0), Some(1.0), "Exploration: factor on explore_sigma after every failed trial"),
             Variable::boolean_parameter(
                 "pretrained",
-                PRETRAINED,
+                75,
                 false,
-                "Start from the weights packed in this FMU's resources/ (trained by the project's learner; held-out rate in README), unless weights_file names an existing file",
-            ),
-            Variable::boolean_parameter("forward_view", FORWARD_VIEW, d.forward_view.enabled, "At each failure, also fit the critic to the recorded trial's lambda-returns (eq. 17-18, offline)"),
-            real("forward_view_rate", FORWARD_VIEW_RATE, d.forward_view.rate, None, "Critic learning rate of the offline forward-view fit").real_range(Some(0.0), None),
-            int("forward_view_passes", FORWARD_VIEW_PASSES, d.forward_view.passes as i32, 1, None, "Passes of the offline forward-view fit over the trial"),
+                "Start from the weights packed in this FMU's resources/ (trained by the project's learner; held-out rate in README), \
+                 unless weights_file names an existing file",
+            )
+            .bind(|s| s.pretrained, |s, v| s.pretrained = v),
+            flag!("forward_view", 72, forward_view.enabled, "At each failure, also fit the critic to the recorded trial's lambda-returns (eq. 17-18, offline)"),
+            real!("forward_view_rate", 73, forward_view.rate, Some(0.0), None, "Critic learning rate of the offline forward-view fit"),
+            int!("forward_view_passes", 74, forward_view.passes, 1, None, "Passes of the offline forward-view fit over the trial"),
         ]);
         for v in &mut vars {
-            if v.causality == fmi2_cs::Causality::Output {
+            if v.causality == Causality::Output {
                 // Direct feedthrough: each output is computed from the inputs at the same point.
-                v.output_dependencies = Some(INPUTS.to_vec());
+                v.output_dependencies = Some(vec!["q1", "dq1", "q2", "dq2", "r"]);
             }
         }
         vars
@@ -333,204 +296,6 @@ impl Model for ControllerSlave {
             at_point: None,
             inputs_changed: false,
         })
-    }
-
-    fn get_real(&self, vr: u32) -> f64 {
-        let c = &self.cfg;
-        let rates = self.learner().map(|l| l.learning_rates()).unwrap_or((c.schedule.lc0, c.schedule.la0));
-        match vr {
-            vr::Q1..=vr::R => self.inputs[vr as usize],
-            vr::U => self.last.u,
-            vr::TAU => self.last.tau,
-            vr::J => self.last.j,
-            vr::E_C => self.last.e_c,
-            vr::E_A => self.last.e_a,
-            vr::LR_C => rates.0,
-            vr::LR_A => rates.1,
-            vr::LAMBDA => c.lambda,
-            vr::GAMMA => c.gamma,
-            vr::LC0 => c.schedule.lc0,
-            vr::LA0 => c.schedule.la0,
-            vr::LR_DECREMENT => c.schedule.decrement,
-            vr::LR_THRESHOLD => c.schedule.threshold,
-            vr::LR_FLOOR => c.schedule.floor,
-            vr::TC => c.tc,
-            vr::TA => c.ta,
-            vr::UC => c.uc,
-            vr::TAU_MAX => c.tau_max,
-            vr::INIT_RANGE => c.init_range,
-            vr::CRITIC_RENORM => c.critic_renorm,
-            51..=54 => c.input_scale[(vr - vr::SCALE_Q1) as usize],
-            vr::COMPARE_MARGIN => c.compare_margin,
-            vr::EXPLORE_SIGMA => c.exploration.sigma,
-            vr::EXPLORE_RHO => c.exploration.rho,
-            vr::EXPLORE_DECAY => c.exploration.decay,
-            vr::FORWARD_VIEW_RATE => c.forward_view.rate,
-            _ => unreachable!("Real value reference {vr} is not in the table"),
-        }
-    }
-
-    fn get_integer(&self, vr: u32) -> i32 {
-        let c = &self.cfg;
-        let counters = self.learner().map(|l| l.counters()).unwrap_or_default();
-        let clamp = |v: u64| v.min(i32::MAX as u64) as i32;
-        match vr {
-            vr::TRIAL => self.learner().map_or(1, |l| l.trial() as i32),
-            vr::CRITIC_CYCLES => self.last.critic_cycles as i32,
-            vr::ACTOR_CYCLES => self.last.actor_cycles as i32,
-            vr::DIVERGENCES => counters.divergences as i32,
-            vr::REINITIALIZATIONS => counters.reinitializations as i32,
-            vr::N_HIDDEN => c.n_hidden as i32,
-            vr::LR_EVERY => c.schedule.every as i32,
-            vr::NC => c.nc as i32,
-            vr::NA => c.na as i32,
-            vr::SEED => clamp(c.seed),
-            vr::STOP_RULE => (c.stop_rule == StopRule::Absolute) as i32,
-            vr::TRACE_CYCLES => match c.trace_cycles {
-                TraceCycles::Refresh => 0,
-                TraceCycles::Frozen => 1,
-                TraceCycles::FirstCycleOnly => 2,
-            },
-            vr::FAILURE_VALUE => (c.failure_value == FailureValue::Zero) as i32,
-            vr::STUCK_TRIALS => c.stuck.trials as i32,
-            vr::STUCK_TOLERANCE => clamp(c.stuck.tolerance),
-            vr::ACTIVATION => (c.activation == Activation::Tanh) as i32,
-            vr::CRITIC_RULE => (c.critic_rule == CriticRule::TemporalDifference) as i32,
-            vr::CRITIC_ACTION => (c.critic_action == CriticAction::Applied) as i32,
-            vr::ACTOR_RULE => match c.actor_rule {
-                ActorRule::Gradient => 0,
-                ActorRule::Compare => 1,
-                ActorRule::RandomSign => 2,
-            },
-            vr::TRACE_KIND => match c.trace_kind {
-                TraceKind::Accumulating => 0,
-                TraceKind::Replacing => 1,
-                TraceKind::Dutch => 2,
-            },
-            vr::FORWARD_VIEW_PASSES => c.forward_view.passes as i32,
-            _ => unreachable!("Integer value reference {vr} is not in the table"),
-        }
-    }
-
-    fn get_boolean(&self, vr: u32) -> bool {
-        let c = &self.cfg;
-        match vr {
-            vr::SAVE_WEIGHTS => self.save_weights,
-            vr::LR_RESET_EACH_TRIAL => c.schedule.reset_each_trial,
-            vr::LEARNING => c.learning,
-            vr::BIASES => c.biases,
-            vr::GAMMA_IN_CRITIC_GRADIENT => c.gamma_in_critic_gradient,
-            vr::STUCK_REINIT => c.stuck.enabled,
-            vr::FORWARD_VIEW => c.forward_view.enabled,
-            vr::PRETRAINED => self.pretrained,
-            _ => unreachable!("Boolean value reference {vr} is not in the table"),
-        }
-    }
-
-    fn get_string(&self, vr: u32) -> String {
-        assert_eq!(vr, vr::WEIGHTS_FILE);
-        self.weights_file.clone()
-    }
-
-    fn set_real(&mut self, vr: u32, v: f64) {
-        let c = &mut self.cfg;
-        match vr {
-            vr::Q1..=vr::R => {
-                self.inputs[vr as usize] = v;
-                self.inputs_changed = true;
-            }
-            vr::LAMBDA => c.lambda = v,
-            vr::GAMMA => c.gamma = v,
-            vr::LC0 => c.schedule.lc0 = v,
-            vr::LA0 => c.schedule.la0 = v,
-            vr::LR_DECREMENT => c.schedule.decrement = v,
-            vr::LR_THRESHOLD => c.schedule.threshold = v,
-            vr::LR_FLOOR => c.schedule.floor = v,
-            vr::TC => c.tc = v,
-            vr::TA => c.ta = v,
-            vr::UC => c.uc = v,
-            vr::TAU_MAX => c.tau_max = v,
-            vr::INIT_RANGE => c.init_range = v,
-            vr::CRITIC_RENORM => c.critic_renorm = v,
-            51..=54 => c.input_scale[(vr - vr::SCALE_Q1) as usize] = v,
-            vr::COMPARE_MARGIN => c.compare_margin = v,
-            vr::EXPLORE_SIGMA => c.exploration.sigma = v,
-            vr::EXPLORE_RHO => c.exploration.rho = v,
-            vr::EXPLORE_DECAY => c.exploration.decay = v,
-            vr::FORWARD_VIEW_RATE => c.forward_view.rate = v,
-            _ => unreachable!("Real value reference {vr} cannot be set"),
-        }
-    }
-
-    fn set_integer(&mut self, vr: u32, v: i32) {
-        // The layer has enforced each variable's min and max.
-        let c = &mut self.cfg;
-        match vr {
-            vr::N_HIDDEN => c.n_hidden = v as usize,
-            vr::LR_EVERY => c.schedule.every = v as u32,
-            vr::NC => c.nc = v as u32,
-            vr::NA => c.na = v as u32,
-            vr::SEED => c.seed = v as u64,
-            vr::STOP_RULE => c.stop_rule = if v == 1 { StopRule::Absolute } else { StopRule::HalfSquare },
-            vr::TRACE_CYCLES => {
-                c.trace_cycles = match v {
-                    1 => TraceCycles::Frozen,
-                    2 => TraceCycles::FirstCycleOnly,
-                    _ => TraceCycles::Refresh,
-                }
-            }
-            vr::FAILURE_VALUE => c.failure_value = if v == 1 { FailureValue::Zero } else { FailureValue::Critic },
-            vr::STUCK_TRIALS => c.stuck.trials = v as u32,
-            vr::STUCK_TOLERANCE => c.stuck.tolerance = v as u64,
-            vr::ACTIVATION => c.activation = if v == 1 { Activation::Tanh } else { Activation::BipolarSigmoid },
-            vr::CRITIC_RULE => {
-                c.critic_rule = if v == 1 { CriticRule::TemporalDifference } else { CriticRule::ThroughCurrent }
-            }
-            vr::CRITIC_ACTION => {
-                c.critic_action = if v == 1 { CriticAction::Applied } else { CriticAction::Continuous }
-            }
-            vr::ACTOR_RULE => {
-                c.actor_rule = match v {
-                    1 => ActorRule::Compare,
-                    2 => ActorRule::RandomSign,
-                    _ => ActorRule::Gradient,
-                }
-            }
-            vr::TRACE_KIND => {
-                c.trace_kind = match v {
-                    1 => TraceKind::Replacing,
-                    2 => TraceKind::Dutch,
-                    _ => TraceKind::Accumulating,
-                }
-            }
-            vr::FORWARD_VIEW_PASSES => c.forward_view.passes = v as u32,
-            _ => unreachable!("Integer value reference {vr} cannot be set"),
-        }
-    }
-
-    fn set_boolean(&mut self, vr: u32, v: bool) {
-        let c = &mut self.cfg;
-        match vr {
-            vr::SAVE_WEIGHTS => self.save_weights = v,
-            vr::LR_RESET_EACH_TRIAL => c.schedule.reset_each_trial = v,
-            vr::LEARNING => {
-                c.learning = v;
-                for l in self.learner.iter_mut().chain(self.at_point.as_deref_mut()) {
-                    l.set_learning(v);
-                }
-            }
-            vr::BIASES => c.biases = v,
-            vr::GAMMA_IN_CRITIC_GRADIENT => c.gamma_in_critic_gradient = v,
-            vr::STUCK_REINIT => c.stuck.enabled = v,
-            vr::FORWARD_VIEW => c.forward_view.enabled = v,
-            vr::PRETRAINED => self.pretrained = v,
-            _ => unreachable!("Boolean value reference {vr} cannot be set"),
-        }
-    }
-
-    fn set_string(&mut self, vr: u32, v: &str) {
-        assert_eq!(vr, vr::WEIGHTS_FILE);
-        self.weights_file = v.to_owned();
     }
 
     fn exit_initialization(&mut self, _experiment: &Experiment, log: &Log) -> Result<(), String> {
@@ -569,8 +334,8 @@ impl Model for ControllerSlave {
         Ok(())
     }
 
-    fn evaluate_outputs(&mut self, vrs: &[u32], log: &Log) -> Result<(), String> {
-        if self.inputs_changed && vrs.iter().any(|vr| OUTPUTS.contains(vr)) {
+    fn evaluate_outputs(&mut self, read: &[&Variable], log: &Log) -> Result<(), String> {
+        if self.inputs_changed && read.iter().any(|v| v.causality == Causality::Output) {
             self.evaluate(log);
         }
         Ok(())
@@ -582,11 +347,13 @@ impl Model for ControllerSlave {
         }
         // Time moves on: the next communication point evaluates afresh.
         self.at_point = None;
-        if self.save_weights && !self.save_weights_before
-            && let Err(m) = self.save(log) {
-                // Reported as an error, but the step stands and training goes on in memory.
-                log.error(&m);
-            }
+        if self.save_weights
+            && !self.save_weights_before
+            && let Err(m) = self.save(log)
+        {
+            // Reported as an error, but the step stands and training goes on in memory.
+            log.error(&m);
+        }
         self.save_weights_before = self.save_weights;
         Ok(())
     }
@@ -610,11 +377,9 @@ fmi2_cs::export_fmi2!(ControllerSlave);
 
 #[cfg(test)]
 mod tests {
-    use super::*;
-
     #[test]
-    fn checked_in_model_description_is_current() {
+    fn variable_table_is_consistent_and_model_description_current() {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../modelDescription/ADHDPController.xml");
-        fmi2_cs::xml::check_checked_in::<ControllerSlave>(&path).unwrap();
+        fmi2_cs::testing::check_model::<super::ControllerSlave>(&path).unwrap();
     }
 }

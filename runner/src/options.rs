@@ -1,9 +1,10 @@
 //! The experiment's configuration from defaults, an optional TOML file and `--set key=value`.
 //!
-//! A key is a dotted path into the configuration (`learner.schedule.lc0`, `plant.params.theta.1`)
-//! or the name of a single leaf anywhere in it (`lambda`, `q_spread`, `lc0`); `theta1` … `theta5`
-//! and `g` name the plant's parameters. A value is JSON (`0.5`, `true`, `[1, 1, 1, 1]`) or, failing
-//! that, a string (`stop_rule=absolute`).
+//! A key is the option's name, the same as the FMU parameter's (`lambda`, `lc0`, `lr_decrement`,
+//! `theta2`, `scale_dq1`, `stuck_reinit`), or a dotted path into the configuration
+//! (`learner.schedule.lc0`) where a name is ambiguous (`plant.seed`, `learner.seed`); a name of
+//! both plants means the one of the configured `system`. A value is JSON (`0.5`, `true`, `1`) or,
+//! failing that, a string (`stop_rule=absolute`); a choice takes its name or its FMU code.
 
 use experiment::ExperimentConfig;
 use serde_json::Value;
@@ -38,16 +39,6 @@ fn leaves(v: &Value, prefix: &str, out: &mut Vec<String>) {
 }
 
 fn resolve(tree: &Value, key: &str) -> Result<String, String> {
-    if let Some(i) = key.strip_prefix("theta").and_then(|n| n.parse::<usize>().ok()).filter(|i| (1..=5).contains(i)) {
-        return Ok(format!("plant.params.theta.{}", i - 1));
-    }
-    if key == "g" {
-        return Ok("plant.params.g".into());
-    }
-    // An index into an array option: resolve the array, then append the index.
-    if let Some((array, index)) = key.rsplit_once('.').filter(|(_, i)| i.parse::<usize>().is_ok()) {
-        return Ok(format!("{}.{index}", resolve(tree, array)?));
-    }
     let mut all = Vec::new();
     leaves(tree, "", &mut all);
     if all.iter().any(|p| p == key || p.starts_with(&format!("{key}."))) {
@@ -55,7 +46,10 @@ fn resolve(tree: &Value, key: &str) -> Result<String, String> {
     }
     // A leaf name, or the tail of a path: `lambda`, `stuck.enabled`.
     let suffix = format!(".{key}");
-    let matches: Vec<&String> = all.iter().filter(|p| p.ends_with(&suffix) || *p == key).collect();
+    let other_plant =
+        if tree.get("system").and_then(Value::as_str) == Some("cartpole") { "plant." } else { "cartpole." };
+    let matches: Vec<&String> =
+        all.iter().filter(|p| (p.ends_with(&suffix) || *p == key) && !p.starts_with(other_plant)).collect();
     match matches.as_slice() {
         [one] => Ok((*one).clone()),
         [] => Err(format!("unknown option '{key}'; options are: {}", all.join(", "))),
@@ -126,20 +120,13 @@ mod tests {
     }
 
     #[test]
-    fn keys_resolve_by_path_leaf_name_and_alias() {
-        let cfg = load(
-            None,
-            &[
-                "lambda=0.5".into(),
-                "theta2=0.0106".into(),
-                "learner.schedule.lc0=0.1".into(),
-                "stop_rule=absolute".into(),
-                "max_trials=10".into(),
-                "stuck.enabled=false".into(),
-                "input_scale.1=3".into(),
-            ],
-        )
-        .unwrap();
+    fn keys_are_the_fmu_names_or_paths() {
+        let sets = ["lambda=0.5", "theta2=0.0106", "learner.schedule.lc0=0.1", "stop_rule=absolute", "max_trials=10"];
+        let more = ["stuck_reinit=false", "scale_dq1=3", "lr_decrement=0.04", "trace_kind=2", "g=9.8"];
+        let cfg = load(None, &sets.iter().chain(&more).map(|s| s.to_string()).collect::<Vec<_>>()).unwrap();
+        assert_eq!(cfg.learner.schedule.decrement, 0.04);
+        assert_eq!(cfg.learner.trace_kind, adhdp::TraceKind::Dutch);
+        assert_eq!(cfg.plant.params.g, 9.8);
         assert_eq!(cfg.learner.input_scale[1], 3.0);
         assert!(!cfg.learner.stuck.enabled);
         assert_eq!(cfg.learner.lambda, 0.5);

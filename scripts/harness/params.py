@@ -1,81 +1,36 @@
-"""FMU parameter names and the native runner's option keys for the same settings, so that one
-`--set name=value` drives both the FMUs and `adhdp-run` on the same seeds."""
+"""One name per option: an FMU parameter and the native runner's option have the same name
+(`lc0`, `theta2`, `stop_rule`), so a `--set name=value` drives the FMUs and `adhdp-run` alike.
+Which FMU a name belongs to is read from the packaged modelDescription.xml; so are the codes of
+a choice, listed in its description ("0 = half_square (...), 1 = absolute (...)")."""
 
-# FMU variable name -> (FMU, native key, conversion of the value for the native runner)
-_ENUM = {
-    "stop_rule": ("half_square", "absolute"),
-    "trace_cycles": ("refresh", "frozen", "first_cycle_only"),
-    "failure_value": ("critic", "zero"),
-    "activation": ("bipolar_sigmoid", "tanh"),
-    "critic_rule": ("through_current", "temporal_difference"),
-    "critic_action": ("continuous", "applied"),
-    "actor_rule": ("gradient", "compare", "random_sign"),
-    "trace_kind": ("accumulating", "replacing", "dutch"),
-}
+import re
+import tomllib
+from functools import cache
 
-CONTROLLER = {
-    "lambda": "learner.lambda",
-    "gamma": "learner.gamma",
-    "n_hidden": "learner.n_hidden",
-    "lc0": "learner.schedule.lc0",
-    "la0": "learner.schedule.la0",
-    "lr_decrement": "learner.schedule.decrement",
-    "lr_every": "learner.schedule.every",
-    "lr_threshold": "learner.schedule.threshold",
-    "lr_floor": "learner.schedule.floor",
-    "lr_reset_each_trial": "learner.schedule.reset_each_trial",
-    "Nc": "learner.nc",
-    "Na": "learner.na",
-    "Tc": "learner.tc",
-    "Ta": "learner.ta",
-    "Uc": "learner.uc",
-    "tau_max": "learner.tau_max",
-    "learning": "learner.learning",
-    "init_range": "learner.init_range",
-    "biases": "learner.biases",
-    "scale_q1": "learner.input_scale.0",
-    "scale_dq1": "learner.input_scale.1",
-    "scale_q2": "learner.input_scale.2",
-    "scale_dq2": "learner.input_scale.3",
-    "stop_rule": "learner.stop_rule",
-    "trace_cycles": "learner.trace_cycles",
-    "failure_value": "learner.failure_value",
-    "gamma_in_critic_gradient": "learner.gamma_in_critic_gradient",
-    "critic_renorm": "learner.critic_renorm",
-    "stuck_reinit": "learner.stuck.enabled",
-    "stuck_trials": "learner.stuck.trials",
-    "stuck_tolerance": "learner.stuck.tolerance",
-    "activation": "learner.activation",
-    "critic_rule": "learner.critic_rule",
-    "critic_action": "learner.critic_action",
-    "actor_rule": "learner.actor_rule",
-    "compare_margin": "learner.compare_margin",
-    "trace_kind": "learner.trace_kind",
-    "explore_sigma": "learner.exploration.sigma",
-    "explore_rho": "learner.exploration.rho",
-    "explore_decay": "learner.exploration.decay",
-    "forward_view": "learner.forward_view.enabled",
-    "forward_view_rate": "learner.forward_view.rate",
-    "forward_view_passes": "learner.forward_view.passes",
-}
+from fmpy import read_model_description
 
-PLANT = {
-    **{f"theta{i}": f"plant.params.theta.{i - 1}" for i in range(1, 6)},
-    "g": "plant.params.g",
-    "q1_0": "plant.start.centre.0",
-    "dq1_0": "plant.start.centre.1",
-    "q2_0": "plant.start.centre.2",
-    "dq2_0": "plant.start.centre.3",
-    "q_spread": "plant.start.q_spread",
-    "dq_spread": "plant.start.dq_spread",
-    "q1_max": "plant.failure.q1_max",
-    "q2_max": "plant.failure.q2_max",
-    "max_step": "plant.max_step",
-}
+from harness.fmu import DIST
+
+_ITEM = re.compile(r"(\d+) = (\w+)")
+
+
+@cache
+def parameters(fmu_path):
+    """{name: variable} of an FMU's parameters."""
+    md = read_model_description(str(fmu_path))
+    return {v.name: v for v in md.modelVariables if v.causality == "parameter"}
+
+
+def choices(variable):
+    """{item name: code} of a choice parameter, empty for any other."""
+    if variable.type != "Integer" or not variable.description:
+        return {}
+    return {name: int(code) for code, name in _ITEM.findall(variable.description)}
 
 
 def parse_value(text):
-    """'0.5' -> 0.5, '3' -> 3, 'true' -> True; anything else stays a string."""
+    """The one parser of `name=value` values: 'true'/'false' (any case) -> bool, then int, then
+    float; anything else stays a string (a choice's name)."""
     low = text.strip().lower()
     if low in ("true", "false"):
         return low == "true"
@@ -87,88 +42,76 @@ def parse_value(text):
     return text
 
 
-def split(sets, cartpole=False):
-    """Splits `name=value` settings into (plant start values, controller start values)."""
-    plant_table = CARTPOLE if cartpole else PLANT
+def _fmus(cartpole):
+    return DIST / ("CartPole.fmu" if cartpole else "Pendubot.fmu"), DIST / "ADHDPController.fmu"
+
+
+def fmu_value(variable, value):
+    """A value as the FMU takes it: a choice's name becomes its code."""
+    items = choices(variable)
+    if isinstance(value, str) and items:
+        if value not in items:
+            raise SystemExit(f"{variable.name}={value}: choose one of {', '.join(items)} (or their codes)")
+        return items[value]
+    return value
+
+
+def assign(values, cartpole=False, fmus=None):
+    """Splits {name: value} into (plant start values, controller start values) by the FMU that has
+    the parameter; `fmus` = (plant, controller) paths, by default those in dist/."""
+    plant_fmu, ctrl_fmu = fmus or _fmus(cartpole)
+    plant_params, ctrl_params = parameters(plant_fmu), parameters(ctrl_fmu)
     plant, ctrl = {}, {}
+    for name, value in values.items():
+        owners = [(table, out) for table, out in ((plant_params, plant), (ctrl_params, ctrl)) if name in table]
+        if not owners:
+            known = ", ".join(sorted(set(plant_params) | set(ctrl_params)))
+            raise SystemExit(f"unknown parameter '{name}'; parameters are: {known}")
+        if len(owners) > 1:
+            raise SystemExit(f"'{name}' is a parameter of both FMUs; runs set the seeds themselves")
+        table, out = owners[0]
+        out[name] = fmu_value(table[name], value)
+    return plant, ctrl
+
+
+def split(sets, cartpole=False, fmus=None):
+    """Splits `name=value` settings into (plant start values, controller start values)."""
+    values = {}
     for item in sets:
         name, sep, raw = item.partition("=")
         if not sep:
             raise SystemExit(f"--set {item}: expected name=value")
-        value = parse_value(raw)
-        if name in plant_table:
-            plant[name] = value
-        elif name in CONTROLLER:
-            ctrl[name] = value
-        else:
-            known = ", ".join(sorted(plant_table) + sorted(CONTROLLER))
-            raise SystemExit(f"--set {item}: unknown parameter '{name}'; parameters are: {known}")
-    return plant, ctrl
+        values[name.strip()] = parse_value(raw)
+    return assign(values, cartpole, fmus)
 
 
 def native_sets(plant, ctrl, cartpole=False):
-    """The same settings as `adhdp-run --set key=value` arguments."""
-    out = []
-    for table, values in ((CARTPOLE if cartpole else PLANT, plant), (CONTROLLER, ctrl)):
-        for name, value in values.items():
-            if name in _ENUM:
-                value = _ENUM[name][int(value)]
-            elif isinstance(value, bool):
-                value = str(value).lower()
-            out.append(f"{table[name]}={value}")
-    return out
+    """The same settings as `adhdp-run --set name=value` arguments: the same names and values."""
+    return [f"{name}={str(v).lower() if isinstance(v, bool) else v}" for name, v in {**plant, **ctrl}.items()]
 
 
-CARTPOLE = {
-    "g": "cartpole.params.g",
-    "cart_mass": "cartpole.params.cart_mass",
-    "pole_mass": "cartpole.params.pole_mass",
-    "half_length": "cartpole.params.half_length",
-    "cart_friction": "cartpole.params.cart_friction",
-    "pole_friction": "cartpole.params.pole_friction",
-    "theta_max": "cartpole.theta_max",
-    "x_max": "cartpole.x_max",
-    "theta_spread": "cartpole.theta_spread",
-    "max_step": "cartpole.max_step",
-    "actuator_noise": "cartpole.actuator_noise",
-    "sensor_noise": "cartpole.sensor_noise",
-}
-
-
-def _flatten(tree, prefix=""):
+def _leaves(tree, prefix=""):
     for key, value in tree.items():
-        path = f"{prefix}{key}"
         if isinstance(value, dict):
-            yield from _flatten(value, path + ".")
-        elif isinstance(value, list):
-            for i, item in enumerate(value):
-                yield f"{path}.{i}", item
+            yield from _leaves(value, f"{prefix}{key}.")
         else:
-            yield path, value
+            yield f"{prefix}{key}", key, value
 
 
 def load_preset(path):
     """A preset TOML (the native runner's format) as FMU start values:
     {"system", "plant": {...}, "controller": {...}, "protocol": {...}}."""
-    import tomllib
-
     with open(path, "rb") as f:
         tree = tomllib.load(f)
     system = tree.get("system", "pendubot")
-    plant_table = CARTPOLE if system == "cartpole" else PLANT
-    reverse_plant = {v: k for k, v in plant_table.items()}
-    reverse_ctrl = {v: k for k, v in CONTROLLER.items()}
     out = {"system": system, "plant": {}, "controller": {}, "protocol": {}}
-    for key, value in _flatten(tree):
-        if key == "system":
+    values = {}
+    for path_, name, value in _leaves(tree):
+        if path_ == "system":
             continue
-        if key.startswith("protocol."):
-            out["protocol"][key.split(".", 1)[1]] = value
-        elif key in reverse_ctrl:
-            name = reverse_ctrl[key]
-            out["controller"][name] = _ENUM[name].index(value) if name in _ENUM else value
-        elif key in reverse_plant:
-            out["plant"][reverse_plant[key]] = value
+        if path_.startswith("protocol."):
+            out["protocol"][name] = value
         else:
-            raise SystemExit(f"{path}: '{key}' has no FMU parameter")
+            values[name] = value
+    out["plant"], out["controller"] = assign(values, cartpole=system == "cartpole")
     return out

@@ -53,7 +53,7 @@ def run_batch(runner, config, sets, seeds, mode="native", files=None):
     from harness.fmu import Fmu
 
     try:
-        plant_start, ctrl_start = params.split(sets)
+        plant_start, ctrl_start = params.split(sets, fmus=(paths["Pendubot.fmu"], paths["ADHDPController.fmu"]))
     except SystemExit as e:  # a bad name must fail the task, not end the worker process
         raise ValueError(str(e)) from None
     plant, ctrl = Fmu(paths["Pendubot.fmu"]), Fmu(paths["ADHDPController.fmu"])

@@ -227,9 +227,16 @@ impl Target {
             // Now and then the null instance: every function must refuse it.
             let target = if rng.next_u32().is_multiple_of(25) { null_mut() } else { c };
             let n = (rng.next_u32() % 4) as usize;
-            let vrs: Vec<u32> = (0..n)
-                .map(|_| if rng.next_u32().is_multiple_of(5) { rng.next_u32() } else { rng.next_u32() % (self.max_vr + 1) })
-                .collect();
+            let vrs: Vec<u32> =
+                (0..n)
+                    .map(|_| {
+                        if rng.next_u32().is_multiple_of(5) {
+                            rng.next_u32()
+                        } else {
+                            rng.next_u32() % (self.max_vr + 1)
+                        }
+                    })
+                    .collect();
             let null_arrays = rng.next_u32().is_multiple_of(15);
             let vr_ptr = if null_arrays { null() } else { vrs.as_ptr() };
             unsafe {

@@ -3,11 +3,43 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::choice::choice;
 use crate::net::Activation;
 
+choice!(StopRule {
+    HalfSquare = "half_square": "E = e^2/2 < T, Si & Wang",
+    Absolute = "absolute": "|e| < T, the paper",
+});
+choice!(TraceCycles {
+    Refresh = "refresh": "refreshed gradient each cycle",
+    Frozen = "frozen": "the first cycle's trace, unchanged",
+    FirstCycleOnly = "first_cycle_only": "the trace in the first cycle only",
+});
+choice!(CriticRule {
+    ThroughCurrent = "through_current": "through J(t) as eq. 19-20 print it, Si & Wang",
+    TemporalDifference = "temporal_difference": "J(t-1) toward r + gamma J(t)",
+});
+choice!(FailureValue {
+    Critic = "critic": "the critic's output",
+    Zero = "zero": "",
+});
+choice!(CriticAction {
+    Continuous = "continuous": "the actor's continuous u",
+    Applied = "applied": "the applied action +-1",
+});
+choice!(ActorRule {
+    Gradient = "gradient": "gradient of J - Uc through dJ/du, eq. 3 and 5",
+    Compare = "compare": "toward the better of J(x, +1) and J(x, -1)",
+    RandomSign = "random_sign": "dJ/du with a random sign, a diagnostic control",
+});
+choice!(TraceKind {
+    Accumulating = "accumulating": "eq. 20",
+    Replacing = "replacing": "",
+    Dutch = "dutch": "",
+});
+
 /// When an inner training loop stops early.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum StopRule {
     /// Stop once E = e^2 / 2 < T (Si & Wang's program).
     HalfSquare,
@@ -28,8 +60,7 @@ impl StopRule {
 /// How the eligibility trace e(t) = gamma lambda e(t-1) + dJ(t)/dWc (eq. 20) meets the up to N_c
 /// critic cycles of one time step. In every mode the trace kept for the next step is
 /// `gamma lambda e(t-1) + dJ(t)/dWc` with the gradient taken when x(t) is first evaluated.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum TraceCycles {
     /// Each cycle moves along `gamma lambda e(t-1) + dJ(t)/dWc` with the gradient at the current
     /// weights: eq. 19-20 read literally for every cycle. lambda = 0 is plain ADHDP exactly.
@@ -42,8 +73,7 @@ pub enum TraceCycles {
 }
 
 /// Which critic output the critic error trains.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CriticRule {
     /// The paper's eq. 4 and 19-20 as printed, and Si & Wang's program: the gradient of
     /// e_c = r + gamma J(t) - J(t-1) is taken through J(t), which is fitted to (J(t-1) - r) / gamma,
@@ -56,8 +86,7 @@ pub enum CriticRule {
 }
 
 /// The critic value J(t) used in e_c at a failure step.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FailureValue {
     /// The critic's own output at the failed state (Si & Wang's program); it is also what the
     /// critic's gradient flows through.
@@ -68,8 +97,7 @@ pub enum FailureValue {
 }
 
 /// Which action the critic sees as its fifth input.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CriticAction {
     /// The actor's continuous output u in (-1, 1) (the paper, Si & Wang).
     Continuous,
@@ -80,8 +108,7 @@ pub enum CriticAction {
 }
 
 /// How the actor is trained.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ActorRule {
     /// Gradient descent on e_a = J - U_c through dJ/du (eq. 3 and 5).
     Gradient,
@@ -95,8 +122,7 @@ pub enum ActorRule {
 }
 
 /// How the eligibility trace takes in each step's gradient g = dJ/dWc (eq. 20 is `accumulating`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum TraceKind {
     /// e = gamma lambda e + g (eq. 20).
     Accumulating,
@@ -107,6 +133,11 @@ pub enum TraceKind {
     Dutch,
 }
 
+simkit::named_reals! {
+    /// Network inputs are x_i / scale_i (rad for the angles, rad/s for the speeds).
+    pub struct InputScale[4] { scale_q1, scale_dq1, scale_q2, scale_dq2 }
+}
+
 /// Exploration: temporally correlated noise added to u before the sign, during learning only.
 /// n(t) = rho n(t-1) + sigma_k sqrt(1 - rho^2) w(t), w uniform with unit variance, reset to 0 at
 /// every trial start; sigma_k = sigma decay^(k-1) in trial k.
@@ -114,10 +145,13 @@ pub enum TraceKind {
 #[serde(deny_unknown_fields, default)]
 pub struct Exploration {
     /// Standard deviation of the noise (0 = none, nothing is drawn).
+    #[serde(rename = "explore_sigma")]
     pub sigma: f64,
     /// Step-to-step correlation rho in [0, 1).
+    #[serde(rename = "explore_rho")]
     pub rho: f64,
     /// Factor on sigma after every failed trial, in (0, 1].
+    #[serde(rename = "explore_decay")]
     pub decay: f64,
 }
 
@@ -133,10 +167,13 @@ impl Default for Exploration {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ForwardView {
+    #[serde(rename = "forward_view")]
     pub enabled: bool,
     /// Critic learning rate of the offline fit.
+    #[serde(rename = "forward_view_rate")]
     pub rate: f64,
     /// Passes over the trial, last step first.
+    #[serde(rename = "forward_view_passes")]
     pub passes: u32,
 }
 
@@ -155,14 +192,19 @@ pub struct Schedule {
     /// Initial actor learning rate.
     pub la0: f64,
     /// Subtracted from both every `every` steps ...
+    #[serde(rename = "lr_decrement")]
     pub decrement: f64,
     /// ... (0 = constant rates) ...
+    #[serde(rename = "lr_every")]
     pub every: u32,
     /// ... and once a rate falls below `threshold` ...
+    #[serde(rename = "lr_threshold")]
     pub threshold: f64,
     /// ... it is set to `floor` and stays there.
+    #[serde(rename = "lr_floor")]
     pub floor: f64,
     /// Restart the schedule at every trial (Si & Wang's program) rather than once per run.
+    #[serde(rename = "lr_reset_each_trial")]
     pub reset_each_trial: bool,
 }
 
@@ -194,10 +236,13 @@ impl Schedule {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct StuckRule {
+    #[serde(rename = "stuck_reinit")]
     pub enabled: bool,
     /// How many of the last failed trials are compared.
+    #[serde(rename = "stuck_trials")]
     pub trials: u32,
     /// Their lengths (steps) must lie within this many steps of each other.
+    #[serde(rename = "stuck_tolerance")]
     pub tolerance: u64,
 }
 
@@ -226,16 +271,21 @@ pub struct LearnerConfig {
     pub init_range: f64,
     /// Network inputs are x_i / input_scale_i: the failure bounds for the angles and 240 deg/s for
     /// both velocities (rad, rad/s). All ones feeds raw SI values.
-    pub input_scale: [f64; 4],
+    pub input_scale: InputScale,
     /// At most this many critic cycles per step ...
+    #[serde(rename = "Nc")]
     pub nc: u32,
     /// ... until the critic error passes `tc` under `stop_rule`.
+    #[serde(rename = "Tc")]
     pub tc: f64,
     /// At most this many actor cycles per step ...
+    #[serde(rename = "Na")]
     pub na: u32,
     /// ... until the actor error passes `ta`.
+    #[serde(rename = "Ta")]
     pub ta: f64,
     /// Desired ultimate objective U_c of e_a = J - U_c.
+    #[serde(rename = "Uc")]
     pub uc: f64,
     pub stop_rule: StopRule,
     pub schedule: Schedule,
@@ -278,7 +328,7 @@ impl Default for LearnerConfig {
             activation: Activation::BipolarSigmoid,
             biases: false,
             init_range: 1.0,
-            input_scale: [40f64.to_radians(), SPEED_SCALE, 12f64.to_radians(), SPEED_SCALE],
+            input_scale: InputScale([40f64.to_radians(), SPEED_SCALE, 12f64.to_radians(), SPEED_SCALE]),
             nc: 50,
             tc: 0.05,
             na: 100,
@@ -326,7 +376,7 @@ impl LearnerConfig {
         unit("gamma", self.gamma)?;
         unit("lambda", self.lambda)?;
         positive("init_range", self.init_range)?;
-        for (name, s) in ["scale_q1", "scale_dq1", "scale_q2", "scale_dq2"].iter().zip(self.input_scale) {
+        for (name, s) in InputScale::NAMES.iter().zip(self.input_scale.0) {
             positive(name, s)?;
         }
         non_negative("Tc", self.tc)?;
@@ -395,7 +445,7 @@ mod tests {
         bad(LearnerConfig { lambda: 1.5, ..Default::default() }, "lambda");
         bad(LearnerConfig { gamma: -0.1, ..Default::default() }, "gamma");
         bad(LearnerConfig { schedule: Schedule { lc0: 0.0, ..Schedule::default() }, ..Default::default() }, "lc0");
-        bad(LearnerConfig { input_scale: [1.0, 0.0, 1.0, 1.0], ..Default::default() }, "scale_dq1");
+        bad(LearnerConfig { input_scale: InputScale([1.0, 0.0, 1.0, 1.0]), ..Default::default() }, "scale_dq1");
         bad(LearnerConfig { tau_max: f64::NAN, ..Default::default() }, "tau_max");
     }
 }

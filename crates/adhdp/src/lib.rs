@@ -9,6 +9,7 @@
 #![forbid(unsafe_code)]
 
 mod any;
+pub mod choice;
 pub mod config;
 mod learner;
 pub mod net;
@@ -17,9 +18,10 @@ pub mod views;
 pub mod weights;
 
 pub use any::AnyLearner;
+pub use choice::Choice;
 pub use config::{
-    ActorRule, CriticAction, CriticRule, Exploration, FailureValue, ForwardView, LearnerConfig, MAX_HIDDEN, Schedule,
-    StopRule, StuckRule, TraceCycles, TraceKind,
+    ActorRule, CriticAction, CriticRule, Exploration, FailureValue, ForwardView, InputScale, LearnerConfig, MAX_HIDDEN,
+    Schedule, StopRule, StuckRule, TraceCycles, TraceKind,
 };
 pub use learner::{Counters, Learner, Probe, StepReport};
 pub use net::Activation;

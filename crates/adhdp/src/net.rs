@@ -11,9 +11,13 @@ use serde::{Deserialize, Serialize};
 
 use crate::rng::LearnerRng;
 
+crate::choice::choice!(Activation {
+    BipolarSigmoid = "bipolar_sigmoid": "(1 - e^-z)/(1 + e^-z)",
+    Tanh = "tanh": "",
+});
+
 /// Hidden-layer (and actor-output) activation.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Activation {
     /// `(1 - e^-z) / (1 + e^-z)` = tanh(z / 2), as in Si & Wang's program.
     BipolarSigmoid,

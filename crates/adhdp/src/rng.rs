@@ -2,7 +2,7 @@
 //! seed draw unrelated numbers (the plant uses stream 0).
 
 use rand_chacha::ChaCha8Rng;
-use rand_core::{Rng, SeedableRng};
+use rand_core::SeedableRng;
 use serde::{Deserialize, Serialize};
 
 const LEARNER_STREAM: u64 = 1;
@@ -19,8 +19,7 @@ impl LearnerRng {
 
     /// Uniform in [-1, 1) from the top 53 bits of one output.
     pub fn symmetric_unit(&mut self) -> f64 {
-        let unit = (self.0.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
-        2.0 * unit - 1.0
+        simkit::random::symmetric_unit(&mut self.0)
     }
 
     /// Uniform with mean 0 and variance 1: sqrt(3) times [`Self::symmetric_unit`].

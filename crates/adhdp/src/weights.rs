@@ -91,7 +91,7 @@ impl WeightsFile {
             n_hidden: N,
             activation: cfg.activation,
             biases: cfg.biases,
-            input_scale: cfg.input_scale,
+            input_scale: cfg.input_scale.0,
             trials,
             actor: ActorWeights {
                 w1: rows(&actor.w1),
@@ -119,7 +119,7 @@ impl WeightsFile {
         if self.n_hidden != N {
             return Err(WeightsError::Mismatch(format!("the file has n_hidden = {}, the learner {N}", self.n_hidden)));
         }
-        if self.activation != cfg.activation || self.biases != cfg.biases || self.input_scale != cfg.input_scale {
+        if self.activation != cfg.activation || self.biases != cfg.biases || self.input_scale != cfg.input_scale.0 {
             return Err(WeightsError::Mismatch(format!(
                 "the file was trained with activation {:?}, biases {}, input_scale {:?}; the learner has {:?}, {}, {:?}",
                 self.activation, self.biases, self.input_scale, cfg.activation, cfg.biases, cfg.input_scale

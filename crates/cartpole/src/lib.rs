@@ -9,12 +9,11 @@
 
 #![forbid(unsafe_code)]
 
-use nalgebra::Vector4;
 use rand_chacha::ChaCha8Rng;
-use rand_core::{Rng, SeedableRng};
+use rand_core::SeedableRng;
 use serde::{Deserialize, Serialize};
 
-pub type State = Vector4<f64>;
+pub use simkit::State;
 
 /// Physical parameters (Barto et al. 1983).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -137,9 +136,13 @@ impl CartPoleConfig {
     }
 }
 
-/// Uniform in [-1, 1) from the top 53 bits of one output (as the pendubot's stream).
-fn symmetric_unit(rng: &mut ChaCha8Rng) -> f64 {
-    2.0 * ((rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)) - 1.0
+use simkit::random::symmetric_unit;
+
+/// Why a step was refused; the state is kept as it was.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum CartPoleError {
+    #[error("the cart-pole state became non-finite under force {force} N; the previous state is kept")]
+    NonFinite { force: f64 },
 }
 
 /// A cart-pole run: trials restart on the step after a failure, as the pendubot's with
@@ -204,7 +207,7 @@ impl CartPole {
     }
 
     /// One step with force `f` (N) held over `h`; after a failure, starts the next trial instead.
-    pub fn step(&mut self, f: f64, h: f64) -> Result<(), String> {
+    pub fn step(&mut self, f: f64, h: f64) -> Result<(), CartPoleError> {
         if self.failed {
             self.start_next_trial();
             return Ok(());
@@ -212,9 +215,9 @@ impl CartPole {
         let a = self.config.actuator_noise;
         let force = if a == 0.0 { f } else { f * (1.0 + a * symmetric_unit(&mut self.noise)) };
         let p = self.config.params;
-        let x = rk4::integrate(|x| p.derivative(x, force), &self.state, h, self.config.max_step);
+        let x = simkit::rk4::integrate(|x| p.derivative(x, force), &self.state, h, self.config.max_step);
         if !x.iter().all(|v| v.is_finite()) {
-            return Err(format!("the cart-pole state became non-finite under force {force} N"));
+            return Err(CartPoleError::NonFinite { force });
         }
         self.state = x;
         self.trial_steps += 1;

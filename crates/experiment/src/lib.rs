@@ -112,7 +112,7 @@ impl Environment for CartPole {
         CartPole::trial_steps(self)
     }
     fn advance(&mut self, action: f64, h: f64) -> Result<(), String> {
-        self.step(action, h)
+        self.step(action, h).map_err(|e| e.to_string())
     }
     fn boxed_clone(&self) -> Box<dyn Environment> {
         Box::new(self.clone())

@@ -9,7 +9,7 @@ use std::ffi::CString;
 
 use crate::log::{Log, Logger, c_string};
 use crate::model::{
-    BaseType, Causality, Experiment, InstantiateContext, Model, StepError, VarType, Variability, Variable,
+    Access, BaseType, Causality, Experiment, InstantiateContext, Model, StepError, VarType, Variability, Variable,
 };
 use crate::state::{self, Phase, Snapshot};
 use crate::types::Fmi2Status;
@@ -23,13 +23,13 @@ pub type CallResult = Result<(), Fmi2Status>;
 
 /// The variable table with a look-up by value reference: a direct index, since the value
 /// references of a model are small numbers and every get and set of every step goes through it.
-pub struct Table {
-    pub vars: Vec<Variable>,
+pub struct Table<M> {
+    pub vars: Vec<Variable<M>>,
     by_vr: Vec<Option<u16>>,
 }
 
-impl Table {
-    pub fn new(vars: Vec<Variable>) -> Self {
+impl<M> Table<M> {
+    pub fn new(vars: Vec<Variable<M>>) -> Self {
         let top = vars.iter().map(|v| v.vr as usize + 1).max().unwrap_or(0);
         assert!(top <= 1 << 16 && vars.len() <= 1 << 16, "value references are expected to be small");
         let mut by_vr = vec![None; top];
@@ -39,7 +39,7 @@ impl Table {
         Self { vars, by_vr }
     }
 
-    fn lookup(&self, log: &Log, vr: u32, base: BaseType) -> Result<&Variable, Fmi2Status> {
+    fn lookup(&self, log: &Log, vr: u32, base: BaseType) -> Result<&Variable<M>, Fmi2Status> {
         match self.by_vr.get(vr as usize).copied().flatten().map(|i| &self.vars[i as usize]) {
             None => Err(log.error(&format!("unknown value reference {vr}: this FMU has no such variable"))),
             Some(v) if v.ty.base() != base => Err(log.error(&format!(
@@ -55,7 +55,7 @@ impl Table {
 
 pub struct Core<M: Model> {
     pub guid: String,
-    pub table: Table,
+    pub table: Table<M>,
     pub phase: Phase,
     pub time: f64,
     pub experiment: Experiment,
@@ -81,13 +81,17 @@ const DEFAULT_EXPERIMENT: Experiment = Experiment { start_time: 0.0, stop_time: 
 
 impl<M: Model> Instance<M> {
     pub fn new(logger: Logger, guid: String, ctx: &InstantiateContext) -> Result<Self, (Logger, String)> {
+        let vars = M::variables();
+        if let Err(m) = crate::xml::check_variable_table(&M::info(), &vars) {
+            return Err((logger, format!("the FMU's variable table is inconsistent: {m}")));
+        }
         match M::instantiate(ctx) {
             Ok(model) => Ok(Self {
                 live: LIVE,
                 logger,
                 core: Core {
                     guid,
-                    table: Table::new(M::variables()),
+                    table: Table::new(vars),
                     phase: Phase::Instantiated,
                     time: 0.0,
                     experiment: DEFAULT_EXPERIMENT,
@@ -114,7 +118,41 @@ impl<M: Model> Drop for Core<M> {
     }
 }
 
-fn require(log: &Log, phase: Phase, allowed: &[Phase]) -> CallResult {
+/// The calls of the state machine, for [`allowed`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Call {
+    Get,
+    Set,
+    SetupExperiment,
+    EnterInitialization,
+    ExitInitialization,
+    DoStep,
+    Terminate,
+    Reset,
+    /// fmi2Get/Set/Free/Serialize/DeSerializeFMUstate.
+    State,
+    /// fmi2Get*Status.
+    Status,
+}
+
+use Phase::*;
+
+/// The one table of the states each call is allowed in (FMI 2.0, section 4.2.4, Co-Simulation).
+pub const fn allowed(call: Call) -> &'static [Phase] {
+    match call {
+        Call::Get => &[InitializationMode, StepComplete, StepFailed, Terminated, Error],
+        Call::Set => &[Instantiated, InitializationMode, StepComplete],
+        Call::SetupExperiment | Call::EnterInitialization => &[Instantiated],
+        Call::ExitInitialization => &[InitializationMode],
+        Call::DoStep => &[StepComplete],
+        Call::Terminate => &[StepComplete, StepFailed],
+        Call::Reset | Call::State => &[Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error],
+        Call::Status => &[StepComplete, StepFailed, Terminated, Error],
+    }
+}
+
+fn require(log: &Log, phase: Phase, call: Call) -> CallResult {
+    let allowed = allowed(call);
     if allowed.contains(&phase) {
         return Ok(());
     }
@@ -122,14 +160,8 @@ fn require(log: &Log, phase: Phase, allowed: &[Phase]) -> CallResult {
     Err(log.error(&format!("not allowed in state {}; allowed in: {}", phase.name(), names.join(", "))))
 }
 
-use Phase::*;
-const GET_PHASES: &[Phase] = &[InitializationMode, StepComplete, StepFailed, Terminated, Error];
-const SET_PHASES: &[Phase] = &[Instantiated, InitializationMode, StepComplete];
-const STATE_PHASES: &[Phase] = &[Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error];
-const STATUS_PHASES: &[Phase] = &[StepComplete, StepFailed, Terminated, Error];
-
 /// Why a variable may not be set in this phase, if it may not.
-fn set_refusal(v: &Variable, phase: Phase) -> Option<String> {
+fn set_refusal<M>(v: &Variable<M>, phase: Phase) -> Option<String> {
     let what = match v.causality {
         Causality::Output => return Some(format!("'{}' is an output; outputs cannot be set", v.name)),
         Causality::CalculatedParameter => {
@@ -151,7 +183,7 @@ fn set_refusal(v: &Variable, phase: Phase) -> Option<String> {
     }
 }
 
-fn check_real(v: &Variable, value: f64) -> Result<(), String> {
+fn check_real<M>(v: &Variable<M>, value: f64) -> Result<(), String> {
     if !value.is_finite() {
         return Err(format!("value {value} for '{}' (vr {}) is not finite", v.name, v.vr));
     }
@@ -167,7 +199,7 @@ fn check_real(v: &Variable, value: f64) -> Result<(), String> {
     Ok(())
 }
 
-fn check_integer(v: &Variable, value: i32) -> Result<(), String> {
+fn check_integer<M>(v: &Variable<M>, value: i32) -> Result<(), String> {
     if let VarType::Integer { min, max, .. } = &v.ty {
         if let Some(lo) = min.filter(|lo| value < *lo) {
             return Err(format!("value {value} for '{}' is below its minimum {lo}", v.name));
@@ -219,7 +251,7 @@ impl Outgoing<'_> {
 
 impl<M: Model> Core<M> {
     pub fn set_values(&mut self, log: &Log, vrs: &[u32], values: Incoming) -> CallResult {
-        require(log, self.phase, SET_PHASES)?;
+        require(log, self.phase, Call::Set)?;
         let base = values.base();
         // Check everything first so that a rejected call changes nothing.
         for (i, &vr) in vrs.iter().enumerate() {
@@ -237,45 +269,53 @@ impl<M: Model> Core<M> {
             };
             verdict.map_err(|m| log.error(&m))?;
         }
+        let mut set = Vec::with_capacity(vrs.len());
         for (i, &vr) in vrs.iter().enumerate() {
-            match &values {
-                Incoming::Real(x) => self.model.set_real(vr, x[i]),
-                Incoming::Integer(x) => self.model.set_integer(vr, x[i]),
-                Incoming::Boolean(x) => self.model.set_boolean(vr, x[i] == 1),
-                Incoming::String(x) => self.model.set_string(vr, &x[i]),
+            let v = self.table.lookup(log, vr, base)?;
+            let model = &mut self.model;
+            match (&v.access, &values) {
+                (Access::Real(_, Some(f)), Incoming::Real(x)) => f(model, x[i]),
+                (Access::Integer(_, Some(f)), Incoming::Integer(x)) => f(model, x[i]),
+                (Access::Boolean(_, Some(f)), Incoming::Boolean(x)) => f(model, x[i] == 1),
+                (Access::String(_, Some(f)), Incoming::String(x)) => f(model, x[i].clone()),
+                // The table check at instantiation proves every settable variable has a setter of its type.
+                _ => return Err(log.error(&format!("'{}' has no setter of type {}", v.name, base.name()))),
             }
+            set.push(v);
         }
+        self.model.after_set(&set);
         Ok(())
     }
 
     pub fn get_values(&mut self, log: &Log, vrs: &[u32], mut out: Outgoing) -> CallResult {
-        require(log, self.phase, GET_PHASES)?;
+        require(log, self.phase, Call::Get)?;
         let base = out.base();
-        for &vr in vrs {
-            self.table.lookup(log, vr, base)?;
-        }
+        let read = vrs.iter().map(|&vr| self.table.lookup(log, vr, base)).collect::<Result<Vec<_>, _>>()?;
         if self.phase == StepComplete {
-            self.model.evaluate_outputs(vrs, log).map_err(|m| log.error(&m))?;
+            self.model.evaluate_outputs(&read, log).map_err(|m| log.error(&m))?;
         }
         if let Outgoing::String(_) = out {
             self.string_buffer.clear();
         }
-        for (i, &vr) in vrs.iter().enumerate() {
-            match &mut out {
-                Outgoing::Real(x) => x[i] = self.model.get_real(vr),
-                Outgoing::Integer(x) => x[i] = self.model.get_integer(vr),
-                Outgoing::Boolean(x) => x[i] = i32::from(self.model.get_boolean(vr)),
-                Outgoing::String(x) => {
-                    self.string_buffer.push(c_string(&self.model.get_string(vr)));
+        let model = &self.model;
+        for (i, v) in read.iter().enumerate() {
+            match (&v.access, &mut out) {
+                (Access::Real(f, _), Outgoing::Real(x)) => x[i] = f(model),
+                (Access::Integer(f, _), Outgoing::Integer(x)) => x[i] = f(model),
+                (Access::Boolean(f, _), Outgoing::Boolean(x)) => x[i] = i32::from(f(model)),
+                (Access::String(f, _), Outgoing::String(x)) => {
+                    self.string_buffer.push(c_string(&f(model)));
                     x[i] = self.string_buffer.last().expect("just pushed").as_ptr();
                 }
+                // The table check at instantiation proves every variable has a getter of its type.
+                _ => return Err(log.error(&format!("'{}' has no getter of type {}", v.name, base.name()))),
             }
         }
         Ok(())
     }
 
     pub fn setup_experiment(&mut self, log: &Log, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> CallResult {
-        require(log, self.phase, &[Instantiated])?;
+        require(log, self.phase, Call::SetupExperiment)?;
         if let Some(tol) = tolerance.filter(|t| !(t.is_finite() && *t > 0.0)) {
             return Err(log.error(&format!("tolerance {tol} must be finite and > 0")));
         }
@@ -291,13 +331,13 @@ impl<M: Model> Core<M> {
     }
 
     pub fn enter_initialization_mode(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, &[Instantiated])?;
+        require(log, self.phase, Call::EnterInitialization)?;
         self.phase = InitializationMode;
         Ok(())
     }
 
     pub fn exit_initialization_mode(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, &[InitializationMode])?;
+        require(log, self.phase, Call::ExitInitialization)?;
         let experiment = self.experiment;
         self.model.exit_initialization(&experiment, log).map_err(|m| {
             log.error(&format!("{m}; the instance stays in Initialization Mode, correct it and call again"))
@@ -308,7 +348,7 @@ impl<M: Model> Core<M> {
     }
 
     pub fn do_step(&mut self, log: &Log, t: f64, h: f64) -> CallResult {
-        require(log, self.phase, &[StepComplete])?;
+        require(log, self.phase, Call::DoStep)?;
         if !(h.is_finite() && h > 0.0) {
             return Err(log.error(&format!("communicationStepSize {h} must be finite and > 0")));
         }
@@ -344,7 +384,7 @@ impl<M: Model> Core<M> {
     }
 
     pub fn terminate(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, &[StepComplete, StepFailed])?;
+        require(log, self.phase, Call::Terminate)?;
         // The state changes only once the model accepted: a refused terminate leaves the instance
         // usable where it was.
         self.model
@@ -356,7 +396,7 @@ impl<M: Model> Core<M> {
     }
 
     pub fn reset(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, STATE_PHASES)?;
+        require(log, self.phase, Call::Reset)?;
         self.model = self.pristine.clone();
         self.phase = Instantiated;
         self.time = 0.0;
@@ -367,17 +407,17 @@ impl<M: Model> Core<M> {
     }
 
     pub fn last_step_status(&self, log: &Log) -> Result<Fmi2Status, Fmi2Status> {
-        require(log, self.phase, STATUS_PHASES)?;
+        require(log, self.phase, Call::Status)?;
         Ok(self.last_step_status)
     }
 
     pub fn last_successful_time(&self, log: &Log) -> Result<f64, Fmi2Status> {
-        require(log, self.phase, STATUS_PHASES)?;
+        require(log, self.phase, Call::Status)?;
         Ok(self.time)
     }
 
     pub fn require_status_phase(&self, log: &Log) -> CallResult {
-        require(log, self.phase, STATUS_PHASES)
+        require(log, self.phase, Call::Status)
     }
 
     fn snapshot(&self) -> Snapshot<M> {
@@ -418,13 +458,13 @@ impl<M: Model> Core<M> {
     }
 
     pub fn get_state(&mut self, log: &Log, slot: usize) -> Result<usize, Fmi2Status> {
-        require(log, self.phase, STATE_PHASES)?;
+        require(log, self.phase, Call::State)?;
         let snapshot = self.snapshot();
         self.store(log, slot, snapshot)
     }
 
     pub fn set_state(&mut self, log: &Log, addr: usize) -> CallResult {
-        require(log, self.phase, STATE_PHASES)?;
+        require(log, self.phase, Call::State)?;
         let snapshot = self.owned_snapshot(log, addr)?.clone();
         self.restore(&snapshot);
         log.event(&format!("FMU state restored: t = {}, state {}", self.time, self.phase.name()));
@@ -444,12 +484,12 @@ impl<M: Model> Core<M> {
     }
 
     pub fn serialize_state(&self, log: &Log, addr: usize) -> Result<Vec<u8>, Fmi2Status> {
-        require(log, self.phase, STATE_PHASES)?;
+        require(log, self.phase, Call::State)?;
         Ok(state::serialize(self.owned_snapshot(log, addr)?, &self.guid))
     }
 
     pub fn deserialize_state(&mut self, log: &Log, blob: &[u8], slot: usize) -> Result<usize, Fmi2Status> {
-        require(log, self.phase, STATE_PHASES)?;
+        require(log, self.phase, Call::State)?;
         let snapshot = state::deserialize::<M>(blob, &self.guid).map_err(|e| log.error(&e.to_string()))?;
         self.store(log, slot, snapshot)
     }

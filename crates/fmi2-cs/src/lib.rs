@@ -21,13 +21,15 @@ pub mod instance;
 pub mod log;
 pub mod model;
 pub mod state;
+#[cfg(feature = "testing")]
+pub mod testing;
 pub mod types;
 pub mod xml;
 
 pub use log::Log;
 pub use model::{
     Causality, Experiment, Initial, InstantiateContext, Model, ModelInfo, StepError, Unit, VarType, Variability,
-    Variable, units,
+    Variable,
 };
 pub use types::Fmi2Status;
 

@@ -1,6 +1,7 @@
 //! What a model provides: its description, its variable table and its behaviour.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use serde::{Serialize, de::DeserializeOwned};
 
@@ -88,86 +89,193 @@ impl VarType {
     }
 }
 
-/// One row of the variable table: everything modelDescription.xml says about a variable and
-/// everything the layer needs to check a get or set.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Variable {
+/// How the layer reads a variable from the model.
+pub type Getter<M, T> = Arc<dyn Fn(&M) -> T + Send + Sync>;
+/// How the layer writes a variable into the model. It runs after the layer's checks (call
+/// sequence, type, settability, finiteness, min and max), so it cannot fail.
+pub type Setter<M, T> = Arc<dyn Fn(&mut M, T) + Send + Sync>;
+
+/// A variable's access to the model, by base type.
+pub enum Access<M> {
+    /// Not bound yet: the table check refuses it.
+    None,
+    Real(Getter<M, f64>, Option<Setter<M, f64>>),
+    Integer(Getter<M, i32>, Option<Setter<M, i32>>),
+    Boolean(Getter<M, bool>, Option<Setter<M, bool>>),
+    String(Getter<M, String>, Option<Setter<M, String>>),
+}
+
+impl<M> Clone for Access<M> {
+    fn clone(&self) -> Self {
+        match self {
+            Self::None => Self::None,
+            Self::Real(g, s) => Self::Real(g.clone(), s.clone()),
+            Self::Integer(g, s) => Self::Integer(g.clone(), s.clone()),
+            Self::Boolean(g, s) => Self::Boolean(g.clone(), s.clone()),
+            Self::String(g, s) => Self::String(g.clone(), s.clone()),
+        }
+    }
+}
+
+impl<M> Access<M> {
+    /// The base type the accessors read and write, if bound.
+    pub fn base(&self) -> Option<BaseType> {
+        match self {
+            Self::None => None,
+            Self::Real(..) => Some(BaseType::Real),
+            Self::Integer(..) => Some(BaseType::Integer),
+            Self::Boolean(..) => Some(BaseType::Boolean),
+            Self::String(..) => Some(BaseType::String),
+        }
+    }
+
+    pub fn has_setter(&self) -> bool {
+        match self {
+            Self::None => false,
+            Self::Real(_, s) => s.is_some(),
+            Self::Integer(_, s) => s.is_some(),
+            Self::Boolean(_, s) => s.is_some(),
+            Self::String(_, s) => s.is_some(),
+        }
+    }
+}
+
+/// The four value types a variable can be bound to.
+pub trait Value: Sized + 'static {
+    fn access<M>(get: Getter<M, Self>, set: Option<Setter<M, Self>>) -> Access<M>;
+}
+
+macro_rules! value {
+    ($t:ty, $variant:ident) => {
+        impl Value for $t {
+            fn access<M>(get: Getter<M, Self>, set: Option<Setter<M, Self>>) -> Access<M> {
+                Access::$variant(get, set)
+            }
+        }
+    };
+}
+value!(f64, Real);
+value!(i32, Integer);
+value!(bool, Boolean);
+value!(String, String);
+
+/// One row of the variable table of model `M`: everything modelDescription.xml says about a
+/// variable, everything the layer needs to check a get or set, and how to read and write it.
+pub struct Variable<M> {
     pub name: &'static str,
     /// Unique over all variables of the model, whatever their type.
     pub vr: u32,
-    pub description: &'static str,
+    pub description: String,
     pub causality: Causality,
     pub variability: Variability,
     pub initial: Option<Initial>,
     pub ty: VarType,
-    /// For outputs: the value references of the inputs the output depends on directly (in the
-    /// same communication point, without a doStep). `Some(vec![])` is "no direct feedthrough";
-    /// `None` declares a dependency on every input.
-    pub output_dependencies: Option<Vec<u32>>,
-    /// For initial unknowns: the value references of the parameters and inputs the initial value
-    /// is computed from. `None` declares a dependency on every known.
-    pub initial_dependencies: Option<Vec<u32>>,
+    /// For outputs: the names of the inputs the output depends on directly (in the same
+    /// communication point, without a doStep). `Some(vec![])` is "no direct feedthrough"; `None`
+    /// declares a dependency on every input.
+    pub output_dependencies: Option<Vec<&'static str>>,
+    /// For initial unknowns: the names of the parameters and inputs the initial value is computed
+    /// from. `None` declares a dependency on every known.
+    pub initial_dependencies: Option<Vec<&'static str>>,
+    pub access: Access<M>,
 }
 
-impl Variable {
+impl<M> Clone for Variable<M> {
+    fn clone(&self) -> Self {
+        Self {
+            name: self.name,
+            vr: self.vr,
+            description: self.description.clone(),
+            causality: self.causality,
+            variability: self.variability,
+            initial: self.initial,
+            ty: self.ty.clone(),
+            output_dependencies: self.output_dependencies.clone(),
+            initial_dependencies: self.initial_dependencies.clone(),
+            access: self.access.clone(),
+        }
+    }
+}
+
+impl<M> std::fmt::Debug for Variable<M> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Variable").field("name", &self.name).field("vr", &self.vr).field("ty", &self.ty).finish()
+    }
+}
+
+impl<M> Variable<M> {
     fn new(
         name: &'static str,
         vr: u32,
         causality: Causality,
         variability: Variability,
         ty: VarType,
-        description: &'static str,
+        description: impl Into<String>,
     ) -> Self {
         Self {
             name,
             vr,
-            description,
+            description: description.into(),
             causality,
             variability,
             initial: None,
             ty,
             output_dependencies: None,
             initial_dependencies: None,
+            access: Access::None,
         }
     }
 
-    /// A Real parameter with a start value; `tunable` parameters may change during the simulation.
+    fn parameter(name: &'static str, vr: u32, ty: VarType, description: impl Into<String>) -> Self {
+        Self {
+            initial: Some(Initial::Exact),
+            ..Self::new(name, vr, Causality::Parameter, Variability::Fixed, ty, description)
+        }
+    }
+
+    /// A fixed Real parameter with a start value; see [`Self::tunable`].
     pub fn real_parameter(
         name: &'static str,
         vr: u32,
         start: f64,
         unit: Option<&'static str>,
-        description: &'static str,
+        description: impl Into<String>,
     ) -> Self {
         let ty = VarType::Real { unit, display_unit: None, min: None, max: None, start: Some(start) };
-        Self {
-            initial: Some(Initial::Exact),
-            ..Self::new(name, vr, Causality::Parameter, Variability::Fixed, ty, description)
-        }
+        Self::parameter(name, vr, ty, description)
     }
 
-    pub fn integer_parameter(name: &'static str, vr: u32, start: i32, description: &'static str) -> Self {
-        let ty = VarType::Integer { min: None, max: None, start: Some(start) };
-        Self {
-            initial: Some(Initial::Exact),
-            ..Self::new(name, vr, Causality::Parameter, Variability::Fixed, ty, description)
-        }
+    pub fn integer_parameter(name: &'static str, vr: u32, start: i32, description: impl Into<String>) -> Self {
+        Self::parameter(name, vr, VarType::Integer { min: None, max: None, start: Some(start) }, description)
     }
 
-    pub fn boolean_parameter(name: &'static str, vr: u32, start: bool, description: &'static str) -> Self {
-        let ty = VarType::Boolean { start: Some(start) };
-        Self {
-            initial: Some(Initial::Exact),
-            ..Self::new(name, vr, Causality::Parameter, Variability::Fixed, ty, description)
-        }
+    pub fn boolean_parameter(name: &'static str, vr: u32, start: bool, description: impl Into<String>) -> Self {
+        Self::parameter(name, vr, VarType::Boolean { start: Some(start) }, description)
     }
 
-    pub fn string_parameter(name: &'static str, vr: u32, start: &str, description: &'static str) -> Self {
-        let ty = VarType::String { start: Some(start.to_owned()) };
-        Self {
-            initial: Some(Initial::Exact),
-            ..Self::new(name, vr, Causality::Parameter, Variability::Fixed, ty, description)
-        }
+    pub fn string_parameter(name: &'static str, vr: u32, start: &str, description: impl Into<String>) -> Self {
+        Self::parameter(name, vr, VarType::String { start: Some(start.to_owned()) }, description)
+    }
+
+    /// An enumeration as an Integer parameter with codes 0 .. items.len() - 1, each item
+    /// (name, meaning) listed in the description; the layer refuses a code outside the items.
+    pub fn enumeration_parameter(
+        name: &'static str,
+        vr: u32,
+        start: i32,
+        items: &[(&str, &str)],
+        description: &str,
+    ) -> Self {
+        let listed: Vec<String> =
+            items
+                .iter()
+                .enumerate()
+                .map(|(code, (item, meaning))| {
+                    if meaning.is_empty() { format!("{code} = {item}") } else { format!("{code} = {item} ({meaning})") }
+                })
+                .collect();
+        Self::integer_parameter(name, vr, start, format!("{description}: {}", listed.join(", ")))
+            .integer_range(Some(0), Some(items.len() as i32 - 1))
     }
 
     /// A continuous Real input with a start value.
@@ -176,10 +284,22 @@ impl Variable {
         vr: u32,
         start: f64,
         unit: Option<&'static str>,
-        description: &'static str,
+        description: impl Into<String>,
     ) -> Self {
         let ty = VarType::Real { unit, display_unit: None, min: None, max: None, start: Some(start) };
         Self::new(name, vr, Causality::Input, Variability::Continuous, ty, description)
+    }
+
+    /// A Boolean input with a start value (discrete).
+    pub fn boolean_input(name: &'static str, vr: u32, start: bool, description: impl Into<String>) -> Self {
+        Self::new(
+            name,
+            vr,
+            Causality::Input,
+            Variability::Discrete,
+            VarType::Boolean { start: Some(start) },
+            description,
+        )
     }
 
     /// A calculated output of the given variability.
@@ -188,7 +308,7 @@ impl Variable {
         vr: u32,
         variability: Variability,
         ty: VarType,
-        description: &'static str,
+        description: impl Into<String>,
     ) -> Self {
         Self {
             initial: Some(Initial::Calculated),
@@ -201,27 +321,26 @@ impl Variable {
         vr: u32,
         variability: Variability,
         unit: Option<&'static str>,
-        description: &'static str,
+        description: impl Into<String>,
     ) -> Self {
-        Self::output(
-            name,
-            vr,
-            variability,
-            VarType::Real { unit, display_unit: None, min: None, max: None, start: None },
-            description,
-        )
+        let ty = VarType::Real { unit, display_unit: None, min: None, max: None, start: None };
+        Self::output(name, vr, variability, ty, description)
     }
 
-    /// A Boolean input with a start value (discrete).
-    pub fn boolean_input(name: &'static str, vr: u32, start: bool, description: &'static str) -> Self {
-        Self::new(
-            name,
-            vr,
-            Causality::Input,
-            Variability::Discrete,
-            VarType::Boolean { start: Some(start) },
-            description,
-        )
+    /// Reads and writes the variable through `get` and `set`, closures over the model.
+    pub fn bind<T: Value>(
+        mut self,
+        get: impl Fn(&M) -> T + Send + Sync + 'static,
+        set: impl Fn(&mut M, T) + Send + Sync + 'static,
+    ) -> Self {
+        self.access = T::access(Arc::new(get), Some(Arc::new(set)));
+        self
+    }
+
+    /// Reads the variable through `get`; it cannot be set (outputs).
+    pub fn read<T: Value>(mut self, get: impl Fn(&M) -> T + Send + Sync + 'static) -> Self {
+        self.access = T::access(Arc::new(get), None);
+        self
     }
 
     /// Changes a continuous variable to discrete (piecewise constant).
@@ -265,15 +384,15 @@ impl Variable {
         self
     }
 
-    /// Declares the direct (same-instant) dependencies of an output on inputs.
-    pub fn depends_on_inputs(mut self, vrs: &[u32]) -> Self {
-        self.output_dependencies = Some(vrs.to_vec());
+    /// Declares the direct (same-instant) dependencies of an output on inputs, by name.
+    pub fn depends_on_inputs(mut self, names: &[&'static str]) -> Self {
+        self.output_dependencies = Some(names.to_vec());
         self
     }
 
-    /// Declares what an initial unknown is computed from in Initialization Mode.
-    pub fn initially_from(mut self, vrs: &[u32]) -> Self {
-        self.initial_dependencies = Some(vrs.to_vec());
+    /// Declares what an initial unknown is computed from in Initialization Mode, by name.
+    pub fn initially_from(mut self, names: &[&'static str]) -> Self {
+        self.initial_dependencies = Some(names.to_vec());
         self
     }
 
@@ -281,6 +400,16 @@ impl Variable {
     pub fn is_initial_unknown(&self) -> bool {
         (self.causality == Causality::Output && matches!(self.initial, Some(Initial::Approx | Initial::Calculated)))
             || self.causality == Causality::CalculatedParameter
+    }
+
+    /// Whether a host may ever set this variable (in some state).
+    pub fn is_settable(&self) -> bool {
+        matches!(self.causality, Causality::Input | Causality::Parameter) && self.variability != Variability::Constant
+    }
+
+    /// A fixed parameter: set only before initialization ends.
+    pub fn is_fixed_parameter(&self) -> bool {
+        self.causality == Causality::Parameter && self.variability == Variability::Fixed
     }
 }
 
@@ -294,44 +423,16 @@ pub struct Unit {
     pub display_units: Vec<(&'static str, f64, f64)>,
 }
 
-/// Units every model of this project may use.
-pub mod units {
-    use super::Unit;
+impl Unit {
+    /// A unit with its exponents of (kg, m, s, A, K, mol, cd, rad).
+    pub fn new(name: &'static str, base: [i32; 8]) -> Self {
+        Self { name, base, display_units: vec![] }
+    }
 
-    const DEG_PER_RAD: f64 = 180.0 / std::f64::consts::PI;
-
-    pub fn rad() -> Unit {
-        Unit { name: "rad", base: [0, 0, 0, 0, 0, 0, 0, 1], display_units: vec![("deg", DEG_PER_RAD, 0.0)] }
-    }
-    pub fn rad_per_s() -> Unit {
-        Unit { name: "rad/s", base: [0, 0, -1, 0, 0, 0, 0, 1], display_units: vec![("deg/s", DEG_PER_RAD, 0.0)] }
-    }
-    pub fn newton_metre() -> Unit {
-        Unit { name: "N.m", base: [1, 2, -2, 0, 0, 0, 0, 0], display_units: vec![] }
-    }
-    pub fn kg_m2() -> Unit {
-        Unit { name: "kg.m2", base: [1, 2, 0, 0, 0, 0, 0, 0], display_units: vec![] }
-    }
-    pub fn kg_m() -> Unit {
-        Unit { name: "kg.m", base: [1, 1, 0, 0, 0, 0, 0, 0], display_units: vec![] }
-    }
-    pub fn m_per_s2() -> Unit {
-        Unit { name: "m/s2", base: [0, 1, -2, 0, 0, 0, 0, 0], display_units: vec![] }
-    }
-    pub fn metre() -> Unit {
-        Unit { name: "m", base: [0, 1, 0, 0, 0, 0, 0, 0], display_units: vec![] }
-    }
-    pub fn metre_per_s() -> Unit {
-        Unit { name: "m/s", base: [0, 1, -1, 0, 0, 0, 0, 0], display_units: vec![] }
-    }
-    pub fn newton() -> Unit {
-        Unit { name: "N", base: [1, 1, -2, 0, 0, 0, 0, 0], display_units: vec![] }
-    }
-    pub fn kilogram() -> Unit {
-        Unit { name: "kg", base: [1, 0, 0, 0, 0, 0, 0, 0], display_units: vec![] }
-    }
-    pub fn second() -> Unit {
-        Unit { name: "s", base: [0, 0, 1, 0, 0, 0, 0, 0], display_units: vec![("ms", 1000.0, 0.0)] }
+    /// Adds a display unit: display value = factor * value.
+    pub fn display(mut self, name: &'static str, factor: f64) -> Self {
+        self.display_units.push((name, factor, 0.0));
+        self
     }
 }
 
@@ -377,48 +478,32 @@ pub enum StepError {
     Error(String),
 }
 
-/// A model behind the FMI layer. The layer has already checked the call sequence, the value
-/// reference, the base type, whether the variable may be set now, and (for Reals) finiteness and
-/// min/max before it calls a getter or setter, so those are infallible here.
+/// A model behind the FMI layer. Its variable table binds every variable to a getter and every
+/// settable one to a setter ([`Variable::bind`]); the layer has already checked the call sequence,
+/// the value reference, the base type, whether the variable may be set now, and (for Reals)
+/// finiteness and min/max before it calls them, so they are infallible.
 ///
 /// The whole model state is the value of `Self`: the layer clones it for fmi2GetFMUstate and
 /// serializes it with serde for fmi2SerializeFMUstate, so every field must be plain data.
 pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     fn info() -> ModelInfo;
-    fn variables() -> Vec<Variable>;
+    fn variables() -> Vec<Variable<Self>>;
 
     /// A model with every variable at its start value.
     fn instantiate(ctx: &InstantiateContext) -> Result<Self, String>;
 
-    fn get_real(&self, vr: u32) -> f64;
-    fn get_integer(&self, _vr: u32) -> i32 {
-        unreachable!("the layer only asks for value references in the variable table")
-    }
-    fn get_boolean(&self, _vr: u32) -> bool {
-        unreachable!("the layer only asks for value references in the variable table")
-    }
-    fn get_string(&self, _vr: u32) -> String {
-        unreachable!("the layer only asks for value references in the variable table")
-    }
-    fn set_real(&mut self, vr: u32, value: f64);
-    fn set_integer(&mut self, _vr: u32, _value: i32) {
-        unreachable!("the layer only sets value references in the variable table")
-    }
-    fn set_boolean(&mut self, _vr: u32, _value: bool) {
-        unreachable!("the layer only sets value references in the variable table")
-    }
-    fn set_string(&mut self, _vr: u32, _value: &str) {
-        unreachable!("the layer only sets value references in the variable table")
-    }
+    /// Called after every accepted fmi2Set* call with the variables it set, once their setters ran:
+    /// for what depends on several variables at once (rebuilding a plant from its parameters).
+    fn after_set(&mut self, _set: &[&Variable<Self>]) {}
 
     /// Validates the parameters and computes the initial outputs. On error the instance stays in
     /// Initialization Mode, so the host can correct a parameter and try again.
     fn exit_initialization(&mut self, experiment: &Experiment, log: &Log) -> Result<(), String>;
 
-    /// Called before the values of `vrs` are read in Step Complete: a model whose outputs depend
+    /// Called before the variables `read` are read in Step Complete: a model whose outputs depend
     /// directly on its inputs (declared in ModelStructure) computes them here from the inputs set
     /// at the current communication point. `Err` refuses the read with fmi2Error.
-    fn evaluate_outputs(&mut self, _vrs: &[u32], _log: &Log) -> Result<(), String> {
+    fn evaluate_outputs(&mut self, _read: &[&Variable<Self>], _log: &Log) -> Result<(), String> {
         Ok(())
     }
 
@@ -459,7 +544,7 @@ pub mod work {
     pub const MAX_MAX_SUBSTEPS: i32 = 1_000_000_000;
 
     /// The `max_substeps` parameter, at value reference `vr`.
-    pub fn max_substeps_parameter(vr: u32) -> Variable {
+    pub fn max_substeps_parameter<M>(vr: u32) -> Variable<M> {
         Variable::integer_parameter(
             MAX_SUBSTEPS,
             vr,

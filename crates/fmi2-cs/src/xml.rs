@@ -45,7 +45,7 @@ struct ModelDescription<'a> {
     #[serde(rename = "DefaultExperiment")]
     default_experiment: DefaultExperiment,
     #[serde(rename = "ModelVariables")]
-    model_variables: ModelVariables,
+    model_variables: ModelVariables<'a>,
     #[serde(rename = "ModelStructure")]
     model_structure: ModelStructure,
 }
@@ -155,19 +155,19 @@ struct DefaultExperiment {
 }
 
 #[derive(Serialize)]
-struct ModelVariables {
+struct ModelVariables<'a> {
     #[serde(rename = "ScalarVariable")]
-    variables: Vec<ScalarVariable>,
+    variables: Vec<ScalarVariable<'a>>,
 }
 
 #[derive(Serialize)]
-struct ScalarVariable {
+struct ScalarVariable<'a> {
     #[serde(rename = "@name")]
     name: &'static str,
     #[serde(rename = "@valueReference")]
     vr: u32,
     #[serde(rename = "@description", skip_serializing_if = "str::is_empty")]
-    description: &'static str,
+    description: &'a str,
     #[serde(rename = "@causality")]
     causality: &'static str,
     #[serde(rename = "@variability")]
@@ -263,7 +263,7 @@ fn initial(i: Initial) -> &'static str {
 
 /// Checks the table for what the XML schema and FMI 2.0 forbid, so that a mistake in a model's
 /// table fails its tests rather than an importer.
-pub fn check_variable_table(info: &ModelInfo, vars: &[Variable]) -> Result<(), String> {
+pub fn check_variable_table<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Result<(), String> {
     let mut names = std::collections::HashSet::new();
     let mut vrs = std::collections::HashSet::new();
     for v in vars {
@@ -294,29 +294,43 @@ pub fn check_variable_table(info: &ModelInfo, vars: &[Variable]) -> Result<(), S
                 .find(|x| x.name == *u)
                 .ok_or_else(|| format!("'{}': unit '{u}' is not defined", v.name))?;
             if let Some(d) = display_unit
-                && !unit.display_units.iter().any(|(n, _, _)| n == d) {
-                    return Err(format!("'{}': display unit '{d}' is not defined for unit '{u}'", v.name));
-                }
+                && !unit.display_units.iter().any(|(n, _, _)| n == d)
+            {
+                return Err(format!("'{}': display unit '{d}' is not defined for unit '{u}'", v.name));
+            }
         }
         for dep in v.output_dependencies.iter().flatten().chain(v.initial_dependencies.iter().flatten()) {
-            if !vars.iter().any(|w| w.vr == *dep) {
-                return Err(format!("'{}' depends on unknown value reference {dep}", v.name));
+            if !vars.iter().any(|w| w.name == *dep) {
+                return Err(format!("'{}' depends on '{dep}', which is not a variable", v.name));
             }
+        }
+        match v.access.base() {
+            None => return Err(format!("'{}' is not bound to the model (Variable::bind or read)", v.name)),
+            Some(b) if b != v.ty.base() => {
+                return Err(format!("'{}' is {} but bound to {} accessors", v.name, v.ty.base().name(), b.name()));
+            }
+            Some(_) if v.is_settable() && !v.access.has_setter() => {
+                return Err(format!("'{}' can be set by the host but has no setter", v.name));
+            }
+            Some(_) if !v.is_settable() && v.access.has_setter() => {
+                return Err(format!("'{}' cannot be set by the host but has a setter: use Variable::read", v.name));
+            }
+            Some(_) => {}
         }
     }
     Ok(())
 }
 
-fn indices(vars: &[Variable], vrs: &Option<Vec<u32>>) -> Option<String> {
-    vrs.as_ref().map(|vrs| {
+fn indices<M>(vars: &[Variable<M>], names: &Option<Vec<&'static str>>) -> Option<String> {
+    names.as_ref().map(|names| {
         let mut idx: Vec<usize> =
-            vrs.iter().map(|vr| vars.iter().position(|v| v.vr == *vr).expect("checked") + 1).collect();
+            names.iter().map(|name| vars.iter().position(|v| v.name == *name).expect("checked") + 1).collect();
         idx.sort_unstable();
         idx.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ")
     })
 }
 
-fn render(info: &ModelInfo, vars: &[Variable], guid: String) -> String {
+fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String) -> String {
     let used_units: Vec<_> = info
         .units
         .iter()
@@ -395,7 +409,7 @@ fn render(info: &ModelInfo, vars: &[Variable], guid: String) -> String {
                 .map(|v| ScalarVariable {
                     name: v.name,
                     vr: v.vr,
-                    description: v.description,
+                    description: &v.description,
                     causality: causality(v.causality),
                     variability: variability(v.variability),
                     initial: v.initial.map(initial),
@@ -440,22 +454,4 @@ pub fn model_description<M: Model>() -> Result<String, String> {
     let (info, vars) = (M::info(), M::variables());
     check_variable_table(&info, &vars)?;
     Ok(render(&info, &vars, guid::<M>()))
-}
-
-/// Compares the checked-in modelDescription.xml at `path` with the one the variable table gives
-/// now; with `UPDATE_MODEL_DESCRIPTION` set in the environment it rewrites the file first. For the
-/// test of each FMU crate.
-pub fn check_checked_in<M: Model>(path: &std::path::Path) -> Result<(), String> {
-    let fresh = model_description::<M>()?;
-    if std::env::var_os("UPDATE_MODEL_DESCRIPTION").is_some() {
-        std::fs::write(path, &fresh).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    }
-    let on_disk = std::fs::read_to_string(path).unwrap_or_default();
-    if on_disk != fresh {
-        return Err(format!(
-            "{} is stale: regenerate it with scripts/update-model-descriptions and commit it",
-            path.display()
-        ));
-    }
-    Ok(())
 }

@@ -42,36 +42,22 @@ impl Model for Ramp {
             default_stop_time: None,
         }
     }
-    fn variables() -> Vec<Variable> {
+    fn variables() -> Vec<Variable<Self>> {
         vec![
             Variable::real_output("x", X, Variability::Continuous, None, "integral of k")
                 .initially_from(&[])
-                .depends_on_inputs(&[]),
-            Variable::real_parameter("k", K, 1.0, None, "gain").tunable(),
-            Variable::integer_parameter("mode", MODE, 0, "misbehaviour").tunable(),
-            Variable::string_parameter("label", LABEL, "none", "a label"),
+                .depends_on_inputs(&[])
+                .read(|s: &Ramp| s.x),
+            Variable::real_parameter("k", K, 1.0, None, "gain").tunable().bind(|s: &Ramp| s.k, |s, v| s.k = v),
+            Variable::integer_parameter("mode", MODE, 0, "misbehaviour")
+                .tunable()
+                .bind(|s: &Ramp| s.mode, |s, v| s.mode = v),
+            Variable::string_parameter("label", LABEL, "none", "a label")
+                .bind(|s: &Ramp| s.label.clone(), |s, v| s.label = v),
         ]
     }
     fn instantiate(_: &InstantiateContext) -> Result<Self, String> {
         Ok(Self { x: 0.0, k: 1.0, mode: 0, label: "none".into() })
-    }
-    fn get_real(&self, vr: u32) -> f64 {
-        if vr == X { self.x } else { self.k }
-    }
-    fn get_integer(&self, _: u32) -> i32 {
-        self.mode
-    }
-    fn get_string(&self, _: u32) -> String {
-        self.label.clone()
-    }
-    fn set_real(&mut self, _: u32, v: f64) {
-        self.k = v;
-    }
-    fn set_integer(&mut self, _: u32, v: i32) {
-        self.mode = v;
-    }
-    fn set_string(&mut self, _: u32, v: &str) {
-        self.label = v.to_owned();
     }
     fn exit_initialization(&mut self, _: &Experiment, _: &Log) -> Result<(), String> {
         Ok(())
@@ -239,4 +225,18 @@ fn model_description_lists_model_categories_and_checks_the_table() {
     vars[0].ty =
         fmi2_cs::VarType::Real { unit: Some("furlong"), display_unit: None, min: None, max: None, start: None };
     assert!(fmi2_cs::xml::check_variable_table(&info, &vars).unwrap_err().contains("furlong"));
+    // Every variable is bound, every settable one has a setter, and outputs have none.
+    let mut vars = Ramp::variables();
+    vars[1] = vars[1].clone().read(|s: &Ramp| s.k);
+    assert!(
+        fmi2_cs::xml::check_variable_table(&info, &vars)
+            .unwrap_err()
+            .contains("'k' can be set by the host but has no setter")
+    );
+    let mut vars = Ramp::variables();
+    vars[0].access = fmi2_cs::model::Access::None;
+    assert!(fmi2_cs::xml::check_variable_table(&info, &vars).unwrap_err().contains("'x' is not bound"));
+    let mut vars = Ramp::variables();
+    vars[2] = vars[2].clone().bind(|s: &Ramp| s.k, |s, v| s.k = v);
+    assert!(fmi2_cs::xml::check_variable_table(&info, &vars).unwrap_err().contains("bound to Real accessors"));
 }

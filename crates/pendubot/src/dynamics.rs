@@ -7,14 +7,18 @@ use nalgebra::{Matrix2, Matrix4, Vector2, Vector4};
 use serde::{Deserialize, Serialize};
 
 /// `(q1, dq1, q2, dq2)`: angles in rad, angular velocities in rad/s.
-pub type State = Vector4<f64>;
+pub use simkit::State;
+
+simkit::named_reals! {
+    /// theta1..theta5 as in eq. 21 (kg.m2 for theta1..theta3, kg.m for theta4 and theta5).
+    pub struct Theta[5] { theta1, theta2, theta3, theta4, theta5 }
+}
 
 /// The lumped parameters of eq. 21 and gravity.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PendubotParams {
-    /// theta1..theta5 as in eq. 21 (kg.m2 for theta1..theta3, kg.m for theta4 and theta5).
-    pub theta: [f64; 5],
+    pub theta: Theta,
     /// Gravitational acceleration (m/s2).
     pub g: f64,
 }
@@ -27,21 +31,20 @@ impl Default for PendubotParams {
 
 impl PendubotParams {
     /// The values printed in the paper (theta2 = 0.0306).
-    pub const PAPER: Self = Self { theta: [0.0308, 0.0306, 0.0095, 0.2087, 0.0630], g: 9.81 };
+    pub const PAPER: Self = Self { theta: Theta([0.0308, 0.0306, 0.0095, 0.2087, 0.0630]), g: 9.81 };
     /// The published laboratory pendubot (Block & Spong), which differs from the paper in theta2 only.
-    pub const LAB: Self = Self { theta: [0.0308, 0.0106, 0.0095, 0.2087, 0.0630], g: 9.81 };
+    pub const LAB: Self = Self { theta: Theta([0.0308, 0.0106, 0.0095, 0.2087, 0.0630]), g: 9.81 };
 
     /// Checks that the parameters describe a physical pendubot. D(q) is positive definite for
     /// every q exactly when theta1 > 0, theta2 > 0 and theta1 theta2 > theta3^2, because
     /// det D(q) = theta1 theta2 - theta3^2 cos^2 q2.
     pub fn validate(&self) -> Result<(), String> {
-        let names = ["theta1", "theta2", "theta3", "theta4", "theta5"];
-        for (name, value) in names.iter().zip(self.theta) {
+        for (name, value) in Theta::NAMES.iter().zip(self.theta.0) {
             if !value.is_finite() {
                 return Err(format!("{name} = {value} must be finite"));
             }
         }
-        let [t1, t2, t3, t4, t5] = self.theta;
+        let [t1, t2, t3, t4, t5] = self.theta.0;
         if t1 <= 0.0 {
             return Err(format!("theta1 = {t1} must be > 0 (an inertia, kg.m2)"));
         }
@@ -66,7 +69,7 @@ impl PendubotParams {
 
     /// The inertia matrix D(q).
     pub fn inertia(&self, q2: f64) -> Matrix2<f64> {
-        let [t1, t2, t3, _, _] = self.theta;
+        let [t1, t2, t3, _, _] = self.theta.0;
         let c2 = q2.cos();
         let off = t2 + t3 * c2;
         Matrix2::new(t1 + t2 + 2.0 * t3 * c2, off, off, t2)
@@ -74,7 +77,7 @@ impl PendubotParams {
 
     /// Time derivative of the state under a torque `tau` (N.m) on joint 1.
     pub fn derivative(&self, x: &State, tau: f64) -> State {
-        let [_, _, t3, t4, t5] = self.theta;
+        let [_, _, t3, t4, t5] = self.theta.0;
         let (q1, dq1, q2, dq2) = (x[0], x[1], x[2], x[3]);
         let (s2, s12) = (q2.sin(), (q1 + q2).sin());
         // C(q, dq) dq
@@ -88,14 +91,14 @@ impl PendubotParams {
     /// Total energy 1/2 dq' D dq + theta4 g cos q1 + theta5 g cos(q1 + q2) (J). Conserved with
     /// zero torque.
     pub fn energy(&self, x: &State) -> f64 {
-        let [_, _, _, t4, t5] = self.theta;
+        let [_, _, _, t4, t5] = self.theta.0;
         let dq = Vector2::new(x[1], x[3]);
         0.5 * dq.dot(&(self.inertia(x[2]) * dq)) + t4 * self.g * x[0].cos() + t5 * self.g * (x[0] + x[2]).cos()
     }
 
     /// The analytic linearization dx/dt = A x + B tau at the upright equilibrium.
     pub fn linearize_upright(&self) -> (Matrix4<f64>, Vector4<f64>) {
-        let [_, _, _, t4, t5] = self.theta;
+        let [_, _, _, t4, t5] = self.theta.0;
         let g = self.g;
         let d0_inv = self.inertia(0.0).try_inverse().expect("D(0) is positive definite for valid parameters");
         // -G(q) to first order in q; C(q, dq) dq is second order in dq and drops out.
@@ -123,7 +126,21 @@ fn solve_2x2(m: &Matrix2<f64>, rhs: &Vector2<f64>) -> Vector2<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::integrate;
+
+    fn integrate(p: &PendubotParams, x: &State, tau: f64, h: f64, max_step: f64) -> State {
+        simkit::rk4::integrate(|x| p.derivative(x, tau), x, h, max_step)
+    }
+
+    #[test]
+    fn rk4_converges_at_fourth_order() {
+        let p = PendubotParams::PAPER;
+        let x0 = State::new(0.05, 0.0, -0.03, 0.1);
+        let reference = integrate(&p, &x0, 0.3, 0.5, 1e-5);
+        let e1 = (integrate(&p, &x0, 0.3, 0.5, 0.01) - reference).norm();
+        let e2 = (integrate(&p, &x0, 0.3, 0.5, 0.005) - reference).norm();
+        let order = (e1 / e2).log2();
+        assert!((order - 4.0).abs() < 0.3, "observed order {order}");
+    }
 
     #[test]
     fn printed_and_lab_parameters_are_valid() {

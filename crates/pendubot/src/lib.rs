@@ -1,7 +1,7 @@
 //! The pendubot of eq. 21: a two-link arm with torque on joint 1 only, balanced around the upright
 //! equilibrium q = (0, 0).
 //!
-//! Pure model code: the dynamics ([`dynamics`]), a fixed-step RK4 integrator ([`integrate`]), the
+//! Pure model code: the dynamics ([`dynamics`], integrated by `simkit::rk4`), the
 //! reward and failure box ([`FailureBox`]), seeded trial starts ([`StartDistribution`]) and the
 //! [`Plant`] that strings them into trials. No FMI and no `unsafe`: the FMU and the native runner
 //! both drive [`Plant`].
@@ -12,11 +12,9 @@
 #![forbid(unsafe_code)]
 
 pub mod dynamics;
-mod integrator;
 mod plant;
 mod trial;
 
-pub use dynamics::{PendubotParams, State};
-pub use integrator::{integrate, rk4_step};
+pub use dynamics::{PendubotParams, State, Theta};
 pub use plant::{FailureBox, Plant, PlantConfig, PlantError, StepOutcome};
-pub use trial::{StartDistribution, TrialRng};
+pub use trial::{Centre, StartDistribution, TrialRng};

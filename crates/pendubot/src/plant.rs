@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::{PendubotParams, StartDistribution, State, TrialRng, integrate};
+use crate::{PendubotParams, StartDistribution, State, TrialRng};
 
 /// The box outside which a trial has failed (eq. 22): |q1| < q1_max and |q2| < q2_max.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -186,7 +186,8 @@ impl Plant {
             self.start_next_trial();
             return Ok(StepOutcome::Restarted);
         }
-        let next = integrate(&self.config.params, &self.state, tau, h, self.config.max_step);
+        let params = &self.config.params;
+        let next = simkit::rk4::integrate(|x| params.derivative(x, tau), &self.state, h, self.config.max_step);
         if !next.iter().all(|v| v.is_finite()) {
             return Err(PlantError::NonFinite { tau, h });
         }

@@ -1,18 +1,22 @@
 //! Seeded trial starts: each trial begins at a centre state plus uniform random offsets.
 
 use rand_chacha::ChaCha8Rng;
-use rand_core::{Rng, SeedableRng};
+use rand_core::SeedableRng;
 use serde::{Deserialize, Serialize};
 
 use crate::State;
+
+simkit::named_reals! {
+    /// The centre of the trial starts, (q1, dq1, q2, dq2) in rad and rad/s.
+    pub struct Centre[4] { q1_0, dq1_0, q2_0, dq2_0 }
+}
 
 /// The start-state distribution of a trial: `centre + spread * U(-1, 1)` per component, with one
 /// half-width for both angles and one for both speeds.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct StartDistribution {
-    /// `(q1_0, dq1_0, q2_0, dq2_0)`.
-    pub centre: State,
+    pub centre: Centre,
     /// Half-width of the uniform offset of q1 and q2 (rad).
     pub q_spread: f64,
     /// Half-width of the uniform offset of dq1 and dq2 (rad/s).
@@ -21,7 +25,7 @@ pub struct StartDistribution {
 
 impl Default for StartDistribution {
     fn default() -> Self {
-        Self { centre: State::zeros(), q_spread: 1f64.to_radians(), dq_spread: 0.0 }
+        Self { centre: Centre([0.0; 4]), q_spread: 1f64.to_radians(), dq_spread: 0.0 }
     }
 }
 
@@ -39,8 +43,7 @@ impl TrialRng {
 
     /// A uniform draw in [-1, 1) from the top 53 bits of one 64-bit output.
     pub fn symmetric_unit(&mut self) -> f64 {
-        let unit = (self.0.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
-        2.0 * unit - 1.0
+        simkit::random::symmetric_unit(&mut self.0)
     }
 
     /// Draws a start state; always four draws in the order q1, dq1, q2, dq2.
@@ -56,7 +59,7 @@ mod tests {
 
     #[test]
     fn draws_are_seeded_and_within_spread() {
-        let dist = StartDistribution { centre: State::new(0.01, 0.0, -0.01, 0.0), q_spread: 0.02, dq_spread: 0.1 };
+        let dist = StartDistribution { centre: Centre([0.01, 0.0, -0.01, 0.0]), q_spread: 0.02, dq_spread: 0.1 };
         let mut a = TrialRng::from_seed(7);
         let mut b = TrialRng::from_seed(7);
         let mut c = TrialRng::from_seed(8);

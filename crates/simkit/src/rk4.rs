@@ -3,11 +3,7 @@
 //! integrator of every plant of the project, so that their arithmetic, and hence their seeded
 //! runs, are the same everywhere.
 
-#![forbid(unsafe_code)]
-
-use nalgebra::Vector4;
-
-pub type State = Vector4<f64>;
+use crate::State;
 
 /// One RK4 step of length `dt` of dx/dt = f(x).
 #[inline]

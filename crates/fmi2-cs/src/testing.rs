@@ -1,0 +1,22 @@
+//! What each FMU crate's tests check of its model (feature `testing`, for dev-dependencies only).
+
+use crate::model::Model;
+
+/// Checks the variable table (every variable bound, every settable one with a setter, the rules
+/// of [`crate::xml::check_variable_table`]) and compares the checked-in modelDescription.xml at
+/// `path` with the one the table gives now; with `UPDATE_MODEL_DESCRIPTION` set in the
+/// environment it rewrites the file first.
+pub fn check_model<M: Model>(path: &std::path::Path) -> Result<(), String> {
+    let fresh = crate::xml::model_description::<M>()?;
+    if std::env::var_os("UPDATE_MODEL_DESCRIPTION").is_some() {
+        std::fs::write(path, &fresh).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    }
+    let on_disk = std::fs::read_to_string(path).unwrap_or_default();
+    if on_disk != fresh {
+        return Err(format!(
+            "{} is stale: regenerate it with scripts/update-model-descriptions and commit it",
+            path.display()
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,65 @@
+//! What every simulated system and the learner share, once: the state vector, RK4 over a
+//! communication step, the portable uniform draw of every seeded stream, and configuration arrays
+//! whose items have names.
+
+#![forbid(unsafe_code)]
+
+pub mod random;
+pub mod rk4;
+
+/// The state of a four-state plant: (q1, dq1, q2, dq2) for the pendubot, (theta, dtheta, x, dx)
+/// for the cart-pole.
+pub type State = nalgebra::Vector4<f64>;
+
+/// A fixed-size array of reals whose items have names: configuration files, `adhdp-run --set` and
+/// the FMUs use the names (`theta2`, `scale_dq1`), the code indexes it like the array it derefs to.
+/// Serialized as a table of all its named items.
+#[macro_export]
+macro_rules! named_reals {
+    ($(#[$meta:meta])* $vis:vis struct $name:ident [$n:literal] { $($item:ident),+ $(,)? }) => {
+        $(#[$meta])*
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        $vis struct $name(pub [f64; $n]);
+
+        impl $name {
+            /// The item names, in index order.
+            pub const NAMES: [&'static str; $n] = [$(stringify!($item)),+];
+        }
+
+        impl ::std::ops::Deref for $name {
+            type Target = [f64; $n];
+            fn deref(&self) -> &[f64; $n] {
+                &self.0
+            }
+        }
+
+        impl ::std::ops::DerefMut for $name {
+            fn deref_mut(&mut self) -> &mut [f64; $n] {
+                &mut self.0
+            }
+        }
+
+        impl ::serde::Serialize for $name {
+            fn serialize<S: ::serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                use ::serde::ser::SerializeStruct;
+                let mut t = s.serialize_struct(stringify!($name), $n)?;
+                for (name, value) in Self::NAMES.iter().zip(self.0) {
+                    t.serialize_field(name, &value)?;
+                }
+                t.end()
+            }
+        }
+
+        impl<'de> ::serde::Deserialize<'de> for $name {
+            fn deserialize<D: ::serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                #[derive(::serde::Deserialize)]
+                #[serde(deny_unknown_fields)]
+                struct Named {
+                    $($item: f64),+
+                }
+                let Named { $($item),+ } = Named::deserialize(d)?;
+                Ok(Self([$($item),+]))
+            }
+        }
+    };
+}
