@@ -40,7 +40,6 @@ pub struct ControllerSlave {
     resource_dir: Option<PathBuf>,
 }
 
-
 type Variable = fmi2_cs::Variable<ControllerSlave>;
 
 const INPUTS: [(&str, &str, &str); 4] = [

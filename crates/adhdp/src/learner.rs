@@ -143,9 +143,6 @@ impl<const N: usize> Learner<N> {
     pub fn critic(&self) -> &Critic<N> {
         &self.critic
     }
-    pub fn trace(&self) -> &Critic<N> {
-        &self.trace
-    }
     pub fn trial(&self) -> u32 {
         self.trial
     }

@@ -61,10 +61,6 @@ impl Logger {
         Self { callbacks, instance_name: c_string(instance_name), categories }
     }
 
-    pub fn instance_name(&self) -> &str {
-        self.instance_name.to_str().unwrap_or("?")
-    }
-
     /// fmi2SetDebugLogging: with no categories, switches all of them; otherwise the named ones.
     /// An unknown name rejects the whole call and changes nothing.
     pub fn set_debug_logging(&mut self, on: bool, names: &[String]) -> Result<(), String> {
@@ -133,11 +129,6 @@ impl<'a> Log<'a> {
     /// An informational event (logEvents); does not change the status.
     pub fn event(&self, message: &str) {
         self.logger.send(Fmi2Status::Ok, EVENTS, message);
-    }
-
-    /// A message in one of the model's own categories; does not change the status.
-    pub fn in_category(&self, category: &str, message: &str) {
-        self.logger.send(Fmi2Status::Ok, category, message);
     }
 
     pub fn warning(&self, message: &str) {
