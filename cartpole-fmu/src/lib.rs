@@ -4,7 +4,7 @@
 
 use cartpole::{CartPole, CartPoleConfig, State};
 use fmi2_cs::model::work;
-use fmi2_cs::{Causality, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, VarType, Variability};
+use fmi2_cs::{Causality, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, Variability};
 use serde::{Deserialize, Serialize};
 
 type Variable = fmi2_cs::Variable<CartPoleSlave>;
@@ -58,7 +58,6 @@ impl Model for CartPoleSlave {
     fn variables() -> Vec<Variable> {
         let d = CartPoleConfig::default();
         let p = d.params;
-        let int = |lo| VarType::Integer { min: Some(lo), max: None, start: None };
         let mut vars = vec![
             Variable::real_input("F", 0, 0.0, Some("N"), "Force on the cart, held constant over the step")
                 .bind(|s| s.force, |s, v| s.force = v),
@@ -72,38 +71,9 @@ impl Model for CartPoleSlave {
             }
             vars.push(v);
         }
+        let docs = ["Reward: 0, or -1 when the true state has left the bounds", "The trial has failed"];
+        vars.extend(fmu_common::trial_outputs(5, docs, &[], |s: &Self| s.plant.reward(), |s| s.plant.trials()));
         vars.extend([
-            Variable::real_output(
-                "r",
-                5,
-                Variability::Discrete,
-                None,
-                "Reward: 0, or -1 when the true state has left the bounds",
-            )
-            .real_range(Some(-1.0), Some(0.0))
-            .initially_from(&[])
-            .read(|s| s.plant.reward()),
-            Variable::output(
-                "failed",
-                6,
-                Variability::Discrete,
-                VarType::Boolean { start: None },
-                "The trial has failed",
-            )
-            .initially_from(&[])
-            .read(|s| s.plant.failed()),
-            Variable::output("trial", 7, Variability::Discrete, int(1), "Trial number, 1 for the first")
-                .initially_from(&[])
-                .read(|s| s.plant.trial() as i32),
-            Variable::output(
-                "trial_steps",
-                8,
-                Variability::Discrete,
-                int(0),
-                "Steps taken in the current trial, the failing step included",
-            )
-            .initially_from(&[])
-            .read(|s| s.plant.trial_steps().min(i32::MAX as u64) as i32),
             param("g", 10, p.g, Some("m/s2"), "Gravitational acceleration")
                 .bind(|s| s.config.params.g, |s, v| s.config.params.g = v),
             param("cart_mass", 11, p.cart_mass, Some("kg"), "Cart mass")
@@ -212,10 +182,4 @@ impl Model for CartPoleSlave {
 fmi2_cs::export_fmi2!(CartPoleSlave);
 
 #[cfg(test)]
-mod tests {
-    #[test]
-    fn variable_table_is_consistent_and_model_description_current() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../modelDescription/CartPole.xml");
-        fmi2_cs::testing::check_model::<super::CartPoleSlave>(&path).unwrap();
-    }
-}
+fmi2_cs::model_test!(CartPoleSlave, "CartPole");

@@ -375,10 +375,4 @@ impl Model for ControllerSlave {
 fmi2_cs::export_fmi2!(ControllerSlave);
 
 #[cfg(test)]
-mod tests {
-    #[test]
-    fn variable_table_is_consistent_and_model_description_current() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../modelDescription/ADHDPController.xml");
-        fmi2_cs::testing::check_model::<super::ControllerSlave>(&path).unwrap();
-    }
-}
+fmi2_cs::model_test!(ControllerSlave, "ADHDPController");

@@ -3,7 +3,7 @@
 //! [`PendubotSlave::variables`] declares every variable once, with its access; README documents them.
 
 use fmi2_cs::model::work;
-use fmi2_cs::{Causality, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, VarType, Variability};
+use fmi2_cs::{Causality, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, Variability};
 use pendubot::{Centre, Plant, PlantConfig, StepOutcome, Theta};
 use serde::{Deserialize, Serialize};
 
@@ -59,7 +59,6 @@ impl Model for PendubotSlave {
         let start = PlantConfig::default();
         let c = start.start;
         let in_box = ["q1_0", "q2_0", "q_spread", "seed", "q1_max", "q2_max"];
-        let int = |lo| VarType::Integer { min: Some(lo), max: None, start: None };
         let mut vars = vec![
             Variable::real_input("tau", 0, 0.0, Some("N.m"), "Torque on joint 1, held constant over the step")
                 .bind(|s| s.tau, |s, v| s.tau = v),
@@ -73,39 +72,11 @@ impl Model for PendubotSlave {
                     .read(move |s| s.plant.state()[i]),
             );
         }
-        vars.extend([
-            Variable::real_output(
-                "r",
-                5,
-                Variability::Discrete,
-                None,
-                "Reward (eq. 22): 0 inside the failure box, -1 outside",
-            )
-            .real_range(Some(-1.0), Some(0.0))
-            .initially_from(&in_box)
-            .read(|s| s.plant.reward()),
-            Variable::output(
-                "failed",
-                6,
-                Variability::Discrete,
-                VarType::Boolean { start: None },
-                "The state is outside the failure box: the trial has failed",
-            )
-            .initially_from(&in_box)
-            .read(|s| s.plant.failed()),
-            Variable::output("trial", 7, Variability::Discrete, int(1), "Trial number, 1 for the first")
-                .initially_from(&[])
-                .read(|s| s.plant.trial() as i32),
-            Variable::output(
-                "trial_steps",
-                8,
-                Variability::Discrete,
-                int(0),
-                "Steps taken in the current trial, the failing step included",
-            )
-            .initially_from(&[])
-            .read(|s| s.plant.trial_steps().min(i32::MAX as u64) as i32),
-        ]);
+        let docs = [
+            "Reward (eq. 22): 0 inside the failure box, -1 outside",
+            "The state is outside the failure box: the trial has failed",
+        ];
+        vars.extend(fmu_common::trial_outputs(5, docs, &in_box, |s: &Self| s.plant.reward(), |s| s.plant.trials()));
         for (i, (doc, unit)) in THETA_DOC.into_iter().enumerate() {
             vars.push(
                 Variable::real_parameter(Theta::NAMES[i], 10 + i as u32, start.params.theta[i], Some(unit), doc)
@@ -228,10 +199,4 @@ impl Model for PendubotSlave {
 fmi2_cs::export_fmi2!(PendubotSlave);
 
 #[cfg(test)]
-mod tests {
-    #[test]
-    fn variable_table_is_consistent_and_model_description_current() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../modelDescription/Pendubot.xml");
-        fmi2_cs::testing::check_model::<super::PendubotSlave>(&path).unwrap();
-    }
-}
+fmi2_cs::model_test!(PendubotSlave, "Pendubot");

@@ -136,6 +136,7 @@ impl CartPoleConfig {
     }
 }
 
+use simkit::Trials;
 use simkit::random::symmetric_unit;
 
 /// Why a step was refused; the state is kept as it was.
@@ -154,9 +155,7 @@ pub struct CartPole {
     starts: ChaCha8Rng,
     noise: ChaCha8Rng,
     state: State,
-    trial: u32,
-    trial_steps: u64,
-    failed: bool,
+    trials: Trials,
 }
 
 impl CartPole {
@@ -164,17 +163,19 @@ impl CartPole {
         let starts = ChaCha8Rng::seed_from_u64(config.seed);
         let mut noise = ChaCha8Rng::seed_from_u64(config.seed);
         noise.set_stream(2);
-        let mut c = Self { config, starts, noise, state: State::zeros(), trial: 0, trial_steps: 0, failed: false };
-        c.start_next_trial();
+        let mut c = Self { config, starts, noise, state: State::zeros(), trials: Trials::first(false) };
+        c.state = c.start_state();
         c
     }
 
+    /// A start at rest with the pole at a uniform random angle within theta_spread (inside the bounds).
+    fn start_state(&mut self) -> State {
+        State::new(self.config.theta_spread * symmetric_unit(&mut self.starts), 0.0, 0.0, 0.0)
+    }
+
     fn start_next_trial(&mut self) {
-        let theta = self.config.theta_spread * symmetric_unit(&mut self.starts);
-        self.state = State::new(theta, 0.0, 0.0, 0.0);
-        self.trial += 1;
-        self.trial_steps = 0;
-        self.failed = false;
+        self.state = self.start_state();
+        self.trials.next(false);
     }
 
     pub fn config(&self) -> &CartPoleConfig {
@@ -183,17 +184,20 @@ impl CartPole {
     pub fn state(&self) -> &State {
         &self.state
     }
+    pub fn trials(&self) -> &Trials {
+        &self.trials
+    }
     pub fn trial(&self) -> u32 {
-        self.trial
+        self.trials.trial()
     }
     pub fn trial_steps(&self) -> u64 {
-        self.trial_steps
+        self.trials.steps()
     }
     pub fn failed(&self) -> bool {
-        self.failed
+        self.trials.failed()
     }
     pub fn reward(&self) -> f64 {
-        if self.failed { -1.0 } else { 0.0 }
+        if self.failed() { -1.0 } else { 0.0 }
     }
 
     /// The state as the sensors report it; draws fresh sensor noise when it is on.
@@ -208,7 +212,7 @@ impl CartPole {
 
     /// One step with force `f` (N) held over `h`; after a failure, starts the next trial instead.
     pub fn step(&mut self, f: f64, h: f64) -> Result<(), CartPoleError> {
-        if self.failed {
+        if self.failed() {
             self.start_next_trial();
             return Ok(());
         }
@@ -220,8 +224,7 @@ impl CartPole {
             return Err(CartPoleError::NonFinite { force });
         }
         self.state = x;
-        self.trial_steps += 1;
-        self.failed = x[0].abs() > self.config.theta_max || x[2].abs() > self.config.x_max;
+        self.trials.stepped(x[0].abs() > self.config.theta_max || x[2].abs() > self.config.x_max);
         Ok(())
     }
 }

@@ -20,3 +20,18 @@ pub fn check_model<M: Model>(path: &std::path::Path) -> Result<(), String> {
     }
     Ok(())
 }
+
+/// A test of the model `$model` against `modelDescription/$id.xml` beside the crate (see
+/// [`check_model`]); invoke it once in each FMU crate.
+#[macro_export]
+macro_rules! model_test {
+    ($model:ty, $id:literal) => {
+        #[cfg(test)]
+        #[test]
+        fn variable_table_is_consistent_and_model_description_current() {
+            let path =
+                std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(concat!("../modelDescription/", $id, ".xml"));
+            $crate::testing::check_model::<$model>(&path).unwrap();
+        }
+    };
+}

@@ -1,4 +1,5 @@
-//! What the project's FMUs share beyond the generic FMI layer.
+//! What the project's FMUs share beyond the generic FMI layer: the unit catalogue and the
+//! outputs of trial bookkeeping.
 
 /// The units the project's models use, for `ModelInfo::units` (modelDescription.xml lists only
 /// those a variable uses). Exponents of (kg, m, s, A, K, mol, cd, rad).
@@ -22,4 +23,41 @@ pub mod units {
             Unit::new("s", [0, 0, 1, 0, 0, 0, 0, 0]).display("ms", 1000.0),
         ]
     }
+}
+
+use fmi2_cs::{VarType, Variability, Variable};
+use simkit::Trials;
+
+/// The outputs every plant FMU has after its state, at value references `first` .. `first + 3`:
+/// the reward `r`, `failed`, `trial` and `trial_steps`; `r` and `failed` are initially computed
+/// from the parameters `from`.
+pub fn trial_outputs<M: 'static>(
+    first: u32,
+    docs: [&str; 2],
+    from: &[&'static str],
+    reward: fn(&M) -> f64,
+    trials: fn(&M) -> &Trials,
+) -> Vec<Variable<M>> {
+    let int = |lo| VarType::Integer { min: Some(lo), max: None, start: None };
+    vec![
+        Variable::real_output("r", first, Variability::Discrete, None, docs[0])
+            .real_range(Some(-1.0), Some(0.0))
+            .initially_from(from)
+            .read(reward),
+        Variable::output("failed", first + 1, Variability::Discrete, VarType::Boolean { start: None }, docs[1])
+            .initially_from(from)
+            .read(move |s| trials(s).failed()),
+        Variable::output("trial", first + 2, Variability::Discrete, int(1), "Trial number, 1 for the first")
+            .initially_from(&[])
+            .read(move |s| trials(s).trial() as i32),
+        Variable::output(
+            "trial_steps",
+            first + 3,
+            Variability::Discrete,
+            int(0),
+            "Steps taken in the current trial, the failing step included",
+        )
+        .initially_from(&[])
+        .read(move |s| trials(s).steps().min(i32::MAX as u64) as i32),
+    ]
 }

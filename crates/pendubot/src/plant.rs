@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use simkit::Trials;
+
 use crate::{PendubotParams, StartDistribution, State, TrialRng};
 
 /// The box outside which a trial has failed (eq. 22): |q1| < q1_max and |q2| < q2_max.
@@ -127,11 +129,7 @@ pub struct Plant {
     config: PlantConfig,
     rng: TrialRng,
     state: State,
-    /// 1 for the first trial.
-    trial: u32,
-    /// Integration steps taken in the current trial, the failing one included.
-    trial_steps: u64,
-    failed: bool,
+    trials: Trials,
 }
 
 impl Plant {
@@ -140,8 +138,8 @@ impl Plant {
     pub fn new(config: PlantConfig) -> Self {
         let mut rng = TrialRng::from_seed(config.seed);
         let state = rng.draw(&config.start);
-        let failed = !config.failure.contains(&state);
-        Self { config, rng, state, trial: 1, trial_steps: 0, failed }
+        let trials = Trials::first(!config.failure.contains(&state));
+        Self { config, rng, state, trials }
     }
 
     pub fn config(&self) -> &PlantConfig {
@@ -150,14 +148,17 @@ impl Plant {
     pub fn state(&self) -> &State {
         &self.state
     }
+    pub fn trials(&self) -> &Trials {
+        &self.trials
+    }
     pub fn trial(&self) -> u32 {
-        self.trial
+        self.trials.trial()
     }
     pub fn trial_steps(&self) -> u64 {
-        self.trial_steps
+        self.trials.steps()
     }
     pub fn failed(&self) -> bool {
-        self.failed
+        self.trials.failed()
     }
     /// Eq. 22 for the current state.
     pub fn reward(&self) -> f64 {
@@ -167,9 +168,7 @@ impl Plant {
     /// Starts the next trial from a fresh random state.
     pub fn start_next_trial(&mut self) {
         self.state = self.rng.draw(&self.config.start);
-        self.trial += 1;
-        self.trial_steps = 0;
-        self.failed = !self.config.failure.contains(&self.state);
+        self.trials.next(!self.config.failure.contains(&self.state));
     }
 
     /// Advances by one communication step with torque `tau` held over `h` seconds.
@@ -182,7 +181,7 @@ impl Plant {
         if !(h.is_finite() && h > 0.0) {
             return Err(PlantError::BadStep(h));
         }
-        if self.failed && self.config.reset_on_failure {
+        if self.failed() && self.config.reset_on_failure {
             self.start_next_trial();
             return Ok(StepOutcome::Restarted);
         }
@@ -192,9 +191,8 @@ impl Plant {
             return Err(PlantError::NonFinite { tau, h });
         }
         self.state = next;
-        self.trial_steps += 1;
-        self.failed = !self.config.failure.contains(&self.state);
-        Ok(if self.failed { StepOutcome::Failed } else { StepOutcome::Inside })
+        self.trials.stepped(!self.config.failure.contains(&self.state));
+        Ok(if self.failed() { StepOutcome::Failed } else { StepOutcome::Inside })
     }
 }
 

@@ -1,11 +1,14 @@
 //! What every simulated system and the learner share, once: the state vector, RK4 over a
-//! communication step, the portable uniform draw of every seeded stream, and configuration arrays
-//! whose items have names.
+//! communication step, the portable uniform draw of every seeded stream, trial bookkeeping, and
+//! configuration arrays whose items have names.
 
 #![forbid(unsafe_code)]
 
 pub mod random;
 pub mod rk4;
+mod trials;
+
+pub use trials::Trials;
 
 /// The state of a four-state plant: (q1, dq1, q2, dq2) for the pendubot, (theta, dtheta, x, dx)
 /// for the cart-pole.
