@@ -134,3 +134,78 @@ impl RawFmu {
         CString::new(format!("file://{}/resources", self.dir.path().display())).unwrap()
     }
 }
+
+/// The modelDescription.xml packaged in `dist/<fmu>.fmu`.
+pub fn packaged_model_description(fmu: &str) -> String {
+    use std::collections::HashMap;
+    use std::sync::OnceLock;
+    static CACHE: OnceLock<Mutex<HashMap<String, String>>> = OnceLock::new();
+    let mut cache = CACHE.get_or_init(Default::default).lock().unwrap();
+    cache
+        .entry(fmu.to_owned())
+        .or_insert_with(|| {
+            let file = std::fs::File::open(fmu_path(fmu)).unwrap();
+            let mut archive = zip::ZipArchive::new(file).unwrap();
+            std::io::read_to_string(archive.by_name("modelDescription.xml").unwrap()).unwrap()
+        })
+        .clone()
+}
+
+/// The value reference of the variable `name` of `dist/<fmu>.fmu`, from its packaged
+/// modelDescription.xml: tests name variables, never retype their numbers.
+pub fn vr(fmu: &str, name: &str) -> u32 {
+    let md = packaged_model_description(fmu);
+    let key = format!("<ScalarVariable name=\"{name}\" valueReference=\"");
+    let rest = md.split(&key).nth(1).unwrap_or_else(|| panic!("{fmu}.fmu has no variable '{name}'"));
+    rest.split('"').next().unwrap().parse().unwrap()
+}
+
+/// Statics holding value references looked up by name ([`vr`]):
+/// `value_references!("Pendubot" { TAU = "tau", OUTPUTS = ["q1", "dq1"] })`.
+#[macro_export]
+macro_rules! value_references {
+    ($fmu:literal { $($id:ident = $name:tt),* $(,)? }) => {
+        $($crate::value_references!(@one $fmu, $id, $name);)*
+    };
+    (@one $fmu:literal, $id:ident, [$($name:literal),*]) => {
+        static $id: std::sync::LazyLock<Vec<u32>> = std::sync::LazyLock::new(|| vec![$($crate::vr($fmu, $name)),*]);
+    };
+    (@one $fmu:literal, $id:ident, $name:literal) => {
+        static $id: std::sync::LazyLock<u32> = std::sync::LazyLock::new(|| $crate::vr($fmu, $name));
+    };
+}
+
+/// The C function types of FMI 2.0 Co-Simulation, for calling an FMU's exports directly.
+pub mod abi {
+    use std::ffi::{c_char, c_int, c_void};
+
+    pub use fmi2_cs::types::{Fmi2CallbackFunctions, Fmi2Status};
+
+    pub type Component = *mut c_void;
+    pub type Instantiate = unsafe extern "C" fn(
+        *const c_char,
+        c_int,
+        *const c_char,
+        *const c_char,
+        *const Fmi2CallbackFunctions,
+        c_int,
+        c_int,
+    ) -> Component;
+    pub type Free = unsafe extern "C" fn(Component);
+    pub type Simple = unsafe extern "C" fn(Component) -> Fmi2Status;
+    pub type Setup = unsafe extern "C" fn(Component, c_int, f64, f64, c_int, f64) -> Fmi2Status;
+    pub type GetReal = unsafe extern "C" fn(Component, *const u32, usize, *mut f64) -> Fmi2Status;
+    pub type SetReal = unsafe extern "C" fn(Component, *const u32, usize, *const f64) -> Fmi2Status;
+    pub type GetInt = unsafe extern "C" fn(Component, *const u32, usize, *mut c_int) -> Fmi2Status;
+    pub type SetInt = unsafe extern "C" fn(Component, *const u32, usize, *const c_int) -> Fmi2Status;
+    pub type GetString = unsafe extern "C" fn(Component, *const u32, usize, *mut *const c_char) -> Fmi2Status;
+    pub type SetString = unsafe extern "C" fn(Component, *const u32, usize, *const *const c_char) -> Fmi2Status;
+    pub type DoStep = unsafe extern "C" fn(Component, f64, f64, c_int) -> Fmi2Status;
+    pub type DebugLogging = unsafe extern "C" fn(Component, c_int, usize, *const *const c_char) -> Fmi2Status;
+    pub type GetState = unsafe extern "C" fn(Component, *mut *mut c_void) -> Fmi2Status;
+    pub type SetState = unsafe extern "C" fn(Component, *mut c_void) -> Fmi2Status;
+    pub type StateSize = unsafe extern "C" fn(Component, *mut c_void, *mut usize) -> Fmi2Status;
+    pub type Serialize = unsafe extern "C" fn(Component, *mut c_void, *mut c_char, usize) -> Fmi2Status;
+    pub type Deserialize = unsafe extern "C" fn(Component, *const c_char, usize, *mut *mut c_void) -> Fmi2Status;
+    pub type StatusOf<T> = unsafe extern "C" fn(Component, c_int, *mut T) -> Fmi2Status;
+}

@@ -1,32 +1,13 @@
 //! ADHDPController.fmu's failure paths through the raw C ABI with a capturing logger: bad
 //! parameters and weights files at initialization, saves that cannot be written.
 
-use std::ffi::{CString, c_char, c_int, c_void};
+use std::ffi::{CString, c_int};
 use std::ptr::null;
 
+use importer_tests::abi::{Component, DoStep, Instantiate, SetInt, SetReal, SetString, Simple};
 use importer_tests::{Capture, Fmi2CallbackFunctions, Fmi2Status, RawFmu};
 
-type Component = *mut c_void;
-type Instantiate = unsafe extern "C" fn(
-    *const c_char,
-    c_int,
-    *const c_char,
-    *const c_char,
-    *const Fmi2CallbackFunctions,
-    c_int,
-    c_int,
-) -> Component;
-type Simple = unsafe extern "C" fn(Component) -> Fmi2Status;
-type SetReal = unsafe extern "C" fn(Component, *const u32, usize, *const f64) -> Fmi2Status;
-type SetInt = unsafe extern "C" fn(Component, *const u32, usize, *const c_int) -> Fmi2Status;
-type SetString = unsafe extern "C" fn(Component, *const u32, usize, *const *const c_char) -> Fmi2Status;
-type DoStep = unsafe extern "C" fn(Component, f64, f64, c_int) -> Fmi2Status;
-
-const LAMBDA: u32 = 30;
-const N_HIDDEN: u32 = 32;
-const LC0: u32 = 33;
-const SAVE_WEIGHTS: u32 = 5;
-const WEIGHTS_FILE: u32 = 48;
+importer_tests::value_references!("ADHDPController" { LAMBDA = "lambda", N_HIDDEN = "n_hidden", LC0 = "lc0", SAVE_WEIGHTS = "save_weights", WEIGHTS_FILE = "weights_file" });
 
 struct Ctrl {
     raw: RawFmu,
@@ -84,16 +65,16 @@ impl Ctrl {
 fn meaningless_learner_parameters_are_refused_by_name() {
     let f = Ctrl::open();
     let c = f.instantiate();
-    assert_eq!(f.set_real(c, LAMBDA, 1.5), Fmi2Status::Error);
+    assert_eq!(f.set_real(c, *LAMBDA, 1.5), Fmi2Status::Error);
     assert!(f.errors()[0].contains("'lambda' is above its maximum 1"));
-    assert_eq!(f.set_int(c, N_HIDDEN, 0), Fmi2Status::Error);
+    assert_eq!(f.set_int(c, *N_HIDDEN, 0), Fmi2Status::Error);
     assert!(f.errors()[0].contains("'n_hidden' is below its minimum 1"));
-    assert_eq!(f.set_real(c, LC0, 0.0), Fmi2Status::Ok, "0 is within min; the learner rejects it");
+    assert_eq!(f.set_real(c, *LC0, 0.0), Fmi2Status::Ok, "0 is within min; the learner rejects it");
     assert_eq!(f.call("fmi2EnterInitializationMode", c), Fmi2Status::Ok);
     assert_eq!(f.call("fmi2ExitInitializationMode", c), Fmi2Status::Error);
     let e = f.errors();
     assert!(e[0].contains("lc0 = 0 must be finite and > 0"), "{e:?}");
-    assert_eq!(f.set_real(c, LC0, 0.3), Fmi2Status::Ok);
+    assert_eq!(f.set_real(c, *LC0, 0.3), Fmi2Status::Ok);
     assert_eq!(f.call("fmi2ExitInitializationMode", c), Fmi2Status::Ok);
     f.free(c);
 }
@@ -105,13 +86,13 @@ fn a_corrupt_weights_file_is_an_error_not_a_fresh_start() {
     let path = dir.path().join("w.json");
     std::fs::write(&path, "{\"format\": \"pendubot-adhdp weights\", \"version\": 1").unwrap();
     let c = f.instantiate();
-    assert_eq!(f.set_string(c, WEIGHTS_FILE, path.to_str().unwrap()), Fmi2Status::Ok);
+    assert_eq!(f.set_string(c, *WEIGHTS_FILE, path.to_str().unwrap()), Fmi2Status::Ok);
     assert_eq!(f.call("fmi2EnterInitializationMode", c), Fmi2Status::Ok);
     assert_eq!(f.call("fmi2ExitInitializationMode", c), Fmi2Status::Error);
     let e = f.errors();
     assert!(e[0].contains("w.json") && e[0].contains("not valid JSON"), "{e:?}");
     // Pointing at no file at all starts fresh, and says so.
-    assert_eq!(f.set_string(c, WEIGHTS_FILE, dir.path().join("new.json").to_str().unwrap()), Fmi2Status::Ok);
+    assert_eq!(f.set_string(c, *WEIGHTS_FILE, dir.path().join("new.json").to_str().unwrap()), Fmi2Status::Ok);
     assert_eq!(f.call("fmi2ExitInitializationMode", c), Fmi2Status::Ok);
     assert!(f.capture.take().iter().any(|m| m.text.contains("starting from fresh weights")));
     f.free(c);
@@ -121,12 +102,12 @@ fn a_corrupt_weights_file_is_an_error_not_a_fresh_start() {
 fn a_save_that_cannot_be_written_reports_an_error_and_training_goes_on() {
     let f = Ctrl::open();
     let c = f.instantiate();
-    assert_eq!(f.set_string(c, WEIGHTS_FILE, "/nonexistent-directory/w.json"), Fmi2Status::Ok);
+    assert_eq!(f.set_string(c, *WEIGHTS_FILE, "/nonexistent-directory/w.json"), Fmi2Status::Ok);
     assert_eq!(f.call("fmi2EnterInitializationMode", c), Fmi2Status::Ok);
     assert_eq!(f.call("fmi2ExitInitializationMode", c), Fmi2Status::Ok);
     assert_eq!(f.step(c, 0.0), Fmi2Status::Ok);
     let save = 1;
-    assert_eq!(unsafe { f.raw.sym::<SetInt>("fmi2SetBoolean")(c, &SAVE_WEIGHTS, 1, &save) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { f.raw.sym::<SetInt>("fmi2SetBoolean")(c, &*SAVE_WEIGHTS, 1, &save) }, Fmi2Status::Ok);
     assert_eq!(f.step(c, 0.01), Fmi2Status::Error, "the requested save failed");
     let e = f.errors();
     assert!(e[0].contains("/nonexistent-directory/w.json") && e[0].contains("kept in memory"), "{e:?}");
@@ -142,7 +123,7 @@ fn a_refused_terminate_leaves_the_instance_where_it_was() {
     let f = Ctrl::open();
     let dir = tempfile::tempdir().unwrap();
     let c = f.instantiate();
-    assert_eq!(f.set_string(c, WEIGHTS_FILE, "/nonexistent-directory/w.json"), Fmi2Status::Ok);
+    assert_eq!(f.set_string(c, *WEIGHTS_FILE, "/nonexistent-directory/w.json"), Fmi2Status::Ok);
     assert_eq!(f.call("fmi2EnterInitializationMode", c), Fmi2Status::Ok);
     assert_eq!(f.call("fmi2ExitInitializationMode", c), Fmi2Status::Ok);
     assert_eq!(f.step(c, 0.0), Fmi2Status::Ok);
@@ -151,7 +132,7 @@ fn a_refused_terminate_leaves_the_instance_where_it_was() {
     // can be written it terminates.
     assert_eq!(f.step(c, 0.01), Fmi2Status::Ok, "{:?}", f.errors());
     let path = dir.path().join("w.json");
-    assert_eq!(f.set_string(c, WEIGHTS_FILE, path.to_str().unwrap()), Fmi2Status::Ok, "{:?}", f.errors());
+    assert_eq!(f.set_string(c, *WEIGHTS_FILE, path.to_str().unwrap()), Fmi2Status::Ok, "{:?}", f.errors());
     assert_eq!(f.call("fmi2Terminate", c), Fmi2Status::Ok, "{:?}", f.errors());
     assert!(path.exists());
     assert_eq!(f.step(c, 0.02), Fmi2Status::Error, "terminated now");
@@ -160,16 +141,13 @@ fn a_refused_terminate_leaves_the_instance_where_it_was() {
 
 #[test]
 fn a_diverging_learner_reports_it_and_never_emits_nan_torque() {
-    const CRITIC_RENORM: u32 = 59;
-    const LA0: u32 = 34;
-    const LR_EVERY: u32 = 36;
-    const DIVERGENCES: u32 = 20;
+    let vr = |name| importer_tests::vr("ADHDPController", name);
     let f = Ctrl::open();
     let c = f.instantiate();
-    for (vr, v) in [(LC0, 1e300), (LA0, 1e300), (CRITIC_RENORM, 0.0)] {
-        assert_eq!(f.set_real(c, vr, v), Fmi2Status::Ok);
+    for (r, v) in [(*LC0, 1e300), (vr("la0"), 1e300), (vr("critic_renorm"), 0.0)] {
+        assert_eq!(f.set_real(c, r, v), Fmi2Status::Ok);
     }
-    assert_eq!(f.set_int(c, LR_EVERY, 0), Fmi2Status::Ok);
+    assert_eq!(f.set_int(c, vr("lr_every"), 0), Fmi2Status::Ok);
     assert_eq!(f.call("fmi2EnterInitializationMode", c), Fmi2Status::Ok);
     assert_eq!(f.call("fmi2ExitInitializationMode", c), Fmi2Status::Ok);
     let set: SetReal = f.raw.sym("fmi2SetReal");
@@ -188,7 +166,7 @@ fn a_diverging_learner_reports_it_and_never_emits_nan_torque() {
         assert!(out.iter().all(|v| v.is_finite()) && out[1].abs() == 0.5, "{out:?}");
     }
     let mut n = 0;
-    assert_eq!(unsafe { get_int(c, &DIVERGENCES, 1, &mut n) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { get_int(c, &vr("divergences"), 1, &mut n) }, Fmi2Status::Ok);
     assert!(warnings > 0 && n as u32 == warnings, "{warnings} warnings, {n} divergences");
     assert!(f.capture.take().iter().any(|m| m.category == "logStatusWarning" && m.text.contains("rolled back")));
     f.free(c);

@@ -4,42 +4,13 @@
 use std::ffi::{CString, c_char, c_int, c_void};
 use std::ptr::{null, null_mut};
 
+use importer_tests::abi::{
+    Component, DebugLogging, Deserialize, DoStep, Free, GetInt, GetReal, GetState, Instantiate, Serialize, SetInt,
+    SetReal, SetState, Setup, Simple, StateSize, StatusOf,
+};
 use importer_tests::{Capture, Fmi2CallbackFunctions, Fmi2Status, RawFmu};
 
-type Component = *mut c_void;
-type Instantiate = unsafe extern "C" fn(
-    *const c_char,
-    c_int,
-    *const c_char,
-    *const c_char,
-    *const Fmi2CallbackFunctions,
-    c_int,
-    c_int,
-) -> Component;
-type Free = unsafe extern "C" fn(Component);
-type Simple = unsafe extern "C" fn(Component) -> Fmi2Status;
-type Setup = unsafe extern "C" fn(Component, c_int, f64, f64, c_int, f64) -> Fmi2Status;
-type GetReal = unsafe extern "C" fn(Component, *const u32, usize, *mut f64) -> Fmi2Status;
-type SetReal = unsafe extern "C" fn(Component, *const u32, usize, *const f64) -> Fmi2Status;
-type GetInt = unsafe extern "C" fn(Component, *const u32, usize, *mut c_int) -> Fmi2Status;
-type SetInt = unsafe extern "C" fn(Component, *const u32, usize, *const c_int) -> Fmi2Status;
-type DoStep = unsafe extern "C" fn(Component, f64, f64, c_int) -> Fmi2Status;
-type DebugLogging = unsafe extern "C" fn(Component, c_int, usize, *const *const c_char) -> Fmi2Status;
-type GetState = unsafe extern "C" fn(Component, *mut *mut c_void) -> Fmi2Status;
-type SetState = unsafe extern "C" fn(Component, *mut c_void) -> Fmi2Status;
-type StateSize = unsafe extern "C" fn(Component, *mut c_void, *mut usize) -> Fmi2Status;
-type Serialize = unsafe extern "C" fn(Component, *mut c_void, *mut c_char, usize) -> Fmi2Status;
-type Deserialize = unsafe extern "C" fn(Component, *const c_char, usize, *mut *mut c_void) -> Fmi2Status;
-type StatusOf<T> = unsafe extern "C" fn(Component, c_int, *mut T) -> Fmi2Status;
-
-const TAU: u32 = 0;
-const Q1: u32 = 1;
-const TRIAL: u32 = 7;
-const THETA1: u32 = 10;
-const Q_SPREAD: u32 = 20;
-const SEED: u32 = 26;
-const MAX_SUBSTEPS: u32 = 27;
-const OUTPUTS: [u32; 5] = [1, 2, 3, 4, 5];
+importer_tests::value_references!("Pendubot" { TAU = "tau", Q1 = "q1", TRIAL = "trial", THETA1 = "theta1", Q_SPREAD = "q_spread", SEED = "seed", MAX_SUBSTEPS = "max_substeps", OUTPUTS = ["q1", "dq1", "q2", "dq2", "r"] });
 
 /// All 34 functions of an FMI 2.0 Co-Simulation FMU.
 const FMI2_CS_FUNCTIONS: [&str; 34] = [
@@ -179,9 +150,9 @@ impl Fmu {
         let mut t = t0;
         let mut out = Vec::new();
         for _ in 0..n {
-            let x = self.get_real(c, &OUTPUTS).unwrap();
+            let x = self.get_real(c, &OUTPUTS[..]).unwrap();
             let tau = if x[0] > 0.0 { -0.5 } else { 0.5 };
-            assert_eq!(self.set_real(c, &[TAU], &[tau]), Fmi2Status::Ok);
+            assert_eq!(self.set_real(c, &[*TAU], &[tau]), Fmi2Status::Ok);
             assert_eq!(self.step(c, t, 0.01), Fmi2Status::Ok);
             t += 0.01;
             out.push(x);
@@ -236,9 +207,9 @@ fn debug_logging_switches_declared_categories_only() {
     assert!(fmu.capture.take().iter().all(|m| m.category != "logEvents"), "events are off by default");
     let events = CString::new("logEvents").unwrap();
     assert_eq!(unsafe { f(c, 1, 1, &events.as_ptr()) }, Fmi2Status::Ok);
-    assert_eq!(fmu.set_real(c, &[TAU], &[0.5]), Fmi2Status::Ok);
+    assert_eq!(fmu.set_real(c, &[*TAU], &[0.5]), Fmi2Status::Ok);
     let mut t = 0.0;
-    while fmu.get_int(c, TRIAL) == 1 {
+    while fmu.get_int(c, *TRIAL) == 1 {
         assert_eq!(fmu.step(c, t, 0.01), Fmi2Status::Ok);
         t += 0.01;
     }
@@ -314,7 +285,7 @@ fn null_instance_is_an_error_for_every_function() {
         ] {
             assert_eq!(fmu.simple(name, null_mut()), Fmi2Status::Error, "{name}");
         }
-        assert_eq!(fmu.raw.sym::<GetReal>("fmi2GetReal")(null_mut(), &Q1, 1, &mut v), Fmi2Status::Error);
+        assert_eq!(fmu.raw.sym::<GetReal>("fmi2GetReal")(null_mut(), &*Q1, 1, &mut v), Fmi2Status::Error);
         assert_eq!(fmu.raw.sym::<DoStep>("fmi2DoStep")(null_mut(), 0.0, 0.01, 1), Fmi2Status::Error);
         assert_eq!(fmu.raw.sym::<GetState>("fmi2GetFMUstate")(null_mut(), &mut s), Fmi2Status::Error);
         assert_eq!(fmu.raw.sym::<StatusOf<c_int>>("fmi2GetStatus")(null_mut(), 0, &mut i), Fmi2Status::Error);
@@ -329,7 +300,7 @@ fn calls_in_the_wrong_state_are_refused_without_effect() {
     let c = fmu.instantiate();
     assert_eq!(fmu.step(c, 0.0, 0.01), Fmi2Status::Error);
     fmu.expect_error(&["fmi2DoStep", "not allowed in state Instantiated", "Step Complete"]);
-    assert_eq!(fmu.get_real(c, &[Q1]), Err(Fmi2Status::Error));
+    assert_eq!(fmu.get_real(c, &[*Q1]), Err(Fmi2Status::Error));
     fmu.expect_error(&["fmi2GetReal", "Instantiated"]);
     assert_eq!(fmu.simple("fmi2ExitInitializationMode", c), Fmi2Status::Error);
     fmu.expect_error(&["Initialization Mode"]);
@@ -347,9 +318,9 @@ fn calls_in_the_wrong_state_are_refused_without_effect() {
     assert_eq!(fmu.simple("fmi2Terminate", c), Fmi2Status::Ok);
     assert_eq!(fmu.step(c, 0.01, 0.01), Fmi2Status::Error);
     fmu.expect_error(&["Terminated"]);
-    assert!(fmu.get_real(c, &[Q1]).is_ok(), "outputs stay readable after termination");
+    assert!(fmu.get_real(c, &[*Q1]).is_ok(), "outputs stay readable after termination");
     assert_eq!(fmu.simple("fmi2Reset", c), Fmi2Status::Ok);
-    assert_eq!(fmu.get_real(c, &[Q1]), Err(Fmi2Status::Error), "reset goes back to Instantiated");
+    assert_eq!(fmu.get_real(c, &[*Q1]), Err(Fmi2Status::Error), "reset goes back to Instantiated");
     fmu.capture.take();
     fmu.free(c);
 }
@@ -358,27 +329,27 @@ fn calls_in_the_wrong_state_are_refused_without_effect() {
 fn bad_values_and_references_are_refused_and_change_nothing() {
     let fmu = Fmu::open();
     let c = fmu.initialized();
-    assert_eq!(fmu.set_real(c, &[TAU], &[0.25]), Fmi2Status::Ok);
-    assert_eq!(fmu.set_real(c, &[TAU, 999], &[0.5, 1.0]), Fmi2Status::Error);
+    assert_eq!(fmu.set_real(c, &[*TAU], &[0.25]), Fmi2Status::Ok);
+    assert_eq!(fmu.set_real(c, &[*TAU, 999], &[0.5, 1.0]), Fmi2Status::Error);
     fmu.expect_error(&["unknown value reference 999"]);
-    assert_eq!(fmu.get_real(c, &[TAU]).unwrap(), vec![0.25], "a rejected call sets nothing, not even its valid part");
+    assert_eq!(fmu.get_real(c, &[*TAU]).unwrap(), vec![0.25], "a rejected call sets nothing, not even its valid part");
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-        assert_eq!(fmu.set_real(c, &[TAU], &[bad]), Fmi2Status::Error);
+        assert_eq!(fmu.set_real(c, &[*TAU], &[bad]), Fmi2Status::Error);
         fmu.expect_error(&["'tau'", "not finite"]);
     }
-    assert_eq!(fmu.get_real(c, &[TAU]).unwrap(), vec![0.25]);
-    assert_eq!(fmu.set_real(c, &[Q1], &[0.1]), Fmi2Status::Error);
+    assert_eq!(fmu.get_real(c, &[*TAU]).unwrap(), vec![0.25]);
+    assert_eq!(fmu.set_real(c, &[*Q1], &[0.1]), Fmi2Status::Error);
     fmu.expect_error(&["'q1' is an output"]);
-    assert_eq!(fmu.set_real(c, &[THETA1], &[0.1]), Fmi2Status::Error);
+    assert_eq!(fmu.set_real(c, &[*THETA1], &[0.1]), Fmi2Status::Error);
     fmu.expect_error(&["'theta1' is a fixed parameter"]);
-    assert_eq!(fmu.set_real(c, &[TRIAL], &[1.0]), Fmi2Status::Error);
+    assert_eq!(fmu.set_real(c, &[*TRIAL], &[1.0]), Fmi2Status::Error);
     fmu.expect_error(&["'trial' of type Integer, not Real"]);
-    assert_eq!(fmu.get_real(c, &[SEED]), Err(Fmi2Status::Error));
+    assert_eq!(fmu.get_real(c, &[*SEED]), Err(Fmi2Status::Error));
     fmu.expect_error(&["'seed' of type Integer"]);
     let f: SetReal = fmu.raw.sym("fmi2SetReal");
     assert_eq!(unsafe { f(c, null(), 1, [1.0].as_ptr()) }, Fmi2Status::Error);
     fmu.expect_error(&["vr is a null pointer"]);
-    assert_eq!(unsafe { f(c, &TAU, 1, null()) }, Fmi2Status::Error);
+    assert_eq!(unsafe { f(c, &*TAU, 1, null()) }, Fmi2Status::Error);
     fmu.expect_error(&["value is a null pointer"]);
     assert_eq!(unsafe { f(c, null(), 0, null()) }, Fmi2Status::Ok, "empty arrays may be null");
     fmu.free(c);
@@ -435,13 +406,13 @@ fn runaway_steps_are_refused_without_effect_and_long_ones_work() {
     assert_eq!(fmu.step(c, 0.0, 100.0), Fmi2Status::Ok, "{:?}", fmu.capture.errors());
     // The bound is a tunable parameter: lowered, a 100 s step is refused; raised, it is not.
     let set_int: SetInt = fmu.raw.sym("fmi2SetInteger");
-    assert_eq!(unsafe { set_int(c, &MAX_SUBSTEPS, 1, &50_000) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { set_int(c, &*MAX_SUBSTEPS, 1, &50_000) }, Fmi2Status::Ok);
     assert_eq!(fmu.step(c, 100.0, 100.0), Fmi2Status::Error);
     fmu.expect_error(&["100000 substeps", "max_substeps = 50000"]);
-    assert_eq!(unsafe { set_int(c, &MAX_SUBSTEPS, 1, &200_000) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { set_int(c, &*MAX_SUBSTEPS, 1, &200_000) }, Fmi2Status::Ok);
     assert_eq!(fmu.step(c, 100.0, 100.0), Fmi2Status::Ok);
-    assert_eq!(unsafe { set_int(c, &MAX_SUBSTEPS, 1, &0) }, Fmi2Status::Error, "at least one substep");
-    assert_eq!(unsafe { set_int(c, &MAX_SUBSTEPS, 1, &i32::MAX) }, Fmi2Status::Error, "at most a minute of work");
+    assert_eq!(unsafe { set_int(c, &*MAX_SUBSTEPS, 1, &0) }, Fmi2Status::Error, "at least one substep");
+    assert_eq!(unsafe { set_int(c, &*MAX_SUBSTEPS, 1, &i32::MAX) }, Fmi2Status::Error, "at most a minute of work");
     fmu.free(c);
 }
 
@@ -469,23 +440,23 @@ fn stop_time_is_respected() {
 fn meaningless_parameters_are_rejected_at_initialization_and_can_be_fixed() {
     let fmu = Fmu::open();
     let c = fmu.instantiate();
-    assert_eq!(fmu.set_real(c, &[Q_SPREAD], &[-0.1]), Fmi2Status::Error);
+    assert_eq!(fmu.set_real(c, &[*Q_SPREAD], &[-0.1]), Fmi2Status::Error);
     fmu.expect_error(&["'q_spread' is below its minimum 0"]);
-    assert_eq!(fmu.set_int(c, SEED, -3), Fmi2Status::Error);
+    assert_eq!(fmu.set_int(c, *SEED, -3), Fmi2Status::Error);
     fmu.expect_error(&["'seed' is below its minimum 0"]);
-    assert_eq!(fmu.set_real(c, &[THETA1], &[0.0]), Fmi2Status::Ok, "0 is within min; the model rejects it");
+    assert_eq!(fmu.set_real(c, &[*THETA1], &[0.0]), Fmi2Status::Ok, "0 is within min; the model rejects it");
     assert_eq!(fmu.simple("fmi2EnterInitializationMode", c), Fmi2Status::Ok);
     assert_eq!(fmu.simple("fmi2ExitInitializationMode", c), Fmi2Status::Error);
     fmu.expect_error(&["theta1 = 0 must be > 0", "stays in Initialization Mode"]);
-    assert_eq!(fmu.set_real(c, &[THETA1 + 2], &[0.05]), Fmi2Status::Ok);
-    assert_eq!(fmu.set_real(c, &[THETA1], &[0.0308]), Fmi2Status::Ok);
+    assert_eq!(fmu.set_real(c, &[importer_tests::vr("Pendubot", "theta3")], &[0.05]), Fmi2Status::Ok);
+    assert_eq!(fmu.set_real(c, &[*THETA1], &[0.0308]), Fmi2Status::Ok);
     assert_eq!(fmu.simple("fmi2ExitInitializationMode", c), Fmi2Status::Error);
     fmu.expect_error(&["positive definite"]);
-    assert_eq!(fmu.set_real(c, &[THETA1 + 2], &[0.0095]), Fmi2Status::Ok);
-    assert_eq!(fmu.set_real(c, &[Q_SPREAD], &[0.3]), Fmi2Status::Ok);
+    assert_eq!(fmu.set_real(c, &[importer_tests::vr("Pendubot", "theta3")], &[0.0095]), Fmi2Status::Ok);
+    assert_eq!(fmu.set_real(c, &[*Q_SPREAD], &[0.3]), Fmi2Status::Ok);
     assert_eq!(fmu.simple("fmi2ExitInitializationMode", c), Fmi2Status::Error);
     fmu.expect_error(&["q2_max"]);
-    assert_eq!(fmu.set_real(c, &[Q_SPREAD], &[0.01]), Fmi2Status::Ok);
+    assert_eq!(fmu.set_real(c, &[*Q_SPREAD], &[0.01]), Fmi2Status::Ok);
     assert_eq!(fmu.simple("fmi2ExitInitializationMode", c), Fmi2Status::Ok);
     assert_eq!(fmu.step(c, 0.0, 0.01), Fmi2Status::Ok);
     fmu.free(c);
@@ -629,7 +600,7 @@ fn many_instances_live_side_by_side_and_on_threads() {
         .iter()
         .map(|&s| {
             let c = fmu.instantiate();
-            assert_eq!(fmu.set_int(c, SEED, s), Fmi2Status::Ok);
+            assert_eq!(fmu.set_int(c, *SEED, s), Fmi2Status::Ok);
             fmu.simple("fmi2EnterInitializationMode", c);
             fmu.simple("fmi2ExitInitializationMode", c);
             let r = fmu.run(c, 0.0, 400);
@@ -645,7 +616,7 @@ fn many_instances_live_side_by_side_and_on_threads() {
                 let fmu = fmu.clone();
                 scope.spawn(move || {
                     let c = fmu.instantiate();
-                    assert_eq!(fmu.set_int(c, SEED, s), Fmi2Status::Ok);
+                    assert_eq!(fmu.set_int(c, *SEED, s), Fmi2Status::Ok);
                     fmu.simple("fmi2EnterInitializationMode", c);
                     fmu.simple("fmi2ExitInitializationMode", c);
                     let r = fmu.run(c, 0.0, 400);

@@ -5,13 +5,7 @@ use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::{FmiImport, FmiInstance, FmiStatus};
 use importer_tests::fmu_path;
 
-const TAU: u32 = 0;
-const STATE: [u32; 4] = [1, 2, 3, 4];
-const R: u32 = 5;
-const FAILED: u32 = 6;
-const TRIAL: u32 = 7;
-const TRIAL_STEPS: u32 = 8;
-const SEED: u32 = 26;
+importer_tests::value_references!("Pendubot" { TAU = "tau", STATE = ["q1", "dq1", "q2", "dq2"], R = "r", FAILED = "failed", TRIAL = "trial", TRIAL_STEPS = "trial_steps", SEED = "seed" });
 
 fn import() -> Fmi2Import {
     fmi::import::from_path(fmu_path("Pendubot")).expect("rust-fmi parses and unpacks Pendubot.fmu")
@@ -19,7 +13,7 @@ fn import() -> Fmi2Import {
 
 fn initialized(import: &Fmi2Import, seed: i32) -> InstanceCS {
     let mut inst = import.instantiate_cs("plant", false, true).expect("instantiates");
-    inst.set_integer(&[SEED], &[seed]).unwrap();
+    inst.set_integer(&[*SEED], &[seed]).unwrap();
     FmiInstance::enter_initialization_mode(&mut inst, None, 0.0, None).unwrap();
     FmiInstance::exit_initialization_mode(&mut inst).unwrap();
     inst
@@ -31,12 +25,12 @@ fn run(inst: &mut InstanceCS, t0: f64, steps: &[f64]) -> Vec<(f64, f64, i32)> {
     let mut out = Vec::new();
     for &h in steps {
         let mut x = [0.0; 4];
-        inst.get_real(&STATE, &mut x).unwrap();
-        inst.set_real(&[TAU], &[if x[0] > 0.0 { -0.5 } else { 0.5 }]).unwrap();
+        inst.get_real(&STATE[..], &mut x).unwrap();
+        inst.set_real(&[*TAU], &[if x[0] > 0.0 { -0.5 } else { 0.5 }]).unwrap();
         inst.do_step(t, h, true).unwrap();
         t += h;
         let mut trial = [0];
-        inst.get_integer(&[TRIAL], &mut trial).unwrap();
+        inst.get_integer(&[*TRIAL], &mut trial).unwrap();
         out.push((x[0], x[2], trial[0]));
     }
     out
@@ -57,16 +51,16 @@ fn steps_through_trials_with_the_rust_importer() {
     let import = import();
     let mut inst = initialized(&import, 11);
     // Constant torque topples the arm; with reset_on_failure the next step starts trial 2.
-    inst.set_real(&[TAU], &[0.5]).unwrap();
+    inst.set_real(&[*TAU], &[0.5]).unwrap();
     let mut t = 0.0;
     let mut failed_at = None;
     for k in 0..1000 {
         inst.do_step(t, 0.01, true).unwrap();
         t += 0.01;
         let (mut failed, mut r, mut steps) = ([0], [0.0], [0]);
-        inst.get_boolean(&[FAILED], &mut failed).unwrap();
-        inst.get_real(&[R], &mut r).unwrap();
-        inst.get_integer(&[TRIAL_STEPS], &mut steps).unwrap();
+        inst.get_boolean(&[*FAILED], &mut failed).unwrap();
+        inst.get_real(&[*R], &mut r).unwrap();
+        inst.get_integer(&[*TRIAL_STEPS], &mut steps).unwrap();
         if failed[0] != 0 {
             assert_eq!(r[0], -1.0);
             assert_eq!(steps[0], k + 1);
@@ -79,9 +73,9 @@ fn steps_through_trials_with_the_rust_importer() {
     assert!(failed_at > 5, "it takes a while to fall out of a 12 degree box");
     inst.do_step(t, 0.01, true).unwrap();
     let (mut trial, mut failed, mut steps) = ([0], [1], [-1]);
-    inst.get_integer(&[TRIAL], &mut trial).unwrap();
-    inst.get_boolean(&[FAILED], &mut failed).unwrap();
-    inst.get_integer(&[TRIAL_STEPS], &mut steps).unwrap();
+    inst.get_integer(&[*TRIAL], &mut trial).unwrap();
+    inst.get_boolean(&[*FAILED], &mut failed).unwrap();
+    inst.get_integer(&[*TRIAL_STEPS], &mut steps).unwrap();
     assert_eq!((trial[0], failed[0], steps[0]), (2, 0, 0));
     FmiInstance::terminate(&mut inst).unwrap();
 }
@@ -113,19 +107,19 @@ fn variable_communication_step_sizes() {
     let mut varied = initialized(&import, 5);
     let mut t = 0.0;
     for _ in 0..20 {
-        uniform.set_real(&[TAU], &[0.1]).unwrap();
+        uniform.set_real(&[*TAU], &[0.1]).unwrap();
         uniform.do_step(t, 0.01, true).unwrap();
         t += 0.01;
     }
     let mut t = 0.0;
     for h in [0.005, 0.015, 0.02, 0.0025, 0.0075, 0.05, 0.1] {
-        varied.set_real(&[TAU], &[0.1]).unwrap();
+        varied.set_real(&[*TAU], &[0.1]).unwrap();
         varied.do_step(t, h, true).unwrap();
         t += h;
     }
     let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
-    uniform.get_real(&STATE, &mut a).unwrap();
-    varied.get_real(&STATE, &mut b).unwrap();
+    uniform.get_real(&STATE[..], &mut a).unwrap();
+    varied.get_real(&STATE[..], &mut b).unwrap();
     for i in 0..4 {
         assert!((a[i] - b[i]).abs() < 1e-9, "component {i}: {} vs {}", a[i], b[i]);
     }
