@@ -3,7 +3,6 @@ against a tight-tolerance reference, FMU state in a fresh process, and the share
 exports."""
 
 import json
-import shutil
 import subprocess
 import sys
 import zipfile
@@ -11,57 +10,42 @@ import zipfile
 import numpy as np
 import pytest
 from conftest import ROOT
-from fmpy import extract, read_model_description, simulate_fmu
-from fmpy.fmi2 import FMU2Slave
+from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
+from harness.fmu import Fmu
 from pendubot_reference import derivative, linearization
 from scipy.integrate import solve_ivp
 
 H = 0.01
 
 
-def vrs(md):
-    return {v.name: v.valueReference for v in md.modelVariables}
-
-
 class Slave:
-    """A thin FMU2Slave wrapper addressing variables by name."""
+    """Pendubot.fmu through the harness's one FMU instance class, with the state and torque by name."""
 
     def __init__(self, path, **start):
-        self.md = read_model_description(path)
-        self.dir = extract(path)
-        self.vr = vrs(self.md)
-        self.fmu = FMU2Slave(
-            guid=self.md.guid,
-            unzipDirectory=self.dir,
-            modelIdentifier=self.md.coSimulation.modelIdentifier,
-            instanceName="plant",
-        )
-        self.fmu.instantiate()
-        self.fmu.setupExperiment(startTime=0.0)
-        self.fmu.enterInitializationMode()
-        for name, value in start.items():
-            if isinstance(value, bool):
-                self.fmu.setBoolean([self.vr[name]], [value])
-            elif isinstance(value, int):
-                self.fmu.setInteger([self.vr[name]], [value])
-            else:
-                self.fmu.setReal([self.vr[name]], [value])
-        self.fmu.exitInitializationMode()
-        self.t = 0.0
+        self.file = Fmu(path)
+        self.inst = self.file.instance("plant", **start)
+        self.fmu = self.inst.slave
+        self.vr = {name: v.valueReference for name, v in self.file.vars.items()}
+
+    @property
+    def t(self):
+        return self.inst.time
+
+    @t.setter
+    def t(self, value):
+        self.inst.time = value
 
     def state(self):
         return np.array(self.fmu.getReal([self.vr[n] for n in ("q1", "dq1", "q2", "dq2")]))
 
     def step(self, tau, h=H):
-        self.fmu.setReal([self.vr["tau"]], [tau])
-        self.fmu.doStep(currentCommunicationPoint=self.t, communicationStepSize=h)
-        self.t += h
+        self.inst.set("tau", tau)
+        self.inst.step(h)
 
     def close(self):
-        self.fmu.terminate()
-        self.fmu.freeInstance()
-        shutil.rmtree(self.dir, ignore_errors=True)
+        self.inst.close()
+        self.file.close()
 
 
 def test_validate_fmu_finds_no_problems(pendubot_fmu):
@@ -217,23 +201,18 @@ def test_linearization_through_the_fmu_matches_analytic(pendubot_fmu):
 
 RESTORE_SCRIPT = r"""
 import json, sys
-import numpy as np
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
+from harness.fmu import Fmu
 path, blob_file, t0 = sys.argv[1], sys.argv[2], float(sys.argv[3])
-md = read_model_description(path)
-vr = {v.name: v.valueReference for v in md.modelVariables}
-fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(path), modelIdentifier="Pendubot", instanceName="restored")
-fmu.instantiate(); fmu.setupExperiment(startTime=0.0); fmu.enterInitializationMode(); fmu.exitInitializationMode()
-state = fmu.deSerializeFMUstate(open(blob_file, "rb").read())
-fmu.setFMUstate(state)
-t, rows = t0, []
+plant = Fmu(path)
+inst = plant.instance("restored")
+inst.slave.setFMUstate(inst.slave.deSerializeFMUstate(open(blob_file, "rb").read()))
+x_vr = [plant.vr(n) for n in ("q1", "dq1", "q2", "dq2")]
+inst.time, rows = t0, []
 for _ in range(500):
-    x = fmu.getReal([vr[n] for n in ("q1", "dq1", "q2", "dq2")])
-    fmu.setReal([vr["tau"]], [-0.5 if x[0] + 0.2 * x[1] > 0 else 0.5])
-    fmu.doStep(currentCommunicationPoint=t, communicationStepSize=0.01)
-    t += 0.01
-    rows.append([v.hex() for v in x] + [fmu.getInteger([vr["trial"]])[0]])
+    x = inst.slave.getReal(x_vr)
+    inst.set("tau", -0.5 if x[0] + 0.2 * x[1] > 0 else 0.5)
+    inst.step(0.01)
+    rows.append([v.hex() for v in x] + [inst.get("trial")])
 print(json.dumps(rows))
 """
 
