@@ -24,6 +24,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+from harness import params
 from harness.doc import replace_block
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -96,10 +97,7 @@ def sweep(name, grid, fixed, args, first_seed=0, lambdas=True):
     if lambdas and "learner.lambda" not in grid:
         plain["learner.lambda"] = [0.0, 0.85]
     rows = []
-    combos = [{}]
-    for k, vs in compound.items():
-        combos = [{**c, k: v} for c in combos for v in vs]
-    for combo in combos:
+    for combo in params.grid(compound):
         cell_name = name + "".join(f"-{k}={v}" for k, v in combo.items())
         spec_c = {**spec, "name": cell_name, "set": fixed + as_set(expand(combo)), "grid": plain}
         path = ROOT / "results" / "search" / f"{cell_name}.toml"

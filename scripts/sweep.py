@@ -8,7 +8,7 @@ this machine by default, or an existing scheduler given by --scheduler).
 
 A grid file (TOML) may hold: name, runs, first_seed, batch, config (a preset path), set (a list of
 fixed key=value), mode ("native" or "fmpy"), and a [grid] table of key = [values]. Keys are
-adhdp-run option keys (`adhdp-run options`), or FMU parameter names in fmpy mode.
+option names, the same for adhdp-run and the FMUs (`adhdp-run options`, README).
 
 Each finished task appends one line to <out>/tasks.jsonl, so an interrupted sweep resumes where
 it stopped: tasks already in the file are not run again. The summary (success rate with a 95 %
@@ -17,20 +17,19 @@ Wilson interval, trials to success, divergences) goes to <out>/summary.{csv,json
 
 import argparse
 import csv
-import itertools
 import json
 import os
 import tomllib
 from pathlib import Path
 
-from harness.params import parse_value
+from harness import params
 from harness.stats import summarize
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def parse_values(text):
-    return [parse_value(v.strip()) for v in text.split(",")]
+    return [params.parse_value(v.strip()) for v in text.split(",")]
 
 
 def spec_from_args(args):
@@ -61,9 +60,7 @@ def spec_from_args(args):
 
 
 def cells(spec):
-    keys = list(spec["grid"])
-    for values in itertools.product(*(spec["grid"][k] for k in keys)):
-        yield dict(zip(keys, values, strict=False))
+    return params.grid(spec["grid"])
 
 
 def cell_name(cell):
@@ -176,7 +173,8 @@ def ship(client, mode, runner):
         with zipfile.ZipFile(harness, "w") as z:
             for f in sorted((ROOT / "scripts" / "harness").glob("*.py")):
                 z.write(f, f"harness/{f.name}")
-        files = {name: (ROOT / "dist" / name).read_bytes() for name in ("Pendubot.fmu", "ADHDPController.fmu")}
+        names = ("Pendubot.fmu", "CartPole.fmu", "ADHDPController.fmu")
+        files = {name: (ROOT / "dist" / name).read_bytes() for name in names}
         files["harness.zip"] = harness.getvalue()
         payload["files"] = client.scatter(files, broadcast=True)
     return task, payload

@@ -289,13 +289,17 @@ def main():
         if preset["system"] == "cartpole":
             setup.update(plant_fmu=DIST / "CartPole.fmu", io=CARTPOLE_IO)
         setup["h"] = preset["protocol"].get("step_size", 0.01)
-    args.max_trials = args.max_trials or preset["protocol"].get("max_trials", 300)
-    args.success_steps = args.success_steps or preset["protocol"].get("success_steps", 6000)
     if args.gamma is not None:
         args.sets.append(f"gamma={args.gamma}")
-    set_plant, set_ctrl = params.split(args.sets, cartpole=preset["system"] == "cartpole")
+    set_plant, set_ctrl, set_protocol = params.split(args.sets, cartpole=preset["system"] == "cartpole")
+    protocol = {**preset["protocol"], **set_protocol}
+    setup["h"] = protocol.get("step_size", setup["h"])
+    args.max_trials = args.max_trials or protocol.get("max_trials", 300)
+    args.success_steps = args.success_steps or protocol.get("success_steps", 6000)
     plant_start, ctrl_start = {**preset["plant"], **set_plant}, {**preset["controller"], **set_ctrl}
-    nsets = params.native_sets(set_plant, set_ctrl, cartpole=preset["system"] == "cartpole")
+    nsets = params.native_sets(set_plant, set_ctrl)
+    if "step_size" in set_protocol:
+        nsets.append(f"step_size={setup['h']}")
     seeds = list(range(args.first_seed, args.first_seed + args.runs))
     names = ["ADHDP", "ADHDP(λ)"]
     jobs = [

@@ -11,7 +11,10 @@ use clap::{Args, Parser, Subcommand};
 use experiment::ExperimentConfig;
 
 #[derive(Parser)]
-#[command(name = "adhdp-run", about = "ADHDP and ADHDP(λ) on the pendubot: Table I, sweeps and benchmarks, in-process")]
+#[command(
+    name = "adhdp-run",
+    about = "ADHDP and ADHDP(λ) on the pendubot and the cart-pole: Table I, sweeps and benchmarks, in-process"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -57,6 +60,13 @@ enum Command {
         #[command(flatten)]
         common: Common,
         /// key=v1,v2,... (repeatable); a value list may not itself contain commas.
+        #[arg(long = "grid", value_name = "KEY=V1,V2,...", required = true)]
+        grids: Vec<String>,
+    },
+    /// The cells of a grid, every combination of the --grid lists (last list fastest), as JSON:
+    /// a list of cells, each a list of [key, value] pairs with the values parsed as --set parses
+    /// them. scripts/sweep.py and scripts/search.py expand their grids with it.
+    Grid {
         #[arg(long = "grid", value_name = "KEY=V1,V2,...", required = true)]
         grids: Vec<String>,
     },
@@ -167,33 +177,32 @@ fn main_result() -> Result<(), String> {
                 &seeds(&common),
                 common.quiet,
             )?;
-            let title = format!("Table I, native runner: ADHDP vs ADHDP(λ = {}) on the pendubot", base.learner.lambda);
+            let system = match base.system {
+                experiment::System::Pendubot => "the pendubot",
+                experiment::System::Cartpole => "the cart-pole",
+            };
+            let title = format!("Table I, native runner: ADHDP vs ADHDP(λ = {}) on {system}", base.learner.lambda);
             report(&title, &common, "table1", &base, &cells)
         }
         Command::Sweep { common, grids } => {
             pool(common.jobs)?;
             let base = options::load(common.config.as_deref(), &common.sets)?;
-            let axes: Vec<(String, Vec<String>)> = grids
-                .iter()
-                .map(|g| {
-                    let (k, vs) = g.split_once('=').ok_or_else(|| format!("'{g}' is not key=v1,v2,..."))?;
-                    Ok((k.trim().to_owned(), vs.split(',').map(|v| v.trim().to_owned()).collect()))
-                })
-                .collect::<Result<_, String>>()?;
-            let mut combos: Vec<Vec<String>> = vec![vec![]];
-            for (k, vs) in &axes {
-                combos = combos
-                    .into_iter()
-                    .flat_map(|c| vs.iter().map(move |v| [c.clone(), vec![format!("{k}={v}")]].concat()))
-                    .collect();
-            }
             let mut cells = Vec::new();
-            for combo in combos {
+            for combo in options::grid(&grids)? {
+                let combo: Vec<String> = combo.iter().map(|(k, v)| format!("{k}={v}")).collect();
                 let sets: Vec<String> = common.sets.iter().cloned().chain(combo.iter().cloned()).collect();
                 cells.push((combo.join(" "), options::load(common.config.as_deref(), &sets)?));
             }
             let played = table::play(cells, &seeds(&common), common.quiet)?;
             report("Sweep, native runner", &common, "sweep", &base, &played)
+        }
+        Command::Grid { grids } => {
+            let cells: Vec<Vec<(String, serde_json::Value)>> = options::grid(&grids)?
+                .into_iter()
+                .map(|c| c.into_iter().map(|(k, v)| (k, options::parse_value(&v))).collect())
+                .collect();
+            println!("{}", serde_json::to_string(&cells).expect("serializes"));
+            Ok(())
         }
         Command::Run { seed, config, sets } => {
             let cfg = options::load(config.as_deref(), &sets)?;

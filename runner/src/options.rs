@@ -60,10 +60,35 @@ fn resolve(tree: &Value, key: &str) -> Result<String, String> {
     }
 }
 
+/// The one value parser of `--set` and `--grid` values: `true`/`false` in any case, then JSON (a
+/// number, a list), else the text as a string (a choice's name). The Python harness parses the
+/// same way (`harness.params.parse_value`).
+pub fn parse_value(raw: &str) -> Value {
+    let raw = raw.trim();
+    if raw.eq_ignore_ascii_case("true") || raw.eq_ignore_ascii_case("false") {
+        return Value::Bool(raw.eq_ignore_ascii_case("true"));
+    }
+    serde_json::from_str(raw).unwrap_or_else(|_| Value::String(raw.to_owned()))
+}
+
+/// Every combination of the `key=v1,v2,...` lists, the last list fastest, as (key, raw value) pairs.
+pub fn grid(axes: &[String]) -> Result<Vec<Vec<(String, String)>>, String> {
+    let mut combos: Vec<Vec<(String, String)>> = vec![vec![]];
+    for axis in axes {
+        let (k, vs) = axis.split_once('=').ok_or_else(|| format!("'{axis}' is not key=v1,v2,..."))?;
+        let k = k.trim();
+        combos = combos
+            .into_iter()
+            .flat_map(|c| vs.split(',').map(move |v| [c.clone(), vec![(k.to_owned(), v.trim().to_owned())]].concat()))
+            .collect();
+    }
+    Ok(combos)
+}
+
 pub fn apply(tree: &mut Value, set: &str) -> Result<(), String> {
     let (key, raw) = set.split_once('=').ok_or_else(|| format!("'{set}' is not key=value"))?;
     let path = resolve(tree, key.trim())?;
-    let value: Value = serde_json::from_str(raw.trim()).unwrap_or_else(|_| Value::String(raw.trim().to_owned()));
+    let value = parse_value(raw);
     let mut node = &mut *tree;
     for part in path.split('.') {
         node = match node {

@@ -5,7 +5,7 @@ use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use experiment::stats::{Summary, summarize};
-use experiment::{ExperimentConfig, RunResult, System};
+use experiment::{ExperimentConfig, RunResult};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -67,17 +67,6 @@ fn trials(s: &Summary) -> String {
     }
 }
 
-/// The published figures for a cell, if there are any: the paper's Table I on the pendubot, Si &
-/// Wang's noise-free result on the cart-pole.
-fn paper(system: System, name: &str) -> Option<(&'static str, &'static str)> {
-    match (system, name) {
-        (System::Pendubot, "ADHDP") => Some(("24 %", "168.7")),
-        (System::Pendubot, "ADHDP(λ)") => Some(("89 %", "100.3")),
-        (System::Cartpole, "ADHDP") => Some(("100 % (Si & Wang)", "6 (Si & Wang)")),
-        _ => None,
-    }
-}
-
 /// The table as Markdown rows (also printed to the terminal).
 pub fn markdown(cells: &[Cell]) -> String {
     let mut s = String::from(
@@ -85,7 +74,7 @@ pub fn markdown(cells: &[Cell]) -> String {
     );
     for c in cells {
         let m = &c.summary;
-        let (ps, pt) = paper(c.config.system, &c.name).unwrap_or(("", ""));
+        let (ps, pt) = experiment::published(c.config.system, &c.name).unwrap_or_default();
         s += &format!(
             "| {} | {} ({}/{}) | [{}, {}] | {} | {} | {} | {ps} | {pt} |\n",
             c.name,

@@ -3,15 +3,21 @@
 Which FMU a name belongs to is read from the packaged modelDescription.xml; so are the codes of
 a choice, listed in its description ("0 = half_square (...), 1 = absolute (...)")."""
 
+import json
 import re
+import subprocess
 import tomllib
 from functools import cache
 
 from fmpy import read_model_description
 
-from harness.fmu import DIST
+from harness.fmu import DIST, ROOT
+
+RUNNER = ROOT / "target" / "release" / "adhdp-run"
 
 _ITEM = re.compile(r"(\d+) = (\w+)")
+# The run protocol's options: the master's, not an FMU's.
+PROTOCOL = ("max_trials", "success_steps", "step_size")
 
 
 @cache
@@ -75,17 +81,18 @@ def assign(values, cartpole=False, fmus=None):
 
 
 def split(sets, cartpole=False, fmus=None):
-    """Splits `name=value` settings into (plant start values, controller start values)."""
-    values = {}
+    """Splits `name=value` settings into (plant start values, controller start values, protocol)."""
+    values, protocol = {}, {}
     for item in sets:
         name, sep, raw = item.partition("=")
         if not sep:
             raise SystemExit(f"--set {item}: expected name=value")
-        values[name.strip()] = parse_value(raw)
-    return assign(values, cartpole, fmus)
+        name = name.strip()
+        (protocol if name in PROTOCOL else values)[name] = parse_value(raw)
+    return (*assign(values, cartpole, fmus), protocol)
 
 
-def native_sets(plant, ctrl, cartpole=False):
+def native_sets(plant, ctrl):
     """The same settings as `adhdp-run --set name=value` arguments: the same names and values."""
     return [f"{name}={str(v).lower() if isinstance(v, bool) else v}" for name, v in {**plant, **ctrl}.items()]
 
@@ -98,11 +105,16 @@ def _leaves(tree, prefix=""):
             yield f"{prefix}{key}", key, value
 
 
-def load_preset(path):
-    """A preset TOML (the native runner's format) as FMU start values:
+def load_preset(path, fmus=None):
+    """A preset TOML file (the native runner's format) as FMU start values:
     {"system", "plant": {...}, "controller": {...}, "protocol": {...}}."""
     with open(path, "rb") as f:
-        tree = tomllib.load(f)
+        return preset_values(tomllib.load(f), fmus)
+
+
+def preset_values(tree, fmus=None):
+    """A parsed preset as FMU start values (see `load_preset`); `fmus` picks the FMU files as in
+    `assign`, a function of the preset's system."""
     system = tree.get("system", "pendubot")
     out = {"system": system, "plant": {}, "controller": {}, "protocol": {}}
     values = {}
@@ -113,5 +125,23 @@ def load_preset(path):
             out["protocol"][name] = value
         else:
             values[name] = value
-    out["plant"], out["controller"] = assign(values, cartpole=system == "cartpole")
+    cartpole = system == "cartpole"
+    out["plant"], out["controller"] = assign(values, cartpole, fmus(cartpole) if fmus else None)
     return out
+
+
+def as_text(value):
+    """A value as `--set` and `--grid` take it."""
+    return str(value).lower() if isinstance(value, bool) else value if isinstance(value, str) else json.dumps(value)
+
+
+def grid(axes, runner=RUNNER):
+    """Every combination of the value lists of `axes` ({key: [values]}), the last key fastest, as
+    {key: value} dicts: the one grid expansion, `adhdp-run grid`, which also parses the values."""
+    if not axes:
+        return [{}]
+    args = [str(runner), "grid"]
+    for key, values in axes.items():
+        args += ["--grid", f"{key}=" + ",".join(as_text(v) for v in values)]
+    out = subprocess.run(args, check=True, capture_output=True, text=True).stdout
+    return [dict(cell) for cell in json.loads(out)]

@@ -34,8 +34,8 @@ def cached(name, data, executable=False):
 def run_batch(runner, config, sets, seeds, mode="native", files=None):
     """Runs `seeds` of one cell; returns one dict per run (seed, success, trials, trial_lengths,
     steps, divergences). `runner` is the adhdp-run binary's bytes, `config` a preset's TOML text
-    or None; in fmpy mode `files` maps "Pendubot.fmu", "ADHDPController.fmu" and "harness.zip" to
-    their bytes and `sets` are FMU parameter names."""
+    or None; in fmpy mode `files` maps "Pendubot.fmu", "CartPole.fmu", "ADHDPController.fmu" and
+    "harness.zip" to their bytes, and the preset's system picks the plant FMU."""
     if mode == "native":
         exe = cached("adhdp-run", runner, executable=True)
         args = [str(exe), "run"] + (["--config", str(cached("preset.toml", config.encode()))] if config else [])
@@ -48,17 +48,34 @@ def run_batch(runner, config, sets, seeds, mode="native", files=None):
     paths = {name: cached(name, data) for name, data in files.items()}
     if str(paths["harness.zip"]) not in sys.path:
         sys.path.insert(0, str(paths["harness.zip"]))
+    import tomllib
+
     from harness import params
-    from harness.cosim import coupled_run
+    from harness.cosim import CARTPOLE_IO, PENDUBOT_IO, coupled_run
     from harness.fmu import Fmu
 
+    def fmus(cartpole):
+        return paths["CartPole.fmu" if cartpole else "Pendubot.fmu"], paths["ADHDPController.fmu"]
+
     try:
-        plant_start, ctrl_start = params.split(sets, fmus=(paths["Pendubot.fmu"], paths["ADHDPController.fmu"]))
+        preset = params.preset_values(tomllib.loads(config) if config else {}, fmus)
+        cartpole = preset["system"] == "cartpole"
+        plant_sets, ctrl_sets, protocol_sets = params.split(sets, cartpole, fmus(cartpole))
     except SystemExit as e:  # a bad name must fail the task, not end the worker process
         raise ValueError(str(e)) from None
-    plant, ctrl = Fmu(paths["Pendubot.fmu"]), Fmu(paths["ADHDPController.fmu"])
+    plant_start, ctrl_start = {**preset["plant"], **plant_sets}, {**preset["controller"], **ctrl_sets}
+    protocol = {**preset["protocol"], **protocol_sets}
+    run = {
+        "max_trials": protocol.get("max_trials", 300),
+        "success_steps": protocol.get("success_steps", 6000),
+        "h": protocol.get("step_size", 0.01),
+        "plant_io": CARTPOLE_IO if cartpole else PENDUBOT_IO,
+    }
+    plant, ctrl = (Fmu(p) for p in fmus(cartpole))
     try:
-        return [{**coupled_run(plant, ctrl, seed, plant_start, ctrl_start), "divergences": None} for seed in seeds]
+        return [
+            {**coupled_run(plant, ctrl, seed, plant_start, ctrl_start, **run), "divergences": None} for seed in seeds
+        ]
     finally:
         plant.close()
         ctrl.close()

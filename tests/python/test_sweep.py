@@ -200,6 +200,25 @@ def test_a_real_cluster_runs_both_modes_like_serial_runs(cluster, tmp_path):
         )
         assert lengths == native_run["trial_lengths"], (lam, seed)
     assert len(runs) == 4
+    # fmpy mode follows the preset: its system picks CartPole.fmu, its options and protocol apply.
+    cart = tmp_path / "fmpy-cartpole"
+    preset = str(ROOT / "presets" / "cartpole-si.toml")
+    r = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "sweep.py"), "--mode", "fmpy", "--config", preset]
+        + ["--grid", "lambda=0", "--set", "max_trials=30", "--runs", "2", "--batch", "1", "--no-plots"]
+        + ["--out", str(cart), "--scheduler", address],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert r.returncode == 0, r.stdout + r.stderr
+    for line in (cart / "tasks.jsonl").read_text().splitlines():
+        for run in json.loads(line)["runs"]:
+            args = [RUNNER, "run", "--seed", str(run["seed"]), "--config", preset, "--set", "lambda=0"]
+            native_run = json.loads(
+                subprocess.run(args + ["--set", "max_trials=30"], capture_output=True, text=True, check=True).stdout
+            )
+            assert run["trial_lengths"] == native_run["trial_lengths"], run["seed"]
 
 
 def test_a_worker_killed_mid_sweep_costs_only_its_running_tasks(cluster, tmp_path):

@@ -225,3 +225,18 @@ mod tests {
         assert_eq!(a.steps, expected);
     }
 }
+
+/// The published success rate and trials to success a result is set beside, as text, if there
+/// are any: the paper's Table I on the pendubot, Si & Wang's noise-free result on the cart-pole
+/// (`published.json`, read by the Python harness too).
+pub fn published(system: System, name: &str) -> Option<(String, String)> {
+    let doc: serde_json::Value =
+        serde_json::from_str(include_str!("../published.json")).expect("published.json parses");
+    let system = match system {
+        System::Pendubot => "pendubot",
+        System::Cartpole => "cartpole",
+    };
+    let entry = doc.get(system)?.get(name)?;
+    let text = |key: &str| entry.get(key).and_then(|v| v.as_str()).map(str::to_owned);
+    Some((text("success")?, text("trials_text")?))
+}
