@@ -200,6 +200,21 @@ pub fn run(cfg: &ExperimentConfig, seed: u64) -> Result<RunResult, String> {
     })
 }
 
+/// The published success rate and trials to success a result is set beside, as text, if there
+/// are any: the paper's Table I on the pendubot, Si & Wang's noise-free result on the cart-pole
+/// (`published.json`, read by the Python harness too).
+pub fn published(system: System, name: &str) -> Option<(String, String)> {
+    let doc: serde_json::Value =
+        serde_json::from_str(include_str!("../published.json")).expect("published.json parses");
+    let system = match system {
+        System::Pendubot => "pendubot",
+        System::Cartpole => "cartpole",
+    };
+    let entry = doc.get(system)?.get(name)?;
+    let text = |key: &str| entry.get(key).and_then(|v| v.as_str()).map(str::to_owned);
+    Some((text("success")?, text("trials_text")?))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -224,19 +239,10 @@ mod tests {
         let expected: u64 = a.trial_lengths.iter().sum::<u64>() + failed as u64 - u64::from(!a.success);
         assert_eq!(a.steps, expected);
     }
-}
 
-/// The published success rate and trials to success a result is set beside, as text, if there
-/// are any: the paper's Table I on the pendubot, Si & Wang's noise-free result on the cart-pole
-/// (`published.json`, read by the Python harness too).
-pub fn published(system: System, name: &str) -> Option<(String, String)> {
-    let doc: serde_json::Value =
-        serde_json::from_str(include_str!("../published.json")).expect("published.json parses");
-    let system = match system {
-        System::Pendubot => "pendubot",
-        System::Cartpole => "cartpole",
-    };
-    let entry = doc.get(system)?.get(name)?;
-    let text = |key: &str| entry.get(key).and_then(|v| v.as_str()).map(str::to_owned);
-    Some((text("success")?, text("trials_text")?))
+    #[test]
+    fn published_figures_are_read_from_the_one_file() {
+        assert_eq!(published(System::Pendubot, "ADHDP(λ)"), Some(("89 %".into(), "100.3".into())));
+        assert_eq!(published(System::Cartpole, "ADHDP(λ)"), None);
+    }
 }
