@@ -25,7 +25,7 @@ import numpy as np
 from harness.cosim import coupled_run
 from harness.fmu import DIST, ROOT, Fmu
 from harness.lqr import designs, linearize
-from harness.stats import Z95, wilson
+from harness.report import Z95, pyplot, save_figure, wilson
 
 Q = np.diag([10.0, 1.0, 10.0, 1.0])
 R = np.array([[1.0]])
@@ -239,10 +239,7 @@ def main():
     print(table)
     print(note)
 
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     cols = 3
     nrow = math.ceil(len(contestants) / cols)
@@ -271,8 +268,7 @@ def main():
     fig.colorbar(im, ax=axes.ravel().tolist(), label=f"steps survived (of {args.grid_steps})")
     fig.suptitle("Region of attraction: initial q1 × q2, zero speed")
     roa = args.out / "roa_maps.png"
-    fig.savefig(roa, dpi=110)
-    plt.close(fig)
+    save_figure(fig, roa, dpi=110, tight=False)
 
     fig, (a1, a2, a3) = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
     for r in responses:
@@ -286,10 +282,8 @@ def main():
     fig.suptitle(
         f"Time responses from q1 = {math.degrees(common[0]):.1f}°, q2 = {math.degrees(common[1]):.1f}°, zero speed"
     )
-    fig.tight_layout()
     resp = args.out / "time_responses.png"
-    fig.savefig(resp, dpi=110)
-    plt.close(fig)
+    save_figure(fig, resp, dpi=110)
 
     doc = {
         "A": A.tolist(),

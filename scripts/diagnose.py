@@ -23,6 +23,7 @@ import numpy as np
 from harness.doc import replace_block
 from harness.fmu import DIST, ROOT, Fmu
 from harness.lqr import designs, linearize
+from harness.report import pyplot, save_figure
 
 Q = np.diag([10.0, 1.0, 10.0, 1.0])
 R = np.array([[1.0]])
@@ -163,9 +164,7 @@ def pendubot_readings(recs, args, out, summary, plt):
         color=["C0", "C0", "C1", "C1"],
     )
     ax[1].set_title(f"{sum(crossed.values())} failed trials, seeds {args.seeds[0]}–{args.seeds[-1]}")
-    fig.tight_layout()
-    fig.savefig(out / "failures.png", dpi=110)
-    plt.close(fig)
+    save_figure(fig, out / "failures.png", dpi=110)
 
     # 2. Switching surfaces at the end of each run, against sign(-K x).
     fig, axes = plt.subplots(2, 4, figsize=(16, 7))
@@ -188,9 +187,7 @@ def pendubot_readings(recs, args, out, summary, plt):
             axes[row, j].set_xlabel(f"{NAMES[ia]} ({UNITS[ia]})")
             axes[row, j].set_ylabel(f"{NAMES[ib]} ({UNITS[ib]})")
     summary["switching_agreement_with_lqr"] = dict(zip(["q1-q2", "dq1-dq2", "q1-dq1", "q2-dq2"], agree, strict=False))
-    fig.tight_layout()
-    fig.savefig(out / "switching.png", dpi=100)
-    plt.close(fig)
+    save_figure(fig, out / "switching.png", dpi=100)
 
     return K_d
 
@@ -291,10 +288,7 @@ def main():
     out.mkdir(parents=True, exist_ok=True)
     recs = record(args, out)
 
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     system = recs[0]["config"]["system"]
     summary = {
@@ -348,9 +342,7 @@ def main():
     ax[1].plot([-1, 0], [-1, 0], "k--", lw=1)
     ax[1].set_xlabel("discounted return from t (binned)")
     ax[1].set_ylabel("mean J(t)")
-    fig.tight_layout()
-    fig.savefig(out / "critic_return.png", dpi=110)
-    plt.close(fig)
+    save_figure(fig, out / "critic_return.png", dpi=110)
     summary["critic_return_correlation"] = corr
     summary["critic_mean_abs_error"] = float(np.mean(np.abs(J - G))) if len(J) else float("nan")
 
@@ -403,9 +395,7 @@ def main():
     ax[1].set_xlabel("steps until the trial's failure")
     ax[1].legend(fontsize=8)
     ax[1].set_title(f"{len(adv)} states; median |advantage| {np.median(np.abs(adv)):.0f} step(s)")
-    fig.tight_layout()
-    fig.savefig(out / "oracle.png", dpi=110)
-    plt.close(fig)
+    save_figure(fig, out / "oracle.png", dpi=110)
     early, late = phase <= 0.2, phase > 0.8
     summary["oracle"] = {
         "states_with_a_difference": int(len(adv)),

@@ -25,7 +25,7 @@ from pathlib import Path
 
 from harness.cosim import coupled_run
 from harness.fmu import DIST, ROOT, Fmu
-from harness.stats import wilson
+from harness.report import wilson
 
 RUNNER = ROOT / "target" / "release" / "adhdp-run"
 OUT = ROOT / "results" / "pretrain"

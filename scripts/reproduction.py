@@ -19,6 +19,7 @@ import tempfile
 from pathlib import Path
 
 from harness.doc import replace_block
+from harness.report import cell_text, published, pyplot, save_figure
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -114,15 +115,7 @@ def table(runs, sets, config=None, lam=0.85):
     return result
 
 
-def cell(s):
-    lo, hi = s["success_ci95"]
-    trials = (
-        "–"
-        if s["trials_mean"] is None
-        else f"{s['trials_mean']:.1f}" + ("" if s["trials_sd"] is None else f" ± {s['trials_sd']:.1f}")
-    )
-    diverged = f" · {s['divergences']} diverged steps" if s["divergences"] else ""
-    return f"{100 * s['success_rate']:.0f} % [{100 * lo:.0f}, {100 * hi:.0f}] · {trials}{diverged}"
+cell = cell_text
 
 
 def main():
@@ -240,14 +233,13 @@ def main():
     out += [
         "",
         f"Highest ADHDP(λ) success on the printed pendubot over every cell above: {100 * best[0]:.0f} % ({best[1]}). "
-        "The paper reports ADHDP 24 % in 168.7 trials and ADHDP(λ) 89 % in 100.3.",
+        "The paper reports ADHDP {} in {} trials and ADHDP(λ) {} in {}.".format(
+            *published("pendubot", "ADHDP"), *published("pendubot", "ADHDP(λ)")
+        ),
     ]
     replace_block(DOC, BEGIN, END, "\n".join(out))
 
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
     for system, points in curve.items():
@@ -272,9 +264,8 @@ def main():
     a.set_xlabel("λ"), a.set_ylabel("success rate (%), 95 % CI"), a.legend(fontsize=8)
     b.set_xlabel("λ"), b.set_ylabel("mean trials to success"), b.set_yscale("log"), b.legend(fontsize=8)
     fig.suptitle(f"ADHDP(λ): success and trials against λ ({n} runs per point)")
-    fig.tight_layout()
     (ROOT / "docs" / "img").mkdir(parents=True, exist_ok=True)
-    fig.savefig(ROOT / "docs" / "img" / "lambda_curve.png", dpi=120)
+    save_figure(fig, ROOT / "docs" / "img" / "lambda_curve.png", dpi=120)
     print(f"rewrote {DOC.relative_to(ROOT)} and docs/img/lambda_curve.png")
 
 

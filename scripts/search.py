@@ -26,6 +26,7 @@ from pathlib import Path
 
 from harness import params
 from harness.doc import replace_block
+from harness.report import cell_text
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -143,9 +144,7 @@ def best(rows, lambda_fixed=True):
 
 
 def fmt(row):
-    lo, hi = row["success_ci95"]
-    trials = "–" if row["trials_mean"] is None else f"{row['trials_mean']:.1f}"
-    return f"{100 * row['success_rate']:.0f} % [{100 * lo:.0f}, {100 * hi:.0f}] · {trials}"
+    return cell_text(row, sd=False, diverged=False)
 
 
 def main():

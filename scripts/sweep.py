@@ -23,7 +23,7 @@ import tomllib
 from pathlib import Path
 
 from harness import params
-from harness.stats import summarize
+from harness.report import interval_text, pyplot, rate_text, save_figure, summarize, trials_text
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -86,10 +86,7 @@ def done_tasks(path):
 
 
 def plots(spec, summary, out):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     files = []
     keys = list(spec["grid"])
@@ -116,10 +113,8 @@ def plots(spec, summary, out):
         ax.set_title(f"{spec['name']}: success against {key} ({spec['runs']} runs per cell)")
         if len(groups) > 1:
             ax.legend(fontsize=7)
-        fig.tight_layout()
         files.append(out / f"success_vs_{key.replace('.', '_')}.png")
-        fig.savefig(files[-1], dpi=110)
-        plt.close(fig)
+        save_figure(fig, files[-1], dpi=110)
     if len(keys) == 2:
         a, b = keys
         grid = [
@@ -140,10 +135,8 @@ def plots(spec, summary, out):
                 ax.text(j, i, f"{v:.0f}", ha="center", va="center", color="w" if v < 50 else "k", fontsize=8)
         fig.colorbar(im, label="success rate (%)")
         ax.set_title(f"{spec['name']}: success rate")
-        fig.tight_layout()
         files.append(out / "heatmap.png")
-        fig.savefig(files[-1], dpi=110)
-        plt.close(fig)
+        save_figure(fig, files[-1], dpi=110)
     return files
 
 
@@ -306,16 +299,7 @@ def main():
         "|---|---|---|---|---|",
     ]
     for s in summary:
-        lo, hi = s["success_ci95"]
-        trials = (
-            "–"
-            if s["trials_mean"] is None
-            else f"{s['trials_mean']:.1f}" + ("" if s["trials_sd"] is None else f" ± {s['trials_sd']:.1f}")
-        )
-        lines.append(
-            f"| {s['cell']} | {100 * s['success_rate']:.0f} % ({s['successes']}/{s['runs']}) | [{100 * lo:.0f} %, "
-            f"{100 * hi:.0f} %] | {trials} | {s['divergences']} |"
-        )
+        lines.append(f"| {s['cell']} | {rate_text(s)} | {interval_text(s)} | {trials_text(s)} | {s['divergences']} |")
     table = "\n".join(lines) + "\n"
     (out / "summary.md").write_text(f"# Sweep {spec['name']}\n\n{table}")
     print()

@@ -19,12 +19,8 @@ from pathlib import Path
 from harness import params
 from harness.cosim import CARTPOLE_IO, MASTERS, PENDUBOT_IO, coupled_run
 from harness.fmu import DIST, ROOT, Fmu, reals, refs
-from harness.stats import summarize
+from harness.report import interval_text, published, pyplot, rate_text, save_figure, summarize, trials_text
 
-PAPER = {
-    "pendubot": {"ADHDP": ("24 %", "168.7"), "ADHDP(λ)": ("89 %", "100.3")},
-    "cartpole": {"ADHDP": ("100 % (Si & Wang)", "6 (Si & Wang)")},
-}
 RUNNER = ROOT / "target" / "release" / "adhdp-run"
 
 _fmus = {}
@@ -60,18 +56,8 @@ def markdown_table(summaries, system="pendubot"):
         "|---|---|---|---|---|---|",
     ]
     for name, s in summaries.items():
-        lo, hi = s["success_ci95"]
-        if s["trials_mean"] is None:
-            trials = "–"
-        elif s["trials_sd"] is None:
-            trials = f"{s['trials_mean']:.1f}"
-        else:
-            trials = f"{s['trials_mean']:.1f} ± {s['trials_sd']:.1f}"
-        ps, pt = PAPER[system].get(name, ("", ""))
-        rows.append(
-            f"| {name} | {100 * s['success_rate']:.0f} % ({s['successes']}/{s['runs']}) | "
-            f"[{100 * lo:.0f} %, {100 * hi:.0f} %] | {trials} | {ps} | {pt} |"
-        )
+        ps, pt = published(system, name)
+        rows.append(f"| {name} | {rate_text(s)} | {interval_text(s)} | {trials_text(s)} | {ps} | {pt} |")
     return "\n".join(rows) + "\n"
 
 
@@ -172,10 +158,7 @@ def master_overhead(seeds, lam, plant_start, ctrl_start, sets, max_trials, succe
 
 
 def plots(results, names, out, trajectory, trajectory_label, max_trials, success_steps, setup):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     import numpy as np
 
     files = []
@@ -200,10 +183,8 @@ def plots(results, names, out, trajectory, trajectory_label, max_trials, success
     ax.axhline(success_steps, color="grey", ls=":", lw=1)
     ax.set_title("Learning curves (fmpy-coupled FMUs)")
     ax.legend(fontsize=8)
-    fig.tight_layout()
     files.append(out / "learning_curves.png")
-    fig.savefig(files[-1], dpi=120)
-    plt.close(fig)
+    save_figure(fig, files[-1], dpi=120)
 
     if trajectory:
         x = np.array(trajectory)
@@ -220,10 +201,8 @@ def plots(results, names, out, trajectory, trajectory_label, max_trials, success
         ax.set_xlabel("time (s)")
         ax.set_title(trajectory_label)
         ax.legend()
-        fig.tight_layout()
         files.append(out / "fig3_angles.png")
-        fig.savefig(files[-1], dpi=120)
-        plt.close(fig)
+        save_figure(fig, files[-1], dpi=120)
 
     fig, ax = plt.subplots(figsize=(8, 4))
     bins = np.linspace(0, max_trials, 31)
@@ -237,10 +216,8 @@ def plots(results, names, out, trajectory, trajectory_label, max_trials, success
     ax.set_ylabel("runs")
     ax.set_title("Distribution of trials to success")
     ax.legend(fontsize=8)
-    fig.tight_layout()
     files.append(out / "trials_to_success.png")
-    fig.savefig(files[-1], dpi=120)
-    plt.close(fig)
+    save_figure(fig, files[-1], dpi=120)
     return files
 
 
