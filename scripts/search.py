@@ -52,7 +52,7 @@ STAGES = [
     (
         "C-init-hidden",
         "initial weights and hidden neurons",
-        {"learner.init_range": [0.25, 0.5, 1.0, 2.0], "learner.n_hidden": [4, 6, 10]},
+        {"init_range": [0.25, 0.5, 1.0, 2.0], "n_hidden": [4, 6, 10]},
     ),
     (
         "D-learning-rates",
@@ -62,12 +62,12 @@ STAGES = [
     (
         "E-gamma-lambda",
         "discount and trace decay",
-        {"learner.gamma": [0.85, 0.9, 0.95, 0.98], "learner.lambda": [0.0, 0.5, 0.85, 0.95]},
+        {"gamma": [0.85, 0.9, 0.95, 0.98], "lambda": [0.0, 0.5, 0.85, 0.95]},
     ),
 ]
 # Grid entries that stand for several options.
 COMPOUND = {
-    "rates": lambda v: {"learner.schedule.lc0": v, "learner.schedule.la0": v},
+    "rates": lambda v: {"lc0": v, "la0": v},
     "schedule": lambda v: {
         "per_trial": {"lr_reset_each_trial": True, "lr_every": 5},
         "per_run": {"lr_reset_each_trial": False, "lr_every": 5},
@@ -95,8 +95,8 @@ def sweep(name, grid, fixed, args, first_seed=0, lambdas=True):
     spec = {"name": name, "runs": args.runs, "first_seed": first_seed, "batch": args.batch, "set": fixed, "grid": {}}
     compound = {k: v for k, v in grid.items() if k in COMPOUND}
     plain = {k: v for k, v in grid.items() if k not in COMPOUND}
-    if lambdas and "learner.lambda" not in grid:
-        plain["learner.lambda"] = [0.0, 0.85]
+    if lambdas and "lambda" not in grid:
+        plain["lambda"] = [0.0, 0.85]
     rows = []
     for combo in params.grid(compound):
         cell_name = name + "".join(f"-{k}={v}" for k, v in combo.items())
@@ -138,7 +138,7 @@ def best(rows, lambda_fixed=True):
     cands = [
         r
         for r in rows
-        if (r["values"].get("learner.lambda") == 0.85 if lambda_fixed else r["values"].get("learner.lambda", 0) > 0)
+        if (r["values"].get("lambda") == 0.85 if lambda_fixed else r["values"].get("lambda", 0) > 0)
     ]
     return max(cands, key=lambda r: (r["successes"], -(r["trials_mean"] or 1e9)))
 
@@ -163,24 +163,24 @@ def main():
     ]
     for name, title, grid in STAGES:
         rows = sweep(name, grid, as_set(chosen), args)
-        top = best(rows, lambda_fixed="learner.lambda" not in grid)
+        top = best(rows, lambda_fixed="lambda" not in grid)
         values = {
-            k: v for k, v in top["values"].items() if k in grid or k == "learner.lambda" and "learner.lambda" in grid
+            k: v for k, v in top["values"].items() if k in grid or k == "lambda" and "lambda" in grid
         }
         chosen.update(expand(values))
-        twin = next((r for r in rows if r["values"] == {**top["values"], "learner.lambda": 0.0}), None)
+        twin = next((r for r in rows if r["values"] == {**top["values"], "lambda": 0.0}), None)
         report["stages"].append({"stage": name, "title": title, "grid": grid, "rows": rows, "chosen": values})
         md.append(
             f"| {name} ({title}) | {len(rows)} | {', '.join(f'{k}={v}' for k, v in values.items())} | {fmt(top)} | "
             f"{fmt(twin) if twin else '–'} |"
         )
         print(f"{name}: best {values} -> {fmt(top)}", flush=True)
-    lam = chosen.get("learner.lambda", 0.85)
+    lam = chosen.get("lambda", 0.85)
     confirm = {}
     for theta2 in (0.0306, LAB_THETA2):
-        fixed = as_set({k: v for k, v in chosen.items() if k != "learner.lambda"}) + [f"theta2={theta2}"]
+        fixed = as_set({k: v for k, v in chosen.items() if k != "lambda"}) + [f"theta2={theta2}"]
         rows = sweep(
-            f"confirm-theta2={theta2}", {"learner.lambda": [0.0, lam]}, fixed, args, first_seed=100, lambdas=False
+            f"confirm-theta2={theta2}", {"lambda": [0.0, lam]}, fixed, args, first_seed=100, lambdas=False
         )
         confirm[theta2] = rows
     report["chosen"] = chosen
@@ -194,7 +194,7 @@ def main():
         "|---|---|---|",
     ]
     for theta2, rows in confirm.items():
-        by = {r["values"]["learner.lambda"]: r for r in rows}
+        by = {r["values"]["lambda"]: r for r in rows}
         md.append(f"| θ2 = {theta2} | {fmt(by[0.0])} | {fmt(by[lam])} |")
     (ROOT / "results" / "search" / "search.md").write_text("\n".join(md) + "\n")
     write_preset(chosen)
