@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{226bedfe-e22e-57bf-a4ba-09cfcf0ea457}" description="ADHDP(lambda) learning controller (action-dependent heuristic dynamic programming with an eligibility-trace critic) with bang-bang torque output, trained online from the plant's state and reward" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{7f51f306-bd7c-544d-b80c-2f1d829015ad}" description="ADHDP(lambda) learning controller (action-dependent heuristic dynamic programming with an eligibility-trace critic) with bang-bang torque output, trained online from the plant's state and reward" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ADHDPController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -167,6 +167,9 @@
     </ScalarVariable>
     <ScalarVariable name="critic_renorm" valueReference="59" description="Divide a critic layer by its largest |weight| above this (0: never)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="1.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="actor_renorm" valueReference="76" description="Divide an actor layer by its largest |weight| above this (0: never)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="stuck_reinit" valueReference="60" description="Re-initialise all weights when the last failed trials have nearly equal lengths" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>

@@ -248,6 +248,7 @@ impl Model for ControllerSlave {
             choice!("failure_value", 57, failure_value, "J(t) at a failure"),
             flag!("gamma_in_critic_gradient", 58, gamma_in_critic_gradient, "Scale the critic step by gamma (Si & Wang's program)"),
             real!("critic_renorm", 59, critic_renorm, Some(0.0), None, "Divide a critic layer by its largest |weight| above this (0: never)"),
+            real!("actor_renorm", 76, actor_renorm, Some(0.0), None, "Divide an actor layer by its largest |weight| above this (0: never)"),
             flag!("stuck_reinit", 60, stuck.enabled, "Re-initialise all weights when the last failed trials have nearly equal lengths"),
             int!("stuck_trials", 61, stuck.trials, 0, None, "Failed trials compared by the stuck rule"),
             int!("stuck_tolerance", 62, stuck.tolerance, 0, None, "Trial lengths within this many steps count as equal"),

@@ -297,6 +297,9 @@ pub struct LearnerConfig {
     pub gamma_in_critic_gradient: bool,
     /// Divide a critic layer by its largest |weight| when that exceeds this (0 = never).
     pub critic_renorm: f64,
+    /// The same renormalisation for the actor's layers, after each actor cycle (0 = never; Si &
+    /// Wang renormalise only the critic).
+    pub actor_renorm: f64,
     pub stuck: StuckRule,
     pub critic_action: CriticAction,
     pub actor_rule: ActorRule,
@@ -341,6 +344,7 @@ impl Default for LearnerConfig {
             failure_value: FailureValue::Critic,
             gamma_in_critic_gradient: false,
             critic_renorm: 1.5,
+            actor_renorm: 0.0,
             stuck: StuckRule::default(),
             critic_action: CriticAction::Continuous,
             actor_rule: ActorRule::Gradient,
@@ -390,9 +394,11 @@ impl LearnerConfig {
         non_negative("lr_decrement", s.decrement)?;
         non_negative("lr_threshold", s.threshold)?;
         positive("lr_floor", s.floor)?;
-        non_negative("critic_renorm", self.critic_renorm)?;
-        if self.critic_renorm > 0.0 && self.critic_renorm < 1.0 {
-            return Err(format!("critic_renorm = {} must be 0 (off) or >= 1", self.critic_renorm));
+        for (name, v) in [("critic_renorm", self.critic_renorm), ("actor_renorm", self.actor_renorm)] {
+            non_negative(name, v)?;
+            if v > 0.0 && v < 1.0 {
+                return Err(format!("{name} = {v} must be 0 (off) or >= 1"));
+            }
         }
         if self.stuck.enabled && self.stuck.trials < 2 {
             return Err(format!("stuck_trials = {} must be >= 2 to compare trial lengths", self.stuck.trials));

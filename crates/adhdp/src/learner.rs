@@ -379,6 +379,9 @@ impl<const N: usize> Learner<N> {
             let d_j_d_u = flip * self.critic.d_j_d_u(&pc);
             let grad = self.actor.gradient(&pa, xs);
             self.actor.add_scaled(-self.lr_a * e_a * d_j_d_u, &grad, cfg.biases);
+            if cfg.actor_renorm > 0.0 {
+                self.actor.renormalize(cfg.actor_renorm);
+            }
             cycles += 1;
             pa = self.actor.forward(act, xs);
             pc = self.critic.forward(act, xs, self.critic_u(pa.u, noise));
@@ -403,6 +406,9 @@ impl<const N: usize> Learner<N> {
         while cycles < cfg.na && pa.u * better <= cfg.compare_margin {
             let grad = self.actor.gradient(&pa, xs);
             self.actor.add_scaled(-self.lr_a * (pa.u - better), &grad, cfg.biases);
+            if cfg.actor_renorm > 0.0 {
+                self.actor.renormalize(cfg.actor_renorm);
+            }
             cycles += 1;
             pa = self.actor.forward(act, xs);
             if !pa.u.is_finite() {

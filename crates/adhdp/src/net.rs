@@ -124,6 +124,21 @@ impl<const N: usize> Actor<N> {
         ActorPass { u, h, dh, du_dz }
     }
 
+    /// Si & Wang's renormalisation, as for the critic: each layer is divided by its largest
+    /// |weight| when that exceeds `threshold`.
+    pub fn renormalize(&mut self, threshold: f64) {
+        let m1 = self.w1.amax().max(self.b1.amax());
+        if m1 > threshold {
+            self.w1 /= m1;
+            self.b1 /= m1;
+        }
+        let m2 = self.w2.amax().max(self.b2.abs());
+        if m2 > threshold {
+            self.w2 /= m2;
+            self.b2 /= m2;
+        }
+    }
+
     /// du/dW for the pass at input `x`.
     pub fn gradient(&self, pass: &ActorPass<N>, x: &Vector4<f64>) -> Self {
         let dz1 = (self.w2 * pass.du_dz).component_mul(&pass.dh);

@@ -314,6 +314,27 @@ fn renormalization_keeps_critic_layers_bounded() {
 }
 
 #[test]
+fn actor_renormalization_keeps_actor_layers_bounded_and_is_off_by_default() {
+    let run = |actor_renorm: f64| {
+        let mut l = Learner::<6>::new(LearnerConfig { seed: 3, actor_renorm, init_range: 2.0, ..Default::default() });
+        let mut plant = Plant::new(PlantConfig { seed: 3, ..PlantConfig::default() });
+        let mut largest: f64 = 0.0;
+        for k in 0..3000 {
+            let x = *plant.state();
+            let rep = l.step(&[x[0], x[1], x[2], x[3]], plant.reward());
+            let a = l.actor();
+            if k >= 1000 {
+                largest = largest.max(a.w1.amax()).max(a.w2.amax());
+            }
+            plant.step(rep.tau, 0.01).unwrap();
+        }
+        largest
+    };
+    assert!(run(0.0) > 1.5, "without it the actor's weights exceed the bound (init_range 2)");
+    assert!(run(1.5) <= 1.5);
+}
+
+#[test]
 fn every_hidden_size_runs() {
     for n in 1..=adhdp::MAX_HIDDEN {
         let mut l = AnyLearner::new(LearnerConfig { n_hidden: n, ..Default::default() }).unwrap();
