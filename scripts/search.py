@@ -136,9 +136,7 @@ def toml_dump(spec):
 def best(rows, lambda_fixed=True):
     """The best ADHDP(λ) cell: λ = 0.85 where the stage does not vary λ, else any λ > 0."""
     cands = [
-        r
-        for r in rows
-        if (r["values"].get("lambda") == 0.85 if lambda_fixed else r["values"].get("lambda", 0) > 0)
+        r for r in rows if (r["values"].get("lambda") == 0.85 if lambda_fixed else r["values"].get("lambda", 0) > 0)
     ]
     return max(cands, key=lambda r: (r["successes"], -(r["trials_mean"] or 1e9)))
 
@@ -164,9 +162,7 @@ def main():
     for name, title, grid in STAGES:
         rows = sweep(name, grid, as_set(chosen), args)
         top = best(rows, lambda_fixed="lambda" not in grid)
-        values = {
-            k: v for k, v in top["values"].items() if k in grid or k == "lambda" and "lambda" in grid
-        }
+        values = {k: v for k, v in top["values"].items() if k in grid or k == "lambda" and "lambda" in grid}
         chosen.update(expand(values))
         twin = next((r for r in rows if r["values"] == {**top["values"], "lambda": 0.0}), None)
         report["stages"].append({"stage": name, "title": title, "grid": grid, "rows": rows, "chosen": values})
@@ -179,9 +175,7 @@ def main():
     confirm = {}
     for theta2 in (0.0306, LAB_THETA2):
         fixed = as_set({k: v for k, v in chosen.items() if k != "lambda"}) + [f"theta2={theta2}"]
-        rows = sweep(
-            f"confirm-theta2={theta2}", {"lambda": [0.0, lam]}, fixed, args, first_seed=100, lambdas=False
-        )
+        rows = sweep(f"confirm-theta2={theta2}", {"lambda": [0.0, lam]}, fixed, args, first_seed=100, lambdas=False)
         confirm[theta2] = rows
     report["chosen"] = chosen
     report["confirmation"] = {str(k): v for k, v in confirm.items()}

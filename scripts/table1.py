@@ -221,7 +221,7 @@ def plots(results, names, out, trajectory, trajectory_label, max_trials, success
     return files
 
 
-def main():
+def parse_args():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--runs", type=int, default=100, help="runs per algorithm (default 100)")
     ap.add_argument("--first-seed", type=int, default=0, help="run k uses seed first_seed + k for plant and controller")
@@ -255,8 +255,11 @@ def main():
         help="coupling of the two FMUs: gauss_seidel (default), dependencies (Jacobi ordered by the declared "
         "dependencies; the same runs), jacobi (blind to dependencies: the torque lags one step)",
     )
-    args = ap.parse_args()
+    return ap.parse_args()
 
+
+def set_up(args):
+    """The study's FMUs, start values, protocol and jobs from the options and the preset."""
     setup = {"plant_fmu": DIST / "Pendubot.fmu", "io": PENDUBOT_IO, "h": 0.01, "config": None, "preset": "defaults"}
     preset = {"system": "pendubot", "plant": {}, "controller": {}, "protocol": {}}
     if args.preset:
@@ -310,6 +313,23 @@ def main():
         "master": f"fmpy, {args.master}, plant restarts trials itself",
     }
 
+    return {
+        "setup": setup,
+        "preset": preset,
+        "seeds": seeds,
+        "names": names,
+        "jobs": jobs,
+        "options": options,
+        "plant_start": plant_start,
+        "ctrl_start": ctrl_start,
+        "nsets": nsets,
+    }
+
+
+def run(args, study):
+    """The fmpy runs, the native comparison and speed figures, and the replay for Fig. 3."""
+    setup, preset, seeds, names, jobs = (study[k] for k in ("setup", "preset", "seeds", "names", "jobs"))
+    plant_start, ctrl_start, nsets = study["plant_start"], study["ctrl_start"], study["nsets"]
     print(
         f"Table I through fmpy ({preset['system']}, preset: {setup['preset']}, master: "
         f"{args.master}{', set ' + ' '.join(args.sets) if args.sets else ''}): "
@@ -393,6 +413,24 @@ def main():
         f"({'successful' if pick['success'] else 'longest trial, no run succeeded'})"
     )
 
+    return {
+        "results": results,
+        "summaries": summaries,
+        "steps": steps,
+        "report": report,
+        "agreement": agreement,
+        "replay": replay,
+        "label": label,
+        "fmpy_wall": fmpy_wall,
+        "native_wall": native_wall if args.native else None,
+    }
+
+
+def write(args, study, outcome):
+    """table1.md, .json, .csv, benchmark.json and the plots; returns the table and the files written."""
+    preset, options, names, setup = study["preset"], study["options"], study["names"], study["setup"]
+    results, summaries, report, agreement = (outcome[k] for k in ("results", "summaries", "report", "agreement"))
+    replay, label = outcome["replay"], outcome["label"]
     table = markdown_table(summaries, preset["system"])
     (args.out / "table1.md").write_text(
         f"# Table I through fmpy\n\n{table}\nOptions: `{json.dumps(options, ensure_ascii=False)}`\n"
@@ -416,6 +454,13 @@ def main():
             results, names, args.out, replay.get("trajectory"), label, args.max_trials, args.success_steps, setup
         )
 
+    return table, files
+
+
+def tell(args, study, outcome, table, files):
+    """Prints the table, the options, the speed figures and the agreement."""
+    options, results, report, agreement = study["options"], outcome["results"], outcome["report"], outcome["agreement"]
+    steps, fmpy_wall, native_wall = outcome["steps"], outcome["fmpy_wall"], outcome["native_wall"]
     print()
     print(table)
     print(f"options: {json.dumps(options, ensure_ascii=False)}")
@@ -449,6 +494,14 @@ def main():
     print("wrote " + ", ".join(str(p.relative_to(ROOT)) if p.is_relative_to(ROOT) else str(p) for p in files))
     if agreement and agreement["mismatches"]:
         sys.exit(1)
+
+
+def main():
+    args = parse_args()
+    study = set_up(args)
+    outcome = run(args, study)
+    table, files = write(args, study, outcome)
+    tell(args, study, outcome, table, files)
 
 
 if __name__ == "__main__":
