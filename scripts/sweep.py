@@ -64,7 +64,7 @@ def cells(spec):
 
 
 def cell_name(cell):
-    return " ".join(f"{k}={json.dumps(v) if not isinstance(v, str) else v}" for k, v in cell.items())
+    return " ".join(f"{k}={params.as_text(v)}" for k, v in cell.items())
 
 
 def tasks(spec):
@@ -173,7 +173,7 @@ def ship(client, mode, runner):
     return task, payload
 
 
-def main():
+def parse_args():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--grid", action="append", default=[], metavar="KEY=V1,V2,...")
     ap.add_argument("--file", type=Path, help="a TOML grid file")
@@ -193,57 +193,48 @@ def main():
     )
     ap.add_argument("--out", type=Path)
     ap.add_argument("--no-plots", action="store_true")
-    args = ap.parse_args()
-    spec = spec_from_args(args)
-    out = args.out or ROOT / "results" / "sweep" / spec["name"]
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "spec.json").write_text(json.dumps(spec, indent=1))
-    log = out / "tasks.jsonl"
-    done = done_tasks(log)
-    todo = [t for t in tasks(spec) if (t["cell"], t["batch"]) not in done]
-    total = len(todo) + len(done)
-    print(
-        f"sweep {spec['name']}: {total} tasks ({len(done)} already done in {log}), {spec['runs']} runs per cell in "
-        f"batches of {spec['batch']}"
-    )
+    return ap.parse_args()
 
-    if todo:
-        from dask.distributed import Client, LocalCluster, as_completed
-        from tqdm import tqdm
 
-        if args.scheduler:
-            client = Client(args.scheduler)
-        else:
-            cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=":0")
-            client = Client(cluster)
-        print(f"Dask dashboard: {client.dashboard_link}")
-        task, payload = ship(client, spec["mode"], Path(args.runner))
-        config = Path(spec["config"]).read_text() if spec["config"] else None
-        futures = {}
-        for t in todo:
-            sets = list(spec["set"]) + [
-                f"{k}={json.dumps(v) if not isinstance(v, str) else v}" for k, v in t["values"].items()
-            ]
-            f = client.submit(
-                task.run_batch, payload["runner"], config, sets, t["seeds"], spec["mode"], payload["files"], pure=False
-            )
-            futures[f] = t
-        with open(log, "a") as sink, tqdm(total=total, initial=len(done), unit="task", disable=None) as bar:
-            for f in as_completed(futures):
-                t = futures[f]
-                row = {
-                    "cell": t["cell"],
-                    "values": t["values"],
-                    "batch": t["batch"],
-                    "seeds": t["seeds"],
-                    "runs": f.result(),
-                }
-                sink.write(json.dumps(row) + "\n")
-                sink.flush()
-                done[(t["cell"], t["batch"])] = row
-                bar.update()
-        client.close()
+def run(args, spec, todo, done, log, total):
+    """Sends the tasks not yet done to Dask and appends each finished one to `log` (and `done`)."""
+    from dask.distributed import Client, LocalCluster, as_completed
+    from tqdm import tqdm
 
+    if args.scheduler:
+        client = Client(args.scheduler)
+    else:
+        cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=":0")
+        client = Client(cluster)
+    print(f"Dask dashboard: {client.dashboard_link}")
+    task, payload = ship(client, spec["mode"], Path(args.runner))
+    config = Path(spec["config"]).read_text() if spec["config"] else None
+    futures = {}
+    for t in todo:
+        sets = list(spec["set"]) + [f"{k}={params.as_text(v)}" for k, v in t["values"].items()]
+        f = client.submit(
+            task.run_batch, payload["runner"], config, sets, t["seeds"], spec["mode"], payload["files"], pure=False
+        )
+        futures[f] = t
+    with open(log, "a") as sink, tqdm(total=total, initial=len(done), unit="task", disable=None) as bar:
+        for f in as_completed(futures):
+            t = futures[f]
+            row = {
+                "cell": t["cell"],
+                "values": t["values"],
+                "batch": t["batch"],
+                "seeds": t["seeds"],
+                "runs": f.result(),
+            }
+            sink.write(json.dumps(row) + "\n")
+            sink.flush()
+            done[(t["cell"], t["batch"])] = row
+            bar.update()
+    client.close()
+
+
+def write(args, spec, done, out, log):
+    """runs.csv, summary.json, summary.csv, summary.md and the plots, from every finished task."""
     summary = []
     for cell in cells(spec):
         name = cell_name(cell)
@@ -312,6 +303,25 @@ def main():
             for p in [log, out / "runs.csv", out / "summary.csv", out / "summary.json", out / "summary.md", *files]
         )
     )
+
+
+def main():
+    args = parse_args()
+    spec = spec_from_args(args)
+    out = args.out or ROOT / "results" / "sweep" / spec["name"]
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "spec.json").write_text(json.dumps(spec, indent=1))
+    log = out / "tasks.jsonl"
+    done = done_tasks(log)
+    todo = [t for t in tasks(spec) if (t["cell"], t["batch"]) not in done]
+    total = len(todo) + len(done)
+    print(
+        f"sweep {spec['name']}: {total} tasks ({len(done)} already done in {log}), {spec['runs']} runs per cell in "
+        f"batches of {spec['batch']}"
+    )
+    if todo:
+        run(args, spec, todo, done, log, total)
+    write(args, spec, done, out, log)
 
 
 if __name__ == "__main__":
