@@ -129,7 +129,7 @@ def train(weights, lam, seeds):
     return {"seed": best[1], "success": best[0][0], "longest_trial": best[0][1]}
 
 
-def main():
+def parse_args():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--starts", type=int, default=100, help="seeded start states (default 100)")
     ap.add_argument("--steps", type=int, default=6000, help="horizon per start (default 6000 = 60 s)")
@@ -140,7 +140,11 @@ def main():
     ap.add_argument("--jobs", type=int, default=None)
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "compare")
     ap.add_argument("--weights", type=Path, default=ROOT / "results" / "weights")
-    args = ap.parse_args()
+    return ap.parse_args()
+
+
+def set_up(args):
+    """The linearization, both LQR designs and the contestants (training the learners if needed)."""
     args.out.mkdir(parents=True, exist_ok=True)
     args.weights.mkdir(parents=True, exist_ok=True)
 
@@ -175,6 +179,11 @@ def main():
         {"name": "discrete LQR saturated", "kind": "lqr", "K": K_d.tolist(), "actuator": "saturated"},
     ] + learned
 
+    return {"A": A, "B": B, "K_c": K_c, "K_d": K_d, "sys_d": sys_d, "training": training, "contestants": contestants}
+
+
+def run(args, contestants):
+    """Every contestant from the seeded starts, on the region-of-attraction grid, and one response."""
     from tqdm import tqdm
 
     jobs = [(c, s, args.steps, False) for c in contestants for s in range(args.starts)]
@@ -192,6 +201,11 @@ def main():
         responses = pool.map(episode, response_jobs)
     wall = time.perf_counter() - t
 
+    return {"episodes": episodes, "grid": grid, "responses": responses, "wall": wall, "axis": axis, "common": common}
+
+
+def tabulate(args, contestants, episodes):
+    """The summary rows, their Markdown table and its note."""
     rows = []
     for c in contestants:
         es = [e for e in episodes if e["contestant"] == c["name"]]
@@ -239,6 +253,17 @@ def main():
     print(table)
     print(note)
 
+    return rows, table, note
+
+
+def write(args, study, played, rows, table, note):
+    """The plots, compare.json, compare.md and compare.csv."""
+    A, B, K_c, K_d, sys_d, training, contestants = (
+        study[k] for k in ("A", "B", "K_c", "K_d", "sys_d", "training", "contestants")
+    )
+    episodes, grid, responses, wall, axis, common = (
+        played[k] for k in ("episodes", "grid", "responses", "wall", "axis", "common")
+    )
     plt = pyplot()
 
     cols = 3
@@ -314,6 +339,14 @@ def main():
             str(p) for p in (args.out / "compare.md", args.out / "compare.json", args.out / "compare.csv", roa, resp)
         )
     )
+
+
+def main():
+    args = parse_args()
+    study = set_up(args)
+    played = run(args, study["contestants"])
+    rows, table, note = tabulate(args, study["contestants"], played["episodes"])
+    write(args, study, played, rows, table, note)
 
 
 if __name__ == "__main__":
