@@ -11,13 +11,14 @@ plant's trial_steps at each sample with r = -1. Exits non-zero on any difference
 
 import argparse
 import csv
-import json
 import re
 import subprocess
 import sys
 import tempfile
 import zipfile
 from pathlib import Path
+
+from harness.params import native_run
 
 ROOT = Path(__file__).resolve().parents[1]
 SSP = ROOT / "dist" / "PendubotADHDP.ssp"
@@ -76,14 +77,7 @@ def main():
                     SSP, ssp, {("plant", "seed"): seed, ("controller", "seed"): seed, ("controller", "lambda"): lam}
                 )
                 got = oms_lengths(args.omsimulator, ssp, args.stop_time, tmp)
-            run = json.loads(
-                subprocess.run(
-                    [str(RUNNER), "run", "--seed", str(seed), "--set", f"lambda={lam}"],
-                    check=True,
-                    capture_output=True,
-                    text=True,
-                ).stdout
-            )
+            run = native_run(seed, [f"lambda={lam}"], runner=RUNNER)
             # The native run stops after 300 trials or at its successful trial, which never fails;
             # the co-simulation goes on until the stop time. Compare the trials both ended.
             native = run["trial_lengths"][:-1] if run["success"] else run["trial_lengths"]

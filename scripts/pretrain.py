@@ -25,6 +25,7 @@ from pathlib import Path
 
 from harness.cosim import coupled_run
 from harness.fmu import DIST, ROOT, Fmu
+from harness.params import native_run
 from harness.report import wilson
 
 RUNNER = ROOT / "target" / "release" / "adhdp-run"
@@ -58,14 +59,7 @@ def balanced(job):
 def successful_seeds(lam, seeds):
     out = []
     for seed in seeds:
-        r = json.loads(
-            subprocess.run(
-                [str(RUNNER), "run", "--seed", str(seed), "--set", f"lambda={lam}"],
-                check=True,
-                capture_output=True,
-                text=True,
-            ).stdout
-        )
+        r = native_run(seed, [f"lambda={lam}"], runner=RUNNER)
         if r["success"]:
             out.append((seed, r["trials"]))
     return out

@@ -145,3 +145,11 @@ def grid(axes, runner=RUNNER):
         args += ["--grid", f"{key}=" + ",".join(as_text(v) for v in values)]
     out = subprocess.run(args, check=True, capture_output=True, text=True).stdout
     return [dict(cell) for cell in json.loads(out)]
+
+
+def native_run(seed, sets=(), config=None, runner=RUNNER):
+    """One run of `adhdp-run run` (the native runner) as its JSON result."""
+    args = [str(runner), "run", "--seed", str(seed)] + (["--config", str(config)] if config else [])
+    for s in sets:
+        args += ["--set", s]
+    return json.loads(subprocess.run(args, check=True, capture_output=True, text=True).stdout)
