@@ -20,7 +20,7 @@ use nalgebra::Vector4;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{ActorRule, CriticAction, CriticRule, FailureValue, LearnerConfig, TraceCycles, TraceKind};
-use crate::net::{Actor, Critic, CriticPass};
+use crate::net::{Actor, ActorPass, Critic, CriticPass};
 use crate::rng::LearnerRng;
 
 /// What one step did and produced.
@@ -229,26 +229,33 @@ impl<const N: usize> Learner<N> {
         let mut rep = StepReport { failure, ..StepReport::default() };
         let act = self.cfg.activation;
         let noise = if failure { 0.0 } else { self.draw_noise() };
-        let u0 = self.critic_u(self.actor.forward(act, &xs).u, noise);
+        // Passes are pure functions of the weights and the input, so each one computed at the
+        // weights as they are is reused rather than recomputed (the same bits, fewer passes).
+        let actor_pass = self.actor.forward(act, &xs);
+        let u0 = self.critic_u(actor_pass.u, noise);
+        let mut end = (actor_pass.u, None);
         if learning {
             if let Some(j_prev) = self.j_prev {
-                match (self.cfg.critic_rule, self.prev_input) {
+                let critic_pass = match (self.cfg.critic_rule, self.prev_input) {
                     (CriticRule::TemporalDifference, Some((x_prev, u_prev))) => {
-                        self.train_critic_td(&xs, u0, &x_prev, u_prev, r, failure, &mut rep)
+                        self.train_critic_td(&xs, u0, &x_prev, u_prev, r, failure, &mut rep);
+                        None
                     }
                     _ => self.train_critic(&xs, u0, r, j_prev, failure, &mut rep),
-                }
+                };
                 if !failure {
-                    self.train_actor(&xs, noise, &mut rep);
+                    end = self.train_actor(&xs, noise, &mut rep, actor_pass, critic_pass);
                 }
             }
             if failure && self.cfg.forward_view.enabled {
                 self.fit_forward_view(r);
             }
         }
-        rep.u = self.actor.forward(act, &xs).u;
-        let applied = self.critic_u(rep.u, noise);
-        rep.j = self.critic.forward(act, &xs, applied).j;
+        rep.u = end.0;
+        rep.j = match end.1 {
+            Some(j) => j,
+            None => self.critic.forward(act, &xs, self.critic_u(rep.u, noise)).j,
+        };
         let finite = rep.j.is_finite() && self.actor.is_finite() && self.critic.is_finite() && self.trace.is_finite();
         if !finite {
             let (actor, critic) = backup.expect("only training can produce non-finite values");
@@ -285,7 +292,17 @@ impl<const N: usize> Learner<N> {
         rep
     }
 
-    fn train_critic(&mut self, xs: &Vector4<f64>, u: f64, r: f64, j_prev: f64, failure: bool, rep: &mut StepReport) {
+    /// Returns the critic's pass at (x(t), u) at its weights after training (None with a terminal
+    /// zero value).
+    fn train_critic(
+        &mut self,
+        xs: &Vector4<f64>,
+        u: f64,
+        r: f64,
+        j_prev: f64,
+        failure: bool,
+        rep: &mut StepReport,
+    ) -> Option<CriticPass<N>> {
         let cfg = &self.cfg;
         let (act, gamma) = (cfg.activation, cfg.gamma);
         let decay = gamma * cfg.lambda;
@@ -319,6 +336,7 @@ impl<const N: usize> Learner<N> {
         self.trace = trace;
         rep.e_c = e_c;
         rep.critic_cycles = cycles;
+        pass
     }
 
     /// The temporal-difference critic: J(t-1) = critic(x(t-1), u(t-1)) moves toward
@@ -364,14 +382,24 @@ impl<const N: usize> Learner<N> {
         rep.critic_cycles = cycles;
     }
 
-    fn train_actor(&mut self, xs: &Vector4<f64>, noise: f64, rep: &mut StepReport) {
+    /// Trains the actor from its pass `pa` at x(t) and, when given, the critic's pass `pc` at
+    /// (x(t), the critic's action for pa.u), both at the current weights. Returns u(t) and, when
+    /// known, J(t) at the weights after training.
+    fn train_actor(
+        &mut self,
+        xs: &Vector4<f64>,
+        noise: f64,
+        rep: &mut StepReport,
+        pa: ActorPass<N>,
+        pc: Option<CriticPass<N>>,
+    ) -> (f64, Option<f64>) {
         if self.cfg.actor_rule == ActorRule::Compare {
-            return self.train_actor_compare(xs, rep);
+            return (self.train_actor_compare(xs, rep, pa), None);
         }
         let cfg = &self.cfg;
         let act = cfg.activation;
-        let mut pa = self.actor.forward(act, xs);
-        let mut pc = self.critic.forward(act, xs, self.critic_u(pa.u, noise));
+        let mut pa = pa;
+        let mut pc = pc.unwrap_or_else(|| self.critic.forward(act, xs, self.critic_u(pa.u, noise)));
         let mut e_a = pc.j - cfg.uc;
         let mut cycles = 0;
         let flip = if cfg.actor_rule == ActorRule::RandomSign && self.rng.symmetric_unit() < 0.0 { -1.0 } else { 1.0 };
@@ -392,16 +420,17 @@ impl<const N: usize> Learner<N> {
         }
         rep.e_a = e_a;
         rep.actor_cycles = cycles;
+        (pa.u, Some(pc.j))
     }
 
     /// The actor moves toward the action the critic rates higher, a* = sign(J(x, +1) - J(x, -1)),
     /// until u a* > compare_margin; e_a is reported as u - a*.
-    fn train_actor_compare(&mut self, xs: &Vector4<f64>, rep: &mut StepReport) {
+    fn train_actor_compare(&mut self, xs: &Vector4<f64>, rep: &mut StepReport, pa: ActorPass<N>) -> f64 {
         let cfg = &self.cfg;
         let act = cfg.activation;
         let better =
             if self.critic.forward(act, xs, 1.0).j >= self.critic.forward(act, xs, -1.0).j { 1.0 } else { -1.0 };
-        let mut pa = self.actor.forward(act, xs);
+        let mut pa = pa;
         let mut cycles = 0;
         while cycles < cfg.na && pa.u * better <= cfg.compare_margin {
             let grad = self.actor.gradient(&pa, xs);
@@ -417,6 +446,7 @@ impl<const N: usize> Learner<N> {
         }
         rep.e_a = pa.u - better;
         rep.actor_cycles = cycles;
+        pa.u
     }
 
     /// The forward view offline (eq. 17-18): at a failure with reward `r`, the recorded trial's
