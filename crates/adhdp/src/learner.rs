@@ -19,7 +19,9 @@ use std::collections::VecDeque;
 use nalgebra::Vector4;
 use serde::{Deserialize, Serialize};
 
-use crate::config::{ActorRule, CriticAction, CriticRule, FailureValue, LearnerConfig, TraceCycles, TraceKind};
+use crate::config::{
+    ActorRule, CriticAction, CriticRule, FailureValue, LearnerConfig, StopRule, TraceCycles, TraceKind,
+};
 use crate::net::{Actor, ActorPass, Critic, CriticPass};
 use crate::rng::LearnerRng;
 
@@ -183,10 +185,7 @@ impl<const N: usize> Learner<N> {
 
     /// The critic's action input for actor output `u` with exploration noise `noise`.
     fn critic_u(&self, u: f64, noise: f64) -> f64 {
-        match self.cfg.critic_action {
-            CriticAction::Continuous => u + noise,
-            CriticAction::Applied => sign(u + noise),
-        }
+        critic_input(self.cfg.critic_action, u, noise)
     }
 
     /// Draws this step's exploration noise (nothing is drawn when sigma is 0).
@@ -318,21 +317,16 @@ impl<const N: usize> Learner<N> {
         let mut grad = gradient(&self.critic, &pass);
         // e(t) = gamma lambda e(t-1) + dJ(t)/dWc; with lambda = 0 exactly the gradient.
         let (decayed, trace) = advance_trace(&mut self.trace, decay, &grad, cfg.trace_kind, self.lr_c);
-        let mut e_c = r + gamma * j_of(&pass) - j_prev;
-        let mut cycles = 0;
-        while cycles < cfg.nc && !cfg.stop_rule.done(e_c, cfg.tc) {
-            let k = -self.lr_c * e_c * step_gain;
-            if cycles > 0 && cfg.trace_cycles != TraceCycles::Frozen {
-                grad = gradient(&self.critic, &pass);
+        let e_c = r + gamma * j_of(&pass) - j_prev;
+        let (lr_c, critic) = (self.lr_c, &mut self.critic);
+        let (e_c, cycles) = train_until(cfg.stop_rule, cfg.nc, cfg.tc, e_c, |cycle, e_c| {
+            if cycle > 0 && cfg.trace_cycles != TraceCycles::Frozen {
+                grad = gradient(critic, &pass);
             }
-            move_critic(&mut self.critic, cfg, k, cycles, [&trace, &grad, &decayed], decay);
-            cycles += 1;
-            pass = value(&self.critic);
-            e_c = r + gamma * j_of(&pass) - j_prev;
-            if !e_c.is_finite() {
-                break;
-            }
-        }
+            move_critic(critic, cfg, -lr_c * e_c * step_gain, cycle, [&trace, &grad, &decayed], decay);
+            pass = value(critic);
+            r + gamma * j_of(&pass) - j_prev
+        });
         self.trace = trace;
         rep.e_c = e_c;
         rep.critic_cycles = cycles;
@@ -362,21 +356,16 @@ impl<const N: usize> Learner<N> {
         let mut pass = self.critic.forward(act, x_prev, u_prev);
         let mut grad = self.critic.gradient(&pass);
         let (decayed, trace) = advance_trace(&mut self.trace, decay, &grad, cfg.trace_kind, self.lr_c);
-        let mut delta = target(&self.critic) - pass.j;
-        let mut cycles = 0;
-        while cycles < cfg.nc && !cfg.stop_rule.done(delta, cfg.tc) {
-            let k = self.lr_c * delta;
-            if cycles > 0 && cfg.trace_cycles != TraceCycles::Frozen {
-                grad = self.critic.gradient(&pass);
+        let delta = target(&self.critic) - pass.j;
+        let (lr_c, critic) = (self.lr_c, &mut self.critic);
+        let (delta, cycles) = train_until(cfg.stop_rule, cfg.nc, cfg.tc, delta, |cycle, delta| {
+            if cycle > 0 && cfg.trace_cycles != TraceCycles::Frozen {
+                grad = critic.gradient(&pass);
             }
-            move_critic(&mut self.critic, cfg, k, cycles, [&trace, &grad, &decayed], decay);
-            cycles += 1;
-            pass = self.critic.forward(act, x_prev, u_prev);
-            delta = target(&self.critic) - pass.j;
-            if !delta.is_finite() {
-                break;
-            }
-        }
+            move_critic(critic, cfg, lr_c * delta, cycle, [&trace, &grad, &decayed], decay);
+            pass = critic.forward(act, x_prev, u_prev);
+            target(critic) - pass.j
+        });
         self.trace = trace;
         rep.e_c = delta;
         rep.critic_cycles = cycles;
@@ -398,26 +387,22 @@ impl<const N: usize> Learner<N> {
         }
         let cfg = &self.cfg;
         let act = cfg.activation;
+        let critic_u = |u| critic_input(cfg.critic_action, u, noise);
         let mut pa = pa;
-        let mut pc = pc.unwrap_or_else(|| self.critic.forward(act, xs, self.critic_u(pa.u, noise)));
-        let mut e_a = pc.j - cfg.uc;
-        let mut cycles = 0;
+        let mut pc = pc.unwrap_or_else(|| self.critic.forward(act, xs, critic_u(pa.u)));
         let flip = if cfg.actor_rule == ActorRule::RandomSign && self.rng.symmetric_unit() < 0.0 { -1.0 } else { 1.0 };
-        while cycles < cfg.na && !cfg.stop_rule.done(e_a, cfg.ta) {
-            let d_j_d_u = flip * self.critic.d_j_d_u(&pc);
-            let grad = self.actor.gradient(&pa, xs);
-            self.actor.add_scaled(-self.lr_a * e_a * d_j_d_u, &grad, cfg.biases);
+        let (lr_a, critic, actor) = (self.lr_a, &self.critic, &mut self.actor);
+        let (e_a, cycles) = train_until(cfg.stop_rule, cfg.na, cfg.ta, pc.j - cfg.uc, |_, e_a| {
+            let d_j_d_u = flip * critic.d_j_d_u(&pc);
+            let grad = actor.gradient(&pa, xs);
+            actor.add_scaled(-lr_a * e_a * d_j_d_u, &grad, cfg.biases);
             if cfg.actor_renorm > 0.0 {
-                self.actor.renormalize(cfg.actor_renorm);
+                actor.renormalize(cfg.actor_renorm);
             }
-            cycles += 1;
-            pa = self.actor.forward(act, xs);
-            pc = self.critic.forward(act, xs, self.critic_u(pa.u, noise));
-            e_a = pc.j - cfg.uc;
-            if !e_a.is_finite() {
-                break;
-            }
-        }
+            pa = actor.forward(act, xs);
+            pc = critic.forward(act, xs, critic_u(pa.u));
+            pc.j - cfg.uc
+        });
         rep.e_a = e_a;
         rep.actor_cycles = cycles;
         (pa.u, Some(pc.j))
@@ -533,6 +518,35 @@ fn advance_trace<const N: usize>(
         TraceKind::Dutch => next.add_scaled(1.0 - lr_c * decayed.dot(grad), grad, true),
     }
     (decayed, next)
+}
+
+/// The critic's action input for actor output `u` with exploration noise `noise`.
+fn critic_input(action: CriticAction, u: f64, noise: f64) -> f64 {
+    match action {
+        CriticAction::Continuous => u + noise,
+        CriticAction::Applied => sign(u + noise),
+    }
+}
+
+/// The inner loop every network trains in: while fewer than `max` cycles ran and the error `e`
+/// has not passed `threshold` under the stop rule, `cycle(k, e)` makes update k and returns the new
+/// error; a non-finite error ends the loop. Returns the last error and the cycles run.
+fn train_until(
+    stop: StopRule,
+    max: u32,
+    threshold: f64,
+    mut e: f64,
+    mut cycle: impl FnMut(u32, f64) -> f64,
+) -> (f64, u32) {
+    let mut cycles = 0;
+    while cycles < max && !stop.done(e, threshold) {
+        e = cycle(cycles, e);
+        cycles += 1;
+        if !e.is_finite() {
+            break;
+        }
+    }
+    (e, cycles)
 }
 
 /// One critic cycle's weight change `k * direction`, the direction (from [trace, gradient, decayed
