@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 /// The packaged weights `pretrained` starts from, in the FMU's resources/ (scripts/pretrain).
 pub const PRETRAINED_FILE: &str = "pretrained.json";
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct ControllerSlave {
     cfg: LearnerConfig,
     weights_file: String,
@@ -283,19 +283,8 @@ impl Model for ControllerSlave {
     }
 
     fn instantiate(ctx: &InstantiateContext) -> Result<Self, String> {
-        Ok(Self {
-            pretrained: false,
-            resource_dir: ctx.resource_dir.clone(),
-            cfg: LearnerConfig::default(),
-            weights_file: String::new(),
-            inputs: [0.0; 5],
-            save_weights: false,
-            save_weights_before: false,
-            learner: None,
-            last: StepReport::default(),
-            at_point: None,
-            inputs_changed: false,
-        })
+        // Every variable at its start value: the learner's defaults, no inputs yet, nothing learned.
+        Ok(Self { resource_dir: ctx.resource_dir.clone(), ..Self::default() })
     }
 
     fn exit_initialization(&mut self, _experiment: &Experiment, log: &Log) -> Result<(), String> {
