@@ -138,6 +138,13 @@ simkit::named_reals! {
     pub struct InputScale[4] { scale_q1, scale_dq1, scale_q2, scale_dq2 }
 }
 
+impl Default for InputScale {
+    /// The failure bounds for the angles, `SPEED_SCALE` for both speeds.
+    fn default() -> Self {
+        Self([40f64.to_radians(), SPEED_SCALE, 12f64.to_radians(), SPEED_SCALE])
+    }
+}
+
 /// Exploration: temporally correlated noise added to u before the sign, during learning only.
 /// n(t) = rho n(t-1) + sigma_k sqrt(1 - rho^2) w(t), w uniform with unit variance, reset to 0 at
 /// every trial start; sigma_k = sigma decay^(k-1) in trial k.
@@ -331,7 +338,7 @@ impl Default for LearnerConfig {
             activation: Activation::BipolarSigmoid,
             biases: false,
             init_range: 1.0,
-            input_scale: InputScale([40f64.to_radians(), SPEED_SCALE, 12f64.to_radians(), SPEED_SCALE]),
+            input_scale: InputScale::default(),
             nc: 50,
             tc: 0.05,
             na: 100,

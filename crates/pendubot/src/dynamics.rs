@@ -14,6 +14,12 @@ simkit::named_reals! {
     pub struct Theta[5] { theta1, theta2, theta3, theta4, theta5 }
 }
 
+impl Default for Theta {
+    fn default() -> Self {
+        PendubotParams::PAPER.theta
+    }
+}
+
 /// The lumped parameters of eq. 21 and gravity.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]

@@ -11,6 +11,13 @@ simkit::named_reals! {
     pub struct Centre[4] { q1_0, dq1_0, q2_0, dq2_0 }
 }
 
+impl Default for Centre {
+    /// Upright at rest.
+    fn default() -> Self {
+        Self([0.0; 4])
+    }
+}
+
 /// The start-state distribution of a trial: `centre + spread * U(-1, 1)` per component, with one
 /// half-width for both angles and one for both speeds.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -25,7 +32,7 @@ pub struct StartDistribution {
 
 impl Default for StartDistribution {
     fn default() -> Self {
-        Self { centre: Centre([0.0; 4]), q_spread: 1f64.to_radians(), dq_spread: 0.0 }
+        Self { centre: Centre::default(), q_spread: 1f64.to_radians(), dq_spread: 0.0 }
     }
 }
 

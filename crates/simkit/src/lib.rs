@@ -16,7 +16,8 @@ pub type State = nalgebra::Vector4<f64>;
 
 /// A fixed-size array of reals whose items have names: configuration files, `adhdp-run --set` and
 /// the FMUs use the names (`theta2`, `scale_dq1`), the code indexes it like the array it derefs to.
-/// Serialized as a table of all its named items.
+/// Serialized as a table of all its named items; a table may give only some of them, the others
+/// keep their `Default` (which the type must implement).
 #[macro_export]
 macro_rules! named_reals {
     ($(#[$meta:meta])* $vis:vis struct $name:ident [$n:literal] { $($item:ident),+ $(,)? }) => {
@@ -58,11 +59,40 @@ macro_rules! named_reals {
                 #[derive(::serde::Deserialize)]
                 #[serde(deny_unknown_fields)]
                 struct Named {
-                    $($item: f64),+
+                    $(#[serde(default)] $item: Option<f64>),+
                 }
                 let Named { $($item),+ } = Named::deserialize(d)?;
-                Ok(Self([$($item),+]))
+                let mut out = <Self as Default>::default();
+                for (slot, given) in out.0.iter_mut().zip([$($item),+]) {
+                    if let Some(v) = given {
+                        *slot = v;
+                    }
+                }
+                Ok(out)
             }
         }
     };
+}
+
+#[cfg(test)]
+mod tests {
+    crate::named_reals! {
+        /// Two named items.
+        struct Pair[2] { first, second }
+    }
+
+    impl Default for Pair {
+        fn default() -> Self {
+            Self([1.0, 2.0])
+        }
+    }
+
+    #[test]
+    fn named_reals_serialize_by_name_and_fill_missing_items_from_the_default() {
+        let p = Pair([3.0, 4.0]);
+        assert_eq!(serde_json::to_string(&p).unwrap(), r#"{"first":3.0,"second":4.0}"#);
+        assert_eq!(serde_json::from_str::<Pair>(r#"{"second":5}"#).unwrap(), Pair([1.0, 5.0]));
+        assert!(serde_json::from_str::<Pair>(r#"{"third":5}"#).is_err());
+        assert_eq!(p[1], 4.0);
+    }
 }
