@@ -56,10 +56,21 @@ macro_rules! named_reals {
 
         impl<'de> ::serde::Deserialize<'de> for $name {
             fn deserialize<D: ::serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                // Binary formats (FMU state blobs) hold every item, in order; a configuration file
+                // may give some of them by name.
+                #[derive(::serde::Deserialize)]
+                #[serde(rename = "Named")]
+                struct Every {
+                    $($item: f64),+
+                }
                 #[derive(::serde::Deserialize)]
                 #[serde(deny_unknown_fields)]
                 struct Named {
                     $(#[serde(default)] $item: Option<f64>),+
+                }
+                if !d.is_human_readable() {
+                    let Every { $($item),+ } = Every::deserialize(d)?;
+                    return Ok(Self([$($item),+]));
                 }
                 let Named { $($item),+ } = Named::deserialize(d)?;
                 let mut out = <Self as Default>::default();
@@ -94,5 +105,8 @@ mod tests {
         assert_eq!(serde_json::from_str::<Pair>(r#"{"second":5}"#).unwrap(), Pair([1.0, 5.0]));
         assert!(serde_json::from_str::<Pair>(r#"{"third":5}"#).is_err());
         assert_eq!(p[1], 4.0);
+        // Binary formats (FMU state blobs) round-trip every item.
+        let blob = postcard::to_allocvec(&p).unwrap();
+        assert_eq!(postcard::from_bytes::<Pair>(&blob).unwrap(), p);
     }
 }
