@@ -44,7 +44,7 @@ fn resolve(tree: &Value, key: &str) -> Result<String, String> {
     if all.iter().any(|p| p == key || p.starts_with(&format!("{key}."))) {
         return Ok(key.to_owned());
     }
-    // A leaf name, or the tail of a path: `lambda`, `stuck.enabled`.
+    // A leaf name, or the tail of a path: `lambda`, `stuck.stuck_reinit`.
     let suffix = format!(".{key}");
     let other_plant =
         if tree.get("system").and_then(Value::as_str) == Some("cartpole") { "plant." } else { "cartpole." };
