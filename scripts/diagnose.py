@@ -97,7 +97,7 @@ def oracle_table(recs):
             adv = s["survive_plus"] - s["survive_minus"]
             if adv == 0 or s["trial"] > n_trials:
                 continue
-            uc = rec["config"]["learner"]["uc"]
+            uc = rec["config"]["learner"]["Uc"]
             push = -(s["j"] - uc) * s["d_j_d_u"]
             rows.append(
                 (
@@ -121,8 +121,8 @@ def agreement(a, truth):
 def pendubot_readings(recs, args, out, summary, plt):
     """Readings 1 and 2, which need the pendubot's linearization; returns the discrete LQR gain."""
     plant = Fmu(DIST / "Pendubot.fmu")
-    theta = recs[0]["config"]["plant"]["params"]["theta"]
-    A, B = linearize(plant, plant_start={f"theta{i + 1}": v for i, v in enumerate(theta)})
+    # theta1..theta5 by name, as the FMU takes them.
+    A, B = linearize(plant, plant_start=recs[0]["config"]["plant"]["params"]["theta"])
     plant.close()
     _, K_d, _ = designs(A, B, Q, R)
     lam, V, W, unstable = modes(A)
