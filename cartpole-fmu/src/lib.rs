@@ -144,7 +144,7 @@ impl Model for CartPoleSlave {
         Ok(s)
     }
 
-    fn after_set(&mut self, set: &[&Variable]) {
+    fn after_set(&mut self, set: fmi2_cs::Named<'_, Self>) {
         if set.iter().any(|v| v.is_fixed_parameter()) {
             self.rebuild();
         }

@@ -95,7 +95,7 @@ fn output(name: &'static str, vr: u32, ty: VarType, description: &'static str) -
 }
 
 fn real_out(name: &'static str, vr: u32, unit: Option<&'static str>, start: f64, doc: &'static str) -> Variable {
-    output(name, vr, VarType::Real { unit, display_unit: None, min: None, max: None, start: Some(start) }, doc)
+    output(name, vr, VarType::real(unit, Some(start)), doc)
 }
 
 fn int_out(name: &'static str, vr: u32, start: i32, doc: &'static str) -> Variable {
@@ -323,7 +323,7 @@ impl Model for ControllerSlave {
         Ok(())
     }
 
-    fn evaluate_outputs(&mut self, read: &[&Variable], log: &Log) -> Result<(), String> {
+    fn evaluate_outputs(&mut self, read: fmi2_cs::Named<'_, Self>, log: &Log) -> Result<(), String> {
         if self.inputs_changed && read.iter().any(|v| v.causality == Causality::Output) {
             self.evaluate(log);
         }

@@ -139,7 +139,7 @@ impl Model for PendubotSlave {
         Ok(Self { plant: Plant::new(config.clone()), config, tau: 0.0, max_substeps: work::DEFAULT_MAX_SUBSTEPS })
     }
 
-    fn after_set(&mut self, set: &[&Variable]) {
+    fn after_set(&mut self, set: fmi2_cs::Named<'_, Self>) {
         // Fixed parameters change only before the first step: the outputs seen in Initialization
         // Mode are those of trial 1 under the current parameters.
         if set.iter().any(|v| v.is_fixed_parameter()) {

@@ -28,7 +28,25 @@ pub struct Table<M> {
     by_vr: Vec<Option<u16>>,
 }
 
+/// The variables one get or set call names, already checked against the table: a view, so that
+/// the model's hooks see them without an allocation on the per-step path.
+pub struct Named<'a, M> {
+    table: &'a Table<M>,
+    vrs: &'a [u32],
+}
+
+impl<'a, M> Named<'a, M> {
+    pub fn iter(&self) -> impl Iterator<Item = &'a Variable<M>> + '_ {
+        let table = self.table;
+        self.vrs.iter().filter_map(move |&vr| table.get(vr))
+    }
+}
+
 impl<M> Table<M> {
+    fn get(&self, vr: u32) -> Option<&Variable<M>> {
+        self.by_vr.get(vr as usize).copied().flatten().map(|i| &self.vars[i as usize])
+    }
+
     pub fn new(vars: Vec<Variable<M>>) -> Self {
         let top = vars.iter().map(|v| v.vr as usize + 1).max().unwrap_or(0);
         assert!(top <= 1 << 16 && vars.len() <= 1 << 16, "value references are expected to be small");
@@ -40,7 +58,7 @@ impl<M> Table<M> {
     }
 
     fn lookup(&self, log: &Log, vr: u32, base: BaseType) -> Result<&Variable<M>, Fmi2Status> {
-        match self.by_vr.get(vr as usize).copied().flatten().map(|i| &self.vars[i as usize]) {
+        match self.get(vr) {
             None => Err(log.error(&format!("unknown value reference {vr}: this FMU has no such variable"))),
             Some(v) if v.ty.base() != base => Err(log.error(&format!(
                 "value reference {vr} is '{}' of type {}, not {}",
@@ -269,7 +287,6 @@ impl<M: Model> Core<M> {
             };
             verdict.map_err(|m| log.error(&m))?;
         }
-        let mut set = Vec::with_capacity(vrs.len());
         for (i, &vr) in vrs.iter().enumerate() {
             let v = self.table.lookup(log, vr, base)?;
             let model = &mut self.model;
@@ -281,24 +298,25 @@ impl<M: Model> Core<M> {
                 // The table check at instantiation proves every settable variable has a setter of its type.
                 _ => return Err(log.error(&format!("'{}' has no setter of type {}", v.name, base.name()))),
             }
-            set.push(v);
         }
-        self.model.after_set(&set);
+        self.model.after_set(Named { table: &self.table, vrs });
         Ok(())
     }
 
     pub fn get_values(&mut self, log: &Log, vrs: &[u32], mut out: Outgoing) -> CallResult {
         require(log, self.phase, Call::Get)?;
         let base = out.base();
-        let read = vrs.iter().map(|&vr| self.table.lookup(log, vr, base)).collect::<Result<Vec<_>, _>>()?;
+        for &vr in vrs {
+            self.table.lookup(log, vr, base)?;
+        }
         if self.phase == StepComplete {
-            self.model.evaluate_outputs(&read, log).map_err(|m| log.error(&m))?;
+            self.model.evaluate_outputs(Named { table: &self.table, vrs }, log).map_err(|m| log.error(&m))?;
         }
         if let Outgoing::String(_) = out {
             self.string_buffer.clear();
         }
         let model = &self.model;
-        for (i, v) in read.iter().enumerate() {
+        for (i, v) in (Named { table: &self.table, vrs }).iter().enumerate() {
             match (&v.access, &mut out) {
                 (Access::Real(f, _), Outgoing::Real(x)) => x[i] = f(model),
                 (Access::Integer(f, _), Outgoing::Integer(x)) => x[i] = f(model),

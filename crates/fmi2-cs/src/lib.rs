@@ -26,6 +26,7 @@ pub mod testing;
 pub mod types;
 pub mod xml;
 
+pub use instance::Named;
 pub use log::Log;
 pub use model::{
     Causality, Experiment, Initial, InstantiateContext, Model, ModelInfo, StepError, Unit, VarType, Variability,

@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use serde::{Serialize, de::DeserializeOwned};
 
+use crate::instance::Named;
 use crate::log::Log;
 
 /// FMI 2.0 causality of a variable.
@@ -79,6 +80,12 @@ impl BaseType {
 }
 
 impl VarType {
+    /// A Real of `unit` with an optional start value and no display unit or bounds (see
+    /// [`Variable::display_unit`] and [`Variable::real_range`]).
+    pub fn real(unit: Option<&'static str>, start: Option<f64>) -> Self {
+        Self::Real { unit, display_unit: None, min: None, max: None, start }
+    }
+
     pub fn base(&self) -> BaseType {
         match self {
             Self::Real { .. } => BaseType::Real,
@@ -241,8 +248,7 @@ impl<M> Variable<M> {
         unit: Option<&'static str>,
         description: impl Into<String>,
     ) -> Self {
-        let ty = VarType::Real { unit, display_unit: None, min: None, max: None, start: Some(start) };
-        Self::parameter(name, vr, ty, description)
+        Self::parameter(name, vr, VarType::real(unit, Some(start)), description)
     }
 
     pub fn integer_parameter(name: &'static str, vr: u32, start: i32, description: impl Into<String>) -> Self {
@@ -286,8 +292,7 @@ impl<M> Variable<M> {
         unit: Option<&'static str>,
         description: impl Into<String>,
     ) -> Self {
-        let ty = VarType::Real { unit, display_unit: None, min: None, max: None, start: Some(start) };
-        Self::new(name, vr, Causality::Input, Variability::Continuous, ty, description)
+        Self::new(name, vr, Causality::Input, Variability::Continuous, VarType::real(unit, Some(start)), description)
     }
 
     /// A Boolean input with a start value (discrete).
@@ -323,8 +328,7 @@ impl<M> Variable<M> {
         unit: Option<&'static str>,
         description: impl Into<String>,
     ) -> Self {
-        let ty = VarType::Real { unit, display_unit: None, min: None, max: None, start: None };
-        Self::output(name, vr, variability, ty, description)
+        Self::output(name, vr, variability, VarType::real(unit, None), description)
     }
 
     /// Reads and writes the variable through `get` and `set`, closures over the model.
@@ -494,7 +498,7 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
 
     /// Called after every accepted fmi2Set* call with the variables it set, once their setters ran:
     /// for what depends on several variables at once (rebuilding a plant from its parameters).
-    fn after_set(&mut self, _set: &[&Variable<Self>]) {}
+    fn after_set(&mut self, _set: Named<'_, Self>) {}
 
     /// Validates the parameters and computes the initial outputs. On error the instance stays in
     /// Initialization Mode, so the host can correct a parameter and try again.
@@ -503,7 +507,7 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// Called before the variables `read` are read in Step Complete: a model whose outputs depend
     /// directly on its inputs (declared in ModelStructure) computes them here from the inputs set
     /// at the current communication point. `Err` refuses the read with fmi2Error.
-    fn evaluate_outputs(&mut self, _read: &[&Variable<Self>], _log: &Log) -> Result<(), String> {
+    fn evaluate_outputs(&mut self, _read: Named<'_, Self>, _log: &Log) -> Result<(), String> {
         Ok(())
     }
 

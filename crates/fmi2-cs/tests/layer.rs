@@ -222,8 +222,7 @@ fn model_description_lists_model_categories_and_checks_the_table() {
     vars[1].vr = X;
     assert!(fmi2_cs::xml::check_variable_table(&info, &vars).unwrap_err().contains("used twice"));
     let mut vars = Ramp::variables();
-    vars[0].ty =
-        fmi2_cs::VarType::Real { unit: Some("furlong"), display_unit: None, min: None, max: None, start: None };
+    vars[0].ty = fmi2_cs::VarType::real(Some("furlong"), None);
     assert!(fmi2_cs::xml::check_variable_table(&info, &vars).unwrap_err().contains("furlong"));
     // Every variable is bound, every settable one has a setter, and outputs have none.
     let mut vars = Ramp::variables();
