@@ -45,6 +45,19 @@ impl Activation {
     }
 }
 
+/// Si & Wang's renormalisation of one layer: its weights and bias are divided by their largest
+/// magnitude when that exceeds `threshold`. The largest magnitude is taken as nalgebra's `amax`
+/// takes it (in storage order, `f64::max`), so the bits are those of `amax` and `/=`.
+fn renormalize_layer(threshold: f64, weights: &mut [f64], bias: &mut [f64]) {
+    let amax = |s: &[f64]| s.iter().skip(1).fold(s.first().map_or(0.0, |v| v.abs()), |m, v| m.max(v.abs()));
+    let largest = amax(weights).max(amax(bias));
+    if largest > threshold {
+        for w in weights.iter_mut().chain(bias.iter_mut()) {
+            *w /= largest;
+        }
+    }
+}
+
 #[inline]
 fn activate<const N: usize>(act: Activation, z: &SVector<f64, N>) -> (SVector<f64, N>, SVector<f64, N>) {
     match act {
@@ -127,16 +140,8 @@ impl<const N: usize> Actor<N> {
     /// Si & Wang's renormalisation, as for the critic: each layer is divided by its largest
     /// |weight| when that exceeds `threshold`.
     pub fn renormalize(&mut self, threshold: f64) {
-        let m1 = self.w1.amax().max(self.b1.amax());
-        if m1 > threshold {
-            self.w1 /= m1;
-            self.b1 /= m1;
-        }
-        let m2 = self.w2.amax().max(self.b2.abs());
-        if m2 > threshold {
-            self.w2 /= m2;
-            self.b2 /= m2;
-        }
+        renormalize_layer(threshold, self.w1.as_mut_slice(), self.b1.as_mut_slice());
+        renormalize_layer(threshold, self.w2.as_mut_slice(), std::slice::from_mut(&mut self.b2));
     }
 
     /// du/dW for the pass at input `x`.
@@ -249,16 +254,8 @@ impl<const N: usize> Critic<N> {
     /// Si & Wang's renormalisation: each layer is divided by its largest |weight| when that exceeds
     /// `threshold`.
     pub fn renormalize(&mut self, threshold: f64) {
-        let m1 = self.v1.amax().max(self.c1.amax());
-        if m1 > threshold {
-            self.v1 /= m1;
-            self.c1 /= m1;
-        }
-        let m2 = self.v2.amax().max(self.c2.abs());
-        if m2 > threshold {
-            self.v2 /= m2;
-            self.c2 /= m2;
-        }
+        renormalize_layer(threshold, self.v1.as_mut_slice(), self.c1.as_mut_slice());
+        renormalize_layer(threshold, self.v2.as_mut_slice(), std::slice::from_mut(&mut self.c2));
     }
 
     pub fn is_finite(&self) -> bool {
