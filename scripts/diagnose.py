@@ -363,35 +363,23 @@ def main():
     if lqr_u is not None:
         series_a.append((lqr_u, "LQR's sign(-Kx), same states"))
         series_b.append((lqr_u, "LQR's sign(-Kx)"))
-    for series, label in series_a:
-        ax[0].plot(
-            centres,
-            [
-                agreement(series[(phase > lo) & (phase <= hi)], adv[(phase > lo) & (phase <= hi)])
-                for lo, hi in zip(edges[:-1], edges[1:], strict=False)
-            ],
-            "o-",
-            label=label,
-        )
-    ax[0].axhline(0.5, color="k", lw=0.8, ls=":")
-    ax[0].set_ylim(0, 1)
+
+    def agreement_panel(axis, xs, series, bins):
+        """Each series' agreement with the true better action in each bin (a mask of the states)."""
+        for values, label in series:
+            axis.plot(xs, [agreement(values[b], adv[b]) for b in bins], "o-", label=label)
+        axis.axhline(0.5, color="k", lw=0.8, ls=":")
+        axis.set_ylim(0, 1)
+
+    phase_bins = [(phase > lo) & (phase <= hi) for lo, hi in zip(edges[:-1], edges[1:], strict=False)]
+    agreement_panel(ax[0], centres, series_a, phase_bins)
     ax[0].set_xlabel("position in the run (trial / trials played)")
     ax[0].set_ylabel("agreement with the true better action")
     ax[0].legend(fontsize=8)
     tf_edges = [0, 10, 20, 50, 100, 200, 10**9]
     labels = ["<10", "10-20", "20-50", "50-100", "100-200", ">200"]
-    for series, label in series_b:
-        ax[1].plot(
-            labels,
-            [
-                agreement(series[(to_fail >= lo) & (to_fail < hi)], adv[(to_fail >= lo) & (to_fail < hi)])
-                for lo, hi in zip(tf_edges[:-1], tf_edges[1:], strict=False)
-            ],
-            "o-",
-            label=label,
-        )
-    ax[1].axhline(0.5, color="k", lw=0.8, ls=":")
-    ax[1].set_ylim(0, 1)
+    fail_bins = [(to_fail >= lo) & (to_fail < hi) for lo, hi in zip(tf_edges[:-1], tf_edges[1:], strict=False)]
+    agreement_panel(ax[1], labels, series_b, fail_bins)
     ax[1].set_xlabel("steps until the trial's failure")
     ax[1].legend(fontsize=8)
     ax[1].set_title(f"{len(adv)} states; median |advantage| {np.median(np.abs(adv)):.0f} step(s)")

@@ -67,10 +67,10 @@ def cell_name(cell):
     return " ".join(f"{k}={params.as_text(v)}" for k, v in cell.items())
 
 
-def tasks(spec):
+def tasks(spec, grid):
     seeds = list(range(spec["first_seed"], spec["first_seed"] + spec["runs"]))
     batches = [seeds[i : i + spec["batch"]] for i in range(0, len(seeds), spec["batch"])]
-    for cell in cells(spec):
+    for cell in grid:
         for b, batch in enumerate(batches):
             yield {"cell": cell_name(cell), "values": cell, "batch": b, "seeds": batch}
 
@@ -233,10 +233,10 @@ def run(args, spec, todo, done, log, total):
     client.close()
 
 
-def write(args, spec, done, out, log):
+def write(args, spec, grid, done, out, log):
     """runs.csv, summary.json, summary.csv, summary.md and the plots, from every finished task."""
     summary = []
-    for cell in cells(spec):
+    for cell in grid:
         name = cell_name(cell)
         runs = sorted((r for (c, _), row in done.items() if c == name for r in row["runs"]), key=lambda r: r["seed"])
         summary.append({"cell": name, "values": cell, **summarize(runs)})
@@ -313,7 +313,8 @@ def main():
     (out / "spec.json").write_text(json.dumps(spec, indent=1))
     log = out / "tasks.jsonl"
     done = done_tasks(log)
-    todo = [t for t in tasks(spec) if (t["cell"], t["batch"]) not in done]
+    grid = cells(spec)
+    todo = [t for t in tasks(spec, grid) if (t["cell"], t["batch"]) not in done]
     total = len(todo) + len(done)
     print(
         f"sweep {spec['name']}: {total} tasks ({len(done)} already done in {log}), {spec['runs']} runs per cell in "
@@ -321,7 +322,7 @@ def main():
     )
     if todo:
         run(args, spec, todo, done, log, total)
-    write(args, spec, done, out, log)
+    write(args, spec, grid, done, out, log)
 
 
 if __name__ == "__main__":
