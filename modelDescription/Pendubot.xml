@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Pendubot" guid="{1859345d-415a-5256-b216-26a687f5dfd5}" description="Pendubot (two-link arm, torque on joint 1) balanced around upright, eq. 21 of the ADHDP(lambda) paper; trials restart from a seeded random state after leaving the failure box" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Pendubot" guid="{e1e5f56a-28f2-5b53-8461-359f2a2db7d0}" description="Pendubot (two-link arm, torque on joint 1) balanced around upright, eq. 21 of the ADHDP(lambda) paper; trials restart from a seeded random state after leaving the failure box" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Pendubot" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -107,7 +107,7 @@
       <Real unit="rad" displayUnit="deg" min="0" start="0.20943951023931956"/>
     </ScalarVariable>
     <ScalarVariable name="max_step" valueReference="24" description="Longest RK4 substep inside one communication step" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" displayUnit="ms" min="0" start="0.001"/>
+      <Real unit="s" displayUnit="ms" min="0" start="0.0025"/>
     </ScalarVariable>
     <ScalarVariable name="reset_on_failure" valueReference="25" description="After a failed step, the next step starts a new trial from a fresh random state instead of integrating" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>

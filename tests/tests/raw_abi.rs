@@ -393,11 +393,11 @@ fn runaway_steps_are_refused_without_effect_and_long_ones_work() {
         x
     };
     let before = state(c);
-    // 1e9 s at the 1 ms substep would be 1e12 RK4 steps: refused at once, nothing changes.
+    // 1e9 s at the 2.5 ms substep would be 4e11 RK4 steps: refused at once, nothing changes.
     assert_eq!(fmu.step(c, 0.0, 1e9), Fmi2Status::Error);
     fmu.expect_error(&[
         "a step of 1000000000 s needs",
-        "max_step = 0.001 s",
+        "max_step = 0.0025 s",
         "max_substeps = 10000000",
         "raise max_substeps",
     ]);
@@ -406,9 +406,9 @@ fn runaway_steps_are_refused_without_effect_and_long_ones_work() {
     assert_eq!(fmu.step(c, 0.0, 100.0), Fmi2Status::Ok, "{:?}", fmu.capture.errors());
     // The bound is a tunable parameter: lowered, a 100 s step is refused; raised, it is not.
     let set_int: SetInt = fmu.raw.sym("fmi2SetInteger");
-    assert_eq!(unsafe { set_int(c, &*MAX_SUBSTEPS, 1, &50_000) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { set_int(c, &*MAX_SUBSTEPS, 1, &30_000) }, Fmi2Status::Ok);
     assert_eq!(fmu.step(c, 100.0, 100.0), Fmi2Status::Error);
-    fmu.expect_error(&["100000 substeps", "max_substeps = 50000"]);
+    fmu.expect_error(&["40000 substeps", "max_substeps = 30000"]);
     assert_eq!(unsafe { set_int(c, &*MAX_SUBSTEPS, 1, &200_000) }, Fmi2Status::Ok);
     assert_eq!(fmu.step(c, 100.0, 100.0), Fmi2Status::Ok);
     assert_eq!(unsafe { set_int(c, &*MAX_SUBSTEPS, 1, &0) }, Fmi2Status::Error, "at least one substep");

@@ -42,7 +42,10 @@ pub struct PlantConfig {
     pub params: PendubotParams,
     pub failure: FailureBox,
     pub start: StartDistribution,
-    /// Longest RK4 substep inside one communication step (s).
+    /// Longest RK4 substep inside one communication step (s). The default, 2.5 ms (four substeps
+    /// of a 10 ms step), keeps the angles within 2.1e-8 rad of a DOP853 reference at 1e-12 over 1 s
+    /// of switching torque: far inside the 1e-6 rad the plant is tested to, at under half the work
+    /// of 1 ms, whose 5.5e-10 rad no learner or controller here can tell apart.
     pub max_step: f64,
     /// Start a new trial on the step after a failure.
     pub reset_on_failure: bool,
@@ -56,7 +59,7 @@ impl Default for PlantConfig {
             params: PendubotParams::PAPER,
             failure: FailureBox::default(),
             start: StartDistribution::default(),
-            max_step: 1e-3,
+            max_step: 2.5e-3,
             reset_on_failure: true,
             seed: 0,
         }
