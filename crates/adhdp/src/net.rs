@@ -33,16 +33,64 @@ impl Activation {
             Self::BipolarSigmoid => {
                 // (1 - e^-z) / (1 + e^-z) through e^-|z|, which never overflows: one exp is
                 // cheaper than tanh and this is the learner's innermost operation.
-                let t = (-z.abs()).exp();
+                let t = exp_of_minus_abs(z);
                 let y = ((1.0 - t) / (1.0 + t)).copysign(z);
                 (y, 0.5 * (1.0 - y * y))
             }
             Self::Tanh => {
-                let y = z.tanh();
+                let y = libm::tanh(z);
                 (y, 1.0 - y * y)
             }
         }
     }
+}
+
+/// e^-|z| within 1 ulp, from IEEE additions, multiplications and bit operations only: the same
+/// bits on every platform (no libm), and no call, so that a layer's exponentials vectorize.
+///
+/// |z| is clamped to 40 (NaN passes through): beyond it e^-|z| < 2^-57, so 1 - t and 1 + t both
+/// round to 1 and the bipolar sigmoid is +-1 exactly either way. Then e^-a = 2^-k e^r with
+/// k = round(a / ln 2) and r = k ln 2 - a in [-ln2/2, ln2/2] (ln 2 in two parts, Cody and Waite,
+/// so that k ln2_hi is exact), e^r = 1 + r + r^2/2 + r^3 q(r) from the Taylor series to degree 13
+/// (truncation below 2^-60 relative), q by Estrin's scheme for short chains of dependent
+/// operations (its rounding errors are scaled by |r|^3 < 0.042), and 2^-k written into the
+/// exponent bits.
+#[inline(always)]
+fn exp_of_minus_abs(z: f64) -> f64 {
+    const LN2_HI: f64 = 6.931_471_803_691_238_164_9e-1;
+    const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+    // 1.5 * 2^52: adding it rounds to an integer, which then sits in the low mantissa bits.
+    const ROUND: f64 = 6_755_399_441_055_744.0;
+    // 1/n! for n = 3..=13.
+    const C: [f64; 11] = [
+        1.0 / 6.0,
+        1.0 / 24.0,
+        1.0 / 120.0,
+        1.0 / 720.0,
+        1.0 / 5_040.0,
+        1.0 / 40_320.0,
+        1.0 / 362_880.0,
+        1.0 / 3_628_800.0,
+        1.0 / 39_916_800.0,
+        1.0 / 479_001_600.0,
+        1.0 / 6_227_020_800.0,
+    ];
+    let a = z.abs();
+    let a = if a > 40.0 { 40.0 } else { a };
+    let shifted = a * std::f64::consts::LOG2_E + ROUND;
+    let k = shifted - ROUND;
+    let r = (k * LN2_HI - a) + k * LN2_LO;
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let q0 = (C[0] + C[1] * r) + (C[2] + C[3] * r) * r2;
+    let q1 = (C[4] + C[5] * r) + (C[6] + C[7] * r) * r2;
+    let q2 = (C[8] + C[9] * r) + C[10] * r2;
+    let q = (q0 + q1 * r4) + q2 * (r4 * r4);
+    let e_r = 1.0 + (r + (0.5 * r2 + (r2 * r) * q));
+    // 2^-k: k (0..=58) is in the low bits of `shifted`; shifted into the exponent field and
+    // subtracted from that of 1.0.
+    let two_to_minus_k = f64::from_bits((1023u64 << 52).wrapping_sub(shifted.to_bits() << 52));
+    e_r * two_to_minus_k
 }
 
 /// Si & Wang's renormalisation of one layer: its weights and bias are divided by their largest
@@ -58,19 +106,24 @@ fn renormalize_layer(threshold: f64, weights: &mut [f64], bias: &mut [f64]) {
     }
 }
 
+/// A layer's activations and their derivatives, each as [`Activation::eval`] computes it; the
+/// bipolar sigmoid is written over arrays so that the compiler vectorizes the whole layer.
 #[inline]
 fn activate<const N: usize>(act: Activation, z: &SVector<f64, N>) -> (SVector<f64, N>, SVector<f64, N>) {
     match act {
-        // The same arithmetic as `Activation::eval`, arranged so that only the exponentials are
-        // scalar calls and the divisions vectorize.
         Activation::BipolarSigmoid => {
-            let t = z.map(|z| (-z.abs()).exp());
-            let y = SVector::<f64, N>::from_fn(|i, _| ((1.0 - t[i]) / (1.0 + t[i])).copysign(z[i]));
-            let dy = y.map(|y| 0.5 * (1.0 - y * y));
-            (y, dy)
+            let z: [f64; N] = z.data.0[0];
+            let mut y = [0.0; N];
+            let mut dy = [0.0; N];
+            for i in 0..N {
+                let t = exp_of_minus_abs(z[i]);
+                y[i] = ((1.0 - t) / (1.0 + t)).copysign(z[i]);
+                dy[i] = 0.5 * (1.0 - y[i] * y[i]);
+            }
+            (SVector::from(y), SVector::from(dy))
         }
         Activation::Tanh => {
-            let y = z.map(f64::tanh);
+            let y = z.map(libm::tanh);
             let dy = y.map(|y| 1.0 - y * y);
             (y, dy)
         }
@@ -357,6 +410,46 @@ mod tests {
         // (1 - e^-z) / (1 + e^-z) written out.
         let z: f64 = 0.8;
         assert!((Activation::BipolarSigmoid.eval(z).0 - (1.0 - (-z).exp()) / (1.0 + (-z).exp())).abs() < 1e-15);
+    }
+
+    #[test]
+    fn own_exponential_is_within_an_ulp_of_the_platform_one() {
+        let ulps = |a: f64, b: f64| (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs();
+        let n = 400_000;
+        let mut worst = 0;
+        for i in 0..=n {
+            // Even spacing over [0, 40], off the grid of exact multiples of ln 2 / 2.
+            let a = 39.99 * i as f64 / n as f64 + 1e-9 * (i % 7) as f64;
+            let (own, reference) = (exp_of_minus_abs(a), (-a).exp());
+            worst = worst.max(ulps(own, reference));
+            assert_eq!(exp_of_minus_abs(-a), own, "even in z");
+        }
+        // Both are within an ulp of e^-a; they may differ by one where e^-a is near a midpoint.
+        assert!(worst <= 1, "worst {worst} ulp against the platform's exp");
+        for a in [0.0, 5e-324, 1e-17, std::f64::consts::LN_2, 0.5 * std::f64::consts::LN_2, 1.0, 20.0] {
+            assert!(ulps(exp_of_minus_abs(a), (-a).exp()) <= 1, "at {a}");
+        }
+        assert_eq!(exp_of_minus_abs(0.0), 1.0);
+        assert_eq!(exp_of_minus_abs(std::f64::consts::LN_2), 0.5);
+        // Clamped beyond 40, where the activation is +-1 exactly either way; NaN passes.
+        for a in [40.0, 41.0, 1e300, f64::INFINITY] {
+            assert_eq!(exp_of_minus_abs(a), exp_of_minus_abs(40.0));
+            assert_eq!(Activation::BipolarSigmoid.eval(a), (1.0, 0.0));
+            assert_eq!(Activation::BipolarSigmoid.eval(-a), (-1.0, 0.0));
+        }
+        assert!(exp_of_minus_abs(f64::NAN).is_nan());
+        assert!(Activation::BipolarSigmoid.eval(f64::NAN).0.is_nan(), "divergence stays visible");
+    }
+
+    #[test]
+    fn a_layer_activates_as_each_unit_does() {
+        let z = SVector::<f64, 7>::from([-50.0, -1.3, -1e-9, 0.0, 0.4, 2.7, 39.5]);
+        for act in [Activation::BipolarSigmoid, Activation::Tanh] {
+            let (y, dy) = activate(act, &z);
+            for i in 0..7 {
+                assert_eq!((y[i], dy[i]), act.eval(z[i]), "{act:?} at {}", z[i]);
+            }
+        }
     }
 
     #[test]

@@ -61,7 +61,7 @@ impl CartPoleParams {
         let (theta, dtheta, _x, dx) = (s[0], s[1], s[2], s[3]);
         let (m, mc, l) = (self.pole_mass, self.cart_mass, self.half_length);
         let total = m + mc;
-        let (sin, cos) = theta.sin_cos();
+        let (sin, cos) = (libm::sin(theta), libm::cos(theta));
         let sgn_dx = if dx > 0.0 {
             1.0
         } else if dx < 0.0 {

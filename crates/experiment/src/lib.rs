@@ -240,6 +240,48 @@ mod tests {
         assert_eq!(a.steps, expected);
     }
 
+    /// FNV-1a over the bits of every step's critic value, torque and observed state.
+    fn fingerprint(cfg: &ExperimentConfig, seed: u64, steps: usize) -> u64 {
+        let (mut env, mut learner) = cfg.instantiate(seed).unwrap();
+        let mut hash = 0xcbf2_9ce4_8422_2325u64;
+        for _ in 0..steps {
+            let x = env.observe();
+            let rep = learner.step(&x, env.reward());
+            for v in [rep.j, rep.tau, x[0], x[1], x[2], x[3]] {
+                hash = (hash ^ v.to_bits()).wrapping_mul(0x0000_0100_0000_01b3);
+            }
+            env.advance(rep.tau, cfg.protocol.step_size).unwrap();
+        }
+        hash
+    }
+
+    #[test]
+    fn seeded_runs_have_the_same_bits_on_every_platform() {
+        // The learner's exponential is its own and the plants' sines and cosines are libm's, pure
+        // Rust from IEEE operations: no platform library is in a run, so these values hold on
+        // every platform. A change of arithmetic anywhere in a run changes them; it also changes
+        // every seeded result documented, which must then be measured again.
+        let pendubot = ExperimentConfig::default();
+        let plain =
+            ExperimentConfig { learner: LearnerConfig { lambda: 0.0, ..LearnerConfig::default() }, ..pendubot.clone() };
+        let tanh = ExperimentConfig {
+            learner: LearnerConfig { activation: adhdp::Activation::Tanh, ..LearnerConfig::default() },
+            ..pendubot.clone()
+        };
+        let cartpole = ExperimentConfig { system: System::Cartpole, ..pendubot.clone() };
+        let got = [
+            fingerprint(&pendubot, 1, 3000),
+            fingerprint(&plain, 2, 3000),
+            fingerprint(&tanh, 3, 3000),
+            fingerprint(&cartpole, 4, 3000),
+        ];
+        assert_eq!(
+            got,
+            [0xe06f_ad01_8111_f120, 0xa019_11a3_d2c5_af63, 0x18b8_c28f_ccd5_552f, 0x992a_195e_ddb8_3e7f],
+            "{got:#x?}"
+        );
+    }
+
     #[test]
     fn published_figures_are_read_from_the_one_file() {
         assert_eq!(published(System::Pendubot, "ADHDP(λ)"), Some(("89 %".into(), "100.3".into())));

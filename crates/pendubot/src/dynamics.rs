@@ -76,7 +76,7 @@ impl PendubotParams {
     /// The inertia matrix D(q).
     pub fn inertia(&self, q2: f64) -> Matrix2<f64> {
         let [t1, t2, t3, _, _] = self.theta.0;
-        let c2 = q2.cos();
+        let c2 = libm::cos(q2);
         let off = t2 + t3 * c2;
         Matrix2::new(t1 + t2 + 2.0 * t3 * c2, off, off, t2)
     }
@@ -85,10 +85,10 @@ impl PendubotParams {
     pub fn derivative(&self, x: &State, tau: f64) -> State {
         let [_, _, t3, t4, t5] = self.theta.0;
         let (q1, dq1, q2, dq2) = (x[0], x[1], x[2], x[3]);
-        let (s2, s12) = (q2.sin(), (q1 + q2).sin());
+        let (s2, s12) = (libm::sin(q2), libm::sin(q1 + q2));
         // C(q, dq) dq
         let coriolis = Vector2::new(-t3 * dq2 * s2 * dq1 - t3 * (dq2 + dq1) * s2 * dq2, t3 * dq1 * s2 * dq1);
-        let gravity = Vector2::new(-t4 * self.g * q1.sin() - t5 * self.g * s12, -t5 * self.g * s12);
+        let gravity = Vector2::new(-t4 * self.g * libm::sin(q1) - t5 * self.g * s12, -t5 * self.g * s12);
         let rhs = Vector2::new(tau, 0.0) - coriolis - gravity;
         let ddq = solve_2x2(&self.inertia(q2), &rhs);
         Vector4::new(dq1, ddq[0], dq2, ddq[1])
@@ -99,7 +99,7 @@ impl PendubotParams {
     pub fn energy(&self, x: &State) -> f64 {
         let [_, _, _, t4, t5] = self.theta.0;
         let dq = Vector2::new(x[1], x[3]);
-        0.5 * dq.dot(&(self.inertia(x[2]) * dq)) + t4 * self.g * x[0].cos() + t5 * self.g * (x[0] + x[2]).cos()
+        0.5 * dq.dot(&(self.inertia(x[2]) * dq)) + t4 * self.g * libm::cos(x[0]) + t5 * self.g * libm::cos(x[0] + x[2])
     }
 
     /// The analytic linearization dx/dt = A x + B tau at the upright equilibrium.
