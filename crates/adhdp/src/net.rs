@@ -57,8 +57,9 @@ impl Activation {
 /// exponent bits.
 #[inline(always)]
 fn exp_of_minus_abs(z: f64) -> f64 {
-    const LN2_HI: f64 = 6.931_471_803_691_238_164_9e-1;
-    const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+    // fdlibm's split: ln2_hi has its low 32 bits zero, so k ln2_hi is exact for k < 2^20.
+    const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+    const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
     // 1.5 * 2^52: adding it rounds to an integer, which then sits in the low mantissa bits.
     const ROUND: f64 = 6_755_399_441_055_744.0;
     // 1/n! for n = 3..=13.
