@@ -11,6 +11,7 @@ and rewrites the part of docs/REPRODUCTION.md between its table markers, plus
 docs/img/lambda_curve.png. Use scripts/reproduction to run it."""
 
 import argparse
+import functools
 import hashlib
 import json
 import subprocess
@@ -84,10 +85,16 @@ REMEDIES = [
 CACHE = ROOT / "results" / "reproduction"
 
 
+@functools.cache
+def runner_digest():
+    return hashlib.sha256(RUNNER.read_bytes()).hexdigest()
+
+
 def table(runs, sets, config=None, lam=0.85):
     """Both algorithms on the same seeds; returns {name: summary}. A set "@name" selects the
     preset presets/name.toml. Results are cached in results/reproduction/ under a hash of the complete
-    resolved configuration, so an interrupted study resumes and a changed default recomputes."""
+    resolved configuration and of the runner binary, so an interrupted study resumes, and a changed
+    default or a rebuilt runner recomputes."""
     presets = [s[1:] for s in sets if s.startswith("@")]
     if presets:
         sets, config = [s for s in sets if not s.startswith("@")], ROOT / "presets" / f"{presets[0]}.toml"
@@ -97,7 +104,7 @@ def table(runs, sets, config=None, lam=0.85):
         + [a for s in sets for a in ("--set", s)]
     )
     resolved = subprocess.run(opts + ["--set", f"lambda={lam}"], check=True, capture_output=True, text=True).stdout
-    key = hashlib.sha256(f"{runs}\n{resolved}".encode()).hexdigest()[:20]
+    key = hashlib.sha256(f"{runs}\n{resolved}\n{runner_digest()}".encode()).hexdigest()[:20]
     cached = CACHE / f"{key}.json"
     if cached.exists():
         return json.loads(cached.read_text())

@@ -11,12 +11,16 @@ fixed key=value), mode ("native" or "fmpy"), and a [grid] table of key = [values
 option names, the same for adhdp-run and the FMUs (`adhdp-run options`, README).
 
 Each finished task appends one line to <out>/tasks.jsonl, so an interrupted sweep resumes where
-it stopped: tasks already in the file are not run again. The summary (success rate with a 95 %
+it stopped: tasks already in the file are not run again. Each line carries the sweep's key, a
+hash of the spec, the preset's text and the code that ran (the runner binary, or the FMUs and the
+harness in fmpy mode); lines of another key (a rebuilt runner, a changed preset or --set) are
+ignored, so a resumed sweep never mixes runs of different code or options. The summary (success rate with a 95 %
 Wilson interval, trials to success, divergences) goes to <out>/summary.{csv,json,md}, every run to
 <out>/runs.csv, and plots to <out>/success_vs_<key>.png (and heatmap.png for two keys)."""
 
 import argparse
 import csv
+import hashlib
 import json
 import os
 import tomllib
@@ -26,6 +30,7 @@ from harness import params
 from harness.report import interval_text, pyplot, rate_text, save_figure, summarize, trials_text
 
 ROOT = Path(__file__).resolve().parents[1]
+FMU_NAMES = ("Pendubot.fmu", "CartPole.fmu", "ADHDPController.fmu")
 
 
 def parse_values(text):
@@ -75,14 +80,40 @@ def tasks(spec, grid):
             yield {"cell": cell_name(cell), "values": cell, "batch": b, "seeds": batch}
 
 
-def done_tasks(path):
-    done = {}
+def harness_files():
+    return sorted((ROOT / "scripts" / "harness").glob("*.py"))
+
+
+def code_files(mode, runner):
+    """What a task's result depends on besides its options: the runner, or the FMUs and harness."""
+    if mode == "native":
+        return [runner]
+    return [ROOT / "dist" / name for name in FMU_NAMES] + harness_files()
+
+
+def resume_key(spec, runner):
+    """The hash a task's line must carry to be reused: the spec, the preset's text and the code."""
+    digest = hashlib.sha256(json.dumps(spec, sort_keys=True).encode())
+    if spec["config"]:
+        digest.update(Path(spec["config"]).read_bytes())
+    for path in code_files(spec["mode"], runner):
+        if path.is_file():
+            digest.update(path.read_bytes())
+    return digest.hexdigest()[:20]
+
+
+def done_tasks(path, key):
+    """The tasks of `path` run under `key`, and how many lines of other keys were ignored."""
+    done, stale = {}, 0
     if path.exists():
         for line in path.read_text().splitlines():
             if line.strip():
                 row = json.loads(line)
-                done[(row["cell"], row["batch"])] = row
-    return done
+                if row.get("key") == key:
+                    done[(row["cell"], row["batch"])] = row
+                else:
+                    stale += 1
+    return done, stale
 
 
 def plots(spec, summary, out):
@@ -164,10 +195,9 @@ def ship(client, mode, runner):
     else:
         harness = io.BytesIO()
         with zipfile.ZipFile(harness, "w") as z:
-            for f in sorted((ROOT / "scripts" / "harness").glob("*.py")):
+            for f in harness_files():
                 z.write(f, f"harness/{f.name}")
-        names = ("Pendubot.fmu", "CartPole.fmu", "ADHDPController.fmu")
-        files = {name: (ROOT / "dist" / name).read_bytes() for name in names}
+        files = {name: (ROOT / "dist" / name).read_bytes() for name in FMU_NAMES}
         files["harness.zip"] = harness.getvalue()
         payload["files"] = client.scatter(files, broadcast=True)
     return task, payload
@@ -196,7 +226,7 @@ def parse_args():
     return ap.parse_args()
 
 
-def run(args, spec, todo, done, log, total):
+def run(args, spec, key, todo, done, log, total):
     """Sends the tasks not yet done to Dask and appends each finished one to `log` (and `done`)."""
     from dask.distributed import Client, LocalCluster, as_completed
     from tqdm import tqdm
@@ -220,6 +250,7 @@ def run(args, spec, todo, done, log, total):
         for f in as_completed(futures):
             t = futures[f]
             row = {
+                "key": key,
                 "cell": t["cell"],
                 "values": t["values"],
                 "batch": t["batch"],
@@ -312,16 +343,18 @@ def main():
     out.mkdir(parents=True, exist_ok=True)
     (out / "spec.json").write_text(json.dumps(spec, indent=1))
     log = out / "tasks.jsonl"
-    done = done_tasks(log)
+    key = resume_key(spec, Path(args.runner))
+    done, stale = done_tasks(log, key)
     grid = cells(spec)
     todo = [t for t in tasks(spec, grid) if (t["cell"], t["batch"]) not in done]
     total = len(todo) + len(done)
+    ignored = f"; {stale} lines of other code or options ignored" if stale else ""
     print(
-        f"sweep {spec['name']}: {total} tasks ({len(done)} already done in {log}), {spec['runs']} runs per cell in "
-        f"batches of {spec['batch']}"
+        f"sweep {spec['name']}: {total} tasks ({len(done)} already done in {log}{ignored}), {spec['runs']} runs "
+        f"per cell in batches of {spec['batch']}"
     )
     if todo:
-        run(args, spec, todo, done, log, total)
+        run(args, spec, key, todo, done, log, total)
     write(args, spec, grid, done, out, log)
 
 

@@ -85,6 +85,14 @@ def test_dask_sweep_equals_serial_runs_and_resumes(tmp_path):
     assert resumed.returncode == 0 and "8 tasks (5 already done" in resumed.stdout
     assert len((out / "tasks.jsonl").read_text().splitlines()) == 8
     assert {s["cell"]: s for s in json.loads((out / "summary.json").read_text())} == summary
+    # Another fixed option in the same folder is another sweep: none of the lines is reused.
+    other = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "sweep.py"), *GRID, "--set", "gamma=0.9", "--out", str(out)],
+        capture_output=True,
+        text=True,
+    )
+    assert other.returncode == 0, other.stdout + other.stderr
+    assert "8 tasks (0 already done" in other.stdout and "8 lines of other code or options ignored" in other.stdout
 
 
 @pytest.fixture()
