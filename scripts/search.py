@@ -14,7 +14,7 @@ fewest trials) and the next stage starts from them:
 
 The chosen configuration is then confirmed on seeds it was not chosen on (100-199), for λ = 0 and
 its λ, on both θ2 values, and written to presets/searched.toml. Results: results/search/ (every
-stage's sweep, search.json, search.md). Run it through scripts/search; about 20 minutes on 2 cores.
+stage's sweep, search.json, search.md). Run it through scripts/search; about 7 minutes on 2 cores.
 """
 
 import argparse
