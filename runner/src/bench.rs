@@ -198,13 +198,14 @@ pub fn run(steps: u64, runs: u64, workload_runs: u64, workload_only: bool) -> Re
 
 pub fn print(r: &Report) {
     if r.critic_cycle_ns.is_finite() {
-        println!(
+        outln!(
             "network update cycle (n_hidden 6, isolated): critic {:.0} ns, actor {:.0} ns",
-            r.critic_cycle_ns, r.actor_cycle_ns
+            r.critic_cycle_ns,
+            r.actor_cycle_ns
         );
     }
     for a in &r.algorithms {
-        println!(
+        outln!(
             "{:<9} closed loop over {} steps: {:.2} cycles/step, learner {:.3} µs/step ({:.0} ns/cycle), plant {:.3} µs/step, {:.2} full runs/s on one core, RSS {} -> {} KiB",
             a.algorithm,
             a.steps,
@@ -218,7 +219,7 @@ pub fn print(r: &Report) {
         );
     }
     for w in &r.table_i_workload {
-        println!(
+        outln!(
             "{:<9} Table I workload (defaults, seeds 0-{}, one core): {} steps in {:.2} s, {:.2} cycles/step, learner {:.3} µs/step, plant {:.3} µs/step, native step {:.3} µs",
             w.algorithm,
             w.runs - 1,

@@ -1,5 +1,27 @@
 //! `adhdp-run`: the paper's experiment in-process (no FMI), on the same crates as the FMUs.
 
+/// `print!` to stdout that ends the process quietly (status 0) when the reader has gone, as in
+/// `adhdp-run options | head`, where `print!` itself would panic; another write error ends it
+/// with a message and status 1.
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = write!(std::io::stdout(), $($arg)*) {
+            if e.kind() != std::io::ErrorKind::BrokenPipe {
+                eprintln!("adhdp-run: writing to stdout: {e}");
+                std::process::exit(1);
+            }
+            std::process::exit(0);
+        }
+    }};
+}
+
+/// [`out!`] with a newline, as `println!`.
+macro_rules! outln {
+    () => { out!("\n") };
+    ($($arg:tt)*) => {{ out!($($arg)*); out!("\n"); }};
+}
+
 mod bench;
 mod diagnose;
 mod options;
@@ -142,8 +164,8 @@ fn describe(cfg: &ExperimentConfig) -> String {
 
 fn report(title: &str, c: &Common, stem: &str, base: &ExperimentConfig, cells: &[table::Cell]) -> Result<(), String> {
     let seeds = seeds(c);
-    println!("{title}");
-    println!(
+    outln!("{title}");
+    outln!(
         "{} runs per configuration, seeds {}..{}, at most {} trials, success = {} steps of {} s",
         c.runs,
         c.first_seed,
@@ -152,12 +174,12 @@ fn report(title: &str, c: &Common, stem: &str, base: &ExperimentConfig, cells: &
         base.protocol.success_steps,
         base.protocol.step_size
     );
-    println!();
-    print!("{}", table::markdown(cells));
-    println!();
-    println!("options differing from the defaults: {}", describe(base));
+    outln!();
+    out!("{}", table::markdown(cells));
+    outln!();
+    outln!("options differing from the defaults: {}", describe(base));
     let files = table::write(&c.out, stem, title, &seeds, options::all(base), cells)?;
-    println!("wrote {}", files.join(", "));
+    outln!("wrote {}", files.join(", "));
     Ok(())
 }
 
@@ -201,19 +223,19 @@ fn main_result() -> Result<(), String> {
                 .into_iter()
                 .map(|c| c.into_iter().map(|(k, v)| (k, options::parse_value(&v))).collect())
                 .collect();
-            println!("{}", serde_json::to_string(&cells).expect("serializes"));
+            outln!("{}", serde_json::to_string(&cells).expect("serializes"));
             Ok(())
         }
         Command::Run { seed, config, sets } => {
             let cfg = options::load(config.as_deref(), &sets)?;
             let result = experiment::run(&cfg, seed)?;
-            println!("{}", serde_json::to_string(&result).expect("serializes"));
+            outln!("{}", serde_json::to_string(&result).expect("serializes"));
             Ok(())
         }
         Command::Options { config, sets } => {
             let cfg = options::load(config.as_deref(), &sets)?;
             for line in options::all(&cfg) {
-                println!("{line}");
+                outln!("{line}");
             }
             Ok(())
         }
@@ -224,7 +246,7 @@ fn main_result() -> Result<(), String> {
                 let rec = diagnose::record(&cfg, seed, oracle_every, horizon)?;
                 let path = out.join(format!("seed{seed}.json"));
                 std::fs::write(&path, serde_json::to_string(&rec).expect("serializes")).map_err(|e| e.to_string())?;
-                println!(
+                outln!(
                     "seed {seed}: {} trials, success {}, {} oracle samples; wrote {}",
                     rec.trial_lengths.len(),
                     rec.success,
@@ -240,7 +262,7 @@ fn main_result() -> Result<(), String> {
             std::fs::create_dir_all(&out).map_err(|e| e.to_string())?;
             let path = out.join("bench.json");
             std::fs::write(&path, serde_json::to_string_pretty(&r).expect("serializes")).map_err(|e| e.to_string())?;
-            println!("wrote {}", path.display());
+            outln!("wrote {}", path.display());
             Ok(())
         }
     }
