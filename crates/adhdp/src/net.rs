@@ -107,28 +107,24 @@ fn renormalize_layer(threshold: f64, weights: &mut [f64], bias: &mut [f64]) {
     }
 }
 
-/// A layer's activations and their derivatives, each as [`Activation::eval`] computes it; the
-/// bipolar sigmoid is written over arrays so that the compiler vectorizes the whole layer.
+/// A layer's activations and their derivatives: [`Activation::eval`] for each unit, written
+/// over arrays so that the compiler vectorizes the bipolar sigmoid's whole layer.
 #[inline]
 fn activate<const N: usize>(act: Activation, z: &SVector<f64, N>) -> (SVector<f64, N>, SVector<f64, N>) {
+    let z: [f64; N] = z.data.0[0];
+    let mut y = [0.0; N];
+    let mut dy = [0.0; N];
+    let mut fill = |unit: Activation| {
+        for i in 0..N {
+            (y[i], dy[i]) = unit.eval(z[i]);
+        }
+    };
+    // One loop per activation, so that the choice is made once per layer, not per unit.
     match act {
-        Activation::BipolarSigmoid => {
-            let z: [f64; N] = z.data.0[0];
-            let mut y = [0.0; N];
-            let mut dy = [0.0; N];
-            for i in 0..N {
-                let t = exp_of_minus_abs(z[i]);
-                y[i] = ((1.0 - t) / (1.0 + t)).copysign(z[i]);
-                dy[i] = 0.5 * (1.0 - y[i] * y[i]);
-            }
-            (SVector::from(y), SVector::from(dy))
-        }
-        Activation::Tanh => {
-            let y = z.map(libm::tanh);
-            let dy = y.map(|y| 1.0 - y * y);
-            (y, dy)
-        }
+        Activation::BipolarSigmoid => fill(Activation::BipolarSigmoid),
+        Activation::Tanh => fill(Activation::Tanh),
     }
+    (SVector::from(y), SVector::from(dy))
 }
 
 /// The action network's weights (or a gradient of the same shape).
