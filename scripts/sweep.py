@@ -80,25 +80,34 @@ def tasks(spec, grid):
             yield {"cell": cell_name(cell), "values": cell, "batch": b, "seeds": batch}
 
 
-def harness_files():
-    return sorted((ROOT / "scripts" / "harness").glob("*.py"))
+def code(mode, runner):
+    """What a task runs besides its options, read once, as the workers receive it: the runner
+    binary, or the FMUs of dist/ and a zip of scripts/harness/ (dated 1980, so that its bytes are
+    those of the modules alone)."""
+    import io
+    import zipfile
 
-
-def code_files(mode, runner):
-    """What a task's result depends on besides its options: the runner, or the FMUs and harness."""
     if mode == "native":
-        return [runner]
-    return [ROOT / "dist" / name for name in FMU_NAMES] + harness_files()
+        if not runner.is_file():
+            raise SystemExit(f"sweep: no runner binary at {runner}: run scripts/build")
+        return {"runner": runner.read_bytes()}
+    harness = io.BytesIO()
+    with zipfile.ZipFile(harness, "w") as z:
+        for f in sorted((ROOT / "scripts" / "harness").glob("*.py")):
+            z.writestr(zipfile.ZipInfo(f"harness/{f.name}", date_time=(1980, 1, 1, 0, 0, 0)), f.read_bytes())
+    files = {name: (ROOT / "dist" / name).read_bytes() for name in FMU_NAMES}
+    files["harness.zip"] = harness.getvalue()
+    return files
 
 
-def resume_key(spec, runner):
+def resume_key(spec, code):
     """The hash a task's line must carry to be reused: the spec, the preset's text and the code."""
     digest = hashlib.sha256(json.dumps(spec, sort_keys=True).encode())
     if spec["config"]:
         digest.update(Path(spec["config"]).read_bytes())
-    for path in code_files(spec["mode"], runner):
-        if path.is_file():
-            digest.update(path.read_bytes())
+    for name in sorted(code):
+        digest.update(name.encode())
+        digest.update(code[name])
     return digest.hexdigest()[:20]
 
 
@@ -171,16 +180,14 @@ def plots(spec, summary, out):
     return files
 
 
-def ship(client, mode, runner):
+def ship(client, mode, code):
     """Makes the task and its inputs reach the workers through Dask alone. The task module
     (harness/sweeptask.py) is loaded under a name no other process can import, so its function is
     pickled by value with each task: neither the scheduler, which unpickles the task graph, nor
-    the workers need any of this repository. The runner binary and, in fmpy mode, the FMUs and a
-    zip of the harness are scattered to every worker once (a worker that joins later fetches them
-    from a peer). Returns the module and the scattered payload."""
+    the workers need any of this repository. The code (see `code`: the runner binary, or in fmpy
+    mode the FMUs and a zip of the harness) is scattered to every worker once (a worker that joins
+    later fetches it from a peer). Returns the module and the scattered payload."""
     import importlib.util
-    import io
-    import zipfile
 
     spec = importlib.util.spec_from_file_location(
         "pendubot_adhdp_sweeptask", ROOT / "scripts" / "harness" / "sweeptask.py"
@@ -189,17 +196,9 @@ def ship(client, mode, runner):
     spec.loader.exec_module(task)
     payload = {"runner": None, "files": None}
     if mode == "native":
-        if not runner.is_file():
-            raise SystemExit(f"sweep: no runner binary at {runner}: run scripts/build")
-        payload["runner"] = client.scatter(runner.read_bytes(), broadcast=True)
+        payload["runner"] = client.scatter(code["runner"], broadcast=True)
     else:
-        harness = io.BytesIO()
-        with zipfile.ZipFile(harness, "w") as z:
-            for f in harness_files():
-                z.write(f, f"harness/{f.name}")
-        files = {name: (ROOT / "dist" / name).read_bytes() for name in FMU_NAMES}
-        files["harness.zip"] = harness.getvalue()
-        payload["files"] = client.scatter(files, broadcast=True)
+        payload["files"] = client.scatter(code, broadcast=True)
     return task, payload
 
 
@@ -226,7 +225,7 @@ def parse_args():
     return ap.parse_args()
 
 
-def run(args, spec, key, todo, done, log, total):
+def run(args, spec, code, key, todo, done, log, total):
     """Sends the tasks not yet done to Dask and appends each finished one to `log` (and `done`)."""
     from dask.distributed import Client, LocalCluster, as_completed
     from tqdm import tqdm
@@ -237,7 +236,7 @@ def run(args, spec, key, todo, done, log, total):
         cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=":0")
         client = Client(cluster)
     print(f"Dask dashboard: {client.dashboard_link}")
-    task, payload = ship(client, spec["mode"], Path(args.runner))
+    task, payload = ship(client, spec["mode"], code)
     config = Path(spec["config"]).read_text() if spec["config"] else None
     futures = {}
     for t in todo:
@@ -343,7 +342,8 @@ def main():
     out.mkdir(parents=True, exist_ok=True)
     (out / "spec.json").write_text(json.dumps(spec, indent=1))
     log = out / "tasks.jsonl"
-    key = resume_key(spec, Path(args.runner))
+    shipped = code(spec["mode"], Path(args.runner))
+    key = resume_key(spec, shipped)
     done, stale = done_tasks(log, key)
     grid = cells(spec)
     todo = [t for t in tasks(spec, grid) if (t["cell"], t["batch"]) not in done]
@@ -354,7 +354,7 @@ def main():
         f"per cell in batches of {spec['batch']}"
     )
     if todo:
-        run(args, spec, key, todo, done, log, total)
+        run(args, spec, shipped, key, todo, done, log, total)
     write(args, spec, grid, done, out, log)
 
 
