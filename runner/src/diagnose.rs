@@ -22,6 +22,8 @@ pub struct Steps {
     pub d_j_d_u: Vec<f64>,
     pub j_plus: Vec<f64>,
     pub j_minus: Vec<f64>,
+    /// The model's prediction error on the transition that ended at this step (hdp, model_lqr).
+    pub e_m: Vec<f64>,
 }
 
 /// At a sampled state: how long the plant survives after +tau_max (then the frozen current
@@ -120,6 +122,7 @@ pub fn record(cfg: &ExperimentConfig, seed: u64, oracle_every: u64, horizon: u64
         steps.d_j_d_u.push(probe.d_j_d_u);
         steps.j_plus.push(probe.j_plus);
         steps.j_minus.push(probe.j_minus);
+        steps.e_m.push(rep.e_m);
         if plant.failed() {
             lengths.push(plant.trial_steps());
             if lengths.len() as u32 >= p.max_trials {

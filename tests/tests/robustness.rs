@@ -16,7 +16,7 @@ fn weights_file_survives_sigkill_at_random_moments() {
         child.wait().unwrap();
         if path.exists() {
             let file = adhdp::WeightsFile::load(&path).unwrap_or_else(|e| panic!("after kill {k}: {e}"));
-            assert_eq!(file.n_hidden, 16);
+            assert_eq!(file.networks.map(|n| n.n_hidden), Some(16));
             seen_complete += 1;
         }
     }

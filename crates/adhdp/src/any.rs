@@ -1,45 +1,72 @@
-//! [`AnyLearner`]: a [`Learner`] whose hidden size is chosen at run time, 1 to [`MAX_HIDDEN`].
+//! [`AnyLearner`]: the learner of a run-time algorithm and, for the network learners, hidden size
+//! (1 to [`MAX_HIDDEN`]).
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::{LearnerConfig, MAX_HIDDEN};
-use crate::learner::{Counters, Learner, Probe, StepReport};
+use crate::agent::{Agent, Counters, Probe, StepReport};
+use crate::config::{Algorithm, LearnerConfig, MAX_HIDDEN};
+use crate::hdp::HdpLearner;
+use crate::learner::Learner;
+use crate::model_lqr::ModelLqrLearner;
 use crate::weights::{WeightsError, WeightsFile};
 
 macro_rules! sizes {
-    ($($n:literal => $variant:ident),* $(,)?) => {
-        /// A learner of any supported hidden size.
+    ($($n:literal => $adhdp:ident $hdp:ident),* $(,)?) => {
+        /// A learner of any algorithm and any supported hidden size. An instance holds one, and
+        /// steps it on the per-step path: its variants stay inline (unboxed), whatever their sizes.
+        #[allow(clippy::large_enum_variant)]
         #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
         pub enum AnyLearner {
-            $($variant(Learner<$n>)),*
+            $($adhdp(Learner<$n>),)*
+            $($hdp(HdpLearner<$n>),)*
+            ModelLqr(ModelLqrLearner),
         }
 
         macro_rules! dispatch {
             ($self:expr, $l:ident => $body:expr) => {
-                match $self { $(AnyLearner::$variant($l) => $body),* }
+                match $self {
+                    $(AnyLearner::$adhdp($l) => $body,)*
+                    $(AnyLearner::$hdp($l) => $body,)*
+                    AnyLearner::ModelLqr($l) => $body,
+                }
             };
         }
 
         impl AnyLearner {
-            /// A learner with fresh weights; the config is validated first.
+            /// A learner with fresh weights (no data); the config is validated first.
             pub fn new(cfg: LearnerConfig) -> Result<Self, String> {
                 cfg.validate()?;
-                match cfg.n_hidden {
-                    $($n => Ok(Self::$variant(Learner::new(cfg))),)*
-                    n => Err(format!("n_hidden = {n} must be in [1, {MAX_HIDDEN}]")),
+                match (cfg.algorithm, cfg.n_hidden) {
+                    (Algorithm::ModelLqr, _) => Ok(Self::ModelLqr(ModelLqrLearner::new(cfg))),
+                    $((Algorithm::Adhdp, $n) => Ok(Self::$adhdp(Learner::new(cfg))),)*
+                    $((Algorithm::Hdp, $n) => Ok(Self::$hdp(HdpLearner::new(cfg))),)*
+                    (_, n) => Err(format!("n_hidden = {n} must be in [1, {MAX_HIDDEN}]")),
+                }
+            }
+
+            /// The variant's algorithm and, for the network learners, hidden size.
+            fn shape(&self) -> (Algorithm, Option<usize>) {
+                match self {
+                    $(Self::$adhdp(_) => (Algorithm::Adhdp, Some($n)),)*
+                    $(Self::$hdp(_) => (Algorithm::Hdp, Some($n)),)*
+                    Self::ModelLqr(_) => (Algorithm::ModelLqr, None),
                 }
             }
         }
     };
 }
 
-sizes!(1 => H1, 2 => H2, 3 => H3, 4 => H4, 5 => H5, 6 => H6, 7 => H7, 8 => H8,
-       9 => H9, 10 => H10, 11 => H11, 12 => H12, 13 => H13, 14 => H14, 15 => H15, 16 => H16);
+sizes!(1 => Adhdp1 Hdp1, 2 => Adhdp2 Hdp2, 3 => Adhdp3 Hdp3, 4 => Adhdp4 Hdp4, 5 => Adhdp5 Hdp5,
+       6 => Adhdp6 Hdp6, 7 => Adhdp7 Hdp7, 8 => Adhdp8 Hdp8, 9 => Adhdp9 Hdp9, 10 => Adhdp10 Hdp10,
+       11 => Adhdp11 Hdp11, 12 => Adhdp12 Hdp12, 13 => Adhdp13 Hdp13, 14 => Adhdp14 Hdp14,
+       15 => Adhdp15 Hdp15, 16 => Adhdp16 Hdp16);
 
 impl AnyLearner {
+    /// One time step with state `x` (rad, rad/s) and reward `r` (0, or -1 at a failure).
     pub fn step(&mut self, x: &[f64; 4], r: f64) -> StepReport {
         dispatch!(self, l => l.step(x, r))
     }
+    /// The continuous action and the torque for a state, without learning.
     pub fn act(&self, x: &[f64; 4]) -> (f64, f64) {
         dispatch!(self, l => l.act(x))
     }
@@ -64,48 +91,29 @@ impl AnyLearner {
     pub fn set_learning(&mut self, on: bool) {
         dispatch!(self, l => l.set_learning(on))
     }
-    /// The weights as a weights file.
+    /// The gain K of `model_lqr` (u = -Kx), once it has one.
+    pub fn gain(&self) -> Option<[f64; 4]> {
+        dispatch!(self, l => l.gain())
+    }
+    /// What was learned, as a weights file.
     pub fn weights(&self) -> WeightsFile {
-        dispatch!(self, l => WeightsFile::from_nets(l.config(), l.actor(), l.critic(), l.trial() - 1))
+        dispatch!(self, l => l.weights())
     }
-    /// Loads weights; a file for another network shape or input scaling is refused and nothing
-    /// changes.
+    /// Loads a weights file; one of another algorithm, network shape, input scaling or cost is
+    /// refused and nothing changes.
     pub fn load_weights(&mut self, file: &WeightsFile) -> Result<(), WeightsError> {
-        dispatch!(self, l => {
-            let (actor, critic) = file.to_nets(l.config())?;
-            l.set_weights(actor, critic);
-            Ok(())
-        })
+        dispatch!(self, l => l.load_weights(file))
     }
-    /// A consistency check after deserialization: the variant must match `n_hidden`.
+    /// A consistency check after deserialization: the variant must match the configuration.
     pub fn check(&self) -> Result<(), String> {
-        let n = self.hidden_size();
-        if n != self.config().n_hidden {
-            return Err(format!("a learner of {n} hidden neurons has n_hidden = {}", self.config().n_hidden));
+        let cfg = self.config();
+        let (algorithm, hidden) = self.shape();
+        if algorithm != cfg.algorithm {
+            return Err(format!("a learner of algorithm {algorithm:?} has algorithm = {:?}", cfg.algorithm));
         }
-        self.config().validate()
-    }
-    fn hidden_size(&self) -> usize {
-        macro_rules! size_of {
-            ($($variant:ident = $n:literal),*) => { match self { $(Self::$variant(_) => $n),* } };
+        if let Some(n) = hidden.filter(|&n| n != cfg.n_hidden) {
+            return Err(format!("a learner of {n} hidden neurons has n_hidden = {}", cfg.n_hidden));
         }
-        size_of!(
-            H1 = 1,
-            H2 = 2,
-            H3 = 3,
-            H4 = 4,
-            H5 = 5,
-            H6 = 6,
-            H7 = 7,
-            H8 = 8,
-            H9 = 9,
-            H10 = 10,
-            H11 = 11,
-            H12 = 12,
-            H13 = 13,
-            H14 = 14,
-            H15 = 15,
-            H16 = 16
-        )
+        cfg.validate()
     }
 }

@@ -6,6 +6,23 @@ use serde::{Deserialize, Serialize};
 use crate::choice::choice;
 use crate::net::Activation;
 
+choice!(Algorithm {
+    Adhdp = "adhdp": "ADHDP(lambda): critic J(x, u), actor through dJ/du; lambda = 0 is ADHDP",
+    Hdp = "hdp": "HDP(lambda): critic J(x), a model network, actor through J(model(x, u))",
+    ModelLqr = "model_lqr": "a linear model by recursive least squares and its discrete LQR, re-solved online",
+});
+choice!(ModelAction {
+    Surrogate = "surrogate": "the model's torque input tau_max u, a smooth surrogate of the bang-bang torque",
+    Applied = "applied": "the model at the applied torque, straight through the sign",
+});
+choice!(ModelTarget {
+    Increment = "increment": "the scaled change of the state over the step",
+    NextState = "next_state": "the scaled next state",
+});
+choice!(LqrExplore {
+    RandomSurface = "random_surface": "tau_max sign(w . x) with w drawn at each trial start",
+    RandomSign = "random_sign": "a random torque sign at each step",
+});
 choice!(StopRule {
     HalfSquare = "half_square": "E = e^2/2 < T, Si & Wang",
     Absolute = "absolute": "|e| < T, the paper",
@@ -37,6 +54,135 @@ choice!(TraceKind {
     Replacing = "replacing": "",
     Dutch = "dutch": "",
 });
+
+/// Which learner runs. Each keeps its learned state across trials, in its weights file and in FMU
+/// state; a weights file of one is refused by another.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Algorithm {
+    /// Action-dependent HDP after Si & Wang with the paper's trace critic (eq. 19-20): the critic
+    /// J(x, u) sees the action, and the actor follows dJ/du. lambda = 0 is plain ADHDP.
+    #[default]
+    Adhdp,
+    /// HDP(lambda), the paper's section III.B: a critic of the state alone, J(x), trained along the
+    /// same trace; a model network learned online from the observed transitions; the actor trained
+    /// on J(x^(t+1)) back-propagated through the model to u.
+    Hdp,
+    /// Indirect adaptive control, HDP with a linear model network and a quadratic critic J = -x'Xx
+    /// solved to its fixed point: a linear model x(t+1) = A x(t) + b tau(t) fitted by recursive
+    /// least squares to every transition, and the discrete LQR of that model, re-solved after each
+    /// trial and every `lqr_every` steps; tau = tau_max sign(-Kx).
+    ModelLqr,
+}
+
+/// How HDP's actor gradient reaches u through the bang-bang actuator, which has none.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ModelAction {
+    /// The model network is evaluated at the torque tau_max u: the actor's continuous output as a
+    /// smooth surrogate of the applied +-tau_max (the model is trained on the applied torque).
+    #[default]
+    Surrogate,
+    /// The model's derivative is taken at the torque actually applied, +-tau_max, and passed
+    /// straight through the sign (d tau / du = tau_max).
+    Applied,
+}
+
+/// What HDP's model network predicts from (x(t), tau(t)).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ModelTarget {
+    /// x(t+1) - x(t), in the networks' input scaling: over one 10 ms step the state moves by about
+    /// a hundredth of itself, and the increment is what the torque changes.
+    #[default]
+    Increment,
+    /// x(t+1) itself, in the networks' input scaling.
+    NextState,
+}
+
+/// How `model_lqr` chooses its torque before it has its first model.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LqrExplore {
+    /// tau_max sign(w . x / input_scale), with w uniform in [-1, 1)^4 drawn at each trial start: a
+    /// random switching surface, so that a trial's transitions span both torques and the state.
+    #[default]
+    RandomSurface,
+    /// tau_max times a random sign at each step.
+    RandomSign,
+}
+
+/// HDP's model network: a 5-n-4 network (scaled state and torque over tau_max in, scaled state
+/// change out, linear output), trained online on every observed transition.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ModelNetwork {
+    #[serde(rename = "model_action")]
+    pub action: ModelAction,
+    #[serde(rename = "model_target")]
+    pub target: ModelTarget,
+    /// Learning rate of the model network (constant).
+    #[serde(rename = "lm")]
+    pub rate: f64,
+    /// At most this many model cycles per transition ...
+    #[serde(rename = "Nm")]
+    pub cycles: u32,
+    /// ... until half the squared prediction error falls below this.
+    #[serde(rename = "Tm")]
+    pub threshold: f64,
+}
+
+impl Default for ModelNetwork {
+    fn default() -> Self {
+        Self { action: ModelAction::Surrogate, target: ModelTarget::Increment, rate: 0.1, cycles: 10, threshold: 1e-6 }
+    }
+}
+
+simkit::named_reals! {
+    /// The state weights of `model_lqr`'s quadratic cost, the diagonal of Q (per rad^2 and
+    /// (rad/s)^2).
+    pub struct LqrWeights[4] { lqr_q1, lqr_dq1, lqr_q2, lqr_dq2 }
+}
+
+impl Default for LqrWeights {
+    fn default() -> Self {
+        Self([1.0, 0.1, 1.0, 0.1])
+    }
+}
+
+/// The options of `model_lqr`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ModelLqr {
+    /// Forgetting factor of the recursive least squares: a transition k steps old weighs
+    /// rls_forgetting^k (1: every transition alike, the plant does not change).
+    #[serde(rename = "rls_forgetting")]
+    pub forgetting: f64,
+    /// Inside a trial the gain is re-solved every this many steps (and always after a failure).
+    #[serde(rename = "lqr_every")]
+    pub every: u32,
+    /// Transitions needed before the first model is fitted (5 parameters per state: at least 5).
+    #[serde(rename = "lqr_min_transitions")]
+    pub min_transitions: u32,
+    /// Diagonal of Q.
+    #[serde(rename = "lqr_weights")]
+    pub q: LqrWeights,
+    /// The torque's weight R (per (N.m)^2).
+    #[serde(rename = "lqr_r")]
+    pub r: f64,
+    /// The torque before the first model.
+    #[serde(rename = "lqr_explore")]
+    pub explore: LqrExplore,
+}
+
+impl Default for ModelLqr {
+    fn default() -> Self {
+        Self {
+            forgetting: 1.0,
+            every: 10,
+            min_transitions: 10,
+            q: LqrWeights::default(),
+            r: 1.0,
+            explore: LqrExplore::RandomSurface,
+        }
+    }
+}
 
 /// When an inner training loop stops early.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -265,7 +411,8 @@ impl Default for StuckRule {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LearnerConfig {
-    /// Hidden neurons of both networks.
+    pub algorithm: Algorithm,
+    /// Hidden neurons of every network.
     pub n_hidden: usize,
     /// Discount gamma of e_c = r + gamma J(t) - J(t-1).
     pub gamma: f64,
@@ -315,6 +462,16 @@ pub struct LearnerConfig {
     pub trace_kind: TraceKind,
     pub exploration: Exploration,
     pub forward_view: ForwardView,
+    /// HDP's model network (`algorithm = hdp`).
+    pub model_network: ModelNetwork,
+    /// The options of `algorithm = model_lqr`.
+    pub model_lqr: ModelLqr,
+    /// Once a trial has lasted this many steps the actor is settled: it trains again only after
+    /// the next failure (the critic and the model keep training); 0 never settles. On a plant
+    /// where the critic's action signal is unreliable, updates that no failure asked for move a
+    /// working switching surface off its narrow set (docs/REPRODUCTION.md). Runs that end at a
+    /// trial of this length are the same as without the rule.
+    pub settle_steps: u64,
     /// Train the networks; off freezes them (evaluation, no-learning baselines).
     pub learning: bool,
     /// Bang-bang torque magnitude (N.m): +tau_max if u > 0, else -tau_max.
@@ -332,6 +489,7 @@ const SPEED_SCALE: f64 = 4.0 * std::f64::consts::PI / 3.0;
 impl Default for LearnerConfig {
     fn default() -> Self {
         Self {
+            algorithm: Algorithm::Adhdp,
             n_hidden: 6,
             gamma: 0.85,
             lambda: 0.85,
@@ -359,6 +517,9 @@ impl Default for LearnerConfig {
             trace_kind: TraceKind::Accumulating,
             exploration: Exploration::default(),
             forward_view: ForwardView::default(),
+            model_network: ModelNetwork::default(),
+            model_lqr: ModelLqr::default(),
+            settle_steps: 6000,
             learning: true,
             tau_max: 0.5,
             seed: 0,
@@ -423,6 +584,26 @@ impl LearnerConfig {
             return Err(format!("explore_decay = {} must be in (0, 1]", e.decay));
         }
         positive("forward_view_rate", self.forward_view.rate)?;
+        let m = &self.model_network;
+        positive("lm", m.rate)?;
+        non_negative("Tm", m.threshold)?;
+        let l = &self.model_lqr;
+        if !(l.forgetting > 0.0 && l.forgetting <= 1.0) {
+            return Err(format!("rls_forgetting = {} must be in (0, 1]", l.forgetting));
+        }
+        if l.every == 0 {
+            return Err("lqr_every = 0 must be >= 1 (steps between gain updates inside a trial)".into());
+        }
+        if l.min_transitions < 5 {
+            return Err(format!(
+                "lqr_min_transitions = {} must be >= 5: a model has 5 parameters per state",
+                l.min_transitions
+            ));
+        }
+        for (name, q) in LqrWeights::NAMES.iter().zip(l.q.0) {
+            non_negative(name, q)?;
+        }
+        positive("lqr_r", l.r)?;
         Ok(())
     }
 }

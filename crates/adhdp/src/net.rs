@@ -1,7 +1,9 @@
-//! The two one-hidden-layer networks of ADHDP and their analytic gradients.
+//! The one-hidden-layer networks of ADHDP and HDP and their analytic gradients.
 //!
 //! - Action network 4-N-1: `u = phi(w2 . phi(W1 x + b1) + b2)`, u in (-1, 1).
-//! - Critic network 5-N-1: `J = v2 . phi(V1 [x; u] + c1) + c2`, linear output.
+//! - Critic network 5-N-1: `J = v2 . phi(V1 [x; u] + c1) + c2`, linear output (adhdp); 4-N-1 over
+//!   the state alone (hdp).
+//! - Model network 5-N-4 (hdp): `dx = W2 phi(W1 [x; tau / tau_max] + b1) + b2`, linear output.
 //!
 //! `phi` is the hidden activation ([`Activation`]). Weights are nalgebra static matrices, so the
 //! hidden size is a const generic; [`crate::AnyLearner`] picks it at run time.
@@ -136,13 +138,26 @@ pub struct Actor<const N: usize> {
     pub b2: f64,
 }
 
-/// The critic network's weights (or a gradient or trace of the same shape).
+/// The critic network's weights (or a gradient or trace of the same shape), over `I` inputs:
+/// the scaled state and the action (5, adhdp's action-dependent critic J(x, u)) or the scaled state
+/// alone (4, hdp's critic J(x)).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Critic<const N: usize> {
-    pub v1: SMatrix<f64, N, 5>,
+pub struct Critic<const N: usize, const I: usize = 5> {
+    pub v1: SMatrix<f64, N, I>,
     pub c1: SVector<f64, N>,
     pub v2: SVector<f64, N>,
     pub c2: f64,
+}
+
+/// hdp's model network (or a gradient of the same shape): the scaled state and tau / tau_max in,
+/// the predicted scaled state change (or next state) out, through one hidden layer and a linear
+/// output layer.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ModelNet<const N: usize> {
+    pub w1: SMatrix<f64, N, 5>,
+    pub b1: SVector<f64, N>,
+    pub w2: SMatrix<f64, 4, N>,
+    pub b2: Vector4<f64>,
 }
 
 /// One forward pass of the actor, kept for its gradient.
@@ -154,11 +169,19 @@ pub struct ActorPass<const N: usize> {
 }
 
 /// One forward pass of the critic, kept for its gradients.
-pub struct CriticPass<const N: usize> {
+pub struct CriticPass<const N: usize, const I: usize = 5> {
     pub j: f64,
-    input: Vector5<f64>,
+    input: SVector<f64, I>,
     g: SVector<f64, N>,
     dg: SVector<f64, N>,
+}
+
+/// One forward pass of the model network, kept for its gradients.
+pub struct ModelPass<const N: usize> {
+    pub out: Vector4<f64>,
+    input: Vector5<f64>,
+    h: SVector<f64, N>,
+    dh: SVector<f64, N>,
 }
 
 impl<const N: usize> Actor<N> {
@@ -216,7 +239,7 @@ impl<const N: usize> Actor<N> {
     }
 }
 
-impl<const N: usize> Critic<N> {
+impl<const N: usize, const I: usize> Critic<N, I> {
     pub fn zeros() -> Self {
         Self { v1: SMatrix::zeros(), c1: SVector::zeros(), v2: SVector::zeros(), c2: 0.0 }
     }
@@ -235,21 +258,21 @@ impl<const N: usize> Critic<N> {
         c
     }
 
-    pub fn forward(&self, act: Activation, x: &Vector4<f64>, u: f64) -> CriticPass<N> {
-        let input = Vector5::new(x[0], x[1], x[2], x[3], u);
+    /// J at an input vector.
+    pub fn evaluate(&self, act: Activation, input: SVector<f64, I>) -> CriticPass<N, I> {
         let (g, dg) = activate(act, &(self.v1 * input + self.c1));
         CriticPass { j: self.v2.dot(&g) + self.c2, input, g, dg }
     }
 
     /// dJ/dW for the pass.
-    pub fn gradient(&self, pass: &CriticPass<N>) -> Self {
+    pub fn gradient(&self, pass: &CriticPass<N, I>) -> Self {
         let dz = self.v2.component_mul(&pass.dg);
         Self { v1: dz * pass.input.transpose(), c1: dz, v2: pass.g, c2: 1.0 }
     }
 
-    /// dJ/du for the pass: the path from the action input through the hidden layer.
-    pub fn d_j_d_u(&self, pass: &CriticPass<N>) -> f64 {
-        self.v2.component_mul(&pass.dg).dot(&self.v1.column(4))
+    /// dJ/d(input) for the pass: the path from every input through the hidden layer.
+    pub fn d_j_d_input(&self, pass: &CriticPass<N, I>) -> SVector<f64, I> {
+        self.v1.tr_mul(&self.v2.component_mul(&pass.dg))
     }
 
     /// `self += k * d`, biases only when `biases`.
@@ -310,6 +333,71 @@ impl<const N: usize> Critic<N> {
 
     pub fn is_finite(&self) -> bool {
         self.v1.iter().chain(self.c1.iter()).chain(self.v2.iter()).all(|v| v.is_finite()) && self.c2.is_finite()
+    }
+}
+
+impl<const N: usize> Critic<N> {
+    /// J(x, u): the action-dependent critic at scaled state `x` and action `u`.
+    pub fn forward(&self, act: Activation, x: &Vector4<f64>, u: f64) -> CriticPass<N> {
+        self.evaluate(act, Vector5::new(x[0], x[1], x[2], x[3], u))
+    }
+
+    /// dJ/du for the pass: the path from the action input through the hidden layer.
+    pub fn d_j_d_u(&self, pass: &CriticPass<N>) -> f64 {
+        self.v2.component_mul(&pass.dg).dot(&self.v1.column(4))
+    }
+}
+
+impl<const N: usize> ModelNet<N> {
+    pub fn zeros() -> Self {
+        Self { w1: SMatrix::zeros(), b1: SVector::zeros(), w2: SMatrix::zeros(), b2: Vector4::zeros() }
+    }
+
+    /// As [`Actor::random`].
+    pub fn random(rng: &mut LearnerRng, range: f64, biases: bool) -> Self {
+        let mut m = Self::zeros();
+        m.w1 = SMatrix::from_fn(|_, _| range * rng.symmetric_unit());
+        m.b1 = SVector::from_fn(|_, _| range * rng.symmetric_unit());
+        m.w2 = SMatrix::from_fn(|_, _| range * rng.symmetric_unit());
+        m.b2 = Vector4::from_fn(|_, _| range * rng.symmetric_unit());
+        if !biases {
+            m.b1.fill(0.0);
+            m.b2.fill(0.0);
+        }
+        m
+    }
+
+    /// The prediction at (scaled state `x`, torque input `v`).
+    pub fn forward(&self, act: Activation, x: &Vector4<f64>, v: f64) -> ModelPass<N> {
+        let input = Vector5::new(x[0], x[1], x[2], x[3], v);
+        let (h, dh) = activate(act, &(self.w1 * input + self.b1));
+        ModelPass { out: self.w2 * h + self.b2, input, h, dh }
+    }
+
+    /// The gradient of half the squared prediction error |out - target|^2 / 2 for the pass, given
+    /// `e` = out - target.
+    pub fn error_gradient(&self, pass: &ModelPass<N>, e: &Vector4<f64>) -> Self {
+        let dz = self.w2.tr_mul(e).component_mul(&pass.dh);
+        Self { w1: dz * pass.input.transpose(), b1: dz, w2: e * pass.h.transpose(), b2: *e }
+    }
+
+    /// d out / d v for the pass: how the prediction moves with the torque input.
+    pub fn d_out_d_torque(&self, pass: &ModelPass<N>) -> Vector4<f64> {
+        self.w2 * self.w1.column(4).component_mul(&pass.dh)
+    }
+
+    /// `self += k * d`, biases only when `biases`.
+    pub fn add_scaled(&mut self, k: f64, d: &Self, biases: bool) {
+        self.w1.zip_apply(&d.w1, |a, b| *a += k * b);
+        self.w2.zip_apply(&d.w2, |a, b| *a += k * b);
+        if biases {
+            self.b1.zip_apply(&d.b1, |a, b| *a += k * b);
+            self.b2.zip_apply(&d.b2, |a, b| *a += k * b);
+        }
+    }
+
+    pub fn is_finite(&self) -> bool {
+        self.w1.iter().chain(self.b1.iter()).chain(self.w2.iter()).chain(self.b2.iter()).all(|v| v.is_finite())
     }
 }
 
@@ -390,6 +478,68 @@ mod tests {
             check(g.c2, 1.0, "dc2");
             let dju = (c.forward(act, &x, u0 + EPS).j - c.forward(act, &x, u0 - EPS).j) / (2.0 * EPS);
             check(c.d_j_d_u(&pass), dju, "dJ/du");
+        }
+    }
+
+    #[test]
+    fn state_critic_and_model_gradients_match_finite_differences() {
+        for act in [Activation::BipolarSigmoid, Activation::Tanh] {
+            let mut r = rng();
+            let c = Critic::<5, 4>::random(&mut r, 1.0, true);
+            let x = Vector4::new(-0.4, 0.1, 0.8, -0.3);
+            let pass = c.evaluate(act, x);
+            let g = c.gradient(&pass);
+            let dx = c.d_j_d_input(&pass);
+            let j = |c: &Critic<5, 4>, x: Vector4<f64>| c.evaluate(act, x).j;
+            for i in 0..5 {
+                for k in 0..4 {
+                    let (mut p, mut m) = (c.clone(), c.clone());
+                    p.v1[(i, k)] += EPS;
+                    m.v1[(i, k)] -= EPS;
+                    check(g.v1[(i, k)], (j(&p, x) - j(&m, x)) / (2.0 * EPS), "dv1");
+                }
+            }
+            for k in 0..4 {
+                let mut e = Vector4::zeros();
+                e[k] = EPS;
+                check(dx[k], (j(&c, x + e) - j(&c, x - e)) / (2.0 * EPS), "dJ/dx");
+            }
+
+            let m = ModelNet::<5>::random(&mut r, 1.0, true);
+            let v = 0.3;
+            let target = Vector4::new(0.1, -0.2, 0.05, 0.4);
+            let loss = |m: &ModelNet<5>| 0.5 * (m.forward(act, &x, v).out - target).norm_squared();
+            let pass = m.forward(act, &x, v);
+            let g = m.error_gradient(&pass, &(pass.out - target));
+            for i in 0..5 {
+                for k in 0..5 {
+                    let (mut p, mut q) = (m.clone(), m.clone());
+                    p.w1[(i, k)] += EPS;
+                    q.w1[(i, k)] -= EPS;
+                    check(g.w1[(i, k)], (loss(&p) - loss(&q)) / (2.0 * EPS), "model dw1");
+                }
+                let (mut p, mut q) = (m.clone(), m.clone());
+                p.b1[i] += EPS;
+                q.b1[i] -= EPS;
+                check(g.b1[i], (loss(&p) - loss(&q)) / (2.0 * EPS), "model db1");
+                for o in 0..4 {
+                    let (mut p, mut q) = (m.clone(), m.clone());
+                    p.w2[(o, i)] += EPS;
+                    q.w2[(o, i)] -= EPS;
+                    check(g.w2[(o, i)], (loss(&p) - loss(&q)) / (2.0 * EPS), "model dw2");
+                }
+            }
+            for o in 0..4 {
+                let (mut p, mut q) = (m.clone(), m.clone());
+                p.b2[o] += EPS;
+                q.b2[o] -= EPS;
+                check(g.b2[o], (loss(&p) - loss(&q)) / (2.0 * EPS), "model db2");
+            }
+            let dv = m.d_out_d_torque(&pass);
+            let numeric = (m.forward(act, &x, v + EPS).out - m.forward(act, &x, v - EPS).out) / (2.0 * EPS);
+            for o in 0..4 {
+                check(dv[o], numeric[o], "d out / d v");
+            }
         }
     }
 

@@ -1,16 +1,21 @@
-//! The weights file: both networks as JSON with a format name and version, written atomically.
+//! The weights file: what a learner has learned, as JSON with a format name and version, written
+//! atomically. Version 2 names the algorithm and holds either its networks (adhdp, hdp) or its
+//! linear model and design (model_lqr); version 1 files (ADHDP networks, before algorithms were
+//! named) are read as adhdp.
 
 use std::io::Write;
 use std::path::Path;
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{Matrix4, Matrix5, Matrix5x4, RowVector4, SMatrix, SVector, Vector4};
 use serde::{Deserialize, Serialize};
 
-use crate::config::LearnerConfig;
-use crate::net::{Activation, Actor, Critic};
+use crate::choice::Choice;
+use crate::config::{Algorithm, LearnerConfig};
+use crate::model_lqr::LinearDesign;
+use crate::net::{Activation, Actor, Critic, ModelNet};
 
 pub const FORMAT: &str = "pendubot-adhdp weights";
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
 #[derive(Debug, thiserror::Error)]
 pub enum WeightsError {
@@ -22,8 +27,13 @@ pub enum WeightsError {
     Parse { path: String, message: String },
     #[error("weights file has format '{0}', expected '{FORMAT}'")]
     Format(String),
-    #[error("weights file has version {0}; this build reads version {VERSION}")]
+    #[error("weights file has version {0}; this build reads versions 1 and {VERSION}")]
     Version(u32),
+    #[error(
+        "weights file holds a {file} learner, this learner is {learner}: set algorithm = {file} to load it, or give \
+         a file of {learner}"
+    )]
+    Algorithm { file: &'static str, learner: &'static str },
     #[error("weights file does not fit this learner: {0}")]
     Mismatch(String),
 }
@@ -42,11 +52,67 @@ pub struct ActorWeights {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CriticWeights {
-    /// n_hidden rows of 5 input weights (x, then u).
+    /// n_hidden rows of input weights: 5 for adhdp's critic (x, then u), 4 for hdp's (x).
     pub v1: Vec<Vec<f64>>,
     pub c1: Vec<f64>,
     pub v2: Vec<f64>,
     pub c2: f64,
+}
+
+/// HDP's model network.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelWeights {
+    /// n_hidden rows of 5 input weights (x, then tau / tau_max).
+    pub w1: Vec<Vec<f64>>,
+    pub b1: Vec<f64>,
+    /// 4 rows (one per state) of n_hidden weights.
+    pub w2: Vec<Vec<f64>>,
+    pub b2: Vec<f64>,
+}
+
+/// The networks of adhdp and hdp, with what they were trained with.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Networks {
+    pub n_hidden: usize,
+    pub activation: Activation,
+    pub biases: bool,
+    /// The input scaling the weights were trained with (rad, rad/s).
+    pub input_scale: [f64; 4],
+    pub actor: ActorWeights,
+    pub critic: CriticWeights,
+    /// hdp only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<ModelWeights>,
+}
+
+/// A fitted linear model x(t+1) = A x(t) + b tau(t) and its LQR, as `model_lqr` uses it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignRows {
+    pub a: Vec<Vec<f64>>,
+    pub b: Vec<f64>,
+    /// The Riccati solution X (cost-to-go x'Xx).
+    pub x: Vec<Vec<f64>>,
+    /// The gain K: tau = tau_max sign(-Kx).
+    pub k: Vec<f64>,
+}
+
+/// What `model_lqr` has learned: its least-squares statistics and the design in use.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinearModelState {
+    /// Transitions taken in.
+    pub transitions: u64,
+    /// The weighted sums of phi phi' (5 x 5) and phi x(t+1)' (5 x 4), phi = (x(t), tau(t)).
+    pub info: Vec<Vec<f64>>,
+    pub cross: Vec<Vec<f64>>,
+    /// The model and gain in use; absent before the first good design.
+    pub design: Option<DesignRows>,
+    /// The cost the design was made for (lqr_q1 ... lqr_dq2, lqr_r).
+    pub lqr_weights: [f64; 4],
+    pub lqr_r: f64,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -54,18 +120,57 @@ pub struct CriticWeights {
 pub struct WeightsFile {
     pub format: String,
     pub version: u32,
-    pub n_hidden: usize,
-    pub activation: Activation,
-    pub biases: bool,
-    /// The input scaling the weights were trained with (rad, rad/s).
-    pub input_scale: [f64; 4],
+    pub algorithm: Algorithm,
     /// Trials completed with these weights (information only).
     pub trials: u32,
-    pub actor: ActorWeights,
-    pub critic: CriticWeights,
+    /// The actor was settled when saved (`settle_steps`): it trains again after its next failure.
+    #[serde(default)]
+    pub settled: bool,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub networks: Option<Networks>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub linear_model: Option<LinearModelState>,
 }
 
-fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Vec<Vec<f64>> {
+/// Version 1: the ADHDP networks at the top level.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct WeightsFileV1 {
+    format: String,
+    version: u32,
+    n_hidden: usize,
+    activation: Activation,
+    biases: bool,
+    input_scale: [f64; 4],
+    trials: u32,
+    actor: ActorWeights,
+    critic: CriticWeights,
+}
+
+impl From<WeightsFileV1> for WeightsFile {
+    fn from(v1: WeightsFileV1) -> Self {
+        let networks = Networks {
+            n_hidden: v1.n_hidden,
+            activation: v1.activation,
+            biases: v1.biases,
+            input_scale: v1.input_scale,
+            actor: v1.actor,
+            critic: v1.critic,
+            model: None,
+        };
+        Self {
+            format: v1.format,
+            version: v1.version,
+            algorithm: Algorithm::Adhdp,
+            trials: v1.trials,
+            settled: false,
+            networks: Some(networks),
+            linear_model: None,
+        }
+    }
+}
+
+pub(crate) fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Vec<Vec<f64>> {
     (0..R).map(|i| (0..C).map(|k| m[(i, k)]).collect()).collect()
 }
 
@@ -83,70 +188,221 @@ fn vector<const R: usize>(name: &str, v: &[f64]) -> Result<SVector<f64, R>, Weig
     Ok(SVector::from_fn(|i, _| v[i]))
 }
 
-impl WeightsFile {
-    pub fn from_nets<const N: usize>(cfg: &LearnerConfig, actor: &Actor<N>, critic: &Critic<N>, trials: u32) -> Self {
+fn finite(all_finite: bool) -> Result<(), WeightsError> {
+    if all_finite { Ok(()) } else { Err(WeightsError::Mismatch("it holds non-finite weights".into())) }
+}
+
+impl From<&LinearDesign> for DesignRows {
+    fn from(d: &LinearDesign) -> Self {
+        Self { a: rows(&d.a), b: d.b.iter().copied().collect(), x: rows(&d.x), k: d.k.iter().copied().collect() }
+    }
+}
+
+impl ActorWeights {
+    fn of<const N: usize>(actor: &Actor<N>) -> Self {
         Self {
-            format: FORMAT.into(),
-            version: VERSION,
+            w1: rows(&actor.w1),
+            b1: actor.b1.iter().copied().collect(),
+            w2: actor.w2.iter().copied().collect(),
+            b2: actor.b2,
+        }
+    }
+
+    fn to_actor<const N: usize>(&self) -> Result<Actor<N>, WeightsError> {
+        let actor = Actor {
+            w1: matrix("actor.w1", &self.w1)?,
+            b1: vector("actor.b1", &self.b1)?,
+            w2: vector("actor.w2", &self.w2)?,
+            b2: self.b2,
+        };
+        finite(actor.is_finite())?;
+        Ok(actor)
+    }
+}
+
+impl CriticWeights {
+    fn of<const N: usize, const I: usize>(critic: &Critic<N, I>) -> Self {
+        Self {
+            v1: rows(&critic.v1),
+            c1: critic.c1.iter().copied().collect(),
+            v2: critic.v2.iter().copied().collect(),
+            c2: critic.c2,
+        }
+    }
+
+    fn to_critic<const N: usize, const I: usize>(&self) -> Result<Critic<N, I>, WeightsError> {
+        let critic = Critic {
+            v1: matrix("critic.v1", &self.v1)?,
+            c1: vector("critic.c1", &self.c1)?,
+            v2: vector("critic.v2", &self.v2)?,
+            c2: self.c2,
+        };
+        finite(critic.is_finite())?;
+        Ok(critic)
+    }
+}
+
+impl ModelWeights {
+    fn of<const N: usize>(model: &ModelNet<N>) -> Self {
+        Self {
+            w1: rows(&model.w1),
+            b1: model.b1.iter().copied().collect(),
+            w2: rows(&model.w2),
+            b2: model.b2.iter().copied().collect(),
+        }
+    }
+
+    fn to_model<const N: usize>(&self) -> Result<ModelNet<N>, WeightsError> {
+        let model = ModelNet {
+            w1: matrix("model.w1", &self.w1)?,
+            b1: vector("model.b1", &self.b1)?,
+            w2: matrix("model.w2", &self.w2)?,
+            b2: vector("model.b2", &self.b2)?,
+        };
+        finite(model.is_finite())?;
+        Ok(model)
+    }
+}
+
+impl WeightsFile {
+    fn new(algorithm: Algorithm, trials: u32, settled: bool) -> Self {
+        Self { format: FORMAT.into(), version: VERSION, algorithm, trials, settled, networks: None, linear_model: None }
+    }
+
+    /// An adhdp or hdp learner's networks (`model` is hdp's model network).
+    pub fn from_nets<const N: usize, const I: usize>(
+        cfg: &LearnerConfig,
+        actor: &Actor<N>,
+        critic: &Critic<N, I>,
+        model: Option<&ModelNet<N>>,
+        trials: u32,
+        settled: bool,
+    ) -> Self {
+        let networks = Networks {
             n_hidden: N,
             activation: cfg.activation,
             biases: cfg.biases,
             input_scale: cfg.input_scale.0,
-            trials,
-            actor: ActorWeights {
-                w1: rows(&actor.w1),
-                b1: actor.b1.iter().copied().collect(),
-                w2: actor.w2.iter().copied().collect(),
-                b2: actor.b2,
-            },
-            critic: CriticWeights {
-                v1: rows(&critic.v1),
-                c1: critic.c1.iter().copied().collect(),
-                v2: critic.v2.iter().copied().collect(),
-                c2: critic.c2,
-            },
-        }
+            actor: ActorWeights::of(actor),
+            critic: CriticWeights::of(critic),
+            model: model.map(ModelWeights::of),
+        };
+        Self { networks: Some(networks), ..Self::new(cfg.algorithm, trials, settled) }
     }
 
-    /// The networks, if the file fits a learner with this config.
-    pub fn to_nets<const N: usize>(&self, cfg: &LearnerConfig) -> Result<(Actor<N>, Critic<N>), WeightsError> {
+    /// A model_lqr learner's state.
+    pub fn linear_model(trials: u32, state: LinearModelState) -> Self {
+        Self { linear_model: Some(state), ..Self::new(Algorithm::ModelLqr, trials, false) }
+    }
+
+    /// Refuses a file of another format, version or algorithm than `cfg`'s.
+    fn check(&self, cfg: &LearnerConfig) -> Result<(), WeightsError> {
         if self.format != FORMAT {
             return Err(WeightsError::Format(self.format.clone()));
         }
-        if self.version != VERSION {
+        if !(1..=VERSION).contains(&self.version) {
             return Err(WeightsError::Version(self.version));
         }
-        if self.n_hidden != N {
-            return Err(WeightsError::Mismatch(format!("the file has n_hidden = {}, the learner {N}", self.n_hidden)));
+        if self.algorithm != cfg.algorithm {
+            return Err(WeightsError::Algorithm { file: self.algorithm.name(), learner: cfg.algorithm.name() });
         }
-        if self.activation != cfg.activation || self.biases != cfg.biases || self.input_scale != cfg.input_scale.0 {
+        Ok(())
+    }
+
+    /// The networks of an adhdp or hdp file, if it fits a learner with this config.
+    fn networks_for<const N: usize>(&self, cfg: &LearnerConfig) -> Result<&Networks, WeightsError> {
+        self.check(cfg)?;
+        let nets = self.networks.as_ref().ok_or(WeightsError::Mismatch("it holds no networks".into()))?;
+        if nets.n_hidden != N {
+            return Err(WeightsError::Mismatch(format!("the file has n_hidden = {}, the learner {N}", nets.n_hidden)));
+        }
+        if nets.activation != cfg.activation || nets.biases != cfg.biases || nets.input_scale != cfg.input_scale.0 {
             return Err(WeightsError::Mismatch(format!(
                 "the file was trained with activation {:?}, biases {}, input_scale {:?}; the learner has {:?}, {}, {:?}",
-                self.activation, self.biases, self.input_scale, cfg.activation, cfg.biases, cfg.input_scale
+                nets.activation, nets.biases, nets.input_scale, cfg.activation, cfg.biases, cfg.input_scale
             )));
         }
-        let a = &self.actor;
-        let c = &self.critic;
-        let actor = Actor {
-            w1: matrix("actor.w1", &a.w1)?,
-            b1: vector("actor.b1", &a.b1)?,
-            w2: vector("actor.w2", &a.w2)?,
-            b2: a.b2,
-        };
-        let critic = Critic {
-            v1: matrix("critic.v1", &c.v1)?,
-            c1: vector("critic.c1", &c.c1)?,
-            v2: vector("critic.v2", &c.v2)?,
-            c2: c.c2,
-        };
-        if !actor.is_finite() || !critic.is_finite() {
-            return Err(WeightsError::Mismatch("it holds non-finite weights".into()));
+        Ok(nets)
+    }
+
+    /// An adhdp learner's networks, if the file fits a learner with this config.
+    pub fn to_nets<const N: usize>(&self, cfg: &LearnerConfig) -> Result<(Actor<N>, Critic<N>), WeightsError> {
+        let nets = self.networks_for::<N>(cfg)?;
+        Ok((nets.actor.to_actor()?, nets.critic.to_critic()?))
+    }
+
+    /// An hdp learner's networks: actor, state critic and model network.
+    pub fn to_hdp_nets<const N: usize>(
+        &self,
+        cfg: &LearnerConfig,
+    ) -> Result<(Actor<N>, Critic<N, 4>, ModelNet<N>), WeightsError> {
+        let nets = self.networks_for::<N>(cfg)?;
+        let model = nets.model.as_ref().ok_or(WeightsError::Mismatch("it holds no model network".into()))?;
+        Ok((nets.actor.to_actor()?, nets.critic.to_critic()?, model.to_model()?))
+    }
+
+    /// A model_lqr learner's statistics, transition count and design, if the file fits.
+    #[allow(clippy::type_complexity)]
+    pub fn to_linear_model(
+        &self,
+        cfg: &LearnerConfig,
+    ) -> Result<(Matrix5<f64>, Matrix5x4<f64>, u64, Option<LinearDesign>), WeightsError> {
+        self.check(cfg)?;
+        let state = self.linear_model.as_ref().ok_or(WeightsError::Mismatch("it holds no linear model".into()))?;
+        let l = &cfg.model_lqr;
+        if state.lqr_weights != l.q.0 || state.lqr_r != l.r {
+            return Err(WeightsError::Mismatch(format!(
+                "its gain was designed for lqr_weights {:?}, lqr_r {}; the learner has {:?}, {}",
+                state.lqr_weights, state.lqr_r, l.q.0, l.r
+            )));
         }
-        Ok((actor, critic))
+        let info: Matrix5<f64> = matrix("linear_model.info", &state.info)?;
+        let cross: Matrix5x4<f64> = matrix("linear_model.cross", &state.cross)?;
+        finite(info.iter().chain(&cross).all(|v| v.is_finite()))?;
+        let design = match &state.design {
+            None => None,
+            Some(d) => {
+                let design = LinearDesign {
+                    a: matrix::<4, 4>("design.a", &d.a)?,
+                    b: vector::<4>("design.b", &d.b)?,
+                    x: matrix::<4, 4>("design.x", &d.x)?,
+                    k: RowVector4::from(vector::<4>("design.k", &d.k)?.transpose()),
+                };
+                finite(design.a.iter().chain(&design.b).chain(&design.x).chain(&design.k).all(|v| v.is_finite()))?;
+                Some(design)
+            }
+        };
+        Ok((info, cross, state.transitions, design))
+    }
+
+    /// A model_lqr file holding only a model and the LQR designed for it (no statistics): what
+    /// a frozen learner needs to play that design, such as the exact linearization's.
+    pub fn from_design(
+        cfg: &LearnerConfig,
+        a: Matrix4<f64>,
+        b: Vector4<f64>,
+        x: Matrix4<f64>,
+        k: RowVector4<f64>,
+    ) -> Self {
+        let l = &cfg.model_lqr;
+        let state = LinearModelState {
+            transitions: 0,
+            info: rows(&Matrix5::<f64>::zeros()),
+            cross: rows(&Matrix5x4::<f64>::zeros()),
+            design: Some((&LinearDesign { a, b, x, k }).into()),
+            lqr_weights: l.q.0,
+            lqr_r: l.r,
+        };
+        Self::linear_model(0, state)
     }
 
     pub fn parse(path: &str, text: &str) -> Result<Self, WeightsError> {
-        serde_json::from_str(text).map_err(|e| WeightsError::Parse { path: path.into(), message: e.to_string() })
+        let parse_error = |e: serde_json::Error| WeightsError::Parse { path: path.into(), message: e.to_string() };
+        let value: serde_json::Value = serde_json::from_str(text).map_err(parse_error)?;
+        match value.get("version").and_then(serde_json::Value::as_u64) {
+            Some(1) => serde_json::from_value::<WeightsFileV1>(value).map(Into::into).map_err(parse_error),
+            _ => serde_json::from_value(value).map_err(parse_error),
+        }
     }
 
     pub fn load(path: &Path) -> Result<Self, WeightsError> {

@@ -3,9 +3,15 @@
 
 use adhdp::net::{Actor, Critic};
 use adhdp::views::{Episode, backward_view, forward_view};
-use adhdp::{AnyLearner, Learner, LearnerConfig, StepReport, TraceCycles, WeightsError, WeightsFile};
+use adhdp::weights::Networks;
+use adhdp::{Agent, AnyLearner, Learner, LearnerConfig, StepReport, TraceCycles, WeightsError, WeightsFile};
 use nalgebra::Vector4;
 use pendubot::{Plant, PlantConfig};
+
+/// The networks of an adhdp or hdp weights file.
+fn nets(file: WeightsFile) -> Networks {
+    file.networks.expect("a network learner's file holds networks")
+}
 
 /// Drives a learner on the pendubot for `steps` steps (plant seed = learner seed), calling `each`
 /// after every step.
@@ -206,7 +212,7 @@ fn weights_file_save_load_continue_equals_uninterrupted() {
         plant.step(a.tau, 0.01).unwrap();
         plant_b.step(b.tau, 0.01).unwrap();
     }
-    assert_eq!(original.weights().actor, restored.weights().actor);
+    assert_eq!(nets(original.weights()).actor, nets(restored.weights()).actor);
 }
 
 #[test]
@@ -221,13 +227,13 @@ fn corrupt_or_mismatched_weights_files_are_refused_with_reasons() {
     assert!(matches!(parse(&good[..good.len() / 2]), Err(WeightsError::Parse { .. })));
     assert!(parse("").unwrap_err().to_string().contains("w.json"));
     assert!(fit(&good.replace("pendubot-adhdp weights", "other")).contains("format 'other'"));
-    assert!(fit(&good.replace("\"version\":1", "\"version\":7")).contains("version 7"));
+    assert!(fit(&good.replace("\"version\":2", "\"version\":7")).contains("version 7"));
     assert!(fit(&good.replace("\"n_hidden\":6", "\"n_hidden\":5")).contains("n_hidden = 5"));
     assert!(fit(&good.replace("\"biases\":false", "\"biases\":true")).contains("biases"));
     assert!(parse(&good.replace("\"b2\":", "\"extra\":1,\"b2\":")).is_err(), "unknown fields are refused");
     let wrong_shape = {
         let mut f = learner.weights();
-        f.actor.w1[2].pop();
+        f.networks.as_mut().unwrap().actor.w1[2].pop();
         serde_json::to_string(&f).unwrap()
     };
     assert!(fit(&wrong_shape).contains("actor.w1 must be 6 x 4"));
@@ -253,7 +259,7 @@ fn divergence_keeps_finite_weights_and_torque() {
     });
     assert!(diverged > 0, "a learning rate of 1e300 must diverge");
     assert_eq!(l.counters().divergences, diverged);
-    let w = l.weights();
+    let w = nets(l.weights());
     assert!(w.critic.v1.iter().flatten().chain(&w.critic.v2).all(|v| v.is_finite()));
 }
 
@@ -265,7 +271,7 @@ fn stuck_rule_reinitializes_after_equal_failures() {
         ..Default::default()
     };
     let mut l = AnyLearner::new(cfg).unwrap();
-    let before = l.weights();
+    let before = nets(l.weights());
     let x = [0.01, 0.0, 0.0, 0.0];
     let mut reinit = vec![];
     for _ in 0..3 {
@@ -275,7 +281,7 @@ fn stuck_rule_reinitializes_after_equal_failures() {
         reinit.push(l.step(&x, -1.0).reinitialized);
     }
     assert_eq!(reinit, [false, false, true], "three trials of 20 steps");
-    assert_ne!(l.weights().actor, before.actor);
+    assert_ne!(nets(l.weights()).actor, before.actor);
     assert_eq!(l.counters().reinitializations, 1);
     // Lengths 10, 20, 30 are not stuck.
     for n in [10, 20, 30] {
@@ -294,10 +300,11 @@ fn no_learning_mode_changes_no_weight() {
         ..Default::default()
     })
     .unwrap();
-    let before = l.weights();
+    let before = nets(l.weights());
     drive(&mut |x, r| l.step(x, r), 2, 2000, |rep| assert_eq!((rep.critic_cycles, rep.actor_cycles), (0, 0)));
     assert!(l.trial() > 2);
-    assert_eq!((l.weights().actor, l.weights().critic), (before.actor, before.critic));
+    let after = nets(l.weights());
+    assert_eq!((after.actor, after.critic), (before.actor, before.critic));
 }
 
 #[test]
@@ -339,7 +346,7 @@ fn every_hidden_size_runs() {
     for n in 1..=adhdp::MAX_HIDDEN {
         let mut l = AnyLearner::new(LearnerConfig { n_hidden: n, ..Default::default() }).unwrap();
         drive(&mut |x, r| l.step(x, r), 0, 50, |_| {});
-        assert_eq!(l.weights().n_hidden, n);
+        assert_eq!(nets(l.weights()).n_hidden, n);
         l.check().unwrap();
     }
     assert!(AnyLearner::new(LearnerConfig { n_hidden: 17, ..Default::default() }).is_err());

@@ -12,7 +12,7 @@
 //! A run succeeds when a trial lasts `success_steps` steps, and fails after `max_trials` failed
 //! trials.
 
-use adhdp::{AnyLearner, LearnerConfig};
+use adhdp::{AnyLearner, LearnerConfig, WeightsFile};
 use cartpole::{CartPole, CartPoleConfig};
 use pendubot::{Plant, PlantConfig};
 use serde::{Deserialize, Serialize};
@@ -59,6 +59,9 @@ pub struct ExperimentConfig {
     pub cartpole: CartPoleConfig,
     pub learner: LearnerConfig,
     pub protocol: Protocol,
+    /// A weights file loaded into every run's learner before its first step, as
+    /// ADHDPController.fmu loads its `weights_file`; empty: fresh weights. A run only reads it.
+    pub weights_file: String,
 }
 
 /// A plant as a run sees it: a state for the learner, a reward, trial bookkeeping, a step.
@@ -161,7 +164,11 @@ impl ExperimentConfig {
             }
             System::Cartpole => Box::new(CartPole::new(CartPoleConfig { seed, ..self.cartpole })),
         };
-        let learner = AnyLearner::new(LearnerConfig { seed, ..self.learner.clone() })?;
+        let mut learner = AnyLearner::new(LearnerConfig { seed, ..self.learner.clone() })?;
+        if !self.weights_file.is_empty() {
+            let file = WeightsFile::load(std::path::Path::new(&self.weights_file)).map_err(|e| e.to_string())?;
+            learner.load_weights(&file).map_err(|e| format!("{}: {e}", self.weights_file))?;
+        }
         Ok((env, learner))
     }
 }

@@ -1,0 +1,359 @@
+//! What ADHDP(lambda) and HDP(lambda) share. The paper: "HDP(lambda) and ADHDP(lambda) have the
+//! same update algorithm for the weights of the critic network" — [`TracedCritic`], over the
+//! critic's input of either (the scaled state and the action, or the scaled state alone); the inner
+//! training loop every network trains in; and [`Progress`], the trial bookkeeping (learning-rate
+//! schedule, exploration noise, the stuck rule's history, settling).
+
+use std::collections::VecDeque;
+
+use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
+
+use crate::agent::{Counters, StepReport};
+use crate::config::{CriticRule, FailureValue, LearnerConfig, StopRule, TraceCycles, TraceKind};
+use crate::net::{Critic, CriticPass};
+use crate::rng::LearnerRng;
+
+/// The offline forward view keeps at most this many of a trial's last steps: older ones carry
+/// gamma^20000 of the failure, nothing.
+const MAX_RECORD: usize = 20_000;
+
+/// A critic over `I` inputs with its eligibility trace and its memory of the previous step.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TracedCritic<const N: usize, const I: usize> {
+    pub net: Critic<N, I>,
+    /// The eligibility trace e(t-1) of eq. 20.
+    pub trace: Critic<N, I>,
+    /// J(t-1), or None at a trial's first step.
+    pub j_prev: Option<f64>,
+    /// The critic's input at the previous step, for the temporal-difference rule; None at a
+    /// trial's first step.
+    pub prev_input: Option<SVector<f64, I>>,
+    /// The trial's critic inputs, for the offline forward view.
+    pub record: VecDeque<SVector<f64, I>>,
+}
+
+impl<const N: usize, const I: usize> TracedCritic<N, I> {
+    pub fn new(net: Critic<N, I>) -> Self {
+        Self { net, trace: Critic::zeros(), j_prev: None, prev_input: None, record: VecDeque::new() }
+    }
+
+    /// Forgets the trial: the trace, J(t-1), the previous input and the record.
+    pub fn clear(&mut self) {
+        self.trace = Critic::zeros();
+        self.j_prev = None;
+        self.prev_input = None;
+        self.record.clear();
+    }
+
+    /// Trains on e_c at this step's critic input `input` (needs J(t-1)): the rule of
+    /// `critic_rule`. Returns the critic's pass at `input` after training, when the rule computed
+    /// it (None with the temporal-difference rule or a terminal zero value).
+    pub fn train(
+        &mut self,
+        cfg: &LearnerConfig,
+        lr_c: f64,
+        input: &SVector<f64, I>,
+        r: f64,
+        failure: bool,
+        rep: &mut StepReport,
+    ) -> Option<CriticPass<N, I>> {
+        let j_prev = self.j_prev?;
+        match (cfg.critic_rule, self.prev_input) {
+            (CriticRule::TemporalDifference, Some(prev)) => {
+                self.train_td(cfg, lr_c, input, &prev, r, failure, rep);
+                None
+            }
+            _ => self.train_through_current(cfg, lr_c, input, r, j_prev, failure, rep),
+        }
+    }
+
+    /// The paper's rule: the gradient of e_c = r + gamma J(t) - J(t-1) through J(t), along
+    /// e(t) = gamma lambda e(t-1) + dJ(t)/dWc.
+    #[allow(clippy::too_many_arguments)]
+    fn train_through_current(
+        &mut self,
+        cfg: &LearnerConfig,
+        lr_c: f64,
+        input: &SVector<f64, I>,
+        r: f64,
+        j_prev: f64,
+        failure: bool,
+        rep: &mut StepReport,
+    ) -> Option<CriticPass<N, I>> {
+        let (act, gamma) = (cfg.activation, cfg.gamma);
+        let decay = gamma * cfg.lambda;
+        let terminal_zero = failure && cfg.failure_value == FailureValue::Zero;
+        let step_gain = if cfg.gamma_in_critic_gradient { gamma } else { 1.0 };
+        // J(t) at the current critic weights, and dJ(t)/dWc only for cycles that run.
+        let value = |critic: &Critic<N, I>| if terminal_zero { None } else { Some(critic.evaluate(act, *input)) };
+        let gradient = |critic: &Critic<N, I>, pass: &Option<CriticPass<N, I>>| {
+            pass.as_ref().map_or_else(Critic::zeros, |p| critic.gradient(p))
+        };
+        let mut pass = value(&self.net);
+        let j_of = |pass: &Option<CriticPass<N, I>>| pass.as_ref().map_or(0.0, |p| p.j);
+        let mut grad = gradient(&self.net, &pass);
+        // e(t) = gamma lambda e(t-1) + dJ(t)/dWc; with lambda = 0 exactly the gradient.
+        let (decayed, trace) = advance_trace(&mut self.trace, decay, &grad, cfg.trace_kind, lr_c);
+        let e_c = r + gamma * j_of(&pass) - j_prev;
+        let critic = &mut self.net;
+        let (e_c, cycles) = train_until(cfg.stop_rule, cfg.nc, cfg.tc, e_c, |cycle, e_c| {
+            if cycle > 0 && cfg.trace_cycles != TraceCycles::Frozen {
+                grad = gradient(critic, &pass);
+            }
+            move_critic(critic, cfg, -lr_c * e_c * step_gain, cycle, [&trace, &grad, &decayed], decay);
+            pass = value(critic);
+            r + gamma * j_of(&pass) - j_prev
+        });
+        self.trace = trace;
+        rep.e_c = e_c;
+        rep.critic_cycles = cycles;
+        pass
+    }
+
+    /// The temporal-difference critic: J(t-1) = critic(previous input) moves toward
+    /// r(t) + gamma J(t) along e(t-1) = gamma lambda e(t-2) + dJ(t-1)/dWc. J(t) is the critic at
+    /// this step's input, or 0 at a failure with `FailureValue::Zero`; it is a target, not
+    /// differentiated (semi-gradient TD).
+    #[allow(clippy::too_many_arguments)]
+    fn train_td(
+        &mut self,
+        cfg: &LearnerConfig,
+        lr_c: f64,
+        input: &SVector<f64, I>,
+        prev: &SVector<f64, I>,
+        r: f64,
+        failure: bool,
+        rep: &mut StepReport,
+    ) {
+        let (act, gamma) = (cfg.activation, cfg.gamma);
+        let decay = gamma * cfg.lambda;
+        let terminal_zero = failure && cfg.failure_value == FailureValue::Zero;
+        let target =
+            |critic: &Critic<N, I>| r + if terminal_zero { 0.0 } else { gamma * critic.evaluate(act, *input).j };
+        let mut pass = self.net.evaluate(act, *prev);
+        let mut grad = self.net.gradient(&pass);
+        let (decayed, trace) = advance_trace(&mut self.trace, decay, &grad, cfg.trace_kind, lr_c);
+        let delta = target(&self.net) - pass.j;
+        let critic = &mut self.net;
+        let (delta, cycles) = train_until(cfg.stop_rule, cfg.nc, cfg.tc, delta, |cycle, delta| {
+            if cycle > 0 && cfg.trace_cycles != TraceCycles::Frozen {
+                grad = critic.gradient(&pass);
+            }
+            move_critic(critic, cfg, lr_c * delta, cycle, [&trace, &grad, &decayed], decay);
+            pass = critic.evaluate(act, *prev);
+            target(critic) - pass.j
+        });
+        self.trace = trace;
+        rep.e_c = delta;
+        rep.critic_cycles = cycles;
+    }
+
+    /// The forward view offline (eq. 17-18): at a failure with reward `r`, the recorded trial's
+    /// critic values are fitted to their lambda-returns, last step first, `passes` times.
+    pub fn fit_forward_view(&mut self, cfg: &LearnerConfig, r: f64) {
+        let (act, gamma, lambda) = (cfg.activation, cfg.gamma, cfg.lambda);
+        let fv = cfg.forward_view;
+        for _ in 0..fv.passes {
+            // G for the last recorded step: its successor is the failure, a terminal 0 value.
+            let mut g_next = r;
+            let mut j_next = 0.0;
+            for (k, input) in self.record.iter().enumerate().rev() {
+                let target =
+                    if k + 1 == self.record.len() { r } else { gamma * ((1.0 - lambda) * j_next + lambda * g_next) };
+                let pass = self.net.evaluate(act, *input);
+                let grad = self.net.gradient(&pass);
+                self.net.add_scaled(fv.rate * (target - pass.j), &grad, cfg.biases);
+                if cfg.critic_renorm > 0.0 {
+                    self.net.renormalize(cfg.critic_renorm);
+                }
+                g_next = target;
+                j_next = pass.j;
+            }
+        }
+        self.record.clear();
+    }
+
+    /// At the end of a step that did not fail: J(t) becomes J(t-1) and `input` the previous
+    /// input (both forgotten after a rolled-back step), and the forward view records `input`.
+    pub fn remember(&mut self, cfg: &LearnerConfig, j: f64, input: SVector<f64, I>, diverged: bool) {
+        self.j_prev = if diverged { None } else { Some(j) };
+        self.prev_input = if diverged { None } else { Some(input) };
+        if cfg.forward_view.enabled && cfg.learning {
+            if self.record.len() == MAX_RECORD {
+                self.record.pop_front();
+            }
+            self.record.push_back(input);
+        }
+    }
+}
+
+/// A learner's bookkeeping over trials.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Progress {
+    pub lr_c: f64,
+    pub lr_a: f64,
+    /// Steps since the schedule (re)started.
+    schedule_steps: u64,
+    /// 1 for the first trial.
+    pub trial: u32,
+    /// Non-failure steps in the current trial: equals the plant's trial length at the failure.
+    pub trial_steps: u64,
+    /// Lengths of the most recent failed trials, for the stuck rule.
+    recent_failures: VecDeque<u64>,
+    pub counters: Counters,
+    /// Exploration: the correlated noise n(t) and the current sigma.
+    noise: f64,
+    explore_sigma: f64,
+    /// The actor is settled (`settle_steps`) until the next failure.
+    pub settled: bool,
+}
+
+impl Progress {
+    pub fn new(cfg: &LearnerConfig) -> Self {
+        Self {
+            lr_c: cfg.schedule.lc0,
+            lr_a: cfg.schedule.la0,
+            schedule_steps: 0,
+            trial: 1,
+            trial_steps: 0,
+            recent_failures: VecDeque::new(),
+            counters: Counters::default(),
+            noise: 0.0,
+            explore_sigma: cfg.exploration.sigma,
+            settled: false,
+        }
+    }
+
+    /// Draws this step's exploration noise (nothing is drawn when sigma is 0 or learning is off).
+    pub fn draw_noise(&mut self, cfg: &LearnerConfig, rng: &mut LearnerRng) -> f64 {
+        let e = cfg.exploration;
+        if !cfg.learning || self.explore_sigma == 0.0 {
+            return 0.0;
+        }
+        self.noise = e.rho * self.noise + self.explore_sigma * (1.0 - e.rho * e.rho).sqrt() * rng.unit_variance();
+        self.noise
+    }
+
+    /// Whether the actor is settled now, at the start of a step: the trial has lasted
+    /// `settle_steps` steps, or the learner was settled and has not failed since.
+    pub fn settle(&mut self, cfg: &LearnerConfig) -> bool {
+        if cfg.settle_steps > 0 && self.trial_steps >= cfg.settle_steps {
+            self.settled = true;
+        }
+        self.settled
+    }
+
+    /// Whether a weights file saved now records a settled actor.
+    pub fn settled_now(&self, cfg: &LearnerConfig) -> bool {
+        self.settled || (cfg.settle_steps > 0 && self.trial_steps >= cfg.settle_steps)
+    }
+
+    /// After a step that did not fail: the trial goes on and the schedule moves.
+    pub fn stepped(&mut self, cfg: &LearnerConfig) {
+        self.trial_steps += 1;
+        self.schedule_steps += 1;
+        let s = cfg.schedule;
+        if s.due(self.schedule_steps) {
+            self.lr_c = s.next(self.lr_c);
+            self.lr_a = s.next(self.lr_a);
+        }
+    }
+
+    /// At a failure: the stuck rule's verdict (true: re-initialise every network now), then the
+    /// next trial starts.
+    pub fn end_trial(&mut self, cfg: &LearnerConfig, rep: &mut StepReport) -> bool {
+        let stuck = cfg.stuck;
+        let mut reinitialize = false;
+        if stuck.enabled {
+            self.recent_failures.push_back(self.trial_steps);
+            while self.recent_failures.len() > stuck.trials as usize {
+                self.recent_failures.pop_front();
+            }
+            let (lo, hi) = self.recent_failures.iter().fold((u64::MAX, 0), |(lo, hi), &n| (lo.min(n), hi.max(n)));
+            if self.recent_failures.len() == stuck.trials as usize && hi - lo <= stuck.tolerance {
+                self.recent_failures.clear();
+                self.counters.reinitializations += 1;
+                rep.reinitialized = true;
+                reinitialize = true;
+            }
+        }
+        self.settled = false;
+        self.noise = 0.0;
+        self.explore_sigma *= cfg.exploration.decay;
+        self.trial += 1;
+        self.trial_steps = 0;
+        if cfg.schedule.reset_each_trial {
+            self.lr_c = cfg.schedule.lc0;
+            self.lr_a = cfg.schedule.la0;
+            self.schedule_steps = 0;
+        }
+        reinitialize
+    }
+}
+
+/// Decays the trace and takes in this step's gradient as `kind` says: returns (gamma lambda e(t-1),
+/// e(t)), leaving zeros behind. With lambda = 0, e(t) is exactly the gradient for every kind, so
+/// that ADHDP is reproduced bit for bit. `lr_c` is the dutch trace's step size.
+fn advance_trace<const N: usize, const I: usize>(
+    trace: &mut Critic<N, I>,
+    decay: f64,
+    grad: &Critic<N, I>,
+    kind: TraceKind,
+    lr_c: f64,
+) -> (Critic<N, I>, Critic<N, I>) {
+    let mut decayed = std::mem::replace(trace, Critic::zeros());
+    if decay == 0.0 {
+        return (decayed, grad.clone());
+    }
+    decayed.scale(decay);
+    let mut next = decayed.clone();
+    match kind {
+        TraceKind::Accumulating => next.add_scaled(1.0, grad, true),
+        TraceKind::Replacing => next.keep_larger(grad),
+        TraceKind::Dutch => next.add_scaled(1.0 - lr_c * decayed.dot(grad), grad, true),
+    }
+    (decayed, next)
+}
+
+/// The inner loop every network trains in: while fewer than `max` cycles ran and the error `e`
+/// has not passed `threshold` under the stop rule, `cycle(k, e)` makes update k and returns the new
+/// error; a non-finite error ends the loop. Returns the last error and the cycles run.
+pub fn train_until(
+    stop: StopRule,
+    max: u32,
+    threshold: f64,
+    mut e: f64,
+    mut cycle: impl FnMut(u32, f64) -> f64,
+) -> (f64, u32) {
+    let mut cycles = 0;
+    while cycles < max && !stop.done(e, threshold) {
+        e = cycle(cycles, e);
+        cycles += 1;
+        if !e.is_finite() {
+            break;
+        }
+    }
+    (e, cycles)
+}
+
+/// One critic cycle's weight change `k * direction`, the direction (from [trace, gradient, decayed
+/// trace]) chosen by `trace_cycles`, then Si & Wang's renormalisation.
+fn move_critic<const N: usize, const I: usize>(
+    critic: &mut Critic<N, I>,
+    cfg: &LearnerConfig,
+    k: f64,
+    cycle: u32,
+    [trace, grad, decayed]: [&Critic<N, I>; 3],
+    decay: f64,
+) {
+    match (cfg.trace_cycles, cycle) {
+        (_, 0) | (TraceCycles::Frozen, _) => critic.add_scaled(k, trace, cfg.biases),
+        (TraceCycles::FirstCycleOnly, _) => critic.add_scaled(k, grad, cfg.biases),
+        (TraceCycles::Refresh, _) if decay == 0.0 => critic.add_scaled(k, grad, cfg.biases),
+        (TraceCycles::Refresh, _) => critic.add_scaled_sum(k, grad, decayed, cfg.biases),
+    }
+    if cfg.critic_renorm > 0.0 {
+        critic.renormalize(cfg.critic_renorm);
+    }
+}

@@ -1,0 +1,232 @@
+//! The learners beside ADHDP: `model_lqr` (recursive least squares and the discrete LQR, with every
+//! failed update keeping the last good gain) and `hdp` (state critic, model network, actor through
+//! the model); the weights file across algorithms; settling.
+
+use adhdp::lqr::{dlqr, zero_order_hold};
+use adhdp::{
+    Agent, Algorithm, AnyLearner, KeptReason, LearnerConfig, ModelEvent, ModelLqrLearner, StepReport, WeightsError,
+    WeightsFile,
+};
+use nalgebra::{Matrix4, Vector4};
+use pendubot::{PendubotParams, Plant, PlantConfig};
+
+fn lqr(extra: impl FnOnce(&mut LearnerConfig)) -> LearnerConfig {
+    let mut cfg = LearnerConfig { algorithm: Algorithm::ModelLqr, ..LearnerConfig::default() };
+    extra(&mut cfg);
+    cfg
+}
+
+/// The exact 10 ms model of the printed pendubot at upright.
+fn exact_model() -> (Matrix4<f64>, Vector4<f64>) {
+    let (a, b) = PendubotParams::default().linearize_upright();
+    zero_order_hold(&a, &b, 0.01)
+}
+
+/// Feeds `learner` the transitions of the linear system (a, b) from `x0` under the learner's own
+/// torques, for `steps` steps without a failure; returns the reports.
+fn drive_linear(
+    learner: &mut impl Agent,
+    a: &Matrix4<f64>,
+    b: &Vector4<f64>,
+    x0: Vector4<f64>,
+    steps: usize,
+) -> Vec<StepReport> {
+    let mut x = x0;
+    (0..steps)
+        .map(|_| {
+            let rep = learner.step(&[x[0], x[1], x[2], x[3]], 0.0);
+            x = a * x + b * rep.tau;
+            rep
+        })
+        .collect()
+}
+
+#[test]
+fn model_lqr_recovers_a_linear_plant_and_its_lqr() {
+    let (a, b) = exact_model();
+    let cfg = lqr(|_| {});
+    let mut learner = ModelLqrLearner::new(cfg.clone());
+    let reps = drive_linear(&mut learner, &a, &b, Vector4::new(0.01, 0.0, -0.01, 0.0), 40);
+    // 10 transitions are needed; the first design comes at the step that brings the tenth.
+    let first = reps.iter().position(|r| matches!(r.model_event, ModelEvent::Designed { .. })).unwrap();
+    assert_eq!(first, 10);
+    let d = learner.design().unwrap();
+    assert!((d.a - a).norm() < 1e-8 * a.norm(), "A = {}", d.a);
+    assert!((d.b - b).norm() < 1e-8 * b.norm(), "b = {}", d.b);
+    let q = Vector4::from(cfg.model_lqr.q.0);
+    let exact = dlqr(&a, &b, &q, cfg.model_lqr.r).unwrap();
+    assert!((d.k - exact.k).norm() < 1e-6 * exact.k.norm(), "K = {} against {}", d.k, exact.k);
+    // From then on the torque follows the LQR's sign, and the gain is re-solved every 10 steps.
+    for (k, rep) in reps.iter().enumerate().skip(first + 1) {
+        assert_eq!(matches!(rep.model_event, ModelEvent::Designed { .. }), (k - first) % 10 == 0, "step {k}");
+    }
+    assert_eq!(learner.counters().designs, 3, "at steps 10, 20 and 30");
+    assert_eq!(learner.gain().unwrap()[0], d.k[0]);
+}
+
+#[test]
+fn model_lqr_keeps_its_last_good_gain_on_bad_data() {
+    // A state that never moves: the regressor (x, tau) has rank 1.
+    let mut stuck = ModelLqrLearner::new(lqr(|_| {}));
+    let reps: Vec<StepReport> = (0..30).map(|_| stuck.step(&[0.0; 4], 0.0)).collect();
+    let kept: Vec<&ModelEvent> = reps.iter().map(|r| &r.model_event).filter(|e| **e != ModelEvent::None).collect();
+    assert!(!kept.is_empty());
+    assert!(kept.iter().all(|e| matches!(e, ModelEvent::Kept(KeptReason::SingularRegressor { .. }))), "{kept:?}");
+    assert!(stuck.design().is_none() && reps.iter().all(|r| r.tau.abs() == 0.5), "it explores on");
+    assert_eq!(stuck.counters().kept_gains as usize, kept.len());
+
+    // A good model first, then transitions in which the torque does nothing: with fast
+    // forgetting the fitted model becomes unstabilizable, and the gain stays.
+    let (a, b) = exact_model();
+    let mut learner = ModelLqrLearner::new(lqr(|c| c.model_lqr.forgetting = 0.5));
+    let x = drive_linear(&mut learner, &a, &b, Vector4::new(0.01, 0.0, -0.01, 0.0), 20);
+    assert!(x.iter().any(|r| matches!(r.model_event, ModelEvent::Designed { .. })));
+    // The torque now does nothing; step by step, every refused update leaves the gain as it was.
+    let mut x = Vector4::new(0.003, 0.0, 0.002, 0.01);
+    let mut reasons = vec![];
+    for _ in 0..80 {
+        let before = learner.design().copied();
+        let rep = learner.step(&[x[0], x[1], x[2], x[3]], 0.0);
+        x = a * x;
+        if let ModelEvent::Kept(reason) = rep.model_event {
+            assert_eq!(learner.design().copied(), before, "a refused update keeps the last good gain");
+            reasons.push(reason.to_string());
+        }
+    }
+    assert!(reasons.iter().any(|m| m.contains("not stabilizable")), "{reasons:?}");
+    assert!(learner.design().is_some());
+}
+
+#[test]
+fn model_lqr_balances_the_pendubot_within_a_few_trials() {
+    for seed in 0..5 {
+        let mut learner = AnyLearner::new(lqr(|c| c.seed = seed)).unwrap();
+        let mut plant = Plant::new(PlantConfig { seed, ..PlantConfig::default() });
+        let mut longest = 0;
+        while learner.trial() <= 10 && longest < 6000 {
+            let x = *plant.state();
+            let rep = learner.step(&[x[0], x[1], x[2], x[3]], plant.reward());
+            plant.step(rep.tau, 0.01).unwrap();
+            longest = longest.max(plant.trial_steps());
+        }
+        assert!(longest >= 6000, "seed {seed}: no 60 s trial within 10 trials");
+    }
+}
+
+#[test]
+fn weights_files_carry_every_algorithm_and_refuse_another() {
+    let dir = tempfile::tempdir().unwrap();
+    for algorithm in [Algorithm::Adhdp, Algorithm::Hdp, Algorithm::ModelLqr] {
+        let cfg = LearnerConfig { algorithm, seed: 3, ..LearnerConfig::default() };
+        let mut original = AnyLearner::new(cfg.clone()).unwrap();
+        let mut plant = Plant::new(PlantConfig { seed: 3, ..PlantConfig::default() });
+        // Train through a few trials, to just after a failure (model_lqr balances soon: then for
+        // a while).
+        for _ in 0..20_000 {
+            let x = *plant.state();
+            let rep = original.step(&[x[0], x[1], x[2], x[3]], plant.reward());
+            plant.step(rep.tau, 0.01).unwrap();
+            if rep.failure && original.trial() >= 3 {
+                break;
+            }
+        }
+        let path = dir.path().join(format!("{algorithm:?}.json"));
+        original.weights().save(&path).unwrap();
+        let file = WeightsFile::load(&path).unwrap();
+        assert_eq!(file.algorithm, algorithm);
+        let mut restored = AnyLearner::new(cfg.clone()).unwrap();
+        restored.load_weights(&file).unwrap();
+        let mut reloaded = restored.weights();
+        reloaded.trials = file.trials;
+        assert_eq!(reloaded, original.weights(), "{algorithm:?}");
+        for other in [Algorithm::Adhdp, Algorithm::Hdp, Algorithm::ModelLqr].into_iter().filter(|&o| o != algorithm) {
+            let mut l = AnyLearner::new(LearnerConfig { algorithm: other, ..cfg.clone() }).unwrap();
+            let before = l.clone();
+            let err = l.load_weights(&file).unwrap_err();
+            assert!(matches!(err, WeightsError::Algorithm { .. }), "{err}");
+            assert!(err.to_string().contains(&format!("set algorithm = {}", adhdp::Choice::name(algorithm))), "{err}");
+            assert_eq!(l, before, "a refused file changes nothing");
+        }
+    }
+    // A model_lqr file designed for another cost is refused.
+    let cfg = lqr(|_| {});
+    let file = AnyLearner::new(cfg.clone()).unwrap().weights();
+    let mut other = AnyLearner::new(lqr(|c| c.model_lqr.r = 2.0)).unwrap();
+    assert!(other.load_weights(&file).unwrap_err().to_string().contains("lqr_r"));
+}
+
+#[test]
+fn version_1_files_load_as_adhdp() {
+    let learner = AnyLearner::new(LearnerConfig::default()).unwrap();
+    let v2: serde_json::Value = serde_json::to_value(learner.weights()).unwrap();
+    let mut v1 = v2["networks"].clone();
+    for key in ["format", "trials"] {
+        v1[key] = v2[key].clone();
+    }
+    v1["version"] = 1.into();
+    v1.as_object_mut().unwrap().remove("model");
+    let file = WeightsFile::parse("v1.json", &v1.to_string()).unwrap();
+    assert_eq!((file.algorithm, file.version, file.settled), (Algorithm::Adhdp, 1, false));
+    let mut l = learner.clone();
+    l.load_weights(&file).unwrap();
+    assert_eq!(l.weights().networks, learner.weights().networks);
+}
+
+#[test]
+fn hdp_learns_a_model_of_the_plant_and_is_seeded() {
+    let run = |seed, lambda| {
+        let cfg = LearnerConfig { algorithm: Algorithm::Hdp, seed, lambda, ..LearnerConfig::default() };
+        let mut learner = AnyLearner::new(cfg).unwrap();
+        let mut plant = Plant::new(PlantConfig { seed, ..PlantConfig::default() });
+        let mut errors = vec![];
+        let mut bits = vec![];
+        for _ in 0..20_000 {
+            let x = *plant.state();
+            let rep = learner.step(&[x[0], x[1], x[2], x[3]], plant.reward());
+            if rep.e_m > 0.0 {
+                errors.push(rep.e_m);
+            }
+            bits.push((rep.u.to_bits(), rep.j.to_bits()));
+            plant.step(rep.tau, 0.01).unwrap();
+        }
+        (errors, bits)
+    };
+    let (errors, bits) = run(2, 0.85);
+    let median = |v: &[f64]| {
+        let mut v = v.to_vec();
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let (early, late) = (median(&errors[..500]), median(&errors[errors.len() - 2000..]));
+    assert!(late < early / 4.0, "the model's prediction error falls: {early} -> {late}");
+    assert_eq!(bits, run(2, 0.85).1, "seeded");
+    assert_ne!(bits, run(2, 0.0).1, "lambda changes the learning");
+}
+
+#[test]
+fn a_settled_actor_trains_again_after_a_failure() {
+    // Ta = 0: an actor that is not settled trains at every step.
+    let cfg = LearnerConfig { settle_steps: 50, seed: 5, ta: 0.0, ..LearnerConfig::default() };
+    for algorithm in [Algorithm::Adhdp, Algorithm::Hdp] {
+        let mut l = AnyLearner::new(LearnerConfig { algorithm, ..cfg.clone() }).unwrap();
+        // A state whose critic value is far from U_c keeps the actor training.
+        let x = [0.3, 1.0, -0.1, -2.0];
+        let reps: Vec<StepReport> = (0..120).map(|_| l.step(&x, 0.0)).collect();
+        assert!(reps[1..50].iter().all(|r| !r.settled));
+        assert!(reps[50..].iter().all(|r| r.settled && r.actor_cycles == 0), "{algorithm:?}");
+        assert!(reps[1..50].iter().all(|r| r.actor_cycles > 0), "{algorithm:?}: the actor trained before");
+        assert!(l.weights().settled, "the weights file records it");
+        let actor = l.weights().networks.unwrap().actor;
+        l.step(&x, -1.0);
+        let again: Vec<StepReport> = (0..10).map(|_| l.step(&x, 0.0)).collect();
+        assert!(again.iter().all(|r| !r.settled));
+        assert!(again[1..].iter().all(|r| r.actor_cycles > 0));
+        assert_ne!(l.weights().networks.unwrap().actor, actor);
+        // Loaded settled, a learner stays settled until its first failure.
+        let mut fresh = AnyLearner::new(LearnerConfig { algorithm, ..cfg.clone() }).unwrap();
+        let mut file = l.weights();
+        file.settled = true;
+        fresh.load_weights(&file).unwrap();
+        assert!((0..5).map(|_| fresh.step(&x, 0.0)).all(|r| r.settled && r.actor_cycles == 0));
+    }
+}
