@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{7f51f306-bd7c-544d-b80c-2f1d829015ad}" description="ADHDP(lambda) learning controller (action-dependent heuristic dynamic programming with an eligibility-trace critic) with bang-bang torque output, trained online from the plant's state and reward" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{cdba7aa1-e751-5876-b3d0-a9a1c21d5510}" description="Learning controller with bang-bang torque output, trained online from the plant's state and reward: ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace critic), HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares and its discrete LQR), chosen by the algorithm parameter" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ADHDPController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -12,6 +12,21 @@
     </Unit>
     <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N.m/rad">
+      <BaseUnit kg="1" m="2" s="-2" rad="-1"/>
+    </Unit>
+    <Unit name="N.m.s/rad">
+      <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
+    </Unit>
+    <Unit name="1/rad2">
+      <BaseUnit rad="-2"/>
+    </Unit>
+    <Unit name="s2/rad2">
+      <BaseUnit s="2" rad="-2"/>
+    </Unit>
+    <Unit name="1/(N.m)2">
+      <BaseUnit kg="-2" m="-4" s="4"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -42,13 +57,13 @@
     <ScalarVariable name="save_weights" valueReference="5" description="Set true to save the weights to weights_file at the next step (on the rising edge)" causality="input" variability="discrete">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="u" valueReference="10" description="Action network output u(t) in (-1, 1), after this step's training" causality="output" variability="discrete" initial="exact">
+    <ScalarVariable name="u" valueReference="10" description="Continuous action before the sign: the action network's output in (-1, 1) after this step's training (adhdp, hdp), -Kx/tau_max (model_lqr)" causality="output" variability="discrete" initial="exact">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="tau" valueReference="11" description="Bang-bang torque: +tau_max if u &gt; 0, else -tau_max (0 before the first step)" causality="output" variability="discrete" initial="exact">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="J" valueReference="12" description="Critic output J(t): estimated discounted cost-to-go" causality="output" variability="discrete" initial="exact">
+    <ScalarVariable name="J" valueReference="12" description="Critic output J(t): the estimated discounted sum of rewards to come (model_lqr: -x'Xx)" causality="output" variability="discrete" initial="exact">
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="e_c" valueReference="13" description="Critic error r + gamma J(t) - J(t-1) after the last critic cycle" causality="output" variability="discrete" initial="exact">
@@ -76,6 +91,18 @@
       <Integer min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="reinitializations" valueReference="21" description="Weight re-initialisations by the stuck rule" causality="output" variability="discrete" initial="exact">
+      <Integer min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="e_m" valueReference="22" description="The model's prediction error on the last transition, before learning from it, in the networks' input scaling (hdp, model_lqr; 0 without a model)" causality="output" variability="discrete" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="settled" valueReference="23" description="The actor is settled (settle_steps): it trains again after the next failure" causality="output" variability="discrete" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="designs" valueReference="24" description="model_lqr: gains designed from a fitted model" causality="output" variability="discrete" initial="exact">
+      <Integer min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="kept_gains" valueReference="25" description="model_lqr: gain updates refused (singular regressor, model not stabilizable, Riccati failure), the last good gain kept" causality="output" variability="discrete" initial="exact">
       <Integer min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="lambda" valueReference="30" description="Eligibility-trace decay lambda (0: plain ADHDP)" causality="parameter" variability="fixed" initial="exact">
@@ -219,6 +246,66 @@
     <ScalarVariable name="forward_view_passes" valueReference="74" description="Passes of the offline forward-view fit over the trial" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" start="1"/>
     </ScalarVariable>
+    <ScalarVariable name="algorithm" valueReference="77" description="Learner: 0 = adhdp (ADHDP(lambda): critic J(x, u), actor through dJ/du; lambda = 0 is ADHDP), 1 = hdp (HDP(lambda): critic J(x), a model network, actor through J(model(x, u))), 2 = model_lqr (a linear model by recursive least squares and its discrete LQR, re-solved online)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="model_action" valueReference="78" description="hdp: how the actor's gradient reaches u through the bang-bang torque: 0 = surrogate (the model's torque input tau_max u, a smooth surrogate of the bang-bang torque), 1 = applied (the model at the applied torque, straight through the sign)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="model_target" valueReference="79" description="hdp: what the model network predicts: 0 = increment (the scaled change of the state over the step), 1 = next_state (the scaled next state)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="lm" valueReference="80" description="hdp: learning rate of the model network" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="Nm" valueReference="81" description="hdp: maximum model training cycles per transition" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" start="10"/>
+    </ScalarVariable>
+    <ScalarVariable name="Tm" valueReference="82" description="hdp: model cycles stop when half the squared prediction error is below this" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="0.000001"/>
+    </ScalarVariable>
+    <ScalarVariable name="rls_forgetting" valueReference="83" description="model_lqr: forgetting factor of the recursive least squares (1: every transition weighs alike)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="1" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="lqr_every" valueReference="84" description="model_lqr: steps between gain updates inside a trial (and one after every failure)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" start="10"/>
+    </ScalarVariable>
+    <ScalarVariable name="lqr_min_transitions" valueReference="85" description="model_lqr: transitions before the first model" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="5" start="10"/>
+    </ScalarVariable>
+    <ScalarVariable name="lqr_r" valueReference="90" description="model_lqr: weight R of the torque in the LQR cost" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/(N.m)2" min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="lqr_explore" valueReference="91" description="model_lqr: the torque before the first model: 0 = random_surface (tau_max sign(w . x) with w drawn at each trial start), 1 = random_sign (a random torque sign at each step)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="settle_steps" valueReference="92" description="A trial this long settles the actor: it trains again only after the next failure (0: never)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" start="6000"/>
+    </ScalarVariable>
+    <ScalarVariable name="lqr_q1" valueReference="86" description="model_lqr: weight of q1 in the LQR cost (diagonal of Q)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/rad2" min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="lqr_dq1" valueReference="87" description="model_lqr: weight of dq1 in the LQR cost (diagonal of Q)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s2/rad2" min="0" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="lqr_q2" valueReference="88" description="model_lqr: weight of q2 in the LQR cost (diagonal of Q)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/rad2" min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="lqr_dq2" valueReference="89" description="model_lqr: weight of dq2 in the LQR cost (diagonal of Q)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s2/rad2" min="0" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_q1" valueReference="26" description="model_lqr: the gain K in use, tau = tau_max sign(-K x), its q1 entry (0 before the first model)" causality="output" variability="discrete" initial="exact">
+      <Real unit="N.m/rad" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_dq1" valueReference="27" description="model_lqr: the gain K in use, tau = tau_max sign(-K x), its dq1 entry (0 before the first model)" causality="output" variability="discrete" initial="exact">
+      <Real unit="N.m.s/rad" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_q2" valueReference="28" description="model_lqr: the gain K in use, tau = tau_max sign(-K x), its q2 entry (0 before the first model)" causality="output" variability="discrete" initial="exact">
+      <Real unit="N.m/rad" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_dq2" valueReference="29" description="model_lqr: the gain K in use, tau = tau_max sign(-K x), its dq2 entry (0 before the first model)" causality="output" variability="discrete" initial="exact">
+      <Real unit="N.m.s/rad" start="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -234,6 +321,14 @@
       <Unknown index="16" dependencies="1 2 3 4 5"/>
       <Unknown index="17" dependencies="1 2 3 4 5"/>
       <Unknown index="18" dependencies="1 2 3 4 5"/>
+      <Unknown index="19" dependencies="1 2 3 4 5"/>
+      <Unknown index="20" dependencies="1 2 3 4 5"/>
+      <Unknown index="21" dependencies="1 2 3 4 5"/>
+      <Unknown index="22" dependencies="1 2 3 4 5"/>
+      <Unknown index="86" dependencies="1 2 3 4 5"/>
+      <Unknown index="87" dependencies="1 2 3 4 5"/>
+      <Unknown index="88" dependencies="1 2 3 4 5"/>
+      <Unknown index="89" dependencies="1 2 3 4 5"/>
     </Outputs>
   </ModelStructure>
 </fmiModelDescription>

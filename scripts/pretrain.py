@@ -30,7 +30,7 @@ from harness.report import wilson
 
 RUNNER = ROOT / "target" / "release" / "adhdp-run"
 OUT = ROOT / "results" / "pretrain"
-PACKED = ROOT / "controller-fmu" / "resources" / "pretrained.json"
+PACKED = ROOT / "controller-fmu" / "resources" / "pretrained-adhdp.json"
 SELECTION = range(1000, 1100)
 HELD_OUT = range(2000, 2200)
 BALANCE_STEPS = 6000  # 60 s at 10 ms

@@ -2,9 +2,12 @@
 """A staged search of the open choices that move the pendubot result most, on the Dask sweep.
 
 Each stage is one sweep (scripts/sweep.py, a LocalCluster unless --scheduler) of 100 runs per
-cell on the selection seeds (0-99), every cell for ADHDP (λ = 0) and ADHDP(λ = 0.85) on the
-printed pendubot; the stage keeps the values of its best ADHDP(λ) cell (highest success, then
-fewest trials) and the next stage starts from them:
+cell on the selection seeds (0-99) on the printed pendubot; the stage keeps the values of its best
+cell and the next stage starts from them. The chosen configuration is then confirmed on seeds it
+was not chosen on (100-199), on both θ2 values, and written to a preset.
+
+--learner adhdp (the default): every cell for ADHDP (λ = 0) and ADHDP(λ = 0.85); the best
+ADHDP(λ) cell (highest success, then fewest trials) wins; written to presets/searched.toml.
 
   A. speed scales (scale_dq1 x scale_dq2)
   B. angle scales (scale_q1 x scale_q2)
@@ -12,9 +15,17 @@ fewest trials) and the next stage starts from them:
   D. initial learning rates x schedule (Si & Wang's per trial, once per run, constant)
   E. gamma x lambda
 
-The chosen configuration is then confirmed on seeds it was not chosen on (100-199), for λ = 0 and
-its λ, on both θ2 values, and written to presets/searched.toml. Results: results/search/ (every
-stage's sweep, search.json, search.md). Run it through scripts/search; about 7 minutes on 2 cores.
+--learner model_lqr: the best cell has the highest success, then the fewest trials to success on
+average, then the fewest in its worst run; written to presets/searched-model_lqr.toml.
+
+  A. gain updates: lqr_every x lqr_min_transitions
+  B. rls_forgetting x lqr_explore
+  C. the cost: angle weights x speed weights x lqr_r
+
+Results: results/search/ (adhdp) or results/search-<learner>/ (every stage's sweep, search.json,
+search.md) and the tables in
+docs/REPRODUCTION.md. Run it through scripts/search; about 7 minutes (adhdp) and 3 minutes
+(model_lqr) on 2 cores.
 """
 
 import argparse
@@ -32,7 +43,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 DEG = math.pi / 180
 
-STAGES = [
+ADHDP_STAGES = [
     (
         "A-speed-scales",
         "speed scales",
@@ -65,6 +76,23 @@ STAGES = [
         {"gamma": [0.85, 0.9, 0.95, 0.98], "lambda": [0.0, 0.5, 0.85, 0.95]},
     ),
 ]
+MODEL_LQR_STAGES = [
+    (
+        "A-updates",
+        "gain updates",
+        {"lqr_every": [1, 5, 10, 20, 50], "lqr_min_transitions": [5, 10, 20, 50]},
+    ),
+    (
+        "B-forgetting-explore",
+        "forgetting and exploration",
+        {"rls_forgetting": [1.0, 0.999, 0.99, 0.95], "lqr_explore": ["random_surface", "random_sign"]},
+    ),
+    (
+        "C-cost",
+        "the LQR cost",
+        {"angle_weight": [1.0, 10.0], "speed_weight": [0.1, 1.0], "lqr_r": [0.1, 1.0, 10.0]},
+    ),
+]
 # Grid entries that stand for several options.
 COMPOUND = {
     "rates": lambda v: {"lc0": v, "la0": v},
@@ -73,6 +101,8 @@ COMPOUND = {
         "per_run": {"lr_reset_each_trial": False, "lr_every": 5},
         "constant": {"lr_every": 0},
     }[v],
+    "angle_weight": lambda v: {"lqr_q1": v, "lqr_q2": v},
+    "speed_weight": lambda v: {"lqr_dq1": v, "lqr_dq2": v},
 }
 LAB_THETA2 = 0.0106
 
@@ -91,7 +121,7 @@ def as_set(chosen):
 def sweep(name, grid, fixed, args, first_seed=0, lambdas=True):
     """Runs one sweep; returns its summary rows. Compound grid keys are expanded per cell by
     sweeping over their option keys in lockstep (one sweep cell per compound value)."""
-    out = ROOT / "results" / "search" / name
+    out = args.results / name
     spec = {"name": name, "runs": args.runs, "first_seed": first_seed, "batch": args.batch, "set": fixed, "grid": {}}
     compound = {k: v for k, v in grid.items() if k in COMPOUND}
     plain = {k: v for k, v in grid.items() if k not in COMPOUND}
@@ -101,7 +131,7 @@ def sweep(name, grid, fixed, args, first_seed=0, lambdas=True):
     for combo in params.grid(compound):
         cell_name = name + "".join(f"-{k}={v}" for k, v in combo.items())
         spec_c = {**spec, "name": cell_name, "set": fixed + as_set(expand(combo)), "grid": plain}
-        path = ROOT / "results" / "search" / f"{cell_name}.toml"
+        path = args.results / f"{cell_name}.toml"
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(toml_dump(spec_c))
         cmd = [
@@ -133,12 +163,40 @@ def toml_dump(spec):
     return "\n".join(lines) + "\n"
 
 
-def best(rows, lambda_fixed=True):
+def best_adhdp(rows, lambda_fixed=True):
     """The best ADHDP(λ) cell: λ = 0.85 where the stage does not vary λ, else any λ > 0."""
     cands = [
         r for r in rows if (r["values"].get("lambda") == 0.85 if lambda_fixed else r["values"].get("lambda", 0) > 0)
     ]
     return max(cands, key=lambda r: (r["successes"], -(r["trials_mean"] or 1e9)))
+
+
+def best_model_lqr(rows, lambda_fixed=True):
+    """The most successes, then the fewest trials on average, then the fewest in the worst run."""
+    return max(rows, key=lambda r: (r["successes"], -(r["trials_mean"] or 1e9), -(r["trials_max"] or 1e9)))
+
+
+# What each learner's search sweeps, on which fixed options, how it picks and where it writes.
+LEARNERS = {
+    "adhdp": {
+        "stages": ADHDP_STAGES,
+        "fixed": [],
+        "lambdas": True,
+        "best": best_adhdp,
+        "preset": "searched.toml",
+        "marker": "search",
+        "heading": "### The systematic search (`scripts/search`)",
+    },
+    "model_lqr": {
+        "stages": MODEL_LQR_STAGES,
+        "fixed": ["algorithm=model_lqr"],
+        "lambdas": False,
+        "best": best_model_lqr,
+        "preset": "searched-model_lqr.toml",
+        "marker": "search-model_lqr",
+        "heading": "### The search of model_lqr's options (`scripts/search --learner model_lqr`)",
+    },
+}
 
 
 def fmt(row):
@@ -147,66 +205,86 @@ def fmt(row):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--learner", choices=sorted(LEARNERS), default="adhdp", help="whose options to search")
     ap.add_argument("--runs", type=int, default=100)
     ap.add_argument("--batch", type=int, default=25)
     ap.add_argument("--scheduler")
     ap.add_argument("--quiet", action="store_true")
     args = ap.parse_args()
+    learner = LEARNERS[args.learner]
+    args.results = ROOT / "results" / ("search" if args.learner == "adhdp" else f"search-{args.learner}")
     chosen = {}
-    report = {"stages": [], "selection_seeds": [0, args.runs - 1], "confirmation_seeds": [100, 100 + args.runs - 1]}
+    report = {
+        "learner": args.learner,
+        "stages": [],
+        "selection_seeds": [0, args.runs - 1],
+        "confirmation_seeds": [100, 100 + args.runs - 1],
+    }
+    subject = "ADHDP(λ) cell" if learner["lambdas"] else "cell"
     md = [
-        "| stage | cells | best ADHDP(λ) cell (seeds 0–99) | its success · trials | ADHDP (λ = 0) with the same "
-        "values |",
+        f"| stage | cells | best {subject} (seeds 0–99) | its success · trials"
+        + (" | ADHDP (λ = 0) with the same values |" if learner["lambdas"] else " | worst run's trials |"),
         "|---|---|---|---|---|",
     ]
-    for name, title, grid in STAGES:
-        rows = sweep(name, grid, as_set(chosen), args)
-        top = best(rows, lambda_fixed="lambda" not in grid)
+    for name, title, grid in learner["stages"]:
+        rows = sweep(name, grid, learner["fixed"] + as_set(chosen), args, lambdas=learner["lambdas"])
+        top = learner["best"](rows, lambda_fixed="lambda" not in grid)
         values = {k: v for k, v in top["values"].items() if k in grid or k == "lambda" and "lambda" in grid}
         chosen.update(expand(values))
-        twin = next((r for r in rows if r["values"] == {**top["values"], "lambda": 0.0}), None)
         report["stages"].append({"stage": name, "title": title, "grid": grid, "rows": rows, "chosen": values})
+        if learner["lambdas"]:
+            twin = next((r for r in rows if r["values"] == {**top["values"], "lambda": 0.0}), None)
+            last = fmt(twin) if twin else "–"
+        else:
+            last = str(top["trials_max"])
         md.append(
             f"| {name} ({title}) | {len(rows)} | {', '.join(f'{k}={v}' for k, v in values.items())} | {fmt(top)} | "
-            f"{fmt(twin) if twin else '–'} |"
+            f"{last} |"
         )
         print(f"{name}: best {values} -> {fmt(top)}", flush=True)
-    lam = chosen.get("lambda", 0.85)
-    confirm = {}
-    for theta2 in (0.0306, LAB_THETA2):
-        fixed = as_set({k: v for k, v in chosen.items() if k != "lambda"}) + [f"theta2={theta2}"]
-        rows = sweep(f"confirm-theta2={theta2}", {"lambda": [0.0, lam]}, fixed, args, first_seed=100, lambdas=False)
-        confirm[theta2] = rows
+    confirm = confirmation(chosen, learner, args)
     report["chosen"] = chosen
     report["confirmation"] = {str(k): v for k, v in confirm.items()}
-    (ROOT / "results" / "search" / "search.json").write_text(json.dumps(report, indent=1))
-    md += [
-        "",
-        "Confirmation on seeds 100–199 (not used for any choice):",
-        "",
-        f"| plant | ADHDP (λ = 0) | ADHDP(λ = {lam}) |",
-        "|---|---|---|",
-    ]
-    for theta2, rows in confirm.items():
-        by = {r["values"]["lambda"]: r for r in rows}
-        md.append(f"| θ2 = {theta2} | {fmt(by[0.0])} | {fmt(by[lam])} |")
-    (ROOT / "results" / "search" / "search.md").write_text("\n".join(md) + "\n")
-    write_preset(chosen)
-    write_doc(md, args)
+    (args.results / "search.json").write_text(json.dumps(report, indent=1))
+    md += ["", "Confirmation on seeds 100–199 (not used for any choice):", ""]
+    if learner["lambdas"]:
+        lam = chosen.get("lambda", 0.85)
+        md += [f"| plant | ADHDP (λ = 0) | ADHDP(λ = {lam}) |", "|---|---|---|"]
+        for theta2, rows in confirm.items():
+            by = {r["values"]["lambda"]: r for r in rows}
+            md.append(f"| θ2 = {theta2} | {fmt(by[0.0])} | {fmt(by[lam])} |")
+    else:
+        md += ["| plant | success · trials | worst run's trials |", "|---|---|---|"]
+        for theta2, rows in confirm.items():
+            md.append(f"| θ2 = {theta2} | {fmt(rows[0])} | {rows[0]['trials_max']} |")
+    (args.results / "search.md").write_text("\n".join(md) + "\n")
+    write_preset(chosen, learner)
+    write_doc(md, args, learner)
     print("\n".join(md))
 
 
-def write_doc(md, args):
+def confirmation(chosen, learner, args):
+    """The chosen values on seeds 100-199 on both plants: for λ = 0 and its λ where the learner
+    has a trace."""
+    confirm = {}
+    lam = chosen.get("lambda", 0.85)
+    for theta2 in (0.0306, LAB_THETA2):
+        fixed = learner["fixed"] + as_set({k: v for k, v in chosen.items() if k != "lambda"}) + [f"theta2={theta2}"]
+        grid = {"lambda": [0.0, lam]} if learner["lambdas"] else {}
+        confirm[theta2] = sweep(f"confirm-theta2={theta2}", grid, fixed, args, first_seed=100, lambdas=False)
+    return confirm
+
+
+def write_doc(md, args, learner):
     """The search's tables in docs/REPRODUCTION.md, between their markers."""
-    body = "\n".join(
-        [f"{args.runs} runs per cell; every stage's full grid is in results/search/<stage>/summary.md.", "", *md]
-    )
+    where = f"{args.results.relative_to(ROOT)}/<stage>/summary.md"
+    body = "\n".join([f"{args.runs} runs per cell; every stage's full grid is in {where}.", "", *md])
     replace_block(
         ROOT / "docs" / "REPRODUCTION.md",
-        "<!-- search:begin (generated by scripts/search) -->",
-        "<!-- search:end -->",
+        f"<!-- {learner['marker']}:begin (generated by scripts/search) -->",
+        f"<!-- {learner['marker']}:end -->",
         body,
-        heading="### The systematic search (`scripts/search`)",
+        heading=learner["heading"],
     )
 
 
@@ -219,9 +297,9 @@ def runner_options(sets):
     return dict(line.split("=", 1) for line in lines)
 
 
-def write_preset(chosen):
-    """presets/searched.toml: the options the chosen values change, as adhdp-run resolves them."""
-    default, mine = runner_options([]), runner_options(as_set(chosen))
+def write_preset(chosen, learner):
+    """The learner's preset: the options the chosen values change, as adhdp-run resolves them."""
+    default, mine = runner_options([]), runner_options(learner["fixed"] + as_set(chosen))
     tables = {}
     for key, value in mine.items():
         if default[key] != value:
@@ -233,7 +311,7 @@ def write_preset(chosen):
     ]
     for table in sorted(tables):
         lines += ["", f"[{table}]", *tables[table]]
-    (ROOT / "presets" / "searched.toml").write_text("\n".join(lines) + "\n")
+    (ROOT / "presets" / learner["preset"]).write_text("\n".join(lines) + "\n")
 
 
 if __name__ == "__main__":

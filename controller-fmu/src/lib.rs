@@ -1,4 +1,5 @@
-//! ADHDPController.fmu: the [`adhdp::AnyLearner`] behind the FMI 2.0 Co-Simulation layer.
+//! ADHDPController.fmu: the [`adhdp::AnyLearner`] behind the FMI 2.0 Co-Simulation layer: ADHDP(λ),
+//! HDP(λ) or model_lqr, chosen by the `algorithm` parameter.
 //!
 //! Timing: every output depends directly on the inputs q1, dq1, q2, dq2, r (declared in
 //! ModelStructure). At a communication point t the learner trains on x(t), r(t) exactly once, when
@@ -10,12 +11,15 @@
 
 use std::path::PathBuf;
 
-use adhdp::{AnyLearner, Choice, InputScale, LearnerConfig, StepReport, WeightsFile};
+use adhdp::{AnyLearner, Choice, InputScale, LearnerConfig, LqrWeights, ModelEvent, StepReport, WeightsFile};
 use fmi2_cs::{Causality, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, VarType, Variability};
 use serde::{Deserialize, Serialize};
 
-/// The packaged weights `pretrained` starts from, in the FMU's resources/ (scripts/pretrain).
-pub const PRETRAINED_FILE: &str = "pretrained.json";
+/// The packaged weights `pretrained` starts from for `algorithm`, in the FMU's resources/
+/// (scripts/pretrain).
+pub fn pretrained_file(algorithm: adhdp::Algorithm) -> String {
+    format!("pretrained-{}.json", algorithm.name())
+}
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct ControllerSlave {
@@ -72,15 +76,15 @@ macro_rules! flag {
     };
 }
 macro_rules! choice {
-    ($name:literal, $vr:literal, $f:ident, $doc:literal) => {
+    ($name:literal, $vr:literal, $($f:ident).+, $doc:literal) => {
         Variable::enumeration_parameter(
             $name,
             $vr,
-            LearnerConfig::default().$f.code(),
-            &items(&LearnerConfig::default().$f),
+            LearnerConfig::default().$($f).+.code(),
+            &items(&LearnerConfig::default().$($f).+),
             $doc,
         )
-        .bind(|s| s.cfg.$f.code(), |s, v| s.cfg.$f = Choice::from_code(v).unwrap_or(s.cfg.$f))
+        .bind(|s| s.cfg.$($f).+.code(), |s, v| s.cfg.$($f).+ = Choice::from_code(v).unwrap_or(s.cfg.$($f).+))
     };
 }
 
@@ -90,7 +94,7 @@ fn items<C: Choice>(_: &C) -> Vec<(&'static str, &'static str)> {
 }
 
 /// Outputs hold their start values until the first evaluation computes them (initial = exact).
-fn output(name: &'static str, vr: u32, ty: VarType, description: &'static str) -> Variable {
+fn output(name: &'static str, vr: u32, ty: VarType, description: impl Into<String>) -> Variable {
     Variable::output(name, vr, Variability::Discrete, ty, description).exact()
 }
 
@@ -141,6 +145,17 @@ impl ControllerSlave {
         if self.last.diverged {
             log.warning("training produced non-finite values: this step's weight changes were rolled back");
         }
+        match self.last.model_event {
+            ModelEvent::Designed { transitions, closed_loop_radius } if learner.counters().designs == 1 => {
+                let k = learner.gain().unwrap_or_default();
+                log.event(&format!(
+                    "first linear model from {transitions} transitions: gain K = {k:?}, closed-loop spectral radius \
+                     of the model {closed_loop_radius:.4}"
+                ));
+            }
+            ModelEvent::Kept(reason) => log.event(&format!("gain update refused, the last good gain stays: {reason}")),
+            _ => {}
+        }
     }
 
     fn save(&self, log: &Log) -> Result<(), String> {
@@ -159,8 +174,10 @@ impl Model for ControllerSlave {
     fn info() -> ModelInfo {
         ModelInfo {
             model_identifier: "ADHDPController",
-            description: "ADHDP(lambda) learning controller (action-dependent heuristic dynamic programming with an \
-                          eligibility-trace critic) with bang-bang torque output, trained online from the plant's state and reward",
+            description: "Learning controller with bang-bang torque output, trained online from the plant's state and \
+                          reward: ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace \
+                          critic), HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares \
+                          and its discrete LQR), chosen by the algorithm parameter",
             version: env!("CARGO_PKG_VERSION"),
             author: "pendubot-adhdp",
             license: "MIT OR Apache-2.0",
@@ -191,9 +208,9 @@ impl Model for ControllerSlave {
                 .bind(|s| s.inputs[4], |s, v| s.set_input(4, v)),
             Variable::boolean_input("save_weights", 5, false, "Set true to save the weights to weights_file at the next step (on the rising edge)")
                 .bind(|s| s.save_weights, |s, v| s.save_weights = v),
-            real_out("u", 10, None, 0.0, "Action network output u(t) in (-1, 1), after this step's training").read(|s| s.last.u),
+            real_out("u", 10, None, 0.0, "Continuous action before the sign: the action network's output in (-1, 1) after this step's training (adhdp, hdp), -Kx/tau_max (model_lqr)").read(|s| s.last.u),
             real_out("tau", 11, Some("N.m"), 0.0, "Bang-bang torque: +tau_max if u > 0, else -tau_max (0 before the first step)").read(|s| s.last.tau),
-            real_out("J", 12, None, 0.0, "Critic output J(t): estimated discounted cost-to-go").read(|s| s.last.j),
+            real_out("J", 12, None, 0.0, "Critic output J(t): the estimated discounted sum of rewards to come (model_lqr: -x'Xx)").read(|s| s.last.j),
             real_out("e_c", 13, None, 0.0, "Critic error r + gamma J(t) - J(t-1) after the last critic cycle").read(|s| s.last.e_c),
             real_out("e_a", 14, None, 0.0, "Actor error J(t) - Uc after the last actor cycle").read(|s| s.last.e_a),
             int_out("trial", 15, 1, "Trial the learner is in: 1 for the first, +1 after each failure").read(|s| s.learner().map_or(1, |l| l.trial() as i32)),
@@ -203,6 +220,10 @@ impl Model for ControllerSlave {
             real_out("lr_a", 19, None, s.la0, "Actor learning rate for the next step").read(move |s| rates(s).1),
             int_out("divergences", 20, 0, "Steps whose training went non-finite and was rolled back").read(move |s| counters(s).divergences as i32),
             int_out("reinitializations", 21, 0, "Weight re-initialisations by the stuck rule").read(move |s| counters(s).reinitializations as i32),
+            real_out("e_m", 22, None, 0.0, "The model's prediction error on the last transition, before learning from it, in the networks' input scaling (hdp, model_lqr; 0 without a model)").read(|s| s.last.e_m),
+            output("settled", 23, VarType::Boolean { start: Some(false) }, "The actor is settled (settle_steps): it trains again after the next failure").read(|s| s.last.settled),
+            int_out("designs", 24, 0, "model_lqr: gains designed from a fitted model").read(move |s| counters(s).designs as i32),
+            int_out("kept_gains", 25, 0, "model_lqr: gain updates refused (singular regressor, model not stabilizable, Riccati failure), the last good gain kept").read(move |s| counters(s).kept_gains as i32),
             real!("lambda", 30, lambda, Some(0.0), Some(1.0), "Eligibility-trace decay lambda (0: plain ADHDP)"),
             real!("gamma", 31, gamma, Some(0.0), Some(1.0), "Discount factor gamma"),
             int!("n_hidden", 32, n_hidden, 1, Some(adhdp::MAX_HIDDEN as i32), "Hidden neurons of both networks (structural)"),
@@ -272,7 +293,39 @@ impl Model for ControllerSlave {
             flag!("forward_view", 72, forward_view.enabled, "At each failure, also fit the critic to the recorded trial's lambda-returns (eq. 17-18, offline)"),
             real!("forward_view_rate", 73, forward_view.rate, Some(0.0), None, "Critic learning rate of the offline forward-view fit"),
             int!("forward_view_passes", 74, forward_view.passes, 1, None, "Passes of the offline forward-view fit over the trial"),
+            choice!("algorithm", 77, algorithm, "Learner"),
+            choice!("model_action", 78, model_network.action, "hdp: how the actor's gradient reaches u through the bang-bang torque"),
+            choice!("model_target", 79, model_network.target, "hdp: what the model network predicts"),
+            real!("lm", 80, model_network.rate, Some(0.0), None, "hdp: learning rate of the model network"),
+            int!("Nm", 81, model_network.cycles, 0, None, "hdp: maximum model training cycles per transition"),
+            real!("Tm", 82, model_network.threshold, Some(0.0), None, "hdp: model cycles stop when half the squared prediction error is below this"),
+            real!("rls_forgetting", 83, model_lqr.forgetting, Some(0.0), Some(1.0), "model_lqr: forgetting factor of the recursive least squares (1: every transition weighs alike)"),
+            int!("lqr_every", 84, model_lqr.every, 1, None, "model_lqr: steps between gain updates inside a trial (and one after every failure)"),
+            int!("lqr_min_transitions", 85, model_lqr.min_transitions, 5, None, "model_lqr: transitions before the first model"),
+            real!("lqr_r", 90, model_lqr.r, Some(0.0), None, "model_lqr: weight R of the torque in the LQR cost", "1/(N.m)2"),
+            choice!("lqr_explore", 91, model_lqr.explore, "model_lqr: the torque before the first model"),
+            int!("settle_steps", 92, settle_steps, 0, None, "A trial this long settles the actor: it trains again only after the next failure (0: never)"),
         ]);
+        for (i, name) in LqrWeights::NAMES.into_iter().enumerate() {
+            let unit = if i % 2 == 0 { "1/rad2" } else { "s2/rad2" };
+            let doc = format!("model_lqr: weight of {} in the LQR cost (diagonal of Q)", &name[4..]);
+            vars.push(
+                Variable::real_parameter(name, 86 + i as u32, LqrWeights::default()[i], Some(unit), doc)
+                    .real_range(Some(0.0), None)
+                    .bind(move |s| s.cfg.model_lqr.q[i], move |s, v| s.cfg.model_lqr.q[i] = v),
+            );
+        }
+        for (i, name) in ["gain_q1", "gain_dq1", "gain_q2", "gain_dq2"].into_iter().enumerate() {
+            let unit = if i % 2 == 0 { "N.m/rad" } else { "N.m.s/rad" };
+            let doc = format!(
+                "model_lqr: the gain K in use, tau = tau_max sign(-K x), its {} entry (0 before the first model)",
+                &name[5..]
+            );
+            vars.push(
+                output(name, 26 + i as u32, VarType::real(Some(unit), Some(0.0)), doc)
+                    .read(move |s| s.learner().and_then(|l| l.gain()).map_or(0.0, |k| k[i])),
+            );
+        }
         for v in &mut vars {
             if v.causality == Causality::Output {
                 // Direct feedthrough: each output is computed from the inputs at the same point.
@@ -304,7 +357,15 @@ impl Model for ControllerSlave {
                 let dir = self.resource_dir.as_ref().ok_or(
                     "pretrained = true needs the FMU's resources/ directory, but the host gave no fmuResourceLocation",
                 )?;
-                let path = dir.join(PRETRAINED_FILE);
+                let path = dir.join(pretrained_file(self.cfg.algorithm));
+                if !path.exists() {
+                    return Err(format!(
+                        "pretrained = true: this FMU packs no pretrained weights for algorithm = {} ({} is absent; \
+                         scripts/pretrain packs one for each algorithm with a successful training run)",
+                        self.cfg.algorithm.name(),
+                        path.display()
+                    ));
+                }
                 let trials = load(&mut learner, &path).map_err(|e| {
                     format!("pretrained weights: {e}; they fit the default network shape and input scaling")
                 })?;

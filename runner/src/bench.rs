@@ -5,7 +5,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use adhdp::net::{Activation, Actor, Critic};
-use adhdp::{AnyLearner, LearnerConfig, LearnerRng};
+use adhdp::{Algorithm, AnyLearner, LearnerConfig, LearnerRng};
 use experiment::ExperimentConfig;
 use nalgebra::Vector4;
 use pendubot::{Plant, PlantConfig};
@@ -49,11 +49,8 @@ pub struct Report {
     pub table_i_workload: Vec<Workload>,
 }
 
-fn workload(name: &str, lambda: f64, runs: u64) -> Workload {
-    let cfg = ExperimentConfig {
-        learner: LearnerConfig { lambda, ..LearnerConfig::default() },
-        ..ExperimentConfig::default()
-    };
+fn workload(name: &str, learner: LearnerConfig, runs: u64) -> Workload {
+    let cfg = ExperimentConfig { learner, ..ExperimentConfig::default() };
     let p = cfg.protocol;
     let (mut steps, mut cycles, mut total, mut plant_only) = (0u64, 0u64, 0.0, 0.0);
     let mut torques = Vec::new();
@@ -137,8 +134,7 @@ fn cycles(n: u64) -> (f64, f64) {
     (critic_ns, actor_ns)
 }
 
-fn learner_speed(name: &str, lambda: f64, steps: u64, runs: u64) -> LearnerSpeed {
-    let cfg = LearnerConfig { lambda, ..LearnerConfig::default() };
+fn learner_speed(name: &str, cfg: LearnerConfig, steps: u64, runs: u64) -> LearnerSpeed {
     let mut learner = AnyLearner::new(cfg.clone()).expect("defaults are valid");
     let mut plant = Plant::new(PlantConfig::default());
     // Touched before the first RSS reading, so that only the learner and plant could grow it.
@@ -183,16 +179,25 @@ fn learner_speed(name: &str, lambda: f64, steps: u64, runs: u64) -> LearnerSpeed
     }
 }
 
+/// The learners measured: ADHDP, ADHDP(λ) and model_lqr, at the defaults otherwise.
+fn learners() -> [(&'static str, LearnerConfig); 3] {
+    let d = LearnerConfig::default();
+    [
+        ("ADHDP", LearnerConfig { lambda: 0.0, ..d.clone() }),
+        ("ADHDP(λ)", d.clone()),
+        ("model_lqr", LearnerConfig { algorithm: Algorithm::ModelLqr, ..d }),
+    ]
+}
+
 /// Everything, or (`workload_only`) only the Table I workload over seeds 0 .. workload_runs - 1.
 pub fn run(steps: u64, runs: u64, workload_runs: u64, workload_only: bool) -> Report {
-    let lambda = LearnerConfig::default().lambda;
     let (critic_cycle_ns, actor_cycle_ns) = if workload_only { (f64::NAN, f64::NAN) } else { cycles(2_000_000) };
     let algorithms = if workload_only {
         vec![]
     } else {
-        vec![learner_speed("ADHDP", 0.0, steps, runs), learner_speed("ADHDP(λ)", lambda, steps, runs)]
+        learners().into_iter().map(|(name, cfg)| learner_speed(name, cfg, steps, runs)).collect()
     };
-    let table_i_workload = vec![workload("ADHDP", 0.0, workload_runs), workload("ADHDP(λ)", lambda, workload_runs)];
+    let table_i_workload = learners().into_iter().map(|(name, cfg)| workload(name, cfg, workload_runs)).collect();
     Report { critic_cycle_ns, actor_cycle_ns, algorithms, table_i_workload }
 }
 
@@ -230,5 +235,11 @@ pub fn print(r: &Report) {
             w.plant_us_per_step,
             w.step_us
         );
+    }
+    let learner =
+        |set: &[Workload], name: &str| set.iter().find(|w| w.algorithm == name).map(|w| w.learner_us_per_step);
+    if let (Some(lqr), Some(adhdp)) = (learner(&r.table_i_workload, "model_lqr"), learner(&r.table_i_workload, "ADHDP"))
+    {
+        outln!("model_lqr's learner step against ADHDP's, Table I workloads of this run: {:.2} ×", lqr / adhdp);
     }
 }

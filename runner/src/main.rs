@@ -35,7 +35,7 @@ use experiment::ExperimentConfig;
 #[derive(Parser)]
 #[command(
     name = "adhdp-run",
-    about = "ADHDP and ADHDP(λ) on the pendubot and the cart-pole: Table I, sweeps and benchmarks, in-process"
+    about = "ADHDP(λ), HDP(λ) and model_lqr on the pendubot and the cart-pole: Table I, sweeps and benchmarks, in-process"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -69,13 +69,36 @@ struct Common {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Table I: ADHDP (lambda = 0) and ADHDP(lambda) on the same seeds, beside the paper's figures.
+    /// Table I: the algorithm at lambda = 0 and at its lambda (ADHDP and ADHDP(lambda), HDP and
+    /// HDP(lambda); model_lqr alone) on the same seeds, beside the paper's figures.
     Table {
         #[command(flatten)]
         common: Common,
-        /// lambda of ADHDP(lambda) (ADHDP is always lambda = 0).
+        /// lambda of the traced row (the plain row is always lambda = 0).
         #[arg(long)]
         lambda: Option<f64>,
+    },
+    /// The rows `table` plays for a configuration, as JSON: a list of {"name", "lambda"}.
+    /// scripts/table1.py names its fmpy rows with it.
+    Rows {
+        #[arg(long)]
+        config: Option<PathBuf>,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        #[arg(long)]
+        lambda: Option<f64>,
+    },
+    /// Writes a model_lqr weights file holding the exact linearization of the configured pendubot
+    /// at upright, discretized by zero-order hold over step_size, and its discrete LQR for
+    /// lqr_weights and lqr_r. With algorithm = model_lqr, learning = false and
+    /// weights_file = that file, a run plays the exact bang-bang LQR.
+    ExactLqr {
+        #[arg(long)]
+        config: Option<PathBuf>,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        #[arg(long)]
+        out: PathBuf,
     },
     /// A grid of option values: every combination of the --grid lists, each cell on the same seeds.
     Sweep {
@@ -183,28 +206,65 @@ fn report(title: &str, c: &Common, stem: &str, base: &ExperimentConfig, cells: &
     Ok(())
 }
 
+/// The configuration of a Table I run, with `--lambda` for its traced row.
+fn table_base(
+    config: Option<&std::path::Path>,
+    sets: &[String],
+    lambda: Option<f64>,
+) -> Result<ExperimentConfig, String> {
+    let mut base = options::load(config, sets)?;
+    if let Some(l) = lambda {
+        base.learner.lambda = l;
+        base.validate()?;
+    }
+    Ok(base)
+}
+
+/// The model_lqr weights file of the configured pendubot's exact linearization and its LQR.
+fn exact_lqr(cfg: &ExperimentConfig) -> Result<adhdp::WeightsFile, String> {
+    if cfg.system != experiment::System::Pendubot {
+        return Err("exact-lqr linearizes the pendubot; the configured system is another".into());
+    }
+    let (a, b) = cfg.plant.params.linearize_upright();
+    let (ad, bd) = adhdp::lqr::zero_order_hold(&a, &b, cfg.protocol.step_size);
+    let l = &cfg.learner.model_lqr;
+    let d = adhdp::lqr::dlqr(&ad, &bd, &nalgebra::Vector4::from(l.q.0), l.r).map_err(|e| e.to_string())?;
+    let learner = adhdp::LearnerConfig { algorithm: adhdp::Algorithm::ModelLqr, ..cfg.learner.clone() };
+    Ok(adhdp::WeightsFile::from_design(&learner, ad, bd, d.x, d.k))
+}
+
 fn main_result() -> Result<(), String> {
     match Cli::parse().command {
         Command::Table { common, lambda } => {
             pool(common.jobs)?;
-            let mut base = options::load(common.config.as_deref(), &common.sets)?;
-            if let Some(l) = lambda {
-                base.learner.lambda = l;
-                base.validate()?;
-            }
-            let mut adhdp = base.clone();
-            adhdp.learner.lambda = 0.0;
-            let cells = table::play(
-                vec![("ADHDP".into(), adhdp), ("ADHDP(λ)".into(), base.clone())],
-                &seeds(&common),
-                common.quiet,
-            )?;
+            let base = table_base(common.config.as_deref(), &common.sets, lambda)?;
+            let rows = table::rows(&base);
+            let names: Vec<String> = rows.iter().map(|(name, _)| name.clone()).collect();
+            let cells = table::play(rows, &seeds(&common), common.quiet)?;
             let system = match base.system {
                 experiment::System::Pendubot => "the pendubot",
                 experiment::System::Cartpole => "the cart-pole",
             };
-            let title = format!("Table I, native runner: ADHDP vs ADHDP(λ = {}) on {system}", base.learner.lambda);
+            let traced = if names.len() > 1 { format!(" (λ = {})", base.learner.lambda) } else { String::new() };
+            let title = format!("Table I, native runner: {}{traced} on {system}", names.join(" vs "));
             report(&title, &common, "table1", &base, &cells)
+        }
+        Command::Rows { config, sets, lambda } => {
+            let base = table_base(config.as_deref(), &sets, lambda)?;
+            let rows: Vec<serde_json::Value> = table::rows(&base)
+                .into_iter()
+                .map(|(name, cfg)| serde_json::json!({"name": name, "lambda": cfg.learner.lambda}))
+                .collect();
+            outln!("{}", serde_json::Value::Array(rows));
+            Ok(())
+        }
+        Command::ExactLqr { config, sets, out } => {
+            let cfg = options::load(config.as_deref(), &sets)?;
+            let file = exact_lqr(&cfg)?;
+            file.save(&out).map_err(|e| e.to_string())?;
+            let k = &file.linear_model.as_ref().and_then(|m| m.design.as_ref()).expect("a design").k;
+            outln!("exact bang-bang LQR: K = {k:?}; wrote {}", out.display());
+            Ok(())
         }
         Command::Sweep { common, grids } => {
             pool(common.jobs)?;

@@ -4,11 +4,25 @@ use std::io::Write;
 use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use adhdp::Algorithm;
 use experiment::stats::{Summary, summarize};
 use experiment::{ExperimentConfig, RunResult};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
+
+/// The rows of Table I for `base`'s algorithm: λ = 0 and `base`'s λ for the network learners
+/// (ADHDP and ADHDP(λ), HDP and HDP(λ)), one row for model_lqr, which has no trace.
+pub fn rows(base: &ExperimentConfig) -> Vec<(String, ExperimentConfig)> {
+    let (plain, traced) = match base.learner.algorithm {
+        Algorithm::ModelLqr => return vec![("model_lqr".into(), base.clone())],
+        Algorithm::Adhdp => ("ADHDP", "ADHDP(λ)"),
+        Algorithm::Hdp => ("HDP", "HDP(λ)"),
+    };
+    let mut lambda_zero = base.clone();
+    lambda_zero.learner.lambda = 0.0;
+    vec![(plain.into(), lambda_zero), (traced.into(), base.clone())]
+}
 
 /// One configuration and the runs made with it.
 #[derive(Clone, Debug, Serialize)]
@@ -67,7 +81,8 @@ fn trials(s: &Summary) -> String {
     }
 }
 
-/// The table as Markdown rows (also printed to the terminal).
+/// The table as Markdown rows (also printed to the terminal), then the published rows of the
+/// system that no cell played (the paper's Table I beside model_lqr or HDP).
 pub fn markdown(cells: &[Cell]) -> String {
     let mut s = String::from(
         "| configuration | success | 95 % CI (Wilson) | trials to success (mean ± sd) | divergences | re-inits | published success | published trials |\n|---|---|---|---|---|---|---|---|\n",
@@ -87,6 +102,13 @@ pub fn markdown(cells: &[Cell]) -> String {
             m.divergences,
             m.reinitializations
         );
+    }
+    if let Some(system) = cells.first().map(|c| c.config.system) {
+        for (name, source, success, trials) in experiment::published_rows(system) {
+            if !cells.iter().any(|c| c.name == name) {
+                s += &format!("| {name} ({source}) | | | | | | {success} | {trials} |\n");
+            }
+        }
     }
     s
 }

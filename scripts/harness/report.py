@@ -36,6 +36,7 @@ def summarize(runs):
         "success_ci95": list(wilson(k, n)),
         "trials_mean": mean,
         "trials_sd": sd,
+        "trials_max": max(trials) if trials else None,
         "divergences": None if None in div else sum(div),
     }
 

@@ -192,7 +192,8 @@ def test_weights_file_round_trip_and_corruption(fmus, tmp_path):
     run = coupled_run(plant, ctrl, 5, ctrl_start={"weights_file": str(path)}, max_trials=3, success_steps=10**6)
     assert run["trials"] == 3
     saved = json.loads(path.read_text())
-    assert saved["format"] == "pendubot-adhdp weights" and saved["version"] == 1 and saved["trials"] == 3
+    assert saved["format"] == "pendubot-adhdp weights" and saved["version"] == 2 and saved["trials"] == 3
+    assert saved["algorithm"] == "adhdp" and saved["networks"]["n_hidden"] == 6
     # Loaded by a new instance.
     inst = ctrl.instance("reloaded", weights_file=str(path), seed=77)
     inst.close(terminate=False)

@@ -207,19 +207,34 @@ pub fn run(cfg: &ExperimentConfig, seed: u64) -> Result<RunResult, String> {
     })
 }
 
-/// The published success rate and trials to success a result is set beside, as text, if there
-/// are any: the paper's Table I on the pendubot, Si & Wang's noise-free result on the cart-pole
-/// (`published.json`, read by the Python harness too).
-pub fn published(system: System, name: &str) -> Option<(String, String)> {
+fn published_entries(system: System) -> serde_json::Map<String, serde_json::Value> {
     let doc: serde_json::Value =
         serde_json::from_str(include_str!("../published.json")).expect("published.json parses");
     let system = match system {
         System::Pendubot => "pendubot",
         System::Cartpole => "cartpole",
     };
-    let entry = doc.get(system)?.get(name)?;
-    let text = |key: &str| entry.get(key).and_then(|v| v.as_str()).map(str::to_owned);
-    Some((text("success")?, text("trials_text")?))
+    doc.get(system).and_then(|v| v.as_object()).cloned().unwrap_or_default()
+}
+
+fn text(entry: &serde_json::Value, key: &str) -> String {
+    entry.get(key).and_then(|v| v.as_str()).unwrap_or_default().to_owned()
+}
+
+/// The published success rate and trials to success a result is set beside, as text, if there
+/// are any: the paper's Table I on the pendubot, Si & Wang's noise-free result on the cart-pole
+/// (`published.json`, read by the Python harness too).
+pub fn published(system: System, name: &str) -> Option<(String, String)> {
+    let entry = published_entries(system).remove(name)?;
+    Some((text(&entry, "success"), text(&entry, "trials_text")))
+}
+
+/// Every published row of a system: (name, source, success, trials), in the file's order.
+pub fn published_rows(system: System) -> Vec<(String, String, String, String)> {
+    published_entries(system)
+        .into_iter()
+        .map(|(name, e)| (name, text(&e, "source"), text(&e, "success"), text(&e, "trials_text")))
+        .collect()
 }
 
 #[cfg(test)]

@@ -30,6 +30,8 @@ pub struct Summary {
     pub trials_mean: Option<f64>,
     /// Sample standard deviation of the same.
     pub trials_sd: Option<f64>,
+    /// The most trials a successful run needed.
+    pub trials_max: Option<u32>,
     pub divergences: u64,
     pub reinitializations: u64,
 }
@@ -49,6 +51,7 @@ pub fn summarize(results: &[RunResult]) -> Summary {
         success_ci95: wilson95(successes, runs),
         trials_mean: mean,
         trials_sd: sd,
+        trials_max: results.iter().filter(|r| r.success).map(|r| r.trials).max(),
         divergences: results.iter().map(|r| r.divergences as u64).sum(),
         reinitializations: results.iter().map(|r| r.reinitializations as u64).sum(),
     }

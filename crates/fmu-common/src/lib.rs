@@ -21,6 +21,12 @@ pub mod units {
             Unit::new("N", [1, 1, -2, 0, 0, 0, 0, 0]),
             Unit::new("kg", [1, 0, 0, 0, 0, 0, 0, 0]),
             Unit::new("s", [0, 0, 1, 0, 0, 0, 0, 0]).display("ms", 1000.0),
+            // The gain and the weights of model_lqr's quadratic cost x'Qx + R tau^2 (dimensionless).
+            Unit::new("N.m/rad", [1, 2, -2, 0, 0, 0, 0, -1]),
+            Unit::new("N.m.s/rad", [1, 2, -1, 0, 0, 0, 0, -1]),
+            Unit::new("1/rad2", [0, 0, 0, 0, 0, 0, 0, -2]),
+            Unit::new("s2/rad2", [0, 0, 2, 0, 0, 0, 0, -2]),
+            Unit::new("1/(N.m)2", [-2, -4, 4, 0, 0, 0, 0, 0]),
         ]
     }
 }
