@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{cdba7aa1-e751-5876-b3d0-a9a1c21d5510}" description="Learning controller with bang-bang torque output, trained online from the plant's state and reward: ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace critic), HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares and its discrete LQR), chosen by the algorithm parameter" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{1d334a34-fd6f-5a22-9c28-2ee377d54d48}" description="Learning controller with bang-bang torque output, trained online from the plant's state and reward: ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace critic), HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares and its discrete LQR), chosen by the algorithm parameter" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ADHDPController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -268,16 +268,16 @@
       <Real min="0" max="1" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="lqr_every" valueReference="84" description="model_lqr: steps between gain updates inside a trial (and one after every failure)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" start="10"/>
+      <Integer min="1" start="5"/>
     </ScalarVariable>
     <ScalarVariable name="lqr_min_transitions" valueReference="85" description="model_lqr: transitions before the first model" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="5" start="10"/>
+      <Integer min="5" start="5"/>
     </ScalarVariable>
     <ScalarVariable name="lqr_r" valueReference="90" description="model_lqr: weight R of the torque in the LQR cost" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/(N.m)2" min="0" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="lqr_explore" valueReference="91" description="model_lqr: the torque before the first model: 0 = random_surface (tau_max sign(w . x) with w drawn at each trial start), 1 = random_sign (a random torque sign at each step)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="1" start="0"/>
+      <Integer min="0" max="1" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="settle_steps" valueReference="92" description="A trial this long settles the actor: it trains again only after the next failure (0: never)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" start="6000"/>
@@ -286,13 +286,13 @@
       <Real unit="1/rad2" min="0" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="lqr_dq1" valueReference="87" description="model_lqr: weight of dq1 in the LQR cost (diagonal of Q)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s2/rad2" min="0" start="0.1"/>
+      <Real unit="s2/rad2" min="0" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="lqr_q2" valueReference="88" description="model_lqr: weight of q2 in the LQR cost (diagonal of Q)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/rad2" min="0" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="lqr_dq2" valueReference="89" description="model_lqr: weight of dq2 in the LQR cost (diagonal of Q)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s2/rad2" min="0" start="0.1"/>
+      <Real unit="s2/rad2" min="0" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="gain_q1" valueReference="26" description="model_lqr: the gain K in use, tau = tau_max sign(-K x), its q1 entry (0 before the first model)" causality="output" variability="discrete" initial="exact">
       <Real unit="N.m/rad" start="0"/>

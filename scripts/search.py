@@ -171,9 +171,29 @@ def best_adhdp(rows, lambda_fixed=True):
     return max(cands, key=lambda r: (r["successes"], -(r["trials_mean"] or 1e9)))
 
 
-def best_model_lqr(rows, lambda_fixed=True):
-    """The most successes, then the fewest trials on average, then the fewest in the worst run."""
-    return max(rows, key=lambda r: (r["successes"], -(r["trials_mean"] or 1e9), -(r["trials_max"] or 1e9)))
+def best_model_lqr(rows, lambda_fixed=True, incumbent=None):
+    """The most successes, then the fewest trials on average (to the tenth of a trial the tables
+    show), then the fewest in the worst run; a tie keeps the values in force before the stage."""
+    return max(
+        rows,
+        key=lambda r: (
+            r["successes"],
+            -round(r["trials_mean"] or 1e9, 1),
+            -(r["trials_max"] or 1e9),
+            r["values"] == incumbent,
+        ),
+    )
+
+
+def incumbent(grid, sets):
+    """The values the grid's keys have before the stage (compound keys by their first option)."""
+    resolved = runner_options(sets)
+    leaf = {key.rpartition(".")[2]: value for key, value in resolved.items()}
+    out = {}
+    for key, values in grid.items():
+        option = next(iter(COMPOUND[key](values[0]))) if key in COMPOUND else key
+        out[key] = json.loads(leaf[option])
+    return out
 
 
 # What each learner's search sweeps, on which fixed options, how it picks and where it writes.
@@ -227,8 +247,12 @@ def main():
         "|---|---|---|---|---|",
     ]
     for name, title, grid in learner["stages"]:
-        rows = sweep(name, grid, learner["fixed"] + as_set(chosen), args, lambdas=learner["lambdas"])
-        top = learner["best"](rows, lambda_fixed="lambda" not in grid)
+        fixed = learner["fixed"] + as_set(chosen)
+        rows = sweep(name, grid, fixed, args, lambdas=learner["lambdas"])
+        if learner["lambdas"]:
+            top = learner["best"](rows, lambda_fixed="lambda" not in grid)
+        else:
+            top = learner["best"](rows, incumbent=incumbent(grid, fixed))
         values = {k: v for k, v in top["values"].items() if k in grid or k == "lambda" and "lambda" in grid}
         chosen.update(expand(values))
         report["stages"].append({"stage": name, "title": title, "grid": grid, "rows": rows, "chosen": values})
@@ -269,9 +293,10 @@ def confirmation(chosen, learner, args):
     confirm = {}
     lam = chosen.get("lambda", 0.85)
     for theta2 in (0.0306, LAB_THETA2):
-        fixed = learner["fixed"] + as_set({k: v for k, v in chosen.items() if k != "lambda"}) + [f"theta2={theta2}"]
-        grid = {"lambda": [0.0, lam]} if learner["lambdas"] else {}
-        confirm[theta2] = sweep(f"confirm-theta2={theta2}", grid, fixed, args, first_seed=100, lambdas=False)
+        fixed = learner["fixed"] + as_set({k: v for k, v in chosen.items() if k != "lambda"})
+        grid = {"theta2": [theta2], **({"lambda": [0.0, lam]} if learner["lambdas"] else {})}
+        rows = sweep(f"confirm-theta2={theta2}", grid, fixed, args, first_seed=100, lambdas=False)
+        confirm[theta2] = [{**r, "values": {k: v for k, v in r["values"].items() if k != "theta2"}} for r in rows]
     return confirm
 
 

@@ -102,9 +102,9 @@ pub enum ModelTarget {
 pub enum LqrExplore {
     /// tau_max sign(w . x / input_scale), with w uniform in [-1, 1)^4 drawn at each trial start: a
     /// random switching surface, so that a trial's transitions span both torques and the state.
-    #[default]
     RandomSurface,
     /// tau_max times a random sign at each step.
+    #[default]
     RandomSign,
 }
 
@@ -142,7 +142,7 @@ simkit::named_reals! {
 
 impl Default for LqrWeights {
     fn default() -> Self {
-        Self([1.0, 0.1, 1.0, 0.1])
+        Self([1.0, 1.0, 1.0, 1.0])
     }
 }
 
@@ -172,14 +172,17 @@ pub struct ModelLqr {
 }
 
 impl Default for ModelLqr {
+    /// The values `scripts/search --learner model_lqr` chose on seeds 0-99 of the printed pendubot
+    /// (confirmed on seeds 100-199 of both plants, docs/REPRODUCTION.md); the trials to success
+    /// barely move with the cost and the forgetting factor.
     fn default() -> Self {
         Self {
             forgetting: 1.0,
-            every: 10,
-            min_transitions: 10,
+            every: 5,
+            min_transitions: 5,
             q: LqrWeights::default(),
             r: 1.0,
-            explore: LqrExplore::RandomSurface,
+            explore: LqrExplore::RandomSign,
         }
     }
 }

@@ -47,20 +47,21 @@ fn model_lqr_recovers_a_linear_plant_and_its_lqr() {
     let cfg = lqr(|_| {});
     let mut learner = ModelLqrLearner::new(cfg.clone());
     let reps = drive_linear(&mut learner, &a, &b, Vector4::new(0.01, 0.0, -0.01, 0.0), 40);
-    // 10 transitions are needed; the first design comes at the step that brings the tenth.
+    // The first design comes at the step that brings the lqr_min_transitions-th transition.
+    let (needed, every) = (cfg.model_lqr.min_transitions as usize, cfg.model_lqr.every as usize);
     let first = reps.iter().position(|r| matches!(r.model_event, ModelEvent::Designed { .. })).unwrap();
-    assert_eq!(first, 10);
+    assert_eq!(first, needed);
     let d = learner.design().unwrap();
     assert!((d.a - a).norm() < 1e-8 * a.norm(), "A = {}", d.a);
     assert!((d.b - b).norm() < 1e-8 * b.norm(), "b = {}", d.b);
     let q = Vector4::from(cfg.model_lqr.q.0);
     let exact = dlqr(&a, &b, &q, cfg.model_lqr.r).unwrap();
     assert!((d.k - exact.k).norm() < 1e-6 * exact.k.norm(), "K = {} against {}", d.k, exact.k);
-    // From then on the torque follows the LQR's sign, and the gain is re-solved every 10 steps.
+    // From then on the torque follows the LQR's sign, and the gain is re-solved every lqr_every steps.
     for (k, rep) in reps.iter().enumerate().skip(first + 1) {
-        assert_eq!(matches!(rep.model_event, ModelEvent::Designed { .. }), (k - first) % 10 == 0, "step {k}");
+        assert_eq!(matches!(rep.model_event, ModelEvent::Designed { .. }), (k - first) % every == 0, "step {k}");
     }
-    assert_eq!(learner.counters().designs, 3, "at steps 10, 20 and 30");
+    assert_eq!(learner.counters().designs as usize, (40 - 1 - first) / every + 1);
     assert_eq!(learner.gain().unwrap()[0], d.k[0]);
 }
 
