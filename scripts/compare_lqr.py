@@ -7,9 +7,14 @@ same seeded start states of the benchmark's start distribution through the same 
 
   - each LQR design as the learner's actuator, bang-bang 0.5 sign(-Kx), and saturated,
     clip(-Kx, +-0.5);
-  - ADHDP(λ) and ADHDP trained by the benchmark's protocol and frozen (learning = false, loaded
-    from their weights files; trained first when the files are absent);
-  - the pretrained controller packed in ADHDPController.fmu (pretrained = true, learning = false).
+  - every learner of ADHDPController.fmu trained by the benchmark's protocol and frozen
+    (learning = false, loaded from its weights file; trained first when the file is absent):
+    ADHDP(λ), ADHDP, HDP(λ) and model_lqr;
+  - the pretrained controllers packed in ADHDPController.fmu (pretrained = true, learning = false).
+
+For model_lqr it also sets the gain it learned beside python-control's dlqr of the exact model (the
+linearization through the FMU, discretized by zero-order hold) for the same cost (the learner's
+lqr_weights and lqr_r), with their relative difference.
 
 Writes results/compare/ (JSON, CSV, Markdown, PNG) and prints the table. Run it through
 scripts/compare."""
@@ -18,6 +23,7 @@ import argparse
 import json
 import math
 import time
+import zipfile
 from multiprocessing import Pool
 from pathlib import Path
 
@@ -25,9 +31,17 @@ import numpy as np
 from harness.cosim import coupled_run
 from harness.fmu import DIST, ROOT, Fmu
 from harness.lqr import designs, linearize
+from harness.params import choices
 from harness.report import Z95, pyplot, save_figure, wilson
 
 Q = np.diag([10.0, 1.0, 10.0, 1.0])
+# Each learner: its name, the controller start values it trains with, its weights file.
+LEARNERS = (
+    ("ADHDP(λ)", {"algorithm": "adhdp", "lambda": 0.85}, "adhdp_lambda.json"),
+    ("ADHDP", {"algorithm": "adhdp", "lambda": 0.0}, "adhdp.json"),
+    ("HDP(λ)", {"algorithm": "hdp", "lambda": 0.85}, "hdp_lambda.json"),
+    ("model_lqr", {"algorithm": "model_lqr"}, "model_lqr.json"),
+)
 R = np.array([[1.0]])
 TAU_MAX = 0.5
 H = 0.01
@@ -53,6 +67,7 @@ def episode(job):
     A start is either a seed of the start distribution or explicit (q1_0, q2_0)."""
     contestant, start, steps, record = job
     plant_start = {"reset_on_failure": False}
+    codes = choices(_w["ctrl"].vars["algorithm"])
     if isinstance(start, int):
         plant_start["seed"] = start
     else:
@@ -65,7 +80,8 @@ def episode(job):
         source = (
             {"pretrained": True} if contestant["weights"] == "pretrained" else {"weights_file": contestant["weights"]}
         )
-        ctrl = _w["ctrl"].instance("ctrl", learning=False, seed=0, **source)
+        algorithm = codes[contestant["algorithm"]]
+        ctrl = _w["ctrl"].instance("ctrl", learning=False, seed=0, algorithm=algorithm, **source)
         cv = [ctrl.fmu.vr(n) for n in ("q1", "dq1", "q2", "dq2", "r")]
         ctau = ctrl.fmu.vr("tau")
     K = np.array(contestant.get("K", [0, 0, 0, 0]))
@@ -108,14 +124,17 @@ def episode(job):
     return out
 
 
-def train(weights, lam, seeds):
-    """Trains a learner under the benchmark's protocol and saves its weights at the end of the
-    first successful run among `seeds` (or of the run with the longest trial)."""
+def train(weights, settings, seeds):
+    """Trains a learner (controller start values `settings`) under the benchmark's protocol and
+    saves its weights at the end of the first successful run among `seeds` (or of the run with
+    the longest trial)."""
     plant, ctrl = Fmu(DIST / "Pendubot.fmu"), Fmu(DIST / "ADHDPController.fmu")
+    codes = choices(ctrl.vars["algorithm"])
+    settings = {**settings, "algorithm": codes[settings["algorithm"]]}
     best = None
     for seed in seeds:
         tmp = weights.with_suffix(f".seed{seed}.json")
-        r = coupled_run(plant, ctrl, seed, {}, {"lambda": lam, "weights_file": str(tmp)})
+        r = coupled_run(plant, ctrl, seed, {}, {**settings, "weights_file": str(tmp)})
         score = (r["success"], max(r["trial_lengths"]))
         if best is None or score > best[0]:
             best = (score, seed, tmp)
@@ -163,15 +182,23 @@ def set_up(args):
 
     training = {}
     learned = []
-    for name, lam, file in (("ADHDP(λ)", 0.85, "adhdp_lambda.json"), ("ADHDP", 0.0, "adhdp.json")):
+    for name, settings, file in LEARNERS:
         path = args.weights / file
         if not path.exists():
             print(f"training {name} (no {path} yet) ...", flush=True)
-            training[name] = train(path, lam, range(args.train_seeds))
+            training[name] = train(path, settings, range(args.train_seeds))
             print(f"  {training[name]}")
-        learned.append({"name": f"{name} (frozen)", "kind": "learned", "weights": str(path)})
+        learned.append(
+            {"name": f"{name} (frozen)", "kind": "learned", "weights": str(path), "algorithm": settings["algorithm"]}
+        )
     # The weights packed in ADHDPController.fmu (scripts/pretrain), as a user gets them.
-    learned.append({"name": "pretrained (packaged, frozen)", "kind": "learned", "weights": "pretrained"})
+    ctrl = Fmu(DIST / "ADHDPController.fmu")
+    packed = [n.removeprefix("resources/pretrained-").removesuffix(".json") for n in names_in(ctrl, "pretrained-")]
+    ctrl.close()
+    for algorithm in packed:
+        label = f"pretrained {algorithm} (packaged, frozen)"
+        learned.append({"name": label, "kind": "learned", "weights": "pretrained", "algorithm": algorithm})
+    gain = learned_gain(args.weights / "model_lqr.json", A, B)
     contestants = [
         {"name": "LQR bang-bang", "kind": "lqr", "K": K_c.tolist(), "actuator": "bang-bang"},
         {"name": "LQR saturated", "kind": "lqr", "K": K_c.tolist(), "actuator": "saturated"},
@@ -179,7 +206,50 @@ def set_up(args):
         {"name": "discrete LQR saturated", "kind": "lqr", "K": K_d.tolist(), "actuator": "saturated"},
     ] + learned
 
-    return {"A": A, "B": B, "K_c": K_c, "K_d": K_d, "sys_d": sys_d, "training": training, "contestants": contestants}
+    return {
+        "A": A,
+        "B": B,
+        "K_c": K_c,
+        "K_d": K_d,
+        "sys_d": sys_d,
+        "training": training,
+        "contestants": contestants,
+        "model_lqr_gain": gain,
+    }
+
+
+def names_in(fmu, prefix):
+    """The files of an FMU's resources/ whose names start with `prefix`."""
+    with zipfile.ZipFile(fmu.path) as z:
+        return sorted(n for n in z.namelist() if n.startswith(f"resources/{prefix}"))
+
+
+def learned_gain(weights, A, B):
+    """model_lqr's learned gain against control.dlqr of the exact model (ZOH at 10 ms of the
+    linearization through the FMU) for the learner's own cost, read from the FMU's start values."""
+    import control
+
+    ctrl = Fmu(DIST / "ADHDPController.fmu")
+    start = {n: float(ctrl.vars[n].start) for n in ("lqr_q1", "lqr_dq1", "lqr_q2", "lqr_dq2", "lqr_r")}
+    ctrl.close()
+    Q_lqr = np.diag([start["lqr_q1"], start["lqr_dq1"], start["lqr_q2"], start["lqr_dq2"]])
+    sys_d = control.c2d(control.ss(A, B, np.eye(4), np.zeros((4, 1))), H, method="zoh")
+    K_exact = np.asarray(control.dlqr(sys_d.A, sys_d.B, Q_lqr, [[start["lqr_r"]]])[0]).ravel()
+    design = json.loads(weights.read_text())["linear_model"]["design"]
+    K = np.array(design["k"])
+    out = {
+        "learned": K.tolist(),
+        "exact_dlqr": K_exact.tolist(),
+        "relative_difference": float(np.linalg.norm(K - K_exact) / np.linalg.norm(K_exact)),
+        "Q": np.diag(Q_lqr).tolist(),
+        "R": start["lqr_r"],
+    }
+    print(
+        f"model_lqr's learned gain K = {np.array2string(K, precision=3)} against control.dlqr of the exact model "
+        f"{np.array2string(K_exact, precision=3)} (Q = diag{tuple(out['Q'])}, R = {out['R']}): relative difference "
+        f"{out['relative_difference']:.3g}"
+    )
+    return out
 
 
 def run(args, contestants):
@@ -320,13 +390,20 @@ def write(args, study, played, rows, table, note):
         "K_continuous": K_c.tolist(),
         "K_discrete": K_d.tolist(),
         "training": training,
+        "model_lqr_gain": study["model_lqr_gain"],
         "rows": rows,
         "episodes": episodes,
         "grid": grid,
         "wall_s": wall,
     }
     (args.out / "compare.json").write_text(json.dumps(doc, indent=1, ensure_ascii=False))
-    (args.out / "compare.md").write_text(f"# Learned vs linear controllers\n\n{table}\n{note}\n")
+    g = study["model_lqr_gain"]
+    gain = (
+        f"model_lqr's learned gain K = {fmt_vector(g['learned'])} against control.dlqr of the exact model "
+        f"{fmt_vector(g['exact_dlqr'])} for its cost (Q = diag{tuple(g['Q'])}, R = {g['R']}): relative difference "
+        f"{g['relative_difference']:.3g}."
+    )
+    (args.out / "compare.md").write_text(f"# Learned vs linear controllers\n\n{table}\n{note}\n\n{gain}\n")
     with open(args.out / "compare.csv", "w") as f:
         f.write("contestant,start_seed,survived_steps,balanced,rms_q1_rad,rms_q2_rad,switches_per_s\n")
         for e in episodes:
@@ -339,6 +416,10 @@ def write(args, study, played, rows, table, note):
             str(p) for p in (args.out / "compare.md", args.out / "compare.json", args.out / "compare.csv", roa, resp)
         )
     )
+
+
+def fmt_vector(v):
+    return "(" + ", ".join(f"{x:.2f}" for x in v) + ")"
 
 
 def main():

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Table I through fmpy: Pendubot.fmu and ADHDPController.fmu coupled at 10 ms by the Gauss-Seidel
-master of harness.cosim, ADHDP (lambda = 0) and ADHDP(lambda) on the same seeds, runs in parallel
-processes. Prints the table beside the paper's, writes results/ (JSON, CSV, Markdown, PNG plots)
-and a speed report against the native runner on the same seeds.
+master of harness.cosim, the controller's algorithm at lambda = 0 and at its lambda (ADHDP and
+ADHDP(lambda) by default; HDP and HDP(lambda); model_lqr alone, which has no trace) on the same
+seeds, runs in parallel processes. Prints the table beside the paper's, writes results/ (JSON,
+CSV, Markdown, PNG plots) and a speed report against the native runner on the same seeds.
 
 Run it through scripts/benchmark, which installs and builds what it needs first."""
 
@@ -19,7 +20,16 @@ from pathlib import Path
 from harness import params
 from harness.cosim import CARTPOLE_IO, MASTERS, PENDUBOT_IO, coupled_run
 from harness.fmu import DIST, ROOT, Fmu, reals, refs
-from harness.report import interval_text, published, pyplot, rate_text, save_figure, summarize, trials_text
+from harness.report import (
+    interval_text,
+    published,
+    published_rows,
+    pyplot,
+    rate_text,
+    save_figure,
+    summarize,
+    trials_text,
+)
 
 RUNNER = ROOT / "target" / "release" / "adhdp-run"
 
@@ -50,6 +60,8 @@ def _run_job(job):
 
 
 def markdown_table(summaries, system="pendubot"):
+    """The played rows beside their published figures, then the published rows none of them
+    played (the paper's Table I beside model_lqr or HDP), as the native runner's table has them."""
     rows = [
         "| algorithm | success | 95 % CI (Wilson) | trials to success (mean ± sd) | published success | published "
         "trials |",
@@ -58,10 +70,13 @@ def markdown_table(summaries, system="pendubot"):
     for name, s in summaries.items():
         ps, pt = published(system, name)
         rows.append(f"| {name} | {rate_text(s)} | {interval_text(s)} | {trials_text(s)} | {ps} | {pt} |")
+    for name, source, ps, pt in published_rows(system):
+        if name not in summaries:
+            rows.append(f"| {name} ({source}) | | | | {ps} | {pt} |")
     return "\n".join(rows) + "\n"
 
 
-def play(jobs, workers, label, plant_path):
+def play(jobs, workers, label, plant_path, names):
     from tqdm import tqdm
 
     results, successes = [], 0
@@ -75,7 +90,15 @@ def play(jobs, workers, label, plant_path):
             successes += r["success"]
             bar.set_postfix(successes=successes)
             bar.update()
-    return sorted(results, key=lambda r: (r["algorithm"] != "ADHDP", r["seed"]))
+    return sorted(results, key=lambda r: (names.index(r["algorithm"]), r["seed"]))
+
+
+def table_rows(lam, sets, config=None):
+    """The rows the native runner's table plays for these settings: [(name, lambda)]."""
+    args = [str(RUNNER), "rows", "--lambda", str(lam)] + (["--config", str(config)] if config else [])
+    args += [a for s in sets for a in ("--set", s)]
+    out = subprocess.run(args, check=True, capture_output=True, text=True).stdout
+    return [(row["name"], row["lambda"]) for row in json.loads(out)]
 
 
 def run_native(seeds, lam, sets, max_trials, success_steps, jobs, out, config=None):
@@ -125,11 +148,11 @@ def raw_ctypes_cost(n=200_000):
     return us
 
 
-def master_overhead(seeds, lam, plant_start, ctrl_start, sets, max_trials, success_steps, setup):
+def master_overhead(seeds, lam, rows, plant_start, ctrl_start, sets, max_trials, success_steps, setup):
     """Single process, same seeds: fmpy-coupled vs native time per coupled step."""
     plant, ctrl = Fmu(setup["plant_fmu"]), Fmu(DIST / "ADHDPController.fmu")
     steps, t = 0, time.perf_counter()
-    for algo_lambda in (0.0, lam):
+    for _, algo_lambda in rows:
         for seed in seeds:
             r = coupled_run(
                 plant,
@@ -225,7 +248,9 @@ def parse_args():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--runs", type=int, default=100, help="runs per algorithm (default 100)")
     ap.add_argument("--first-seed", type=int, default=0, help="run k uses seed first_seed + k for plant and controller")
-    ap.add_argument("--lambda", dest="lam", type=float, default=0.85, help="lambda of ADHDP(lambda) (default 0.85)")
+    ap.add_argument(
+        "--lambda", dest="lam", type=float, default=0.85, help="lambda of the traced row, ADHDP(lambda) (default 0.85)"
+    )
     ap.add_argument("--gamma", type=float, help="discount gamma of both algorithms (default 0.85)")
     ap.add_argument(
         "--preset", help="a preset of presets/ by name (literal, cartpole-si) or a TOML path; default: the defaults"
@@ -281,7 +306,8 @@ def set_up(args):
     if "step_size" in set_protocol:
         nsets.append(f"step_size={setup['h']}")
     seeds = list(range(args.first_seed, args.first_seed + args.runs))
-    names = ["ADHDP", "ADHDP(λ)"]
+    rows = table_rows(args.lam, nsets, setup["config"])
+    names = [name for name, _ in rows]
     jobs = [
         (
             name,
@@ -294,7 +320,7 @@ def set_up(args):
             setup["io"],
             args.master,
         )
-        for name, lam in zip(names, (0.0, args.lam), strict=False)
+        for name, lam in rows
         for seed in seeds
     ]
     args.out.mkdir(parents=True, exist_ok=True)
@@ -318,6 +344,7 @@ def set_up(args):
         "preset": preset,
         "seeds": seeds,
         "names": names,
+        "rows": rows,
         "jobs": jobs,
         "options": options,
         "plant_start": plant_start,
@@ -336,7 +363,7 @@ def run(args, study):
         f"{args.runs} runs per algorithm, seeds {seeds[0]}..{seeds[-1]}, {args.jobs} processes"
     )
     t = time.perf_counter()
-    results = play(jobs, args.jobs, "fmpy runs", setup["plant_fmu"])
+    results = play(jobs, args.jobs, "fmpy runs", setup["plant_fmu"], names)
     fmpy_wall = time.perf_counter() - t
     summaries = {name: summarize([r for r in results if r["algorithm"] == name]) for name in names}
     steps = sum(r["steps"] for r in results)
@@ -362,7 +389,7 @@ def run(args, study):
         )
         probe = seeds[:2]
         report["master_overhead"] = master_overhead(
-            probe, args.lam, plant_start, ctrl_start, nsets, args.max_trials, args.success_steps, setup
+            probe, args.lam, study["rows"], plant_start, ctrl_start, nsets, args.max_trials, args.success_steps, setup
         )
         report["raw_ctypes_us_per_6_calls"] = raw_ctypes_cost()
         if not args.preset and not args.sets:
@@ -383,16 +410,16 @@ def run(args, study):
                 )
                 report["table_i_workload"] = json.loads((Path(tmp) / "bench.json").read_text())["table_i_workload"]
 
-    # Fig. 3: replay a successful run (ADHDP(λ) first) and record its successful trial; without
-    # any success, the longest trial of all runs.
+    # Fig. 3: replay a successful run (of the last row, the traced one, first) and record its
+    # successful trial; without any success, the longest trial of all runs.
     succ = [r for r in results if r["success"]]
     pick = (
-        sorted(succ, key=lambda r: (r["algorithm"] != "ADHDP(λ)", r["trials"]))[0]
+        sorted(succ, key=lambda r: (r["algorithm"] != names[-1], r["trials"]))[0]
         if succ
         else max(results, key=lambda r: max(r["trial_lengths"]))
     )
     trial_no = pick["trials"] if pick["success"] else 1 + pick["trial_lengths"].index(max(pick["trial_lengths"]))
-    lam = 0.0 if pick["algorithm"] == "ADHDP" else args.lam
+    lam = dict(study["rows"])[pick["algorithm"]]
     plant_fmu, ctrl_fmu = Fmu(setup["plant_fmu"]), Fmu(DIST / "ADHDPController.fmu")
     replay = coupled_run(
         plant_fmu,

@@ -55,6 +55,12 @@ def published(system, name):
     return (entry["success"], entry["trials_text"]) if entry else ("", "")
 
 
+def published_rows(system):
+    """Every published row of a system: (name, source, success, trials), in adhdp-run's order."""
+    entries = _published().get(system, {})
+    return [(name, e["source"], e["success"], e["trials_text"]) for name, e in sorted(entries.items())]
+
+
 def trials_text(s, sd=True):
     """Trials to success over the successful runs: "mean ± sd", "mean" or "–"."""
     if s["trials_mean"] is None:

@@ -66,10 +66,20 @@ def test_a_short_comparison_runs_end_to_end(tmp_path):
         "discrete LQR saturated",
         "ADHDP(λ) (frozen)",
         "ADHDP (frozen)",
-        "pretrained (packaged, frozen)",
+        "HDP(λ) (frozen)",
+        "model_lqr (frozen)",
+        "pretrained adhdp (packaged, frozen)",
+        "pretrained model_lqr (packaged, frozen)",
     }
-    # From 1° starts the saturated continuous LQR holds the plant (README's start-region table).
+    # From 1° starts the saturated continuous LQR holds the plant (README's start-region table),
+    # and so does model_lqr, which succeeds within the two training seeds.
     assert rows["LQR saturated"]["balanced"] >= 3
-    assert (weights / "adhdp_lambda.json").exists() and (weights / "adhdp.json").exists()
+    assert rows["model_lqr (frozen)"]["balanced"] >= 3
+    for name in ("adhdp_lambda", "adhdp", "hdp_lambda", "model_lqr"):
+        assert (weights / f"{name}.json").exists(), name
+    # Its learned gain beside python-control's dlqr of the exact model, for the learner's cost.
+    gain = doc["model_lqr_gain"]
+    assert gain["Q"] == [1.0, 1.0, 1.0, 1.0] and gain["R"] == 1.0
+    assert 0 <= gain["relative_difference"] < 0.5, gain
     for name in ("compare.md", "compare.csv", "roa_maps.png", "time_responses.png"):
         assert (out / name).stat().st_size > 0

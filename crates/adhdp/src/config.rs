@@ -470,7 +470,8 @@ pub struct LearnerConfig {
     /// The options of `algorithm = model_lqr`.
     pub model_lqr: ModelLqr,
     /// Once a trial has lasted this many steps the actor is settled: it trains again only after
-    /// the next failure (the critic and the model keep training); 0 never settles. On a plant
+    /// the next failure (the critic and the model keep training); a weights file records it. 0
+    /// never settles (a settled weights file included). On a plant
     /// where the critic's action signal is unreliable, updates that no failure asked for move a
     /// working switching surface off its narrow set (docs/REPRODUCTION.md). Runs that end at a
     /// trial of this length are the same as without the rule.

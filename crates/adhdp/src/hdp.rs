@@ -229,7 +229,7 @@ impl<const N: usize> Agent for HdpLearner<N> {
         self.model = model;
         self.critic.clear();
         self.previous = None;
-        self.progress.settled = file.settled;
+        self.progress.settled = file.settled && self.cfg.settle_steps > 0;
         Ok(())
     }
 }

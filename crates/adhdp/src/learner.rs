@@ -239,7 +239,7 @@ impl<const N: usize> Agent for Learner<N> {
         self.actor = actor;
         self.critic.net = critic;
         self.critic.clear();
-        self.progress.settled = file.settled;
+        self.progress.settled = file.settled && self.cfg.settle_steps > 0;
         Ok(())
     }
 }

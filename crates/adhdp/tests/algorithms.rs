@@ -229,5 +229,9 @@ fn a_settled_actor_trains_again_after_a_failure() {
         file.settled = true;
         fresh.load_weights(&file).unwrap();
         assert!((0..5).map(|_| fresh.step(&x, 0.0)).all(|r| r.settled && r.actor_cycles == 0));
+        // settle_steps = 0 turns the rule off, for a settled file too.
+        let mut off = AnyLearner::new(LearnerConfig { algorithm, settle_steps: 0, ..cfg.clone() }).unwrap();
+        off.load_weights(&file).unwrap();
+        assert!((0..5).map(|_| off.step(&x, 0.0)).skip(1).all(|r| !r.settled && r.actor_cycles > 0));
     }
 }
