@@ -13,6 +13,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 from harness.cosim import coupled_run
 from harness.fmu import Fmu
+from harness.params import choices
 
 RUNNER = ROOT / "target" / "release" / "adhdp-run"
 
@@ -38,6 +39,67 @@ def test_packaged_model_description_is_the_checked_in_one():
     with zipfile.ZipFile(fmu_file("ADHDPController")) as z:
         packaged = z.read("modelDescription.xml").decode()
     assert packaged == (ROOT / "modelDescription" / "ADHDPController.xml").read_text()
+
+
+ALGORITHMS = {"adhdp": 0, "hdp": 1, "model_lqr": 2}
+
+
+def test_algorithm_codes_are_the_runners_names():
+    ctrl = Fmu(fmu_file("ADHDPController"))
+    assert choices(ctrl.vars["algorithm"]) == ALGORITHMS
+    ctrl.close()
+
+
+@pytest.mark.parametrize("algorithm", ["hdp", "model_lqr"])
+def test_every_algorithm_through_the_fmus_is_the_native_run(fmus, algorithm):
+    plant, ctrl = fmus
+    for seed in (0, 1, 2, 3):
+        fmu_run = coupled_run(
+            plant, ctrl, seed, ctrl_start={"algorithm": ALGORITHMS[algorithm]}, max_trials=5, success_steps=3000
+        )
+        native = native_run(seed, f"algorithm={algorithm}", "max_trials=5", "success_steps=3000")
+        assert fmu_run["trial_lengths"] == native["trial_lengths"], f"{algorithm}, seed {seed}"
+
+
+def test_model_lqr_learns_to_balance_and_shows_its_gain(fmus):
+    plant, ctrl = fmus
+    run = coupled_run(plant, ctrl, 4, ctrl_start={"algorithm": 2}, max_trials=10, keep_controller=True)
+    inst = run["controller"]
+    assert run["success"] and run["trials"] <= 3, run["trial_lengths"]
+    gain = inst.slave.getReal([ctrl.vr(n) for n in ("gain_q1", "gain_dq1", "gain_q2", "gain_dq2")])
+    assert all(k < 0 for k in gain), gain  # the LQR gain of the pendubot at upright has this sign pattern
+    assert inst.get("designs") > 100 and inst.get("kept_gains") == 0
+    assert 0 < inst.get("e_m") < 0.01, "the model predicts the next state"
+    inst.close()
+
+
+def test_weights_files_carry_the_algorithm_and_are_refused_by_another(fmus, tmp_path):
+    plant, ctrl = fmus
+    path = tmp_path / "model_lqr.json"
+    coupled_run(plant, ctrl, 2, ctrl_start={"algorithm": 2, "weights_file": str(path)}, max_trials=3)
+    saved = json.loads(path.read_text())
+    assert saved["algorithm"] == "model_lqr" and saved["linear_model"]["design"]["k"]
+    frozen = coupled_run(plant, ctrl, 9, {}, {"algorithm": 2, "weights_file": str(path), "learning": False}, 1)
+    assert frozen["success"], "the saved model's LQR balances a fresh start"
+    before = path.read_text()
+    for other in ("adhdp", "hdp"):
+        with pytest.raises(FMICallException):
+            ctrl.instance("other", algorithm=ALGORITHMS[other], weights_file=str(path))
+    assert path.read_text() == before, "a refused load does not touch the file"
+
+
+def test_pretrained_weights_exist_only_where_training_succeeds(fmus):
+    plant, ctrl = fmus
+    with zipfile.ZipFile(fmu_file("ADHDPController")) as z:
+        packed = {n for n in z.namelist() if n.startswith("resources/pretrained-")}
+    assert packed == {"resources/pretrained-adhdp.json", "resources/pretrained-model_lqr.json"}
+    with pytest.raises(FMICallException):
+        ctrl.instance("no-hdp", algorithm=1, pretrained=True)
+    held_out = range(2000, 2010)
+    for learning in (False, True):
+        ctrl_start = {"algorithm": 2, "pretrained": True, "learning": learning}
+        runs = [coupled_run(plant, ctrl, s, {}, ctrl_start, max_trials=1, success_steps=6000) for s in held_out]
+        assert sum(r["success"] for r in runs) >= 9, f"model_lqr pretrained, learning {learning}"
 
 
 @pytest.mark.parametrize("lam", [0.0, 0.85])
@@ -214,7 +276,7 @@ RESTORE = r"""
 import sys, json
 from harness.fmu import Fmu
 ctrl = Fmu(sys.argv[1])
-inst = ctrl.instance("restored")
+inst = ctrl.instance("restored", algorithm=int(sys.argv[4]))
 state = inst.slave.deSerializeFMUstate(open(sys.argv[2], "rb").read())
 inst.slave.setFMUstate(state)
 inst.time = inst.slave.getRealStatus(2)  # fmi2LastSuccessfulTime: the restored state's time
@@ -223,15 +285,17 @@ out = []
 for x in inputs:
     inst.slave.setReal([ctrl.vr(n) for n in ("q1", "dq1", "q2", "dq2", "r")], x)
     inst.step(0.01)
-    values = inst.slave.getReal([ctrl.vr("u"), ctrl.vr("J"), ctrl.vr("e_c")])
+    values = inst.slave.getReal([ctrl.vr(n) for n in ("u", "J", "e_c", "e_m")])
     out.append([v.hex() for v in values] + [inst.get("trial")])
 print(json.dumps(out))
 """
 
 
-def test_serialized_state_continues_bit_identically_in_a_fresh_process(fmus, tmp_path):
+@pytest.mark.parametrize("algorithm", ["adhdp", "hdp", "model_lqr"])
+def test_serialized_state_continues_bit_identically_in_a_fresh_process(fmus, tmp_path, algorithm):
     plant, ctrl = fmus
-    run = coupled_run(plant, ctrl, 8, max_trials=3, success_steps=10**6, keep_controller=True)
+    start = {"algorithm": ALGORITHMS[algorithm]}
+    run = coupled_run(plant, ctrl, 8, ctrl_start=start, max_trials=3, success_steps=2000, keep_controller=True)
     inst = run["controller"]
     state = inst.slave.getFMUstate()
     (tmp_path / "state.bin").write_bytes(bytes(inst.slave.serializeFMUstate(state)))
@@ -243,7 +307,7 @@ def test_serialized_state_continues_bit_identically_in_a_fresh_process(fmus, tmp
         inst.slave.setReal([ctrl.vr(n) for n in ("q1", "dq1", "q2", "dq2", "r")], x)
         inst.step(0.01)
         expected.append(
-            [v.hex() for v in inst.slave.getReal([ctrl.vr("u"), ctrl.vr("J"), ctrl.vr("e_c")])] + [inst.get("trial")]
+            [v.hex() for v in inst.slave.getReal([ctrl.vr(n) for n in ("u", "J", "e_c", "e_m")])] + [inst.get("trial")]
         )
     inst.close()
     out = subprocess.run(
@@ -254,6 +318,7 @@ def test_serialized_state_continues_bit_identically_in_a_fresh_process(fmus, tmp
             fmu_file("ADHDPController"),
             str(tmp_path / "state.bin"),
             str(tmp_path / "inputs.json"),
+            str(ALGORITHMS[algorithm]),
         ],
         capture_output=True,
         text=True,

@@ -4,7 +4,7 @@
 use std::ffi::{CString, c_int};
 use std::ptr::null;
 
-use importer_tests::abi::{Component, DoStep, Instantiate, SetInt, SetReal, SetString, Simple};
+use importer_tests::abi::{Component, DoStep, GetInt, GetReal, Instantiate, SetInt, SetReal, SetString, Simple};
 use importer_tests::{Capture, Fmi2CallbackFunctions, Fmi2Status, RawFmu};
 
 importer_tests::value_references!("ADHDPController" { LAMBDA = "lambda", N_HIDDEN = "n_hidden", LC0 = "lc0", SAVE_WEIGHTS = "save_weights", WEIGHTS_FILE = "weights_file" });
@@ -169,5 +169,58 @@ fn a_diverging_learner_reports_it_and_never_emits_nan_torque() {
     assert_eq!(unsafe { get_int(c, &vr("divergences"), 1, &mut n) }, Fmi2Status::Ok);
     assert!(warnings > 0 && n as u32 == warnings, "{warnings} warnings, {n} divergences");
     assert!(f.capture.take().iter().any(|m| m.category == "logStatusWarning" && m.text.contains("rolled back")));
+    f.free(c);
+}
+
+#[test]
+fn model_lqr_keeps_its_gain_on_bad_data_and_says_why() {
+    let vr = |name| importer_tests::vr("ADHDPController", name);
+    let f = Ctrl::open();
+    let c = f.instantiate();
+    assert_eq!(f.set_int(c, vr("algorithm"), 2), Fmi2Status::Ok);
+    assert_eq!(f.call("fmi2EnterInitializationMode", c), Fmi2Status::Ok);
+    assert_eq!(f.call("fmi2ExitInitializationMode", c), Fmi2Status::Ok);
+    // A plant that never moves: every transition is the same, the regressor singular.
+    for k in 0..30 {
+        assert_eq!(f.step(c, k as f64 * 0.01), Fmi2Status::Ok, "a refused gain update is no error");
+    }
+    let get_int: GetInt = f.raw.sym("fmi2GetInteger");
+    let (mut designs, mut kept) = (0, 0);
+    assert_eq!(unsafe { get_int(c, &vr("designs"), 1, &mut designs) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { get_int(c, &vr("kept_gains"), 1, &mut kept) }, Fmi2Status::Ok);
+    assert_eq!(designs, 0);
+    assert!(kept > 0);
+    let events: Vec<String> =
+        f.capture.take().into_iter().filter(|m| m.category == "logEvents").map(|m| m.text).collect();
+    let refused: Vec<&String> = events.iter().filter(|t| t.contains("gain update refused")).collect();
+    assert_eq!(refused.len(), kept as usize, "{events:?}");
+    assert!(refused[0].contains("regressor is singular"), "{}", refused[0]);
+    let get: GetReal = f.raw.sym("fmi2GetReal");
+    let mut tau = 0.0;
+    assert_eq!(unsafe { get(c, &vr("tau"), 1, &mut tau) }, Fmi2Status::Ok);
+    assert_eq!(tau.abs(), 0.5, "it keeps exploring");
+    f.free(c);
+}
+
+#[test]
+fn pretrained_weights_of_an_algorithm_that_has_none_are_refused_by_name() {
+    let vr = |name| importer_tests::vr("ADHDPController", name);
+    let f = Ctrl::open();
+    let guid = CString::new(f.raw.guid.clone()).unwrap();
+    let uri = f.raw.resource_uri();
+    let instantiate: Instantiate = f.raw.sym("fmi2Instantiate");
+    let c = unsafe { instantiate(c"ctrl".as_ptr(), 1, guid.as_ptr(), uri.as_ptr(), &*f.callbacks, 0, 1) };
+    assert!(!c.is_null());
+    let set_bool: SetInt = f.raw.sym("fmi2SetBoolean");
+    assert_eq!(unsafe { set_bool(c, &vr("pretrained"), 1, &1) }, Fmi2Status::Ok);
+    assert_eq!(f.set_int(c, vr("algorithm"), 1), Fmi2Status::Ok);
+    assert_eq!(f.call("fmi2EnterInitializationMode", c), Fmi2Status::Ok);
+    assert_eq!(f.call("fmi2ExitInitializationMode", c), Fmi2Status::Error);
+    let e = f.errors();
+    assert!(e[0].contains("packs no pretrained weights for algorithm = hdp"), "{e:?}");
+    // Corrected, it starts: model_lqr has packed weights.
+    assert_eq!(f.set_int(c, vr("algorithm"), 2), Fmi2Status::Ok);
+    assert_eq!(f.call("fmi2ExitInitializationMode", c), Fmi2Status::Ok, "{:?}", f.errors());
+    assert!(f.capture.take().iter().any(|m| m.text.contains("pretrained weights loaded")));
     f.free(c);
 }
