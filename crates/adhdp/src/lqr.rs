@@ -91,21 +91,34 @@ fn unstabilizable_mode(a: &Matrix4<f64>, b: &Vector4<f64>) -> Option<f64> {
 }
 
 /// The discrete LQR of (A, b) with state weight `q` (diagonal, >= 0) and input weight `r` > 0:
-/// the stabilizing Riccati solution, its gain and the closed loop's spectral radius.
+/// the stabilizing Riccati solution, its gain and the closed loop's spectral radius. The
+/// stabilizability test runs only when the design fails, to say why: a converged doubling
+/// iteration with a stable closed loop proves the model stabilizable.
 pub fn dlqr(a: &Matrix4<f64>, b: &Vector4<f64>, q: &Vector4<f64>, r: f64) -> Result<Design, DesignError> {
     if !(a.iter().chain(b.iter()).all(|v| v.is_finite())) {
         return Err(DesignError::NotFinite);
     }
-    if let Some(modulus) = unstabilizable_mode(a, b) {
-        return Err(DesignError::NotStabilizable { modulus });
+    let why = |otherwise: DesignError| match unstabilizable_mode(a, b) {
+        Some(modulus) => DesignError::NotStabilizable { modulus },
+        None => otherwise,
+    };
+    let x = riccati(a, b, q, r).map_err(|iterations| why(DesignError::RiccatiFailed { iterations }))?;
+    let bx = b.transpose() * x;
+    let k = (bx * a) / (r + (bx * b)[0]);
+    let radius = spectral_radius(&(a - b * k));
+    if radius.is_nan() || radius >= 1.0 {
+        return Err(why(DesignError::Unstable { radius }));
     }
+    Ok(Design { x, k, closed_loop_radius: radius })
+}
+
+/// The doubling iteration from Q: the Riccati solution, or the steps taken before it met a
+/// singular matrix, a non-finite value or the step limit.
+fn riccati(a: &Matrix4<f64>, b: &Vector4<f64>, q: &Vector4<f64>, r: f64) -> Result<Matrix4<f64>, u32> {
     let identity = Matrix4::identity();
     let (mut ak, mut g, mut h) = (*a, b * b.transpose() / r, Matrix4::from_diagonal(q));
-    let mut converged = false;
-    let mut iterations = 0;
-    while iterations < MAX_DOUBLINGS {
-        iterations += 1;
-        let Some(w) = (identity + g * h).lu().try_inverse() else { break };
+    for iterations in 1..=MAX_DOUBLINGS {
+        let w = (identity + g * h).lu().try_inverse().ok_or(iterations)?;
         let aw = ak * w;
         let next_h = h + ak.transpose() * h * w * ak;
         let next_g = g + aw * g * ak.transpose();
@@ -114,23 +127,13 @@ pub fn dlqr(a: &Matrix4<f64>, b: &Vector4<f64>, q: &Vector4<f64>, r: f64) -> Res
         h = 0.5 * (next_h + next_h.transpose());
         g = 0.5 * (next_g + next_g.transpose());
         if !h.iter().all(|v| v.is_finite()) {
-            break;
+            return Err(iterations);
         }
         if change <= CONVERGED * h.norm() {
-            converged = true;
-            break;
+            return Ok(h);
         }
     }
-    if !converged {
-        return Err(DesignError::RiccatiFailed { iterations });
-    }
-    let bx = b.transpose() * h;
-    let k = (bx * a) / (r + (bx * b)[0]);
-    let radius = spectral_radius(&(a - b * k));
-    if radius.is_nan() || radius >= 1.0 {
-        return Err(DesignError::Unstable { radius });
-    }
-    Ok(Design { x: h, k, closed_loop_radius: radius })
+    Err(MAX_DOUBLINGS)
 }
 
 /// e^{M t} by nalgebra's Pade approximation, and the zero-order-hold discretization of
