@@ -254,6 +254,12 @@ def write_doc(summary, out):
     ]
     if pendubot:
         lines.append(f"| LQR's sign(−Kx) right at the same states | {pct(o['lqr_agreement'])} |")
+    if "model_error" in summary:
+        m = summary["model_error"]
+        lines.append(
+            "| the model's one-step prediction error, scaled state (median over the first / last 10 % of "
+            f"the transitions) | {m['first_10pct']:.2g} / {m['last_10pct']:.2g} |"
+        )
     figures = (("failures", "how trials end"), ("switching", "switching surfaces")) if pendubot else ()
     lines += [""] + [
         f"![{alt}](img/diagnose-{name}-{fig}.png)"
@@ -344,6 +350,15 @@ def main():
     ax[1].set_ylabel("mean J(t)")
     save_figure(fig, out / "critic_return.png", dpi=110)
     summary["critic_return_correlation"] = corr
+    # The model's one-step prediction error (hdp's model network, model_lqr's linear model).
+    e_m = np.concatenate([np.array(rec["steps"]["e_m"]) for rec in recs])
+    e_m = e_m[e_m > 0]
+    if len(e_m):
+        tenth = max(1, len(e_m) // 10)
+        summary["model_error"] = {
+            "first_10pct": float(np.median(e_m[:tenth])),
+            "last_10pct": float(np.median(e_m[-tenth:])),
+        }
     summary["critic_mean_abs_error"] = float(np.mean(np.abs(J - G))) if len(J) else float("nan")
 
     # 4. The oracle.

@@ -6,6 +6,8 @@ Runs the native runner (100 seeded runs per cell, seeds 0-99 unless --runs says 
     and the noisy cases;
   - the pendubot, for both theta2 values, under the defaults and one change at a time of every
     open choice, with both algorithms;
+  - HDP(λ) (algorithm = hdp) on the pendubot, for both theta2 values, λ = 0 and 0.85, under its
+    defaults and one change at a time, with its no-learning baseline;
   - the λ curve (success and trials against λ from 0 to 1) on both systems;
 and rewrites the part of docs/REPRODUCTION.md between its table markers, plus
 docs/img/lambda_curve.png. Use scripts/reproduction to run it."""
@@ -81,6 +83,27 @@ REMEDIES = [
     ("control: the actor's dJ/du with a random sign (not a remedy)", ["actor_rule=random_sign"]),
 ]
 
+
+# HDP(λ), each reading from algorithm = hdp with the defaults.
+HDP_READINGS = [
+    ("defaults: the paper's critic rule, the model at the torque τ_max u (surrogate)", []),
+    ("no-learning baseline (learning off)", ["learning=false"]),
+    ("the model at the applied torque, straight through the sign", ["model_action=applied"]),
+    ("the model predicts the next state, not its change", ["model_target=next_state"]),
+    (
+        "temporal-difference critic, J = 0 at failure, biases",
+        ["critic_rule=temporal_difference", "failure_value=zero", "biases=true"],
+    ),
+    (
+        "temporal-difference critic + the applied torque",
+        ["critic_rule=temporal_difference", "failure_value=zero", "biases=true", "model_action=applied"],
+    ),
+    ("γ = 0.95", ["gamma=0.95"]),
+    ("constant learning rates", ["lr_every=0"]),
+    ("actor rate 0.05", ["la0=0.05"]),
+    ("model network: rate 0.5, 50 cycles", ["lm=0.5", "Nm=50"]),
+    ("12 hidden neurons", ["n_hidden=12"]),
+]
 
 CACHE = ROOT / "results" / "reproduction"
 
@@ -172,18 +195,19 @@ def main():
     ]
     best = None
 
-    def rows(readings, config=None):
+    def rows(readings, config=None, names=("ADHDP", "ADHDP(λ)")):
         nonlocal best
         for label, sets in readings:
             progress(f"pendubot: {label}")
             printed = table(n, sets, config)
             lab = table(n, sets + ["theta2=0.0106"], config)
+            plain, traced = names
             out.append(
-                f"| {label} | {cell(printed['ADHDP'])} | {cell(printed['ADHDP(λ)'])} | {cell(lab['ADHDP'])} | "
-                f"{cell(lab['ADHDP(λ)'])} |"
+                f"| {label} | {cell(printed[plain])} | {cell(printed[traced])} | {cell(lab[plain])} | "
+                f"{cell(lab[traced])} |"
             )
-            score = printed["ADHDP(λ)"]["success_rate"]
-            if best is None or score > best[0]:
+            score = printed[traced]["success_rate"]
+            if traced == "ADHDP(λ)" and (best is None or score > best[0]):
                 best = (score, label)
 
     head = [
@@ -210,6 +234,14 @@ def main():
             ],
             SEARCHED,
         )
+    out += [
+        "",
+        "### Pendubot: HDP(λ) with a model network (`algorithm = hdp`, each reading from its defaults)",
+        "",
+        "| reading | HDP, θ2 = 0.0306 | HDP(λ), θ2 = 0.0306 | HDP, θ2 = 0.0106 | HDP(λ), θ2 = 0.0106 |",
+        "|---|---|---|---|---|",
+    ]
+    rows([(label, ["algorithm=hdp", *sets]) for label, sets in HDP_READINGS], names=("HDP", "HDP(λ)"))
     out.append("")
 
     lams = [0.0, 0.25, 0.5, 0.75, 0.85, 1.0] if args.quick else [round(0.1 * k, 1) for k in range(11)] + [0.85]

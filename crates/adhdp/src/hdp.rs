@@ -22,7 +22,7 @@ use crate::agent::{Agent, Counters, Probe, StepReport};
 use crate::config::{LearnerConfig, ModelAction, ModelTarget};
 use crate::net::{Actor, ActorPass, Critic, CriticPass, ModelNet};
 use crate::rng::LearnerRng;
-use crate::training::{Progress, TracedCritic, train_until};
+use crate::training::{Progress, TracedCritic, progress_accessors, train_until};
 use crate::weights::{WeightsError, WeightsFile};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -196,24 +196,7 @@ impl<const N: usize> Agent for HdpLearner<N> {
         Probe { u, j: pc.j, d_j_d_u, j_plus: value(1.0).0.j, j_minus: value(-1.0).0.j }
     }
 
-    fn config(&self) -> &LearnerConfig {
-        &self.cfg
-    }
-    fn trial(&self) -> u32 {
-        self.progress.trial
-    }
-    fn trial_steps(&self) -> u64 {
-        self.progress.trial_steps
-    }
-    fn counters(&self) -> Counters {
-        self.progress.counters
-    }
-    fn learning_rates(&self) -> (f64, f64) {
-        (self.progress.lr_c, self.progress.lr_a)
-    }
-    fn set_learning(&mut self, on: bool) {
-        self.cfg.learning = on;
-    }
+    progress_accessors!();
 
     fn weights(&self) -> WeightsFile {
         let settled = self.progress.settled_now(&self.cfg);
@@ -229,7 +212,7 @@ impl<const N: usize> Agent for HdpLearner<N> {
         self.model = model;
         self.critic.clear();
         self.previous = None;
-        self.progress.settled = file.settled && self.cfg.settle_steps > 0;
+        self.progress.load_settled(&self.cfg, file.settled);
         Ok(())
     }
 }

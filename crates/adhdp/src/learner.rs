@@ -23,7 +23,7 @@ use crate::agent::{Agent, Counters, Probe, StepReport};
 use crate::config::{ActorRule, CriticAction, LearnerConfig};
 use crate::net::{Actor, ActorPass, Critic, CriticPass};
 use crate::rng::LearnerRng;
-use crate::training::{Progress, TracedCritic, train_until};
+use crate::training::{Progress, TracedCritic, progress_accessors, train_until};
 use crate::weights::{WeightsError, WeightsFile};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -209,24 +209,7 @@ impl<const N: usize> Agent for Learner<N> {
         }
     }
 
-    fn config(&self) -> &LearnerConfig {
-        &self.cfg
-    }
-    fn trial(&self) -> u32 {
-        self.progress.trial
-    }
-    fn trial_steps(&self) -> u64 {
-        self.progress.trial_steps
-    }
-    fn counters(&self) -> Counters {
-        self.progress.counters
-    }
-    fn learning_rates(&self) -> (f64, f64) {
-        (self.progress.lr_c, self.progress.lr_a)
-    }
-    fn set_learning(&mut self, on: bool) {
-        self.cfg.learning = on;
-    }
+    progress_accessors!();
 
     fn weights(&self) -> WeightsFile {
         let settled = self.progress.settled_now(&self.cfg);
@@ -239,7 +222,7 @@ impl<const N: usize> Agent for Learner<N> {
         self.actor = actor;
         self.critic.net = critic;
         self.critic.clear();
-        self.progress.settled = file.settled && self.cfg.settle_steps > 0;
+        self.progress.load_settled(&self.cfg, file.settled);
         Ok(())
     }
 }

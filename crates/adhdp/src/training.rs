@@ -249,6 +249,11 @@ impl Progress {
         self.settled || (cfg.settle_steps > 0 && self.trial_steps >= cfg.settle_steps)
     }
 
+    /// A weights file's `settled`, loaded: it holds unless settling is off.
+    pub fn load_settled(&mut self, cfg: &LearnerConfig, settled: bool) {
+        self.settled = settled && cfg.settle_steps > 0;
+    }
+
     /// After a step that did not fail: the trial goes on and the schedule moves.
     pub fn stepped(&mut self, cfg: &LearnerConfig) {
         self.trial_steps += 1;
@@ -291,6 +296,32 @@ impl Progress {
         reinitialize
     }
 }
+
+/// The [`crate::Agent`] accessors of a learner whose fields `cfg` and `progress` hold its
+/// configuration and bookkeeping.
+macro_rules! progress_accessors {
+    () => {
+        fn config(&self) -> &LearnerConfig {
+            &self.cfg
+        }
+        fn trial(&self) -> u32 {
+            self.progress.trial
+        }
+        fn trial_steps(&self) -> u64 {
+            self.progress.trial_steps
+        }
+        fn counters(&self) -> Counters {
+            self.progress.counters
+        }
+        fn learning_rates(&self) -> (f64, f64) {
+            (self.progress.lr_c, self.progress.lr_a)
+        }
+        fn set_learning(&mut self, on: bool) {
+            self.cfg.learning = on;
+        }
+    };
+}
+pub(crate) use progress_accessors;
 
 /// Decays the trace and takes in this step's gradient as `kind` says: returns (gamma lambda e(t-1),
 /// e(t)), leaving zeros behind. With lambda = 0, e(t) is exactly the gradient for every kind, so

@@ -28,7 +28,23 @@ const STOP_TIME: f64 = 600.0;
 const PLANT: (&str, &[&str]) = ("plant", &["tau", "q1", "dq1", "q2", "dq2", "r", "trial", "seed"]);
 const CONTROLLER: (&str, &[&str]) = (
     "controller",
-    &["q1", "dq1", "q2", "dq2", "r", "u", "tau", "J", "trial", "seed", "lambda", "gamma", "learning", "pretrained"],
+    &[
+        "q1",
+        "dq1",
+        "q2",
+        "dq2",
+        "r",
+        "u",
+        "tau",
+        "J",
+        "trial",
+        "seed",
+        "algorithm",
+        "lambda",
+        "gamma",
+        "learning",
+        "pretrained",
+    ],
 );
 /// (from element, connector) -> (to element, connector).
 const CONNECTIONS: &[(&str, &str, &str, &str)] = &[
