@@ -286,8 +286,8 @@ impl Model for ControllerSlave {
                 "pretrained",
                 75,
                 false,
-                "Start from the weights packed in this FMU's resources/ (trained by the project's learner; held-out rate in README), \
-                 unless weights_file names an existing file",
+                "Start from the weights packed in this FMU's resources/ for the chosen algorithm (adhdp and model_lqr have them; \
+                 trained by the project's learners, held-out rates in README), unless weights_file names an existing file",
             )
             .bind(|s| s.pretrained, |s, v| s.pretrained = v),
             flag!("forward_view", 72, forward_view.enabled, "At each failure, also fit the critic to the recorded trial's lambda-returns (eq. 17-18, offline)"),
