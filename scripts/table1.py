@@ -499,12 +499,12 @@ def tell(args, study, outcome, table, files):
         o = report["master_overhead"]
         print(
             f"native runner, same seeds: {native_wall:.1f} s wall ({steps / native_wall:,.0f} steps/s): fmpy/native "
-            f"= {report['fmpy_over_native']:.2f} (target <= 2.5)"
+            f"= {report['fmpy_over_native']:.2f}"
         )
         print(
             f"per coupled step, one process, seeds {o['seeds']}: fmpy {o['fmpy_us_per_step']:.2f} µs, native "
             f"{o['native_us_per_step']:.2f} µs, "
-            f"master overhead {o['overhead_us_per_step']:.2f} µs (target <= 4.5; the 6 ctypes calls of a step cost "
+            f"master overhead {o['overhead_us_per_step']:.2f} µs (the 6 ctypes calls of a step cost "
             f"{report['raw_ctypes_us_per_6_calls']:.2f} µs here on their own)"
         )
         for w in report.get("table_i_workload", []):

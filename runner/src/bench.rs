@@ -19,7 +19,8 @@ pub struct LearnerSpeed {
     pub cycles_per_step: f64,
     pub learner_us_per_step: f64,
     pub plant_us_per_step: f64,
-    /// Learner time over all internal cycles (forward passes and bookkeeping included).
+    /// Learner time over all internal cycles (forward passes and bookkeeping included); NaN (null
+    /// in JSON) for a learner without network cycles.
     pub ns_per_cycle_in_loop: f64,
     pub runs_per_second: f64,
     pub rss_kib_start: u64,
@@ -172,7 +173,7 @@ fn learner_speed(name: &str, cfg: LearnerConfig, steps: u64, runs: u64) -> Learn
         cycles_per_step: total_cycles as f64 / steps as f64,
         learner_us_per_step: learner_s / steps as f64 * 1e6,
         plant_us_per_step: plant_s / steps as f64 * 1e6,
-        ns_per_cycle_in_loop: learner_s * 1e9 / total_cycles.max(1) as f64,
+        ns_per_cycle_in_loop: if total_cycles == 0 { f64::NAN } else { learner_s * 1e9 / total_cycles as f64 },
         runs_per_second,
         rss_kib_start: rss_start,
         rss_kib_end: rss_end,
@@ -210,13 +211,17 @@ pub fn print(r: &Report) {
         );
     }
     for a in &r.algorithms {
+        let per_cycle = if a.ns_per_cycle_in_loop.is_finite() {
+            format!(" ({:.0} ns/cycle)", a.ns_per_cycle_in_loop)
+        } else {
+            String::new()
+        };
         outln!(
-            "{:<9} closed loop over {} steps: {:.2} cycles/step, learner {:.3} µs/step ({:.0} ns/cycle), plant {:.3} µs/step, {:.2} full runs/s on one core, RSS {} -> {} KiB",
+            "{:<9} closed loop over {} steps: {:.2} cycles/step, learner {:.3} µs/step{per_cycle}, plant {:.3} µs/step, {:.2} full runs/s on one core, RSS {} -> {} KiB",
             a.algorithm,
             a.steps,
             a.cycles_per_step,
             a.learner_us_per_step,
-            a.ns_per_cycle_in_loop,
             a.plant_us_per_step,
             a.runs_per_second,
             a.rss_kib_start,

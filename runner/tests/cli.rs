@@ -68,10 +68,7 @@ fn the_exact_lqr_weights_file_plays_the_ceiling() {
         assert_eq!(run["success"], true, "seed {seed}: {run}");
     }
     // Another algorithm refuses the file, by name.
-    let out = Command::new(env!("CARGO_BIN_EXE_adhdp-run"))
-        .args(["run", "--set", &weights])
-        .output()
-        .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_adhdp-run")).args(["run", "--set", &weights]).output().unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("set algorithm = model_lqr"));
 }
