@@ -188,7 +188,10 @@ impl Agent for ModelLqrLearner {
         }
         self.since_update += 1;
         let l = &self.cfg.model_lqr;
-        let due = failure || self.design.is_none() || self.since_update >= l.every;
+        // Due after a failure, every lqr_every steps, and once at the step that brings the
+        // lqr_min_transitions-th transition; an update that fails is retried on that schedule.
+        let first = self.design.is_none() && self.transitions == l.min_transitions as u64;
+        let due = failure || first || self.since_update >= l.every;
         if learning && due && self.transitions >= l.min_transitions as u64 {
             rep.model_event = self.update();
             self.since_update = 0;

@@ -75,6 +75,10 @@ fn model_lqr_keeps_its_last_good_gain_on_bad_data() {
     assert!(kept.iter().all(|e| matches!(e, ModelEvent::Kept(KeptReason::SingularRegressor { .. }))), "{kept:?}");
     assert!(stuck.design().is_none() && reps.iter().all(|r| r.tau.abs() == 0.5), "it explores on");
     assert_eq!(stuck.counters().kept_gains as usize, kept.len());
+    // A failed update is retried on the schedule, not at every step.
+    let at: Vec<usize> = (0..reps.len()).filter(|&k| reps[k].model_event != ModelEvent::None).collect();
+    let every = LearnerConfig::default().model_lqr.every as usize;
+    assert!(at.windows(2).all(|w| w[1] - w[0] == every), "{at:?}");
 
     // A good model first, then transitions in which the torque does nothing: with fast
     // forgetting the fitted model becomes unstabilizable, and the gain stays.
