@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CartPole" guid="{256176ef-62c1-57f7-8298-e983f3b13262}" description="Cart-pole of Barto, Sutton &amp; Anderson (1983) with friction, as Si &amp; Wang (2001) used it for ADHDP; trials restart at zero after |theta| &gt; 12 deg or |x| &gt; 2.4 m; optional actuator and sensor noise" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CartPole" guid="{c0c4c9d5-6078-5895-b169-8b6969f1311a}" description="Cart-pole of Barto, Sutton &amp; Anderson (1983) with friction, as Si &amp; Wang (2001) used it for ADHDP; trials restart at zero after |theta| &gt; 12 deg or |x| &gt; 2.4 m; optional actuator and sensor noise" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="CartPole" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -67,6 +67,9 @@
     <ScalarVariable name="trial_steps" valueReference="8" description="Steps taken in the current trial, the failing step included" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
+    <ScalarVariable name="restart" valueReference="9" description="While true, each step starts the next trial from the seeded start stream instead of integrating, as the step after a failure does; set it for one step to end a trial early" causality="input" variability="discrete">
+      <Boolean start="false"/>
+    </ScalarVariable>
     <ScalarVariable name="g" valueReference="10" description="Gravitational acceleration" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="0" start="9.8"/>
     </ScalarVariable>
@@ -122,10 +125,10 @@
       <Unknown index="9" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="2" dependencies="18 21 22"/>
-      <Unknown index="3" dependencies="18 21 22"/>
-      <Unknown index="4" dependencies="18 21 22"/>
-      <Unknown index="5" dependencies="18 21 22"/>
+      <Unknown index="2" dependencies="19 22 23"/>
+      <Unknown index="3" dependencies="19 22 23"/>
+      <Unknown index="4" dependencies="19 22 23"/>
+      <Unknown index="5" dependencies="19 22 23"/>
       <Unknown index="6" dependencies=""/>
       <Unknown index="7" dependencies=""/>
       <Unknown index="8" dependencies=""/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Pendubot" guid="{e1e5f56a-28f2-5b53-8461-359f2a2db7d0}" description="Pendubot (two-link arm, torque on joint 1) balanced around upright, eq. 21 of the ADHDP(lambda) paper; trials restart from a seeded random state after leaving the failure box" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Pendubot" guid="{20b7fc34-ebf1-57eb-b976-9a1ad4d5a3a7}" description="Pendubot (two-link arm, torque on joint 1) balanced around upright, eq. 21 of the ADHDP(lambda) paper; trials restart from a seeded random state after leaving the failure box" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Pendubot" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -63,6 +63,9 @@
     </ScalarVariable>
     <ScalarVariable name="trial_steps" valueReference="8" description="Steps taken in the current trial, the failing step included" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="restart" valueReference="9" description="While true, each step starts the next trial from the seeded start stream instead of integrating, as the step after a failure does; set it for one step to end a trial early" causality="input" variability="discrete">
+      <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="theta1" valueReference="10" description="theta1 = m1 lc1^2 + m2 l1^2 + I1 (eq. 21)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0" start="0.0308"/>
@@ -131,12 +134,12 @@
       <Unknown index="9" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="2" dependencies="16 20 26"/>
-      <Unknown index="3" dependencies="17 21 26"/>
-      <Unknown index="4" dependencies="18 20 26"/>
-      <Unknown index="5" dependencies="19 21 26"/>
-      <Unknown index="6" dependencies="16 18 20 22 23 26"/>
-      <Unknown index="7" dependencies="16 18 20 22 23 26"/>
+      <Unknown index="2" dependencies="17 21 27"/>
+      <Unknown index="3" dependencies="18 22 27"/>
+      <Unknown index="4" dependencies="19 21 27"/>
+      <Unknown index="5" dependencies="20 22 27"/>
+      <Unknown index="6" dependencies="17 19 21 23 24 27"/>
+      <Unknown index="7" dependencies="17 19 21 23 24 27"/>
       <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies=""/>
     </InitialUnknowns>

@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
-"""Plays dist/PendubotADHDP.ssp in OMSimulator for several seeds and both algorithms and checks
-that every trial ended within the simulated time has the native runner's length. OMSimulator is
-not a dependency of the project (CI cannot install it); give the path of an OMSimulator binary:
+"""Plays dist/PendubotADHDP.ssp in OMSimulator for several seeds and learners (ADHDP, ADHDP(λ),
+model_lqr) and checks that every trial ended within the simulated time has the native runner's
+length. OMSimulator is not a dependency of the project (CI cannot install it); give the path of an
+OMSimulator binary:
 
     scripts/check-omsimulator /opt/OMSimulator/bin/OMSimulator --seeds 0,1,2,3 --stop-time 60
 
-For each (seed, λ) a copy of the SSP gets those values in resources/plant.ssv and
+For each (seed, learner) a copy of the SSP gets those values in resources/plant.ssv and
 resources/controller.ssv; OMSimulator writes a CSV result file, and a trial's length is the
 plant's trial_steps at each sample with r = -1. Exits non-zero on any difference."""
 
@@ -23,6 +24,9 @@ from harness.params import native_run
 ROOT = Path(__file__).resolve().parents[1]
 SSP = ROOT / "dist" / "PendubotADHDP.ssp"
 RUNNER = ROOT / "target" / "release" / "adhdp-run"
+# The learners checked: (algorithm, lambda); the SSP's controller.ssv takes the algorithm's code.
+LEARNERS = {"adhdp": ("adhdp", 0.0), "adhdp_lambda": ("adhdp", 0.85), "model_lqr": ("model_lqr", 0.85)}
+ALGORITHM_CODES = {"adhdp": 0, "hdp": 1, "model_lqr": 2}
 
 
 def with_values(src, dst, values):
@@ -66,18 +70,24 @@ def main():
     ap.add_argument("omsimulator", help="path of the OMSimulator binary")
     ap.add_argument("--seeds", type=lambda s: [int(v) for v in s.split(",")], default=[0, 1, 2, 3])
     ap.add_argument("--stop-time", type=float, default=60.0)
+    ap.add_argument(
+        "--learners",
+        type=lambda s: s.split(","),
+        default=list(LEARNERS),
+        help=f"comma-separated, of {', '.join(LEARNERS)} (default all)",
+    )
     args = ap.parse_args()
     failures = 0
-    for lam in (0.0, 0.85):
+    for learner in args.learners:
+        algorithm, lam = LEARNERS[learner]
         for seed in args.seeds:
             with tempfile.TemporaryDirectory() as tmp:
                 tmp = Path(tmp)
                 ssp = tmp / "PendubotADHDP.ssp"
-                with_values(
-                    SSP, ssp, {("plant", "seed"): seed, ("controller", "seed"): seed, ("controller", "lambda"): lam}
-                )
+                values = {("plant", "seed"): seed, ("controller", "seed"): seed, ("controller", "lambda"): lam}
+                with_values(SSP, ssp, {**values, ("controller", "algorithm"): ALGORITHM_CODES[algorithm]})
                 got = oms_lengths(args.omsimulator, ssp, args.stop_time, tmp)
-            run = native_run(seed, [f"lambda={lam}"], runner=RUNNER)
+            run = native_run(seed, [f"algorithm={algorithm}", f"lambda={lam}"], runner=RUNNER)
             # The native run stops after 300 trials or at its successful trial, which never fails;
             # the co-simulation goes on until the stop time. Compare the trials both ended.
             native = run["trial_lengths"][:-1] if run["success"] else run["trial_lengths"]
@@ -86,11 +96,11 @@ def main():
             failures += not same
             ended = "succeeded" if run["success"] else "failed"
             print(
-                f"λ = {lam}, seed {seed}: {len(got)} trials ended in {args.stop_time:g} s; the first {n} identical "
+                f"{learner}, seed {seed}: {len(got)} trials ended in {args.stop_time:g} s; the first {n} identical "
                 "to the native run "
                 f"(which {ended} after {run['trials']} trials)"
                 if same
-                else f"λ = {lam}, seed {seed}: DIFFERENT: {got[:8]} against {native[:8]}",
+                else f"{learner}, seed {seed}: DIFFERENT: {got[:8]} against {native[:8]}",
                 flush=True,
             )
     sys.exit(1 if failures else 0)

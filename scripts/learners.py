@@ -15,6 +15,12 @@ chosen on seeds 0-99):
   exact bang-bang LQR    model_lqr frozen on the exact linearization's model and LQR (adhdp-run
                          exact-lqr): the ceiling, a controller that knows the plant
 
+Rows for the learners a reinforcement-learning user would pick instead (the cross-entropy method
+and stable-baselines3's DQN, through the Gymnasium environments of the plant FMUs) come from the
+runs scripts/baselines wrote to results/baselines/ (<method>-<plant>-300.json), with the seeds and
+number of runs each played; files of a larger budget give the trials each needs to reach the
+best learner's success rate (the table's note). A method without files has no row.
+
 Figures per cell: success with its 95 % Wilson interval, trials to success (mean ± sd and the
 worst successful run), and wall time per run on one core (the runs of a cell in one process,
 --jobs 1). Writes results/learners/ (learners.json, learners.csv, learners.md,
@@ -24,6 +30,7 @@ table into docs/REPRODUCTION.md and the figure to docs/img/. Run it through scri
 import argparse
 import csv
 import json
+import math
 import shutil
 import subprocess
 import tempfile
@@ -47,6 +54,68 @@ LEARNERS = (
     ("model_lqr, no learning (exploration alone)", ["algorithm=model_lqr", "learning=false"]),
     ("exact bang-bang LQR (the ceiling)", ["algorithm=model_lqr", "learning=false", f"weights_file={EXACT}"]),
 )
+
+BASELINES_DIR = ROOT / "results" / "baselines"
+BASELINES = (
+    ("cem", "cross-entropy method (linear switching surfaces)"),
+    ("dqn", "DQN (stable-baselines3, RL Zoo's CartPole-v1 settings)"),
+)
+BASELINE_PLANTS = ("pendubot", "pendubot_lab")  # harness.envs names of PLANTS, in order
+
+
+def baseline_cells():
+    """The cells of scripts/baselines' 300-trial runs, and the larger budgets' runs per method and plant."""
+    cells, budgets = [], {}
+    for method, label in BASELINES:
+        for env_plant, (plant, theta2) in zip(BASELINE_PLANTS, PLANTS, strict=True):
+            for path in sorted(BASELINES_DIR.glob(f"{method}-{env_plant}-*.json")):
+                doc = json.loads(path.read_text())
+                if doc["max_trials"] != 300:
+                    budgets.setdefault((method, plant), []).append(doc)
+                    continue
+                first, last = doc["seeds"]
+                name = f"{label}, through Gymnasium; {doc['summary']['runs']} runs, seeds {first}–{last}"
+                cells.append(
+                    {
+                        "learner": name,
+                        "method": method,
+                        "plant": plant,
+                        "theta2": theta2,
+                        "settings": doc["settings"],
+                        **doc["summary"],
+                        "wall_ms_per_run": doc["wall_ms_per_run"],
+                        "runs_detail": [{k: r[k] for k in ("seed", "success", "trials", "steps")} for r in doc["runs"]],
+                    }
+                )
+    return cells, budgets
+
+
+def budget_note(cells, budgets):
+    """For each method and plant with a larger budget: the trials by which its runs reached the best
+    learner's success rate, or how many had succeeded when the budget was spent."""
+    notes = []
+    for (method, plant), docs in sorted(budgets.items()):
+        learners = [c for c in cells if c["plant"] == plant and "method" not in c and not c["ceiling"]]
+        best = max(learners, key=lambda c: c["success_rate"])
+        for doc in sorted(docs, key=lambda d: d["max_trials"]):
+            runs, first, last = doc["runs"], *doc["seeds"]
+            done = sorted(r["trials"] for r in runs if r["success"])
+            need = math.ceil(best["success_rate"] * len(runs) - 1e-9)
+            label = dict(BASELINES)[method]
+            where = (
+                f"{label} on the {plant} ({len(runs)} runs, seeds {first}–{last}, budget {doc['max_trials']} trials)"
+            )
+            if need and len(done) >= need:
+                notes.append(
+                    f"{where}: {len(done)} succeeded; {best['learner']}'s rate ({100 * best['success_rate']:.0f} %) "
+                    f"was reached by trial {done[need - 1]}."
+                )
+            else:
+                notes.append(
+                    f"{where}: {len(done)} of {len(runs)} succeeded; {best['learner']}'s "
+                    f"{100 * best['success_rate']:.0f} % was not reached within the budget."
+                )
+    return notes
 
 
 def play(sets, theta2, runs, first_seed, tmp):
@@ -91,20 +160,35 @@ def run(args):
         for plant, theta2 in PLANTS:
             exact = exact_file(theta2, tmp)
             for name, sets in LEARNERS:
+                ceiling = f"weights_file={EXACT}" in sets
                 sets = [s.replace(f"weights_file={EXACT}", f"weights_file={exact}") for s in sets]
                 cell = play(sets, theta2, args.runs, args.first_seed, tmp)
-                cells.append({"learner": name, "plant": plant, "theta2": theta2, "sets": sets, **cell})
+                cells.append(
+                    {"learner": name, "plant": plant, "theta2": theta2, "sets": sets, "ceiling": ceiling, **cell}
+                )
                 bar.update()
     return cells
+
+
+def learner_names(cells):
+    """The rows in order: the learners of ADHDPController.fmu, then the baselines that have files."""
+    names = [name for name, _ in LEARNERS]
+    for c in cells:
+        if c["learner"] not in names:
+            names.append(c["learner"])
+    return names
 
 
 def markdown(cells, args):
     head = "| learner | " + " | ".join(f"{p}: success · trials | worst run | ms per run" for p, _ in PLANTS) + " |"
     rows = [head, "|---|" + "---|---|---|" * len(PLANTS)]
-    for name, _ in LEARNERS:
+    for name in learner_names(cells):
         parts = []
         for plant, _ in PLANTS:
-            c = next(c for c in cells if c["learner"] == name and c["plant"] == plant)
+            c = next((c for c in cells if c["learner"] == name and c["plant"] == plant), None)
+            if c is None:
+                parts.append("not run | | ")
+                continue
             worst = "–" if c["trials_max"] is None else str(c["trials_max"])
             parts.append(f"{cell_text(c, diverged=False)} | {worst} | {c['wall_ms_per_run']:.1f}")
         rows.append(f"| {name} | " + " | ".join(parts) + " |")
@@ -113,8 +197,12 @@ def markdown(cells, args):
         f"{args.runs} runs per cell, {seeds}, at most 300 trials, success = a trial of 6000 steps of 10 ms; each cell "
         "shows success [95 % Wilson interval] · trials to success (mean ± sd over the successful runs), the most "
         "trials a successful run needed, and the wall time per run of the native runner on one core of this "
-        "machine. Regenerated by `scripts/learners --doc`."
+        "machine (for the rows through Gymnasium: the method's own process, the plant FMU through fmpy). "
+        "Regenerated by `scripts/learners --doc` (the Gymnasium rows from the files of `scripts/baselines`)."
     )
+    budgets = "".join(f"\n- {n}" for n in budget_note(cells, args.budgets))
+    if budgets:
+        note += "\n\nWithout the 300-trial budget:" + budgets
     return "\n".join(rows) + "\n\n" + note + "\n"
 
 
@@ -124,8 +212,10 @@ def figure(cells, args):
     fig, axes = plt.subplots(1, len(PLANTS), figsize=(11, 4.2), sharey=True)
     trials = range(1, 301)
     for ax, (plant, _) in zip(axes, PLANTS, strict=True):
-        for name, _ in LEARNERS:
-            c = next(c for c in cells if c["learner"] == name and c["plant"] == plant)
+        for name in learner_names(cells):
+            c = next((c for c in cells if c["learner"] == name and c["plant"] == plant), None)
+            if c is None:
+                continue
             done = [r["trials"] for r in c["runs_detail"] if r["success"]]
             share = [100 * sum(t <= n for t in done) / len(c["runs_detail"]) for n in trials]
             ax.plot(trials, share, label=name, lw=1.4)
@@ -173,6 +263,8 @@ def write(cells, args):
 def main():
     args = parse_args()
     cells = run(args)
+    more, args.budgets = baseline_cells()
+    cells += more
     table = write(cells, args)
     print(table)
     print(f"wrote {args.out}")

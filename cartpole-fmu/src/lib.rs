@@ -16,6 +16,8 @@ pub struct CartPoleSlave {
     /// What the sensors reported after the last step (drawn once per step).
     observed: State,
     force: f64,
+    /// The `restart` input ([`fmu_common::restart_input`]).
+    restart: bool,
     /// The bound on one fmi2DoStep's RK4 substeps ([`work`]).
     max_substeps: i32,
 }
@@ -73,6 +75,7 @@ impl Model for CartPoleSlave {
         }
         let docs = ["Reward: 0, or -1 when the true state has left the bounds", "The trial has failed"];
         vars.extend(fmu_common::trial_outputs(5, docs, &[], |s: &Self| s.plant.reward(), |s| s.plant.trials()));
+        vars.push(fmu_common::restart_input(9, |s: &Self| s.restart, |s, v| s.restart = v));
         vars.extend([
             param("g", 10, p.g, Some("m/s2"), "Gravitational acceleration")
                 .bind(|s| s.config.params.g, |s, v| s.config.params.g = v),
@@ -139,7 +142,14 @@ impl Model for CartPoleSlave {
     fn instantiate(_: &InstantiateContext) -> Result<Self, String> {
         let config = CartPoleConfig::default();
         let (force, max_substeps) = (0.0, work::DEFAULT_MAX_SUBSTEPS);
-        let mut s = Self { config, plant: CartPole::new(config), observed: State::zeros(), force, max_substeps };
+        let mut s = Self {
+            config,
+            plant: CartPole::new(config),
+            observed: State::zeros(),
+            force,
+            restart: false,
+            max_substeps,
+        };
         s.rebuild();
         Ok(s)
     }
@@ -163,7 +173,11 @@ impl Model for CartPoleSlave {
 
     fn do_step(&mut self, t: f64, h: f64, log: &Log) -> Result<(), StepError> {
         let trial = self.plant.trial();
-        self.plant.step(self.force, h).map_err(|e| StepError::Error(e.to_string()))?;
+        if self.restart {
+            self.plant.start_next_trial();
+        } else {
+            self.plant.step(self.force, h).map_err(|e| StepError::Error(e.to_string()))?;
+        }
         self.observed = self.plant.observe();
         if self.plant.failed() {
             log.event(&format!("trial {trial} failed after {} steps at t = {}", self.plant.trial_steps(), t + h));

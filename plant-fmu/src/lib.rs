@@ -15,6 +15,8 @@ pub struct PendubotSlave {
     config: PlantConfig,
     plant: Plant,
     tau: f64,
+    /// The `restart` input ([`fmu_common::restart_input`]).
+    restart: bool,
     /// The bound on one fmi2DoStep's RK4 substeps ([`work`]).
     max_substeps: i32,
 }
@@ -77,6 +79,7 @@ impl Model for PendubotSlave {
             "The state is outside the failure box: the trial has failed",
         ];
         vars.extend(fmu_common::trial_outputs(5, docs, &in_box, |s: &Self| s.plant.reward(), |s| s.plant.trials()));
+        vars.push(fmu_common::restart_input(9, |s: &Self| s.restart, |s, v| s.restart = v));
         for (i, (doc, unit)) in THETA_DOC.into_iter().enumerate() {
             vars.push(
                 Variable::real_parameter(Theta::NAMES[i], 10 + i as u32, start.params.theta[i], Some(unit), doc)
@@ -136,7 +139,13 @@ impl Model for PendubotSlave {
 
     fn instantiate(_ctx: &InstantiateContext) -> Result<Self, String> {
         let config = PlantConfig::default();
-        Ok(Self { plant: Plant::new(config.clone()), config, tau: 0.0, max_substeps: work::DEFAULT_MAX_SUBSTEPS })
+        Ok(Self {
+            plant: Plant::new(config.clone()),
+            config,
+            tau: 0.0,
+            restart: false,
+            max_substeps: work::DEFAULT_MAX_SUBSTEPS,
+        })
     }
 
     fn after_set(&mut self, set: fmi2_cs::Named<'_, Self>) {
@@ -164,7 +173,12 @@ impl Model for PendubotSlave {
     }
 
     fn do_step(&mut self, t: f64, h: f64, log: &Log) -> Result<(), StepError> {
-        let outcome = self.plant.step(self.tau, h).map_err(|e| StepError::Error(e.to_string()))?;
+        let outcome = if self.restart {
+            self.plant.start_next_trial();
+            StepOutcome::Restarted
+        } else {
+            self.plant.step(self.tau, h).map_err(|e| StepError::Error(e.to_string()))?
+        };
         if log.enabled(fmi2_cs::log::EVENTS) {
             let (trial, x) = (self.plant.trial(), self.plant.state());
             match outcome {

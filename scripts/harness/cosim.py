@@ -58,6 +58,7 @@ def coupled_run(
     record_trial=None,
     plant_io=PENDUBOT_IO,
     master="gauss_seidel",
+    record_starts=False,
 ):
     """Plays one run; returns a dict with success, trials, trial_lengths and steps.
 
@@ -66,7 +67,8 @@ def coupled_run(
     With `record_trial` = k, the states (q1, dq1, q2, dq2) of trial k are returned under
     "trajectory", one row per communication point. `plant_io` names the plant's four state
     outputs and reward, and its actuator input (the pendubot's by default; CARTPOLE_IO for
-    CartPole.fmu). `master` is "gauss_seidel", "dependencies" or "jacobi" (module docstring)."""
+    CartPole.fmu). With `record_starts`, each trial's first state is returned under
+    "trial_starts". `master` is "gauss_seidel", "dependencies" or "jacobi" (module docstring)."""
     if master not in MASTERS:
         raise ValueError(f"master {master!r}: choose one of {', '.join(MASTERS)}")
     outputs, actuator = plant_io
@@ -87,6 +89,7 @@ def coupled_run(
     five, one, true = ctypes.c_size_t(5), ctypes.c_size_t(1), ctypes.c_int(1)
     tc, hc = ctypes.c_double(0.0), ctypes.c_double(h)
     lengths = []
+    starts = [] if record_starts else None  # the state at each trial's first communication point
     trajectory = [] if record_trial else None
     t, n = 0.0, 0
     ctrl_time = 0.0  # the controller's time after its last step
@@ -96,6 +99,8 @@ def coupled_run(
         while True:
             tc.value = t
             s = p_get_real(pc, x_out, five, x)
+            if in_trial == 0 and starts is not None:
+                starts.append((x[0], x[1], x[2], x[3]))
             if trajectory is not None and len(lengths) + 1 == record_trial and x[4] == 0.0:
                 trajectory.append((x[0], x[1], x[2], x[3]))
             s |= c_set_real(cc, x_in, five, x)
@@ -137,9 +142,17 @@ def coupled_run(
         plant.close()
         if not keep_controller:
             ctrl.close()
-    result = {"seed": seed, "success": success, "trials": len(lengths), "trial_lengths": lengths, "steps": n}
+    result = {
+        "seed": seed,
+        "success": success,
+        "trials": len(lengths),
+        "trial_lengths": lengths,
+        "steps": n,
+    }
     if keep_controller:
         result["controller"] = ctrl
     if trajectory is not None:
         result["trajectory"] = trajectory
+    if starts is not None:
+        result["trial_starts"] = starts
     return result

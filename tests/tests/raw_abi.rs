@@ -10,7 +10,7 @@ use importer_tests::abi::{
 };
 use importer_tests::{Capture, Fmi2CallbackFunctions, Fmi2Status, RawFmu};
 
-importer_tests::value_references!("Pendubot" { TAU = "tau", Q1 = "q1", TRIAL = "trial", THETA1 = "theta1", Q_SPREAD = "q_spread", SEED = "seed", MAX_SUBSTEPS = "max_substeps", OUTPUTS = ["q1", "dq1", "q2", "dq2", "r"] });
+importer_tests::value_references!("Pendubot" { TAU = "tau", Q1 = "q1", TRIAL = "trial", TRIAL_STEPS = "trial_steps", RESTART = "restart", THETA1 = "theta1", Q_SPREAD = "q_spread", SEED = "seed", MAX_SUBSTEPS = "max_substeps", OUTPUTS = ["q1", "dq1", "q2", "dq2", "r"] });
 
 /// All 34 functions of an FMI 2.0 Co-Simulation FMU.
 const FMI2_CS_FUNCTIONS: [&str; 34] = [
@@ -414,6 +414,46 @@ fn runaway_steps_are_refused_without_effect_and_long_ones_work() {
     assert_eq!(unsafe { set_int(c, &*MAX_SUBSTEPS, 1, &0) }, Fmi2Status::Error, "at least one substep");
     assert_eq!(unsafe { set_int(c, &*MAX_SUBSTEPS, 1, &i32::MAX) }, Fmi2Status::Error, "at most a minute of work");
     fmu.free(c);
+}
+
+#[test]
+fn restart_starts_the_next_seeded_trial_at_each_step_it_is_set() {
+    let fmu = Fmu::open();
+    let set_bool = |c: Component, v: c_int| unsafe { fmu.raw.sym::<SetInt>("fmi2SetBoolean")(c, &*RESTART, 1, &v) };
+    // The start of trial 2 as a failure draws it: a constant torque topples the arm.
+    let fallen = fmu.initialized();
+    let (mut t, mut failed_at) = (0.0, None);
+    assert_eq!(fmu.set_real(fallen, &[*TAU], &[0.5]), Fmi2Status::Ok);
+    while failed_at.is_none() {
+        assert_eq!(fmu.step(fallen, t, 0.01), Fmi2Status::Ok);
+        t += 0.01;
+        if fmu.get_real(fallen, &[OUTPUTS[4]]).unwrap()[0] < 0.0 {
+            failed_at = Some(t);
+        }
+        assert!(t < 10.0, "constant torque did not topple the arm");
+    }
+    assert_eq!(fmu.step(fallen, t, 0.01), Fmi2Status::Ok);
+    let second_start = fmu.get_real(fallen, &OUTPUTS[..4]).unwrap();
+    assert_eq!(fmu.get_int(fallen, *TRIAL), 2);
+
+    // The same seed, restarted by the master after five steps inside the box.
+    let c = fmu.initialized();
+    let first = fmu.run(c, 0.0, 5);
+    assert_eq!((fmu.get_int(c, *TRIAL), fmu.get_int(c, *TRIAL_STEPS)), (1, 5));
+    assert_eq!(set_bool(c, 1), Fmi2Status::Ok);
+    assert_eq!(fmu.step(c, 0.05, 0.01), Fmi2Status::Ok);
+    assert_eq!((fmu.get_int(c, *TRIAL), fmu.get_int(c, *TRIAL_STEPS)), (2, 0));
+    assert_eq!(fmu.get_real(c, &OUTPUTS[..4]).unwrap(), second_start, "the restart draws the stream's next start");
+    assert_ne!(first[0][..4], second_start[..]);
+    // Held true, every step restarts; set back to false, the steps integrate again.
+    assert_eq!(fmu.step(c, 0.06, 0.01), Fmi2Status::Ok);
+    assert_eq!((fmu.get_int(c, *TRIAL), fmu.get_int(c, *TRIAL_STEPS)), (3, 0));
+    assert_eq!(set_bool(c, 0), Fmi2Status::Ok);
+    fmu.run(c, 0.07, 3);
+    assert_eq!((fmu.get_int(c, *TRIAL), fmu.get_int(c, *TRIAL_STEPS)), (3, 3));
+    assert!(fmu.capture.errors().is_empty(), "{:?}", fmu.capture.errors());
+    fmu.free(c);
+    fmu.free(fallen);
 }
 
 #[test]

@@ -173,7 +173,8 @@ impl CartPole {
         State::new(self.config.theta_spread * symmetric_unit(&mut self.starts), 0.0, 0.0, 0.0)
     }
 
-    fn start_next_trial(&mut self) {
+    /// Starts the next trial from a fresh start state.
+    pub fn start_next_trial(&mut self) {
         self.state = self.start_state();
         self.trials.next(false);
     }

@@ -1,5 +1,5 @@
 //! What the project's FMUs share beyond the generic FMI layer: the unit catalogue and the
-//! outputs of trial bookkeeping.
+//! outputs and the restart input of trial bookkeeping.
 
 /// The units the project's models use, for `ModelInfo::units` (modelDescription.xml lists only
 /// those a variable uses). Exponents of (kg, m, s, A, K, mol, cd, rad).
@@ -66,4 +66,20 @@ pub fn trial_outputs<M: 'static>(
         .initially_from(&[])
         .read(move |s| trials(s).steps().min(i32::MAX as u64) as i32),
     ]
+}
+
+/// The `restart` input of every plant FMU: a master that ends a trial itself (a success, an
+/// episode limit of a reinforcement-learning loop) sets it true for one step to start the plant's
+/// next trial, drawn from the same seeded stream as a restart after a failure. A step taken while it
+/// is true draws the start instead of integrating (its torque is ignored, as after a failure); it
+/// is read at each step, not latched, so a master that leaves it true restarts at every step.
+pub fn restart_input<M: 'static>(vr: u32, get: fn(&M) -> bool, set: fn(&mut M, bool)) -> Variable<M> {
+    Variable::boolean_input(
+        "restart",
+        vr,
+        false,
+        "While true, each step starts the next trial from the seeded start stream instead of integrating, \
+         as the step after a failure does; set it for one step to end a trial early",
+    )
+    .bind(get, set)
 }

@@ -1,0 +1,192 @@
+"""The plant FMUs as Gymnasium environments (harness.envs): Gymnasium's own checker passes, seeded
+resets give the FMU's seeded trials (the same starts and, under the same policy, the same trial
+lengths as the fmpy master), bad actions and refused calls raise errors that name the cause, and
+close() frees the instance."""
+
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from conftest import fmu_file
+from gymnasium.utils.env_checker import check_env
+from harness.cosim import CARTPOLE_IO, coupled_run
+from harness.envs import ENV_IDS, PlantEnv, PlantFmuError
+from harness.fmu import Fmu
+
+PLANT_FMU = {"pendubot": "Pendubot", "pendubot_lab": "Pendubot", "cartpole": "CartPole"}
+
+
+def make(plant, **kw):
+    return PlantEnv(plant, fmu_path=fmu_file(PLANT_FMU[plant]), **kw)
+
+
+@pytest.mark.parametrize("plant", sorted(PLANT_FMU))
+def test_gymnasium_env_checker_passes_without_warnings(plant):
+    env_id = next(i for i, p in ENV_IDS.items() if p == plant)
+    env = gym.make(env_id, fmu_path=fmu_file(PLANT_FMU[plant]))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env.unwrapped)
+    env.close()
+
+
+def test_registered_ids_make_the_plants():
+    for env_id, plant in ENV_IDS.items():
+        env = gym.make(env_id, fmu_path=fmu_file(PLANT_FMU[plant]))
+        obs, info = env.reset(seed=0)
+        assert obs.shape == (4,) and obs.dtype == np.float64 and info["trial"] == 1
+        assert env.unwrapped.spec_plant == env.unwrapped.spec_plant.__class__(**vars(env.unwrapped.spec_plant))
+        env.close()
+    lab = gym.make("pendubot_adhdp/PendubotLab-v0", fmu_path=fmu_file("Pendubot"))
+    assert lab.unwrapped.parameters["theta2"] == 0.0106
+    lab.close()
+
+
+def play_controller(env, ctrl_fmu, seed, ctrl_start, max_trials, success_steps):
+    """ADHDPController.fmu as the policy of a Gymnasium loop, in the fmpy master's order: the
+    controller sees each state and reward (the failing one too) before the plant moves on."""
+    ctrl = ctrl_fmu.instance("controller", seed=seed, **ctrl_start)
+    tau_max = ctrl.get("tau_max")
+    obs, _ = env.reset(seed=seed)
+    reward, steps, lengths, starts = 0.0, 0, [], [tuple(obs)]
+    while True:
+        for name, value in zip(("q1", "dq1", "q2", "dq2", "r"), (*obs, reward), strict=True):
+            ctrl.set(name, value)
+        ctrl.step(env.unwrapped.spec_plant.step_size)
+        tau = ctrl.get("tau")
+        if reward < 0.0:
+            lengths.append(steps)
+            if len(lengths) == max_trials:
+                break
+            obs, _ = env.reset()
+            starts.append(tuple(obs))
+            reward, steps = 0.0, 0
+            continue
+        assert abs(tau) == tau_max, "the controller is bang-bang"
+        obs, reward, terminated, truncated, info = env.step(int(tau > 0))
+        steps += 1
+        assert info["trial_steps"] == steps
+        if truncated:
+            lengths.append(steps)
+            break
+    ctrl.close()
+    return lengths, starts
+
+
+@pytest.mark.parametrize(
+    "plant, ctrl_start",
+    [
+        ("pendubot", {}),
+        ("pendubot_lab", {"algorithm": 2}),
+        (
+            "cartpole",
+            {"tau_max": 10.0, "gamma": 0.95, "scale_q1": 0.20943951023931956, "scale_dq1": 2.0943951023931953},
+        ),
+    ],
+)
+def test_seeded_resets_replay_the_fmpy_masters_trials(plant, ctrl_start):
+    env = make(plant, success_steps=3000)
+    plant_fmu, ctrl_fmu = Fmu(fmu_file(PLANT_FMU[plant])), Fmu(fmu_file("ADHDPController"))
+    io = {"plant_io": CARTPOLE_IO, "h": 0.02} if plant == "cartpole" else {}
+    for seed in (0, 5, 11):
+        master = coupled_run(
+            plant_fmu,
+            ctrl_fmu,
+            seed,
+            env.unwrapped.parameters,
+            ctrl_start,
+            max_trials=25,
+            success_steps=3000,
+            record_starts=True,
+            **io,
+        )
+        lengths, starts = play_controller(env, ctrl_fmu, seed, ctrl_start, 25, 3000)
+        assert lengths == master["trial_lengths"], f"seed {seed}"
+        assert starts == master["trial_starts"], f"seed {seed}"
+    env.close()
+    plant_fmu.close()
+    ctrl_fmu.close()
+
+
+@pytest.mark.parametrize("plant, parameters", [("pendubot", {}), ("cartpole", {"theta_spread": 0.05})])
+def test_reset_after_truncation_draws_the_next_start_of_the_stream(plant, parameters):
+    short = make(plant, success_steps=3, parameters=parameters)
+    obs, _ = short.reset(seed=4)
+    for _ in range(3):
+        obs, reward, terminated, truncated, _ = short.step(int(obs[0] < 0))
+    assert truncated and not terminated and reward == 0.0
+    after_truncation, info = short.reset()
+    assert info["trial"] == 2
+    # The same stream, the first trial ended by a failure instead.
+    full = make(plant, parameters=parameters)
+    full.reset(seed=4)
+    terminated = False
+    while not terminated:
+        _, _, terminated, _, _ = full.step(1)
+    after_failure, _ = full.reset()
+    np.testing.assert_array_equal(after_truncation, after_failure)
+    assert after_truncation[0] != 0.0
+    with pytest.raises(RuntimeError, match="reset"):
+        full.reset()
+        for _ in range(10_000):
+            full.step(1)
+    short.close()
+    full.close()
+
+
+def test_seeded_reset_returns_to_trial_one_of_that_seed_through_the_same_instance():
+    env = make("pendubot")
+    first, _ = env.reset(seed=9)
+    component = env._component
+    for seed in (3, 9):
+        obs, info = env.reset(seed=seed)
+        assert info == {"trial": 1, "seed": seed}
+    assert env._component == component, "reset went through fmi2Reset, not a new instance"
+    np.testing.assert_array_equal(obs, first)
+    env.reset()
+    env.reset()
+    assert env.reset()[1]["trial"] == 4
+    env.close()
+
+
+@pytest.mark.parametrize("action", [2, -1, 0.5, 1.0, "1", None, np.array([0, 1])])
+def test_actions_outside_the_space_are_refused_by_name(action):
+    env = make("pendubot")
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"not in Discrete\(2\): 0 = -0.5 N.m, 1 = \+0.5 N.m"):
+        env.step(action)
+    obs, reward, *_ = env.step(np.int64(1))  # the environment is still usable
+    assert reward == 0.0
+    env.step(np.array(0))
+    env.close()
+
+
+def test_a_refused_fmu_call_raises_with_the_fmus_message():
+    with pytest.raises(PlantFmuError, match=r"refused fmi2ExitInitializationMode.*failure box"):
+        make("pendubot", parameters={"q_spread": 0.5})
+    with pytest.raises(PlantFmuError, match=r"theta2.*below its minimum"):
+        make("pendubot", parameters={"theta2": -1.0})
+    with pytest.raises(ValueError, match="gravity: not a parameter of Pendubot.fmu"):
+        make("pendubot", parameters={"gravity": 9.81})
+    env = make("pendubot")
+    with pytest.raises(ValueError, match="seeds 0 .. 2147483647"):
+        env.reset(seed=2**40)
+    env.reset(seed=1)
+    env.close()
+
+
+def test_close_frees_the_instance_and_its_extraction():
+    from pathlib import Path
+
+    env = make("cartpole")
+    env.reset(seed=0)
+    unpacked = Path(env.fmu.dir)
+    assert unpacked.is_dir()
+    env.close()
+    assert env._component is None and not unpacked.exists()
+    env.close()  # a second close does nothing
+    for _ in range(50):  # instances do not pile up
+        e = make("pendubot")
+        e.reset(seed=0)
+        e.close()
