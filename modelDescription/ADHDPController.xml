@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{d23f0d34-3364-5697-925c-c5b28ea0ce76}" description="Learning controller with bang-bang torque output, trained online from the plant's state and reward: ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace critic), HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares and its discrete LQR), chosen by the algorithm parameter" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{08d84cc7-617e-59a4-8cdc-83cd6859b87b}" description="Learning controller with bang-bang torque output, trained online from the plant's state and reward: ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace critic), HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares and its discrete LQR), chosen by the algorithm parameter" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ADHDPController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -29,6 +29,84 @@
       <BaseUnit kg="-2" m="-4" s="4"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="StopRule">
+      <Enumeration>
+        <Item name="half_square" value="0" description="E = e^2/2 &lt; T, Si &amp; Wang"/>
+        <Item name="absolute" value="1" description="|e| &lt; T, the paper"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="TraceCycles">
+      <Enumeration>
+        <Item name="refresh" value="0" description="refreshed gradient each cycle"/>
+        <Item name="frozen" value="1" description="the first cycle's trace, unchanged"/>
+        <Item name="first_cycle_only" value="2" description="the trace in the first cycle only"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="FailureValue">
+      <Enumeration>
+        <Item name="critic" value="0" description="the critic's output"/>
+        <Item name="zero" value="1" description="0, the value of the terminal state"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Activation">
+      <Enumeration>
+        <Item name="bipolar_sigmoid" value="0" description="(1 - e^-z)/(1 + e^-z)"/>
+        <Item name="tanh" value="1" description="tanh(z), the same curve as the bipolar sigmoid of 2z"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="CriticRule">
+      <Enumeration>
+        <Item name="through_current" value="0" description="through J(t) as eq. 19-20 print it, Si &amp; Wang"/>
+        <Item name="temporal_difference" value="1" description="J(t-1) toward r + gamma J(t)"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="CriticAction">
+      <Enumeration>
+        <Item name="continuous" value="0" description="the actor's continuous u"/>
+        <Item name="applied" value="1" description="the applied action +-1"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="ActorRule">
+      <Enumeration>
+        <Item name="gradient" value="0" description="gradient of J - Uc through dJ/du, eq. 3 and 5"/>
+        <Item name="compare" value="1" description="toward the better of J(x, +1) and J(x, -1)"/>
+        <Item name="random_sign" value="2" description="dJ/du with a random sign, a diagnostic control"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="TraceKind">
+      <Enumeration>
+        <Item name="accumulating" value="0" description="eq. 20"/>
+        <Item name="replacing" value="1" description="each weight's trace: the gradient where it is at least the decayed trace in size"/>
+        <Item name="dutch" value="2" description="the decayed trace plus (1 - lc e . grad) grad, van Seijen &amp; Sutton"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Algorithm">
+      <Enumeration>
+        <Item name="adhdp" value="0" description="ADHDP(lambda): critic J(x, u), actor through dJ/du; lambda = 0 is ADHDP"/>
+        <Item name="hdp" value="1" description="HDP(lambda): critic J(x), a model network, actor through J(model(x, u))"/>
+        <Item name="model_lqr" value="2" description="a linear model by recursive least squares and its discrete LQR, re-solved online"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="ModelAction">
+      <Enumeration>
+        <Item name="surrogate" value="0" description="the model's torque input tau_max u, a smooth surrogate of the bang-bang torque"/>
+        <Item name="applied" value="1" description="the model at the applied torque, straight through the sign"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="ModelTarget">
+      <Enumeration>
+        <Item name="increment" value="0" description="the scaled change of the state over the step"/>
+        <Item name="next_state" value="1" description="the scaled next state"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="LqrExplore">
+      <Enumeration>
+        <Item name="random_surface" value="0" description="tau_max sign(w . x) with w drawn at each trial start"/>
+        <Item name="random_sign" value="1" description="a random torque sign at each step"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, trial starts and ends, termination, saved and restored states"/>
     <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
@@ -180,14 +258,14 @@
     <ScalarVariable name="scale_dq2" valueReference="54" description="Input scaling: the network sees the state divided by this (speed)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" min="0" start="4.1887902047863905"/>
     </ScalarVariable>
-    <ScalarVariable name="stop_rule" valueReference="55" description="Inner-loop stop rule: 0 = half_square (E = e^2/2 &lt; T, Si &amp; Wang), 1 = absolute (|e| &lt; T, the paper)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="1" start="0"/>
+    <ScalarVariable name="stop_rule" valueReference="55" description="Inner-loop stop rule: when a critic or actor cycle loop stops before its Nc or Na cycles" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="StopRule" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="trace_cycles" valueReference="56" description="Trace within the critic cycles: 0 = refresh (refreshed gradient each cycle), 1 = frozen (the first cycle's trace, unchanged), 2 = first_cycle_only (the trace in the first cycle only)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="2" start="0"/>
+    <ScalarVariable name="trace_cycles" valueReference="56" description="How the eligibility trace is used over the critic cycles of one step" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="TraceCycles" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="failure_value" valueReference="57" description="J(t) at a failure: 0 = critic (the critic's output), 1 = zero" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="1" start="0"/>
+    <ScalarVariable name="failure_value" valueReference="57" description="The critic's target J(t) at a failure" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="FailureValue" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="gamma_in_critic_gradient" valueReference="58" description="Scale the critic step by gamma (Si &amp; Wang's program)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
@@ -207,23 +285,23 @@
     <ScalarVariable name="stuck_tolerance" valueReference="62" description="Trial lengths within this many steps count as equal" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" start="5"/>
     </ScalarVariable>
-    <ScalarVariable name="activation" valueReference="63" description="Hidden activation: 0 = bipolar_sigmoid ((1 - e^-z)/(1 + e^-z)), 1 = tanh" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="1" start="0"/>
+    <ScalarVariable name="activation" valueReference="63" description="Activation of the hidden layers of the actor and critic" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Activation" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="critic_rule" valueReference="64" description="Critic update: 0 = through_current (through J(t) as eq. 19-20 print it, Si &amp; Wang), 1 = temporal_difference (J(t-1) toward r + gamma J(t))" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="1" start="0"/>
+    <ScalarVariable name="critic_rule" valueReference="64" description="The critic's error and update rule" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="CriticRule" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="critic_action" valueReference="65" description="Critic's action input: 0 = continuous (the actor's continuous u), 1 = applied (the applied action +-1)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="1" start="0"/>
+    <ScalarVariable name="critic_action" valueReference="65" description="The action the critic sees" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="CriticAction" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="actor_rule" valueReference="66" description="Actor update: 0 = gradient (gradient of J - Uc through dJ/du, eq. 3 and 5), 1 = compare (toward the better of J(x, +1) and J(x, -1)), 2 = random_sign (dJ/du with a random sign, a diagnostic control)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="2" start="0"/>
+    <ScalarVariable name="actor_rule" valueReference="66" description="The actor's update rule" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="ActorRule" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="compare_margin" valueReference="67" description="With actor_rule = compare: the agreement u a* the actor is trained to" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="1" start="0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="trace_kind" valueReference="68" description="Eligibility trace: 0 = accumulating (eq. 20), 1 = replacing, 2 = dutch" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="2" start="0"/>
+    <ScalarVariable name="trace_kind" valueReference="68" description="Kind of eligibility trace of the critic (eq. 19-20)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="TraceKind" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="explore_sigma" valueReference="69" description="Exploration: standard deviation of the correlated noise added to u before the sign (0: none)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="0"/>
@@ -246,14 +324,14 @@
     <ScalarVariable name="forward_view_passes" valueReference="74" description="Passes of the offline forward-view fit over the trial" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="algorithm" valueReference="77" description="Learner: 0 = adhdp (ADHDP(lambda): critic J(x, u), actor through dJ/du; lambda = 0 is ADHDP), 1 = hdp (HDP(lambda): critic J(x), a model network, actor through J(model(x, u))), 2 = model_lqr (a linear model by recursive least squares and its discrete LQR, re-solved online)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="2" start="0"/>
+    <ScalarVariable name="algorithm" valueReference="77" description="Learner: ADHDP(lambda) (lambda = 0 is ADHDP), HDP(lambda) with a model network, or a linear model's LQR re-solved online" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Algorithm" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="model_action" valueReference="78" description="hdp: how the actor's gradient reaches u through the bang-bang torque: 0 = surrogate (the model's torque input tau_max u, a smooth surrogate of the bang-bang torque), 1 = applied (the model at the applied torque, straight through the sign)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="1" start="0"/>
+    <ScalarVariable name="model_action" valueReference="78" description="hdp: how the actor's gradient reaches u through the bang-bang torque" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="ModelAction" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="model_target" valueReference="79" description="hdp: what the model network predicts: 0 = increment (the scaled change of the state over the step), 1 = next_state (the scaled next state)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="1" start="0"/>
+    <ScalarVariable name="model_target" valueReference="79" description="hdp: what the model network predicts" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="ModelTarget" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="lm" valueReference="80" description="hdp: learning rate of the model network" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="0.1"/>
@@ -276,8 +354,8 @@
     <ScalarVariable name="lqr_r" valueReference="90" description="model_lqr: weight R of the torque in the LQR cost" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/(N.m)2" min="0" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="lqr_explore" valueReference="91" description="model_lqr: the torque before the first model: 0 = random_surface (tau_max sign(w . x) with w drawn at each trial start), 1 = random_sign (a random torque sign at each step)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="1" start="1"/>
+    <ScalarVariable name="lqr_explore" valueReference="91" description="model_lqr: the torque before the first model" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="LqrExplore" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="settle_steps" valueReference="92" description="A trial this long settles the actor: it trains again only after the next failure (0: never)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" start="6000"/>

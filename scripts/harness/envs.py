@@ -166,6 +166,7 @@ class PlantEnv(gym.Env):
         self._steps_vr = (ctypes.c_uint * 1)(vr("trial_steps"))
         # Preallocated ctypes arguments: a step is three plain ctypes calls.
         self._out = (ctypes.c_double * 5)()
+        self._states = np.frombuffer(self._out, count=4)  # a view of the four states in _out
         self._tau = (ctypes.c_double * 1)()
         self._int = (ctypes.c_int * 1)()
         self._true, self._false = (ctypes.c_int * 1)(1), (ctypes.c_int * 1)(0)
@@ -207,7 +208,11 @@ class PlantEnv(gym.Env):
 
     def _set_start(self, name, value):
         v = self.fmu.vars[name]
-        setter = {"Real": (self.slave.setReal, float), "Integer": (self.slave.setInteger, int)}.get(v.type)
+        setter = {
+            "Real": (self.slave.setReal, float),
+            "Integer": (self.slave.setInteger, int),
+            "Enumeration": (self.slave.setInteger, int),
+        }.get(v.type)
         if v.type == "Boolean":
             self.slave.setBoolean([v.valueReference], [bool(value)])
         elif setter:
@@ -260,7 +265,7 @@ class PlantEnv(gym.Env):
         return self._observation(), {"trial": self._trial, "seed": self._seed}
 
     def _observation(self):
-        return np.frombuffer(self._out, count=4).copy()
+        return self._states.copy()
 
     def step(self, action):
         if self._ended:

@@ -65,7 +65,7 @@ class Instance:
         s = self.slave
         if v.type == "Real":
             s.setReal([v.valueReference], [float(value)])
-        elif v.type == "Integer":
+        elif v.type in ("Integer", "Enumeration"):
             s.setInteger([v.valueReference], [int(value)])
         elif v.type == "Boolean":
             s.setBoolean([v.valueReference], [bool(value)])
@@ -77,6 +77,7 @@ class Instance:
         getter = {
             "Real": self.slave.getReal,
             "Integer": self.slave.getInteger,
+            "Enumeration": self.slave.getInteger,
             "Boolean": self.slave.getBoolean,
             "String": self.slave.getString,
         }[v.type]

@@ -1,10 +1,9 @@
 """One name per option: an FMU parameter and the native runner's option have the same name
 (`lc0`, `theta2`, `stop_rule`), so a `--set name=value` drives the FMUs and `adhdp-run` alike.
-Which FMU a name belongs to is read from the packaged modelDescription.xml; so are the codes of
-a choice, listed in its description ("0 = half_square (...), 1 = absolute (...)")."""
+Which FMU a name belongs to is read from the packaged modelDescription.xml; so are the items of
+a choice, an FMI Enumeration whose SimpleType names its values (half_square = 0, absolute = 1)."""
 
 import json
-import re
 import subprocess
 import tomllib
 from functools import cache
@@ -15,7 +14,6 @@ from harness.fmu import DIST, ROOT
 
 RUNNER = ROOT / "target" / "release" / "adhdp-run"
 
-_ITEM = re.compile(r"(\d+) = (\w+)")
 # The run protocol's options: the master's, not an FMU's.
 PROTOCOL = ("max_trials", "success_steps", "step_size")
 
@@ -28,10 +26,10 @@ def parameters(fmu_path):
 
 
 def choices(variable):
-    """{item name: code} of a choice parameter, empty for any other."""
-    if variable.type != "Integer" or not variable.description:
+    """{item name: value} of a choice parameter (an Enumeration), empty for any other."""
+    if variable.type != "Enumeration":
         return {}
-    return {name: int(code) for code, name in _ITEM.findall(variable.description)}
+    return {item.name: int(item.value) for item in variable.declaredType.items}
 
 
 def parse_value(text):

@@ -50,6 +50,31 @@ def test_algorithm_codes_are_the_runners_names():
     ctrl.close()
 
 
+def test_every_choice_is_an_enumeration_with_the_runners_item_names():
+    import re
+    import subprocess
+
+    ctrl = Fmu(fmu_file("ADHDPController"))
+    enumerations = {v.name: v for v in ctrl.md.modelVariables if v.type == "Enumeration"}
+    assert {"algorithm", "stop_rule", "trace_kind", "critic_rule", "lqr_explore"} <= set(enumerations)
+    # No choice is left as an Integer with its codes in the description.
+    for v in ctrl.md.modelVariables:
+        assert not (v.type == "Integer" and re.search(r"\b0 = \w+", v.description or "")), v.name
+    runner = ROOT / "target" / "release" / "adhdp-run"
+    for name, v in enumerations.items():
+        items = choices(v)
+        assert list(items.values()) == list(range(len(items))), name
+        assert v.declaredType.name and all(item.description for item in v.declaredType.items), name
+        # The runner names the same items, in the same order, for the same option name.
+        refused = subprocess.run(
+            [str(runner), "options", "--set", f"{name}=no_such_item"], capture_output=True, text=True
+        )
+        listed = re.search(r"is not one of (.*)", refused.stderr)
+        assert listed, (name, refused.stderr)
+        assert listed.group(1).strip() == ", ".join(f"{code} = {item}" for item, code in items.items()), name
+    ctrl.close()
+
+
 @pytest.mark.parametrize("algorithm", ["hdp", "model_lqr"])
 def test_every_algorithm_through_the_fmus_is_the_native_run(fmus, algorithm):
     plant, ctrl = fmus

@@ -38,7 +38,7 @@ choice!(CriticRule {
 });
 choice!(FailureValue {
     Critic = "critic": "the critic's output",
-    Zero = "zero": "",
+    Zero = "zero": "0, the value of the terminal state",
 });
 choice!(CriticAction {
     Continuous = "continuous": "the actor's continuous u",
@@ -51,8 +51,8 @@ choice!(ActorRule {
 });
 choice!(TraceKind {
     Accumulating = "accumulating": "eq. 20",
-    Replacing = "replacing": "",
-    Dutch = "dutch": "",
+    Replacing = "replacing": "each weight's trace: the gradient where it is at least the decayed trace in size",
+    Dutch = "dutch": "the decayed trace plus (1 - lc e . grad) grad, van Seijen & Sutton",
 });
 
 /// Which learner runs. Each keeps its learned state across trials, in its weights file and in FMU

@@ -15,7 +15,7 @@ use crate::rng::LearnerRng;
 
 crate::choice::choice!(Activation {
     BipolarSigmoid = "bipolar_sigmoid": "(1 - e^-z)/(1 + e^-z)",
-    Tanh = "tanh": "",
+    Tanh = "tanh": "tanh(z), the same curve as the bipolar sigmoid of 2z",
 });
 
 /// Hidden-layer (and actor-output) activation.

@@ -218,6 +218,17 @@ fn check_real<M>(v: &Variable<M>, value: f64) -> Result<(), String> {
 }
 
 fn check_integer<M>(v: &Variable<M>, value: i32) -> Result<(), String> {
+    if let VarType::Enumeration { type_name, items, .. } = &v.ty
+        && !(0..items.len() as i64).contains(&(value as i64))
+    {
+        let listed: Vec<String> =
+            items.iter().enumerate().map(|(code, item)| format!("{code} = {}", item.name)).collect();
+        return Err(format!(
+            "value {value} for '{}' is not an item of its enumeration {type_name}: {}",
+            v.name,
+            listed.join(", ")
+        ));
+    }
     if let VarType::Integer { min, max, .. } = &v.ty {
         if let Some(lo) = min.filter(|lo| value < *lo) {
             return Err(format!("value {value} for '{}' is below its minimum {lo}", v.name));

@@ -29,8 +29,8 @@ pub mod xml;
 pub use instance::Named;
 pub use log::Log;
 pub use model::{
-    Causality, Experiment, Initial, InstantiateContext, Model, ModelInfo, StepError, Unit, VarType, Variability,
-    Variable,
+    Causality, EnumItem, Experiment, Initial, InstantiateContext, Model, ModelInfo, StepError, Unit, VarType,
+    Variability, Variable,
 };
 pub use types::Fmi2Status;
 

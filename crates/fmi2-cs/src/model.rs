@@ -57,6 +57,20 @@ pub enum VarType {
     String {
         start: Option<String>,
     },
+    /// An FMI 2.0 Enumeration: a `SimpleType` named `type_name` in TypeDefinitions whose items
+    /// have the values 0, 1, ... in order; accessed as an Integer (fmi2Get/SetInteger).
+    Enumeration {
+        type_name: String,
+        items: Vec<EnumItem>,
+        start: Option<i32>,
+    },
+}
+
+/// One item of an [`VarType::Enumeration`]: its name (what tools show) and what it means.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EnumItem {
+    pub name: String,
+    pub description: String,
 }
 
 /// The four FMI base types, for value-reference look-ups.
@@ -89,7 +103,7 @@ impl VarType {
     pub fn base(&self) -> BaseType {
         match self {
             Self::Real { .. } => BaseType::Real,
-            Self::Integer { .. } => BaseType::Integer,
+            Self::Integer { .. } | Self::Enumeration { .. } => BaseType::Integer,
             Self::Boolean { .. } => BaseType::Boolean,
             Self::String { .. } => BaseType::String,
         }
@@ -263,8 +277,9 @@ impl<M> Variable<M> {
         Self::parameter(name, vr, VarType::String { start: Some(start.to_owned()) }, description)
     }
 
-    /// An enumeration as an Integer parameter with codes 0 .. items.len() - 1, each item
-    /// (name, meaning) listed in the description; the layer refuses a code outside the items.
+    /// A choice as an FMI Enumeration parameter: items (name, meaning) with the values 0 ..
+    /// items.len() - 1, declared as the SimpleType named after the parameter (`stop_rule` ->
+    /// `StopRule`); the layer refuses a value that is not an item's.
     pub fn enumeration_parameter(
         name: &'static str,
         vr: u32,
@@ -272,16 +287,12 @@ impl<M> Variable<M> {
         items: &[(&str, &str)],
         description: &str,
     ) -> Self {
-        let listed: Vec<String> =
-            items
-                .iter()
-                .enumerate()
-                .map(|(code, (item, meaning))| {
-                    if meaning.is_empty() { format!("{code} = {item}") } else { format!("{code} = {item} ({meaning})") }
-                })
-                .collect();
-        Self::integer_parameter(name, vr, start, format!("{description}: {}", listed.join(", ")))
-            .integer_range(Some(0), Some(items.len() as i32 - 1))
+        let type_name = name.split('_').map(|w| w[..1].to_uppercase() + &w[1..]).collect::<String>();
+        let items = items
+            .iter()
+            .map(|(item, meaning)| EnumItem { name: (*item).to_owned(), description: (*meaning).to_owned() })
+            .collect();
+        Self::parameter(name, vr, VarType::Enumeration { type_name, items, start: Some(start) }, description)
     }
 
     /// A continuous Real input with a start value.

@@ -40,6 +40,8 @@ struct ModelDescription<'a> {
     co_simulation: CoSimulation<'a>,
     #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
     unit_definitions: Option<UnitDefinitions>,
+    #[serde(rename = "TypeDefinitions", skip_serializing_if = "Option::is_none")]
+    type_definitions: Option<TypeDefinitions<'a>>,
     #[serde(rename = "LogCategories")]
     log_categories: LogCategories<'a>,
     #[serde(rename = "DefaultExperiment")]
@@ -131,6 +133,36 @@ fn is_zero_f64(v: &f64) -> bool {
 }
 
 #[derive(Serialize)]
+struct TypeDefinitions<'a> {
+    #[serde(rename = "SimpleType")]
+    types: Vec<SimpleType<'a>>,
+}
+
+#[derive(Serialize)]
+struct SimpleType<'a> {
+    #[serde(rename = "@name")]
+    name: &'a str,
+    #[serde(rename = "Enumeration")]
+    enumeration: EnumerationType<'a>,
+}
+
+#[derive(Serialize)]
+struct EnumerationType<'a> {
+    #[serde(rename = "Item")]
+    items: Vec<ItemXml<'a>>,
+}
+
+#[derive(Serialize)]
+struct ItemXml<'a> {
+    #[serde(rename = "@name")]
+    name: &'a str,
+    #[serde(rename = "@value")]
+    value: i32,
+    #[serde(rename = "@description", skip_serializing_if = "str::is_empty")]
+    description: &'a str,
+}
+
+#[derive(Serialize)]
 struct LogCategories<'a> {
     #[serde(rename = "Category")]
     categories: Vec<Category<'a>>,
@@ -175,11 +207,11 @@ struct ScalarVariable<'a> {
     #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
     initial: Option<&'static str>,
     #[serde(rename = "$value")]
-    ty: TypeXml,
+    ty: TypeXml<'a>,
 }
 
 #[derive(Serialize)]
-enum TypeXml {
+enum TypeXml<'a> {
     Real {
         #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
         unit: Option<&'static str>,
@@ -207,6 +239,12 @@ enum TypeXml {
     String {
         #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
         start: Option<String>,
+    },
+    Enumeration {
+        #[serde(rename = "@declaredType")]
+        declared_type: &'a str,
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<i32>,
     },
 }
 
@@ -266,6 +304,7 @@ fn initial(i: Initial) -> &'static str {
 pub fn check_variable_table<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Result<(), String> {
     let mut names = std::collections::HashSet::new();
     let mut vrs = std::collections::HashSet::new();
+    let mut type_names = std::collections::HashSet::new();
     for v in vars {
         if !names.insert(v.name) {
             return Err(format!("variable name '{}' is used twice", v.name));
@@ -281,11 +320,27 @@ pub fn check_variable_table<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Result
             VarType::Integer { start, .. } => start.is_some(),
             VarType::Boolean { start } => start.is_some(),
             VarType::String { start } => start.is_some(),
+            VarType::Enumeration { start, .. } => start.is_some(),
         };
         let needs_start =
             v.causality == Causality::Input || matches!(v.initial, Some(Initial::Exact | Initial::Approx));
         if needs_start != has_start {
             return Err(format!("'{}': a start value is required exactly for inputs and initial exact/approx", v.name));
+        }
+        if let VarType::Enumeration { type_name, items, start } = &v.ty {
+            if items.is_empty() {
+                return Err(format!("'{}': an enumeration needs at least one item", v.name));
+            }
+            if !type_names.insert(type_name.as_str()) {
+                return Err(format!("'{}': the enumeration type {type_name} is declared twice", v.name));
+            }
+            let mut item_names = std::collections::HashSet::new();
+            if let Some(dup) = items.iter().find(|i| !item_names.insert(i.name.as_str())) {
+                return Err(format!("'{}': item '{}' appears twice", v.name, dup.name));
+            }
+            if let Some(s) = start.filter(|s| !(0..items.len() as i64).contains(&(*s as i64))) {
+                return Err(format!("'{}': start {s} is not an item's value", v.name));
+            }
         }
         if let VarType::Real { unit: Some(u), display_unit, .. } = &v.ty {
             let unit = info
@@ -331,6 +386,26 @@ fn indices<M>(vars: &[Variable<M>], names: &Option<Vec<&'static str>>) -> Option
 }
 
 fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String) -> String {
+    let simple_types: Vec<_> = vars
+        .iter()
+        .filter_map(|v| match &v.ty {
+            VarType::Enumeration { type_name, items, .. } => Some(SimpleType {
+                name: type_name,
+                enumeration: EnumerationType {
+                    items: items
+                        .iter()
+                        .enumerate()
+                        .map(|(value, item)| ItemXml {
+                            name: &item.name,
+                            value: value as i32,
+                            description: &item.description,
+                        })
+                        .collect(),
+                },
+            }),
+            _ => None,
+        })
+        .collect();
     let used_units: Vec<_> = info
         .units
         .iter()
@@ -391,6 +466,7 @@ fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String) -> String {
             directional_derivative: false,
         },
         unit_definitions: (!used_units.is_empty()).then_some(UnitDefinitions { units: used_units }),
+        type_definitions: (!simple_types.is_empty()).then_some(TypeDefinitions { types: simple_types }),
         log_categories: LogCategories {
             categories: LAYER_CATEGORIES
                 .iter()
@@ -426,6 +502,9 @@ fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String) -> String {
                         }
                         VarType::Boolean { start } => TypeXml::Boolean { start: *start },
                         VarType::String { start } => TypeXml::String { start: start.clone() },
+                        VarType::Enumeration { type_name, start, .. } => {
+                            TypeXml::Enumeration { declared_type: type_name, start: *start }
+                        }
                     },
                 })
                 .collect(),

@@ -17,12 +17,14 @@ struct Ramp {
     k: f64,
     mode: i32,
     label: String,
+    shape: i32,
 }
 
 const X: u32 = 0;
 const K: u32 = 1;
 const MODE: u32 = 2;
 const LABEL: u32 = 3;
+const SHAPE: u32 = 4;
 const PANIC: i32 = 1;
 const DISCARD: i32 = 2;
 const ERROR: i32 = 3;
@@ -54,10 +56,18 @@ impl Model for Ramp {
                 .bind(|s: &Ramp| s.mode, |s, v| s.mode = v),
             Variable::string_parameter("label", LABEL, "none", "a label")
                 .bind(|s: &Ramp| s.label.clone(), |s, v| s.label = v),
+            Variable::enumeration_parameter(
+                "ramp_shape",
+                SHAPE,
+                0,
+                &[("linear", "x grows as k t"), ("held", "x stays")],
+                "a choice",
+            )
+            .bind(|s: &Ramp| s.shape, |s, v| s.shape = v),
         ]
     }
     fn instantiate(_: &InstantiateContext) -> Result<Self, String> {
-        Ok(Self { x: 0.0, k: 1.0, mode: 0, label: "none".into() })
+        Ok(Self { x: 0.0, k: 1.0, mode: 0, label: "none".into(), shape: 0 })
     }
     fn exit_initialization(&mut self, _: &Experiment, _: &Log) -> Result<(), String> {
         Ok(())
@@ -193,7 +203,7 @@ fn blobs_round_trip_and_every_corruption_is_named() {
         phase: Phase::StepComplete,
         time: 1.5,
         experiment: Experiment { start_time: 0.0, stop_time: Some(3.0), tolerance: None },
-        model: Ramp { x: 0.1 + 0.2, k: -3.0e-300, mode: 7, label: "ü".into() },
+        model: Ramp { x: 0.1 + 0.2, k: -3.0e-300, mode: 7, label: "ü".into(), shape: 1 },
     };
     let blob = state::serialize(&snapshot, &guid);
     let back: Snapshot<Ramp> = state::deserialize(&blob, &guid).unwrap();
@@ -209,6 +219,50 @@ fn blobs_round_trip_and_every_corruption_is_named() {
     for n in 0..blob.len() {
         assert!(state::deserialize::<Ramp>(&blob[..n], &guid).is_err(), "truncated to {n} bytes");
     }
+}
+
+#[test]
+fn an_enumeration_is_declared_once_and_takes_only_its_items() {
+    let xml = fmi2_cs::xml::model_description::<Ramp>().unwrap();
+    let declared = r#"<SimpleType name="RampShape">
+      <Enumeration>
+        <Item name="linear" value="0" description="x grows as k t"/>
+        <Item name="held" value="1" description="x stays"/>
+      </Enumeration>
+    </SimpleType>"#;
+    assert!(xml.contains(declared), "{xml}");
+    assert!(xml.contains(r#"<Enumeration declaredType="RampShape" start="0"/>"#));
+    assert!(xml.find("<TypeDefinitions>").unwrap() < xml.find("<LogCategories>").unwrap(), "schema order");
+    let cb = callbacks();
+    let guid = CString::new(fmi2_cs::xml::guid::<Ramp>()).unwrap();
+    unsafe {
+        let c = e::instantiate::<Ramp>(c"ramp".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &*cb, 0, 0);
+        assert_eq!(e::enter_initialization_mode::<Ramp>(c), Fmi2Status::Ok);
+        assert_eq!(e::set_integer::<Ramp>(c, &SHAPE, 1, &1), Fmi2Status::Ok);
+        for bad in [2, -1, i32::MAX] {
+            assert_eq!(e::set_integer::<Ramp>(c, &SHAPE, 1, &bad), Fmi2Status::Error, "{bad}");
+        }
+        let mut v = -1;
+        assert_eq!(e::get_integer::<Ramp>(c, &SHAPE, 1, &mut v), Fmi2Status::Ok);
+        assert_eq!(v, 1, "a refused value changes nothing");
+        e::free_instance::<Ramp>(c);
+    }
+    let info = Ramp::info();
+    let with = |ty| {
+        let mut vars = Ramp::variables();
+        vars[4].ty = ty;
+        fmi2_cs::xml::check_variable_table(&info, &vars).unwrap_err()
+    };
+    let item = |name: &str| fmi2_cs::EnumItem { name: name.into(), description: String::new() };
+    let enumeration = |items, start| fmi2_cs::VarType::Enumeration { type_name: "RampShape".into(), items, start };
+    assert!(with(enumeration(vec![], Some(0))).contains("at least one item"));
+    assert!(with(enumeration(vec![item("a"), item("a")], Some(0))).contains("item 'a' appears twice"));
+    assert!(with(enumeration(vec![item("a")], Some(1))).contains("start 1 is not an item's value"));
+    let mut vars = Ramp::variables();
+    let mut twin = vars[4].clone();
+    (twin.name, twin.vr) = ("twin", 9);
+    vars.push(twin);
+    assert!(fmi2_cs::xml::check_variable_table(&info, &vars).unwrap_err().contains("RampShape is declared twice"));
 }
 
 #[test]

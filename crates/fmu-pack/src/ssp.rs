@@ -118,9 +118,12 @@ fn read_description(fmu: &Path) -> Result<Description, SspError> {
                         let causality = a.get("causality").cloned().unwrap_or_else(|| "local".into());
                         var = Some((a["name"].clone(), Var { causality, ..Var::default() }));
                     }
-                    kind @ ("Real" | "Integer" | "Boolean" | "String") => {
+                    kind @ ("Real" | "Integer" | "Boolean" | "String" | "Enumeration") => {
                         if let Some((_, v)) = var.as_mut() {
-                            v.ty = kind.to_owned();
+                            // An FMI 2.0 Enumeration is set through fmi2SetInteger: the SSP binds
+                            // it as an Integer, its item's value, which every SSP tool applies
+                            // (an ssc:Enumeration would need the items restated in the SSD).
+                            v.ty = if kind == "Enumeration" { "Integer" } else { kind }.to_owned();
                             v.unit = a.get("unit").cloned();
                             v.start = a.get("start").cloned();
                         }
