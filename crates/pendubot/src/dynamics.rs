@@ -122,6 +122,47 @@ impl PendubotParams {
     }
 }
 
+/// The exact Jacobian of [`PendubotParams::derivative`]: columns are d/d(q1, dq1, q2, dq2, tau)
+/// of the rows (dq1, q1'', dq2, q2''), analytic from eq. 21 (what a directional derivative of
+/// `der(x)` returns). With q'' = D(q2)^-1 r(q, dq, tau),
+/// d q''/dz = D^-1 (dr/dz - dD/dz q''), and only q2 moves D.
+impl PendubotParams {
+    pub fn jacobian(&self, x: &State, tau: f64) -> nalgebra::Matrix4x5<f64> {
+        let [_, _, t3, t4, t5] = self.theta.0;
+        let g = self.g;
+        let (q1, dq1, q2, dq2) = (x[0], x[1], x[2], x[3]);
+        let (s2, c2) = (libm::sin(q2), libm::cos(q2));
+        let c1 = libm::cos(q1);
+        let c12 = libm::cos(q1 + q2);
+        let d = self.inertia(q2);
+        let ddq = {
+            let f = self.derivative(x, tau);
+            Vector2::new(f[1], f[3])
+        };
+        // dr/dz for z = (q1, dq1, q2, dq2, tau), r = (r1, r2) the right-hand side of D q'' = r.
+        let velocity_terms = 2.0 * dq1 * dq2 + dq2 * dq2;
+        #[rustfmt::skip]
+        let dr = nalgebra::Matrix2x5::new(
+            t4 * g * c1 + t5 * g * c12, 2.0 * t3 * s2 * dq2,  t3 * c2 * velocity_terms + t5 * g * c12, 2.0 * t3 * s2 * (dq1 + dq2), 1.0,
+            t5 * g * c12,               -2.0 * t3 * s2 * dq1, -t3 * c2 * dq1 * dq1 + t5 * g * c12,     0.0,                         0.0,
+        );
+        let d_inertia_dq2 = Matrix2::new(-2.0 * t3 * s2, -t3 * s2, -t3 * s2, 0.0);
+        let mut rhs = dr;
+        let moved = d_inertia_dq2 * ddq;
+        rhs[(0, 2)] -= moved[0];
+        rhs[(1, 2)] -= moved[1];
+        let dddq = d.try_inverse().expect("D(q) is positive definite for valid parameters") * rhs;
+        let mut j = nalgebra::Matrix4x5::zeros();
+        j[(0, 1)] = 1.0;
+        j[(2, 3)] = 1.0;
+        for c in 0..5 {
+            j[(1, c)] = dddq[(0, c)];
+            j[(3, c)] = dddq[(1, c)];
+        }
+        j
+    }
+}
+
 /// Cramer's rule for the symmetric positive definite 2x2 inertia matrix: exact and branch-free,
 /// cheaper than a general LU in the integrator's inner loop.
 fn solve_2x2(m: &Matrix2<f64>, rhs: &Vector2<f64>) -> Vector2<f64> {
@@ -221,5 +262,62 @@ mod tests {
         let d = p.inertia(0.7);
         assert_eq!(d[(0, 1)], d[(1, 0)]);
         assert!((d[(1, 0)] - (p.theta[1] + p.theta[2] * 0.7f64.cos())).abs() < 1e-15);
+    }
+
+    /// Central differences of `derivative` in each of the five arguments.
+    fn central_differences(p: &PendubotParams, x: &State, tau: f64) -> nalgebra::Matrix4x5<f64> {
+        let mut j = nalgebra::Matrix4x5::zeros();
+        for c in 0..5 {
+            let h = 1e-6 * (1.0 + if c < 4 { x[c].abs() } else { tau.abs() });
+            let (mut xp, mut xm, mut tp, mut tm) = (*x, *x, tau, tau);
+            if c < 4 {
+                xp[c] += h;
+                xm[c] -= h;
+            } else {
+                tp += h;
+                tm -= h;
+            }
+            let column = (p.derivative(&xp, tp) - p.derivative(&xm, tm)) / (2.0 * h);
+            j.set_column(c, &column);
+        }
+        j
+    }
+
+    #[test]
+    fn the_exact_jacobian_matches_central_differences_over_random_states() {
+        // A small portable generator (SplitMix64): the states are the same on every platform.
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut uniform = move |lo: f64, hi: f64| {
+            seed = seed.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = seed;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            lo + (hi - lo) * ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut worst: f64 = 0.0;
+        for (n, p) in [PendubotParams::PAPER, PendubotParams::LAB].iter().cycle().take(10_000).enumerate() {
+            let x = State::new(uniform(-3.2, 3.2), uniform(-20.0, 20.0), uniform(-3.2, 3.2), uniform(-20.0, 20.0));
+            let tau = uniform(-1.0, 1.0);
+            let exact = p.jacobian(&x, tau);
+            let numeric = central_differences(p, &x, tau);
+            // Relative to each column's size: entries near zero are compared at that scale.
+            for c in 0..5 {
+                let scale = exact.column(c).amax().max(1.0);
+                let err = (exact.column(c) - numeric.column(c)).amax() / scale;
+                worst = worst.max(err);
+                assert!(err < 1e-7, "state {n} {x:?}, tau {tau}, column {c}: relative error {err:e}");
+            }
+        }
+        assert!(worst > 0.0, "the differences are real numbers, not a copy");
+    }
+
+    #[test]
+    fn the_jacobian_at_upright_is_the_analytic_linearization() {
+        for p in [PendubotParams::PAPER, PendubotParams::LAB] {
+            let j = p.jacobian(&State::zeros(), 0.0);
+            let (a, b) = p.linearize_upright();
+            assert!((j.fixed_columns::<4>(0) - a).amax() < 1e-12, "{j} against {a}");
+            assert!((j.column(4) - b).amax() < 1e-12);
+        }
     }
 }
