@@ -9,8 +9,10 @@ side") and the method's own random numbers are seeded with it.
   cem   the cross-entropy method over linear switching surfaces tau = tau_max sign(w . x / s),
         s the learner's input scale (40 deg, 4 pi / 3 rad/s, 12 deg, 4 pi / 3 rad/s): each
         candidate w plays one episode and scores its length; after a population, the mean and
-        spread of w move to the elite's. `--search` screens a grid of population, elite fraction
-        and initial spread on seeds 0-99 and keeps the best for the runs.
+        spread of w move to the elite's (the spread kept above sigma_floor). `--search` screens a
+        grid of population, elite fraction and initial spread on seeds 0-99 of the printed plant
+        and keeps the best for the runs (results/baselines/cem-search.json). The policy depends
+        on the direction of w only, so the initial spread matters only against the floor.
   dqn   stable-baselines3's DQN with RL Zoo's tuned CartPole-v1 hyperparameters (DQN_ZOO below),
         trained online until the episode budget is spent or an episode succeeds. Needs torch and
         stable-baselines3: scripts/baselines dqn runs it in .venv-baselines.
