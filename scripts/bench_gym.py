@@ -5,9 +5,10 @@ measured in one process, in rounds that alternate the loops (the median round is
   fmpy doStep        FMU2Slave.doStep alone, the plant restarting its trials itself
   fmpy step loop     setReal(actuator), doStep, getReal(the four states and r): a plant step by hand
   env.step           PlantEnv.step (harness.envs), resetting after each episode
+  env.step, held     the same with each action held for 10 steps (the torque is set only when it changes)
   gym.make step      the same through gymnasium.make's wrappers (order enforcing, passive checker)
 
-The action alternates 0, 1 (the torque changes sign at every step). Writes
+The action alternates 0, 1 (the torque changes sign at every step) but in "env.step, held". Writes
 results/bench-gym.json and, with --doc, the figures into README.md's "Speed" item of "The plants in
 Gymnasium". Run it through scripts/bench-gym."""
 
@@ -55,12 +56,12 @@ def fmpy_loops(spec, n):
     return inst, fmu, do_step, step_loop
 
 
-def env_loop(env, n):
+def env_loop(env, n, hold=1):
     def loop():
         env.reset(seed=0)
         start = time.perf_counter()
         for i in range(n):
-            _, _, terminated, truncated, _ = env.step(i & 1)
+            _, _, terminated, truncated, _ = env.step((i // hold) & 1)
             if terminated or truncated:
                 env.reset()
         return (time.perf_counter() - start) / n
@@ -84,6 +85,7 @@ def main():
             "fmpy doStep": do_step,
             "fmpy step loop": step_loop,
             "env.step": env_loop(env, args.steps),
+            "env.step, held": env_loop(env, args.steps, hold=10),
             "gym.make step": env_loop(made, args.steps),
         }
         times = {k: [] for k in loops}
@@ -95,7 +97,7 @@ def main():
         print(f"{env_id} ({spec.fmu}), median of {args.rounds} rounds of {args.steps} steps:")
         loop = med["fmpy step loop"]
         for k, us in med.items():
-            print(f"  {k:15s} {us:6.2f} µs   {us / base:4.2f} × fmpy doStep   {us / loop:4.2f} × step loop")
+            print(f"  {k:16s} {us:6.2f} µs   {us / base:4.2f} × fmpy doStep   {us / loop:4.2f} × step loop")
         results[env_id] = {"us_per_step": med, "ratio_to_do_step": {k: v / base for k, v in med.items()}}
         inst.close()
         fmu.close()
@@ -108,7 +110,8 @@ def main():
             env, do_step, loop = us["env.step"], us["fmpy doStep"], us["fmpy step loop"]
             parts.append(
                 f"`{env_id.split('/')[1]}`: {env:.1f} µs a step, {env / do_step:.2f} × fmpy's `doStep` alone "
-                f"({do_step:.1f} µs) and {env / loop:.2f} × fmpy's `setReal`, `doStep`, `getReal` ({loop:.1f} µs)"
+                f"({do_step:.1f} µs) and {env / loop:.2f} × fmpy's `setReal`, `doStep`, `getReal` ({loop:.1f} µs); "
+                f"{us['env.step, held'] / do_step:.2f} × `doStep` with actions held for 10 steps"
             )
         body = (
             f"Median of {args.rounds} rounds of {args.steps} steps on this machine: " + "; ".join(parts) + ". "

@@ -23,6 +23,7 @@ returns the FMU to trial 1 of seed s through fmi2Reset. `close()` frees the inst
 """
 
 import ctypes
+import math
 from dataclasses import dataclass, field
 
 import gymnasium as gym
@@ -203,6 +204,7 @@ class PlantEnv(gym.Env):
             self._call(f"setting {name} = {value!r}", lambda n=name, v=value: self._set_start(n, v))
         self._initialized = True  # from here on fmi2Reset applies, even if the exit fails
         self._call("fmi2ExitInitializationMode", s.exitInitializationMode)
+        self._tau[0] = math.nan  # the actuator input is back at its start value: set it at the first step
         self._t = 0.0
         self._seed = seed
 
@@ -278,11 +280,13 @@ class PlantEnv(gym.Env):
                 unit = self.spec_plant.unit
                 raise ValueError(f"action {action!r} is not in Discrete(2): 0 = {t0:g} {unit}, 1 = +{t1:g} {unit}")
             torque = self.torques[int(action)]
-        self._tau[0] = torque
         self._messages.clear()
-        status = self._set_real(self._c, self._tau_vr, self._n1, self._tau)
-        if status > 1:
-            raise self._error("fmi2SetReal", status)
+        if torque != self._tau[0]:  # an FMU input keeps its value: set it only when it changes
+            self._tau[0] = torque
+            status = self._set_real(self._c, self._tau_vr, self._n1, self._tau)
+            if status > 1:
+                self._tau[0] = math.nan  # unknown now: set it again at the next step
+                raise self._error("fmi2SetReal", status)
         self._advance()
         self._steps += 1
         reward = self._out[4]

@@ -86,7 +86,8 @@ def play_controller(env, ctrl_fmu, seed, ctrl_start, max_trials, success_steps):
     ],
 )
 def test_seeded_resets_replay_the_fmpy_masters_trials(plant, ctrl_start):
-    env = make(plant, success_steps=3000)
+    noise = {"actuator_noise": 0.1, "sensor_noise": 0.05, "theta_spread": 0.02} if plant == "cartpole" else {}
+    env = make(plant, success_steps=3000, parameters=noise)
     plant_fmu, ctrl_fmu = Fmu(fmu_file(PLANT_FMU[plant])), Fmu(fmu_file("ADHDPController"))
     io = {"plant_io": CARTPOLE_IO, "h": 0.02} if plant == "cartpole" else {}
     for seed in (0, 5, 11):
