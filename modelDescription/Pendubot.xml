@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Pendubot" guid="{20b7fc34-ebf1-57eb-b976-9a1ad4d5a3a7}" description="Pendubot (two-link arm, torque on joint 1) balanced around upright, eq. 21 of the ADHDP(lambda) paper; trials restart from a seeded random state after leaving the failure box" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="Pendubot" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="Pendubot" guid="{0fa2af40-d0b5-50e2-a825-340bd946e151}" description="Pendubot (two-link arm, torque on joint 1) balanced around upright, eq. 21 of the ADHDP(lambda) paper; trials restart from a seeded random state after leaving the failure box" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="Pendubot" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="rad">
       <BaseUnit rad="1"/>
@@ -9,6 +9,10 @@
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
       <DisplayUnit name="deg/s" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+      <DisplayUnit name="deg/s2" factor="57.29577951308232"/>
     </Unit>
     <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2"/>
@@ -66,6 +70,18 @@
     </ScalarVariable>
     <ScalarVariable name="restart" valueReference="9" description="While true, each step starts the next trial from the seeded start stream instead of integrating, as the step after a failure does; set it for one step to end a trial early" causality="input" variability="discrete">
       <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(q1)" valueReference="28" description="Time derivative of q1: angle of link 1 from upright" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(dq1)" valueReference="29" description="Time derivative of dq1: angular velocity of link 1" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="3"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(q2)" valueReference="30" description="Time derivative of q2: angle of link 2 relative to link 1" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="4"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(dq2)" valueReference="31" description="Time derivative of dq2: angular velocity of link 2 relative to link 1" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="5"/>
     </ScalarVariable>
     <ScalarVariable name="theta1" valueReference="10" description="theta1 = m1 lc1^2 + m2 l1^2 + I1 (eq. 21)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0" start="0.0308"/>
@@ -133,15 +149,25 @@
       <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies=""/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="11" dependencies="3"/>
+      <Unknown index="12" dependencies="1 2 3 4 5"/>
+      <Unknown index="13" dependencies="5"/>
+      <Unknown index="14" dependencies="1 2 3 4 5"/>
+    </Derivatives>
     <InitialUnknowns>
-      <Unknown index="2" dependencies="17 21 27"/>
-      <Unknown index="3" dependencies="18 22 27"/>
-      <Unknown index="4" dependencies="19 21 27"/>
-      <Unknown index="5" dependencies="20 22 27"/>
-      <Unknown index="6" dependencies="17 19 21 23 24 27"/>
-      <Unknown index="7" dependencies="17 19 21 23 24 27"/>
+      <Unknown index="2" dependencies="21 25 31"/>
+      <Unknown index="3" dependencies="22 26 31"/>
+      <Unknown index="4" dependencies="23 25 31"/>
+      <Unknown index="5" dependencies="24 26 31"/>
+      <Unknown index="6" dependencies="21 23 25 27 28 31"/>
+      <Unknown index="7" dependencies="21 23 25 27 28 31"/>
       <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies=""/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -36,6 +36,14 @@ const STATE: [(&str, &str, &str); 4] = [
     ("dq2", "rad/s", "Angular velocity of link 2 relative to link 1"),
 ];
 
+/// The state derivatives, at value references DER_VR .. DER_VR + 3, in the state's order.
+const DERIVATIVES: [&str; 4] = ["der(q1)", "der(dq1)", "der(q2)", "der(dq2)"];
+const DER_UNITS: [&str; 4] = ["rad/s", "rad/s2", "rad/s", "rad/s2"];
+const DER_VR: u32 = 28;
+/// Value references of the continuous states (the state outputs) and of the torque input.
+const STATE_VR: u32 = 1;
+const TAU_VR: u32 = 0;
+
 /// The display unit of an angle or a speed.
 fn display(unit: &str) -> &'static str {
     if unit == "rad" { "deg" } else { "deg/s" }
@@ -80,6 +88,24 @@ impl Model for PendubotSlave {
         ];
         vars.extend(fmu_common::trial_outputs(5, docs, &in_box, |s: &Self| s.plant.reward(), |s| s.plant.trials()));
         vars.push(fmu_common::restart_input(9, |s: &Self| s.restart, |s, v| s.restart = v));
+        for (i, (name, _, doc)) in STATE.into_iter().enumerate() {
+            let depends: &[&'static str] = match i {
+                0 => &["dq1"],
+                2 => &["dq2"],
+                _ => &["q1", "dq1", "q2", "dq2", "tau"],
+            };
+            vars.push(
+                Variable::state_derivative(
+                    DERIVATIVES[i],
+                    DER_VR + i as u32,
+                    name,
+                    Some(DER_UNITS[i]),
+                    format!("Time derivative of {}: {}", name, doc.to_lowercase()),
+                )
+                .depends_on_inputs(depends)
+                .read(move |s| s.plant.config().params.derivative(s.plant.state(), s.tau)[i]),
+            );
+        }
         for (i, (doc, unit)) in THETA_DOC.into_iter().enumerate() {
             vars.push(
                 Variable::real_parameter(Theta::NAMES[i], 10 + i as u32, start.params.theta[i], Some(unit), doc)
@@ -195,6 +221,39 @@ impl Model for PendubotSlave {
                 )),
                 StepOutcome::Inside => {}
             }
+        }
+        Ok(())
+    }
+
+    fn provides_directional_derivative() -> bool {
+        true
+    }
+
+    /// Exact, from the analytic Jacobian of eq. 21 at the current state and torque; a state output
+    /// has the identity row, the reward (piecewise constant) a zero one.
+    fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), String> {
+        let j = self.plant.config().params.jacobian(self.plant.state(), self.tau);
+        let column = |vr: u32| if vr == TAU_VR { 4 } else { (vr - STATE_VR) as usize };
+        for (o, &unknown) in out.iter_mut().zip(unknowns) {
+            *o = knowns
+                .iter()
+                .zip(seed)
+                .map(|(&known, &dv)| {
+                    let c = column(known);
+                    let partial = match unknown {
+                        u if (DER_VR..DER_VR + 4).contains(&u) => j[((u - DER_VR) as usize, c)],
+                        u if (STATE_VR..STATE_VR + 4).contains(&u) => f64::from(u8::from(c == (u - STATE_VR) as usize)),
+                        _ => 0.0,
+                    };
+                    partial * dv
+                })
+                .sum();
         }
         Ok(())
     }

@@ -23,19 +23,14 @@ returns the FMU to trial 1 of seed s through fmi2Reset. `close()` frees the inst
 """
 
 import ctypes
+import itertools
 import math
 from dataclasses import dataclass, field
 
 import gymnasium as gym
 import numpy as np
-from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import (
-    FMU2Slave,
-    fmi2CallbackAllocateMemoryTYPE,
-    fmi2CallbackFreeMemoryTYPE,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
-)
+from fmpy.fmi1 import FMICallException, printLogMessage
+from fmpy.fmi2 import FMU2Slave, defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 from fmpy.logging import addLoggerProxy
 
 from .fmu import DIST, Fmu
@@ -43,6 +38,26 @@ from .fmu import DIST, Fmu
 STATUS = ("ok", "warning", "discard", "error", "fatal", "pending")
 SEED_MAX = 2**31 - 1  # the FMUs' seed parameter is an FMI Integer
 _INTEGERS = (int, np.int64, np.int32, np.intp)
+
+
+# The FMUs log "%s" with the message as a variadic argument, which only fmpy's native logger proxy
+# can format. That proxy forwards to one logger per process (each addLoggerProxy replaces it, for
+# fmpy's default callbacks too), so the one logger here lives as long as the process and routes
+# by the componentEnvironment each environment's instance was given: an environment's messages to
+# its own list, every other instance's to fmpy's default printer, as without this module.
+_MESSAGES = {}  # componentEnvironment -> the messages of that environment's instance
+_KEYS = itertools.count(1)
+
+
+def _route(env, name, status, category, message):
+    messages = _MESSAGES.get(env or 0)
+    if messages is None:
+        printLogMessage(env, name, status, category, message)
+    else:
+        messages.append(f"[{STATUS[status] if 0 <= status < 6 else status}] {message.decode(errors='replace')}")
+
+
+_LOGGER = fmi2CallbackLoggerTYPE(_route)
 
 
 class PlantFmuError(RuntimeError):
@@ -135,17 +150,14 @@ class PlantEnv(gym.Env):
 
     def _setup_instance(self):
         self._messages = []
-
-        def log(_env, _name, status, category, message):
-            self._messages.append(f"[{STATUS[status] if status < 6 else status}] {message.decode(errors='replace')}")
-
-        # fmpy's native proxy formats the FMU's printf-style message before it reaches Python.
+        self._log_key = next(_KEYS)
+        _MESSAGES[self._log_key] = self._messages
         cb = fmi2CallbackFunctions()
-        cb.logger = fmi2CallbackLoggerTYPE(log)
-        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(ctypes.CDLL(None).calloc)
-        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(ctypes.CDLL(None).free)
-        addLoggerProxy(ctypes.byref(cb))
-        self._callbacks, self._log = cb, log  # kept alive as long as the instance
+        cb.logger = _LOGGER
+        cb.allocateMemory, cb.freeMemory = defaultCallbacks.allocateMemory, defaultCallbacks.freeMemory
+        cb.componentEnvironment = self._log_key
+        addLoggerProxy(ctypes.byref(cb))  # formats the message, then calls _LOGGER
+        self._callbacks = cb  # the instance keeps a pointer to it: alive as long as the instance
         md = self.fmu.md
         self.slave = FMU2Slave(
             guid=md.guid,
@@ -311,6 +323,7 @@ class PlantEnv(gym.Env):
             self.slave.freeInstance()
             self._component = None
             self._initialized = False
+        _MESSAGES.pop(getattr(self, "_log_key", None), None)
         self.fmu.close()
         super().close()
 

@@ -1,5 +1,6 @@
-"""Linear designs on the pendubot through Pendubot.fmu: the linearization at upright by finite
-differences of the FMU itself, and continuous and discrete LQR gains from python-control."""
+"""Linear designs on the pendubot through Pendubot.fmu: the linearization at upright from the FMU's
+exact directional derivatives (or, as a cross-check, by finite differences of its steps), and
+continuous and discrete LQR gains from python-control."""
 
 import numpy as np
 
@@ -13,7 +14,24 @@ def _state(inst):
     return np.array(inst.slave.getReal([inst.fmu.vr(n) for n in STATE]))
 
 
-def linearize(plant: Fmu, h=1e-5, eps=1e-6, plant_start=None):
+DERIVATIVES = ("der(q1)", "der(dq1)", "der(q2)", "der(dq2)")
+
+
+def linearize(plant: Fmu, plant_start=None):
+    """Continuous-time A, B at upright from fmi2GetDirectionalDerivative: an instance that starts
+    exactly at upright (no spread) with zero torque, and the derivatives of der(x) along each state
+    and the torque. Exact (the analytic Jacobian of eq. 21)."""
+    start = {"q_spread": 0.0, "dq_spread": 0.0, **(plant_start or {})}
+    inst = plant.instance("linearize", **start)
+    unknowns = [plant.vr(n) for n in DERIVATIVES]
+    knowns = [plant.vr(n) for n in (*STATE, "tau")]
+    columns = [inst.slave.getDirectionalDerivative(unknowns, knowns, list(e)) for e in np.eye(5)]
+    inst.close()
+    J = np.column_stack(columns)
+    return J[:, :4], J[:, 4:]
+
+
+def linearize_by_differences(plant: Fmu, h=1e-5, eps=1e-6, plant_start=None):
     """Continuous-time A, B at upright from the FMU: the time derivative from one tiny step,
     (x(h) - x0) / h = f + O(h), extrapolated to h -> 0 from steps h and h/2 (Richardson); central
     differences in each state (instances started exactly at +-eps e_j) and in tau (one saved FMU

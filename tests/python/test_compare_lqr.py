@@ -8,7 +8,7 @@ import sys
 import numpy as np
 from conftest import ROOT, fmu_file
 from harness.fmu import Fmu
-from harness.lqr import designs, linearize
+from harness.lqr import designs, linearize, linearize_by_differences
 from pendubot_reference import linearization
 
 
@@ -19,6 +19,20 @@ def test_linearization_through_the_fmu_matches_the_analytic_one():
         A_ref, B_ref = linearization((0.0308, theta2, 0.0095, 0.2087, 0.0630))
         assert np.allclose(A, A_ref, rtol=1e-6, atol=1e-8), A - A_ref
         assert np.allclose(B.ravel(), B_ref, rtol=1e-6, atol=1e-8), B.ravel() - B_ref
+    plant.close()
+
+
+def test_the_exact_linearization_gives_the_lqr_gains_of_the_finite_differences():
+    plant = Fmu(fmu_file("Pendubot"))
+    Q, R = np.diag([1.0, 0.1, 1.0, 0.1]), np.array([[1.0]])
+    for theta2 in (0.0306, 0.0106):
+        A, B = linearize(plant, plant_start={"theta2": theta2})
+        A_fd, B_fd = linearize_by_differences(plant, plant_start={"theta2": theta2})
+        A_ref, B_ref = linearization((0.0308, theta2, 0.0095, 0.2087, 0.0630))
+        assert np.abs(A - A_ref).max() < 1e-12 * np.abs(A_ref).max() and np.abs(B.ravel() - B_ref).max() < 1e-12
+        for exact, by_differences in zip(designs(A, B, Q, R)[:2], designs(A_fd, B_fd, Q, R)[:2], strict=True):
+            rel = np.abs(exact - by_differences).max() / np.abs(exact).max()
+            assert rel < 1e-6, (theta2, rel)
     plant.close()
 
 

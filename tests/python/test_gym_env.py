@@ -191,3 +191,31 @@ def test_close_frees_the_instance_and_its_extraction():
         e = make("pendubot")
         e.reset(seed=0)
         e.close()
+
+
+def test_other_fmpy_instances_log_as_before_after_an_environment_is_gone():
+    """The environments share fmpy's one native logger proxy; after one is closed and collected,
+    an instance on fmpy's default callbacks still prints its messages (a dangling logger would
+    crash the process, so this runs in a child)."""
+    import subprocess
+    import sys
+
+    script = f"""
+import gc
+from harness.envs import PlantEnv
+from harness.fmu import Fmu
+env = PlantEnv("pendubot", fmu_path={fmu_file("Pendubot")!r})
+env.reset(seed=1)
+env.close()
+del env
+gc.collect()
+fmu = Fmu({fmu_file("Pendubot")!r})
+try:
+    fmu.instance("plain", q_spread=0.5)
+except Exception as e:
+    print("refused:", type(e).__name__)
+"""
+    child = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
+    assert child.returncode == 0, child.stderr[-2000:]
+    assert "refused: FMICallException" in child.stdout
+    assert "failure box" in child.stdout, "fmpy's default printer got the FMU's message"

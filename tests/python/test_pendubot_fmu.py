@@ -252,3 +252,41 @@ def test_shared_library_exports_only_fmi2_and_needs_only_the_c_runtime(pendubot_
     libraries = {line.split()[0] for line in deps.strip().split("\n")}
     allowed = ("linux-vdso", "libc.so", "libm.so", "libgcc_s.so", "ld-linux", "/lib64/ld-linux")
     assert all(lib.startswith(allowed) for lib in libraries), libraries
+
+
+def test_directional_derivatives_are_the_exact_jacobian_along_runs(pendubot_fmu):
+    """fmi2GetDirectionalDerivative of der(x) in (x, tau) against central differences of the
+    independent NumPy eq. 21, at the states of runs under random torques, both plants."""
+    from pendubot_reference import derivative
+
+    fmu = Fmu(pendubot_fmu)
+    unknowns = [fmu.vr(n) for n in ("der(q1)", "der(dq1)", "der(q2)", "der(dq2)")]
+    knowns = [fmu.vr(n) for n in ("q1", "dq1", "q2", "dq2", "tau")]
+    rng = np.random.default_rng(5)
+    worst, states = 0.0, 0
+    for theta2 in (0.0306, 0.0106):
+        theta = (0.0308, theta2, 0.0095, 0.2087, 0.0630)
+        inst = fmu.instance("jacobian", theta2=theta2, q_spread=0.15, dq_spread=1.0, seed=int(rng.integers(1000)))
+        for _ in range(300):
+            tau = float(rng.uniform(-1, 1))
+            inst.set("tau", tau)
+            inst.step(0.01)
+            x = np.array(inst.slave.getReal(knowns[:4]))
+            exact = np.column_stack([inst.slave.getDirectionalDerivative(unknowns, knowns, list(e)) for e in np.eye(5)])
+            z, h = np.append(x, tau), 1e-6
+            numeric = np.column_stack(
+                [
+                    (
+                        derivative(z[:4] + h * e[:4], z[4] + h * e[4], theta)
+                        - derivative(z[:4] - h * e[:4], z[4] - h * e[4], theta)
+                    )
+                    / (2 * h)
+                    for e in np.eye(5)
+                ]
+            )
+            scale = np.maximum(np.abs(exact).max(axis=0), 1.0)
+            worst = max(worst, float((np.abs(exact - numeric).max(axis=0) / scale).max()))
+            states += 1
+        inst.close()
+    fmu.close()
+    assert states == 600 and worst < 1e-7, worst

@@ -528,19 +528,75 @@ fn status_functions_answer() {
             assert_eq!(fmu.simple(name, c), Fmi2Status::Error);
             fmu.expect_error(&["not supported"]);
         }
-        let dd: unsafe extern "C" fn(
-            Component,
-            *const u32,
-            usize,
-            *const u32,
-            usize,
-            *const f64,
-            *mut f64,
-        ) -> Fmi2Status = fmu.raw.sym("fmi2GetDirectionalDerivative");
-        assert_eq!(dd(c, null(), 0, null(), 0, null(), null_mut()), Fmi2Status::Error);
-        fmu.expect_error(&["providesDirectionalDerivative"]);
     }
     fmu.free(c);
+}
+
+type DirectionalDerivative =
+    unsafe extern "C" fn(Component, *const u32, usize, *const u32, usize, *const f64, *mut f64) -> Fmi2Status;
+
+#[test]
+fn directional_derivatives_have_the_declared_structure_and_bad_requests_are_refused() {
+    let fmu = Fmu::open();
+    let dd: DirectionalDerivative = fmu.raw.sym("fmi2GetDirectionalDerivative");
+    let c = fmu.instantiate();
+    let der = [vr_of("der(q1)"), vr_of("der(dq1)"), vr_of("der(q2)"), vr_of("der(dq2)")];
+    let knowns = [OUTPUTS[0], OUTPUTS[1], OUTPUTS[2], OUTPUTS[3], *TAU];
+    let mut out = [f64::NAN; 4];
+    unsafe {
+        assert_eq!(dd(c, der.as_ptr(), 4, knowns.as_ptr(), 1, [1.0].as_ptr(), out.as_mut_ptr()), Fmi2Status::Error);
+        fmu.expect_error(&["not allowed in state Instantiated"]);
+        fmu.free(c);
+        let c = fmu.initialized();
+        fmu.run(c, 0.0, 20);
+        // Column by column: der(q1) = dq1 and der(q2) = dq2 exactly; the accelerations move with all five.
+        let mut jacobian = [[0.0; 5]; 4];
+        for (j, known) in knowns.iter().enumerate() {
+            assert_eq!(dd(c, der.as_ptr(), 4, known, 1, [1.0].as_ptr(), out.as_mut_ptr()), Fmi2Status::Ok);
+            for i in 0..4 {
+                jacobian[i][j] = out[i];
+            }
+        }
+        assert_eq!(jacobian[0], [0.0, 1.0, 0.0, 0.0, 0.0]);
+        assert_eq!(jacobian[2], [0.0, 0.0, 0.0, 1.0, 0.0]);
+        assert!(jacobian[1].iter().chain(&jacobian[3]).all(|v| *v != 0.0), "{jacobian:?}");
+        // A direction is the sum of its columns; a state output's row is the identity's.
+        let seed = [0.3, -2.0, 0.7, 1.5, -0.25];
+        assert_eq!(dd(c, der.as_ptr(), 4, knowns.as_ptr(), 5, seed.as_ptr(), out.as_mut_ptr()), Fmi2Status::Ok);
+        for i in 0..4 {
+            let by_columns: f64 = (0..5).map(|j| jacobian[i][j] * seed[j]).sum();
+            assert!((out[i] - by_columns).abs() <= 1e-12 * by_columns.abs().max(1.0), "row {i}");
+        }
+        let mut one = [f64::NAN];
+        assert_eq!(dd(c, &OUTPUTS[2], 1, knowns.as_ptr(), 5, seed.as_ptr(), one.as_mut_ptr()), Fmi2Status::Ok);
+        assert_eq!(one[0], 0.7);
+        assert!(fmu.capture.errors().is_empty());
+        // Refused, with the reason, and nothing written.
+        let before = out;
+        let r = OUTPUTS[4];
+        for (unknowns, known, dv, fragment) in [
+            (&knowns[4], &knowns[0], 1.0, "'tau' (value reference 0) is not an unknown"),
+            (&der[1], &vr_of("theta2"), 1.0, "'theta2' (value reference 11) is not a known"),
+            (&der[1], &r, 1.0, "'r' (value reference 5) is not a known"),
+            (&der[1], &knowns[0], f64::NAN, "dvKnown[0] = NaN is not finite"),
+            (&der[1], &999, 1.0, "unknown value reference 999"),
+            (&der[1], &*TRIAL, 1.0, "not Real"),
+        ] {
+            assert_eq!(dd(c, unknowns, 1, known, 1, &dv, out.as_mut_ptr()), Fmi2Status::Error, "{fragment}");
+            fmu.expect_error(&[fragment]);
+        }
+        assert_eq!(dd(c, null(), 1, knowns.as_ptr(), 1, [1.0].as_ptr(), out.as_mut_ptr()), Fmi2Status::Error);
+        fmu.expect_error(&["vUnknown_ref is a null pointer"]);
+        assert_eq!(dd(c, der.as_ptr(), 1, knowns.as_ptr(), 1, [1.0].as_ptr(), null_mut()), Fmi2Status::Error);
+        fmu.expect_error(&["dvUnknown is a null pointer"]);
+        assert_eq!(out, before);
+        assert_eq!(dd(c, null(), 0, null(), 0, null(), null_mut()), Fmi2Status::Ok, "an empty request is fine");
+        fmu.free(c);
+    }
+}
+
+fn vr_of(name: &str) -> u32 {
+    importer_tests::vr("Pendubot", name)
 }
 
 #[test]

@@ -342,6 +342,28 @@ pub unsafe fn do_step<M: Model>(c: Fmi2Component, t: f64, h: f64, _no_set_prior:
     unsafe { call::<M>(c, "fmi2DoStep", |core, log| core.do_step(log, t, h)) }
 }
 
+/// # Safety
+/// Pointers as in the FMI 2.0 standard.
+pub unsafe fn get_directional_derivative<M: Model>(
+    c: Fmi2Component,
+    unknowns: *const u32,
+    n_unknowns: usize,
+    knowns: *const u32,
+    n_knowns: usize,
+    dv_known: *const f64,
+    dv_unknown: *mut f64,
+) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2GetDirectionalDerivative", |core, log| {
+            let unknowns = slice(log, unknowns, n_unknowns, "vUnknown_ref")?;
+            let knowns = slice(log, knowns, n_knowns, "vKnown_ref")?;
+            let seed = slice(log, dv_known, n_knowns, "dvKnown")?;
+            let out = slice_mut(log, dv_unknown, n_unknowns, "dvUnknown")?;
+            core.directional_derivative(log, unknowns, knowns, seed, out)
+        })
+    }
+}
+
 /// A function this FMU does not provide (its capability flags say so).
 ///
 /// # Safety

@@ -151,6 +151,7 @@ pub enum Call {
     State,
     /// fmi2Get*Status.
     Status,
+    DirectionalDerivative,
 }
 
 use Phase::*;
@@ -166,6 +167,7 @@ pub const fn allowed(call: Call) -> &'static [Phase] {
         Call::Terminate => &[StepComplete, StepFailed],
         Call::Reset | Call::State => &[Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error],
         Call::Status => &[StepComplete, StepFailed, Terminated, Error],
+        Call::DirectionalDerivative => &[InitializationMode, StepComplete, StepFailed, Terminated],
     }
 }
 
@@ -432,6 +434,52 @@ impl<M: Model> Core<M> {
         self.experiment = DEFAULT_EXPERIMENT;
         self.last_step_status = Fmi2Status::Ok;
         log.event("reset to the state after fmi2Instantiate");
+        Ok(())
+    }
+
+    /// fmi2GetDirectionalDerivative: `out = J seed` for the declared unknowns (state derivatives,
+    /// Real outputs) and knowns (continuous states, Real inputs); anything else is refused by name.
+    pub fn directional_derivative(
+        &self,
+        log: &Log,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> CallResult {
+        require(log, self.phase, Call::DirectionalDerivative)?;
+        if !M::provides_directional_derivative() {
+            return Err(log.error("not supported: providesDirectionalDerivative is false"));
+        }
+        let vars = &self.table.vars;
+        for &vr in unknowns {
+            let v = self.table.lookup(log, vr, BaseType::Real)?;
+            if v.derivative_of.is_none() && v.causality != Causality::Output {
+                return Err(log.error(&format!(
+                    "'{}' (value reference {vr}) is not an unknown: give state derivatives or outputs",
+                    v.name
+                )));
+            }
+        }
+        for &vr in knowns {
+            let v = self.table.lookup(log, vr, BaseType::Real)?;
+            let is_state = vars.iter().any(|d| d.derivative_of == Some(v.name));
+            if !is_state && v.causality != Causality::Input {
+                return Err(log.error(&format!(
+                    "'{}' (value reference {vr}) is not a known: give continuous states or inputs",
+                    v.name
+                )));
+            }
+        }
+        if let Some(i) = seed.iter().position(|v| !v.is_finite()) {
+            return Err(log.error(&format!("dvKnown[{i}] = {} is not finite", seed[i])));
+        }
+        let mut result = vec![0.0; out.len()];
+        self.model.directional_derivative(unknowns, knowns, seed, &mut result).map_err(|m| log.error(&m))?;
+        if let Some(i) = result.iter().position(|v| !v.is_finite()) {
+            return Err(log.error(&format!("the directional derivative of unknown {i} is not finite here")));
+        }
+        out.copy_from_slice(&result);
         Ok(())
     }
 

@@ -220,15 +220,15 @@ macro_rules! export_fmi2 {
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
                 c: Fmi2Component,
-                _unknowns: *const Fmi2ValueReference,
-                _n_unknowns: usize,
-                _knowns: *const Fmi2ValueReference,
-                _n_knowns: usize,
-                _dv_known: *const Fmi2Real,
-                _dv_unknown: *mut Fmi2Real,
+                unknowns: *const Fmi2ValueReference,
+                n_unknowns: usize,
+                knowns: *const Fmi2ValueReference,
+                n_knowns: usize,
+                dv_known: *const Fmi2Real,
+                dv_unknown: *mut Fmi2Real,
             ) -> Fmi2Status {
                 unsafe {
-                    e::unsupported::<M>(c, "fmi2GetDirectionalDerivative", "providesDirectionalDerivative is false")
+                    e::get_directional_derivative::<M>(c, unknowns, n_unknowns, knowns, n_knowns, dv_known, dv_unknown)
                 }
             }
             #[unsafe(no_mangle)]

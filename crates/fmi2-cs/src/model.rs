@@ -198,6 +198,9 @@ pub struct Variable<M> {
     /// For initial unknowns: the names of the parameters and inputs the initial value is computed
     /// from. `None` declares a dependency on every known.
     pub initial_dependencies: Option<Vec<&'static str>>,
+    /// For a state derivative: the continuous state it is the derivative of, by name. Its direct
+    /// dependencies (states and inputs) are in `output_dependencies`.
+    pub derivative_of: Option<&'static str>,
     pub access: Access<M>,
 }
 
@@ -213,6 +216,7 @@ impl<M> Clone for Variable<M> {
             ty: self.ty.clone(),
             output_dependencies: self.output_dependencies.clone(),
             initial_dependencies: self.initial_dependencies.clone(),
+            derivative_of: self.derivative_of,
             access: self.access.clone(),
         }
     }
@@ -243,6 +247,7 @@ impl<M> Variable<M> {
             ty,
             output_dependencies: None,
             initial_dependencies: None,
+            derivative_of: None,
             access: Access::None,
         }
     }
@@ -316,6 +321,24 @@ impl<M> Variable<M> {
             VarType::Boolean { start: Some(start) },
             description,
         )
+    }
+
+    /// The time derivative of the continuous state `of` (a local, continuous Real, computed from the
+    /// current state and inputs): listed in ModelStructure's Derivatives and a row of the
+    /// directional derivatives. Declare its direct dependencies with `depends_on_inputs`, naming
+    /// states and inputs.
+    pub fn state_derivative(
+        name: &'static str,
+        vr: u32,
+        of: &'static str,
+        unit: Option<&'static str>,
+        description: impl Into<String>,
+    ) -> Self {
+        Self {
+            initial: Some(Initial::Calculated),
+            derivative_of: Some(of),
+            ..Self::new(name, vr, Causality::Local, Variability::Continuous, VarType::real(unit, None), description)
+        }
     }
 
     /// A calculated output of the given variability.
@@ -413,7 +436,8 @@ impl<M> Variable<M> {
 
     /// Whether the layer lists this variable under ModelStructure/InitialUnknowns.
     pub fn is_initial_unknown(&self) -> bool {
-        (self.causality == Causality::Output && matches!(self.initial, Some(Initial::Approx | Initial::Calculated)))
+        ((self.causality == Causality::Output || self.derivative_of.is_some())
+            && matches!(self.initial, Some(Initial::Approx | Initial::Calculated)))
             || self.causality == Causality::CalculatedParameter
     }
 
@@ -537,6 +561,24 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     }
 
     /// Consistency check of a deserialized state beyond what its types guarantee.
+    /// Whether [`Model::directional_derivative`] is implemented (`providesDirectionalDerivative`).
+    fn provides_directional_derivative() -> bool {
+        false
+    }
+
+    /// `out = J seed`: the directional derivative of the `unknowns` (state derivatives and Real
+    /// outputs) along `seed` in the `knowns` (continuous states and Real inputs), at the current
+    /// state and inputs. The layer has checked the references and the values.
+    fn directional_derivative(
+        &self,
+        _unknowns: &[u32],
+        _knowns: &[u32],
+        _seed: &[f64],
+        _out: &mut [f64],
+    ) -> Result<(), String> {
+        Err("this FMU provides no directional derivatives".into())
+    }
+
     fn check_restored(&self) -> Result<(), String> {
         Ok(())
     }

@@ -223,6 +223,9 @@ enum TypeXml<'a> {
         max: Option<f64>,
         #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
         start: Option<f64>,
+        /// For a state derivative: the 1-based index of its state.
+        #[serde(rename = "@derivative", skip_serializing_if = "Option::is_none")]
+        derivative: Option<usize>,
     },
     Integer {
         #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
@@ -252,6 +255,8 @@ enum TypeXml<'a> {
 struct ModelStructure {
     #[serde(rename = "Outputs", skip_serializing_if = "Option::is_none")]
     outputs: Option<Unknowns>,
+    #[serde(rename = "Derivatives", skip_serializing_if = "Option::is_none")]
+    derivatives: Option<Unknowns>,
     #[serde(rename = "InitialUnknowns", skip_serializing_if = "Option::is_none")]
     initial_unknowns: Option<Unknowns>,
 }
@@ -327,6 +332,25 @@ pub fn check_variable_table<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Result
         if needs_start != has_start {
             return Err(format!("'{}': a start value is required exactly for inputs and initial exact/approx", v.name));
         }
+        if let Some(of) = v.derivative_of {
+            let state = vars
+                .iter()
+                .find(|s| s.name == of)
+                .ok_or_else(|| format!("'{}' is the derivative of '{of}', which is not a variable", v.name))?;
+            if state.ty.base() != BaseType::Real || state.variability != Variability::Continuous {
+                return Err(format!("'{}': its state '{of}' must be a continuous Real", v.name));
+            }
+            if v.ty.base() != BaseType::Real || v.variability != Variability::Continuous {
+                return Err(format!("'{}': a state derivative must be a continuous Real", v.name));
+            }
+            for dep in v.output_dependencies.iter().flatten() {
+                let known = vars.iter().find(|k| k.name == *dep);
+                let is_state = vars.iter().any(|d| d.derivative_of == Some(*dep));
+                if !known.is_some_and(|k| k.causality == Causality::Input || is_state) {
+                    return Err(format!("'{}' depends on '{dep}', which is neither a state nor an input", v.name));
+                }
+            }
+        }
         if let VarType::Enumeration { type_name, items, start } = &v.ty {
             if items.is_empty() {
                 return Err(format!("'{}': an enumeration needs at least one item", v.name));
@@ -376,6 +400,11 @@ pub fn check_variable_table<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Result
     Ok(())
 }
 
+/// The 1-based index of the variable `name` (checked to exist by the table check).
+fn position<M>(vars: &[Variable<M>], name: &str) -> usize {
+    vars.iter().position(|v| v.name == name).expect("checked") + 1
+}
+
 fn indices<M>(vars: &[Variable<M>], names: &Option<Vec<&'static str>>) -> Option<String> {
     names.as_ref().map(|names| {
         let mut idx: Vec<usize> =
@@ -385,7 +414,7 @@ fn indices<M>(vars: &[Variable<M>], names: &Option<Vec<&'static str>>) -> Option
     })
 }
 
-fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String) -> String {
+fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, directional_derivative: bool) -> String {
     let simple_types: Vec<_> = vars
         .iter()
         .filter_map(|v| match &v.ty {
@@ -435,6 +464,12 @@ fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String) -> String {
         .filter(|(_, v)| v.causality == Causality::Output)
         .map(|(i, v)| Unknown { index: i + 1, dependencies: indices(vars, &v.output_dependencies) })
         .collect();
+    let derivatives: Vec<Unknown> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.derivative_of.is_some())
+        .map(|(i, v)| Unknown { index: i + 1, dependencies: indices(vars, &v.output_dependencies) })
+        .collect();
     let initial_unknowns: Vec<Unknown> = vars
         .iter()
         .enumerate()
@@ -463,7 +498,7 @@ fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String) -> String {
             no_memory_functions: true,
             get_set_state: true,
             serialize_state: true,
-            directional_derivative: false,
+            directional_derivative,
         },
         unit_definitions: (!used_units.is_empty()).then_some(UnitDefinitions { units: used_units }),
         type_definitions: (!simple_types.is_empty()).then_some(TypeDefinitions { types: simple_types }),
@@ -496,6 +531,7 @@ fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String) -> String {
                             min: *min,
                             max: *max,
                             start: *start,
+                            derivative: v.derivative_of.map(|of| position(vars, of)),
                         },
                         VarType::Integer { min, max, start } => {
                             TypeXml::Integer { min: *min, max: *max, start: *start }
@@ -511,6 +547,7 @@ fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String) -> String {
         },
         model_structure: ModelStructure {
             outputs: (!outputs.is_empty()).then_some(Unknowns { unknowns: outputs }),
+            derivatives: (!derivatives.is_empty()).then_some(Unknowns { unknowns: derivatives }),
             initial_unknowns: (!initial_unknowns.is_empty()).then_some(Unknowns { unknowns: initial_unknowns }),
         },
     };
@@ -524,7 +561,7 @@ fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String) -> String {
 /// The GUID of a model: a v5 UUID of its description rendered with an empty GUID.
 pub fn guid<M: Model>() -> String {
     let (info, vars) = (M::info(), M::variables());
-    let unsigned = render(&info, &vars, String::new());
+    let unsigned = render(&info, &vars, String::new(), M::provides_directional_derivative());
     format!("{{{}}}", uuid::Uuid::new_v5(&GUID_NAMESPACE, unsigned.as_bytes()))
 }
 
@@ -532,5 +569,5 @@ pub fn guid<M: Model>() -> String {
 pub fn model_description<M: Model>() -> Result<String, String> {
     let (info, vars) = (M::info(), M::variables());
     check_variable_table(&info, &vars)?;
-    Ok(render(&info, &vars, guid::<M>()))
+    Ok(render(&info, &vars, guid::<M>(), M::provides_directional_derivative()))
 }

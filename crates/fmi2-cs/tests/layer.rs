@@ -247,6 +247,14 @@ fn an_enumeration_is_declared_once_and_takes_only_its_items() {
         assert_eq!(v, 1, "a refused value changes nothing");
         e::free_instance::<Ramp>(c);
     }
+    unsafe {
+        let c = start(&cb);
+        let mut out = [f64::NAN];
+        let status = e::get_directional_derivative::<Ramp>(c, &X, 1, &K, 1, [1.0].as_ptr(), out.as_mut_ptr());
+        assert_eq!(status, Fmi2Status::Error, "a model without the hook refuses");
+        assert!(out[0].is_nan());
+        e::free_instance::<Ramp>(c);
+    }
     let info = Ramp::info();
     let with = |ty| {
         let mut vars = Ramp::variables();

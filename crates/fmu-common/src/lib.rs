@@ -12,6 +12,7 @@ pub mod units {
         vec![
             Unit::new("rad", [0, 0, 0, 0, 0, 0, 0, 1]).display("deg", DEG_PER_RAD),
             Unit::new("rad/s", [0, 0, -1, 0, 0, 0, 0, 1]).display("deg/s", DEG_PER_RAD),
+            Unit::new("rad/s2", [0, 0, -2, 0, 0, 0, 0, 1]).display("deg/s2", DEG_PER_RAD),
             Unit::new("N.m", [1, 2, -2, 0, 0, 0, 0, 0]),
             Unit::new("kg.m2", [1, 2, 0, 0, 0, 0, 0, 0]),
             Unit::new("kg.m", [1, 1, 0, 0, 0, 0, 0, 0]),
