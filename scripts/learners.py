@@ -111,9 +111,11 @@ def budget_note(cells, budgets):
                     f"was reached by trial {done[need - 1]}."
                 )
             else:
+                failed = [max(r["trial_lengths"]) for r in runs if not r["success"]]
+                longest = f"; the longest episode of a run that failed lasted {max(failed)} steps" if failed else ""
                 notes.append(
                     f"{where}: {len(done)} of {len(runs)} succeeded; {best['learner']}'s "
-                    f"{100 * best['success_rate']:.0f} % was not reached within the budget."
+                    f"{100 * best['success_rate']:.0f} % was not reached within the budget{longest}."
                 )
     return notes
 
