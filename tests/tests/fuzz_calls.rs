@@ -1,5 +1,5 @@
 //! A randomized FMI call-sequence fuzzer over the C ABI of all three FMUs: random sequences of
-//! fmi2* calls in random states with random arguments (null pointers, wrong sizes, unknown value
+//! fmi2* calls (fmi2GetDirectionalDerivative too) in random states with random arguments (null pointers, wrong sizes, unknown value
 //! references, NaN/inf/huge values, non-UTF-8 strings, garbage and mutated state blobs, foreign
 //! state pointers, wrong communication points, and step sizes from subnormal to 1e9 s). Every call
 //! must return fmi2OK, fmi2Warning, fmi2Discard, fmi2Error or fmi2Pending: fmi2Fatal only comes
@@ -58,6 +58,7 @@ struct Api {
     status_int: Vec<unsafe extern "C" fn(C, c_int, *mut c_int) -> St>,
     status_real: unsafe extern "C" fn(C, c_int, *mut f64) -> St,
     status_string: unsafe extern "C" fn(C, c_int, *mut *const c_char) -> St,
+    directional: unsafe extern "C" fn(C, *const u32, usize, *const u32, usize, *const f64, *mut f64) -> St,
 }
 
 impl Api {
@@ -89,6 +90,7 @@ impl Api {
                 .collect(),
             status_real: raw.sym("fmi2GetRealStatus"),
             status_string: raw.sym("fmi2GetStringStatus"),
+            directional: raw.sym("fmi2GetDirectionalDerivative"),
         }
     }
 }
@@ -240,7 +242,7 @@ impl Target {
             let null_arrays = rng.next_u32().is_multiple_of(15);
             let vr_ptr = if null_arrays { null() } else { vrs.as_ptr() };
             unsafe {
-                match rng.next_u32() % 24 {
+                match rng.next_u32() % 25 {
                     0..=4 => {
                         let i = rng.next_u32() as usize % a.simple.len();
                         check((a.simple[i])(target), SIMPLE[i])
@@ -416,6 +418,33 @@ impl Target {
                         check((a.status_real)(target, kind, &mut vr), "fmi2GetRealStatus");
                         check((a.status_string)(target, kind, &mut vs), "fmi2GetStringStatus");
                     }
+                    23 => {
+                        // Unknowns vrs, knowns from the same kind of draw, a direction of any value.
+                        let k = (rng.next_u32() % 6) as usize;
+                        let knowns: Vec<u32> = (0..k)
+                            .map(|_| {
+                                if rng.next_u32().is_multiple_of(5) {
+                                    rng.next_u32()
+                                } else {
+                                    rng.next_u32() % (self.max_vr + 1)
+                                }
+                            })
+                            .collect();
+                        let seed: Vec<f64> = (0..k).map(|_| real(rng)).collect();
+                        let mut out = vec![0.0; n];
+                        check(
+                            (a.directional)(
+                                target,
+                                vr_ptr,
+                                n,
+                                if null_arrays { null() } else { knowns.as_ptr() },
+                                k,
+                                if null_arrays { null() } else { seed.as_ptr() },
+                                if null_arrays { null_mut() } else { out.as_mut_ptr() },
+                            ),
+                            format!("fmi2GetDirectionalDerivative({vrs:?}, {knowns:?}, {seed:?})"),
+                        );
+                    }
                     _ => {
                         // Re-instantiate now and then (the old instance is freed first).
                         (a.free)(c);
@@ -471,7 +500,7 @@ fn random_call_sequences_never_crash_hang_or_go_fatal_and_leave_the_fmus_usable(
     let epoch = Instant::now();
     start_watchdog(epoch, Duration::from_secs(env("FMI_FUZZ_TIMEOUT", 20)));
     // Value references go a little past each model's largest.
-    let targets = [Target::open("Pendubot", 30), Target::open("ADHDPController", 80), Target::open("CartPole", 25)];
+    let targets = [Target::open("Pendubot", 33), Target::open("ADHDPController", 95), Target::open("CartPole", 25)];
     let mut calls = 0;
     for k in first..first + total {
         let target = &targets[k % targets.len()];
