@@ -104,24 +104,25 @@ def cem_run(plant, seed, max_trials, success_steps, settings):
     return {"seed": seed, "success": success, "trials": len(lengths), "steps": sum(lengths), "trial_lengths": lengths}
 
 
-class _EpisodeBudget:
-    """Stops DQN's training at the episode budget or at the first successful episode."""
+def _episode_budget(max_trials):
+    """A stable-baselines3 callback that stops training at the episode budget or at the first
+    successful episode, recording each episode's length (imported late: torch lives in its own
+    environment)."""
+    from stable_baselines3.common.callbacks import BaseCallback
 
-    def __init__(self, max_trials):
-        from stable_baselines3.common.callbacks import BaseCallback
+    class EpisodeBudget(BaseCallback):
+        def __init__(self):
+            super().__init__()
+            self.lengths, self.success = [], False
 
-        budget = self
+        def _on_step(self):
+            for done, info in zip(self.locals["dones"], self.locals["infos"], strict=True):
+                if done:
+                    self.lengths.append(info["trial_steps"])
+                    self.success = self.success or bool(info.get("TimeLimit.truncated", False))
+            return not self.success and len(self.lengths) < max_trials
 
-        class Callback(BaseCallback):
-            def _on_step(self):
-                for done, info in zip(self.locals["dones"], self.locals["infos"], strict=True):
-                    if done:
-                        budget.lengths.append(info["trial_steps"])
-                        budget.success = budget.success or bool(info.get("TimeLimit.truncated", False))
-                return not budget.success and len(budget.lengths) < max_trials
-
-        self.lengths, self.success = [], False
-        self.callback = Callback()
+    return EpisodeBudget()
 
 
 def dqn_run(plant, seed, max_trials, success_steps, settings):
@@ -130,8 +131,7 @@ def dqn_run(plant, seed, max_trials, success_steps, settings):
     from stable_baselines3 import DQN
 
     torch.set_num_threads(1)
-    env = make_env(plant, success_steps)
-    env.reset(seed=seed)  # the FMU's seeded stream; DQN's own reset below seeds it again alike
+    env = make_env(plant, success_steps)  # DQN's seed resets it to the FMU's stream of that seed
     s = dict(settings)
     exploration_steps, final_eps, arch = s.pop("exploration_steps"), s["exploration_final_eps"], s.pop("net_arch")
     total = max_trials * success_steps  # an upper bound: the callback ends the run first
@@ -140,9 +140,9 @@ def dqn_run(plant, seed, max_trials, success_steps, settings):
     model.exploration_schedule = lambda progress: max(
         final_eps, 1.0 - (1.0 - final_eps) * (1.0 - progress) * total / exploration_steps
     )
-    budget = _EpisodeBudget(max_trials)
+    budget = _episode_budget(max_trials)
     try:
-        model.learn(total_timesteps=total, callback=budget.callback)
+        model.learn(total_timesteps=total, callback=budget)
     finally:
         env.close()
     lengths = budget.lengths

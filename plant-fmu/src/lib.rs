@@ -70,13 +70,13 @@ impl Model for PendubotSlave {
         let c = start.start;
         let in_box = ["q1_0", "q2_0", "q_spread", "seed", "q1_max", "q2_max"];
         let mut vars = vec![
-            Variable::real_input("tau", 0, 0.0, Some("N.m"), "Torque on joint 1, held constant over the step")
+            Variable::real_input("tau", TAU_VR, 0.0, Some("N.m"), "Torque on joint 1, held constant over the step")
                 .bind(|s| s.tau, |s, v| s.tau = v),
         ];
         for (i, (name, unit, doc)) in STATE.into_iter().enumerate() {
             let from = [Centre::NAMES[i], if i % 2 == 0 { "q_spread" } else { "dq_spread" }, "seed"];
             vars.push(
-                Variable::real_output(name, 1 + i as u32, Variability::Continuous, Some(unit), doc)
+                Variable::real_output(name, STATE_VR + i as u32, Variability::Continuous, Some(unit), doc)
                     .display_unit(display(unit))
                     .initially_from(&from)
                     .read(move |s| s.plant.state()[i]),

@@ -33,7 +33,7 @@ from fmpy.fmi1 import FMICallException, printLogMessage
 from fmpy.fmi2 import FMU2Slave, defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 from fmpy.logging import addLoggerProxy
 
-from .fmu import DIST, Fmu
+from .fmu import DIST, Fmu, set_value
 
 STATUS = ("ok", "warning", "discard", "error", "fatal", "pending")
 SEED_MAX = 2**31 - 1  # the FMUs' seed parameter is an FMI Integer
@@ -111,12 +111,11 @@ class PlantEnv(gym.Env):
         self._initialized = False
         self._seed = None  # the FMU seed of the current stream; None until the first reset
         try:
-            unknown = [k for k in self.parameters if k not in self.fmu.vars or k == "seed"]
+            settable = {v.name for v in self.fmu.md.modelVariables if v.causality == "parameter"} - {"seed"}
+            unknown = [k for k in self.parameters if k not in settable]
             if unknown:
-                names = sorted(v.name for v in self.fmu.md.modelVariables if v.causality == "parameter")
-                names.remove("seed")
                 raise ValueError(
-                    f"{', '.join(unknown)}: not a parameter of {spec.fmu} here; its parameters are {names}"
+                    f"{', '.join(unknown)}: not a parameter of {spec.fmu} here; its parameters are {sorted(settable)}"
                 )
             self._setup_instance()
             # Initialized once here, so that parameters the FMU refuses fail at construction; the
@@ -130,7 +129,8 @@ class PlantEnv(gym.Env):
         self.torques = (-m, m)
         self._torque_of = {0: -m, 1: m}
         self.action_space = gym.spaces.Discrete(2)
-        self.observation_space = gym.spaces.Box(-self._bounds(), self._bounds(), dtype=np.float64)
+        bounds = self._bounds()
+        self.observation_space = gym.spaces.Box(-bounds, bounds, dtype=np.float64)
         self._steps = 0  # steps of the current trial
         self._trial = 0
         self._ended = True  # no trial is under way until the first reset
@@ -186,8 +186,6 @@ class PlantEnv(gym.Env):
         self._h = ctypes.c_double(spec.step_size)
         self._time = ctypes.c_double(0.0)
         self._n1, self._n5, self._no_prior = ctypes.c_size_t(1), ctypes.c_size_t(5), ctypes.c_int(1)
-        self._t = 0.0
-        self._initialized = False
 
     def _call(self, function, call):
         """Runs an fmpy call; an error status becomes a PlantFmuError with the FMU's messages."""
@@ -213,26 +211,13 @@ class PlantEnv(gym.Env):
         self._call("fmi2SetupExperiment", lambda: s.setupExperiment(startTime=0.0))
         self._call("fmi2EnterInitializationMode", s.enterInitializationMode)
         for name, value in {**self.parameters, "seed": seed}.items():
-            self._call(f"setting {name} = {value!r}", lambda n=name, v=value: self._set_start(n, v))
+            variable = self.fmu.vars[name]
+            self._call(f"setting {name} = {value!r}", lambda v=variable, x=value: set_value(s, v, x))
         self._initialized = True  # from here on fmi2Reset applies, even if the exit fails
         self._call("fmi2ExitInitializationMode", s.exitInitializationMode)
         self._tau[0] = math.nan  # the actuator input is back at its start value: set it at the first step
         self._t = 0.0
         self._seed = seed
-
-    def _set_start(self, name, value):
-        v = self.fmu.vars[name]
-        setter = {
-            "Real": (self.slave.setReal, float),
-            "Integer": (self.slave.setInteger, int),
-            "Enumeration": (self.slave.setInteger, int),
-        }.get(v.type)
-        if v.type == "Boolean":
-            self.slave.setBoolean([v.valueReference], [bool(value)])
-        elif setter:
-            setter[0]([v.valueReference], [setter[1](value)])
-        else:
-            self.slave.setString([v.valueReference], [str(value)])
 
     def _raw(self, status, function):
         if status > 1:

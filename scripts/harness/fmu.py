@@ -61,16 +61,7 @@ class Instance:
         self.time = 0.0
 
     def set(self, name, value):
-        v = self.fmu.vars[name]
-        s = self.slave
-        if v.type == "Real":
-            s.setReal([v.valueReference], [float(value)])
-        elif v.type in ("Integer", "Enumeration"):
-            s.setInteger([v.valueReference], [int(value)])
-        elif v.type == "Boolean":
-            s.setBoolean([v.valueReference], [bool(value)])
-        else:
-            s.setString([v.valueReference], [str(value)])
+        set_value(self.slave, self.fmu.vars[name], value)
 
     def get(self, name):
         v = self.fmu.vars[name]
@@ -91,6 +82,18 @@ class Instance:
         if terminate:
             self.slave.terminate()
         self.slave.freeInstance()
+
+
+def set_value(slave, v, value):
+    """Sets variable `v` (fmpy's model variable) of an FMU2Slave through the setter of its type."""
+    if v.type == "Real":
+        slave.setReal([v.valueReference], [float(value)])
+    elif v.type in ("Integer", "Enumeration"):
+        slave.setInteger([v.valueReference], [int(value)])
+    elif v.type == "Boolean":
+        slave.setBoolean([v.valueReference], [bool(value)])
+    else:
+        slave.setString([v.valueReference], [str(value)])
 
 
 def refs(*vrs):

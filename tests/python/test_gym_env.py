@@ -170,6 +170,8 @@ def test_a_refused_fmu_call_raises_with_the_fmus_message():
         make("pendubot", parameters={"theta2": -1.0})
     with pytest.raises(ValueError, match="gravity: not a parameter of Pendubot.fmu"):
         make("pendubot", parameters={"gravity": 9.81})
+    with pytest.raises(ValueError, match="q1: not a parameter of Pendubot.fmu"):
+        make("pendubot", parameters={"q1": 0.1})  # an output, not a parameter
     env = make("pendubot")
     with pytest.raises(ValueError, match="seeds 0 .. 2147483647"):
         env.reset(seed=2**40)

@@ -217,6 +217,13 @@ impl Target {
     }
 
     /// One random sequence; returns the number of calls made.
+    /// `n` value references, most of them the FMU's or just past them, one in five anything.
+    fn value_references(&self, rng: &mut ChaCha8Rng, n: usize) -> Vec<u32> {
+        (0..n)
+            .map(|_| if rng.next_u32().is_multiple_of(5) { rng.next_u32() } else { rng.next_u32() % (self.max_vr + 1) })
+            .collect()
+    }
+
     fn sequence(&self, rng: &mut ChaCha8Rng) -> usize {
         let a = &self.api;
         let mut c = self.instantiate(rng);
@@ -229,16 +236,7 @@ impl Target {
             // Now and then the null instance: every function must refuse it.
             let target = if rng.next_u32().is_multiple_of(25) { null_mut() } else { c };
             let n = (rng.next_u32() % 4) as usize;
-            let vrs: Vec<u32> =
-                (0..n)
-                    .map(|_| {
-                        if rng.next_u32().is_multiple_of(5) {
-                            rng.next_u32()
-                        } else {
-                            rng.next_u32() % (self.max_vr + 1)
-                        }
-                    })
-                    .collect();
+            let vrs = self.value_references(rng, n);
             let null_arrays = rng.next_u32().is_multiple_of(15);
             let vr_ptr = if null_arrays { null() } else { vrs.as_ptr() };
             unsafe {
@@ -419,17 +417,9 @@ impl Target {
                         check((a.status_string)(target, kind, &mut vs), "fmi2GetStringStatus");
                     }
                     23 => {
-                        // Unknowns vrs, knowns from the same kind of draw, a direction of any value.
+                        // Unknowns and knowns drawn alike, a direction of any value.
                         let k = (rng.next_u32() % 6) as usize;
-                        let knowns: Vec<u32> = (0..k)
-                            .map(|_| {
-                                if rng.next_u32().is_multiple_of(5) {
-                                    rng.next_u32()
-                                } else {
-                                    rng.next_u32() % (self.max_vr + 1)
-                                }
-                            })
-                            .collect();
+                        let knowns = self.value_references(rng, k);
                         let seed: Vec<f64> = (0..k).map(|_| real(rng)).collect();
                         let mut out = vec![0.0; n];
                         check(

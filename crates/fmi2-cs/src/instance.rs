@@ -10,6 +10,7 @@ use std::ffi::CString;
 use crate::log::{Log, Logger, c_string};
 use crate::model::{
     Access, BaseType, Causality, Experiment, InstantiateContext, Model, StepError, VarType, Variability, Variable,
+    is_item_value, is_state,
 };
 use crate::state::{self, Phase, Snapshot};
 use crate::types::Fmi2Status;
@@ -221,7 +222,7 @@ fn check_real<M>(v: &Variable<M>, value: f64) -> Result<(), String> {
 
 fn check_integer<M>(v: &Variable<M>, value: i32) -> Result<(), String> {
     if let VarType::Enumeration { type_name, items, .. } = &v.ty
-        && !(0..items.len() as i64).contains(&(value as i64))
+        && !is_item_value(items, value)
     {
         let listed: Vec<String> =
             items.iter().enumerate().map(|(code, item)| format!("{code} = {}", item.name)).collect();
@@ -451,7 +452,6 @@ impl<M: Model> Core<M> {
         if !M::provides_directional_derivative() {
             return Err(log.error("not supported: providesDirectionalDerivative is false"));
         }
-        let vars = &self.table.vars;
         for &vr in unknowns {
             let v = self.table.lookup(log, vr, BaseType::Real)?;
             if v.derivative_of.is_none() && v.causality != Causality::Output {
@@ -463,8 +463,7 @@ impl<M: Model> Core<M> {
         }
         for &vr in knowns {
             let v = self.table.lookup(log, vr, BaseType::Real)?;
-            let is_state = vars.iter().any(|d| d.derivative_of == Some(v.name));
-            if !is_state && v.causality != Causality::Input {
+            if !is_state(&self.table.vars, v.name) && v.causality != Causality::Input {
                 return Err(log.error(&format!(
                     "'{}' (value reference {vr}) is not a known: give continuous states or inputs",
                     v.name

@@ -73,6 +73,16 @@ pub struct EnumItem {
     pub description: String,
 }
 
+/// Whether `value` is an item's value of an enumeration with `items` (0 .. items.len() - 1).
+pub fn is_item_value(items: &[EnumItem], value: i32) -> bool {
+    usize::try_from(value).is_ok_and(|v| v < items.len())
+}
+
+/// Whether the variable `name` is a continuous state: some variable is declared its derivative.
+pub fn is_state<M>(vars: &[Variable<M>], name: &str) -> bool {
+    vars.iter().any(|d| d.derivative_of == Some(name))
+}
+
 /// The four FMI base types, for value-reference look-ups.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BaseType {

@@ -7,7 +7,9 @@
 use serde::Serialize;
 
 use crate::log::LAYER_CATEGORIES;
-use crate::model::{BaseType, Causality, Initial, Model, ModelInfo, VarType, Variability, Variable};
+use crate::model::{
+    BaseType, Causality, Initial, Model, ModelInfo, VarType, Variability, Variable, is_item_value, is_state,
+};
 
 const GENERATION_TOOL: &str = concat!("fmi2-cs ", env!("CARGO_PKG_VERSION"));
 /// Namespace of the name-based GUIDs of this layer's FMUs.
@@ -345,8 +347,7 @@ pub fn check_variable_table<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Result
             }
             for dep in v.output_dependencies.iter().flatten() {
                 let known = vars.iter().find(|k| k.name == *dep);
-                let is_state = vars.iter().any(|d| d.derivative_of == Some(*dep));
-                if !known.is_some_and(|k| k.causality == Causality::Input || is_state) {
+                if !known.is_some_and(|k| k.causality == Causality::Input || is_state(vars, dep)) {
                     return Err(format!("'{}' depends on '{dep}', which is neither a state nor an input", v.name));
                 }
             }
@@ -362,7 +363,7 @@ pub fn check_variable_table<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Result
             if let Some(dup) = items.iter().find(|i| !item_names.insert(i.name.as_str())) {
                 return Err(format!("'{}': item '{}' appears twice", v.name, dup.name));
             }
-            if let Some(s) = start.filter(|s| !(0..items.len() as i64).contains(&(*s as i64))) {
+            if let Some(s) = start.filter(|s| !is_item_value(items, *s)) {
                 return Err(format!("'{}': start {s} is not an item's value", v.name));
             }
         }
@@ -407,8 +408,7 @@ fn position<M>(vars: &[Variable<M>], name: &str) -> usize {
 
 fn indices<M>(vars: &[Variable<M>], names: &Option<Vec<&'static str>>) -> Option<String> {
     names.as_ref().map(|names| {
-        let mut idx: Vec<usize> =
-            names.iter().map(|name| vars.iter().position(|v| v.name == *name).expect("checked") + 1).collect();
+        let mut idx: Vec<usize> = names.iter().map(|name| position(vars, name)).collect();
         idx.sort_unstable();
         idx.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ")
     })
