@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CartPole" guid="{c0c4c9d5-6078-5895-b169-8b6969f1311a}" description="Cart-pole of Barto, Sutton &amp; Anderson (1983) with friction, as Si &amp; Wang (2001) used it for ADHDP; trials restart at zero after |theta| &gt; 12 deg or |x| &gt; 2.4 m; optional actuator and sensor noise" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CartPole" guid="{ca8f3d17-8330-5f59-a008-0e2e2c4a8dbe}" description="Cart-pole of Barto, Sutton &amp; Anderson (1983) with friction, as Si &amp; Wang (2001) used it for ADHDP; trials restart at zero after |theta| &gt; 12 deg or |x| &gt; 2.4 m; optional actuator and sensor noise" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
+  <ModelExchange modelIdentifier="CartPole" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="CartPole" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -9,6 +10,10 @@
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
       <DisplayUnit name="deg/s" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+      <DisplayUnit name="deg/s2" factor="57.29577951308232"/>
     </Unit>
     <Unit name="m/s2">
       <BaseUnit m="1" s="-2"/>
@@ -44,16 +49,16 @@
       <Real unit="N" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="theta" valueReference="1" description="Measured pole angle from upright (with sensor noise)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+      <Real unit="rad" displayUnit="deg" reinit="true"/>
     </ScalarVariable>
     <ScalarVariable name="dtheta" valueReference="2" description="Measured pole angular velocity (with sensor noise)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s" displayUnit="deg/s"/>
+      <Real unit="rad/s" displayUnit="deg/s" reinit="true"/>
     </ScalarVariable>
     <ScalarVariable name="x" valueReference="3" description="Measured cart position (with sensor noise)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+      <Real unit="m" reinit="true"/>
     </ScalarVariable>
     <ScalarVariable name="dx" valueReference="4" description="Measured cart velocity (with sensor noise)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+      <Real unit="m/s" reinit="true"/>
     </ScalarVariable>
     <ScalarVariable name="r" valueReference="5" description="Reward: 0, or -1 when the true state has left the bounds" causality="output" variability="discrete" initial="calculated">
       <Real min="-1" max="0"/>
@@ -64,11 +69,23 @@
     <ScalarVariable name="trial" valueReference="7" description="Trial number, 1 for the first" causality="output" variability="discrete" initial="calculated">
       <Integer min="1"/>
     </ScalarVariable>
-    <ScalarVariable name="trial_steps" valueReference="8" description="Steps taken in the current trial, the failing step included" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="trial_steps" valueReference="8" description="Steps taken in the current trial, the failing step included (Co-Simulation; 0 under Model Exchange)" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
     <ScalarVariable name="restart" valueReference="9" description="While true, each step starts the next trial from the seeded start stream instead of integrating, as the step after a failure does; set it for one step to end a trial early" causality="input" variability="discrete">
       <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(theta)" valueReference="24" description="Time derivative of theta, the true pole angle from upright (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(dtheta)" valueReference="25" description="Time derivative of dtheta, the true pole angular velocity (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="3"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x)" valueReference="26" description="Time derivative of x, the true cart position (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="4"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(dx)" valueReference="27" description="Time derivative of dx, the true cart velocity (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="5"/>
     </ScalarVariable>
     <ScalarVariable name="g" valueReference="10" description="Gravitational acceleration" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="0" start="9.8"/>
@@ -112,6 +129,9 @@
     <ScalarVariable name="max_substeps" valueReference="23" description="Most integrator substeps one fmi2DoStep may take; a longer step is refused with fmi2Error and no effect" causality="parameter" variability="tunable" initial="exact">
       <Integer min="1" max="1000000000" start="10000000"/>
     </ScalarVariable>
+    <ScalarVariable name="restart_delay" valueReference="28" description="Model Exchange: time from the state event at which a trial fails to the time event at which the next trial starts (0: at the failure event itself); Co-Simulation restarts on the step after the failing one" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" displayUnit="ms" min="0" start="0.01"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -124,15 +144,25 @@
       <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies=""/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="11" dependencies="3"/>
+      <Unknown index="12" dependencies="1 2 3 5"/>
+      <Unknown index="13" dependencies="5"/>
+      <Unknown index="14" dependencies="1 2 3 5"/>
+    </Derivatives>
     <InitialUnknowns>
-      <Unknown index="2" dependencies="19 22 23"/>
-      <Unknown index="3" dependencies="19 22 23"/>
-      <Unknown index="4" dependencies="19 22 23"/>
-      <Unknown index="5" dependencies="19 22 23"/>
+      <Unknown index="2" dependencies="23 26 27"/>
+      <Unknown index="3" dependencies="23 26 27"/>
+      <Unknown index="4" dependencies="23 26 27"/>
+      <Unknown index="5" dependencies="23 26 27"/>
       <Unknown index="6" dependencies=""/>
       <Unknown index="7" dependencies=""/>
       <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies=""/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Pendubot" guid="{0fa2af40-d0b5-50e2-a825-340bd946e151}" description="Pendubot (two-link arm, torque on joint 1) balanced around upright, eq. 21 of the ADHDP(lambda) paper; trials restart from a seeded random state after leaving the failure box" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Pendubot" guid="{fa447891-de86-5a56-851a-4ecef23bbb17}" description="Pendubot (two-link arm, torque on joint 1) balanced around upright, eq. 21 of the ADHDP(lambda) paper; trials restart from a seeded random state after leaving the failure box" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
+  <ModelExchange modelIdentifier="Pendubot" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="Pendubot" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -45,16 +46,16 @@
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="q1" valueReference="1" description="Angle of link 1 from upright" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+      <Real unit="rad" displayUnit="deg" reinit="true"/>
     </ScalarVariable>
     <ScalarVariable name="dq1" valueReference="2" description="Angular velocity of link 1" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s" displayUnit="deg/s"/>
+      <Real unit="rad/s" displayUnit="deg/s" reinit="true"/>
     </ScalarVariable>
     <ScalarVariable name="q2" valueReference="3" description="Angle of link 2 relative to link 1" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+      <Real unit="rad" displayUnit="deg" reinit="true"/>
     </ScalarVariable>
     <ScalarVariable name="dq2" valueReference="4" description="Angular velocity of link 2 relative to link 1" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s" displayUnit="deg/s"/>
+      <Real unit="rad/s" displayUnit="deg/s" reinit="true"/>
     </ScalarVariable>
     <ScalarVariable name="r" valueReference="5" description="Reward (eq. 22): 0 inside the failure box, -1 outside" causality="output" variability="discrete" initial="calculated">
       <Real min="-1" max="0"/>
@@ -65,7 +66,7 @@
     <ScalarVariable name="trial" valueReference="7" description="Trial number, 1 for the first" causality="output" variability="discrete" initial="calculated">
       <Integer min="1"/>
     </ScalarVariable>
-    <ScalarVariable name="trial_steps" valueReference="8" description="Steps taken in the current trial, the failing step included" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="trial_steps" valueReference="8" description="Steps taken in the current trial, the failing step included (Co-Simulation; 0 under Model Exchange)" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
     <ScalarVariable name="restart" valueReference="9" description="While true, each step starts the next trial from the seeded start stream instead of integrating, as the step after a failure does; set it for one step to end a trial early" causality="input" variability="discrete">
@@ -136,6 +137,9 @@
     </ScalarVariable>
     <ScalarVariable name="max_substeps" valueReference="27" description="Most integrator substeps one fmi2DoStep may take; a longer step is refused with fmi2Error and no effect" causality="parameter" variability="tunable" initial="exact">
       <Integer min="1" max="1000000000" start="10000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="restart_delay" valueReference="32" description="Model Exchange: time from the state event at which a trial fails to the time event at which the next trial starts (0: at the failure event itself); Co-Simulation restarts on the step after the failing one" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" displayUnit="ms" min="0" start="0.01"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,10 +1,14 @@
-//! CartPole.fmu: the [`cartpole::CartPole`] behind the FMI 2.0 Co-Simulation layer. Trials
-//! restart on the step after a failure (as Pendubot.fmu with reset_on_failure), so the learner's
-//! validation runs through the same FMUs and master as the pendubot.
+//! CartPole.fmu: the [`cartpole::CartPole`] behind the FMI 2.0 layer, for Co-Simulation and Model
+//! Exchange. Trials restart on the step after a failure (as Pendubot.fmu with reset_on_failure),
+//! so the learner's validation runs through the same FMUs and master as the pendubot; under Model
+//! Exchange the bounds are event indicators and restarts are events ([`fmu_common::TrialEvents`]).
 
 use cartpole::{CartPole, CartPoleConfig, State};
 use fmi2_cs::model::work;
-use fmi2_cs::{Causality, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, Variability};
+use fmi2_cs::{
+    Causality, EventUpdate, Experiment, InstantiateContext, Interface, Log, Model, ModelInfo, StepError, Variability,
+};
+use fmu_common::{TrialEvent, TrialEvents};
 use serde::{Deserialize, Serialize};
 
 type Variable = fmi2_cs::Variable<CartPoleSlave>;
@@ -20,6 +24,12 @@ pub struct CartPoleSlave {
     restart: bool,
     /// The bound on one fmi2DoStep's RK4 substeps ([`work`]).
     max_substeps: i32,
+    /// Model Exchange: seconds from a failure to the next trial's start.
+    restart_delay: f64,
+    /// Model Exchange: the pending restart and the `restart` input's last value.
+    events: TrialEvents,
+    /// Whether the instance is for Model Exchange, which has no steps to draw noise at.
+    model_exchange: bool,
 }
 
 impl CartPoleSlave {
@@ -28,6 +38,11 @@ impl CartPoleSlave {
         self.observed = self.plant.observe();
     }
 }
+
+/// The state derivatives, at value references DER_VR .. DER_VR + 3, in the state's order.
+const DERIVATIVES: [&str; 4] = ["der(theta)", "der(dtheta)", "der(x)", "der(dx)"];
+const DER_UNITS: [Option<&str>; 4] = [Some("rad/s"), Some("rad/s2"), Some("m/s"), Some("m/s2")];
+const DER_VR: u32 = 24;
 
 const MEASURED: [(&str, Option<&str>, Option<&str>, &str); 4] = [
     ("theta", Some("rad"), Some("deg"), "Measured pole angle from upright (with sensor noise)"),
@@ -74,8 +89,27 @@ impl Model for CartPoleSlave {
             vars.push(v);
         }
         let docs = ["Reward: 0, or -1 when the true state has left the bounds", "The trial has failed"];
-        vars.extend(fmu_common::trial_outputs(5, docs, &[], |s: &Self| s.plant.reward(), |s| s.plant.trials()));
+        vars.extend(fmu_common::trial_outputs(5, docs, &[], |s: &Self| s.plant.trials()));
         vars.push(fmu_common::restart_input(9, |s: &Self| s.restart, |s, v| s.restart = v));
+        for (i, (name, _, _, doc)) in MEASURED.into_iter().enumerate() {
+            let depends: &[&'static str] = match i {
+                0 => &["dtheta"],
+                2 => &["dx"],
+                _ => &["theta", "dtheta", "dx", "F"],
+            };
+            let doc = doc.replace("Measured ", "").replace(" (with sensor noise)", "");
+            vars.push(
+                Variable::state_derivative(
+                    DERIVATIVES[i],
+                    DER_VR + i as u32,
+                    name,
+                    DER_UNITS[i],
+                    format!("Time derivative of {name}, the true {doc} (Model Exchange state)"),
+                )
+                .depends_on_inputs(depends)
+                .read(move |s| s.config.params.derivative(s.plant.state(), s.force)[i]),
+            );
+        }
         vars.extend([
             param("g", 10, p.g, Some("m/s2"), "Gravitational acceleration")
                 .bind(|s| s.config.params.g, |s, v| s.config.params.g = v),
@@ -130,6 +164,7 @@ impl Model for CartPoleSlave {
             .integer_range(Some(0), None)
             .bind(|s| s.config.seed as i32, |s, v| s.config.seed = v as u64),
             work::max_substeps_parameter::<Self>(23).bind(|s| s.max_substeps, |s, v| s.max_substeps = v),
+            fmu_common::restart_delay_parameter(28, |s: &Self| s.restart_delay, |s, v| s.restart_delay = v),
         ]);
         for v in &mut vars {
             if v.causality == Causality::Output {
@@ -139,7 +174,7 @@ impl Model for CartPoleSlave {
         vars
     }
 
-    fn instantiate(_: &InstantiateContext) -> Result<Self, String> {
+    fn instantiate(ctx: &InstantiateContext) -> Result<Self, String> {
         let config = CartPoleConfig::default();
         let (force, max_substeps) = (0.0, work::DEFAULT_MAX_SUBSTEPS);
         let mut s = Self {
@@ -149,6 +184,9 @@ impl Model for CartPoleSlave {
             force,
             restart: false,
             max_substeps,
+            restart_delay: fmu_common::DEFAULT_RESTART_DELAY,
+            events: TrialEvents::default(),
+            model_exchange: ctx.interface == Interface::ModelExchange,
         };
         s.rebuild();
         Ok(s)
@@ -162,7 +200,15 @@ impl Model for CartPoleSlave {
 
     fn exit_initialization(&mut self, _: &Experiment, _: &Log) -> Result<(), String> {
         self.config.validate()?;
+        if self.model_exchange && (self.config.actuator_noise != 0.0 || self.config.sensor_noise != 0.0) {
+            return Err(format!(
+                "actuator_noise = {} and sensor_noise = {} must be 0 under Model Exchange: noise is drawn once \
+                 per communication step, and Model Exchange has none",
+                self.config.actuator_noise, self.config.sensor_noise
+            ));
+        }
         self.rebuild();
+        self.events = TrialEvents::new(self.restart);
         Ok(())
     }
 
@@ -185,7 +231,50 @@ impl Model for CartPoleSlave {
         Ok(())
     }
 
+    fn provides_model_exchange() -> bool {
+        true
+    }
+
+    fn number_of_event_indicators() -> usize {
+        2
+    }
+
+    /// Under Model Exchange the outputs are the true state (the noise is 0).
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        self.plant.set_state(State::from_column_slice(x));
+        self.observed = *self.plant.state();
+    }
+
+    /// Positive inside the bounds: theta_max - |theta| and x_max - |x|. The cart's Coulomb
+    /// friction switches with the sign of dx without an event: at 5e-4 N it is far below what a
+    /// solver's error control resolves.
+    fn event_indicators(&self, z: &mut [f64]) {
+        let (x, c) = (self.plant.state(), &self.config);
+        z.copy_from_slice(&[c.theta_max - x[0].abs(), c.x_max - x[2].abs()]);
+    }
+
+    fn update_discrete_states(&mut self, time: f64, log: &Log) -> Result<EventUpdate, String> {
+        let plant = &mut self.plant;
+        let event = self.events.update(time, plant.outside(), plant.failed(), self.restart, true, self.restart_delay);
+        match event {
+            TrialEvent::Failed => {
+                plant.set_failed(true);
+                log.event(&format!("trial {} failed at t = {time}", plant.trial()));
+            }
+            TrialEvent::Restart => {
+                plant.start_next_trial();
+                self.observed = *plant.state();
+                log.event(&format!("trial {} starts at t = {time}", plant.trial()));
+            }
+            TrialEvent::None | TrialEvent::Recovered => {}
+        }
+        Ok(EventUpdate { states_changed: event == TrialEvent::Restart, next_event_time: self.events.next_event_time() })
+    }
+
     fn check_restored(&self) -> Result<(), String> {
+        if !self.events.is_valid() {
+            return Err("the pending restart time is not finite".into());
+        }
         if self.plant.config() != &self.config {
             return Err("the plant's parameters differ from the FMU's parameters".into());
         }

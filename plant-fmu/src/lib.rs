@@ -1,10 +1,13 @@
-//! Pendubot.fmu: the [`pendubot::Plant`] behind the FMI 2.0 Co-Simulation layer.
+//! Pendubot.fmu: the [`pendubot::Plant`] behind the FMI 2.0 layer, for Co-Simulation (its own RK4
+//! inside fmi2DoStep) and Model Exchange (the host's solver; the failure box as event indicators,
+//! trial restarts as events, [`fmu_common::TrialEvents`]).
 //!
 //! [`PendubotSlave::variables`] declares every variable once, with its access; README documents them.
 
 use fmi2_cs::model::work;
-use fmi2_cs::{Causality, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, Variability};
-use pendubot::{Centre, Plant, PlantConfig, StepOutcome, Theta};
+use fmi2_cs::{Causality, EventUpdate, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, Variability};
+use fmu_common::{TrialEvent, TrialEvents};
+use pendubot::{Centre, Plant, PlantConfig, State, StepOutcome, Theta};
 use serde::{Deserialize, Serialize};
 
 type Variable = fmi2_cs::Variable<PendubotSlave>;
@@ -19,6 +22,10 @@ pub struct PendubotSlave {
     restart: bool,
     /// The bound on one fmi2DoStep's RK4 substeps ([`work`]).
     max_substeps: i32,
+    /// Model Exchange: seconds from a failure to the next trial's start.
+    restart_delay: f64,
+    /// Model Exchange: the pending restart and the `restart` input's last value.
+    events: TrialEvents,
 }
 
 const THETA_DOC: [(&str, &str); 5] = [
@@ -86,7 +93,7 @@ impl Model for PendubotSlave {
             "Reward (eq. 22): 0 inside the failure box, -1 outside",
             "The state is outside the failure box: the trial has failed",
         ];
-        vars.extend(fmu_common::trial_outputs(5, docs, &in_box, |s: &Self| s.plant.reward(), |s| s.plant.trials()));
+        vars.extend(fmu_common::trial_outputs(5, docs, &in_box, |s: &Self| s.plant.trials()));
         vars.push(fmu_common::restart_input(9, |s: &Self| s.restart, |s, v| s.restart = v));
         for (i, (name, _, doc)) in STATE.into_iter().enumerate() {
             let depends: &[&'static str] = match i {
@@ -153,6 +160,7 @@ impl Model for PendubotSlave {
                 .integer_range(Some(0), None)
                 .bind(|s| s.config.seed as i32, |s, v| s.config.seed = v as u64),
             work::max_substeps_parameter::<Self>(27).bind(|s| s.max_substeps, |s, v| s.max_substeps = v),
+            fmu_common::restart_delay_parameter(32, |s: &Self| s.restart_delay, |s, v| s.restart_delay = v),
         ]);
         for v in &mut vars {
             if v.causality == Causality::Output {
@@ -171,6 +179,8 @@ impl Model for PendubotSlave {
             tau: 0.0,
             restart: false,
             max_substeps: work::DEFAULT_MAX_SUBSTEPS,
+            restart_delay: fmu_common::DEFAULT_RESTART_DELAY,
+            events: TrialEvents::default(),
         })
     }
 
@@ -185,6 +195,7 @@ impl Model for PendubotSlave {
     fn exit_initialization(&mut self, _experiment: &Experiment, log: &Log) -> Result<(), String> {
         self.config.validate()?;
         self.plant = Plant::new(self.config.clone());
+        self.events = TrialEvents::new(self.restart);
         let x = self.plant.state();
         log.event(&format!(
             "trial 1 starts at q1 = {:.6} rad, dq1 = {:.6} rad/s, q2 = {:.6} rad, dq2 = {:.6} rad/s",
@@ -258,7 +269,59 @@ impl Model for PendubotSlave {
         Ok(())
     }
 
+    fn provides_model_exchange() -> bool {
+        true
+    }
+
+    fn number_of_event_indicators() -> usize {
+        2
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        self.plant.set_state(State::from_column_slice(x));
+    }
+
+    /// Positive inside the failure box: q1_max - |q1| and q2_max - |q2|.
+    fn event_indicators(&self, z: &mut [f64]) {
+        let (x, bounds) = (self.plant.state(), &self.config.failure);
+        z.copy_from_slice(&[bounds.q1_max - x[0].abs(), bounds.q2_max - x[2].abs()]);
+    }
+
+    fn update_discrete_states(&mut self, time: f64, log: &Log) -> Result<EventUpdate, String> {
+        let (config, plant) = (&self.config, &mut self.plant);
+        let event = self.events.update(
+            time,
+            plant.outside(),
+            plant.failed(),
+            self.restart,
+            config.reset_on_failure,
+            self.restart_delay,
+        );
+        match event {
+            TrialEvent::None => {}
+            TrialEvent::Failed => {
+                plant.set_failed(true);
+                log.event(&format!("trial {} failed at t = {time}", plant.trial()));
+            }
+            TrialEvent::Recovered => plant.set_failed(false),
+            TrialEvent::Restart => {
+                plant.start_next_trial();
+                let x = plant.state();
+                log.event(&format!(
+                    "trial {} starts at t = {time} from q1 = {:.6} rad, q2 = {:.6} rad",
+                    plant.trial(),
+                    x[0],
+                    x[2]
+                ));
+            }
+        }
+        Ok(EventUpdate { states_changed: event == TrialEvent::Restart, next_event_time: self.events.next_event_time() })
+    }
+
     fn check_restored(&self) -> Result<(), String> {
+        if !self.events.is_valid() {
+            return Err("the pending restart time is not finite".into());
+        }
         if self.plant.config() != &self.config {
             return Err("the plant's parameters differ from the FMU's parameters".into());
         }

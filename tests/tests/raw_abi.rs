@@ -233,8 +233,8 @@ fn instantiate_checks_its_arguments() {
     let uri = fmu.raw.resource_uri();
     assert!(fmu.instantiate_with("p", 1, "{00000000-0000-0000-0000-000000000000}", Some(&uri), 0).is_null());
     fmu.expect_error(&["fmuGUID", &fmu.raw.guid, "different builds"]);
-    assert!(fmu.instantiate_with("p", 0, &fmu.raw.guid, Some(&uri), 0).is_null());
-    fmu.expect_error(&["Co-Simulation"]);
+    assert!(fmu.instantiate_with("p", 7, &fmu.raw.guid, Some(&uri), 0).is_null());
+    fmu.expect_error(&["fmuType 7 is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"]);
     assert!(fmu.instantiate_with("", 1, &fmu.raw.guid, Some(&uri), 0).is_null());
     fmu.expect_error(&["instanceName"]);
     let not_uri = CString::new("resources here").unwrap();

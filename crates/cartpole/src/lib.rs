@@ -201,6 +201,22 @@ impl CartPole {
         if self.failed() { -1.0 } else { 0.0 }
     }
 
+    /// Whether the true state is outside the bounds (what `failed` becomes at the next step).
+    pub fn outside(&self) -> bool {
+        self.state[0].abs() > self.config.theta_max || self.state[2].abs() > self.config.x_max
+    }
+
+    /// Sets the state as a host's solver integrated it (Model Exchange); the trial bookkeeping
+    /// changes only through [`Self::set_failed`] and [`Self::start_next_trial`] at events.
+    pub fn set_state(&mut self, state: State) {
+        self.state = state;
+    }
+
+    /// Marks the trial failed at an event.
+    pub fn set_failed(&mut self, failed: bool) {
+        self.trials.set_failed(failed);
+    }
+
     /// The state as the sensors report it; draws fresh sensor noise when it is on.
     pub fn observe(&mut self) -> State {
         let s = self.config.sensor_noise;
@@ -225,7 +241,7 @@ impl CartPole {
             return Err(CartPoleError::NonFinite { force });
         }
         self.state = x;
-        self.trials.stepped(x[0].abs() > self.config.theta_max || x[2].abs() > self.config.x_max);
+        self.trials.stepped(self.outside());
         Ok(())
     }
 }

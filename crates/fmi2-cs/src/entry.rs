@@ -11,7 +11,7 @@ use std::path::PathBuf;
 
 use crate::instance::{CallResult, Core, Incoming, Instance, LIVE, Outgoing};
 use crate::log::{Log, Logger};
-use crate::model::{InstantiateContext, Model};
+use crate::model::{InstantiateContext, Interface, Model};
 use crate::types::*;
 
 fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
@@ -151,12 +151,19 @@ pub unsafe fn instantiate<M: Model>(
             Some(n) if !n.is_empty() => n,
             _ => return fail("instanceName must be a non-empty string"),
         };
-        if fmu_type != FMI2_CO_SIMULATION {
-            return fail(&format!(
-                "fmuType {fmu_type} requested, but {} is a Co-Simulation FMU (fmi2CoSimulation = 1) only",
-                info.model_identifier
-            ));
-        }
+        let interface = match fmu_type {
+            FMI2_CO_SIMULATION => Interface::CoSimulation,
+            FMI2_MODEL_EXCHANGE if M::provides_model_exchange() => Interface::ModelExchange,
+            FMI2_MODEL_EXCHANGE => {
+                return fail(&format!(
+                    "fmuType fmi2ModelExchange (0) requested, but {} is a Co-Simulation FMU (fmi2CoSimulation = 1) only",
+                    info.model_identifier
+                ));
+            }
+            _ => {
+                return fail(&format!("fmuType {fmu_type} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"));
+            }
+        };
         let expected = crate::xml::guid::<M>();
         let given = match text(&log, guid, "fmuGUID") {
             Ok(g) => g,
@@ -176,12 +183,15 @@ pub unsafe fn instantiate<M: Model>(
                 Err(_) => return None,
             }
         };
-        let ctx = InstantiateContext { instance_name: name, resource_dir };
+        let ctx = InstantiateContext { instance_name: name, interface, resource_dir };
         match Instance::<M>::new(logger, expected, &ctx) {
             Ok(inst) => {
                 let resources = ctx.resource_dir.as_ref().map_or("none".into(), |d| d.display().to_string());
-                Log::new(&inst.logger, "fmi2Instantiate")
-                    .event(&format!("instantiated '{}'; resources: {resources}", ctx.instance_name));
+                Log::new(&inst.logger, "fmi2Instantiate").event(&format!(
+                    "instantiated '{}' for {}; resources: {resources}",
+                    ctx.instance_name,
+                    interface.name()
+                ));
                 Some(Box::new(inst))
             }
             Err((logger, message)) => {
@@ -559,3 +569,84 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
         })
     }
 }
+
+// Model Exchange.
+
+simple!(enter_event_mode, "fmi2EnterEventMode", enter_event_mode);
+simple!(enter_continuous_time_mode, "fmi2EnterContinuousTimeMode", enter_continuous_time_mode);
+
+/// # Safety
+/// Pointers as in the FMI 2.0 standard.
+pub unsafe fn new_discrete_states<M: Model>(c: Fmi2Component, info: *mut Fmi2EventInfo) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2NewDiscreteStates", |core, log| {
+            let info = out(log, info, "fmi2EventInfo")?;
+            let update = core.new_discrete_states(log)?;
+            *info = Fmi2EventInfo {
+                new_discrete_states_needed: FMI2_FALSE,
+                terminate_simulation: FMI2_FALSE,
+                nominals_of_continuous_states_changed: FMI2_FALSE,
+                values_of_continuous_states_changed: Fmi2Boolean::from(update.states_changed),
+                next_event_time_defined: Fmi2Boolean::from(update.next_event_time.is_some()),
+                next_event_time: update.next_event_time.unwrap_or(0.0),
+            };
+            Ok(())
+        })
+    }
+}
+
+/// # Safety
+/// Pointers as in the FMI 2.0 standard.
+pub unsafe fn completed_integrator_step<M: Model>(
+    c: Fmi2Component,
+    _no_set_prior: Fmi2Boolean,
+    enter_event_mode: *mut Fmi2Boolean,
+    terminate_simulation: *mut Fmi2Boolean,
+) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2CompletedIntegratorStep", |core, log| {
+            let enter = out(log, enter_event_mode, "enterEventMode")?;
+            let terminate = out(log, terminate_simulation, "terminateSimulation")?;
+            core.completed_integrator_step(log)?;
+            (*enter, *terminate) = (FMI2_FALSE, FMI2_FALSE);
+            Ok(())
+        })
+    }
+}
+
+/// # Safety
+/// `c` as in the FMI 2.0 standard.
+pub unsafe fn set_time<M: Model>(c: Fmi2Component, time: f64) -> Fmi2Status {
+    unsafe { call::<M>(c, "fmi2SetTime", |core, log| core.set_time(log, time)) }
+}
+
+/// # Safety
+/// Pointers as in the FMI 2.0 standard.
+pub unsafe fn set_continuous_states<M: Model>(c: Fmi2Component, x: *const f64, nx: usize) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2SetContinuousStates", |core, log| {
+            let x = slice(log, x, nx, "x")?;
+            core.set_continuous_states(log, x)
+        })
+    }
+}
+
+macro_rules! me_array {
+    ($fn_name:ident, $fmi:literal, $method:ident, $what:literal) => {
+        /// # Safety
+        /// Pointers as in the FMI 2.0 standard.
+        pub unsafe fn $fn_name<M: Model>(c: Fmi2Component, values: *mut f64, n: usize) -> Fmi2Status {
+            unsafe {
+                call::<M>(c, $fmi, |core, log| {
+                    let values = slice_mut(log, values, n, $what)?;
+                    core.$method(log, values)
+                })
+            }
+        }
+    };
+}
+
+me_array!(get_continuous_states, "fmi2GetContinuousStates", get_continuous_states, "x");
+me_array!(get_derivatives, "fmi2GetDerivatives", get_derivatives, "derivatives");
+me_array!(get_event_indicators, "fmi2GetEventIndicators", get_event_indicators, "eventIndicators");
+me_array!(get_nominals_of_continuous_states, "fmi2GetNominalsOfContinuousStates", get_nominals, "x_nominal");

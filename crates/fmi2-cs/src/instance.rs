@@ -1,4 +1,5 @@
-//! One FMU instance: the FMI 2.0 co-simulation state machine around a [`Model`].
+//! One FMU instance: the FMI 2.0 state machines of Co-Simulation and Model Exchange around a
+//! [`Model`].
 //!
 //! Every method here takes Rust slices and a [`Log`]; the raw-pointer side lives in `entry`.
 //! A call rejected for a bad argument or a wrong call sequence has no effect at all: the
@@ -9,8 +10,8 @@ use std::ffi::CString;
 
 use crate::log::{Log, Logger, c_string};
 use crate::model::{
-    Access, BaseType, Causality, Experiment, InstantiateContext, Model, StepError, VarType, Variability, Variable,
-    is_item_value, is_state,
+    Access, BaseType, Causality, EventUpdate, Experiment, InstantiateContext, Interface, Model, StepError, VarType,
+    Variability, Variable, is_item_value, is_state,
 };
 use crate::state::{self, Phase, Snapshot};
 use crate::types::Fmi2Status;
@@ -27,6 +28,10 @@ pub type CallResult = Result<(), Fmi2Status>;
 pub struct Table<M> {
     pub vars: Vec<Variable<M>>,
     by_vr: Vec<Option<u16>>,
+    /// Model Exchange: the continuous states and their derivatives (indices into `vars`), in the
+    /// order of the derivatives in the table, which is the state vector's order.
+    states: Vec<usize>,
+    derivatives: Vec<usize>,
 }
 
 /// The variables one get or set call names, already checked against the table: a view, so that
@@ -55,7 +60,29 @@ impl<M> Table<M> {
         for (i, v) in vars.iter().enumerate() {
             by_vr[v.vr as usize] = Some(i as u16);
         }
-        Self { vars, by_vr }
+        let derivatives: Vec<usize> = (0..vars.len()).filter(|&i| vars[i].derivative_of.is_some()).collect();
+        let states = derivatives
+            .iter()
+            .map(|&d| {
+                vars.iter().position(|v| Some(v.name) == vars[d].derivative_of).expect("checked by the table check")
+            })
+            .collect();
+        Self { vars, by_vr, states, derivatives }
+    }
+
+    /// The number of continuous states.
+    pub fn state_count(&self) -> usize {
+        self.states.len()
+    }
+
+    /// Reads the Reals at `indices` of the table into `out` (of the same length). The table check
+    /// proves states and derivatives are Reals bound to Real getters.
+    fn read_reals(&self, model: &M, indices: &[usize], out: &mut [f64]) {
+        for (o, &i) in out.iter_mut().zip(indices) {
+            if let Access::Real(get, _) = &self.vars[i].access {
+                *o = get(model);
+            }
+        }
     }
 
     fn lookup(&self, log: &Log, vr: u32, base: BaseType) -> Result<&Variable<M>, Fmi2Status> {
@@ -74,6 +101,7 @@ impl<M> Table<M> {
 
 pub struct Core<M: Model> {
     pub guid: String,
+    pub interface: Interface,
     pub table: Table<M>,
     pub phase: Phase,
     pub time: f64,
@@ -110,6 +138,7 @@ impl<M: Model> Instance<M> {
                 logger,
                 core: Core {
                     guid,
+                    interface: ctx.interface,
                     table: Table::new(vars),
                     phase: Phase::Instantiated,
                     time: 0.0,
@@ -153,31 +182,80 @@ pub enum Call {
     /// fmi2Get*Status.
     Status,
     DirectionalDerivative,
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    /// fmi2GetContinuousStates and fmi2GetEventIndicators.
+    GetContinuousStates,
+    GetDerivatives,
+    GetNominals,
+}
+
+impl Call {
+    /// The interface a call belongs to, if only one.
+    pub const fn interface(self) -> Option<Interface> {
+        match self {
+            Self::DoStep | Self::Status => Some(Interface::CoSimulation),
+            Self::EnterEventMode
+            | Self::NewDiscreteStates
+            | Self::EnterContinuousTimeMode
+            | Self::CompletedIntegratorStep
+            | Self::SetTime
+            | Self::SetContinuousStates
+            | Self::GetContinuousStates
+            | Self::GetDerivatives
+            | Self::GetNominals => Some(Interface::ModelExchange),
+            _ => None,
+        }
+    }
 }
 
 use Phase::*;
 
-/// The one table of the states each call is allowed in (FMI 2.0, section 4.2.4, Co-Simulation).
+/// The one table of the states each call is allowed in, for both interfaces (FMI 2.0, sections
+/// 3.2.3 and 4.2.4): their own states are disjoint, so one table serves both; what variables may
+/// be set in each state is [`set_refusal`]'s.
 pub const fn allowed(call: Call) -> &'static [Phase] {
+    const ANY: &[Phase] =
+        &[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, StepComplete, StepFailed, Terminated, Error];
     match call {
-        Call::Get => &[InitializationMode, StepComplete, StepFailed, Terminated, Error],
-        Call::Set => &[Instantiated, InitializationMode, StepComplete],
+        Call::Get => &[InitializationMode, EventMode, ContinuousTimeMode, StepComplete, StepFailed, Terminated, Error],
+        Call::Set => &[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, StepComplete],
         Call::SetupExperiment | Call::EnterInitialization => &[Instantiated],
         Call::ExitInitialization => &[InitializationMode],
         Call::DoStep => &[StepComplete],
-        Call::Terminate => &[StepComplete, StepFailed],
-        Call::Reset | Call::State => &[Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error],
+        Call::Terminate => &[EventMode, ContinuousTimeMode, StepComplete, StepFailed],
+        Call::Reset | Call::State => ANY,
         Call::Status => &[StepComplete, StepFailed, Terminated, Error],
-        Call::DirectionalDerivative => &[InitializationMode, StepComplete, StepFailed, Terminated],
+        Call::DirectionalDerivative => {
+            &[InitializationMode, EventMode, ContinuousTimeMode, StepComplete, StepFailed, Terminated]
+        }
+        Call::EnterEventMode | Call::SetTime => &[EventMode, ContinuousTimeMode],
+        Call::NewDiscreteStates | Call::EnterContinuousTimeMode => &[EventMode],
+        Call::CompletedIntegratorStep | Call::SetContinuousStates => &[ContinuousTimeMode],
+        Call::GetContinuousStates | Call::GetDerivatives => {
+            &[InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error]
+        }
+        Call::GetNominals => &[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error],
     }
 }
 
-fn require(log: &Log, phase: Phase, call: Call) -> CallResult {
+fn require(log: &Log, phase: Phase, interface: Interface, call: Call) -> CallResult {
+    if let Some(own) = call.interface().filter(|own| *own != interface) {
+        return Err(log.error(&format!(
+            "a {} function, but this instance was instantiated for {}",
+            own.name(),
+            interface.name()
+        )));
+    }
     let allowed = allowed(call);
     if allowed.contains(&phase) {
         return Ok(());
     }
-    let names: Vec<&str> = allowed.iter().map(|p| p.name()).collect();
+    let names: Vec<&str> = allowed.iter().filter(|p| p.belongs_to(interface)).map(|p| p.name()).collect();
     Err(log.error(&format!("not allowed in state {}; allowed in: {}", phase.name(), names.join(", "))))
 }
 
@@ -190,12 +268,23 @@ fn set_refusal<M>(v: &Variable<M>, phase: Phase) -> Option<String> {
         }
         Causality::Local => return Some(format!("'{}' is a local variable and cannot be set", v.name)),
         _ if v.variability == Variability::Constant => return Some(format!("'{}' is a constant", v.name)),
+        Causality::Input if phase == ContinuousTimeMode && v.variability != Variability::Continuous => {
+            return Some(format!(
+                "'{}' is a discrete input: set it in Event Mode (call fmi2EnterEventMode first)",
+                v.name
+            ));
+        }
         Causality::Input => return None,
         Causality::Parameter => v.variability,
     };
     match (what, phase) {
         (_, Instantiated | InitializationMode) => None,
-        (Variability::Tunable, StepComplete) => None,
+        (Variability::Tunable, StepComplete | EventMode) => None,
+        (Variability::Tunable, _) => Some(format!(
+            "'{}' is a tunable parameter: in Model Exchange set it in Event Mode (now in state {})",
+            v.name,
+            phase.name()
+        )),
         _ => Some(format!(
             "'{}' is a fixed parameter: set it before fmi2ExitInitializationMode (now in state {})",
             v.name,
@@ -283,7 +372,7 @@ impl Outgoing<'_> {
 
 impl<M: Model> Core<M> {
     pub fn set_values(&mut self, log: &Log, vrs: &[u32], values: Incoming) -> CallResult {
-        require(log, self.phase, Call::Set)?;
+        require(log, self.phase, self.interface, Call::Set)?;
         let base = values.base();
         // Check everything first so that a rejected call changes nothing.
         for (i, &vr) in vrs.iter().enumerate() {
@@ -318,7 +407,7 @@ impl<M: Model> Core<M> {
     }
 
     pub fn get_values(&mut self, log: &Log, vrs: &[u32], mut out: Outgoing) -> CallResult {
-        require(log, self.phase, Call::Get)?;
+        require(log, self.phase, self.interface, Call::Get)?;
         let base = out.base();
         for &vr in vrs {
             self.table.lookup(log, vr, base)?;
@@ -347,7 +436,7 @@ impl<M: Model> Core<M> {
     }
 
     pub fn setup_experiment(&mut self, log: &Log, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> CallResult {
-        require(log, self.phase, Call::SetupExperiment)?;
+        require(log, self.phase, self.interface, Call::SetupExperiment)?;
         if let Some(tol) = tolerance.filter(|t| !(t.is_finite() && *t > 0.0)) {
             return Err(log.error(&format!("tolerance {tol} must be finite and > 0")));
         }
@@ -363,24 +452,27 @@ impl<M: Model> Core<M> {
     }
 
     pub fn enter_initialization_mode(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, Call::EnterInitialization)?;
+        require(log, self.phase, self.interface, Call::EnterInitialization)?;
         self.phase = InitializationMode;
         Ok(())
     }
 
     pub fn exit_initialization_mode(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, Call::ExitInitialization)?;
+        require(log, self.phase, self.interface, Call::ExitInitialization)?;
         let experiment = self.experiment;
         self.model.exit_initialization(&experiment, log).map_err(|m| {
             log.error(&format!("{m}; the instance stays in Initialization Mode, correct it and call again"))
         })?;
-        self.phase = StepComplete;
+        self.phase = match self.interface {
+            Interface::ModelExchange => EventMode,
+            Interface::CoSimulation => StepComplete,
+        };
         log.event(&format!("initialized at t = {}", self.time));
         Ok(())
     }
 
     pub fn do_step(&mut self, log: &Log, t: f64, h: f64) -> CallResult {
-        require(log, self.phase, Call::DoStep)?;
+        require(log, self.phase, self.interface, Call::DoStep)?;
         if !(h.is_finite() && h > 0.0) {
             return Err(log.error(&format!("communicationStepSize {h} must be finite and > 0")));
         }
@@ -416,7 +508,7 @@ impl<M: Model> Core<M> {
     }
 
     pub fn terminate(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, Call::Terminate)?;
+        require(log, self.phase, self.interface, Call::Terminate)?;
         // The state changes only once the model accepted: a refused terminate leaves the instance
         // usable where it was.
         self.model
@@ -428,7 +520,7 @@ impl<M: Model> Core<M> {
     }
 
     pub fn reset(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, Call::Reset)?;
+        require(log, self.phase, self.interface, Call::Reset)?;
         self.model = self.pristine.clone();
         self.phase = Instantiated;
         self.time = 0.0;
@@ -448,7 +540,7 @@ impl<M: Model> Core<M> {
         seed: &[f64],
         out: &mut [f64],
     ) -> CallResult {
-        require(log, self.phase, Call::DirectionalDerivative)?;
+        require(log, self.phase, self.interface, Call::DirectionalDerivative)?;
         if !M::provides_directional_derivative() {
             return Err(log.error("not supported: providesDirectionalDerivative is false"));
         }
@@ -482,18 +574,107 @@ impl<M: Model> Core<M> {
         Ok(())
     }
 
+    pub fn enter_event_mode(&mut self, log: &Log) -> CallResult {
+        require(log, self.phase, self.interface, Call::EnterEventMode)?;
+        self.phase = EventMode;
+        Ok(())
+    }
+
+    /// fmi2NewDiscreteStates: the model's discrete update at the current time.
+    pub fn new_discrete_states(&mut self, log: &Log) -> Result<EventUpdate, Fmi2Status> {
+        require(log, self.phase, self.interface, Call::NewDiscreteStates)?;
+        let update = self.model.update_discrete_states(self.time, log).map_err(|m| log.error(&m))?;
+        if let Some(t) = update.next_event_time.filter(|t| !(t.is_finite() && *t >= self.time)) {
+            return Err(log.error(&format!("the model scheduled its next event at {t}, before now ({})", self.time)));
+        }
+        Ok(update)
+    }
+
+    pub fn enter_continuous_time_mode(&mut self, log: &Log) -> CallResult {
+        require(log, self.phase, self.interface, Call::EnterContinuousTimeMode)?;
+        self.phase = ContinuousTimeMode;
+        Ok(())
+    }
+
+    /// fmi2CompletedIntegratorStep: the models of this layer have no step events.
+    pub fn completed_integrator_step(&mut self, log: &Log) -> CallResult {
+        require(log, self.phase, self.interface, Call::CompletedIntegratorStep)
+    }
+
+    pub fn set_time(&mut self, log: &Log, time: f64) -> CallResult {
+        require(log, self.phase, self.interface, Call::SetTime)?;
+        if !time.is_finite() {
+            return Err(log.error(&format!("time {time} is not finite")));
+        }
+        self.time = time;
+        Ok(())
+    }
+
+    /// Refuses an array of `n` values for the `k` continuous states or event indicators.
+    fn check_count(log: &Log, what: &str, n: usize, k: usize) -> CallResult {
+        if n == k {
+            return Ok(());
+        }
+        Err(log.error(&format!("{n} values given, but this FMU has {k} {what}")))
+    }
+
+    pub fn set_continuous_states(&mut self, log: &Log, x: &[f64]) -> CallResult {
+        require(log, self.phase, self.interface, Call::SetContinuousStates)?;
+        Self::check_count(log, "continuous states", x.len(), self.table.state_count())?;
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            let name = self.table.vars[self.table.states[i]].name;
+            return Err(log.error(&format!("x[{i}] = {} (state '{name}') is not finite", x[i])));
+        }
+        self.model.set_continuous_states(x);
+        Ok(())
+    }
+
+    pub fn get_continuous_states(&self, log: &Log, out: &mut [f64]) -> CallResult {
+        require(log, self.phase, self.interface, Call::GetContinuousStates)?;
+        Self::check_count(log, "continuous states", out.len(), self.table.state_count())?;
+        self.table.read_reals(&self.model, &self.table.states, out);
+        Ok(())
+    }
+
+    pub fn get_derivatives(&self, log: &Log, out: &mut [f64]) -> CallResult {
+        require(log, self.phase, self.interface, Call::GetDerivatives)?;
+        Self::check_count(log, "continuous states", out.len(), self.table.state_count())?;
+        let mut values = vec![0.0; out.len()];
+        self.table.read_reals(&self.model, &self.table.derivatives, &mut values);
+        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+            let name = self.table.vars[self.table.derivatives[i]].name;
+            return Err(log.error(&format!("'{name}' is not finite at this state and input")));
+        }
+        out.copy_from_slice(&values);
+        Ok(())
+    }
+
+    pub fn get_event_indicators(&self, log: &Log, out: &mut [f64]) -> CallResult {
+        require(log, self.phase, self.interface, Call::GetContinuousStates)?;
+        Self::check_count(log, "event indicators", out.len(), M::number_of_event_indicators())?;
+        self.model.event_indicators(out);
+        Ok(())
+    }
+
+    pub fn get_nominals(&self, log: &Log, out: &mut [f64]) -> CallResult {
+        require(log, self.phase, self.interface, Call::GetNominals)?;
+        Self::check_count(log, "continuous states", out.len(), self.table.state_count())?;
+        self.model.nominals_of_continuous_states(out);
+        Ok(())
+    }
+
     pub fn last_step_status(&self, log: &Log) -> Result<Fmi2Status, Fmi2Status> {
-        require(log, self.phase, Call::Status)?;
+        require(log, self.phase, self.interface, Call::Status)?;
         Ok(self.last_step_status)
     }
 
     pub fn last_successful_time(&self, log: &Log) -> Result<f64, Fmi2Status> {
-        require(log, self.phase, Call::Status)?;
+        require(log, self.phase, self.interface, Call::Status)?;
         Ok(self.time)
     }
 
     pub fn require_status_phase(&self, log: &Log) -> CallResult {
-        require(log, self.phase, Call::Status)
+        require(log, self.phase, self.interface, Call::Status)
     }
 
     fn snapshot(&self) -> Snapshot<M> {
@@ -534,14 +715,15 @@ impl<M: Model> Core<M> {
     }
 
     pub fn get_state(&mut self, log: &Log, slot: usize) -> Result<usize, Fmi2Status> {
-        require(log, self.phase, Call::State)?;
+        require(log, self.phase, self.interface, Call::State)?;
         let snapshot = self.snapshot();
         self.store(log, slot, snapshot)
     }
 
     pub fn set_state(&mut self, log: &Log, addr: usize) -> CallResult {
-        require(log, self.phase, Call::State)?;
+        require(log, self.phase, self.interface, Call::State)?;
         let snapshot = self.owned_snapshot(log, addr)?.clone();
+        self.check_interface(log, &snapshot)?;
         self.restore(&snapshot);
         log.event(&format!("FMU state restored: t = {}, state {}", self.time, self.phase.name()));
         Ok(())
@@ -560,13 +742,27 @@ impl<M: Model> Core<M> {
     }
 
     pub fn serialize_state(&self, log: &Log, addr: usize) -> Result<Vec<u8>, Fmi2Status> {
-        require(log, self.phase, Call::State)?;
+        require(log, self.phase, self.interface, Call::State)?;
         Ok(state::serialize(self.owned_snapshot(log, addr)?, &self.guid))
     }
 
     pub fn deserialize_state(&mut self, log: &Log, blob: &[u8], slot: usize) -> Result<usize, Fmi2Status> {
-        require(log, self.phase, Call::State)?;
+        require(log, self.phase, self.interface, Call::State)?;
         let snapshot = state::deserialize::<M>(blob, &self.guid).map_err(|e| log.error(&e.to_string()))?;
+        self.check_interface(log, &snapshot)?;
         self.store(log, slot, snapshot)
+    }
+
+    /// A state saved in a state of the other interface (a blob of a Co-Simulation instance given
+    /// to a Model Exchange one) is refused: its call sequence cannot go on here.
+    fn check_interface(&self, log: &Log, snapshot: &Snapshot<M>) -> CallResult {
+        if snapshot.phase.belongs_to(self.interface) {
+            return Ok(());
+        }
+        Err(log.error(&format!(
+            "the FMU state was saved in state {}, which a {} instance does not have",
+            snapshot.phase.name(),
+            self.interface.name()
+        )))
     }
 }

@@ -1,9 +1,10 @@
-//! A generic FMI 2.0 Co-Simulation export layer.
+//! A generic FMI 2.0 export layer: Co-Simulation, and Model Exchange for models that provide it.
 //!
 //! A model implements [`Model`] (its variable table, getters and setters, initialization and
-//! `do_step`); [`export_fmi2!`] then generates the 34 `fmi2*` functions of an FMI 2.0 CS FMU over
-//! it, and [`xml::model_description`] writes its modelDescription.xml. The layer owns everything
-//! the standard asks of an FMU and nothing about the model:
+//! `do_step`; for Model Exchange its state derivatives, event indicators and discrete update);
+//! [`export_fmi2!`] then generates the 44 `fmi2*` functions of an FMI 2.0 FMU over it, and
+//! [`xml::model_description`] writes its modelDescription.xml. The layer owns everything the
+//! standard asks of an FMU and nothing about the model:
 //!
 //! - the call-sequence state machine (`instance`): a call in the wrong state, an unknown value
 //!   reference, a variable that may not be set now, a non-finite Real, a step that does not start
@@ -29,12 +30,13 @@ pub mod xml;
 pub use instance::Named;
 pub use log::Log;
 pub use model::{
-    Causality, EnumItem, Experiment, Initial, InstantiateContext, Model, ModelInfo, StepError, Unit, VarType,
-    Variability, Variable,
+    Causality, EnumItem, EventUpdate, Experiment, Initial, InstantiateContext, Interface, Model, ModelInfo, StepError,
+    Unit, VarType, Variability, Variable,
 };
 pub use types::Fmi2Status;
 
-/// Exports the FMI 2.0 Co-Simulation functions for a [`Model`]. Invoke it once, in the cdylib of
+/// Exports the FMI 2.0 functions of both interfaces for a [`Model`] (a Model Exchange function of
+/// a Co-Simulation-only model returns fmi2Error: no instance of it is ever in Model Exchange). Invoke it once, in the cdylib of
 /// one FMU.
 #[macro_export]
 macro_rules! export_fmi2 {
@@ -275,6 +277,67 @@ macro_rules! export_fmi2 {
                         "fmi2DoStep always completes before it returns (canRunAsynchronuously is false)",
                     )
                 }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2Status {
+                unsafe { e::enter_event_mode::<M>(c) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2NewDiscreteStates(c: Fmi2Component, info: *mut Fmi2EventInfo) -> Fmi2Status {
+                unsafe { e::new_discrete_states::<M>(c, info) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Fmi2Component) -> Fmi2Status {
+                unsafe { e::enter_continuous_time_mode::<M>(c) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+                c: Fmi2Component,
+                no_set_prior: Fmi2Boolean,
+                enter_event_mode: *mut Fmi2Boolean,
+                terminate_simulation: *mut Fmi2Boolean,
+            ) -> Fmi2Status {
+                unsafe { e::completed_integrator_step::<M>(c, no_set_prior, enter_event_mode, terminate_simulation) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetTime(c: Fmi2Component, time: Fmi2Real) -> Fmi2Status {
+                unsafe { e::set_time::<M>(c, time) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetContinuousStates(
+                c: Fmi2Component,
+                x: *const Fmi2Real,
+                nx: usize,
+            ) -> Fmi2Status {
+                unsafe { e::set_continuous_states::<M>(c, x, nx) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetDerivatives(c: Fmi2Component, dx: *mut Fmi2Real, nx: usize) -> Fmi2Status {
+                unsafe { e::get_derivatives::<M>(c, dx, nx) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetEventIndicators(
+                c: Fmi2Component,
+                z: *mut Fmi2Real,
+                ni: usize,
+            ) -> Fmi2Status {
+                unsafe { e::get_event_indicators::<M>(c, z, ni) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetContinuousStates(
+                c: Fmi2Component,
+                x: *mut Fmi2Real,
+                nx: usize,
+            ) -> Fmi2Status {
+                unsafe { e::get_continuous_states::<M>(c, x, nx) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+                c: Fmi2Component,
+                x_nominal: *mut Fmi2Real,
+                nx: usize,
+            ) -> Fmi2Status {
+                unsafe { e::get_nominals_of_continuous_states::<M>(c, x_nominal, nx) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: c_int, v: *mut c_int) -> Fmi2Status {

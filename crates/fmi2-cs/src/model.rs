@@ -501,10 +501,30 @@ pub struct ModelInfo {
     pub default_stop_time: Option<f64>,
 }
 
+/// Which FMI 2.0 interface an instance was instantiated for (fmi2Type).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Interface {
+    /// fmi2ModelExchange: the host integrates the continuous states with its own solver.
+    ModelExchange,
+    /// fmi2CoSimulation: the FMU integrates inside fmi2DoStep.
+    #[default]
+    CoSimulation,
+}
+
+impl Interface {
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::ModelExchange => "Model Exchange",
+            Self::CoSimulation => "Co-Simulation",
+        }
+    }
+}
+
 /// What the host gave at instantiation.
 #[derive(Clone, Debug, Default)]
 pub struct InstantiateContext {
     pub instance_name: String,
+    pub interface: Interface,
     /// The decoded `fmuResourceLocation`, when it named a local directory.
     pub resource_dir: Option<PathBuf>,
 }
@@ -525,6 +545,17 @@ pub enum StepError {
     /// fmi2Error: the step was not taken and the model is unchanged, but the simulation cannot go on
     /// without a restored FMU state or a reset.
     Error(String),
+}
+
+/// What fmi2NewDiscreteStates reports after the model updated its discrete states at an event
+/// (fmi2EventInfo without the flag of a further iteration, which the layer never needs: one
+/// update reaches the event's fixed point).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EventUpdate {
+    /// The continuous states jumped (a reinitialization): the host must read them again.
+    pub states_changed: bool,
+    /// The next time event, if one is scheduled.
+    pub next_event_time: Option<f64>,
 }
 
 /// A model behind the FMI layer. Its variable table binds every variable to a getter and every
@@ -570,7 +601,6 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
         Ok(())
     }
 
-    /// Consistency check of a deserialized state beyond what its types guarantee.
     /// Whether [`Model::directional_derivative`] is implemented (`providesDirectionalDerivative`).
     fn provides_directional_derivative() -> bool {
         false
@@ -589,6 +619,37 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
         Err("this FMU provides no directional derivatives".into())
     }
 
+    /// Whether the model also provides Model Exchange. Its continuous states are the variables its
+    /// state derivatives ([`Variable::state_derivative`]) name, in the order of the derivatives in
+    /// the table; the layer reads states and derivatives through their getters.
+    fn provides_model_exchange() -> bool {
+        false
+    }
+
+    /// The number of event indicators ([`Model::event_indicators`]).
+    fn number_of_event_indicators() -> usize {
+        0
+    }
+
+    /// fmi2SetContinuousStates: `x` in the state order, checked finite and of the right length.
+    fn set_continuous_states(&mut self, _x: &[f64]) {}
+
+    /// The event indicators at the current state and inputs: a state event is where one changes sign.
+    fn event_indicators(&self, _z: &mut [f64]) {}
+
+    /// fmi2GetNominalsOfContinuousStates: the states' orders of magnitude, for the host's error control.
+    fn nominals_of_continuous_states(&self, nominals: &mut [f64]) {
+        nominals.fill(1.0);
+    }
+
+    /// fmi2NewDiscreteStates at `time`: the event's discrete changes (a state event's, a time
+    /// event's, or those an input changed in Event Mode caused). Called once per
+    /// fmi2NewDiscreteStates; a second call at the same instant must change nothing more.
+    fn update_discrete_states(&mut self, _time: f64, _log: &Log) -> Result<EventUpdate, String> {
+        Ok(EventUpdate::default())
+    }
+
+    /// Consistency check of a deserialized state beyond what its types guarantee.
     fn check_restored(&self) -> Result<(), String> {
         Ok(())
     }

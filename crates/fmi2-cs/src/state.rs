@@ -17,7 +17,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::{Experiment, Model};
+use crate::model::{Experiment, Interface, Model};
 
 const MAGIC: &[u8; 8] = b"FMI2CSst";
 pub const FORMAT_VERSION: u32 = 1;
@@ -31,9 +31,22 @@ pub enum Phase {
     StepFailed,
     Terminated,
     Error,
+    /// Model Exchange: discrete states may change, relations are not frozen.
+    EventMode,
+    /// Model Exchange: the host integrates the continuous states.
+    ContinuousTimeMode,
 }
 
 impl Phase {
+    /// Whether an instance of `interface` can be in this state.
+    pub fn belongs_to(self, interface: Interface) -> bool {
+        match self {
+            Self::StepComplete | Self::StepFailed => interface == Interface::CoSimulation,
+            Self::EventMode | Self::ContinuousTimeMode => interface == Interface::ModelExchange,
+            _ => true,
+        }
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Self::Instantiated => "Instantiated",
@@ -42,6 +55,8 @@ impl Phase {
             Self::StepFailed => "Step Failed",
             Self::Terminated => "Terminated",
             Self::Error => "Error",
+            Self::EventMode => "Event Mode",
+            Self::ContinuousTimeMode => "Continuous-Time Mode",
         }
     }
 }

@@ -78,6 +78,18 @@ pub struct Fmi2CallbackFunctions {
     pub component_environment: Fmi2ComponentEnvironment,
 }
 
+/// fmi2EventInfo, written by fmi2NewDiscreteStates.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Fmi2EventInfo {
+    pub new_discrete_states_needed: Fmi2Boolean,
+    pub terminate_simulation: Fmi2Boolean,
+    pub nominals_of_continuous_states_changed: Fmi2Boolean,
+    pub values_of_continuous_states_changed: Fmi2Boolean,
+    pub next_event_time_defined: Fmi2Boolean,
+    pub next_event_time: Fmi2Real,
+}
+
 /// `fmi2TypesPlatform` and `fmi2Version` as NUL-terminated strings.
 pub const TYPES_PLATFORM: &std::ffi::CStr = c"default";
 pub const FMI_VERSION: &std::ffi::CStr = c"2.0";

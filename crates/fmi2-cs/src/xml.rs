@@ -37,7 +37,9 @@ struct ModelDescription<'a> {
     #[serde(rename = "@variableNamingConvention")]
     naming: &'static str,
     #[serde(rename = "@numberOfEventIndicators")]
-    event_indicators: u32,
+    event_indicators: usize,
+    #[serde(rename = "ModelExchange", skip_serializing_if = "Option::is_none")]
+    model_exchange: Option<ModelExchange<'a>>,
     #[serde(rename = "CoSimulation")]
     co_simulation: CoSimulation<'a>,
     #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
@@ -68,6 +70,26 @@ struct CoSimulation<'a> {
     max_output_derivative_order: u32,
     #[serde(rename = "@canRunAsynchronuously")]
     asynchronous: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    once_per_process: bool,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
+    no_memory_functions: bool,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    get_set_state: bool,
+    #[serde(rename = "@canSerializeFMUstate")]
+    serialize_state: bool,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    directional_derivative: bool,
+}
+
+#[derive(Serialize)]
+struct ModelExchange<'a> {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'a str,
+    #[serde(rename = "@needsExecutionTool")]
+    needs_execution_tool: bool,
+    #[serde(rename = "@completedIntegratorStepNotNeeded")]
+    completed_integrator_step_not_needed: bool,
     #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
     once_per_process: bool,
     #[serde(rename = "@canNotUseMemoryManagementFunctions")]
@@ -228,6 +250,9 @@ enum TypeXml<'a> {
         /// For a state derivative: the 1-based index of its state.
         #[serde(rename = "@derivative", skip_serializing_if = "Option::is_none")]
         derivative: Option<usize>,
+        /// Model Exchange: a continuous state the FMU may reinitialize at an event.
+        #[serde(rename = "@reinit", skip_serializing_if = "Option::is_none")]
+        reinit: Option<bool>,
     },
     Integer {
         #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
@@ -414,7 +439,24 @@ fn indices<M>(vars: &[Variable<M>], names: &Option<Vec<&'static str>>) -> Option
     })
 }
 
-fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, directional_derivative: bool) -> String {
+/// What the model provides beyond Co-Simulation, as the XML declares it.
+struct Capabilities {
+    directional_derivative: bool,
+    /// Model Exchange, with its number of event indicators.
+    model_exchange: Option<usize>,
+}
+
+impl Capabilities {
+    fn of<M: Model>() -> Self {
+        Self {
+            directional_derivative: M::provides_directional_derivative(),
+            model_exchange: M::provides_model_exchange().then(M::number_of_event_indicators),
+        }
+    }
+}
+
+fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, capabilities: &Capabilities) -> String {
+    let directional_derivative = capabilities.directional_derivative;
     let simple_types: Vec<_> = vars
         .iter()
         .filter_map(|v| match &v.ty {
@@ -486,7 +528,17 @@ fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, directional_d
         license: info.license,
         generation_tool: GENERATION_TOOL,
         naming: "flat",
-        event_indicators: 0,
+        event_indicators: capabilities.model_exchange.unwrap_or(0),
+        model_exchange: capabilities.model_exchange.map(|_| ModelExchange {
+            model_identifier: info.model_identifier,
+            needs_execution_tool: false,
+            completed_integrator_step_not_needed: true,
+            once_per_process: false,
+            no_memory_functions: true,
+            get_set_state: true,
+            serialize_state: true,
+            directional_derivative,
+        }),
         co_simulation: CoSimulation {
             model_identifier: info.model_identifier,
             needs_execution_tool: false,
@@ -532,6 +584,7 @@ fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, directional_d
                             max: *max,
                             start: *start,
                             derivative: v.derivative_of.map(|of| position(vars, of)),
+                            reinit: (capabilities.model_exchange.is_some() && is_state(vars, v.name)).then_some(true),
                         },
                         VarType::Integer { min, max, start } => {
                             TypeXml::Integer { min: *min, max: *max, start: *start }
@@ -561,7 +614,7 @@ fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, directional_d
 /// The GUID of a model: a v5 UUID of its description rendered with an empty GUID.
 pub fn guid<M: Model>() -> String {
     let (info, vars) = (M::info(), M::variables());
-    let unsigned = render(&info, &vars, String::new(), M::provides_directional_derivative());
+    let unsigned = render(&info, &vars, String::new(), &Capabilities::of::<M>());
     format!("{{{}}}", uuid::Uuid::new_v5(&GUID_NAMESPACE, unsigned.as_bytes()))
 }
 
@@ -569,5 +622,5 @@ pub fn guid<M: Model>() -> String {
 pub fn model_description<M: Model>() -> Result<String, String> {
     let (info, vars) = (M::info(), M::variables());
     check_variable_table(&info, &vars)?;
-    Ok(render(&info, &vars, guid::<M>(), M::provides_directional_derivative()))
+    Ok(render(&info, &vars, guid::<M>(), &Capabilities::of::<M>()))
 }

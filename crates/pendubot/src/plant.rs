@@ -168,10 +168,26 @@ impl Plant {
         self.config.failure.reward(&self.state)
     }
 
+    /// Whether the state is outside the failure box now (what `failed` becomes at the next step).
+    pub fn outside(&self) -> bool {
+        !self.config.failure.contains(&self.state)
+    }
+
+    /// Sets the state as a host's solver integrated it (Model Exchange); the trial bookkeeping
+    /// changes only through [`Self::set_failed`] and [`Self::start_next_trial`] at events.
+    pub fn set_state(&mut self, state: State) {
+        self.state = state;
+    }
+
+    /// Marks the trial failed (or, without restarts, back inside the box) at an event.
+    pub fn set_failed(&mut self, failed: bool) {
+        self.trials.set_failed(failed);
+    }
+
     /// Starts the next trial from a fresh random state.
     pub fn start_next_trial(&mut self) {
         self.state = self.rng.draw(&self.config.start);
-        self.trials.next(!self.config.failure.contains(&self.state));
+        self.trials.next(self.outside());
     }
 
     /// Advances by one communication step with torque `tau` held over `h` seconds.
@@ -194,7 +210,7 @@ impl Plant {
             return Err(PlantError::NonFinite { tau, h });
         }
         self.state = next;
-        self.trials.stepped(!self.config.failure.contains(&self.state));
+        self.trials.stepped(self.outside());
         Ok(if self.failed() { StepOutcome::Failed } else { StepOutcome::Inside })
     }
 }

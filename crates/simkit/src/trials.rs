@@ -31,6 +31,12 @@ impl Trials {
         self.failed = failed;
     }
 
+    /// Between steps (a Model Exchange event): the state left the bounds, or came back inside;
+    /// no step is counted.
+    pub fn set_failed(&mut self, failed: bool) {
+        self.failed = failed;
+    }
+
     pub fn trial(&self) -> u32 {
         self.trial
     }
