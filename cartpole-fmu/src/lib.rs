@@ -43,6 +43,7 @@ impl CartPoleSlave {
 const DERIVATIVES: [&str; 4] = ["der(theta)", "der(dtheta)", "der(x)", "der(dx)"];
 const DER_UNITS: [Option<&str>; 4] = [Some("rad/s"), Some("rad/s2"), Some("m/s"), Some("m/s2")];
 const DER_VR: u32 = 24;
+const LAYOUT: fmu_common::PlantLayout = fmu_common::PlantLayout { state_vr: 1, derivative_vr: DER_VR, input_vr: 0 };
 
 const MEASURED: [(&str, Option<&str>, Option<&str>, &str); 4] = [
     ("theta", Some("rad"), Some("deg"), "Measured pole angle from upright (with sensor noise)"),
@@ -228,6 +229,33 @@ impl Model for CartPoleSlave {
         if self.plant.failed() {
             log.event(&format!("trial {trial} failed after {} steps at t = {}", self.plant.trial_steps(), t + h));
         }
+        Ok(())
+    }
+
+    fn provides_directional_derivative() -> bool {
+        true
+    }
+
+    /// Exact, from the analytic Jacobian of the true dynamics at the current state and force
+    /// ([`fmu_common::PlantLayout::directional_derivative`]). With sensor noise the measured
+    /// outputs are the state times a random factor drawn at each step: they have no derivative, and
+    /// a request for one is refused (the state derivatives keep theirs).
+    fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), String> {
+        if self.config.sensor_noise != 0.0 && unknowns.iter().any(|&vr| LAYOUT.is_state_output(vr)) {
+            return Err(format!(
+                "the measured outputs carry sensor noise (sensor_noise = {}): they have no derivative; \
+                 ask for the state derivatives der(theta) .. der(dx) instead",
+                self.config.sensor_noise
+            ));
+        }
+        let j = self.config.params.jacobian(self.plant.state(), self.force);
+        LAYOUT.directional_derivative(|r, c| j[(r, c)], unknowns, knowns, seed, out);
         Ok(())
     }
 

@@ -50,6 +50,8 @@ const DER_VR: u32 = 28;
 /// Value references of the continuous states (the state outputs) and of the torque input.
 const STATE_VR: u32 = 1;
 const TAU_VR: u32 = 0;
+const LAYOUT: fmu_common::PlantLayout =
+    fmu_common::PlantLayout { state_vr: STATE_VR, derivative_vr: DER_VR, input_vr: TAU_VR };
 
 /// The display unit of an angle or a speed.
 fn display(unit: &str) -> &'static str {
@@ -240,8 +242,8 @@ impl Model for PendubotSlave {
         true
     }
 
-    /// Exact, from the analytic Jacobian of eq. 21 at the current state and torque; a state output
-    /// has the identity row, the reward (piecewise constant) a zero one.
+    /// Exact, from the analytic Jacobian of eq. 21 at the current state and torque
+    /// ([`fmu_common::PlantLayout::directional_derivative`]).
     fn directional_derivative(
         &self,
         unknowns: &[u32],
@@ -250,22 +252,7 @@ impl Model for PendubotSlave {
         out: &mut [f64],
     ) -> Result<(), String> {
         let j = self.plant.config().params.jacobian(self.plant.state(), self.tau);
-        let column = |vr: u32| if vr == TAU_VR { 4 } else { (vr - STATE_VR) as usize };
-        for (o, &unknown) in out.iter_mut().zip(unknowns) {
-            *o = knowns
-                .iter()
-                .zip(seed)
-                .map(|(&known, &dv)| {
-                    let c = column(known);
-                    let partial = match unknown {
-                        u if (DER_VR..DER_VR + 4).contains(&u) => j[((u - DER_VR) as usize, c)],
-                        u if (STATE_VR..STATE_VR + 4).contains(&u) => f64::from(u8::from(c == (u - STATE_VR) as usize)),
-                        _ => 0.0,
-                    };
-                    partial * dv
-                })
-                .sum();
-        }
+        LAYOUT.directional_derivative(|r, c| j[(r, c)], unknowns, knowns, seed, out);
         Ok(())
     }
 

@@ -1,5 +1,6 @@
 //! A randomized FMI call-sequence fuzzer over the C ABI of all three FMUs: random sequences of
-//! fmi2* calls (fmi2GetDirectionalDerivative too) in random states with random arguments (null pointers, wrong sizes, unknown value
+//! fmi2* calls (fmi2GetDirectionalDerivative and the Model Exchange functions too, on instances of
+//! either interface) in random states with random arguments (null pointers, wrong sizes, unknown value
 //! references, NaN/inf/huge values, non-UTF-8 strings, garbage and mutated state blobs, foreign
 //! state pointers, wrong communication points, and step sizes from subnormal to 1e9 s). Every call
 //! must return fmi2OK, fmi2Warning, fmi2Discard, fmi2Error or fmi2Pending: fmi2Fatal only comes
@@ -59,6 +60,12 @@ struct Api {
     status_real: unsafe extern "C" fn(C, c_int, *mut f64) -> St,
     status_string: unsafe extern "C" fn(C, c_int, *mut *const c_char) -> St,
     directional: unsafe extern "C" fn(C, *const u32, usize, *const u32, usize, *const f64, *mut f64) -> St,
+    new_discrete_states: unsafe extern "C" fn(C, *mut fmi2_cs::types::Fmi2EventInfo) -> St,
+    completed_integrator_step: unsafe extern "C" fn(C, c_int, *mut c_int, *mut c_int) -> St,
+    set_time: unsafe extern "C" fn(C, f64) -> St,
+    set_states: unsafe extern "C" fn(C, *const f64, usize) -> St,
+    /// fmi2GetContinuousStates, fmi2GetDerivatives, fmi2GetEventIndicators, fmi2GetNominalsOfContinuousStates.
+    me_arrays: Vec<unsafe extern "C" fn(C, *mut f64, usize) -> St>,
 }
 
 impl Api {
@@ -91,12 +98,27 @@ impl Api {
             status_real: raw.sym("fmi2GetRealStatus"),
             status_string: raw.sym("fmi2GetStringStatus"),
             directional: raw.sym("fmi2GetDirectionalDerivative"),
+            new_discrete_states: raw.sym("fmi2NewDiscreteStates"),
+            completed_integrator_step: raw.sym("fmi2CompletedIntegratorStep"),
+            set_time: raw.sym("fmi2SetTime"),
+            set_states: raw.sym("fmi2SetContinuousStates"),
+            me_arrays: ME_ARRAYS.iter().map(|n| raw.sym(n)).collect(),
         }
     }
 }
 
-const SIMPLE: [&str; 5] =
-    ["fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset", "fmi2CancelStep"];
+const SIMPLE: [&str; 7] = [
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2CancelStep",
+    "fmi2EnterEventMode",
+    "fmi2EnterContinuousTimeMode",
+];
+
+const ME_ARRAYS: [&str; 4] =
+    ["fmi2GetContinuousStates", "fmi2GetDerivatives", "fmi2GetEventIndicators", "fmi2GetNominalsOfContinuousStates"];
 
 /// Communication step sizes: the usual ones, invalid ones, a whole DefaultExperiment (60 s) and
 /// more (100 s), runaway ones that must be refused (1e9 s, infinity), and tiny, subnormal and
@@ -210,7 +232,8 @@ impl Target {
     fn instantiate(&self, rng: &mut ChaCha8Rng) -> C {
         let bad_guid = CString::new("{not-the-guid}").unwrap();
         let guid = if rng.next_u32().is_multiple_of(10) { &bad_guid } else { &self.guid };
-        let kind = if rng.next_u32().is_multiple_of(10) { 0 } else { 1 };
+        // Model Exchange (0) a third of the time, an invalid type now and then.
+        let kind = pick(rng, &[0, 0, 1, 1, 1, 1, 7]);
         let name: *const c_char = if rng.next_u32().is_multiple_of(20) { null() } else { c"fuzz".as_ptr() };
         let logging = (rng.next_u32() % 2) as c_int;
         unsafe { (self.api.instantiate)(name, kind, guid.as_ptr(), null(), &*self.callbacks, 0, logging) }
@@ -240,7 +263,7 @@ impl Target {
             let null_arrays = rng.next_u32().is_multiple_of(15);
             let vr_ptr = if null_arrays { null() } else { vrs.as_ptr() };
             unsafe {
-                match rng.next_u32() % 25 {
+                match rng.next_u32() % 29 {
                     0..=4 => {
                         let i = rng.next_u32() as usize % a.simple.len();
                         check((a.simple[i])(target), SIMPLE[i])
@@ -435,6 +458,45 @@ impl Target {
                             format!("fmi2GetDirectionalDerivative({vrs:?}, {knowns:?}, {seed:?})"),
                         );
                     }
+                    24 => {
+                        let mut info = fmi2_cs::types::Fmi2EventInfo::default();
+                        check(
+                            (a.new_discrete_states)(target, if null_arrays { null_mut() } else { &mut info }),
+                            "fmi2NewDiscreteStates",
+                        );
+                        let (mut enter, mut stop) = (0, 0);
+                        check(
+                            (a.completed_integrator_step)(
+                                target,
+                                1,
+                                &mut enter,
+                                if null_arrays { null_mut() } else { &mut stop },
+                            ),
+                            "fmi2CompletedIntegratorStep",
+                        );
+                    }
+                    25 => {
+                        let any = real(rng);
+                        let time = pick(rng, &[t, t + 0.01, any, f64::NAN, 1e300]);
+                        check((a.set_time)(target, time), format!("fmi2SetTime({time:e})"))
+                    }
+                    26 => {
+                        let k = pick(rng, &[4usize, 4, 4, 3, 5, 0]);
+                        let x: Vec<f64> = (0..k).map(|_| real(rng)).collect();
+                        check(
+                            (a.set_states)(target, if null_arrays { null() } else { x.as_ptr() }, k),
+                            format!("fmi2SetContinuousStates({x:?})"),
+                        )
+                    }
+                    27 => {
+                        let i = rng.next_u32() as usize % a.me_arrays.len();
+                        let k = pick(rng, &[4usize, 2, 2, 3, 5, 0]);
+                        let mut v = vec![0.0; k];
+                        check(
+                            (a.me_arrays[i])(target, if null_arrays { null_mut() } else { v.as_mut_ptr() }, k),
+                            format!("{}({k})", ME_ARRAYS[i]),
+                        )
+                    }
                     _ => {
                         // Re-instantiate now and then (the old instance is freed first).
                         (a.free)(c);
@@ -478,6 +540,28 @@ impl Target {
             assert!(v[0].is_finite());
             assert_eq!((a.simple[2])(c), 0);
             (a.free)(c);
+            if self.name == "ADHDPController" {
+                return;
+            }
+            // The plants under Model Exchange: initialize, one event iteration, a few Euler steps.
+            let c = (a.instantiate)(c"ok".as_ptr(), 0, self.guid.as_ptr(), null(), &*self.callbacks, 0, 0);
+            assert!(!c.is_null(), "{:?}", self.capture.take());
+            assert_eq!((a.simple[0])(c), 0);
+            assert_eq!((a.simple[1])(c), 0);
+            let mut info = fmi2_cs::types::Fmi2EventInfo::default();
+            assert_eq!((a.new_discrete_states)(c, &mut info), 0);
+            assert_eq!((a.simple[6])(c), 0);
+            let (mut x, mut dx) = ([0.0; 4], [0.0; 4]);
+            assert_eq!((a.me_arrays[0])(c, x.as_mut_ptr(), 4), 0);
+            for k in 1..=20 {
+                assert_eq!((a.me_arrays[1])(c, dx.as_mut_ptr(), 4), 0);
+                (0..4).for_each(|i| x[i] += 1e-3 * dx[i]);
+                assert_eq!((a.set_time)(c, k as f64 * 1e-3), 0);
+                assert_eq!((a.set_states)(c, x.as_ptr(), 4), 0);
+            }
+            assert!(x.iter().all(|v| v.is_finite()));
+            assert_eq!((a.simple[2])(c), 0);
+            (a.free)(c);
         }
     }
 }
@@ -490,7 +574,7 @@ fn random_call_sequences_never_crash_hang_or_go_fatal_and_leave_the_fmus_usable(
     let epoch = Instant::now();
     start_watchdog(epoch, Duration::from_secs(env("FMI_FUZZ_TIMEOUT", 20)));
     // Value references go a little past each model's largest.
-    let targets = [Target::open("Pendubot", 33), Target::open("ADHDPController", 95), Target::open("CartPole", 25)];
+    let targets = [Target::open("Pendubot", 34), Target::open("ADHDPController", 95), Target::open("CartPole", 30)];
     let mut calls = 0;
     for k in first..first + total {
         let target = &targets[k % targets.len()];

@@ -135,3 +135,65 @@ fn thousand_instantiate_free_cycles_through_the_importer() {
         drop(inst);
     }
 }
+
+/// Model Exchange through the importer: a forward-Euler host at 1 ms with constant torque until
+/// the failure event, then to the restart's time event, which reinitializes the states.
+#[test]
+fn model_exchange_integrates_and_handles_the_failure_and_restart_events() {
+    use fmi::EventFlags;
+    use fmi::fmi2::instance::ModelExchange;
+
+    let import = import();
+    let me = import.model_description().model_exchange.as_ref().expect("a ModelExchange element");
+    assert_eq!(me.model_identifier, "Pendubot");
+    assert_eq!(import.model_description().number_of_event_indicators, Some(2));
+    let mut inst = import.instantiate_me("plant", false, true).expect("instantiates for Model Exchange");
+    inst.set_integer(&[*SEED], &[7]).unwrap();
+    FmiInstance::enter_initialization_mode(&mut inst, None, 0.0, None).unwrap();
+    FmiInstance::exit_initialization_mode(&mut inst).unwrap();
+    let mut flags = EventFlags::default();
+    inst.new_discrete_states(&mut flags).unwrap();
+    assert!(!flags.discrete_states_need_update && flags.next_event_time.is_none());
+    inst.enter_continuous_time_mode().unwrap();
+    inst.set_real(&[*TAU], &[0.5]).unwrap();
+    let (h, mut t): (f64, f64) = (1e-3, 0.0);
+    let (mut x, mut dx, mut z) = ([0.0; 4], [0.0; 4], [0.0; 2]);
+    inst.get_continuous_states(&mut x).unwrap();
+    let trial = |inst: &mut fmi::fmi2::instance::InstanceME| {
+        let (mut trial, mut failed) = ([0], [0]);
+        inst.get_integer(&[*TRIAL], &mut trial).unwrap();
+        inst.get_boolean(&[*FAILED], &mut failed).unwrap();
+        (trial[0], failed[0] != 0)
+    };
+    let mut events = vec![];
+    while t < 3.0 && events.len() < 2 {
+        let dt = flags.next_event_time.map_or(h, |te| h.min(te - t));
+        inst.get_derivatives(&mut dx).unwrap();
+        (0..4).for_each(|i| x[i] += dt * dx[i]);
+        t += dt;
+        inst.set_time(t).unwrap();
+        inst.set_continuous_states(&x).unwrap();
+        let (mut enter, mut stop) = (true, true);
+        inst.completed_integrator_step(true, &mut enter, &mut stop).unwrap();
+        assert!(!enter && !stop);
+        inst.get_event_indicators(&mut z).unwrap();
+        if z.iter().any(|z| *z <= 0.0) && !trial(&mut inst).1 || flags.next_event_time.is_some_and(|te| t >= te) {
+            ModelExchange::enter_event_mode(&mut inst).unwrap();
+            flags.reset();
+            inst.new_discrete_states(&mut flags).unwrap();
+            inst.enter_continuous_time_mode().unwrap();
+            inst.get_continuous_states(&mut x).unwrap();
+            events.push((t, trial(&mut inst), flags.values_of_continuous_states_changed, flags.next_event_time));
+        }
+    }
+    let (t_fail, (trial_at_fail, failed), moved, next) = events[0];
+    assert_eq!((trial_at_fail, failed, moved), (1, true, false), "{events:?}");
+    assert!((next.unwrap() - (t_fail + 0.01)).abs() < 1e-12, "the restart is scheduled restart_delay later");
+    let (t_restart, (trial, failed), moved, next) = events[1];
+    assert_eq!((trial, failed, moved, next), (2, false, true, None), "{events:?}");
+    assert!((t_restart - (t_fail + 0.01)).abs() < 1e-12);
+    let mut outputs = [0.0; 4];
+    inst.get_real(&STATE[..], &mut outputs).unwrap();
+    assert_eq!(outputs, x, "the state outputs are the reinitialized states");
+    FmiInstance::terminate(&mut inst).unwrap();
+}

@@ -62,19 +62,58 @@ impl CartPoleParams {
         let (m, mc, l) = (self.pole_mass, self.cart_mass, self.half_length);
         let total = m + mc;
         let (sin, cos) = (libm::sin(theta), libm::cos(theta));
-        let sgn_dx = if dx > 0.0 {
-            1.0
-        } else if dx < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
+        let sgn_dx = sign(dx);
         let ddtheta = (self.g * sin
             + cos * ((-f - m * l * dtheta * dtheta * sin + self.cart_friction * sgn_dx) / total)
             - self.pole_friction * dtheta / (m * l))
             / (l * (4.0 / 3.0 - m * cos * cos / total));
         let ddx = (f + m * l * (dtheta * dtheta * sin - ddtheta * cos) - self.cart_friction * sgn_dx) / total;
         State::new(dtheta, ddtheta, dx, ddx)
+    }
+}
+
+/// The sign of the cart's velocity in its Coulomb friction: 0 at rest.
+fn sign(v: f64) -> f64 {
+    if v > 0.0 {
+        1.0
+    } else if v < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+impl CartPoleParams {
+    /// The exact Jacobian of [`CartPoleParams::derivative`]: columns d/d(theta, dtheta, x, dx, F) of
+    /// the rows (dtheta, theta'', dx, x''), analytic from Barto et al.'s eq. 23-24. The cart's
+    /// Coulomb friction `cart_friction sgn(dx)` is piecewise constant in dx: its derivative is 0
+    /// wherever it exists (everywhere but dx = 0).
+    pub fn jacobian(&self, s: &State, f: f64) -> nalgebra::Matrix4x5<f64> {
+        let (theta, dtheta) = (s[0], s[1]);
+        let (m, l) = (self.pole_mass, self.half_length);
+        let total = m + self.cart_mass;
+        let (sin, cos) = (libm::sin(theta), libm::cos(theta));
+        let ddtheta = self.derivative(s, f)[1];
+        // theta'' = n / d with a = (-F - m l dtheta^2 sin + friction) / total, n = g sin + cos a -
+        // pole_friction dtheta / (m l) and d = l (4/3 - m cos^2 / total).
+        let friction = self.cart_friction * sign(s[3]);
+        let a = (-f - m * l * dtheta * dtheta * sin + friction) / total;
+        let d = l * (4.0 / 3.0 - m * cos * cos / total);
+        let (da_dtheta, da_ddtheta, da_df) =
+            (-m * l * dtheta * dtheta * cos / total, -2.0 * m * l * dtheta * sin / total, -1.0 / total);
+        let dn_dtheta = self.g * cos - sin * a + cos * da_dtheta;
+        let dn_ddtheta = cos * da_ddtheta - self.pole_friction / (m * l);
+        let dd_dtheta = 2.0 * l * m * cos * sin / total;
+        let row = [(dn_dtheta - ddtheta * dd_dtheta) / d, dn_ddtheta / d, cos * da_df / d];
+        let mut j = nalgebra::Matrix4x5::zeros();
+        j[(0, 1)] = 1.0;
+        j[(2, 3)] = 1.0;
+        (j[(1, 0)], j[(1, 1)], j[(1, 4)]) = (row[0], row[1], row[2]);
+        // x'' = (F + m l (dtheta^2 sin - theta'' cos) - friction) / total.
+        j[(3, 0)] = m * l * (dtheta * dtheta * cos - row[0] * cos + ddtheta * sin) / total;
+        j[(3, 1)] = m * l * (2.0 * dtheta * sin - row[1] * cos) / total;
+        j[(3, 4)] = (1.0 - m * l * cos * row[2]) / total;
+        j
     }
 }
 
@@ -258,6 +297,35 @@ mod tests {
         assert!(d[1] > 0.0, "the pole falls the way it leans");
         let push = p.derivative(&State::zeros(), 10.0);
         assert!(push[3] > 0.0 && push[1] < 0.0, "pushing the cart right tips the pole left");
+    }
+
+    #[test]
+    fn the_exact_jacobian_matches_central_differences_over_random_states() {
+        let mut rng = ChaCha8Rng::seed_from_u64(23);
+        let mut worst: f64 = 0.0;
+        for n in 0..10_000 {
+            let p = CartPoleParams { pole_friction: if n % 2 == 0 { 2e-6 } else { 0.05 }, ..CartPoleParams::default() };
+            let mut u = |scale: f64| scale * symmetric_unit(&mut rng);
+            // Away from dx = 0, where the Coulomb friction jumps.
+            let dx = u(3.0);
+            let x = State::new(u(1.5), u(10.0), u(3.0), if dx.abs() < 1e-3 { 0.5 } else { dx });
+            let f = u(10.0);
+            let exact = p.jacobian(&x, f);
+            for c in 0..5 {
+                let h = 1e-6 * (1.0 + if c < 4 { x[c].abs() } else { f.abs() });
+                let (mut xp, mut xm, mut fp, mut fm) = (x, x, f, f);
+                if c < 4 {
+                    (xp[c], xm[c]) = (x[c] + h, x[c] - h);
+                } else {
+                    (fp, fm) = (f + h, f - h);
+                }
+                let numeric = (p.derivative(&xp, fp) - p.derivative(&xm, fm)) / (2.0 * h);
+                let err = (exact.column(c) - numeric).amax() / exact.column(c).amax().max(1.0);
+                worst = worst.max(err);
+                assert!(err < 1e-7, "state {n} {x:?}, force {f}, column {c}: relative error {err:e}");
+            }
+        }
+        assert!(worst > 0.0, "the differences are real numbers, not a copy");
     }
 
     #[test]

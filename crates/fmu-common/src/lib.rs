@@ -86,6 +86,56 @@ pub fn restart_input<M: 'static>(vr: u32, get: fn(&M) -> bool, set: fn(&mut M, b
     .bind(get, set)
 }
 
+/// Where a plant's variables of its directional derivative sit: four continuous states at
+/// `state_vr` .. `state_vr + 3` (outputs), their derivatives at `derivative_vr` .. + 3 and the
+/// actuator input at `input_vr`.
+#[derive(Clone, Copy, Debug)]
+pub struct PlantLayout {
+    pub state_vr: u32,
+    pub derivative_vr: u32,
+    pub input_vr: u32,
+}
+
+impl PlantLayout {
+    /// `out = J seed`, with `partial(row, column)` the exact Jacobian of the state derivatives
+    /// (rows in the state order) by (the four states, the input): a state derivative's row is
+    /// that Jacobian's, a state output's the identity's, any other output's (reward, trial
+    /// bookkeeping: piecewise constant) zero. The layer has checked every reference.
+    pub fn directional_derivative(
+        &self,
+        partial: impl Fn(usize, usize) -> f64,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) {
+        let in_block = |vr: u32, first: u32| (first..first + 4).contains(&vr).then(|| (vr - first) as usize);
+        let column = |vr: u32| if vr == self.input_vr { 4 } else { (vr - self.state_vr) as usize };
+        for (o, &unknown) in out.iter_mut().zip(unknowns) {
+            *o = knowns
+                .iter()
+                .zip(seed)
+                .map(|(&known, &dv)| {
+                    let c = column(known);
+                    let value = if let Some(row) = in_block(unknown, self.derivative_vr) {
+                        partial(row, c)
+                    } else if let Some(row) = in_block(unknown, self.state_vr) {
+                        f64::from(u8::from(row == c))
+                    } else {
+                        0.0
+                    };
+                    value * dv
+                })
+                .sum();
+        }
+    }
+
+    /// Whether `vr` is one of the state outputs.
+    pub fn is_state_output(&self, vr: u32) -> bool {
+        (self.state_vr..self.state_vr + 4).contains(&vr)
+    }
+}
+
 /// The `restart_delay` parameter of every plant FMU (Model Exchange only).
 pub fn restart_delay_parameter<M: 'static>(vr: u32, get: fn(&M) -> f64, set: fn(&mut M, f64)) -> Variable<M> {
     Variable::real_parameter(
