@@ -247,7 +247,7 @@ def test_shared_library_exports_only_fmi2_and_needs_only_the_c_runtime(pendubot_
         ["nm", "-D", "--defined-only", str(so)], capture_output=True, text=True, check=True
     ).stdout.split("\n")
     names = [line.split()[-1] for line in symbols if line.strip()]
-    assert len(names) == 34 and all(n.startswith("fmi2") for n in names), names
+    assert len(names) == 44 and all(n.startswith("fmi2") for n in names), names
     deps = subprocess.run(["ldd", str(so)], capture_output=True, text=True, check=True).stdout
     libraries = {line.split()[0] for line in deps.strip().split("\n")}
     allowed = ("linux-vdso", "libc.so", "libm.so", "libgcc_s.so", "ld-linux", "/lib64/ld-linux")

@@ -6,7 +6,8 @@
 //! [`xml::model_description`] writes its modelDescription.xml. The layer owns everything the
 //! standard asks of an FMU and nothing about the model:
 //!
-//! - the call-sequence state machine (`instance`): a call in the wrong state, an unknown value
+//! - the call-sequence state machines of both interfaces in one allowed-state table
+//!   (`instance`): a call in the wrong state (or of the other interface), an unknown value
 //!   reference, a variable that may not be set now, a non-finite Real, a step that does not start
 //!   at the FMU's time, or a non-positive step size is refused with fmi2Error and a message, and
 //!   has no effect;
