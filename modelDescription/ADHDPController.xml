@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{08d84cc7-617e-59a4-8cdc-83cd6859b87b}" description="Learning controller with bang-bang torque output, trained online from the plant's state and reward: ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace critic), HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares and its discrete LQR), chosen by the algorithm parameter" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{e39d5947-89d3-58ea-9df6-b684ef5574ce}" description="Learning controller with bang-bang torque output, trained online from the plant's state and reward: ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace critic), HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares and its discrete LQR), chosen by the algorithm parameter" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ADHDPController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -109,10 +109,10 @@
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, trial starts and ends, termination, saved and restored states"/>
-    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
-    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
-    <Category name="logStatusError" description="Messages of calls that return fmi2Error: what was wrong and how to fix it"/>
-    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal"/>
+    <Category name="logStatusWarning" description="Messages of calls that return a Warning status"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return a Discard status"/>
+    <Category name="logStatusError" description="Messages of calls that return an Error status: what was wrong and how to fix it"/>
+    <Category name="logStatusFatal" description="Messages of calls that return a Fatal status"/>
     <Category name="logAll" description="Every category above and the model's own"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="60" stepSize="0.01"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CartPole" guid="{4719dfd6-3a43-508e-b0b9-2adfd1d8e4c2}" description="Cart-pole of Barto, Sutton &amp; Anderson (1983) with friction, as Si &amp; Wang (2001) used it for ADHDP; trials restart at zero after |theta| &gt; 12 deg or |x| &gt; 2.4 m; optional actuator and sensor noise" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
+<fmiModelDescription fmiVersion="2.0" modelName="CartPole" guid="{3725eeb9-e573-544e-85ad-af44c490848a}" description="Cart-pole of Barto, Sutton &amp; Anderson (1983) with friction, as Si &amp; Wang (2001) used it for ADHDP; trials restart at zero after |theta| &gt; 12 deg or |x| &gt; 2.4 m; optional actuator and sensor noise" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
   <ModelExchange modelIdentifier="CartPole" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="CartPole" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -37,10 +37,10 @@
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, trial starts and ends, termination, saved and restored states"/>
-    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
-    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
-    <Category name="logStatusError" description="Messages of calls that return fmi2Error: what was wrong and how to fix it"/>
-    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal"/>
+    <Category name="logStatusWarning" description="Messages of calls that return a Warning status"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return a Discard status"/>
+    <Category name="logStatusError" description="Messages of calls that return an Error status: what was wrong and how to fix it"/>
+    <Category name="logStatusFatal" description="Messages of calls that return a Fatal status"/>
     <Category name="logAll" description="Every category above and the model's own"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="120" stepSize="0.02"/>
@@ -86,6 +86,12 @@
     </ScalarVariable>
     <ScalarVariable name="der(dx)" valueReference="27" description="Time derivative of dx, the true cart velocity (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
       <Real unit="m/s2" derivative="5"/>
+    </ScalarVariable>
+    <ScalarVariable name="margin_theta" valueReference="29" description="theta_max - |theta| of the true state; the trial fails where it falls below 0 (the event indicator of Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="margin_x" valueReference="30" description="x_max - |x| of the true state; the trial fails where it falls below 0 (the event indicator of Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m"/>
     </ScalarVariable>
     <ScalarVariable name="g" valueReference="10" description="Gravitational acceleration" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="0" start="9.8"/>
@@ -151,10 +157,10 @@
       <Unknown index="14" dependencies="1 2 3 5"/>
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="2" dependencies="23 26 27"/>
-      <Unknown index="3" dependencies="23 26 27"/>
-      <Unknown index="4" dependencies="23 26 27"/>
-      <Unknown index="5" dependencies="23 26 27"/>
+      <Unknown index="2" dependencies="25 28 29"/>
+      <Unknown index="3" dependencies="25 28 29"/>
+      <Unknown index="4" dependencies="25 28 29"/>
+      <Unknown index="5" dependencies="25 28 29"/>
       <Unknown index="6" dependencies=""/>
       <Unknown index="7" dependencies=""/>
       <Unknown index="8" dependencies=""/>

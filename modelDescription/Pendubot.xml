@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Pendubot" guid="{fa447891-de86-5a56-851a-4ecef23bbb17}" description="Pendubot (two-link arm, torque on joint 1) balanced around upright, eq. 21 of the ADHDP(lambda) paper; trials restart from a seeded random state after leaving the failure box" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
+<fmiModelDescription fmiVersion="2.0" modelName="Pendubot" guid="{7c4f7973-b9dd-53f7-839c-5c665f589549}" description="Pendubot (two-link arm, torque on joint 1) balanced around upright, eq. 21 of the ADHDP(lambda) paper; trials restart from a seeded random state after leaving the failure box" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
   <ModelExchange modelIdentifier="Pendubot" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="Pendubot" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -34,10 +34,10 @@
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, trial starts and ends, termination, saved and restored states"/>
-    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
-    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
-    <Category name="logStatusError" description="Messages of calls that return fmi2Error: what was wrong and how to fix it"/>
-    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal"/>
+    <Category name="logStatusWarning" description="Messages of calls that return a Warning status"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return a Discard status"/>
+    <Category name="logStatusError" description="Messages of calls that return an Error status: what was wrong and how to fix it"/>
+    <Category name="logStatusFatal" description="Messages of calls that return a Fatal status"/>
     <Category name="logAll" description="Every category above and the model's own"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="60" stepSize="0.01"/>
@@ -83,6 +83,12 @@
     </ScalarVariable>
     <ScalarVariable name="der(dq2)" valueReference="31" description="Time derivative of dq2: angular velocity of link 2 relative to link 1" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s2" derivative="5"/>
+    </ScalarVariable>
+    <ScalarVariable name="margin_q1" valueReference="33" description="q1_max - |q1|: how far q1 is inside its failure bound; the trial fails where it reaches 0 (the event indicator of Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="margin_q2" valueReference="34" description="q2_max - |q2|: how far q2 is inside its failure bound; the trial fails where it reaches 0 (the event indicator of Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <ScalarVariable name="theta1" valueReference="10" description="theta1 = m1 lc1^2 + m2 l1^2 + I1 (eq. 21)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0" start="0.0308"/>
@@ -160,12 +166,12 @@
       <Unknown index="14" dependencies="1 2 3 4 5"/>
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="2" dependencies="21 25 31"/>
-      <Unknown index="3" dependencies="22 26 31"/>
-      <Unknown index="4" dependencies="23 25 31"/>
-      <Unknown index="5" dependencies="24 26 31"/>
-      <Unknown index="6" dependencies="21 23 25 27 28 31"/>
-      <Unknown index="7" dependencies="21 23 25 27 28 31"/>
+      <Unknown index="2" dependencies="23 27 33"/>
+      <Unknown index="3" dependencies="24 28 33"/>
+      <Unknown index="4" dependencies="25 27 33"/>
+      <Unknown index="5" dependencies="26 28 33"/>
+      <Unknown index="6" dependencies="23 25 27 29 30 33"/>
+      <Unknown index="7" dependencies="23 25 27 29 30 33"/>
       <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies=""/>
       <Unknown index="11"/>

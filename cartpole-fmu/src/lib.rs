@@ -4,14 +4,14 @@
 //! Exchange the bounds are event indicators and restarts are events ([`fmu_common::TrialEvents`]).
 
 use cartpole::{CartPole, CartPoleConfig, State};
-use fmi2_cs::model::work;
-use fmi2_cs::{
+use fmi_layer::model::work;
+use fmi_layer::{
     Causality, EventUpdate, Experiment, InstantiateContext, Interface, Log, Model, ModelInfo, StepError, Variability,
 };
 use fmu_common::{TrialEvent, TrialEvents};
 use serde::{Deserialize, Serialize};
 
-type Variable = fmi2_cs::Variable<CartPoleSlave>;
+type Variable = fmi_layer::Variable<CartPoleSlave>;
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct CartPoleSlave {
@@ -111,6 +111,18 @@ impl Model for CartPoleSlave {
                 .read(move |s| s.config.params.derivative(s.plant.state(), s.force)[i]),
             );
         }
+        // The bounds as event indicators, positive inside. The cart's Coulomb friction switches
+        // with the sign of dx without one: at 5e-4 N it is far below a solver's error control, and
+        // an indicator dx would start every trial at exactly 0.
+        vars.extend([
+            Variable::event_indicator("margin_theta", 29, Some("rad"), "theta_max - |theta| of the true state; the trial fails where it falls below 0 (the event indicator of Model Exchange)")
+                .display_unit("deg")
+                .depends_on_inputs(&["theta"])
+                .read(|s| s.config.theta_max - s.plant.state()[0].abs()),
+            Variable::event_indicator("margin_x", 30, Some("m"), "x_max - |x| of the true state; the trial fails where it falls below 0 (the event indicator of Model Exchange)")
+                .depends_on_inputs(&["x"])
+                .read(|s| s.config.x_max - s.plant.state()[2].abs()),
+        ]);
         vars.extend([
             param("g", 10, p.g, Some("m/s2"), "Gravitational acceleration")
                 .bind(|s| s.config.params.g, |s, v| s.config.params.g = v),
@@ -193,7 +205,7 @@ impl Model for CartPoleSlave {
         Ok(s)
     }
 
-    fn after_set(&mut self, set: fmi2_cs::Named<'_, Self>) {
+    fn after_set(&mut self, set: fmi_layer::Named<'_, Self>) {
         if set.iter().any(|v| v.is_fixed_parameter()) {
             self.rebuild();
         }
@@ -263,22 +275,10 @@ impl Model for CartPoleSlave {
         true
     }
 
-    fn number_of_event_indicators() -> usize {
-        2
-    }
-
     /// Under Model Exchange the outputs are the true state (the noise is 0).
     fn set_continuous_states(&mut self, x: &[f64]) {
         self.plant.set_state(State::from_column_slice(x));
         self.observed = *self.plant.state();
-    }
-
-    /// Positive inside the bounds: theta_max - |theta| and x_max - |x|. The cart's Coulomb
-    /// friction switches with the sign of dx without an event: at 5e-4 N it is far below what a
-    /// solver's error control resolves.
-    fn event_indicators(&self, z: &mut [f64]) {
-        let (x, c) = (self.plant.state(), &self.config);
-        z.copy_from_slice(&[c.theta_max - x[0].abs(), c.x_max - x[2].abs()]);
     }
 
     fn update_discrete_states(&mut self, time: f64, log: &Log) -> Result<EventUpdate, String> {
@@ -310,7 +310,7 @@ impl Model for CartPoleSlave {
     }
 }
 
-fmi2_cs::export_fmi2!(CartPoleSlave);
+fmi_layer::export_fmi2!(CartPoleSlave);
 
 #[cfg(test)]
-fmi2_cs::model_test!(CartPoleSlave, "CartPole");
+fmi_layer::model_test!(CartPoleSlave, "CartPole");

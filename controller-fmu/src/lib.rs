@@ -12,7 +12,7 @@
 use std::path::PathBuf;
 
 use adhdp::{AnyLearner, Choice, InputScale, LearnerConfig, LqrWeights, ModelEvent, StepReport, WeightsFile};
-use fmi2_cs::{Causality, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, VarType, Variability};
+use fmi_layer::{Causality, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, VarType, Variability};
 use serde::{Deserialize, Serialize};
 
 /// The packaged weights `pretrained` starts from for `algorithm`, in the FMU's resources/
@@ -44,7 +44,7 @@ pub struct ControllerSlave {
     resource_dir: Option<PathBuf>,
 }
 
-type Variable = fmi2_cs::Variable<ControllerSlave>;
+type Variable = fmi_layer::Variable<ControllerSlave>;
 
 const INPUTS: [(&str, &str, &str); 4] = [
     ("q1", "rad", "Plant state: angle of link 1 from upright"),
@@ -384,7 +384,7 @@ impl Model for ControllerSlave {
         Ok(())
     }
 
-    fn evaluate_outputs(&mut self, read: fmi2_cs::Named<'_, Self>, log: &Log) -> Result<(), String> {
+    fn evaluate_outputs(&mut self, read: fmi_layer::Named<'_, Self>, log: &Log) -> Result<(), String> {
         if self.inputs_changed && read.iter().any(|v| v.causality == Causality::Output) {
             self.evaluate(log);
         }
@@ -423,7 +423,7 @@ impl Model for ControllerSlave {
     }
 }
 
-fmi2_cs::export_fmi2!(ControllerSlave);
+fmi_layer::export_fmi2!(ControllerSlave);
 
 #[cfg(test)]
-fmi2_cs::model_test!(ControllerSlave, "ADHDPController");
+fmi_layer::model_test!(ControllerSlave, "ADHDPController");

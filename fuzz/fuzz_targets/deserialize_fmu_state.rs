@@ -6,13 +6,13 @@
 use std::sync::OnceLock;
 
 use adhdp_controller_fmu::ControllerSlave;
-use fmi2_cs::state;
+use fmi_layer::state;
 use libfuzzer_sys::fuzz_target;
 
 static GUID: OnceLock<String> = OnceLock::new();
 
 fuzz_target!(|data: &[u8]| {
-    let guid = GUID.get_or_init(fmi2_cs::xml::guid::<ControllerSlave>);
+    let guid = GUID.get_or_init(fmi_layer::xml::guid::<ControllerSlave>);
     if let Ok(snapshot) = state::deserialize::<ControllerSlave>(data, guid) {
         assert_eq!(state::serialize(&snapshot, guid), data);
     }

@@ -4,13 +4,15 @@
 //!
 //! [`PendubotSlave::variables`] declares every variable once, with its access; README documents them.
 
-use fmi2_cs::model::work;
-use fmi2_cs::{Causality, EventUpdate, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, Variability};
+use fmi_layer::model::work;
+use fmi_layer::{
+    Causality, EventUpdate, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, Variability,
+};
 use fmu_common::{TrialEvent, TrialEvents};
 use pendubot::{Centre, Plant, PlantConfig, State, StepOutcome, Theta};
 use serde::{Deserialize, Serialize};
 
-type Variable = fmi2_cs::Variable<PendubotSlave>;
+type Variable = fmi_layer::Variable<PendubotSlave>;
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PendubotSlave {
@@ -115,6 +117,17 @@ impl Model for PendubotSlave {
                 .read(move |s| s.plant.config().params.derivative(s.plant.state(), s.tau)[i]),
             );
         }
+        // The failure box as event indicators, positive inside: q1_max - |q1| and q2_max - |q2|.
+        vars.extend([
+            Variable::event_indicator("margin_q1", 33, Some("rad"), "q1_max - |q1|: how far q1 is inside its failure bound; the trial fails where it reaches 0 (the event indicator of Model Exchange)")
+                .display_unit("deg")
+                .depends_on_inputs(&["q1"])
+                .read(|s| s.config.failure.q1_max - s.plant.state()[0].abs()),
+            Variable::event_indicator("margin_q2", 34, Some("rad"), "q2_max - |q2|: how far q2 is inside its failure bound; the trial fails where it reaches 0 (the event indicator of Model Exchange)")
+                .display_unit("deg")
+                .depends_on_inputs(&["q2"])
+                .read(|s| s.config.failure.q2_max - s.plant.state()[2].abs()),
+        ]);
         for (i, (doc, unit)) in THETA_DOC.into_iter().enumerate() {
             vars.push(
                 Variable::real_parameter(Theta::NAMES[i], 10 + i as u32, start.params.theta[i], Some(unit), doc)
@@ -186,7 +199,7 @@ impl Model for PendubotSlave {
         })
     }
 
-    fn after_set(&mut self, set: fmi2_cs::Named<'_, Self>) {
+    fn after_set(&mut self, set: fmi_layer::Named<'_, Self>) {
         // Fixed parameters change only before the first step: the outputs seen in Initialization
         // Mode are those of trial 1 under the current parameters.
         if set.iter().any(|v| v.is_fixed_parameter()) {
@@ -218,7 +231,7 @@ impl Model for PendubotSlave {
         } else {
             self.plant.step(self.tau, h).map_err(|e| StepError::Error(e.to_string()))?
         };
-        if log.enabled(fmi2_cs::log::EVENTS) {
+        if log.enabled(fmi_layer::log::EVENTS) {
             let (trial, x) = (self.plant.trial(), self.plant.state());
             match outcome {
                 StepOutcome::Failed => log.event(&format!(
@@ -260,18 +273,8 @@ impl Model for PendubotSlave {
         true
     }
 
-    fn number_of_event_indicators() -> usize {
-        2
-    }
-
     fn set_continuous_states(&mut self, x: &[f64]) {
         self.plant.set_state(State::from_column_slice(x));
-    }
-
-    /// Positive inside the failure box: q1_max - |q1| and q2_max - |q2|.
-    fn event_indicators(&self, z: &mut [f64]) {
-        let (x, bounds) = (self.plant.state(), &self.config.failure);
-        z.copy_from_slice(&[bounds.q1_max - x[0].abs(), bounds.q2_max - x[2].abs()]);
     }
 
     fn update_discrete_states(&mut self, time: f64, log: &Log) -> Result<EventUpdate, String> {
@@ -319,7 +322,7 @@ impl Model for PendubotSlave {
     }
 }
 
-fmi2_cs::export_fmi2!(PendubotSlave);
+fmi_layer::export_fmi2!(PendubotSlave);
 
 #[cfg(test)]
-fmi2_cs::model_test!(PendubotSlave, "Pendubot");
+fmi_layer::model_test!(PendubotSlave, "Pendubot");

@@ -5,7 +5,7 @@ use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-pub use fmi2_cs::types::{Fmi2CallbackFunctions, Fmi2Status};
+pub use fmi_layer::fmi2::types::{Fmi2CallbackFunctions, Fmi2Status};
 
 /// `dist/<name>.fmu`, or `$FMU_DIST/<name>.fmu`; panics with the command that builds it.
 pub fn fmu_path(name: &str) -> PathBuf {
@@ -85,7 +85,9 @@ impl Capture {
         Fmi2CallbackFunctions {
             // SAFETY: capture_logger has exactly the fmi2CallbackLogger signature.
             logger: Some(unsafe {
-                std::mem::transmute::<*const (), fmi2_cs::types::Fmi2CallbackLogger>(capture_logger as *const ())
+                std::mem::transmute::<*const (), fmi_layer::fmi2::types::Fmi2CallbackLogger>(
+                    capture_logger as *const (),
+                )
             }),
             allocate_memory: None,
             free_memory: None,
@@ -179,7 +181,7 @@ macro_rules! value_references {
 pub mod abi {
     use std::ffi::{c_char, c_int, c_void};
 
-    pub use fmi2_cs::types::{Fmi2CallbackFunctions, Fmi2Status};
+    pub use fmi_layer::fmi2::types::{Fmi2CallbackFunctions, Fmi2Status};
 
     pub type Component = *mut c_void;
     pub type Instantiate = unsafe extern "C" fn(

@@ -60,7 +60,7 @@ struct Api {
     status_real: unsafe extern "C" fn(C, c_int, *mut f64) -> St,
     status_string: unsafe extern "C" fn(C, c_int, *mut *const c_char) -> St,
     directional: unsafe extern "C" fn(C, *const u32, usize, *const u32, usize, *const f64, *mut f64) -> St,
-    new_discrete_states: unsafe extern "C" fn(C, *mut fmi2_cs::types::Fmi2EventInfo) -> St,
+    new_discrete_states: unsafe extern "C" fn(C, *mut fmi_layer::fmi2::types::Fmi2EventInfo) -> St,
     completed_integrator_step: unsafe extern "C" fn(C, c_int, *mut c_int, *mut c_int) -> St,
     set_time: unsafe extern "C" fn(C, f64) -> St,
     set_states: unsafe extern "C" fn(C, *const f64, usize) -> St,
@@ -459,7 +459,7 @@ impl Target {
                         );
                     }
                     24 => {
-                        let mut info = fmi2_cs::types::Fmi2EventInfo::default();
+                        let mut info = fmi_layer::fmi2::types::Fmi2EventInfo::default();
                         check(
                             (a.new_discrete_states)(target, if null_arrays { null_mut() } else { &mut info }),
                             "fmi2NewDiscreteStates",
@@ -548,7 +548,7 @@ impl Target {
             assert!(!c.is_null(), "{:?}", self.capture.take());
             assert_eq!((a.simple[0])(c), 0);
             assert_eq!((a.simple[1])(c), 0);
-            let mut info = fmi2_cs::types::Fmi2EventInfo::default();
+            let mut info = fmi_layer::fmi2::types::Fmi2EventInfo::default();
             assert_eq!((a.new_discrete_states)(c, &mut info), 0);
             assert_eq!((a.simple[6])(c), 0);
             let (mut x, mut dx) = ([0.0; 4], [0.0; 4]);

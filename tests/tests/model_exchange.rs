@@ -6,7 +6,7 @@
 use std::ffi::{CString, c_char, c_int, c_void};
 use std::ptr::{null, null_mut};
 
-use fmi2_cs::types::Fmi2EventInfo;
+use fmi_layer::fmi2::types::Fmi2EventInfo;
 use importer_tests::abi::{
     Component, DoStep, Free, GetInt, GetReal, GetState, Instantiate, Serialize, SetInt, SetReal, SetState, Setup,
     Simple, StateSize,

@@ -5,7 +5,7 @@
 /// The units the project's models use, for `ModelInfo::units` (modelDescription.xml lists only
 /// those a variable uses). Exponents of (kg, m, s, A, K, mol, cd, rad).
 pub mod units {
-    use fmi2_cs::Unit;
+    use fmi_layer::Unit;
 
     const DEG_PER_RAD: f64 = 180.0 / std::f64::consts::PI;
 
@@ -33,7 +33,7 @@ pub mod units {
     }
 }
 
-use fmi2_cs::{VarType, Variability, Variable};
+use fmi_layer::{VarType, Variability, Variable};
 use simkit::Trials;
 
 /// The outputs every plant FMU has after its state, at value references `first` .. `first + 3`:

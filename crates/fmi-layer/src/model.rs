@@ -211,6 +211,9 @@ pub struct Variable<M> {
     /// For a state derivative: the continuous state it is the derivative of, by name. Its direct
     /// dependencies (states and inputs) are in `output_dependencies`.
     pub derivative_of: Option<&'static str>,
+    /// An event indicator (Model Exchange): a state event is where its value changes sign. Its
+    /// direct dependencies (states and inputs) are in `output_dependencies`.
+    pub event_indicator: bool,
     pub access: Access<M>,
 }
 
@@ -227,6 +230,7 @@ impl<M> Clone for Variable<M> {
             output_dependencies: self.output_dependencies.clone(),
             initial_dependencies: self.initial_dependencies.clone(),
             derivative_of: self.derivative_of,
+            event_indicator: self.event_indicator,
             access: self.access.clone(),
         }
     }
@@ -258,6 +262,7 @@ impl<M> Variable<M> {
             output_dependencies: None,
             initial_dependencies: None,
             derivative_of: None,
+            event_indicator: false,
             access: Access::None,
         }
     }
@@ -347,6 +352,22 @@ impl<M> Variable<M> {
         Self {
             initial: Some(Initial::Calculated),
             derivative_of: Some(of),
+            ..Self::new(name, vr, Causality::Local, Variability::Continuous, VarType::real(unit, None), description)
+        }
+    }
+
+    /// An event indicator (a local, continuous Real computed from the states and inputs): under
+    /// Model Exchange a state event is where it changes sign. Declare its direct dependencies with
+    /// `depends_on_inputs`, naming states and inputs.
+    pub fn event_indicator(
+        name: &'static str,
+        vr: u32,
+        unit: Option<&'static str>,
+        description: impl Into<String>,
+    ) -> Self {
+        Self {
+            initial: Some(Initial::Calculated),
+            event_indicator: true,
             ..Self::new(name, vr, Causality::Local, Variability::Continuous, VarType::real(unit, None), description)
         }
     }
@@ -621,21 +642,14 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
 
     /// Whether the model also provides Model Exchange. Its continuous states are the variables its
     /// state derivatives ([`Variable::state_derivative`]) name, in the order of the derivatives in
-    /// the table; the layer reads states and derivatives through their getters.
+    /// the table, and its event indicators the variables declared [`Variable::event_indicator`];
+    /// the layer reads states, derivatives and indicators through their getters.
     fn provides_model_exchange() -> bool {
         false
     }
 
-    /// The number of event indicators ([`Model::event_indicators`]).
-    fn number_of_event_indicators() -> usize {
-        0
-    }
-
     /// fmi2SetContinuousStates: `x` in the state order, checked finite and of the right length.
     fn set_continuous_states(&mut self, _x: &[f64]) {}
-
-    /// The event indicators at the current state and inputs: a state event is where one changes sign.
-    fn event_indicators(&self, _z: &mut [f64]) {}
 
     /// fmi2GetNominalsOfContinuousStates: the states' orders of magnitude, for the host's error control.
     fn nominals_of_continuous_states(&self, nominals: &mut [f64]) {

@@ -14,14 +14,14 @@ use crate::model::{
     Variability, Variable, is_item_value, is_state,
 };
 use crate::state::{self, Phase, Snapshot};
-use crate::types::Fmi2Status;
+use crate::status::{Standard, Status};
 
 /// Marks a live instance; cleared when it is freed, which catches a use after free as long as the
 /// memory has not been reused.
 pub(crate) const LIVE: u64 = 0x464d_4932_4353_4c49;
 
 /// The result of a call body: `Err` carries the status after its message was logged.
-pub type CallResult = Result<(), Fmi2Status>;
+pub type CallResult = Result<(), Status>;
 
 /// The variable table with a look-up by value reference: a direct index, since the value
 /// references of a model are small numbers and every get and set of every step goes through it.
@@ -32,6 +32,8 @@ pub struct Table<M> {
     /// order of the derivatives in the table, which is the state vector's order.
     states: Vec<usize>,
     derivatives: Vec<usize>,
+    /// Model Exchange: the event indicators (indices into `vars`), in table order.
+    indicators: Vec<usize>,
 }
 
 /// The variables one get or set call names, already checked against the table: a view, so that
@@ -67,7 +69,8 @@ impl<M> Table<M> {
                 vars.iter().position(|v| Some(v.name) == vars[d].derivative_of).expect("checked by the table check")
             })
             .collect();
-        Self { vars, by_vr, states, derivatives }
+        let indicators = (0..vars.len()).filter(|&i| vars[i].event_indicator).collect();
+        Self { vars, by_vr, states, derivatives, indicators }
     }
 
     /// The number of continuous states.
@@ -76,7 +79,7 @@ impl<M> Table<M> {
     }
 
     /// Reads the Reals at `indices` of the table into `out` (of the same length). The table check
-    /// proves states and derivatives are Reals bound to Real getters.
+    /// proves states, derivatives and event indicators are Reals bound to Real getters.
     fn read_reals(&self, model: &M, indices: &[usize], out: &mut [f64]) {
         for (o, &i) in out.iter_mut().zip(indices) {
             if let Access::Real(get, _) = &self.vars[i].access {
@@ -85,7 +88,7 @@ impl<M> Table<M> {
         }
     }
 
-    fn lookup(&self, log: &Log, vr: u32, base: BaseType) -> Result<&Variable<M>, Fmi2Status> {
+    fn lookup(&self, log: &Log, vr: u32, base: BaseType) -> Result<&Variable<M>, Status> {
         match self.get(vr) {
             None => Err(log.error(&format!("unknown value reference {vr}: this FMU has no such variable"))),
             Some(v) if v.ty.base() != base => Err(log.error(&format!(
@@ -102,6 +105,8 @@ impl<M> Table<M> {
 pub struct Core<M: Model> {
     pub guid: String,
     pub interface: Interface,
+    /// The standard the instance was created through: what its messages call states and types.
+    pub standard: Standard,
     pub table: Table<M>,
     pub phase: Phase,
     pub time: f64,
@@ -109,7 +114,7 @@ pub struct Core<M: Model> {
     pub model: M,
     /// The model as fmi2Instantiate made it, for fmi2Reset.
     pristine: M,
-    last_step_status: Fmi2Status,
+    last_step_status: Status,
     /// Addresses of the snapshots this instance handed out and has not freed.
     snapshots: HashSet<usize>,
     /// Keeps the strings returned by fmi2GetString alive until the next call.
@@ -127,7 +132,12 @@ pub struct Instance<M: Model> {
 const DEFAULT_EXPERIMENT: Experiment = Experiment { start_time: 0.0, stop_time: None, tolerance: None };
 
 impl<M: Model> Instance<M> {
-    pub fn new(logger: Logger, guid: String, ctx: &InstantiateContext) -> Result<Self, (Logger, String)> {
+    pub fn new(
+        logger: Logger,
+        guid: String,
+        ctx: &InstantiateContext,
+        standard: Standard,
+    ) -> Result<Self, (Logger, String)> {
         let vars = M::variables();
         if let Err(m) = crate::xml::check_variable_table(&M::info(), &vars) {
             return Err((logger, format!("the FMU's variable table is inconsistent: {m}")));
@@ -139,13 +149,14 @@ impl<M: Model> Instance<M> {
                 core: Core {
                     guid,
                     interface: ctx.interface,
+                    standard,
                     table: Table::new(vars),
                     phase: Phase::Instantiated,
                     time: 0.0,
                     experiment: DEFAULT_EXPERIMENT,
                     pristine: model.clone(),
                     model,
-                    last_step_status: Fmi2Status::Ok,
+                    last_step_status: Status::Ok,
                     snapshots: HashSet::new(),
                     string_buffer: Vec::new(),
                 },
@@ -494,14 +505,14 @@ impl<M: Model> Core<M> {
                 Ok(())
             }
             Err(StepError::Discard(m)) => {
-                log.report(Fmi2Status::Discard, &m);
+                log.report(Status::Discard, &m);
                 self.phase = StepFailed;
-                self.last_step_status = Fmi2Status::Discard;
-                Err(Fmi2Status::Discard)
+                self.last_step_status = Status::Discard;
+                Err(Status::Discard)
             }
             Err(StepError::Error(m)) => {
                 self.phase = Error;
-                self.last_step_status = Fmi2Status::Error;
+                self.last_step_status = Status::Error;
                 Err(log.error(&format!("{m}; restore an FMU state or reset the instance to go on")))
             }
         }
@@ -525,7 +536,7 @@ impl<M: Model> Core<M> {
         self.phase = Instantiated;
         self.time = 0.0;
         self.experiment = DEFAULT_EXPERIMENT;
-        self.last_step_status = Fmi2Status::Ok;
+        self.last_step_status = Status::Ok;
         log.event("reset to the state after fmi2Instantiate");
         Ok(())
     }
@@ -581,7 +592,7 @@ impl<M: Model> Core<M> {
     }
 
     /// fmi2NewDiscreteStates: the model's discrete update at the current time.
-    pub fn new_discrete_states(&mut self, log: &Log) -> Result<EventUpdate, Fmi2Status> {
+    pub fn new_discrete_states(&mut self, log: &Log) -> Result<EventUpdate, Status> {
         require(log, self.phase, self.interface, Call::NewDiscreteStates)?;
         let update = self.model.update_discrete_states(self.time, log).map_err(|m| log.error(&m))?;
         if let Some(t) = update.next_event_time.filter(|t| !(t.is_finite() && *t >= self.time)) {
@@ -651,8 +662,8 @@ impl<M: Model> Core<M> {
 
     pub fn get_event_indicators(&self, log: &Log, out: &mut [f64]) -> CallResult {
         require(log, self.phase, self.interface, Call::GetContinuousStates)?;
-        Self::check_count(log, "event indicators", out.len(), M::number_of_event_indicators())?;
-        self.model.event_indicators(out);
+        Self::check_count(log, "event indicators", out.len(), self.table.indicators.len())?;
+        self.table.read_reals(&self.model, &self.table.indicators, out);
         Ok(())
     }
 
@@ -663,12 +674,12 @@ impl<M: Model> Core<M> {
         Ok(())
     }
 
-    pub fn last_step_status(&self, log: &Log) -> Result<Fmi2Status, Fmi2Status> {
+    pub fn last_step_status(&self, log: &Log) -> Result<Status, Status> {
         require(log, self.phase, self.interface, Call::Status)?;
         Ok(self.last_step_status)
     }
 
-    pub fn last_successful_time(&self, log: &Log) -> Result<f64, Fmi2Status> {
+    pub fn last_successful_time(&self, log: &Log) -> Result<f64, Status> {
         require(log, self.phase, self.interface, Call::Status)?;
         Ok(self.time)
     }
@@ -686,10 +697,10 @@ impl<M: Model> Core<M> {
         self.time = s.time;
         self.experiment = s.experiment;
         self.model = s.model.clone();
-        self.last_step_status = Fmi2Status::Ok;
+        self.last_step_status = Status::Ok;
     }
 
-    fn owned_snapshot(&self, log: &Log, addr: usize) -> Result<&Snapshot<M>, Fmi2Status> {
+    fn owned_snapshot(&self, log: &Log, addr: usize) -> Result<&Snapshot<M>, Status> {
         if !self.snapshots.contains(&addr) {
             return Err(
                 log.error(&format!("FMU state {addr:#x} was not created by this instance, or was already freed"))
@@ -701,7 +712,7 @@ impl<M: Model> Core<M> {
 
     /// Stores `snapshot` at `*slot`: in place when the slot already holds one of this instance's
     /// states, in a new allocation when it is null.
-    fn store(&mut self, log: &Log, slot: usize, snapshot: Snapshot<M>) -> Result<usize, Fmi2Status> {
+    fn store(&mut self, log: &Log, slot: usize, snapshot: Snapshot<M>) -> Result<usize, Status> {
         if slot == 0 {
             let addr = Box::into_raw(Box::new(snapshot)) as usize;
             self.snapshots.insert(addr);
@@ -714,7 +725,7 @@ impl<M: Model> Core<M> {
         Ok(slot)
     }
 
-    pub fn get_state(&mut self, log: &Log, slot: usize) -> Result<usize, Fmi2Status> {
+    pub fn get_state(&mut self, log: &Log, slot: usize) -> Result<usize, Status> {
         require(log, self.phase, self.interface, Call::State)?;
         let snapshot = self.snapshot();
         self.store(log, slot, snapshot)
@@ -741,12 +752,12 @@ impl<M: Model> Core<M> {
         Ok(())
     }
 
-    pub fn serialize_state(&self, log: &Log, addr: usize) -> Result<Vec<u8>, Fmi2Status> {
+    pub fn serialize_state(&self, log: &Log, addr: usize) -> Result<Vec<u8>, Status> {
         require(log, self.phase, self.interface, Call::State)?;
         Ok(state::serialize(self.owned_snapshot(log, addr)?, &self.guid))
     }
 
-    pub fn deserialize_state(&mut self, log: &Log, blob: &[u8], slot: usize) -> Result<usize, Fmi2Status> {
+    pub fn deserialize_state(&mut self, log: &Log, blob: &[u8], slot: usize) -> Result<usize, Status> {
         require(log, self.phase, self.interface, Call::State)?;
         let snapshot = state::deserialize::<M>(blob, &self.guid).map_err(|e| log.error(&e.to_string()))?;
         self.check_interface(log, &snapshot)?;

@@ -1,18 +1,21 @@
-//! Logging through the host's fmi2CallbackLogger, with log categories and status folding.
+//! Logging through the host's logger (FMI 2.0's fmi2CallbackLogger or FMI 3.0's
+//! fmi3LogMessageCallback), with log categories and status folding.
 
 use std::cell::Cell;
 use std::ffi::CString;
 
-use crate::types::{Fmi2CallbackFunctions, Fmi2Status};
+use crate::fmi2::types::Fmi2CallbackFunctions;
+use crate::fmi3::types::Fmi3LogMessage;
+use crate::status::Status;
 
 /// The categories every FMU of this layer declares, in modelDescription.xml order, before the
 /// model's own.
 pub const LAYER_CATEGORIES: &[(&str, &str)] = &[
     ("logEvents", "Initialization, trial starts and ends, termination, saved and restored states"),
-    ("logStatusWarning", "Messages of calls that return fmi2Warning"),
-    ("logStatusDiscard", "Messages of calls that return fmi2Discard"),
-    ("logStatusError", "Messages of calls that return fmi2Error: what was wrong and how to fix it"),
-    ("logStatusFatal", "Messages of calls that return fmi2Fatal"),
+    ("logStatusWarning", "Messages of calls that return a Warning status"),
+    ("logStatusDiscard", "Messages of calls that return a Discard status"),
+    ("logStatusError", "Messages of calls that return an Error status: what was wrong and how to fix it"),
+    ("logStatusFatal", "Messages of calls that return a Fatal status"),
     ("logAll", "Every category above and the model's own"),
 ];
 
@@ -23,19 +26,28 @@ const ALL: &str = "logAll";
 /// always be able to say why.
 const ALWAYS_ON: &[&str] = &["logStatusError", "logStatusFatal"];
 
-fn status_category(status: Fmi2Status) -> &'static str {
+fn status_category(status: Status) -> &'static str {
     match status {
-        Fmi2Status::Warning => "logStatusWarning",
-        Fmi2Status::Discard => "logStatusDiscard",
-        Fmi2Status::Error => "logStatusError",
-        Fmi2Status::Fatal => "logStatusFatal",
-        Fmi2Status::Ok | Fmi2Status::Pending => EVENTS,
+        Status::Warning => "logStatusWarning",
+        Status::Discard => "logStatusDiscard",
+        Status::Error => "logStatusError",
+        Status::Fatal => "logStatusFatal",
+        Status::Ok | Status::Pending => EVENTS,
     }
+}
+
+/// Where messages go: the callback the host gave at instantiation, in its standard's shape.
+#[derive(Clone, Copy)]
+pub enum Sink {
+    /// printf-style, with the instance name: the layer always passes "%s" and the message.
+    Fmi2(Fmi2CallbackFunctions),
+    /// (instanceEnvironment, status, category, message).
+    Fmi3 { log_message: Option<Fmi3LogMessage>, environment: *mut std::ffi::c_void },
 }
 
 /// The host's logger and this instance's category switches.
 pub struct Logger {
-    callbacks: Fmi2CallbackFunctions,
+    sink: Sink,
     instance_name: CString,
     categories: Vec<(&'static str, CString, bool)>,
 }
@@ -47,7 +59,7 @@ pub fn c_string(text: &str) -> CString {
 
 impl Logger {
     pub fn new(
-        callbacks: Fmi2CallbackFunctions,
+        sink: Sink,
         instance_name: &str,
         model_categories: &[(&'static str, &'static str)],
         logging_on: bool,
@@ -58,7 +70,7 @@ impl Logger {
             .filter(|(name, _)| *name != ALL)
             .map(|(name, _)| (*name, c_string(name), logging_on || ALWAYS_ON.contains(name)))
             .collect();
-        Self { callbacks, instance_name: c_string(instance_name), categories }
+        Self { sink, instance_name: c_string(instance_name), categories }
     }
 
     /// fmi2SetDebugLogging: with no categories, switches all of them; otherwise the named ones.
@@ -82,22 +94,31 @@ impl Logger {
         self.categories.iter().any(|(c, _, on)| *on && *c == category)
     }
 
-    /// Sends one message. The format is always "%s", so a '%' in a message is printed, not parsed.
-    pub fn send(&self, status: Fmi2Status, category: &str, message: &str) {
-        let Some(logger) = self.callbacks.logger else { return };
+    /// Sends one message. Under FMI 2.0 the format is always "%s", so a '%' in a message is
+    /// printed, not parsed.
+    pub fn send(&self, status: Status, category: &str, message: &str) {
         let Some((_, c_category, true)) = self.categories.iter().find(|(c, _, _)| *c == category) else { return };
         let message = c_string(message);
-        // SAFETY: the host gave this function pointer for exactly this call signature; every
+        // SAFETY: the host gave these function pointers for exactly these call signatures; every
         // string argument is a valid NUL-terminated string that outlives the call.
-        unsafe {
-            logger(
-                self.callbacks.component_environment,
-                self.instance_name.as_ptr(),
-                status as i32,
-                c_category.as_ptr(),
-                c"%s".as_ptr(),
-                message.as_ptr(),
-            );
+        match self.sink {
+            Sink::Fmi2(callbacks) => {
+                let Some(logger) = callbacks.logger else { return };
+                unsafe {
+                    logger(
+                        callbacks.component_environment,
+                        self.instance_name.as_ptr(),
+                        status as i32,
+                        c_category.as_ptr(),
+                        c"%s".as_ptr(),
+                        message.as_ptr(),
+                    );
+                }
+            }
+            Sink::Fmi3 { log_message: Some(log), environment } => unsafe {
+                log(environment, status as i32, c_category.as_ptr(), message.as_ptr());
+            },
+            Sink::Fmi3 { log_message: None, .. } => {}
         }
     }
 }
@@ -107,37 +128,37 @@ impl Logger {
 pub struct Log<'a> {
     logger: &'a Logger,
     function: &'static str,
-    worst: Cell<Fmi2Status>,
+    worst: Cell<Status>,
 }
 
 impl<'a> Log<'a> {
     pub fn new(logger: &'a Logger, function: &'static str) -> Self {
-        Self { logger, function, worst: Cell::new(Fmi2Status::Ok) }
+        Self { logger, function, worst: Cell::new(Status::Ok) }
     }
 
     /// The worst status reported in this call so far.
-    pub fn status(&self) -> Fmi2Status {
+    pub fn status(&self) -> Status {
         self.worst.get()
     }
 
     /// Reports `message` with `status` in the category for that status.
-    pub fn report(&self, status: Fmi2Status, message: &str) {
+    pub fn report(&self, status: Status, message: &str) {
         self.worst.set(self.worst.get().fold(status));
         self.logger.send(status, status_category(status), &format!("{}: {message}", self.function));
     }
 
     /// An informational event (logEvents); does not change the status.
     pub fn event(&self, message: &str) {
-        self.logger.send(Fmi2Status::Ok, EVENTS, message);
+        self.logger.send(Status::Ok, EVENTS, message);
     }
 
     pub fn warning(&self, message: &str) {
-        self.report(Fmi2Status::Warning, message);
+        self.report(Status::Warning, message);
     }
 
-    pub fn error(&self, message: &str) -> Fmi2Status {
-        self.report(Fmi2Status::Error, message);
-        Fmi2Status::Error
+    pub fn error(&self, message: &str) -> Status {
+        self.report(Status::Error, message);
+        Status::Error
     }
 
     pub fn enabled(&self, category: &str) -> bool {

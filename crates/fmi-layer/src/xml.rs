@@ -11,7 +11,7 @@ use crate::model::{
     BaseType, Causality, Initial, Model, ModelInfo, VarType, Variability, Variable, is_item_value, is_state,
 };
 
-const GENERATION_TOOL: &str = concat!("fmi2-cs ", env!("CARGO_PKG_VERSION"));
+const GENERATION_TOOL: &str = concat!("fmi-layer ", env!("CARGO_PKG_VERSION"));
 /// Namespace of the name-based GUIDs of this layer's FMUs.
 const GUID_NAMESPACE: uuid::Uuid = uuid::Uuid::from_u128(0x6f0e_5a1c_9b3d_4e27_a8c4_2d1f_7b60_e913);
 
@@ -359,6 +359,17 @@ pub fn check_variable_table<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Result
         if needs_start != has_start {
             return Err(format!("'{}': a start value is required exactly for inputs and initial exact/approx", v.name));
         }
+        if v.event_indicator {
+            if v.ty.base() != BaseType::Real || v.variability != Variability::Continuous {
+                return Err(format!("'{}': an event indicator must be a continuous Real", v.name));
+            }
+            for dep in v.output_dependencies.iter().flatten() {
+                let known = vars.iter().find(|k| k.name == *dep);
+                if !known.is_some_and(|k| k.causality == Causality::Input || is_state(vars, dep)) {
+                    return Err(format!("'{}' depends on '{dep}', which is neither a state nor an input", v.name));
+                }
+            }
+        }
         if let Some(of) = v.derivative_of {
             let state = vars
                 .iter()
@@ -450,7 +461,8 @@ impl Capabilities {
     fn of<M: Model>() -> Self {
         Self {
             directional_derivative: M::provides_directional_derivative(),
-            model_exchange: M::provides_model_exchange().then(M::number_of_event_indicators),
+            model_exchange: M::provides_model_exchange()
+                .then(|| M::variables().iter().filter(|v| v.event_indicator).count()),
         }
     }
 }

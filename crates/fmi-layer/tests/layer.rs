@@ -4,10 +4,11 @@
 use std::ffi::{CString, c_char};
 use std::ptr::null_mut;
 
-use fmi2_cs::entry as e;
-use fmi2_cs::state::{self, BlobError, Phase, Snapshot};
-use fmi2_cs::types::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status};
-use fmi2_cs::{Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, Variability, Variable};
+use fmi_layer::boundary as b;
+use fmi_layer::fmi2::entry as e;
+use fmi_layer::fmi2::types::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status};
+use fmi_layer::state::{self, BlobError, Phase, Snapshot};
+use fmi_layer::{Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, Variability, Variable};
 use serde::{Deserialize, Serialize};
 
 /// x' = k: integrates a gain; misbehaves on demand through `mode`.
@@ -96,26 +97,26 @@ fn callbacks() -> Box<Fmi2CallbackFunctions> {
 }
 
 fn start(cb: &Fmi2CallbackFunctions) -> Fmi2Component {
-    let guid = CString::new(fmi2_cs::xml::guid::<Ramp>()).unwrap();
+    let guid = CString::new(fmi_layer::xml::guid::<Ramp>()).unwrap();
     unsafe {
         let c = e::instantiate::<Ramp>(c"ramp".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), cb, 0, 0);
         assert!(!c.is_null());
-        assert_eq!(e::enter_initialization_mode::<Ramp>(c), Fmi2Status::Ok);
-        assert_eq!(e::exit_initialization_mode::<Ramp>(c), Fmi2Status::Ok);
+        assert_eq!(b::enter_initialization_mode::<Ramp>(c, "fmi2EnterInitializationMode"), Fmi2Status::Ok);
+        assert_eq!(b::exit_initialization_mode::<Ramp>(c, "fmi2ExitInitializationMode"), Fmi2Status::Ok);
         c
     }
 }
 
 fn x(c: Fmi2Component) -> Result<f64, Fmi2Status> {
     let mut v = f64::NAN;
-    match unsafe { e::get_real::<Ramp>(c, &X, 1, &mut v) } {
+    match unsafe { b::get_real::<Ramp>(c, "fmi2GetReal", &X, 1, &mut v) } {
         Fmi2Status::Ok => Ok(v),
         s => Err(s),
     }
 }
 
 fn set_mode(c: Fmi2Component, mode: i32) -> Fmi2Status {
-    unsafe { e::set_integer::<Ramp>(c, &MODE, 1, &mode) }
+    unsafe { b::set_integer::<Ramp>(c, "fmi2SetInteger", &MODE, 1, &mode) }
 }
 
 #[test]
@@ -123,18 +124,18 @@ fn a_panic_becomes_fatal_and_the_instance_can_still_be_freed() {
     let cb = callbacks();
     let c = start(&cb);
     assert_eq!(set_mode(c, PANIC), Fmi2Status::Ok);
-    assert_eq!(unsafe { e::do_step::<Ramp>(c, 0.0, 0.1, 1) }, Fmi2Status::Fatal);
+    assert_eq!(unsafe { b::do_step::<Ramp>(c, "fmi2DoStep", 0.0, 0.1) }, Fmi2Status::Fatal);
     assert_eq!(x(c), Err(Fmi2Status::Error), "a fatal instance refuses further calls");
-    unsafe { e::free_instance::<Ramp>(c) };
+    unsafe { b::free_instance::<Ramp>(c) };
 }
 
 #[test]
 fn a_discarded_step_leaves_step_failed_and_allows_terminate() {
     let cb = callbacks();
     let c = start(&cb);
-    assert_eq!(unsafe { e::do_step::<Ramp>(c, 0.0, 0.1, 1) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { b::do_step::<Ramp>(c, "fmi2DoStep", 0.0, 0.1) }, Fmi2Status::Ok);
     assert_eq!(set_mode(c, DISCARD), Fmi2Status::Ok);
-    assert_eq!(unsafe { e::do_step::<Ramp>(c, 0.1, 0.1, 1) }, Fmi2Status::Discard);
+    assert_eq!(unsafe { b::do_step::<Ramp>(c, "fmi2DoStep", 0.1, 0.1) }, Fmi2Status::Discard);
     assert!((x(c).unwrap() - 0.1).abs() < 1e-15, "the model is unchanged");
     let mut status = -1;
     assert_eq!(unsafe { e::get_status::<Ramp>(c, 0, &mut status) }, Fmi2Status::Ok);
@@ -142,10 +143,14 @@ fn a_discarded_step_leaves_step_failed_and_allows_terminate() {
     let mut t = 0.0;
     assert_eq!(unsafe { e::get_real_status::<Ramp>(c, 2, &mut t) }, Fmi2Status::Ok);
     assert!((t - 0.1).abs() < 1e-15, "last successful time");
-    assert_eq!(unsafe { e::do_step::<Ramp>(c, 0.1, 0.1, 1) }, Fmi2Status::Error, "no stepping in Step Failed");
+    assert_eq!(
+        unsafe { b::do_step::<Ramp>(c, "fmi2DoStep", 0.1, 0.1) },
+        Fmi2Status::Error,
+        "no stepping in Step Failed"
+    );
     assert_eq!(set_mode(c, 0), Fmi2Status::Error, "no setting in Step Failed");
-    assert_eq!(unsafe { e::terminate::<Ramp>(c) }, Fmi2Status::Ok);
-    unsafe { e::free_instance::<Ramp>(c) };
+    assert_eq!(unsafe { b::terminate::<Ramp>(c, "fmi2Terminate") }, Fmi2Status::Ok);
+    unsafe { b::free_instance::<Ramp>(c) };
 }
 
 #[test]
@@ -153,14 +158,18 @@ fn an_error_step_is_recovered_from_a_saved_state() {
     let cb = callbacks();
     let c = start(&cb);
     let mut saved = null_mut();
-    assert_eq!(unsafe { e::get_fmu_state::<Ramp>(c, &mut saved) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { b::get_fmu_state::<Ramp>(c, "fmi2GetFMUstate", &mut saved) }, Fmi2Status::Ok);
     assert_eq!(set_mode(c, ERROR), Fmi2Status::Ok);
-    assert_eq!(unsafe { e::do_step::<Ramp>(c, 0.0, 0.1, 1) }, Fmi2Status::Error);
+    assert_eq!(unsafe { b::do_step::<Ramp>(c, "fmi2DoStep", 0.0, 0.1) }, Fmi2Status::Error);
     assert_eq!(x(c), Ok(0.0), "outputs stay readable in the Error state");
-    assert_eq!(unsafe { e::do_step::<Ramp>(c, 0.0, 0.1, 1) }, Fmi2Status::Error);
-    assert_eq!(unsafe { e::set_fmu_state::<Ramp>(c, saved) }, Fmi2Status::Ok);
-    assert_eq!(unsafe { e::do_step::<Ramp>(c, 0.0, 0.1, 1) }, Fmi2Status::Ok, "mode 0 again, stepping again");
-    unsafe { e::free_instance::<Ramp>(c) }; // frees the saved state too
+    assert_eq!(unsafe { b::do_step::<Ramp>(c, "fmi2DoStep", 0.0, 0.1) }, Fmi2Status::Error);
+    assert_eq!(unsafe { b::set_fmu_state::<Ramp>(c, "fmi2SetFMUstate", saved) }, Fmi2Status::Ok);
+    assert_eq!(
+        unsafe { b::do_step::<Ramp>(c, "fmi2DoStep", 0.0, 0.1) },
+        Fmi2Status::Ok,
+        "mode 0 again, stepping again"
+    );
+    unsafe { b::free_instance::<Ramp>(c) }; // frees the saved state too
 }
 
 #[test]
@@ -168,37 +177,41 @@ fn warnings_fold_into_the_return_status() {
     let cb = callbacks();
     let c = start(&cb);
     assert_eq!(set_mode(c, WARN), Fmi2Status::Ok);
-    assert_eq!(unsafe { e::do_step::<Ramp>(c, 0.0, 0.1, 1) }, Fmi2Status::Warning);
+    assert_eq!(unsafe { b::do_step::<Ramp>(c, "fmi2DoStep", 0.0, 0.1) }, Fmi2Status::Warning);
     assert!((x(c).unwrap() - 0.1).abs() < 1e-15, "a warning still completes the step");
-    unsafe { e::free_instance::<Ramp>(c) };
+    unsafe { b::free_instance::<Ramp>(c) };
 }
 
 #[test]
 fn tunable_and_string_variables() {
     let cb = callbacks();
-    let guid = CString::new(fmi2_cs::xml::guid::<Ramp>()).unwrap();
+    let guid = CString::new(fmi_layer::xml::guid::<Ramp>()).unwrap();
     unsafe {
         let c = e::instantiate::<Ramp>(c"ramp".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &*cb, 0, 0);
         let label = CString::new("étiquette").unwrap();
-        assert_eq!(e::set_string::<Ramp>(c, &LABEL, 1, &label.as_ptr()), Fmi2Status::Ok);
+        assert_eq!(b::set_string::<Ramp>(c, "fmi2SetString", &LABEL, 1, &label.as_ptr()), Fmi2Status::Ok);
         let bad = [0xc3u8, 0x28, 0].as_ptr() as *const c_char;
-        assert_eq!(e::set_string::<Ramp>(c, &LABEL, 1, &bad), Fmi2Status::Error);
-        assert_eq!(e::enter_initialization_mode::<Ramp>(c), Fmi2Status::Ok);
+        assert_eq!(b::set_string::<Ramp>(c, "fmi2SetString", &LABEL, 1, &bad), Fmi2Status::Error);
+        assert_eq!(b::enter_initialization_mode::<Ramp>(c, "fmi2EnterInitializationMode"), Fmi2Status::Ok);
         let mut out: *const c_char = std::ptr::null();
-        assert_eq!(e::get_string::<Ramp>(c, &LABEL, 1, &mut out), Fmi2Status::Ok);
+        assert_eq!(b::get_string::<Ramp>(c, "fmi2GetString", &LABEL, 1, &mut out), Fmi2Status::Ok);
         assert_eq!(std::ffi::CStr::from_ptr(out).to_str().unwrap(), "étiquette");
-        assert_eq!(e::exit_initialization_mode::<Ramp>(c), Fmi2Status::Ok);
-        assert_eq!(e::set_string::<Ramp>(c, &LABEL, 1, &label.as_ptr()), Fmi2Status::Error, "fixed after init");
-        assert_eq!(e::set_real::<Ramp>(c, &K, 1, &2.0), Fmi2Status::Ok, "tunable after init");
-        assert_eq!(e::do_step::<Ramp>(c, 0.0, 0.5, 1), Fmi2Status::Ok);
+        assert_eq!(b::exit_initialization_mode::<Ramp>(c, "fmi2ExitInitializationMode"), Fmi2Status::Ok);
+        assert_eq!(
+            b::set_string::<Ramp>(c, "fmi2SetString", &LABEL, 1, &label.as_ptr()),
+            Fmi2Status::Error,
+            "fixed after init"
+        );
+        assert_eq!(b::set_real::<Ramp>(c, "fmi2SetReal", &K, 1, &2.0), Fmi2Status::Ok, "tunable after init");
+        assert_eq!(b::do_step::<Ramp>(c, "fmi2DoStep", 0.0, 0.5), Fmi2Status::Ok);
         assert_eq!(x(c), Ok(1.0));
-        e::free_instance::<Ramp>(c);
+        b::free_instance::<Ramp>(c);
     }
 }
 
 #[test]
 fn blobs_round_trip_and_every_corruption_is_named() {
-    let guid = fmi2_cs::xml::guid::<Ramp>();
+    let guid = fmi_layer::xml::guid::<Ramp>();
     let snapshot = Snapshot {
         phase: Phase::StepComplete,
         time: 1.5,
@@ -223,7 +236,7 @@ fn blobs_round_trip_and_every_corruption_is_named() {
 
 #[test]
 fn an_enumeration_is_declared_once_and_takes_only_its_items() {
-    let xml = fmi2_cs::xml::model_description::<Ramp>().unwrap();
+    let xml = fmi_layer::xml::model_description::<Ramp>().unwrap();
     let declared = r#"<SimpleType name="RampShape">
       <Enumeration>
         <Item name="linear" value="0" description="x grows as k t"/>
@@ -234,35 +247,44 @@ fn an_enumeration_is_declared_once_and_takes_only_its_items() {
     assert!(xml.contains(r#"<Enumeration declaredType="RampShape" start="0"/>"#));
     assert!(xml.find("<TypeDefinitions>").unwrap() < xml.find("<LogCategories>").unwrap(), "schema order");
     let cb = callbacks();
-    let guid = CString::new(fmi2_cs::xml::guid::<Ramp>()).unwrap();
+    let guid = CString::new(fmi_layer::xml::guid::<Ramp>()).unwrap();
     unsafe {
         let c = e::instantiate::<Ramp>(c"ramp".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &*cb, 0, 0);
-        assert_eq!(e::enter_initialization_mode::<Ramp>(c), Fmi2Status::Ok);
-        assert_eq!(e::set_integer::<Ramp>(c, &SHAPE, 1, &1), Fmi2Status::Ok);
+        assert_eq!(b::enter_initialization_mode::<Ramp>(c, "fmi2EnterInitializationMode"), Fmi2Status::Ok);
+        assert_eq!(b::set_integer::<Ramp>(c, "fmi2SetInteger", &SHAPE, 1, &1), Fmi2Status::Ok);
         for bad in [2, -1, i32::MAX] {
-            assert_eq!(e::set_integer::<Ramp>(c, &SHAPE, 1, &bad), Fmi2Status::Error, "{bad}");
+            assert_eq!(b::set_integer::<Ramp>(c, "fmi2SetInteger", &SHAPE, 1, &bad), Fmi2Status::Error, "{bad}");
         }
         let mut v = -1;
-        assert_eq!(e::get_integer::<Ramp>(c, &SHAPE, 1, &mut v), Fmi2Status::Ok);
+        assert_eq!(b::get_integer::<Ramp>(c, "fmi2GetInteger", &SHAPE, 1, &mut v), Fmi2Status::Ok);
         assert_eq!(v, 1, "a refused value changes nothing");
-        e::free_instance::<Ramp>(c);
+        b::free_instance::<Ramp>(c);
     }
     unsafe {
         let c = start(&cb);
         let mut out = [f64::NAN];
-        let status = e::get_directional_derivative::<Ramp>(c, &X, 1, &K, 1, [1.0].as_ptr(), out.as_mut_ptr());
+        let status = b::get_directional_derivative::<Ramp>(
+            c,
+            "fmi2GetDirectionalDerivative",
+            &X,
+            1,
+            &K,
+            1,
+            [1.0].as_ptr(),
+            out.as_mut_ptr(),
+        );
         assert_eq!(status, Fmi2Status::Error, "a model without the hook refuses");
         assert!(out[0].is_nan());
-        e::free_instance::<Ramp>(c);
+        b::free_instance::<Ramp>(c);
     }
     let info = Ramp::info();
     let with = |ty| {
         let mut vars = Ramp::variables();
         vars[4].ty = ty;
-        fmi2_cs::xml::check_variable_table(&info, &vars).unwrap_err()
+        fmi_layer::xml::check_variable_table(&info, &vars).unwrap_err()
     };
-    let item = |name: &str| fmi2_cs::EnumItem { name: name.into(), description: String::new() };
-    let enumeration = |items, start| fmi2_cs::VarType::Enumeration { type_name: "RampShape".into(), items, start };
+    let item = |name: &str| fmi_layer::EnumItem { name: name.into(), description: String::new() };
+    let enumeration = |items, start| fmi_layer::VarType::Enumeration { type_name: "RampShape".into(), items, start };
     assert!(with(enumeration(vec![], Some(0))).contains("at least one item"));
     assert!(with(enumeration(vec![item("a"), item("a")], Some(0))).contains("item 'a' appears twice"));
     assert!(with(enumeration(vec![item("a")], Some(1))).contains("start 1 is not an item's value"));
@@ -270,34 +292,34 @@ fn an_enumeration_is_declared_once_and_takes_only_its_items() {
     let mut twin = vars[4].clone();
     (twin.name, twin.vr) = ("twin", 9);
     vars.push(twin);
-    assert!(fmi2_cs::xml::check_variable_table(&info, &vars).unwrap_err().contains("RampShape is declared twice"));
+    assert!(fmi_layer::xml::check_variable_table(&info, &vars).unwrap_err().contains("RampShape is declared twice"));
 }
 
 #[test]
 fn model_description_lists_model_categories_and_checks_the_table() {
-    let xml = fmi2_cs::xml::model_description::<Ramp>().unwrap();
+    let xml = fmi_layer::xml::model_description::<Ramp>().unwrap();
     assert!(xml.contains(r#"<Category name="logRamp" description="ramp details"/>"#));
     assert!(xml.contains(r#"<String start="none"/>"#));
     assert!(xml.contains(r#"guid="{"#));
     let info = Ramp::info();
     let mut vars = Ramp::variables();
     vars[1].vr = X;
-    assert!(fmi2_cs::xml::check_variable_table(&info, &vars).unwrap_err().contains("used twice"));
+    assert!(fmi_layer::xml::check_variable_table(&info, &vars).unwrap_err().contains("used twice"));
     let mut vars = Ramp::variables();
-    vars[0].ty = fmi2_cs::VarType::real(Some("furlong"), None);
-    assert!(fmi2_cs::xml::check_variable_table(&info, &vars).unwrap_err().contains("furlong"));
+    vars[0].ty = fmi_layer::VarType::real(Some("furlong"), None);
+    assert!(fmi_layer::xml::check_variable_table(&info, &vars).unwrap_err().contains("furlong"));
     // Every variable is bound, every settable one has a setter, and outputs have none.
     let mut vars = Ramp::variables();
     vars[1] = vars[1].clone().read(|s: &Ramp| s.k);
     assert!(
-        fmi2_cs::xml::check_variable_table(&info, &vars)
+        fmi_layer::xml::check_variable_table(&info, &vars)
             .unwrap_err()
             .contains("'k' can be set by the host but has no setter")
     );
     let mut vars = Ramp::variables();
-    vars[0].access = fmi2_cs::model::Access::None;
-    assert!(fmi2_cs::xml::check_variable_table(&info, &vars).unwrap_err().contains("'x' is not bound"));
+    vars[0].access = fmi_layer::model::Access::None;
+    assert!(fmi_layer::xml::check_variable_table(&info, &vars).unwrap_err().contains("'x' is not bound"));
     let mut vars = Ramp::variables();
     vars[2] = vars[2].clone().bind(|s: &Ramp| s.k, |s, v| s.k = v);
-    assert!(fmi2_cs::xml::check_variable_table(&info, &vars).unwrap_err().contains("bound to Real accessors"));
+    assert!(fmi_layer::xml::check_variable_table(&info, &vars).unwrap_err().contains("bound to Real accessors"));
 }

@@ -1,40 +1,7 @@
-//! A generic FMI 2.0 export layer: Co-Simulation, and Model Exchange for models that provide it.
-//!
-//! A model implements [`Model`] (its variable table, getters and setters, initialization and
-//! `do_step`; for Model Exchange its state derivatives, event indicators and discrete update);
-//! [`export_fmi2!`] then generates the 44 `fmi2*` functions of an FMI 2.0 FMU over it, and
-//! [`xml::model_description`] writes its modelDescription.xml. The layer owns everything the
-//! standard asks of an FMU and nothing about the model:
-//!
-//! - the call-sequence state machines of both interfaces in one allowed-state table
-//!   (`instance`): a call in the wrong state (or of the other interface), an unknown value
-//!   reference, a variable that may not be set now, a non-finite Real, a step that does not start
-//!   at the FMU's time, or a non-positive step size is refused with fmi2Error and a message, and
-//!   has no effect;
-//! - pointer checks and `catch_unwind` at every entry point (`entry`): no panic crosses the C ABI;
-//! - logging with declared categories through the host's logger, always as `"%s"` + message, and
-//!   folding of the statuses reported in a call into its return value (`log`);
-//! - FMU states: snapshots owned by the instance, and a versioned, length- and checksum-guarded
-//!   serialized form that restores in a fresh process (`state`);
-//! - no process-wide mutable state: instances are independent and may live on different threads.
+//! The FMI 2.0 front end: its C types, the bodies of its 44 functions and their export.
 
 pub mod entry;
-pub mod instance;
-pub mod log;
-pub mod model;
-pub mod state;
-#[cfg(feature = "testing")]
-pub mod testing;
 pub mod types;
-pub mod xml;
-
-pub use instance::Named;
-pub use log::Log;
-pub use model::{
-    Causality, EnumItem, EventUpdate, Experiment, Initial, InstantiateContext, Interface, Model, ModelInfo, StepError,
-    Unit, VarType, Variability, Variable,
-};
-pub use types::Fmi2Status;
 
 /// Exports the FMI 2.0 functions of both interfaces for a [`Model`] (a Model Exchange function of
 /// a Co-Simulation-only model returns fmi2Error: no instance of it is ever in Model Exchange). Invoke it once, in the cdylib of
@@ -46,8 +13,9 @@ macro_rules! export_fmi2 {
             #![allow(non_snake_case)]
             use super::*;
             use std::ffi::{c_char, c_int};
-            use $crate::entry as e;
-            use $crate::types::*;
+            use $crate::boundary as b;
+            use $crate::fmi2::entry as e;
+            use $crate::fmi2::types::*;
             type M = $model;
 
             #[unsafe(no_mangle)]
@@ -65,7 +33,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 cats: *const Fmi2String,
             ) -> Fmi2Status {
-                unsafe { e::set_debug_logging::<M>(c, on, n, cats) }
+                unsafe { b::set_debug_logging::<M>(c, "fmi2SetDebugLogging", on != FMI2_FALSE, n, cats) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2Instantiate(
@@ -81,7 +49,7 @@ macro_rules! export_fmi2 {
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
-                unsafe { e::free_instance::<M>(c) }
+                unsafe { b::free_instance::<M>(c) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetupExperiment(
@@ -92,23 +60,31 @@ macro_rules! export_fmi2 {
                 stop_defined: Fmi2Boolean,
                 stop: f64,
             ) -> Fmi2Status {
-                unsafe { e::setup_experiment::<M>(c, tol_defined, tol, start, stop_defined, stop) }
+                unsafe {
+                    b::setup_experiment::<M>(
+                        c,
+                        "fmi2SetupExperiment",
+                        (tol_defined != FMI2_FALSE).then_some(tol),
+                        start,
+                        (stop_defined != FMI2_FALSE).then_some(stop),
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
-                unsafe { e::enter_initialization_mode::<M>(c) }
+                unsafe { b::enter_initialization_mode::<M>(c, "fmi2EnterInitializationMode") }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
-                unsafe { e::exit_initialization_mode::<M>(c) }
+                unsafe { b::exit_initialization_mode::<M>(c, "fmi2ExitInitializationMode") }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
-                unsafe { e::terminate::<M>(c) }
+                unsafe { b::terminate::<M>(c, "fmi2Terminate") }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
-                unsafe { e::reset::<M>(c) }
+                unsafe { b::reset::<M>(c, "fmi2Reset") }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetReal(
@@ -117,7 +93,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *mut Fmi2Real,
             ) -> Fmi2Status {
-                unsafe { e::get_real::<M>(c, vr, n, v) }
+                unsafe { b::get_real::<M>(c, "fmi2GetReal", vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetInteger(
@@ -126,7 +102,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *mut Fmi2Integer,
             ) -> Fmi2Status {
-                unsafe { e::get_integer::<M>(c, vr, n, v) }
+                unsafe { b::get_integer::<M>(c, "fmi2GetInteger", vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetBoolean(
@@ -135,7 +111,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *mut Fmi2Boolean,
             ) -> Fmi2Status {
-                unsafe { e::get_boolean::<M>(c, vr, n, v) }
+                unsafe { b::get_boolean::<M>(c, "fmi2GetBoolean", vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetString(
@@ -144,7 +120,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *mut Fmi2String,
             ) -> Fmi2Status {
-                unsafe { e::get_string::<M>(c, vr, n, v) }
+                unsafe { b::get_string::<M>(c, "fmi2GetString", vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetReal(
@@ -153,7 +129,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *const Fmi2Real,
             ) -> Fmi2Status {
-                unsafe { e::set_real::<M>(c, vr, n, v) }
+                unsafe { b::set_real::<M>(c, "fmi2SetReal", vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetInteger(
@@ -162,7 +138,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *const Fmi2Integer,
             ) -> Fmi2Status {
-                unsafe { e::set_integer::<M>(c, vr, n, v) }
+                unsafe { b::set_integer::<M>(c, "fmi2SetInteger", vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetBoolean(
@@ -171,7 +147,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *const Fmi2Boolean,
             ) -> Fmi2Status {
-                unsafe { e::set_boolean::<M>(c, vr, n, v) }
+                unsafe { b::set_boolean::<M>(c, "fmi2SetBoolean", vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetString(
@@ -180,19 +156,19 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *const Fmi2String,
             ) -> Fmi2Status {
-                unsafe { e::set_string::<M>(c, vr, n, v) }
+                unsafe { b::set_string::<M>(c, "fmi2SetString", vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, s: *mut Fmi2FmuState) -> Fmi2Status {
-                unsafe { e::get_fmu_state::<M>(c, s) }
+                unsafe { b::get_fmu_state::<M>(c, "fmi2GetFMUstate", s) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, s: Fmi2FmuState) -> Fmi2Status {
-                unsafe { e::set_fmu_state::<M>(c, s) }
+                unsafe { b::set_fmu_state::<M>(c, "fmi2SetFMUstate", s) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, s: *mut Fmi2FmuState) -> Fmi2Status {
-                unsafe { e::free_fmu_state::<M>(c, s) }
+                unsafe { b::free_fmu_state::<M>(c, "fmi2FreeFMUstate", s) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
@@ -200,7 +176,7 @@ macro_rules! export_fmi2 {
                 s: Fmi2FmuState,
                 size: *mut usize,
             ) -> Fmi2Status {
-                unsafe { e::serialized_fmu_state_size::<M>(c, s, size) }
+                unsafe { b::serialized_fmu_state_size::<M>(c, "fmi2SerializedFMUstateSize", s, size) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(
@@ -209,7 +185,7 @@ macro_rules! export_fmi2 {
                 bytes: *mut Fmi2Byte,
                 size: usize,
             ) -> Fmi2Status {
-                unsafe { e::serialize_fmu_state::<M>(c, s, bytes, size) }
+                unsafe { b::serialize_fmu_state::<M>(c, "fmi2SerializeFMUstate", s, bytes.cast(), size) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
@@ -218,7 +194,7 @@ macro_rules! export_fmi2 {
                 size: usize,
                 s: *mut Fmi2FmuState,
             ) -> Fmi2Status {
-                unsafe { e::deserialize_fmu_state::<M>(c, bytes, size, s) }
+                unsafe { b::deserialize_fmu_state::<M>(c, "fmi2DeSerializeFMUstate", bytes.cast(), size, s) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
@@ -231,7 +207,16 @@ macro_rules! export_fmi2 {
                 dv_unknown: *mut Fmi2Real,
             ) -> Fmi2Status {
                 unsafe {
-                    e::get_directional_derivative::<M>(c, unknowns, n_unknowns, knowns, n_knowns, dv_known, dv_unknown)
+                    b::get_directional_derivative::<M>(
+                        c,
+                        "fmi2GetDirectionalDerivative",
+                        unknowns,
+                        n_unknowns,
+                        knowns,
+                        n_knowns,
+                        dv_known,
+                        dv_unknown,
+                    )
                 }
             }
             #[unsafe(no_mangle)]
@@ -243,7 +228,7 @@ macro_rules! export_fmi2 {
                 _value: *const Fmi2Real,
             ) -> Fmi2Status {
                 unsafe {
-                    e::unsupported::<M>(
+                    b::unsupported::<M>(
                         c,
                         "fmi2SetRealInputDerivatives",
                         "canInterpolateInputs is false; inputs are held constant over a step",
@@ -258,21 +243,21 @@ macro_rules! export_fmi2 {
                 _order: *const Fmi2Integer,
                 _value: *mut Fmi2Real,
             ) -> Fmi2Status {
-                unsafe { e::unsupported::<M>(c, "fmi2GetRealOutputDerivatives", "maxOutputDerivativeOrder is 0") }
+                unsafe { b::unsupported::<M>(c, "fmi2GetRealOutputDerivatives", "maxOutputDerivativeOrder is 0") }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2DoStep(
                 c: Fmi2Component,
                 t: f64,
                 h: f64,
-                no_set_prior: Fmi2Boolean,
+                _no_set_prior: Fmi2Boolean,
             ) -> Fmi2Status {
-                unsafe { e::do_step::<M>(c, t, h, no_set_prior) }
+                unsafe { b::do_step::<M>(c, "fmi2DoStep", t, h) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
                 unsafe {
-                    e::unsupported::<M>(
+                    b::unsupported::<M>(
                         c,
                         "fmi2CancelStep",
                         "fmi2DoStep always completes before it returns (canRunAsynchronuously is false)",
@@ -281,7 +266,7 @@ macro_rules! export_fmi2 {
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2Status {
-                unsafe { e::enter_event_mode::<M>(c) }
+                unsafe { b::enter_event_mode::<M>(c, "fmi2EnterEventMode") }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2NewDiscreteStates(c: Fmi2Component, info: *mut Fmi2EventInfo) -> Fmi2Status {
@@ -289,20 +274,27 @@ macro_rules! export_fmi2 {
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Fmi2Component) -> Fmi2Status {
-                unsafe { e::enter_continuous_time_mode::<M>(c) }
+                unsafe { b::enter_continuous_time_mode::<M>(c, "fmi2EnterContinuousTimeMode") }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
                 c: Fmi2Component,
-                no_set_prior: Fmi2Boolean,
+                _no_set_prior: Fmi2Boolean,
                 enter_event_mode: *mut Fmi2Boolean,
                 terminate_simulation: *mut Fmi2Boolean,
             ) -> Fmi2Status {
-                unsafe { e::completed_integrator_step::<M>(c, no_set_prior, enter_event_mode, terminate_simulation) }
+                unsafe {
+                    b::completed_integrator_step::<M, Fmi2Boolean>(
+                        c,
+                        "fmi2CompletedIntegratorStep",
+                        enter_event_mode,
+                        terminate_simulation,
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetTime(c: Fmi2Component, time: Fmi2Real) -> Fmi2Status {
-                unsafe { e::set_time::<M>(c, time) }
+                unsafe { b::set_time::<M>(c, "fmi2SetTime", time) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetContinuousStates(
@@ -310,11 +302,11 @@ macro_rules! export_fmi2 {
                 x: *const Fmi2Real,
                 nx: usize,
             ) -> Fmi2Status {
-                unsafe { e::set_continuous_states::<M>(c, x, nx) }
+                unsafe { b::set_continuous_states::<M>(c, "fmi2SetContinuousStates", x, nx) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetDerivatives(c: Fmi2Component, dx: *mut Fmi2Real, nx: usize) -> Fmi2Status {
-                unsafe { e::get_derivatives::<M>(c, dx, nx) }
+                unsafe { b::get_derivatives::<M>(c, "fmi2GetDerivatives", dx, nx) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetEventIndicators(
@@ -322,7 +314,7 @@ macro_rules! export_fmi2 {
                 z: *mut Fmi2Real,
                 ni: usize,
             ) -> Fmi2Status {
-                unsafe { e::get_event_indicators::<M>(c, z, ni) }
+                unsafe { b::get_event_indicators::<M>(c, "fmi2GetEventIndicators", z, ni) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetContinuousStates(
@@ -330,7 +322,7 @@ macro_rules! export_fmi2 {
                 x: *mut Fmi2Real,
                 nx: usize,
             ) -> Fmi2Status {
-                unsafe { e::get_continuous_states::<M>(c, x, nx) }
+                unsafe { b::get_continuous_states::<M>(c, "fmi2GetContinuousStates", x, nx) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
@@ -338,7 +330,9 @@ macro_rules! export_fmi2 {
                 x_nominal: *mut Fmi2Real,
                 nx: usize,
             ) -> Fmi2Status {
-                unsafe { e::get_nominals_of_continuous_states::<M>(c, x_nominal, nx) }
+                unsafe {
+                    b::get_nominals_of_continuous_states::<M>(c, "fmi2GetNominalsOfContinuousStates", x_nominal, nx)
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: c_int, v: *mut c_int) -> Fmi2Status {

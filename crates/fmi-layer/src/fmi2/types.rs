@@ -7,6 +7,8 @@
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
 
+pub use crate::status::Status;
+
 pub type Fmi2Component = *mut c_void;
 pub type Fmi2ComponentEnvironment = *mut c_void;
 pub type Fmi2FmuState = *mut c_void;
@@ -20,35 +22,8 @@ pub type Fmi2Byte = c_char;
 pub const FMI2_TRUE: Fmi2Boolean = 1;
 pub const FMI2_FALSE: Fmi2Boolean = 0;
 
-/// fmi2Status, ordered from best to worst so that folding is `max`.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum Fmi2Status {
-    Ok = 0,
-    Warning = 1,
-    Discard = 2,
-    Error = 3,
-    Fatal = 4,
-    Pending = 5,
-}
-
-impl Fmi2Status {
-    /// The status of two things done in one call: the worse of the two (Pending is not folded).
-    pub fn fold(self, other: Self) -> Self {
-        self.max(other)
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Ok => "fmi2OK",
-            Self::Warning => "fmi2Warning",
-            Self::Discard => "fmi2Discard",
-            Self::Error => "fmi2Error",
-            Self::Fatal => "fmi2Fatal",
-            Self::Pending => "fmi2Pending",
-        }
-    }
-}
+/// fmi2Status: the layer's [`Status`], whose codes are FMI 2.0's.
+pub type Fmi2Status = Status;
 
 pub const FMI2_MODEL_EXCHANGE: c_int = 0;
 pub const FMI2_CO_SIMULATION: c_int = 1;

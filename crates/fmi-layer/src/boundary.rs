@@ -1,0 +1,509 @@
+//! The bodies of the exported functions that both standards share, generic over the model and
+//! named by the caller: `export_fmi2!` and `export_fmi3!` wrap each in an `extern "C"` function of
+//! the right name, and the front ends add only what their standard does differently.
+//!
+//! Every body checks its pointers before it touches them and runs under `catch_unwind`: a panic
+//! becomes a Fatal status with a log line, and the instance refuses further calls except
+//! freeing it.
+
+use std::ffi::{CStr, c_char, c_void};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::PathBuf;
+
+use crate::instance::{CallResult, Core, Incoming, Instance, LIVE, Outgoing};
+use crate::log::{Log, Logger, Sink};
+use crate::model::{InstantiateContext, Interface, Model};
+use crate::status::{Standard, Status};
+
+/// An instance pointer as both standards pass it (fmi2Component, fmi3Instance).
+pub type Handle = *mut c_void;
+
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".to_owned())
+}
+
+/// The instance behind a component pointer, if it is one of ours and alive.
+///
+/// # Safety
+/// `c` must be null or a pointer returned by `instantiate::<M>` (it is read to check its marker).
+unsafe fn instance<'a, M: Model>(c: Handle) -> Option<&'a mut Instance<M>> {
+    let inst = unsafe { (c as *mut Instance<M>).as_mut()? };
+    (inst.live == LIVE).then_some(inst)
+}
+
+/// Runs `body` on the instance with a log for `function`, folding the logged statuses into the
+/// return value.
+///
+/// # Safety
+/// As for [`instance`].
+pub unsafe fn call<M: Model>(
+    c: Handle,
+    function: &'static str,
+    body: impl FnOnce(&mut Core<M>, &Log) -> CallResult,
+) -> Status {
+    let Some(inst) = (unsafe { instance::<M>(c) }) else { return Status::Error };
+    let log = Log::new(&inst.logger, function);
+    if inst.fatal {
+        return log.error("the instance is unusable after a fatal error; free it");
+    }
+    let core = &mut inst.core;
+    match catch_unwind(AssertUnwindSafe(|| body(core, &log))) {
+        Ok(Ok(())) => log.status(),
+        Ok(Err(status)) => status.fold(log.status()),
+        Err(payload) => {
+            log.report(Status::Fatal, &format!("internal error (panic): {}", panic_message(&*payload)));
+            inst.fatal = true;
+            Status::Fatal
+        }
+    }
+}
+
+/// A `&[T]` from a C array: null is allowed only for an empty array.
+pub(crate) fn slice<'a, T>(log: &Log, ptr: *const T, n: usize, what: &str) -> Result<&'a [T], Status> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    if ptr.is_null() {
+        return Err(log.error(&format!("{what} is a null pointer but {n} elements were given")));
+    }
+    // SAFETY: the host promises `ptr` points to `n` elements; the null case is excluded above.
+    Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
+}
+
+pub(crate) fn slice_mut<'a, T>(log: &Log, ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T], Status> {
+    if n == 0 {
+        return Ok(&mut []);
+    }
+    if ptr.is_null() {
+        return Err(log.error(&format!("{what} is a null pointer but {n} elements were given")));
+    }
+    // SAFETY: as in `slice`, for a writable array.
+    Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
+}
+
+/// A UTF-8 string from a C string.
+pub(crate) fn text(log: &Log, ptr: *const c_char, what: &str) -> Result<String, Status> {
+    if ptr.is_null() {
+        return Err(log.error(&format!("{what} is a null pointer")));
+    }
+    // SAFETY: the host promises a NUL-terminated string.
+    let raw = unsafe { CStr::from_ptr(ptr) };
+    raw.to_str().map(str::to_owned).map_err(|_| log.error(&format!("{what} is not valid UTF-8")))
+}
+
+pub(crate) fn out<'a, T>(log: &Log, ptr: *mut T, what: &str) -> Result<&'a mut T, Status> {
+    // SAFETY: the host promises a writable location; null is excluded.
+    unsafe { ptr.as_mut() }.ok_or_else(|| log.error(&format!("{what} is a null pointer")))
+}
+
+/// What a host asked for at instantiation, decoded from either standard's arguments.
+pub struct Request<R: FnOnce(&Log) -> Result<Option<PathBuf>, ()>> {
+    pub function: &'static str,
+    pub standard: Standard,
+    pub sink: Sink,
+    pub instance_name: *const c_char,
+    /// The GUID (FMI 2.0 fmuGUID, FMI 3.0 instantiationToken) and its argument's name.
+    pub token: *const c_char,
+    pub token_name: &'static str,
+    /// The interface asked for, or why this FMU does not provide it.
+    pub interface: Result<Interface, String>,
+    /// Decodes the resource location (a URI in FMI 2.0, a path in FMI 3.0); logs why it cannot.
+    pub resources: R,
+    pub logging_on: bool,
+}
+
+/// The body of every instantiate function: checks the name, the interface, the GUID and the
+/// resource location, and creates the instance; null (with a logged reason) on any error.
+///
+/// # Safety
+/// The pointers of `request` are null or NUL-terminated strings.
+pub unsafe fn instantiate<M: Model>(request: Request<impl FnOnce(&Log) -> Result<Option<PathBuf>, ()>>) -> Handle {
+    let Request { function, standard, sink, instance_name, token, token_name, interface, resources, logging_on } =
+        request;
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        let name = if instance_name.is_null() {
+            None
+        } else {
+            // SAFETY: the host promises a NUL-terminated string.
+            Some(unsafe { CStr::from_ptr(instance_name) }.to_string_lossy().into_owned())
+        };
+        let info = M::info();
+        let logger = Logger::new(sink, name.as_deref().unwrap_or("?"), &info.log_categories, logging_on);
+        let log = Log::new(&logger, function);
+        let fail = |m: &str| {
+            log.error(m);
+            None
+        };
+        let name = match name {
+            Some(n) if !n.is_empty() => n,
+            _ => return fail("instanceName must be a non-empty string"),
+        };
+        let interface = match interface {
+            Ok(i) => i,
+            Err(m) => return fail(&m),
+        };
+        let expected = crate::xml::guid::<M>();
+        let Ok(given) = text(&log, token, token_name) else { return None };
+        if given != expected {
+            return fail(&format!(
+                "{token_name} {given} does not match this binary's {expected}: modelDescription.xml and binary come from different builds"
+            ));
+        }
+        let Ok(resource_dir) = resources(&log) else { return None };
+        let ctx = InstantiateContext { instance_name: name, interface, resource_dir };
+        match Instance::<M>::new(logger, expected, &ctx, standard) {
+            Ok(inst) => {
+                let resources = ctx.resource_dir.as_ref().map_or("none".into(), |d| d.display().to_string());
+                Log::new(&inst.logger, function).event(&format!(
+                    "instantiated '{}' for {}; resources: {resources}",
+                    ctx.instance_name,
+                    interface.name()
+                ));
+                Some(Box::new(inst))
+            }
+            Err((logger, message)) => {
+                Log::new(&logger, function).error(&message);
+                None
+            }
+        }
+    }));
+    match result {
+        Ok(Some(inst)) => Box::into_raw(inst) as Handle,
+        _ => std::ptr::null_mut(),
+    }
+}
+
+/// # Safety
+/// `c` is null or a component of this model that is not used after this call.
+pub unsafe fn free_instance<M: Model>(c: Handle) {
+    let Some(inst) = (unsafe { instance::<M>(c) }) else { return };
+    inst.live = 0;
+    // SAFETY: `c` came from Box::into_raw in `instantiate` and is released exactly once: the marker
+    // was cleared above, so a second call is refused.
+    let boxed = unsafe { Box::from_raw(inst as *mut Instance<M>) };
+    let _ = catch_unwind(AssertUnwindSafe(move || drop(boxed)));
+}
+
+/// # Safety
+/// Pointers as in the FMI standards.
+pub unsafe fn set_debug_logging<M: Model>(
+    c: Handle,
+    function: &'static str,
+    on: bool,
+    n: usize,
+    categories: *const *const c_char,
+) -> Status {
+    let Some(inst) = (unsafe { instance::<M>(c) }) else { return Status::Error };
+    let names: Result<Vec<String>, Status> = {
+        let log = Log::new(&inst.logger, function);
+        slice(&log, categories, n, "categories")
+            .and_then(|ptrs| ptrs.iter().map(|&p| text(&log, p, "a category")).collect())
+    };
+    let Ok(names) = names else { return Status::Error };
+    match inst.logger.set_debug_logging(on, &names) {
+        Ok(()) => Status::Ok,
+        Err(m) => Log::new(&inst.logger, function).error(&m),
+    }
+}
+
+macro_rules! getter {
+    ($fn_name:ident, $t:ty, $variant:ident) => {
+        /// # Safety
+        /// Pointers as in the FMI standards.
+        pub unsafe fn $fn_name<M: Model>(
+            c: Handle,
+            function: &'static str,
+            vr: *const u32,
+            n: usize,
+            values: *mut $t,
+        ) -> Status {
+            unsafe {
+                call::<M>(c, function, |core, log| {
+                    let vrs = slice(log, vr, n, "vr")?;
+                    let values = slice_mut(log, values, n, "value")?;
+                    core.get_values(log, vrs, Outgoing::$variant(values))
+                })
+            }
+        }
+    };
+}
+
+getter!(get_real, f64, Real);
+getter!(get_integer, i32, Integer);
+getter!(get_boolean, i32, Boolean);
+getter!(get_string, *const c_char, String);
+
+macro_rules! setter {
+    ($fn_name:ident, $t:ty, $variant:ident) => {
+        /// # Safety
+        /// Pointers as in the FMI standards.
+        pub unsafe fn $fn_name<M: Model>(
+            c: Handle,
+            function: &'static str,
+            vr: *const u32,
+            n: usize,
+            values: *const $t,
+        ) -> Status {
+            unsafe {
+                call::<M>(c, function, |core, log| {
+                    let vrs = slice(log, vr, n, "vr")?;
+                    let values = slice(log, values, n, "value")?;
+                    core.set_values(log, vrs, Incoming::$variant(values))
+                })
+            }
+        }
+    };
+}
+
+setter!(set_real, f64, Real);
+setter!(set_integer, i32, Integer);
+setter!(set_boolean, i32, Boolean);
+
+/// # Safety
+/// Pointers as in the FMI standards.
+pub unsafe fn set_string<M: Model>(
+    c: Handle,
+    function: &'static str,
+    vr: *const u32,
+    n: usize,
+    values: *const *const c_char,
+) -> Status {
+    unsafe {
+        call::<M>(c, function, |core, log| {
+            let vrs = slice(log, vr, n, "vr")?;
+            let strings = slice(log, values, n, "value")?
+                .iter()
+                .map(|&p| text(log, p, "a string value"))
+                .collect::<Result<Vec<_>, _>>()?;
+            core.set_values(log, vrs, Incoming::String(&strings))
+        })
+    }
+}
+
+/// # Safety
+/// `c` as in the FMI standards.
+pub unsafe fn setup_experiment<M: Model>(
+    c: Handle,
+    function: &'static str,
+    tolerance: Option<f64>,
+    start: f64,
+    stop: Option<f64>,
+) -> Status {
+    unsafe { call::<M>(c, function, |core, log| core.setup_experiment(log, tolerance, start, stop)) }
+}
+
+macro_rules! simple {
+    ($fn_name:ident, $method:ident) => {
+        /// # Safety
+        /// `c` as in the FMI standards.
+        pub unsafe fn $fn_name<M: Model>(c: Handle, function: &'static str) -> Status {
+            unsafe { call::<M>(c, function, |core, log| core.$method(log)) }
+        }
+    };
+}
+
+simple!(enter_initialization_mode, enter_initialization_mode);
+simple!(exit_initialization_mode, exit_initialization_mode);
+simple!(terminate, terminate);
+simple!(reset, reset);
+
+/// # Safety
+/// `c` as in the FMI standards.
+pub unsafe fn do_step<M: Model>(c: Handle, function: &'static str, t: f64, h: f64) -> Status {
+    unsafe { call::<M>(c, function, |core, log| core.do_step(log, t, h)) }
+}
+
+/// # Safety
+/// Pointers as in the FMI standards.
+pub unsafe fn get_directional_derivative<M: Model>(
+    c: Handle,
+    function: &'static str,
+    unknowns: *const u32,
+    n_unknowns: usize,
+    knowns: *const u32,
+    n_knowns: usize,
+    dv_known: *const f64,
+    dv_unknown: *mut f64,
+) -> Status {
+    unsafe {
+        call::<M>(c, function, |core, log| {
+            let unknowns = slice(log, unknowns, n_unknowns, "vUnknown_ref")?;
+            let knowns = slice(log, knowns, n_knowns, "vKnown_ref")?;
+            let seed = slice(log, dv_known, n_knowns, "dvKnown")?;
+            let out = slice_mut(log, dv_unknown, n_unknowns, "dvUnknown")?;
+            core.directional_derivative(log, unknowns, knowns, seed, out)
+        })
+    }
+}
+
+/// A function this FMU does not provide (its capability flags say so).
+///
+/// # Safety
+/// `c` as in the FMI standards.
+pub unsafe fn unsupported<M: Model>(c: Handle, function: &'static str, why: &'static str) -> Status {
+    unsafe { call::<M>(c, function, |_, log| Err(log.error(&format!("not supported: {why}")))) }
+}
+
+/// # Safety
+/// Pointers as in the FMI standards.
+pub unsafe fn get_fmu_state<M: Model>(c: Handle, function: &'static str, state: *mut *mut std::ffi::c_void) -> Status {
+    unsafe {
+        call::<M>(c, function, |core, log| {
+            let slot = out(log, state, "FMUstate")?;
+            *slot = core.get_state(log, *slot as usize)? as *mut std::ffi::c_void;
+            Ok(())
+        })
+    }
+}
+
+/// # Safety
+/// Pointers as in the FMI standards.
+pub unsafe fn set_fmu_state<M: Model>(c: Handle, function: &'static str, state: *mut std::ffi::c_void) -> Status {
+    unsafe {
+        call::<M>(c, function, |core, log| {
+            if state.is_null() {
+                return Err(log.error("FMUstate is a null pointer"));
+            }
+            core.set_state(log, state as usize)
+        })
+    }
+}
+
+/// # Safety
+/// Pointers as in the FMI standards.
+pub unsafe fn free_fmu_state<M: Model>(c: Handle, function: &'static str, state: *mut *mut std::ffi::c_void) -> Status {
+    unsafe {
+        call::<M>(c, function, |core, log| {
+            let slot = out(log, state, "FMUstate")?;
+            core.free_state(log, *slot as usize)?;
+            *slot = std::ptr::null_mut();
+            Ok(())
+        })
+    }
+}
+
+/// # Safety
+/// Pointers as in the FMI standards.
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: Handle,
+    function: &'static str,
+    state: *mut std::ffi::c_void,
+    size: *mut usize,
+) -> Status {
+    unsafe {
+        call::<M>(c, function, |core, log| {
+            let size = out(log, size, "size")?;
+            *size = core.serialize_state(log, state as usize)?.len();
+            Ok(())
+        })
+    }
+}
+
+/// # Safety
+/// Pointers as in the FMI standards.
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: Handle,
+    function: &'static str,
+    state: *mut std::ffi::c_void,
+    bytes: *mut u8,
+    size: usize,
+) -> Status {
+    unsafe {
+        call::<M>(c, function, |core, log| {
+            let blob = core.serialize_state(log, state as usize)?;
+            if size < blob.len() {
+                return Err(log.error(&format!(
+                    "buffer of {size} bytes is too small for the {}-byte state; ask for its serialized size first",
+                    blob.len()
+                )));
+            }
+            let buffer = slice_mut(log, bytes as *mut u8, size, "serializedState")?;
+            buffer[..blob.len()].copy_from_slice(&blob);
+            Ok(())
+        })
+    }
+}
+
+/// # Safety
+/// Pointers as in the FMI standards.
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: Handle,
+    function: &'static str,
+    bytes: *const u8,
+    size: usize,
+    state: *mut *mut std::ffi::c_void,
+) -> Status {
+    unsafe {
+        call::<M>(c, function, |core, log| {
+            let blob = slice(log, bytes as *const u8, size, "serializedState")?;
+            let slot = out(log, state, "FMUstate")?;
+            *slot = core.deserialize_state(log, blob, *slot as usize)? as *mut std::ffi::c_void;
+            Ok(())
+        })
+    }
+}
+
+// Model Exchange.
+
+simple!(enter_event_mode, enter_event_mode);
+simple!(enter_continuous_time_mode, enter_continuous_time_mode);
+
+/// # Safety
+/// Pointers as in the FMI standards.
+pub unsafe fn completed_integrator_step<M: Model, B: From<bool>>(
+    c: Handle,
+    function: &'static str,
+    enter_event_mode: *mut B,
+    terminate_simulation: *mut B,
+) -> Status {
+    unsafe {
+        call::<M>(c, function, |core, log| {
+            let enter = out(log, enter_event_mode, "enterEventMode")?;
+            let terminate = out(log, terminate_simulation, "terminateSimulation")?;
+            core.completed_integrator_step(log)?;
+            (*enter, *terminate) = (B::from(false), B::from(false));
+            Ok(())
+        })
+    }
+}
+
+/// # Safety
+/// `c` as in the FMI standards.
+pub unsafe fn set_time<M: Model>(c: Handle, function: &'static str, time: f64) -> Status {
+    unsafe { call::<M>(c, function, |core, log| core.set_time(log, time)) }
+}
+
+/// # Safety
+/// Pointers as in the FMI standards.
+pub unsafe fn set_continuous_states<M: Model>(c: Handle, function: &'static str, x: *const f64, nx: usize) -> Status {
+    unsafe {
+        call::<M>(c, function, |core, log| {
+            let x = slice(log, x, nx, "x")?;
+            core.set_continuous_states(log, x)
+        })
+    }
+}
+
+macro_rules! me_array {
+    ($fn_name:ident, $method:ident, $what:literal) => {
+        /// # Safety
+        /// Pointers as in the FMI standards.
+        pub unsafe fn $fn_name<M: Model>(c: Handle, function: &'static str, values: *mut f64, n: usize) -> Status {
+            unsafe {
+                call::<M>(c, function, |core, log| {
+                    let values = slice_mut(log, values, n, $what)?;
+                    core.$method(log, values)
+                })
+            }
+        }
+    };
+}
+
+me_array!(get_continuous_states, get_continuous_states, "x");
+me_array!(get_derivatives, get_derivatives, "derivatives");
+me_array!(get_event_indicators, get_event_indicators, "eventIndicators");
+me_array!(get_nominals_of_continuous_states, get_nominals, "x_nominal");

@@ -1,0 +1,192 @@
+//! The FMI 2.0-only bodies of the exported `fmi2*` functions (the rest are the shared ones of
+//! `boundary`): instantiation, the status functions and fmi2NewDiscreteStates' event info.
+
+use std::ffi::c_int;
+use std::path::PathBuf;
+
+use crate::boundary::{self, Request, call, out, text};
+use crate::fmi2::types::*;
+use crate::log::{Log, Sink};
+use crate::model::{Interface, Model};
+use crate::status::Standard;
+
+/// The directory named by fmuResourceLocation. FMI 2.0 gives a URI; a plain absolute path is
+/// accepted too, with a warning, since some hosts pass one.
+fn resource_dir(log: &Log, location: &str) -> Result<Option<PathBuf>, String> {
+    match url::Url::parse(location) {
+        Ok(uri) if uri.scheme() == "file" => uri
+            .to_file_path()
+            .map(Some)
+            .map_err(|()| format!("fmuResourceLocation '{location}' is a file URI that names no local path")),
+        Ok(uri) => {
+            log.warning(&format!(
+                "fmuResourceLocation '{location}' has scheme '{}', not file: resources are unavailable",
+                uri.scheme()
+            ));
+            Ok(None)
+        }
+        Err(_) if location.starts_with('/') => {
+            log.warning(&format!("fmuResourceLocation '{location}' is a path, not a file URI; using it as a path"));
+            Ok(Some(PathBuf::from(location)))
+        }
+        Err(e) => Err(format!("fmuResourceLocation '{location}' is not a URI: {e}")),
+    }
+}
+
+/// # Safety
+/// Pointer arguments as in the FMI 2.0 standard; each is checked for null.
+pub unsafe fn instantiate<M: Model>(
+    instance_name: Fmi2String,
+    fmu_type: c_int,
+    guid: Fmi2String,
+    resource_location: Fmi2String,
+    functions: *const Fmi2CallbackFunctions,
+    _visible: Fmi2Boolean,
+    logging_on: Fmi2Boolean,
+) -> Fmi2Component {
+    // Without callbacks there is nobody to tell what went wrong.
+    let Some(callbacks) = (unsafe { functions.as_ref() }).copied() else { return std::ptr::null_mut() };
+    let id = M::info().model_identifier;
+    let interface = match fmu_type {
+        FMI2_CO_SIMULATION => Ok(Interface::CoSimulation),
+        FMI2_MODEL_EXCHANGE if M::provides_model_exchange() => Ok(Interface::ModelExchange),
+        FMI2_MODEL_EXCHANGE => Err(format!(
+            "fmuType fmi2ModelExchange (0) requested, but {id} is a Co-Simulation FMU (fmi2CoSimulation = 1) only"
+        )),
+        _ => Err(format!("fmuType {fmu_type} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)")),
+    };
+    let resources = move |log: &Log| {
+        if resource_location.is_null() {
+            return Ok(None);
+        }
+        let location = text(log, resource_location, "fmuResourceLocation").map_err(|_| ())?;
+        resource_dir(log, &location).map_err(|m| {
+            log.error(&m);
+        })
+    };
+    unsafe {
+        boundary::instantiate::<M>(Request {
+            function: "fmi2Instantiate",
+            standard: Standard::Fmi2,
+            sink: Sink::Fmi2(callbacks),
+            instance_name,
+            token: guid,
+            token_name: "fmuGUID",
+            interface,
+            resources,
+            logging_on: logging_on != FMI2_FALSE,
+        })
+    }
+}
+
+/// # Safety
+/// Pointers as in the FMI 2.0 standard.
+pub unsafe fn get_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut c_int) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2GetStatus", |core, log| {
+            let value = out(log, value, "value")?;
+            if kind != FMI2_DO_STEP_STATUS {
+                core.require_status_phase(log)?;
+                log.report(
+                    Fmi2Status::Discard,
+                    &format!("status kind {kind} has no fmi2Status value; only fmi2DoStepStatus (0) does"),
+                );
+                return Err(Fmi2Status::Discard);
+            }
+            *value = core.last_step_status(log)? as c_int;
+            Ok(())
+        })
+    }
+}
+
+/// # Safety
+/// Pointers as in the FMI 2.0 standard.
+pub unsafe fn get_real_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut f64) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2GetRealStatus", |core, log| {
+            let value = out(log, value, "value")?;
+            if kind != FMI2_LAST_SUCCESSFUL_TIME {
+                core.require_status_phase(log)?;
+                log.report(
+                    Fmi2Status::Discard,
+                    &format!("status kind {kind} has no Real value; only fmi2LastSuccessfulTime (2) does"),
+                );
+                return Err(Fmi2Status::Discard);
+            }
+            *value = core.last_successful_time(log)?;
+            Ok(())
+        })
+    }
+}
+
+/// # Safety
+/// Pointers as in the FMI 2.0 standard.
+pub unsafe fn get_integer_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut c_int) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2GetIntegerStatus", |core, log| {
+            out(log, value, "value")?;
+            core.require_status_phase(log)?;
+            log.report(Fmi2Status::Discard, &format!("status kind {kind} has no Integer value in FMI 2.0"));
+            Err(Fmi2Status::Discard)
+        })
+    }
+}
+
+/// # Safety
+/// Pointers as in the FMI 2.0 standard.
+pub unsafe fn get_boolean_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2GetBooleanStatus", |core, log| {
+            let value = out(log, value, "value")?;
+            core.require_status_phase(log)?;
+            if kind != FMI2_TERMINATED {
+                log.report(
+                    Fmi2Status::Discard,
+                    &format!("status kind {kind} has no Boolean value; only fmi2Terminated (3) does"),
+                );
+                return Err(Fmi2Status::Discard);
+            }
+            // The models of this layer never ask the master to end the simulation.
+            *value = FMI2_FALSE;
+            Ok(())
+        })
+    }
+}
+
+/// # Safety
+/// Pointers as in the FMI 2.0 standard.
+pub unsafe fn get_string_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut Fmi2String) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2GetStringStatus", |core, log| {
+            out(log, value, "value")?;
+            core.require_status_phase(log)?;
+            let why = if kind == FMI2_PENDING_STATUS {
+                "no asynchronous step is ever pending"
+            } else {
+                "this status kind has no String value"
+            };
+            log.report(Fmi2Status::Discard, &format!("status kind {kind}: {why}"));
+            Err(Fmi2Status::Discard)
+        })
+    }
+}
+
+/// # Safety
+/// Pointers as in the FMI 2.0 standard.
+pub unsafe fn new_discrete_states<M: Model>(c: Fmi2Component, info: *mut Fmi2EventInfo) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2NewDiscreteStates", |core, log| {
+            let info = out(log, info, "fmi2EventInfo")?;
+            let update = core.new_discrete_states(log)?;
+            *info = Fmi2EventInfo {
+                new_discrete_states_needed: FMI2_FALSE,
+                terminate_simulation: FMI2_FALSE,
+                nominals_of_continuous_states_changed: FMI2_FALSE,
+                values_of_continuous_states_changed: Fmi2Boolean::from(update.states_changed),
+                next_event_time_defined: Fmi2Boolean::from(update.next_event_time.is_some()),
+                next_event_time: update.next_event_time.unwrap_or(0.0),
+            };
+            Ok(())
+        })
+    }
+}
