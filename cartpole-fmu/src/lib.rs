@@ -311,6 +311,7 @@ impl Model for CartPoleSlave {
 }
 
 fmi_layer::export_fmi2!(CartPoleSlave);
+fmi_layer::export_fmi3!(CartPoleSlave);
 
 #[cfg(test)]
 fmi_layer::model_test!(CartPoleSlave, "CartPole");

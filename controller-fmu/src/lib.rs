@@ -424,6 +424,7 @@ impl Model for ControllerSlave {
 }
 
 fmi_layer::export_fmi2!(ControllerSlave);
+fmi_layer::export_fmi3!(ControllerSlave);
 
 #[cfg(test)]
 fmi_layer::model_test!(ControllerSlave, "ADHDPController");

@@ -323,6 +323,7 @@ impl Model for PendubotSlave {
 }
 
 fmi_layer::export_fmi2!(PendubotSlave);
+fmi_layer::export_fmi3!(PendubotSlave);
 
 #[cfg(test)]
 fmi_layer::model_test!(PendubotSlave, "Pendubot");

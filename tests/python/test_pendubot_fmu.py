@@ -247,7 +247,9 @@ def test_shared_library_exports_only_fmi2_and_needs_only_the_c_runtime(pendubot_
         ["nm", "-D", "--defined-only", str(so)], capture_output=True, text=True, check=True
     ).stdout.split("\n")
     names = [line.split()[-1] for line in symbols if line.strip()]
-    assert len(names) == 44 and all(n.startswith("fmi2") for n in names), names
+    # One library serves Pendubot.fmu and Pendubot-fmi3.fmu: the 44 FMI 2.0 functions and the 75 of FMI 3.0.
+    fmi2, fmi3 = ([n for n in names if n.startswith(prefix)] for prefix in ("fmi2", "fmi3"))
+    assert (len(fmi2), len(fmi3), len(names)) == (44, 75, 119), names
     deps = subprocess.run(["ldd", str(so)], capture_output=True, text=True, check=True).stdout
     libraries = {line.split()[0] for line in deps.strip().split("\n")}
     allowed = ("linux-vdso", "libc.so", "libm.so", "libgcc_s.so", "ld-linux", "/lib64/ld-linux")

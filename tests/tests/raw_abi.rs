@@ -586,9 +586,9 @@ fn directional_derivatives_have_the_declared_structure_and_bad_requests_are_refu
             fmu.expect_error(&[fragment]);
         }
         assert_eq!(dd(c, null(), 1, knowns.as_ptr(), 1, [1.0].as_ptr(), out.as_mut_ptr()), Fmi2Status::Error);
-        fmu.expect_error(&["vUnknown_ref is a null pointer"]);
+        fmu.expect_error(&["the array of unknowns is a null pointer"]);
         assert_eq!(dd(c, der.as_ptr(), 1, knowns.as_ptr(), 1, [1.0].as_ptr(), null_mut()), Fmi2Status::Error);
-        fmu.expect_error(&["dvUnknown is a null pointer"]);
+        fmu.expect_error(&["the result array is a null pointer"]);
         assert_eq!(out, before);
         assert_eq!(dd(c, null(), 0, null(), 0, null(), null_mut()), Fmi2Status::Ok, "an empty request is fine");
         fmu.free(c);

@@ -317,25 +317,57 @@ pub unsafe fn do_step<M: Model>(c: Handle, function: &'static str, t: f64, h: f6
     unsafe { call::<M>(c, function, |core, log| core.do_step(log, t, h)) }
 }
 
+/// A request for partial derivatives as both standards pass it. The seed runs over the knowns
+/// and the result over the unknowns for a directional derivative, the other way round for an
+/// adjoint one; FMI 2.0 has no counts of its own for them (they are those of the references).
+pub struct Partials {
+    pub unknowns: *const u32,
+    pub n_unknowns: usize,
+    pub knowns: *const u32,
+    pub n_knowns: usize,
+    pub seed: *const f64,
+    pub n_seed: usize,
+    pub out: *mut f64,
+    pub n_out: usize,
+}
+
+/// Which product of the Jacobian a [`Partials`] request asks for.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum Product {
+    /// `J seed` (fmi2GetDirectionalDerivative, fmi3GetDirectionalDerivative).
+    Directional,
+    /// `seed^T J` (fmi3GetAdjointDerivative).
+    Adjoint,
+}
+
 /// # Safety
 /// Pointers as in the FMI standards.
-pub unsafe fn get_directional_derivative<M: Model>(
+pub unsafe fn get_partial_derivatives<M: Model>(
     c: Handle,
     function: &'static str,
-    unknowns: *const u32,
-    n_unknowns: usize,
-    knowns: *const u32,
-    n_knowns: usize,
-    dv_known: *const f64,
-    dv_unknown: *mut f64,
+    product: Product,
+    p: Partials,
 ) -> Status {
     unsafe {
         call::<M>(c, function, |core, log| {
-            let unknowns = slice(log, unknowns, n_unknowns, "vUnknown_ref")?;
-            let knowns = slice(log, knowns, n_knowns, "vKnown_ref")?;
-            let seed = slice(log, dv_known, n_knowns, "dvKnown")?;
-            let out = slice_mut(log, dv_unknown, n_unknowns, "dvUnknown")?;
-            core.directional_derivative(log, unknowns, knowns, seed, out)
+            let unknowns = slice(log, p.unknowns, p.n_unknowns, "the array of unknowns")?;
+            let knowns = slice(log, p.knowns, p.n_knowns, "the array of knowns")?;
+            let (seed_len, out_len) = match product {
+                Product::Directional => (p.n_knowns, p.n_unknowns),
+                Product::Adjoint => (p.n_unknowns, p.n_knowns),
+            };
+            if (p.n_seed, p.n_out) != (seed_len, out_len) {
+                return Err(log.error(&format!(
+                    "{} seed values and {} results given; this request needs {seed_len} and {out_len}",
+                    p.n_seed, p.n_out
+                )));
+            }
+            let seed = slice(log, p.seed, seed_len, "the seed array")?;
+            let out = slice_mut(log, p.out, out_len, "the result array")?;
+            match product {
+                Product::Directional => core.directional_derivative(log, unknowns, knowns, seed, out),
+                Product::Adjoint => core.adjoint_derivative(log, unknowns, knowns, seed, out),
+            }
         })
     }
 }
@@ -421,7 +453,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
                     blob.len()
                 )));
             }
-            let buffer = slice_mut(log, bytes as *mut u8, size, "serializedState")?;
+            let buffer = slice_mut(log, bytes, size, "serializedState")?;
             buffer[..blob.len()].copy_from_slice(&blob);
             Ok(())
         })
@@ -439,7 +471,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
 ) -> Status {
     unsafe {
         call::<M>(c, function, |core, log| {
-            let blob = slice(log, bytes as *const u8, size, "serializedState")?;
+            let blob = slice(log, bytes, size, "serializedState")?;
             let slot = out(log, state, "FMUstate")?;
             *slot = core.deserialize_state(log, blob, *slot as usize)? as *mut std::ffi::c_void;
             Ok(())

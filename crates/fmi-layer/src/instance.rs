@@ -78,6 +78,11 @@ impl<M> Table<M> {
         self.states.len()
     }
 
+    /// The number of event indicators.
+    pub fn indicator_count(&self) -> usize {
+        self.indicators.len()
+    }
+
     /// Reads the Reals at `indices` of the table into `out` (of the same length). The table check
     /// proves states, derivatives and event indicators are Reals bound to Real getters.
     fn read_reals(&self, model: &M, indices: &[usize], out: &mut [f64]) {
@@ -88,19 +93,80 @@ impl<M> Table<M> {
         }
     }
 
-    fn lookup(&self, log: &Log, vr: u32, base: BaseType) -> Result<&Variable<M>, Status> {
+    /// The variable at `vr` if the call names its type: an unknown reference or another type is
+    /// refused with a message in the standard's type names.
+    fn lookup_as(&self, log: &Log, vr: u32, requested: Requested) -> Result<&Variable<M>, Status> {
         match self.get(vr) {
             None => Err(log.error(&format!("unknown value reference {vr}: this FMU has no such variable"))),
-            Some(v) if v.ty.base() != base => Err(log.error(&format!(
+            Some(v) if !requested.accepts(&v.ty) => Err(log.error(&format!(
                 "value reference {vr} is '{}' of type {}, not {}",
                 v.name,
-                v.ty.base().name(),
-                base.name()
+                requested.standard_name_of(&v.ty),
+                requested.name()
             ))),
             Some(v) => Ok(v),
         }
     }
 }
+
+/// The type a get or set call names. FMI 2.0 reads Enumerations as Integers; FMI 3.0 has Int32
+/// variables (the table's Integers) and reads Enumerations as Int64.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Requested {
+    Fmi2(BaseType),
+    Float64,
+    Int32,
+    /// fmi3Get/SetInt64: the Enumerations.
+    Enumeration,
+    Boolean3,
+    String3,
+    /// An FMI 3.0 type no variable of this layer has (Float32, Int8, UInt64, Binary, Clock, ...).
+    Other(&'static str),
+}
+
+impl Requested {
+    fn accepts(self, ty: &VarType) -> bool {
+        match self {
+            Self::Fmi2(base) => ty.base() == base,
+            Self::Float64 => matches!(ty, VarType::Real { .. }),
+            Self::Int32 => matches!(ty, VarType::Integer { .. }),
+            Self::Enumeration => matches!(ty, VarType::Enumeration { .. }),
+            Self::Boolean3 => matches!(ty, VarType::Boolean { .. }),
+            Self::String3 => matches!(ty, VarType::String { .. }),
+            Self::Other(_) => false,
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Self::Fmi2(base) => base.name(),
+            Self::Float64 => "Float64",
+            Self::Int32 => "Int32",
+            Self::Enumeration => "Enumeration (Int64)",
+            Self::Boolean3 => "Boolean",
+            Self::String3 => "String",
+            Self::Other(name) => name,
+        }
+    }
+
+    /// The type of a variable in the names of the call's standard.
+    fn standard_name_of(self, ty: &VarType) -> &'static str {
+        match self {
+            Self::Fmi2(_) => ty.base().name(),
+            _ => match ty {
+                VarType::Real { .. } => "Float64",
+                VarType::Integer { .. } => "Int32",
+                VarType::Enumeration { .. } => "Enumeration (Int64)",
+                VarType::Boolean { .. } => "Boolean",
+                VarType::String { .. } => "String",
+            },
+        }
+    }
+}
+
+/// The value reference of FMI 3.0's independent variable `time`, which the layer adds to every
+/// model description (a model's own references stay below it).
+pub const TIME_VR: u32 = 65_535;
 
 pub struct Core<M: Model> {
     pub guid: String,
@@ -254,7 +320,7 @@ pub const fn allowed(call: Call) -> &'static [Phase] {
     }
 }
 
-fn require(log: &Log, phase: Phase, interface: Interface, call: Call) -> CallResult {
+fn require(log: &Log, phase: Phase, interface: Interface, standard: Standard, call: Call) -> CallResult {
     if let Some(own) = call.interface().filter(|own| *own != interface) {
         return Err(log.error(&format!(
             "a {} function, but this instance was instantiated for {}",
@@ -266,8 +332,8 @@ fn require(log: &Log, phase: Phase, interface: Interface, call: Call) -> CallRes
     if allowed.contains(&phase) {
         return Ok(());
     }
-    let names: Vec<&str> = allowed.iter().filter(|p| p.belongs_to(interface)).map(|p| p.name()).collect();
-    Err(log.error(&format!("not allowed in state {}; allowed in: {}", phase.name(), names.join(", "))))
+    let names: Vec<&str> = allowed.iter().filter(|p| p.belongs_to(interface)).map(|p| p.name_in(standard)).collect();
+    Err(log.error(&format!("not allowed in state {}; allowed in: {}", phase.name_in(standard), names.join(", "))))
 }
 
 /// Why a variable may not be set in this phase, if it may not.
@@ -346,71 +412,103 @@ fn check_integer<M>(v: &Variable<M>, value: i32) -> Result<(), String> {
 /// A value as the host passed it, before it is handed to the model.
 pub enum Incoming<'a> {
     Real(&'a [f64]),
+    /// FMI 2.0 Integers and Enumerations; FMI 3.0 Int32 variables.
     Integer(&'a [i32]),
+    /// FMI 3.0 Enumerations (fmi3SetInt64).
+    Int64(&'a [i64]),
+    /// 0 or 1 as the host passed them (fmi2Boolean or fmi3Boolean's byte); anything else is refused.
     Boolean(&'a [i32]),
     String(&'a [String]),
-}
-
-impl Incoming<'_> {
-    fn base(&self) -> BaseType {
-        match self {
-            Self::Real(_) => BaseType::Real,
-            Self::Integer(_) => BaseType::Integer,
-            Self::Boolean(_) => BaseType::Boolean,
-            Self::String(_) => BaseType::String,
-        }
-    }
 }
 
 /// A destination for values read from the model.
 pub enum Outgoing<'a> {
     Real(&'a mut [f64]),
     Integer(&'a mut [i32]),
+    Int64(&'a mut [i64]),
     Boolean(&'a mut [i32]),
     String(&'a mut [*const std::ffi::c_char]),
 }
 
-impl Outgoing<'_> {
-    fn base(&self) -> BaseType {
+/// The type a call names, in its standard.
+fn requested(standard: Standard, base: BaseType, int64: bool) -> Requested {
+    match (standard, base) {
+        (Standard::Fmi2, base) => Requested::Fmi2(base),
+        (Standard::Fmi3, _) if int64 => Requested::Enumeration,
+        (Standard::Fmi3, BaseType::Real) => Requested::Float64,
+        (Standard::Fmi3, BaseType::Integer) => Requested::Int32,
+        (Standard::Fmi3, BaseType::Boolean) => Requested::Boolean3,
+        (Standard::Fmi3, BaseType::String) => Requested::String3,
+    }
+}
+
+impl Incoming<'_> {
+    fn requested(&self, standard: Standard) -> Requested {
         match self {
-            Self::Real(_) => BaseType::Real,
-            Self::Integer(_) => BaseType::Integer,
-            Self::Boolean(_) => BaseType::Boolean,
-            Self::String(_) => BaseType::String,
+            Self::Real(_) => requested(standard, BaseType::Real, false),
+            Self::Integer(_) => requested(standard, BaseType::Integer, false),
+            Self::Int64(_) => requested(standard, BaseType::Integer, true),
+            Self::Boolean(_) => requested(standard, BaseType::Boolean, false),
+            Self::String(_) => requested(standard, BaseType::String, false),
+        }
+    }
+}
+
+impl Outgoing<'_> {
+    fn requested(&self, standard: Standard) -> Requested {
+        match self {
+            Self::Real(_) => requested(standard, BaseType::Real, false),
+            Self::Integer(_) => requested(standard, BaseType::Integer, false),
+            Self::Int64(_) => requested(standard, BaseType::Integer, true),
+            Self::Boolean(_) => requested(standard, BaseType::Boolean, false),
+            Self::String(_) => requested(standard, BaseType::String, false),
         }
     }
 }
 
 impl<M: Model> Core<M> {
+    /// Whether `vr` is FMI 3.0's independent variable, which the layer keeps itself.
+    fn is_time(&self, vr: u32, requested: Requested) -> bool {
+        self.standard == Standard::Fmi3 && vr == TIME_VR && requested == Requested::Float64
+    }
+
     pub fn set_values(&mut self, log: &Log, vrs: &[u32], values: Incoming) -> CallResult {
-        require(log, self.phase, self.interface, Call::Set)?;
-        let base = values.base();
+        require(log, self.phase, self.interface, self.standard, Call::Set)?;
+        let requested = values.requested(self.standard);
         // Check everything first so that a rejected call changes nothing.
         for (i, &vr) in vrs.iter().enumerate() {
-            let v = self.table.lookup(log, vr, base)?;
+            if self.is_time(vr, requested) {
+                return Err(log.error("'time' is the independent variable: set it with fmi3SetTime (Model Exchange)"));
+            }
+            let v = self.table.lookup_as(log, vr, requested)?;
             if let Some(why) = set_refusal(v, self.phase) {
                 return Err(log.error(&why));
             }
             let verdict = match &values {
                 Incoming::Real(x) => check_real(v, x[i]),
                 Incoming::Integer(x) => check_integer(v, x[i]),
+                Incoming::Int64(x) => i32::try_from(x[i])
+                    .map_err(|_| format!("value {} for '{}' is not an item of its enumeration", x[i], v.name))
+                    .and_then(|x| check_integer(v, x)),
                 Incoming::Boolean(x) if !matches!(x[i], 0 | 1) => {
-                    Err(format!("value {} for '{}' is neither fmi2True (1) nor fmi2False (0)", x[i], v.name))
+                    Err(format!("value {} for '{}' is neither true (1) nor false (0)", x[i], v.name))
                 }
                 Incoming::Boolean(_) | Incoming::String(_) => Ok(()),
             };
             verdict.map_err(|m| log.error(&m))?;
         }
         for (i, &vr) in vrs.iter().enumerate() {
-            let v = self.table.lookup(log, vr, base)?;
+            let v = self.table.lookup_as(log, vr, requested)?;
             let model = &mut self.model;
             match (&v.access, &values) {
                 (Access::Real(_, Some(f)), Incoming::Real(x)) => f(model, x[i]),
                 (Access::Integer(_, Some(f)), Incoming::Integer(x)) => f(model, x[i]),
+                // Checked above to fit and to be an item's value.
+                (Access::Integer(_, Some(f)), Incoming::Int64(x)) => f(model, x[i] as i32),
                 (Access::Boolean(_, Some(f)), Incoming::Boolean(x)) => f(model, x[i] == 1),
                 (Access::String(_, Some(f)), Incoming::String(x)) => f(model, x[i].clone()),
                 // The table check at instantiation proves every settable variable has a setter of its type.
-                _ => return Err(log.error(&format!("'{}' has no setter of type {}", v.name, base.name()))),
+                _ => return Err(log.error(&format!("'{}' has no setter of type {}", v.name, requested.name()))),
             }
         }
         self.model.after_set(Named { table: &self.table, vrs });
@@ -418,10 +516,12 @@ impl<M: Model> Core<M> {
     }
 
     pub fn get_values(&mut self, log: &Log, vrs: &[u32], mut out: Outgoing) -> CallResult {
-        require(log, self.phase, self.interface, Call::Get)?;
-        let base = out.base();
+        require(log, self.phase, self.interface, self.standard, Call::Get)?;
+        let requested = out.requested(self.standard);
         for &vr in vrs {
-            self.table.lookup(log, vr, base)?;
+            if !self.is_time(vr, requested) {
+                self.table.lookup_as(log, vr, requested)?;
+            }
         }
         if self.phase == StepComplete {
             self.model.evaluate_outputs(Named { table: &self.table, vrs }, log).map_err(|m| log.error(&m))?;
@@ -430,24 +530,42 @@ impl<M: Model> Core<M> {
             self.string_buffer.clear();
         }
         let model = &self.model;
-        for (i, v) in (Named { table: &self.table, vrs }).iter().enumerate() {
+        for (i, &vr) in vrs.iter().enumerate() {
+            if self.is_time(vr, requested) {
+                if let Outgoing::Real(x) = &mut out {
+                    x[i] = self.time;
+                }
+                continue;
+            }
+            let v = self.table.lookup_as(log, vr, requested)?;
             match (&v.access, &mut out) {
                 (Access::Real(f, _), Outgoing::Real(x)) => x[i] = f(model),
                 (Access::Integer(f, _), Outgoing::Integer(x)) => x[i] = f(model),
+                (Access::Integer(f, _), Outgoing::Int64(x)) => x[i] = i64::from(f(model)),
                 (Access::Boolean(f, _), Outgoing::Boolean(x)) => x[i] = i32::from(f(model)),
                 (Access::String(f, _), Outgoing::String(x)) => {
                     self.string_buffer.push(c_string(&f(model)));
                     x[i] = self.string_buffer.last().expect("just pushed").as_ptr();
                 }
                 // The table check at instantiation proves every variable has a getter of its type.
-                _ => return Err(log.error(&format!("'{}' has no getter of type {}", v.name, base.name()))),
+                _ => return Err(log.error(&format!("'{}' has no getter of type {}", v.name, requested.name()))),
             }
         }
         Ok(())
     }
 
+    /// A get or set of an FMI 3.0 type no variable of this layer has: refused with the type of
+    /// the first variable named, or Ok for an empty call.
+    pub fn refuse_type(&self, log: &Log, vrs: &[u32], type_name: &'static str, call: Call) -> CallResult {
+        require(log, self.phase, self.interface, self.standard, call)?;
+        match vrs.first() {
+            None => Ok(()),
+            Some(&vr) => self.table.lookup_as(log, vr, Requested::Other(type_name)).map(|_| ()),
+        }
+    }
+
     pub fn setup_experiment(&mut self, log: &Log, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> CallResult {
-        require(log, self.phase, self.interface, Call::SetupExperiment)?;
+        require(log, self.phase, self.interface, self.standard, Call::SetupExperiment)?;
         if let Some(tol) = tolerance.filter(|t| !(t.is_finite() && *t > 0.0)) {
             return Err(log.error(&format!("tolerance {tol} must be finite and > 0")));
         }
@@ -463,13 +581,13 @@ impl<M: Model> Core<M> {
     }
 
     pub fn enter_initialization_mode(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, self.interface, Call::EnterInitialization)?;
+        require(log, self.phase, self.interface, self.standard, Call::EnterInitialization)?;
         self.phase = InitializationMode;
         Ok(())
     }
 
     pub fn exit_initialization_mode(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, self.interface, Call::ExitInitialization)?;
+        require(log, self.phase, self.interface, self.standard, Call::ExitInitialization)?;
         let experiment = self.experiment;
         self.model.exit_initialization(&experiment, log).map_err(|m| {
             log.error(&format!("{m}; the instance stays in Initialization Mode, correct it and call again"))
@@ -483,7 +601,7 @@ impl<M: Model> Core<M> {
     }
 
     pub fn do_step(&mut self, log: &Log, t: f64, h: f64) -> CallResult {
-        require(log, self.phase, self.interface, Call::DoStep)?;
+        require(log, self.phase, self.interface, self.standard, Call::DoStep)?;
         if !(h.is_finite() && h > 0.0) {
             return Err(log.error(&format!("communicationStepSize {h} must be finite and > 0")));
         }
@@ -519,7 +637,7 @@ impl<M: Model> Core<M> {
     }
 
     pub fn terminate(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, self.interface, Call::Terminate)?;
+        require(log, self.phase, self.interface, self.standard, Call::Terminate)?;
         // The state changes only once the model accepted: a refused terminate leaves the instance
         // usable where it was.
         self.model
@@ -531,7 +649,7 @@ impl<M: Model> Core<M> {
     }
 
     pub fn reset(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, self.interface, Call::Reset)?;
+        require(log, self.phase, self.interface, self.standard, Call::Reset)?;
         self.model = self.pristine.clone();
         self.phase = Instantiated;
         self.time = 0.0;
@@ -551,12 +669,12 @@ impl<M: Model> Core<M> {
         seed: &[f64],
         out: &mut [f64],
     ) -> CallResult {
-        require(log, self.phase, self.interface, Call::DirectionalDerivative)?;
+        require(log, self.phase, self.interface, self.standard, Call::DirectionalDerivative)?;
         if !M::provides_directional_derivative() {
             return Err(log.error("not supported: providesDirectionalDerivative is false"));
         }
         for &vr in unknowns {
-            let v = self.table.lookup(log, vr, BaseType::Real)?;
+            let v = self.table.lookup_as(log, vr, requested(self.standard, BaseType::Real, false))?;
             if v.derivative_of.is_none() && v.causality != Causality::Output {
                 return Err(log.error(&format!(
                     "'{}' (value reference {vr}) is not an unknown: give state derivatives or outputs",
@@ -565,7 +683,7 @@ impl<M: Model> Core<M> {
             }
         }
         for &vr in knowns {
-            let v = self.table.lookup(log, vr, BaseType::Real)?;
+            let v = self.table.lookup_as(log, vr, requested(self.standard, BaseType::Real, false))?;
             if !is_state(&self.table.vars, v.name) && v.causality != Causality::Input {
                 return Err(log.error(&format!(
                     "'{}' (value reference {vr}) is not a known: give continuous states or inputs",
@@ -586,14 +704,14 @@ impl<M: Model> Core<M> {
     }
 
     pub fn enter_event_mode(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, self.interface, Call::EnterEventMode)?;
+        require(log, self.phase, self.interface, self.standard, Call::EnterEventMode)?;
         self.phase = EventMode;
         Ok(())
     }
 
     /// fmi2NewDiscreteStates: the model's discrete update at the current time.
     pub fn new_discrete_states(&mut self, log: &Log) -> Result<EventUpdate, Status> {
-        require(log, self.phase, self.interface, Call::NewDiscreteStates)?;
+        require(log, self.phase, self.interface, self.standard, Call::NewDiscreteStates)?;
         let update = self.model.update_discrete_states(self.time, log).map_err(|m| log.error(&m))?;
         if let Some(t) = update.next_event_time.filter(|t| !(t.is_finite() && *t >= self.time)) {
             return Err(log.error(&format!("the model scheduled its next event at {t}, before now ({})", self.time)));
@@ -602,18 +720,18 @@ impl<M: Model> Core<M> {
     }
 
     pub fn enter_continuous_time_mode(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, self.interface, Call::EnterContinuousTimeMode)?;
+        require(log, self.phase, self.interface, self.standard, Call::EnterContinuousTimeMode)?;
         self.phase = ContinuousTimeMode;
         Ok(())
     }
 
     /// fmi2CompletedIntegratorStep: the models of this layer have no step events.
     pub fn completed_integrator_step(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, self.interface, Call::CompletedIntegratorStep)
+        require(log, self.phase, self.interface, self.standard, Call::CompletedIntegratorStep)
     }
 
     pub fn set_time(&mut self, log: &Log, time: f64) -> CallResult {
-        require(log, self.phase, self.interface, Call::SetTime)?;
+        require(log, self.phase, self.interface, self.standard, Call::SetTime)?;
         if !time.is_finite() {
             return Err(log.error(&format!("time {time} is not finite")));
         }
@@ -630,7 +748,7 @@ impl<M: Model> Core<M> {
     }
 
     pub fn set_continuous_states(&mut self, log: &Log, x: &[f64]) -> CallResult {
-        require(log, self.phase, self.interface, Call::SetContinuousStates)?;
+        require(log, self.phase, self.interface, self.standard, Call::SetContinuousStates)?;
         Self::check_count(log, "continuous states", x.len(), self.table.state_count())?;
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
             let name = self.table.vars[self.table.states[i]].name;
@@ -641,14 +759,14 @@ impl<M: Model> Core<M> {
     }
 
     pub fn get_continuous_states(&self, log: &Log, out: &mut [f64]) -> CallResult {
-        require(log, self.phase, self.interface, Call::GetContinuousStates)?;
+        require(log, self.phase, self.interface, self.standard, Call::GetContinuousStates)?;
         Self::check_count(log, "continuous states", out.len(), self.table.state_count())?;
         self.table.read_reals(&self.model, &self.table.states, out);
         Ok(())
     }
 
     pub fn get_derivatives(&self, log: &Log, out: &mut [f64]) -> CallResult {
-        require(log, self.phase, self.interface, Call::GetDerivatives)?;
+        require(log, self.phase, self.interface, self.standard, Call::GetDerivatives)?;
         Self::check_count(log, "continuous states", out.len(), self.table.state_count())?;
         let mut values = vec![0.0; out.len()];
         self.table.read_reals(&self.model, &self.table.derivatives, &mut values);
@@ -661,31 +779,54 @@ impl<M: Model> Core<M> {
     }
 
     pub fn get_event_indicators(&self, log: &Log, out: &mut [f64]) -> CallResult {
-        require(log, self.phase, self.interface, Call::GetContinuousStates)?;
+        require(log, self.phase, self.interface, self.standard, Call::GetContinuousStates)?;
         Self::check_count(log, "event indicators", out.len(), self.table.indicators.len())?;
         self.table.read_reals(&self.model, &self.table.indicators, out);
         Ok(())
     }
 
     pub fn get_nominals(&self, log: &Log, out: &mut [f64]) -> CallResult {
-        require(log, self.phase, self.interface, Call::GetNominals)?;
+        require(log, self.phase, self.interface, self.standard, Call::GetNominals)?;
         Self::check_count(log, "continuous states", out.len(), self.table.state_count())?;
         self.model.nominals_of_continuous_states(out);
         Ok(())
     }
 
+    /// `out = seed^T J` (the adjoint derivative, FMI 3.0), one directional derivative per known:
+    /// the models of this layer give J column by column, and their knowns are few.
+    pub fn adjoint_derivative(
+        &self,
+        log: &Log,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> CallResult {
+        if let Some(i) = seed.iter().position(|v| !v.is_finite()) {
+            return Err(log.error(&format!("seed[{i}] = {} is not finite", seed[i])));
+        }
+        let mut column = vec![0.0; unknowns.len()];
+        let mut result = vec![0.0; knowns.len()];
+        for (r, known) in result.iter_mut().zip(knowns) {
+            self.directional_derivative(log, unknowns, std::slice::from_ref(known), &[1.0], &mut column)?;
+            *r = column.iter().zip(seed).map(|(j, s)| j * s).sum();
+        }
+        out.copy_from_slice(&result);
+        Ok(())
+    }
+
     pub fn last_step_status(&self, log: &Log) -> Result<Status, Status> {
-        require(log, self.phase, self.interface, Call::Status)?;
+        require(log, self.phase, self.interface, self.standard, Call::Status)?;
         Ok(self.last_step_status)
     }
 
     pub fn last_successful_time(&self, log: &Log) -> Result<f64, Status> {
-        require(log, self.phase, self.interface, Call::Status)?;
+        require(log, self.phase, self.interface, self.standard, Call::Status)?;
         Ok(self.time)
     }
 
     pub fn require_status_phase(&self, log: &Log) -> CallResult {
-        require(log, self.phase, self.interface, Call::Status)
+        require(log, self.phase, self.interface, self.standard, Call::Status)
     }
 
     fn snapshot(&self) -> Snapshot<M> {
@@ -726,13 +867,13 @@ impl<M: Model> Core<M> {
     }
 
     pub fn get_state(&mut self, log: &Log, slot: usize) -> Result<usize, Status> {
-        require(log, self.phase, self.interface, Call::State)?;
+        require(log, self.phase, self.interface, self.standard, Call::State)?;
         let snapshot = self.snapshot();
         self.store(log, slot, snapshot)
     }
 
     pub fn set_state(&mut self, log: &Log, addr: usize) -> CallResult {
-        require(log, self.phase, self.interface, Call::State)?;
+        require(log, self.phase, self.interface, self.standard, Call::State)?;
         let snapshot = self.owned_snapshot(log, addr)?.clone();
         self.check_interface(log, &snapshot)?;
         self.restore(&snapshot);
@@ -753,12 +894,12 @@ impl<M: Model> Core<M> {
     }
 
     pub fn serialize_state(&self, log: &Log, addr: usize) -> Result<Vec<u8>, Status> {
-        require(log, self.phase, self.interface, Call::State)?;
+        require(log, self.phase, self.interface, self.standard, Call::State)?;
         Ok(state::serialize(self.owned_snapshot(log, addr)?, &self.guid))
     }
 
     pub fn deserialize_state(&mut self, log: &Log, blob: &[u8], slot: usize) -> Result<usize, Status> {
-        require(log, self.phase, self.interface, Call::State)?;
+        require(log, self.phase, self.interface, self.standard, Call::State)?;
         let snapshot = state::deserialize::<M>(blob, &self.guid).map_err(|e| log.error(&e.to_string()))?;
         self.check_interface(log, &snapshot)?;
         self.store(log, slot, snapshot)

@@ -47,6 +47,15 @@ impl Phase {
         }
     }
 
+    /// The state's name in the standard's own words (FMI 3.0 calls Step Complete "Step Mode").
+    pub fn name_in(self, standard: crate::status::Standard) -> &'static str {
+        match (self, standard) {
+            (Self::StepComplete, crate::status::Standard::Fmi3) => "Step Mode",
+            (Self::StepFailed, crate::status::Standard::Fmi3) => "Step Discarded",
+            _ => self.name(),
+        }
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Self::Instantiated => "Instantiated",

@@ -7,9 +7,17 @@ use crate::model::Model;
 /// `path` with the one the table gives now; with `UPDATE_MODEL_DESCRIPTION` set in the
 /// environment it rewrites the file first.
 pub fn check_model<M: Model>(path: &std::path::Path) -> Result<(), String> {
-    let fresh = crate::xml::model_description::<M>()?;
+    check_file(path, &crate::xml::model_description::<M>()?)
+}
+
+/// As [`check_model`], for the FMI 3.0 modelDescription.xml at `path`.
+pub fn check_model_fmi3<M: Model>(path: &std::path::Path) -> Result<(), String> {
+    check_file(path, &crate::xml::model_description_fmi3::<M>()?)
+}
+
+fn check_file(path: &std::path::Path, fresh: &str) -> Result<(), String> {
     if std::env::var_os("UPDATE_MODEL_DESCRIPTION").is_some() {
-        std::fs::write(path, &fresh).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        std::fs::write(path, fresh).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
     let on_disk = std::fs::read_to_string(path).unwrap_or_default();
     if on_disk != fresh {
@@ -21,8 +29,9 @@ pub fn check_model<M: Model>(path: &std::path::Path) -> Result<(), String> {
     Ok(())
 }
 
-/// A test of the model `$model` against `modelDescription/$id.xml` beside the crate (see
-/// [`check_model`]); invoke it once in each FMU crate.
+/// A test of the model `$model` against `modelDescription/$id.xml` and
+/// `modelDescription/fmi3/$id.xml` beside the crate (see [`check_model`]); invoke it once in each
+/// FMU crate.
 #[macro_export]
 macro_rules! model_test {
     ($model:ty, $id:literal) => {
@@ -32,6 +41,12 @@ macro_rules! model_test {
             let path =
                 std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(concat!("../modelDescription/", $id, ".xml"));
             $crate::testing::check_model::<$model>(&path).unwrap();
+            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(concat!(
+                "../modelDescription/fmi3/",
+                $id,
+                ".xml"
+            ));
+            $crate::testing::check_model_fmi3::<$model>(&path).unwrap();
         }
     };
 }

@@ -103,13 +103,13 @@ struct ModelExchange<'a> {
 }
 
 #[derive(Serialize)]
-struct UnitDefinitions {
+pub(crate) struct UnitDefinitions {
     #[serde(rename = "Unit")]
     units: Vec<UnitXml>,
 }
 
 #[derive(Serialize)]
-struct UnitXml {
+pub(crate) struct UnitXml {
     #[serde(rename = "@name")]
     name: &'static str,
     #[serde(rename = "BaseUnit")]
@@ -119,7 +119,7 @@ struct UnitXml {
 }
 
 #[derive(Serialize)]
-struct BaseUnitXml {
+pub(crate) struct BaseUnitXml {
     #[serde(rename = "@kg", skip_serializing_if = "is_zero")]
     kg: i32,
     #[serde(rename = "@m", skip_serializing_if = "is_zero")]
@@ -138,12 +138,12 @@ struct BaseUnitXml {
     rad: i32,
 }
 
-fn is_zero(v: &i32) -> bool {
+pub(crate) fn is_zero(v: &i32) -> bool {
     *v == 0
 }
 
 #[derive(Serialize)]
-struct DisplayUnitXml {
+pub(crate) struct DisplayUnitXml {
     #[serde(rename = "@name")]
     name: &'static str,
     #[serde(rename = "@factor")]
@@ -152,7 +152,7 @@ struct DisplayUnitXml {
     offset: f64,
 }
 
-fn is_zero_f64(v: &f64) -> bool {
+pub(crate) fn is_zero_f64(v: &f64) -> bool {
     *v == 0.0
 }
 
@@ -177,23 +177,23 @@ struct EnumerationType<'a> {
 }
 
 #[derive(Serialize)]
-struct ItemXml<'a> {
+pub(crate) struct ItemXml<'a> {
     #[serde(rename = "@name")]
-    name: &'a str,
+    pub(crate) name: &'a str,
     #[serde(rename = "@value")]
-    value: i32,
+    pub(crate) value: i32,
     #[serde(rename = "@description", skip_serializing_if = "str::is_empty")]
-    description: &'a str,
+    pub(crate) description: &'a str,
 }
 
 #[derive(Serialize)]
-struct LogCategories<'a> {
+pub(crate) struct LogCategories<'a> {
     #[serde(rename = "Category")]
     categories: Vec<Category<'a>>,
 }
 
 #[derive(Serialize)]
-struct Category<'a> {
+pub(crate) struct Category<'a> {
     #[serde(rename = "@name")]
     name: &'a str,
     #[serde(rename = "@description")]
@@ -201,7 +201,7 @@ struct Category<'a> {
 }
 
 #[derive(Serialize)]
-struct DefaultExperiment {
+pub(crate) struct DefaultExperiment {
     #[serde(rename = "@startTime")]
     start_time: f64,
     #[serde(rename = "@stopTime", skip_serializing_if = "Option::is_none")]
@@ -303,7 +303,7 @@ struct Unknown {
     dependencies: Option<String>,
 }
 
-fn causality(c: Causality) -> &'static str {
+pub(crate) fn causality(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
         Causality::CalculatedParameter => "calculatedParameter",
@@ -313,7 +313,7 @@ fn causality(c: Causality) -> &'static str {
     }
 }
 
-fn variability(v: Variability) -> &'static str {
+pub(crate) fn variability(v: Variability) -> &'static str {
     match v {
         Variability::Constant => "constant",
         Variability::Fixed => "fixed",
@@ -323,7 +323,7 @@ fn variability(v: Variability) -> &'static str {
     }
 }
 
-fn initial(i: Initial) -> &'static str {
+pub(crate) fn initial(i: Initial) -> &'static str {
     match i {
         Initial::Exact => "exact",
         Initial::Approx => "approx",
@@ -340,6 +340,9 @@ pub fn check_variable_table<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Result
     for v in vars {
         if !names.insert(v.name) {
             return Err(format!("variable name '{}' is used twice", v.name));
+        }
+        if v.vr >= crate::instance::TIME_VR {
+            return Err(format!("'{}': value references from {} up are the layer's", v.name, crate::instance::TIME_VR));
         }
         if !vrs.insert(v.vr) {
             return Err(format!("value reference {} is used twice ('{}')", v.vr, v.name));
@@ -450,15 +453,67 @@ fn indices<M>(vars: &[Variable<M>], names: &Option<Vec<&'static str>>) -> Option
     })
 }
 
+/// `<UnitDefinitions>` of the units some variable uses (the same in both standards).
+pub(crate) fn unit_definitions<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Option<UnitDefinitions> {
+    let used_units: Vec<_> = info
+        .units
+        .iter()
+        .filter(|u| vars.iter().any(|v| matches!(v.ty, VarType::Real { unit: Some(name), .. } if name == u.name)))
+        .map(|u| UnitXml {
+            name: u.name,
+            base: BaseUnitXml {
+                kg: u.base[0],
+                m: u.base[1],
+                s: u.base[2],
+                a: u.base[3],
+                k: u.base[4],
+                mol: u.base[5],
+                cd: u.base[6],
+                rad: u.base[7],
+            },
+            display: u
+                .display_units
+                .iter()
+                .map(|&(name, factor, offset)| DisplayUnitXml { name, factor, offset })
+                .collect(),
+        })
+        .collect();
+    (!used_units.is_empty()).then_some(UnitDefinitions { units: used_units })
+}
+
+/// `<LogCategories>`: the layer's, then the model's.
+pub(crate) fn log_categories(info: &ModelInfo) -> LogCategories<'_> {
+    LogCategories {
+        categories: LAYER_CATEGORIES
+            .iter()
+            .chain(&info.log_categories)
+            .map(|&(name, description)| Category { name, description })
+            .collect(),
+    }
+}
+
+pub(crate) fn default_experiment(info: &ModelInfo) -> DefaultExperiment {
+    DefaultExperiment { start_time: 0.0, stop_time: info.default_stop_time, step_size: info.default_step_size }
+}
+
+/// A model description as text, with the XML declaration.
+pub(crate) fn to_text(md: impl Serialize) -> String {
+    let mut body = String::new();
+    let mut ser = quick_xml::se::Serializer::new(&mut body);
+    ser.indent(' ', 2);
+    md.serialize(ser).expect("the model description serializes");
+    format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n")
+}
+
 /// What the model provides beyond Co-Simulation, as the XML declares it.
-struct Capabilities {
-    directional_derivative: bool,
+pub(crate) struct Capabilities {
+    pub(crate) directional_derivative: bool,
     /// Model Exchange, with its number of event indicators.
-    model_exchange: Option<usize>,
+    pub(crate) model_exchange: Option<usize>,
 }
 
 impl Capabilities {
-    fn of<M: Model>() -> Self {
+    pub(crate) fn of<M: Model>() -> Self {
         Self {
             directional_derivative: M::provides_directional_derivative(),
             model_exchange: M::provides_model_exchange()
@@ -487,29 +542,6 @@ fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, capabilities:
                 },
             }),
             _ => None,
-        })
-        .collect();
-    let used_units: Vec<_> = info
-        .units
-        .iter()
-        .filter(|u| vars.iter().any(|v| matches!(v.ty, VarType::Real { unit: Some(name), .. } if name == u.name)))
-        .map(|u| UnitXml {
-            name: u.name,
-            base: BaseUnitXml {
-                kg: u.base[0],
-                m: u.base[1],
-                s: u.base[2],
-                a: u.base[3],
-                k: u.base[4],
-                mol: u.base[5],
-                cd: u.base[6],
-                rad: u.base[7],
-            },
-            display: u
-                .display_units
-                .iter()
-                .map(|&(name, factor, offset)| DisplayUnitXml { name, factor, offset })
-                .collect(),
         })
         .collect();
     let outputs: Vec<Unknown> = vars
@@ -564,20 +596,10 @@ fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, capabilities:
             serialize_state: true,
             directional_derivative,
         },
-        unit_definitions: (!used_units.is_empty()).then_some(UnitDefinitions { units: used_units }),
+        unit_definitions: unit_definitions(info, vars),
         type_definitions: (!simple_types.is_empty()).then_some(TypeDefinitions { types: simple_types }),
-        log_categories: LogCategories {
-            categories: LAYER_CATEGORIES
-                .iter()
-                .chain(&info.log_categories)
-                .map(|&(name, description)| Category { name, description })
-                .collect(),
-        },
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: info.default_stop_time,
-            step_size: info.default_step_size,
-        },
+        log_categories: log_categories(info),
+        default_experiment: default_experiment(info),
         model_variables: ModelVariables {
             variables: vars
                 .iter()
@@ -616,23 +638,28 @@ fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, capabilities:
             initial_unknowns: (!initial_unknowns.is_empty()).then_some(Unknowns { unknowns: initial_unknowns }),
         },
     };
-    let mut body = String::new();
-    let mut ser = quick_xml::se::Serializer::new(&mut body);
-    ser.indent(' ', 2);
-    md.serialize(ser).expect("the model description serializes");
-    format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n")
+    to_text(md)
 }
 
-/// The GUID of a model: a v5 UUID of its description rendered with an empty GUID.
+/// The GUID of a model: a v5 UUID of its descriptions for both standards rendered with an empty
+/// GUID, which FMI 2.0 calls `guid` and FMI 3.0 `instantiationToken`; one binary serves both.
 pub fn guid<M: Model>() -> String {
-    let (info, vars) = (M::info(), M::variables());
-    let unsigned = render(&info, &vars, String::new(), &Capabilities::of::<M>());
+    let (info, vars, capabilities) = (M::info(), M::variables(), Capabilities::of::<M>());
+    let unsigned = render(&info, &vars, String::new(), &capabilities)
+        + &crate::fmi3::xml::render(&info, &vars, "", &capabilities, GENERATION_TOOL);
     format!("{{{}}}", uuid::Uuid::new_v5(&GUID_NAMESPACE, unsigned.as_bytes()))
 }
 
-/// The complete modelDescription.xml of a model.
+/// The complete FMI 2.0 modelDescription.xml of a model.
 pub fn model_description<M: Model>() -> Result<String, String> {
     let (info, vars) = (M::info(), M::variables());
     check_variable_table(&info, &vars)?;
     Ok(render(&info, &vars, guid::<M>(), &Capabilities::of::<M>()))
+}
+
+/// The complete FMI 3.0 modelDescription.xml of a model.
+pub fn model_description_fmi3<M: Model>() -> Result<String, String> {
+    let (info, vars) = (M::info(), M::variables());
+    check_variable_table(&info, &vars)?;
+    Ok(crate::fmi3::xml::render(&info, &vars, &guid::<M>(), &Capabilities::of::<M>(), GENERATION_TOOL))
 }

@@ -263,16 +263,18 @@ fn an_enumeration_is_declared_once_and_takes_only_its_items() {
     unsafe {
         let c = start(&cb);
         let mut out = [f64::NAN];
-        let status = b::get_directional_derivative::<Ramp>(
-            c,
-            "fmi2GetDirectionalDerivative",
-            &X,
-            1,
-            &K,
-            1,
-            [1.0].as_ptr(),
-            out.as_mut_ptr(),
-        );
+        let partials = b::Partials {
+            unknowns: &X,
+            n_unknowns: 1,
+            knowns: &K,
+            n_knowns: 1,
+            seed: [1.0].as_ptr(),
+            n_seed: 1,
+            out: out.as_mut_ptr(),
+            n_out: 1,
+        };
+        let status =
+            b::get_partial_derivatives::<Ramp>(c, "fmi2GetDirectionalDerivative", b::Product::Directional, partials);
         assert_eq!(status, Fmi2Status::Error, "a model without the hook refuses");
         assert!(out[0].is_nan());
         b::free_instance::<Ramp>(c);

@@ -1,11 +1,13 @@
-//! Packs a modelDescription.xml and a shared library into an FMI 2.0 .fmu archive:
+//! Packs a modelDescription.xml and a shared library into an FMI 2.0 or 3.0 .fmu archive (the
+//! standard is the XML's `fmiVersion`):
 //!
 //! ```text
 //! fmu-pack <modelDescription.xml> <shared library> <output.fmu> [--resource <file>]...
 //! ```
 //!
 //! The library is stored as `binaries/<platform>/<modelIdentifier>.<ext>`, with the model
-//! identifier read from the XML, and each `--resource` file as `resources/<file name>`. Entries carry a fixed timestamp so that equal inputs give
+//! identifier read from the XML and the platform folder of its standard (`linux64`,
+//! `x86_64-linux`), and each `--resource` file as `resources/<file name>`. Entries carry a fixed timestamp so that equal inputs give
 //! byte-identical archives.
 
 use std::io::Write;
@@ -22,23 +24,37 @@ enum PackError {
     Io(PathBuf, std::io::Error),
     #[error("{0}: {1}")]
     Xml(PathBuf, String),
-    #[error("{0}: no <CoSimulation modelIdentifier=...> element")]
+    #[error("{0}: no fmiVersion or no <CoSimulation modelIdentifier=...> element")]
     NoIdentifier(PathBuf),
-    #[error("no FMI 2.0 platform folder for {0}-{1}")]
-    Platform(&'static str, &'static str),
+    #[error("no FMI {0} platform folder for {1}-{2}")]
+    Platform(&'static str, &'static str, &'static str),
+    #[error("{0}: fmiVersion is neither 2.0 nor 3.0")]
+    Version(PathBuf),
     #[error("writing the archive: {0}")]
     Zip(#[from] zip::result::ZipError),
 }
 
-fn model_identifier(xml_path: &Path, xml: &str) -> Result<String, PackError> {
+/// The `fmiVersion` and the `modelIdentifier` of the first interface element.
+fn model_identifier(xml_path: &Path, xml: &str) -> Result<(String, String), PackError> {
     let mut reader = quick_xml::Reader::from_str(xml);
+    let mut version = None;
     loop {
         match reader.read_event().map_err(|e| PackError::Xml(xml_path.into(), e.to_string()))? {
-            Event::Start(e) | Event::Empty(e) if e.name().as_ref() == "CoSimulation" => {
+            Event::Start(e) | Event::Empty(e) => {
+                let wanted = match e.name().as_ref() {
+                    "fmiModelDescription" => "fmiVersion",
+                    "CoSimulation" | "ModelExchange" => "modelIdentifier",
+                    _ => continue,
+                };
                 for attr in e.attributes() {
                     let attr = attr.map_err(|e| PackError::Xml(xml_path.into(), e.to_string()))?;
-                    if attr.key.as_ref() == "modelIdentifier" {
-                        return Ok(attr.value.into_owned());
+                    if attr.key.as_ref() != wanted {
+                        continue;
+                    }
+                    let value = attr.value.into_owned();
+                    match version.take() {
+                        None => version = Some(value),
+                        Some(v) => return Ok((v, value)),
                     }
                 }
             }
@@ -48,14 +64,20 @@ fn model_identifier(xml_path: &Path, xml: &str) -> Result<String, PackError> {
     }
 }
 
-fn platform() -> Result<&'static str, PackError> {
+fn platform(fmi_version: &str) -> Result<&'static str, PackError> {
     use std::env::consts::{ARCH, OS};
-    match (OS, ARCH) {
+    match (fmi_version, OS, ARCH) {
         // FMI 2.0 predates 64-bit ARM Linux; importers look in linux64 there too.
-        ("linux", "x86_64" | "aarch64") => Ok("linux64"),
-        ("macos", _) => Ok("darwin64"),
-        ("windows", "x86_64") => Ok("win64"),
-        _ => Err(PackError::Platform(OS, ARCH)),
+        ("2.0", "linux", "x86_64" | "aarch64") => Ok("linux64"),
+        ("2.0", "macos", _) => Ok("darwin64"),
+        ("2.0", "windows", "x86_64") => Ok("win64"),
+        ("3.0", "linux", "x86_64") => Ok("x86_64-linux"),
+        ("3.0", "linux", "aarch64") => Ok("aarch64-linux"),
+        ("3.0", "macos", "x86_64") => Ok("x86_64-darwin"),
+        ("3.0", "macos", "aarch64") => Ok("aarch64-darwin"),
+        ("3.0", "windows", "x86_64") => Ok("x86_64-windows"),
+        ("2.0", ..) => Err(PackError::Platform("2.0", OS, ARCH)),
+        _ => Err(PackError::Platform("3.0", OS, ARCH)),
     }
 }
 
@@ -70,8 +92,11 @@ fn run() -> Result<PathBuf, PackError> {
     let resources: Vec<&PathBuf> = rest.chunks(2).map(|c| &c[1]).collect();
     let xml = std::fs::read_to_string(xml_path).map_err(|e| PackError::Io(xml_path.clone(), e))?;
     let lib = std::fs::read(lib_path).map_err(|e| PackError::Io(lib_path.clone(), e))?;
-    let id = model_identifier(xml_path, &xml)?;
-    let entry = format!("binaries/{}/{id}{}", platform()?, std::env::consts::DLL_SUFFIX);
+    let (version, id) = model_identifier(xml_path, &xml)?;
+    if version != "2.0" && version != "3.0" {
+        return Err(PackError::Version(xml_path.clone()));
+    }
+    let entry = format!("binaries/{}/{id}{}", platform(&version)?, std::env::consts::DLL_SUFFIX);
 
     if let Some(dir) = out_path.parent() {
         std::fs::create_dir_all(dir).map_err(|e| PackError::Io(dir.into(), e))?;

@@ -207,15 +207,20 @@ macro_rules! export_fmi2 {
                 dv_unknown: *mut Fmi2Real,
             ) -> Fmi2Status {
                 unsafe {
-                    b::get_directional_derivative::<M>(
+                    b::get_partial_derivatives::<M>(
                         c,
                         "fmi2GetDirectionalDerivative",
-                        unknowns,
-                        n_unknowns,
-                        knowns,
-                        n_knowns,
-                        dv_known,
-                        dv_unknown,
+                        b::Product::Directional,
+                        b::Partials {
+                            unknowns,
+                            n_unknowns,
+                            knowns,
+                            n_knowns,
+                            seed: dv_known,
+                            n_seed: n_knowns,
+                            out: dv_unknown,
+                            n_out: n_unknowns,
+                        },
                     )
                 }
             }

@@ -1,0 +1,318 @@
+//! The FMI 3.0-only bodies of the exported `fmi3*` functions (the rest are the shared ones of
+//! `boundary`): instantiation, array counts (`nValues`), `fmi3Boolean` bytes, Enumerations as
+//! Int64, the combined fmi3EnterInitializationMode, and the out-arguments of fmi3DoStep,
+//! fmi3UpdateDiscreteStates and the count queries.
+
+use std::path::PathBuf;
+
+use crate::boundary::{self, Handle, Request, call, out, slice, slice_mut};
+use crate::fmi3::types::*;
+use crate::instance::{Call, Incoming, Outgoing};
+use crate::log::{Log, Sink};
+use crate::model::{Interface, Model};
+use crate::status::Standard;
+
+/// # Safety
+/// Pointer arguments as in the FMI 3.0 standard; each is checked for null.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate<M: Model>(
+    function: &'static str,
+    interface: Interface,
+    instance_name: Fmi3String,
+    token: Fmi3String,
+    resource_path: Fmi3String,
+    logging_on: Fmi3Boolean,
+    event_mode_used: bool,
+    environment: Fmi3InstanceEnvironment,
+    log_message: Option<Fmi3LogMessage>,
+) -> Handle {
+    let id = M::info().model_identifier;
+    let interface = match interface {
+        Interface::ModelExchange if !M::provides_model_exchange() => {
+            Err(format!("{id} is a Co-Simulation FMU only: it has no Model Exchange interface"))
+        }
+        Interface::CoSimulation if event_mode_used => {
+            Err("eventModeUsed is true, but this FMU has no Event Mode in Co-Simulation (hasEventMode=\"false\")"
+                .into())
+        }
+        i => Ok(i),
+    };
+    let resources = move |log: &Log| {
+        if resource_path.is_null() {
+            return Ok(None);
+        }
+        let path = boundary::text(log, resource_path, "resourcePath").map_err(|_| ())?;
+        Ok((!path.is_empty()).then(|| PathBuf::from(path)))
+    };
+    unsafe {
+        boundary::instantiate::<M>(Request {
+            function,
+            standard: Standard::Fmi3,
+            sink: Sink::Fmi3 { log_message, environment },
+            instance_name,
+            token,
+            token_name: "instantiationToken",
+            interface,
+            resources,
+            logging_on: logging_on != FMI3_FALSE,
+        })
+    }
+}
+
+/// Refuses `nValues` other than `nvr`: every variable of this layer is a scalar.
+fn check_scalars(log: &Log, nvr: usize, n_values: usize) -> Result<(), Status> {
+    if n_values == nvr {
+        return Ok(());
+    }
+    Err(log.error(&format!(
+        "nValues = {n_values} for {nvr} value references: every variable of this FMU is a scalar, so they must be equal"
+    )))
+}
+
+/// # Safety
+/// Pointers as in the FMI 3.0 standard.
+pub unsafe fn get_float64<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *mut f64, nv: usize) -> Status {
+    unsafe {
+        call::<M>(c, "fmi3GetFloat64", |core, log| {
+            check_scalars(log, nvr, nv)?;
+            let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice_mut(log, v, nvr, "values")?);
+            core.get_values(log, vrs, Outgoing::Real(values))
+        })
+    }
+}
+
+/// # Safety
+/// Pointers as in the FMI 3.0 standard.
+pub unsafe fn set_float64<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *const f64, nv: usize) -> Status {
+    unsafe {
+        call::<M>(c, "fmi3SetFloat64", |core, log| {
+            check_scalars(log, nvr, nv)?;
+            let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice(log, v, nvr, "values")?);
+            core.set_values(log, vrs, Incoming::Real(values))
+        })
+    }
+}
+
+/// # Safety
+/// Pointers as in the FMI 3.0 standard.
+pub unsafe fn get_int32<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *mut i32, nv: usize) -> Status {
+    unsafe {
+        call::<M>(c, "fmi3GetInt32", |core, log| {
+            check_scalars(log, nvr, nv)?;
+            let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice_mut(log, v, nvr, "values")?);
+            core.get_values(log, vrs, Outgoing::Integer(values))
+        })
+    }
+}
+
+/// # Safety
+/// Pointers as in the FMI 3.0 standard.
+pub unsafe fn set_int32<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *const i32, nv: usize) -> Status {
+    unsafe {
+        call::<M>(c, "fmi3SetInt32", |core, log| {
+            check_scalars(log, nvr, nv)?;
+            let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice(log, v, nvr, "values")?);
+            core.set_values(log, vrs, Incoming::Integer(values))
+        })
+    }
+}
+
+/// fmi3GetInt64: the Enumerations.
+///
+/// # Safety
+/// Pointers as in the FMI 3.0 standard.
+pub unsafe fn get_int64<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *mut i64, nv: usize) -> Status {
+    unsafe {
+        call::<M>(c, "fmi3GetInt64", |core, log| {
+            check_scalars(log, nvr, nv)?;
+            let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice_mut(log, v, nvr, "values")?);
+            core.get_values(log, vrs, Outgoing::Int64(values))
+        })
+    }
+}
+
+/// fmi3SetInt64: the Enumerations.
+///
+/// # Safety
+/// Pointers as in the FMI 3.0 standard.
+pub unsafe fn set_int64<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *const i64, nv: usize) -> Status {
+    unsafe {
+        call::<M>(c, "fmi3SetInt64", |core, log| {
+            check_scalars(log, nvr, nv)?;
+            let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice(log, v, nvr, "values")?);
+            core.set_values(log, vrs, Incoming::Int64(values))
+        })
+    }
+}
+
+/// # Safety
+/// Pointers as in the FMI 3.0 standard.
+pub unsafe fn get_boolean<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *mut Fmi3Boolean, nv: usize) -> Status {
+    unsafe {
+        call::<M>(c, "fmi3GetBoolean", |core, log| {
+            check_scalars(log, nvr, nv)?;
+            let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice_mut(log, v, nvr, "values")?);
+            let mut read = vec![0; nvr];
+            core.get_values(log, vrs, Outgoing::Boolean(&mut read))?;
+            values.iter_mut().zip(read).for_each(|(v, r)| *v = u8::from(r == 1));
+            Ok(())
+        })
+    }
+}
+
+/// # Safety
+/// Pointers as in the FMI 3.0 standard.
+pub unsafe fn set_boolean<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *const Fmi3Boolean, nv: usize) -> Status {
+    unsafe {
+        call::<M>(c, "fmi3SetBoolean", |core, log| {
+            check_scalars(log, nvr, nv)?;
+            let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice(log, v, nvr, "values")?);
+            let bytes: Vec<i32> = values.iter().map(|&b| i32::from(b)).collect();
+            core.set_values(log, vrs, Incoming::Boolean(&bytes))
+        })
+    }
+}
+
+/// # Safety
+/// Pointers as in the FMI 3.0 standard.
+pub unsafe fn get_string<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *mut Fmi3String, nv: usize) -> Status {
+    unsafe {
+        call::<M>(c, "fmi3GetString", |core, log| {
+            check_scalars(log, nvr, nv)?;
+            let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice_mut(log, v, nvr, "values")?);
+            core.get_values(log, vrs, Outgoing::String(values))
+        })
+    }
+}
+
+/// # Safety
+/// Pointers as in the FMI 3.0 standard.
+pub unsafe fn set_string<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *const Fmi3String, nv: usize) -> Status {
+    unsafe {
+        call::<M>(c, "fmi3SetString", |core, log| {
+            check_scalars(log, nvr, nv)?;
+            let vrs = slice(log, vr, nvr, "valueReferences")?;
+            let strings = slice(log, v, nvr, "values")?
+                .iter()
+                .map(|&p| boundary::text(log, p, "a string value"))
+                .collect::<Result<Vec<_>, _>>()?;
+            core.set_values(log, vrs, Incoming::String(&strings))
+        })
+    }
+}
+
+/// A get or set of a type no variable of this FMU has (Float32, Int8 … UInt64, Binary, Clock).
+///
+/// # Safety
+/// Pointers as in the FMI 3.0 standard.
+pub unsafe fn other_type<M: Model>(
+    c: Handle,
+    function: &'static str,
+    type_name: &'static str,
+    set: bool,
+    vr: *const u32,
+    nvr: usize,
+) -> Status {
+    unsafe {
+        call::<M>(c, function, |core, log| {
+            let vrs = slice(log, vr, nvr, "valueReferences")?;
+            core.refuse_type(log, vrs, type_name, if set { Call::Set } else { Call::Get })
+        })
+    }
+}
+
+/// fmi3EnterInitializationMode: FMI 2.0's fmi2SetupExperiment and fmi2EnterInitializationMode in
+/// one call.
+///
+/// # Safety
+/// `c` as in the FMI 3.0 standard.
+pub unsafe fn enter_initialization_mode<M: Model>(
+    c: Handle,
+    tolerance_defined: Fmi3Boolean,
+    tolerance: f64,
+    start: f64,
+    stop_defined: Fmi3Boolean,
+    stop: f64,
+) -> Status {
+    unsafe {
+        call::<M>(c, "fmi3EnterInitializationMode", |core, log| {
+            let tolerance = (tolerance_defined != FMI3_FALSE).then_some(tolerance);
+            core.setup_experiment(log, tolerance, start, (stop_defined != FMI3_FALSE).then_some(stop))?;
+            core.enter_initialization_mode(log)
+        })
+    }
+}
+
+/// fmi3DoStep: a whole step always (no early return, no events to handle).
+///
+/// # Safety
+/// Pointers as in the FMI 3.0 standard.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn do_step<M: Model>(
+    c: Handle,
+    t: f64,
+    h: f64,
+    event_handling_needed: *mut Fmi3Boolean,
+    terminate_simulation: *mut Fmi3Boolean,
+    early_return: *mut Fmi3Boolean,
+    last_successful_time: *mut f64,
+) -> Status {
+    unsafe {
+        call::<M>(c, "fmi3DoStep", |core, log| {
+            let event = out(log, event_handling_needed, "eventHandlingNeeded")?;
+            let terminate = out(log, terminate_simulation, "terminateSimulation")?;
+            let early = out(log, early_return, "earlyReturn")?;
+            let last = out(log, last_successful_time, "lastSuccessfulTime")?;
+            let result = core.do_step(log, t, h);
+            (*event, *terminate, *early, *last) = (FMI3_FALSE, FMI3_FALSE, FMI3_FALSE, core.time);
+            result
+        })
+    }
+}
+
+/// # Safety
+/// Pointers as in the FMI 3.0 standard.
+pub unsafe fn update_discrete_states<M: Model>(
+    c: Handle,
+    needs_update: *mut Fmi3Boolean,
+    terminate_simulation: *mut Fmi3Boolean,
+    nominals_changed: *mut Fmi3Boolean,
+    values_changed: *mut Fmi3Boolean,
+    next_event_time_defined: *mut Fmi3Boolean,
+    next_event_time: *mut f64,
+) -> Status {
+    unsafe {
+        call::<M>(c, "fmi3UpdateDiscreteStates", |core, log| {
+            let outs = (
+                out(log, needs_update, "discreteStatesNeedUpdate")?,
+                out(log, terminate_simulation, "terminateSimulation")?,
+                out(log, nominals_changed, "nominalsOfContinuousStatesChanged")?,
+                out(log, values_changed, "valuesOfContinuousStatesChanged")?,
+                out(log, next_event_time_defined, "nextEventTimeDefined")?,
+                out(log, next_event_time, "nextEventTime")?,
+            );
+            let update = core.new_discrete_states(log)?;
+            *outs.0 = FMI3_FALSE;
+            *outs.1 = FMI3_FALSE;
+            *outs.2 = FMI3_FALSE;
+            *outs.3 = u8::from(update.states_changed);
+            *outs.4 = u8::from(update.next_event_time.is_some());
+            *outs.5 = update.next_event_time.unwrap_or(0.0);
+            Ok(())
+        })
+    }
+}
+
+/// fmi3GetNumberOfContinuousStates and fmi3GetNumberOfEventIndicators.
+///
+/// # Safety
+/// Pointers as in the FMI 3.0 standard.
+pub unsafe fn count<M: Model>(c: Handle, function: &'static str, indicators: bool, n: *mut usize) -> Status {
+    unsafe {
+        call::<M>(c, function, |core, log| {
+            *out(log, n, "the count")? =
+                if indicators { core.table.indicator_count() } else { core.table.state_count() };
+            Ok(())
+        })
+    }
+}

@@ -1,0 +1,355 @@
+//! The FMI 3.0 modelDescription.xml of a model, from the same variable table as FMI 2.0's: typed
+//! variable elements (`Float64`, `Int32`, `Boolean`, `String`, `Enumeration`), the independent
+//! variable `time` the layer keeps, `EnumerationType`s, and a ModelStructure whose dependencies
+//! are value references.
+
+use serde::Serialize;
+
+use crate::instance::TIME_VR;
+use crate::model::{Causality, ModelInfo, VarType, Variable, is_state};
+use crate::xml::{
+    Capabilities, DefaultExperiment, ItemXml, LogCategories, UnitDefinitions, causality, default_experiment, initial,
+    log_categories, to_text, unit_definitions, variability,
+};
+
+#[derive(Serialize)]
+#[serde(rename = "fmiModelDescription")]
+struct ModelDescription<'a> {
+    #[serde(rename = "@fmiVersion")]
+    fmi_version: &'static str,
+    #[serde(rename = "@modelName")]
+    model_name: &'a str,
+    #[serde(rename = "@instantiationToken")]
+    token: &'a str,
+    #[serde(rename = "@description")]
+    description: &'a str,
+    #[serde(rename = "@author")]
+    author: &'a str,
+    #[serde(rename = "@version")]
+    version: &'a str,
+    #[serde(rename = "@license")]
+    license: &'a str,
+    #[serde(rename = "@generationTool")]
+    generation_tool: &'static str,
+    #[serde(rename = "@variableNamingConvention")]
+    naming: &'static str,
+    #[serde(rename = "ModelExchange", skip_serializing_if = "Option::is_none")]
+    model_exchange: Option<Interface<'a>>,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: Interface<'a>,
+    #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
+    unit_definitions: Option<UnitDefinitions>,
+    #[serde(rename = "TypeDefinitions", skip_serializing_if = "Option::is_none")]
+    type_definitions: Option<TypeDefinitions<'a>>,
+    #[serde(rename = "LogCategories")]
+    log_categories: LogCategories<'a>,
+    #[serde(rename = "DefaultExperiment")]
+    default_experiment: DefaultExperiment,
+    #[serde(rename = "ModelVariables")]
+    model_variables: ModelVariables<'a>,
+    #[serde(rename = "ModelStructure")]
+    model_structure: ModelStructure,
+}
+
+/// `<ModelExchange>` or `<CoSimulation>`: the attributes both have, and Co-Simulation's own.
+#[derive(Serialize)]
+struct Interface<'a> {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'a str,
+    #[serde(rename = "@needsExecutionTool")]
+    needs_execution_tool: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    once_per_process: bool,
+    #[serde(rename = "@canGetAndSetFMUState")]
+    get_set_state: bool,
+    #[serde(rename = "@canSerializeFMUState")]
+    serialize_state: bool,
+    #[serde(rename = "@providesDirectionalDerivatives")]
+    directional: bool,
+    #[serde(rename = "@providesAdjointDerivatives")]
+    adjoint: bool,
+    #[serde(rename = "@needsCompletedIntegratorStep", skip_serializing_if = "Option::is_none")]
+    needs_completed_integrator_step: Option<bool>,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize", skip_serializing_if = "Option::is_none")]
+    variable_step: Option<bool>,
+    #[serde(rename = "@maxOutputDerivativeOrder", skip_serializing_if = "Option::is_none")]
+    max_output_derivative_order: Option<u32>,
+    #[serde(rename = "@providesIntermediateUpdate", skip_serializing_if = "Option::is_none")]
+    intermediate_update: Option<bool>,
+    #[serde(rename = "@mightReturnEarlyFromDoStep", skip_serializing_if = "Option::is_none")]
+    early_return: Option<bool>,
+    #[serde(rename = "@hasEventMode", skip_serializing_if = "Option::is_none")]
+    has_event_mode: Option<bool>,
+}
+
+#[derive(Serialize)]
+struct TypeDefinitions<'a> {
+    #[serde(rename = "EnumerationType")]
+    types: Vec<EnumerationType<'a>>,
+}
+
+#[derive(Serialize)]
+struct EnumerationType<'a> {
+    #[serde(rename = "@name")]
+    name: &'a str,
+    #[serde(rename = "Item")]
+    items: Vec<ItemXml<'a>>,
+}
+
+#[derive(Serialize)]
+struct ModelVariables<'a> {
+    #[serde(rename = "$value")]
+    variables: Vec<VariableXml<'a>>,
+}
+
+/// The attributes every variable element has.
+#[derive(Serialize)]
+struct Common<'a> {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@valueReference")]
+    vr: u32,
+    #[serde(rename = "@description", skip_serializing_if = "str::is_empty")]
+    description: &'a str,
+    #[serde(rename = "@causality")]
+    causality: &'static str,
+    #[serde(rename = "@variability")]
+    variability: &'static str,
+    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+    initial: Option<&'static str>,
+}
+
+#[derive(Serialize)]
+struct StartXml {
+    #[serde(rename = "@value")]
+    value: String,
+}
+
+#[derive(Serialize)]
+enum VariableXml<'a> {
+    Float64 {
+        #[serde(flatten)]
+        common: Common<'a>,
+        #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
+        unit: Option<&'static str>,
+        #[serde(rename = "@displayUnit", skip_serializing_if = "Option::is_none")]
+        display_unit: Option<&'static str>,
+        #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+        min: Option<f64>,
+        #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+        max: Option<f64>,
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<f64>,
+        /// For a state derivative: the value reference of its state.
+        #[serde(rename = "@derivative", skip_serializing_if = "Option::is_none")]
+        derivative: Option<u32>,
+        #[serde(rename = "@reinit", skip_serializing_if = "Option::is_none")]
+        reinit: Option<bool>,
+    },
+    Int32 {
+        #[serde(flatten)]
+        common: Common<'a>,
+        #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+        min: Option<i32>,
+        #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+        max: Option<i32>,
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<i32>,
+    },
+    Boolean {
+        #[serde(flatten)]
+        common: Common<'a>,
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<bool>,
+    },
+    String {
+        #[serde(flatten)]
+        common: Common<'a>,
+        #[serde(rename = "Start", skip_serializing_if = "Option::is_none")]
+        start: Option<StartXml>,
+    },
+    Enumeration {
+        #[serde(flatten)]
+        common: Common<'a>,
+        #[serde(rename = "@declaredType")]
+        declared_type: &'a str,
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<i32>,
+    },
+}
+
+#[derive(Serialize)]
+struct ModelStructure {
+    #[serde(rename = "$value")]
+    unknowns: Vec<UnknownXml>,
+}
+
+#[derive(Serialize)]
+struct Unknown {
+    #[serde(rename = "@valueReference")]
+    vr: u32,
+    /// Space-separated value references; an empty string means "depends on none".
+    #[serde(rename = "@dependencies", skip_serializing_if = "Option::is_none")]
+    dependencies: Option<String>,
+}
+
+#[derive(Serialize)]
+enum UnknownXml {
+    Output(Unknown),
+    ContinuousStateDerivative(Unknown),
+    InitialUnknown(Unknown),
+    EventIndicator(Unknown),
+}
+
+/// The value references of the variables `names` (checked to exist by the table check), sorted.
+fn references<M>(vars: &[Variable<M>], names: &Option<Vec<&'static str>>) -> Option<String> {
+    names.as_ref().map(|names| {
+        let mut vrs: Vec<u32> =
+            names.iter().map(|name| vars.iter().find(|v| v.name == *name).expect("checked").vr).collect();
+        vrs.sort_unstable();
+        vrs.iter().map(|vr| vr.to_string()).collect::<Vec<_>>().join(" ")
+    })
+}
+
+fn variable<'a, M>(vars: &'a [Variable<M>], v: &'a Variable<M>, model_exchange: bool) -> VariableXml<'a> {
+    let common = Common {
+        name: v.name,
+        vr: v.vr,
+        description: &v.description,
+        causality: causality(v.causality),
+        variability: variability(v.variability),
+        initial: v.initial.map(initial),
+    };
+    match &v.ty {
+        VarType::Real { unit, display_unit, min, max, start } => VariableXml::Float64 {
+            common,
+            unit: *unit,
+            display_unit: *display_unit,
+            min: *min,
+            max: *max,
+            start: *start,
+            derivative: v.derivative_of.map(|of| vars.iter().find(|s| s.name == of).expect("checked").vr),
+            reinit: (model_exchange && is_state(vars, v.name)).then_some(true),
+        },
+        VarType::Integer { min, max, start } => VariableXml::Int32 { common, min: *min, max: *max, start: *start },
+        VarType::Boolean { start } => VariableXml::Boolean { common, start: *start },
+        VarType::String { start } => {
+            VariableXml::String { common, start: start.clone().map(|value| StartXml { value }) }
+        }
+        VarType::Enumeration { type_name, start, .. } => {
+            VariableXml::Enumeration { common, declared_type: type_name, start: *start }
+        }
+    }
+}
+
+pub(crate) fn render<M>(
+    info: &ModelInfo,
+    vars: &[Variable<M>],
+    token: &str,
+    capabilities: &Capabilities,
+    generation_tool: &'static str,
+) -> String {
+    let model_exchange = capabilities.model_exchange.is_some();
+    let directional = capabilities.directional_derivative;
+    let interface = |co_simulation: bool| Interface {
+        model_identifier: info.model_identifier,
+        needs_execution_tool: false,
+        once_per_process: false,
+        get_set_state: true,
+        serialize_state: true,
+        directional,
+        adjoint: directional,
+        needs_completed_integrator_step: (!co_simulation).then_some(false),
+        variable_step: co_simulation.then_some(true),
+        max_output_derivative_order: co_simulation.then_some(0),
+        intermediate_update: co_simulation.then_some(false),
+        early_return: co_simulation.then_some(false),
+        has_event_mode: co_simulation.then_some(false),
+    };
+    let enumerations: Vec<EnumerationType> = vars
+        .iter()
+        .filter_map(|v| match &v.ty {
+            VarType::Enumeration { type_name, items, .. } => Some(EnumerationType {
+                name: type_name,
+                items: items
+                    .iter()
+                    .enumerate()
+                    .map(|(value, item)| ItemXml {
+                        name: &item.name,
+                        value: value as i32,
+                        description: &item.description,
+                    })
+                    .collect(),
+            }),
+            _ => None,
+        })
+        .collect();
+    let time = VariableXml::Float64 {
+        common: Common {
+            name: "time",
+            vr: TIME_VR,
+            description: "Simulation time",
+            causality: "independent",
+            variability: "continuous",
+            initial: None,
+        },
+        unit: None,
+        display_unit: None,
+        min: None,
+        max: None,
+        start: None,
+        derivative: None,
+        reinit: None,
+    };
+    let unknown = |v: &Variable<M>, dependencies: &Option<Vec<&'static str>>| Unknown {
+        vr: v.vr,
+        dependencies: references(vars, dependencies),
+    };
+    let mut structure: Vec<UnknownXml> = vec![];
+    structure.extend(
+        vars.iter()
+            .filter(|v| v.causality == Causality::Output)
+            .map(|v| UnknownXml::Output(unknown(v, &v.output_dependencies))),
+    );
+    if model_exchange {
+        structure.extend(
+            vars.iter()
+                .filter(|v| v.derivative_of.is_some())
+                .map(|v| UnknownXml::ContinuousStateDerivative(unknown(v, &v.output_dependencies))),
+        );
+    }
+    structure.extend(
+        vars.iter()
+            .filter(|v| v.is_initial_unknown())
+            .map(|v| UnknownXml::InitialUnknown(unknown(v, &v.initial_dependencies))),
+    );
+    if model_exchange {
+        structure.extend(
+            vars.iter()
+                .filter(|v| v.event_indicator)
+                .map(|v| UnknownXml::EventIndicator(unknown(v, &v.output_dependencies))),
+        );
+    }
+    let md = ModelDescription {
+        fmi_version: "3.0",
+        model_name: info.model_identifier,
+        token,
+        description: info.description,
+        author: info.author,
+        version: info.version,
+        license: info.license,
+        generation_tool,
+        naming: "flat",
+        model_exchange: model_exchange.then(|| interface(false)),
+        co_simulation: interface(true),
+        unit_definitions: unit_definitions(info, vars),
+        type_definitions: (!enumerations.is_empty()).then_some(TypeDefinitions { types: enumerations }),
+        log_categories: log_categories(info),
+        default_experiment: default_experiment(info),
+        model_variables: ModelVariables {
+            variables: std::iter::once(time).chain(vars.iter().map(|v| variable(vars, v, model_exchange))).collect(),
+        },
+        model_structure: ModelStructure { unknowns: structure },
+    };
+    to_text(md)
+}
