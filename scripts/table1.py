@@ -19,7 +19,7 @@ from pathlib import Path
 
 from harness import params
 from harness.cosim import CARTPOLE_IO, MASTERS, PENDUBOT_IO, coupled_run
-from harness.fmu import DIST, ROOT, Fmu, reals, refs
+from harness.fmu import DIST, ROOT, Fmu, dist_fmu, reals, refs
 from harness.report import (
     interval_text,
     published,
@@ -76,11 +76,11 @@ def markdown_table(summaries, system="pendubot"):
     return "\n".join(rows) + "\n"
 
 
-def play(jobs, workers, label, plant_path, names):
+def play(jobs, workers, label, plant_path, ctrl_path, names):
     from tqdm import tqdm
 
     results, successes = [], 0
-    initargs = (str(plant_path), str(DIST / "ADHDPController.fmu"))
+    initargs = (str(plant_path), str(ctrl_path))
     with (
         Pool(workers, initializer=_init_worker, initargs=initargs) as pool,
         tqdm(total=len(jobs), desc=label, unit="run", disable=None) as bar,
@@ -150,7 +150,7 @@ def raw_ctypes_cost(n=200_000):
 
 def master_overhead(seeds, lam, rows, plant_start, ctrl_start, sets, max_trials, success_steps, setup):
     """Single process, same seeds: fmpy-coupled vs native time per coupled step."""
-    plant, ctrl = Fmu(setup["plant_fmu"]), Fmu(DIST / "ADHDPController.fmu")
+    plant, ctrl = Fmu(setup["plant_fmu"]), Fmu(setup["ctrl_fmu"])
     steps, t = 0, time.perf_counter()
     for _, algo_lambda in rows:
         for seed in seeds:
@@ -274,6 +274,13 @@ def parse_args():
     ap.add_argument("--out", type=Path, default=ROOT / "results")
     ap.add_argument("--no-plots", action="store_true")
     ap.add_argument(
+        "--fmi-version",
+        type=int,
+        choices=(2, 3),
+        default=2,
+        help="couple the FMI 2.0 FMUs (dist/<Model>.fmu, default) or the FMI 3.0 ones (dist/<Model>-fmi3.fmu)",
+    )
+    ap.add_argument(
         "--master",
         choices=MASTERS,
         default="gauss_seidel",
@@ -285,14 +292,22 @@ def parse_args():
 
 def set_up(args):
     """The study's FMUs, start values, protocol and jobs from the options and the preset."""
-    setup = {"plant_fmu": DIST / "Pendubot.fmu", "io": PENDUBOT_IO, "h": 0.01, "config": None, "preset": "defaults"}
+    fmi = args.fmi_version
+    setup = {
+        "plant_fmu": dist_fmu("Pendubot", fmi),
+        "ctrl_fmu": dist_fmu("ADHDPController", fmi),
+        "io": PENDUBOT_IO,
+        "h": 0.01,
+        "config": None,
+        "preset": "defaults",
+    }
     preset = {"system": "pendubot", "plant": {}, "controller": {}, "protocol": {}}
     if args.preset:
         path = Path(args.preset) if args.preset.endswith(".toml") else ROOT / "presets" / f"{args.preset}.toml"
         preset = params.load_preset(path)
         setup.update(config=path, preset=path.stem)
         if preset["system"] == "cartpole":
-            setup.update(plant_fmu=DIST / "CartPole.fmu", io=CARTPOLE_IO)
+            setup.update(plant_fmu=dist_fmu("CartPole", fmi), io=CARTPOLE_IO)
         setup["h"] = preset["protocol"].get("step_size", 0.01)
     if args.gamma is not None:
         args.sets.append(f"gamma={args.gamma}")
@@ -337,6 +352,7 @@ def set_up(args):
         "controller": ctrl_start,
         "set": args.sets,
         "master": f"fmpy, {args.master}, plant restarts trials itself",
+        **({"fmi_version": "3.0"} if args.fmi_version == 3 else {}),
     }
 
     return {
@@ -363,7 +379,7 @@ def run(args, study):
         f"{args.runs} runs per algorithm, seeds {seeds[0]}..{seeds[-1]}, {args.jobs} processes"
     )
     t = time.perf_counter()
-    results = play(jobs, args.jobs, "fmpy runs", setup["plant_fmu"], names)
+    results = play(jobs, args.jobs, "fmpy runs", setup["plant_fmu"], setup["ctrl_fmu"], names)
     fmpy_wall = time.perf_counter() - t
     summaries = {name: summarize([r for r in results if r["algorithm"] == name]) for name in names}
     steps = sum(r["steps"] for r in results)
@@ -420,7 +436,7 @@ def run(args, study):
     )
     trial_no = pick["trials"] if pick["success"] else 1 + pick["trial_lengths"].index(max(pick["trial_lengths"]))
     lam = dict(study["rows"])[pick["algorithm"]]
-    plant_fmu, ctrl_fmu = Fmu(setup["plant_fmu"]), Fmu(DIST / "ADHDPController.fmu")
+    plant_fmu, ctrl_fmu = Fmu(setup["plant_fmu"]), Fmu(setup["ctrl_fmu"])
     replay = coupled_run(
         plant_fmu,
         ctrl_fmu,

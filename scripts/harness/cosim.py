@@ -77,10 +77,10 @@ def coupled_run(
     ctrl = ctrl_fmu.instance("controller", seed=seed, **(ctrl_start or {}))
     # The libraries' functions without ctypes argtypes: every argument is passed as a ctypes
     # object of the right C type, which halves the cost of a call against fmpy's checked wrappers.
-    pd, cd = ctypes.CDLL(plant.slave.dll._name), ctypes.CDLL(ctrl.slave.dll._name)
+    # FMI 3.0 FMUs through the same calls (Instance.calls adds what FMI 3.0's take beyond FMI 2.0's).
     pc, cc = ctypes.c_void_p(plant.component), ctypes.c_void_p(ctrl.component)
-    p_get_real, p_set_real, p_get_int, p_step = pd.fmi2GetReal, pd.fmi2SetReal, pd.fmi2GetInteger, pd.fmi2DoStep
-    c_set_real, c_get_real, c_step = cd.fmi2SetReal, cd.fmi2GetReal, cd.fmi2DoStep
+    p_get_real, p_set_real, p_get_int, p_step = plant.calls()
+    c_get_real, c_set_real, _, c_step = ctrl.calls()
     x_out = refs(*(plant_fmu.vr(n) for n in outputs))
     x_in = refs(*(ctrl_fmu.vr(n) for n in ("q1", "dq1", "q2", "dq2", "r")))
     tau_out, tau_in = refs(ctrl_fmu.vr("tau")), refs(plant_fmu.vr(actuator))
