@@ -1,0 +1,342 @@
+//! The FMI 2.0 modelDescription.xml of a model: ScalarVariables, SimpleTypes for the
+//! Enumerations, and a ModelStructure whose dependencies are 1-based variable indices.
+
+use serde::Serialize;
+
+use crate::model::{Causality, ModelInfo, VarType, Variable, is_state};
+use crate::xml::{
+    Capabilities, DefaultExperiment, GENERATION_TOOL, ItemXml, LogCategories, UnitDefinitions, causality,
+    default_experiment, initial, log_categories, to_text, unit_definitions, variability,
+};
+
+#[derive(Serialize)]
+#[serde(rename = "fmiModelDescription")]
+struct ModelDescription<'a> {
+    #[serde(rename = "@fmiVersion")]
+    fmi_version: &'static str,
+    #[serde(rename = "@modelName")]
+    model_name: &'a str,
+    #[serde(rename = "@guid")]
+    guid: String,
+    #[serde(rename = "@description")]
+    description: &'a str,
+    #[serde(rename = "@author")]
+    author: &'a str,
+    #[serde(rename = "@version")]
+    version: &'a str,
+    #[serde(rename = "@license")]
+    license: &'a str,
+    #[serde(rename = "@generationTool")]
+    generation_tool: &'static str,
+    #[serde(rename = "@variableNamingConvention")]
+    naming: &'static str,
+    #[serde(rename = "@numberOfEventIndicators")]
+    event_indicators: usize,
+    #[serde(rename = "ModelExchange", skip_serializing_if = "Option::is_none")]
+    model_exchange: Option<ModelExchange<'a>>,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: CoSimulation<'a>,
+    #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
+    unit_definitions: Option<UnitDefinitions>,
+    #[serde(rename = "TypeDefinitions", skip_serializing_if = "Option::is_none")]
+    type_definitions: Option<TypeDefinitions<'a>>,
+    #[serde(rename = "LogCategories")]
+    log_categories: LogCategories<'a>,
+    #[serde(rename = "DefaultExperiment")]
+    default_experiment: DefaultExperiment,
+    #[serde(rename = "ModelVariables")]
+    model_variables: ModelVariables<'a>,
+    #[serde(rename = "ModelStructure")]
+    model_structure: ModelStructure,
+}
+
+#[derive(Serialize)]
+struct CoSimulation<'a> {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'a str,
+    #[serde(rename = "@needsExecutionTool")]
+    needs_execution_tool: bool,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
+    variable_step: bool,
+    #[serde(rename = "@canInterpolateInputs")]
+    interpolate_inputs: bool,
+    #[serde(rename = "@maxOutputDerivativeOrder")]
+    max_output_derivative_order: u32,
+    #[serde(rename = "@canRunAsynchronuously")]
+    asynchronous: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    once_per_process: bool,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
+    no_memory_functions: bool,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    get_set_state: bool,
+    #[serde(rename = "@canSerializeFMUstate")]
+    serialize_state: bool,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    directional_derivative: bool,
+}
+
+#[derive(Serialize)]
+struct ModelExchange<'a> {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'a str,
+    #[serde(rename = "@needsExecutionTool")]
+    needs_execution_tool: bool,
+    #[serde(rename = "@completedIntegratorStepNotNeeded")]
+    completed_integrator_step_not_needed: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    once_per_process: bool,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
+    no_memory_functions: bool,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    get_set_state: bool,
+    #[serde(rename = "@canSerializeFMUstate")]
+    serialize_state: bool,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    directional_derivative: bool,
+}
+
+#[derive(Serialize)]
+struct TypeDefinitions<'a> {
+    #[serde(rename = "SimpleType")]
+    types: Vec<SimpleType<'a>>,
+}
+
+#[derive(Serialize)]
+struct SimpleType<'a> {
+    #[serde(rename = "@name")]
+    name: &'a str,
+    #[serde(rename = "Enumeration")]
+    enumeration: EnumerationType<'a>,
+}
+
+#[derive(Serialize)]
+struct EnumerationType<'a> {
+    #[serde(rename = "Item")]
+    items: Vec<ItemXml<'a>>,
+}
+
+#[derive(Serialize)]
+struct ModelVariables<'a> {
+    #[serde(rename = "ScalarVariable")]
+    variables: Vec<ScalarVariable<'a>>,
+}
+
+#[derive(Serialize)]
+struct ScalarVariable<'a> {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@valueReference")]
+    vr: u32,
+    #[serde(rename = "@description", skip_serializing_if = "str::is_empty")]
+    description: &'a str,
+    #[serde(rename = "@causality")]
+    causality: &'static str,
+    #[serde(rename = "@variability")]
+    variability: &'static str,
+    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+    initial: Option<&'static str>,
+    #[serde(rename = "$value")]
+    ty: TypeXml<'a>,
+}
+
+#[derive(Serialize)]
+enum TypeXml<'a> {
+    Real {
+        #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
+        unit: Option<&'static str>,
+        #[serde(rename = "@displayUnit", skip_serializing_if = "Option::is_none")]
+        display_unit: Option<&'static str>,
+        #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+        min: Option<f64>,
+        #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+        max: Option<f64>,
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<f64>,
+        /// For a state derivative: the 1-based index of its state.
+        #[serde(rename = "@derivative", skip_serializing_if = "Option::is_none")]
+        derivative: Option<usize>,
+        /// Model Exchange: a continuous state the FMU may reinitialize at an event.
+        #[serde(rename = "@reinit", skip_serializing_if = "Option::is_none")]
+        reinit: Option<bool>,
+    },
+    Integer {
+        #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+        min: Option<i32>,
+        #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+        max: Option<i32>,
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<i32>,
+    },
+    Boolean {
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<bool>,
+    },
+    String {
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<String>,
+    },
+    Enumeration {
+        #[serde(rename = "@declaredType")]
+        declared_type: &'a str,
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<i32>,
+    },
+}
+
+#[derive(Serialize)]
+struct ModelStructure {
+    #[serde(rename = "Outputs", skip_serializing_if = "Option::is_none")]
+    outputs: Option<Unknowns>,
+    #[serde(rename = "Derivatives", skip_serializing_if = "Option::is_none")]
+    derivatives: Option<Unknowns>,
+    #[serde(rename = "InitialUnknowns", skip_serializing_if = "Option::is_none")]
+    initial_unknowns: Option<Unknowns>,
+}
+
+#[derive(Serialize)]
+struct Unknowns {
+    #[serde(rename = "Unknown")]
+    unknowns: Vec<Unknown>,
+}
+
+#[derive(Serialize)]
+struct Unknown {
+    #[serde(rename = "@index")]
+    index: usize,
+    /// Space-separated 1-based indices; an empty string means "depends on none".
+    #[serde(rename = "@dependencies", skip_serializing_if = "Option::is_none")]
+    dependencies: Option<String>,
+}
+
+/// The 1-based index of the variable `name` (checked to exist by the table check).
+fn position<M>(vars: &[Variable<M>], name: &str) -> usize {
+    vars.iter().position(|v| v.name == name).expect("checked") + 1
+}
+
+fn indices<M>(vars: &[Variable<M>], names: &Option<Vec<&'static str>>) -> Option<String> {
+    names.as_ref().map(|names| {
+        let mut idx: Vec<usize> = names.iter().map(|name| position(vars, name)).collect();
+        idx.sort_unstable();
+        idx.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ")
+    })
+}
+
+pub(crate) fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, capabilities: &Capabilities) -> String {
+    let directional_derivative = capabilities.directional_derivative;
+    let simple_types: Vec<_> = vars
+        .iter()
+        .filter_map(|v| match &v.ty {
+            VarType::Enumeration { type_name, items, .. } => Some(SimpleType {
+                name: type_name,
+                enumeration: EnumerationType {
+                    items: items
+                        .iter()
+                        .enumerate()
+                        .map(|(value, item)| ItemXml {
+                            name: &item.name,
+                            value: value as i32,
+                            description: &item.description,
+                        })
+                        .collect(),
+                },
+            }),
+            _ => None,
+        })
+        .collect();
+    let outputs: Vec<Unknown> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, v)| Unknown { index: i + 1, dependencies: indices(vars, &v.output_dependencies) })
+        .collect();
+    let derivatives: Vec<Unknown> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.derivative_of.is_some())
+        .map(|(i, v)| Unknown { index: i + 1, dependencies: indices(vars, &v.output_dependencies) })
+        .collect();
+    let initial_unknowns: Vec<Unknown> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.is_initial_unknown())
+        .map(|(i, v)| Unknown { index: i + 1, dependencies: indices(vars, &v.initial_dependencies) })
+        .collect();
+    let md = ModelDescription {
+        fmi_version: "2.0",
+        model_name: info.model_identifier,
+        guid,
+        description: info.description,
+        author: info.author,
+        version: info.version,
+        license: info.license,
+        generation_tool: GENERATION_TOOL,
+        naming: "flat",
+        event_indicators: capabilities.model_exchange.unwrap_or(0),
+        model_exchange: capabilities.model_exchange.map(|_| ModelExchange {
+            model_identifier: info.model_identifier,
+            needs_execution_tool: false,
+            completed_integrator_step_not_needed: true,
+            once_per_process: false,
+            no_memory_functions: true,
+            get_set_state: true,
+            serialize_state: true,
+            directional_derivative,
+        }),
+        co_simulation: CoSimulation {
+            model_identifier: info.model_identifier,
+            needs_execution_tool: false,
+            variable_step: true,
+            interpolate_inputs: false,
+            max_output_derivative_order: 0,
+            asynchronous: false,
+            once_per_process: false,
+            no_memory_functions: true,
+            get_set_state: true,
+            serialize_state: true,
+            directional_derivative,
+        },
+        unit_definitions: unit_definitions(info, vars),
+        type_definitions: (!simple_types.is_empty()).then_some(TypeDefinitions { types: simple_types }),
+        log_categories: log_categories(info),
+        default_experiment: default_experiment(info),
+        model_variables: ModelVariables {
+            variables: vars
+                .iter()
+                .map(|v| ScalarVariable {
+                    name: v.name,
+                    vr: v.vr,
+                    description: &v.description,
+                    causality: causality(v.causality),
+                    variability: variability(v.variability),
+                    initial: v.initial.map(initial),
+                    ty: match &v.ty {
+                        VarType::Real { unit, display_unit, min, max, start } => TypeXml::Real {
+                            unit: *unit,
+                            display_unit: *display_unit,
+                            min: *min,
+                            max: *max,
+                            start: *start,
+                            derivative: v.derivative_of.map(|of| position(vars, of)),
+                            reinit: (capabilities.model_exchange.is_some() && is_state(vars, v.name)).then_some(true),
+                        },
+                        VarType::Integer { min, max, start } => {
+                            TypeXml::Integer { min: *min, max: *max, start: *start }
+                        }
+                        VarType::Boolean { start } => TypeXml::Boolean { start: *start },
+                        VarType::String { start } => TypeXml::String { start: start.clone() },
+                        VarType::Enumeration { type_name, start, .. } => {
+                            TypeXml::Enumeration { declared_type: type_name, start: *start }
+                        }
+                    },
+                })
+                .collect(),
+        },
+        model_structure: ModelStructure {
+            outputs: (!outputs.is_empty()).then_some(Unknowns { unknowns: outputs }),
+            derivatives: (!derivatives.is_empty()).then_some(Unknowns { unknowns: derivatives }),
+            initial_unknowns: (!initial_unknowns.is_empty()).then_some(Unknowns { unknowns: initial_unknowns }),
+        },
+    };
+    to_text(md)
+}
