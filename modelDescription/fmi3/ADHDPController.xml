@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ADHDPController" instantiationToken="{2e13b07b-970b-5b96-a0a0-9dc7ec5091c9}" description="Learning controller with bang-bang torque output, trained online from the plant's state and reward: ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace critic), HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares and its discrete LQR), chosen by the algorithm parameter" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ADHDPController" instantiationToken="{537124a6-49dc-5b53-914a-407951190353}" description="Learning controller with bang-bang torque output, trained online from the plant's state and reward: ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace critic), HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares and its discrete LQR), chosen by the algorithm parameter" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="ADHDPController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -30,6 +30,16 @@
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
+    <Float64Type name="rad, shown in deg" unit="rad" displayUnit="deg"/>
+    <Float64Type name="rad/s, shown in deg/s" unit="rad/s" displayUnit="deg/s"/>
+    <Float64Type name="N.m" unit="N.m"/>
+    <Float64Type name="rad" unit="rad"/>
+    <Float64Type name="rad/s" unit="rad/s"/>
+    <Float64Type name="1/(N.m)2" unit="1/(N.m)2"/>
+    <Float64Type name="1/rad2" unit="1/rad2"/>
+    <Float64Type name="s2/rad2" unit="s2/rad2"/>
+    <Float64Type name="N.m/rad" unit="N.m/rad"/>
+    <Float64Type name="N.m.s/rad" unit="N.m.s/rad"/>
     <EnumerationType name="StopRule">
       <Item name="half_square" value="0" description="E = e^2/2 &lt; T, Si &amp; Wang"/>
       <Item name="absolute" value="1" description="|e| &lt; T, the paper"/>
@@ -94,14 +104,14 @@
   <DefaultExperiment startTime="0" stopTime="60" stepSize="0.01"/>
   <ModelVariables>
     <Float64 name="time" valueReference="65535" description="Simulation time" causality="independent" variability="continuous"/>
-    <Float64 name="q1" valueReference="0" description="Plant state: angle of link 1 from upright" causality="input" variability="continuous" unit="rad" displayUnit="deg" start="0"/>
-    <Float64 name="dq1" valueReference="1" description="Plant state: angular velocity of link 1" causality="input" variability="continuous" unit="rad/s" displayUnit="deg/s" start="0"/>
-    <Float64 name="q2" valueReference="2" description="Plant state: angle of link 2 relative to link 1" causality="input" variability="continuous" unit="rad" displayUnit="deg" start="0"/>
-    <Float64 name="dq2" valueReference="3" description="Plant state: angular velocity of link 2" causality="input" variability="continuous" unit="rad/s" displayUnit="deg/s" start="0"/>
+    <Float64 name="q1" valueReference="0" description="Plant state: angle of link 1 from upright" causality="input" variability="continuous" declaredType="rad, shown in deg" start="0"/>
+    <Float64 name="dq1" valueReference="1" description="Plant state: angular velocity of link 1" causality="input" variability="continuous" declaredType="rad/s, shown in deg/s" start="0"/>
+    <Float64 name="q2" valueReference="2" description="Plant state: angle of link 2 relative to link 1" causality="input" variability="continuous" declaredType="rad, shown in deg" start="0"/>
+    <Float64 name="dq2" valueReference="3" description="Plant state: angular velocity of link 2" causality="input" variability="continuous" declaredType="rad/s, shown in deg/s" start="0"/>
     <Float64 name="r" valueReference="4" description="Reward from the plant: 0, or -1 at a failure (ends the trial)" causality="input" variability="discrete" min="-1" max="0" start="0"/>
     <Boolean name="save_weights" valueReference="5" description="Set true to save the weights to weights_file at the next step (on the rising edge)" causality="input" variability="discrete" start="false"/>
     <Float64 name="u" valueReference="10" description="Continuous action before the sign: the action network's output in (-1, 1) after this step's training (adhdp, hdp), -Kx/tau_max (model_lqr)" causality="output" variability="discrete" initial="exact" start="0"/>
-    <Float64 name="tau" valueReference="11" description="Bang-bang torque: +tau_max if u &gt; 0, else -tau_max (0 before the first step)" causality="output" variability="discrete" initial="exact" unit="N.m" start="0"/>
+    <Float64 name="tau" valueReference="11" description="Bang-bang torque: +tau_max if u &gt; 0, else -tau_max (0 before the first step)" causality="output" variability="discrete" initial="exact" declaredType="N.m" start="0"/>
     <Float64 name="J" valueReference="12" description="Critic output J(t): the estimated discounted sum of rewards to come (model_lqr: -x'Xx)" causality="output" variability="discrete" initial="exact" start="0"/>
     <Float64 name="e_c" valueReference="13" description="Critic error r + gamma J(t) - J(t-1) after the last critic cycle" causality="output" variability="discrete" initial="exact" start="0"/>
     <Float64 name="e_a" valueReference="14" description="Actor error J(t) - Uc after the last actor cycle" causality="output" variability="discrete" initial="exact" start="0"/>
@@ -131,7 +141,7 @@
     <Float64 name="Tc" valueReference="42" description="Critic stop threshold (see stop_rule)" causality="parameter" variability="fixed" initial="exact" min="0" start="0.05"/>
     <Float64 name="Ta" valueReference="43" description="Actor stop threshold (see stop_rule)" causality="parameter" variability="fixed" initial="exact" min="0" start="0.005"/>
     <Float64 name="Uc" valueReference="44" description="Desired ultimate objective of the actor error J - Uc" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="tau_max" valueReference="45" description="Magnitude of the bang-bang torque" causality="parameter" variability="fixed" initial="exact" unit="N.m" min="0" start="0.5"/>
+    <Float64 name="tau_max" valueReference="45" description="Magnitude of the bang-bang torque" causality="parameter" variability="fixed" initial="exact" declaredType="N.m" min="0" start="0.5"/>
     <Int32 name="seed" valueReference="46" description="Seed of the initial weights and re-initialisations (ChaCha8, stream 1)" causality="parameter" variability="fixed" initial="exact" min="0" start="0"/>
     <Boolean name="learning" valueReference="47" description="Train the networks; false freezes them (evaluation)" causality="parameter" variability="tunable" initial="exact" start="true"/>
     <String name="weights_file" valueReference="48" description="JSON weights file: loaded at initialization when it exists, saved at fmi2Terminate and on save_weights; empty for none; tunable: set after initialization, it only moves where the next save goes" causality="parameter" variability="tunable" initial="exact">
@@ -139,10 +149,10 @@
     </String>
     <Float64 name="init_range" valueReference="49" description="Initial weights uniform in [-init_range, init_range)" causality="parameter" variability="fixed" initial="exact" min="0" start="1"/>
     <Boolean name="biases" valueReference="50" description="Biases in the hidden layers and outputs" causality="parameter" variability="fixed" initial="exact" start="false"/>
-    <Float64 name="scale_q1" valueReference="51" description="Input scaling: the network sees the state divided by this (angle)" causality="parameter" variability="fixed" initial="exact" unit="rad" min="0" start="0.6981317007977318"/>
-    <Float64 name="scale_dq1" valueReference="52" description="Input scaling: the network sees the state divided by this (speed)" causality="parameter" variability="fixed" initial="exact" unit="rad/s" min="0" start="4.1887902047863905"/>
-    <Float64 name="scale_q2" valueReference="53" description="Input scaling: the network sees the state divided by this (angle)" causality="parameter" variability="fixed" initial="exact" unit="rad" min="0" start="0.20943951023931956"/>
-    <Float64 name="scale_dq2" valueReference="54" description="Input scaling: the network sees the state divided by this (speed)" causality="parameter" variability="fixed" initial="exact" unit="rad/s" min="0" start="4.1887902047863905"/>
+    <Float64 name="scale_q1" valueReference="51" description="Input scaling: the network sees the state divided by this (angle)" causality="parameter" variability="fixed" initial="exact" declaredType="rad" min="0" start="0.6981317007977318"/>
+    <Float64 name="scale_dq1" valueReference="52" description="Input scaling: the network sees the state divided by this (speed)" causality="parameter" variability="fixed" initial="exact" declaredType="rad/s" min="0" start="4.1887902047863905"/>
+    <Float64 name="scale_q2" valueReference="53" description="Input scaling: the network sees the state divided by this (angle)" causality="parameter" variability="fixed" initial="exact" declaredType="rad" min="0" start="0.20943951023931956"/>
+    <Float64 name="scale_dq2" valueReference="54" description="Input scaling: the network sees the state divided by this (speed)" causality="parameter" variability="fixed" initial="exact" declaredType="rad/s" min="0" start="4.1887902047863905"/>
     <Enumeration name="stop_rule" valueReference="55" description="Inner-loop stop rule: when a critic or actor cycle loop stops before its Nc or Na cycles" causality="parameter" variability="fixed" initial="exact" declaredType="StopRule" start="0"/>
     <Enumeration name="trace_cycles" valueReference="56" description="How the eligibility trace is used over the critic cycles of one step" causality="parameter" variability="fixed" initial="exact" declaredType="TraceCycles" start="0"/>
     <Enumeration name="failure_value" valueReference="57" description="The critic's target J(t) at a failure" causality="parameter" variability="fixed" initial="exact" declaredType="FailureValue" start="0"/>
@@ -174,17 +184,17 @@
     <Float64 name="rls_forgetting" valueReference="83" description="model_lqr: forgetting factor of the recursive least squares (1: every transition weighs alike)" causality="parameter" variability="fixed" initial="exact" min="0" max="1" start="1"/>
     <Int32 name="lqr_every" valueReference="84" description="model_lqr: steps between gain updates inside a trial (and one after every failure)" causality="parameter" variability="fixed" initial="exact" min="1" start="5"/>
     <Int32 name="lqr_min_transitions" valueReference="85" description="model_lqr: transitions before the first model" causality="parameter" variability="fixed" initial="exact" min="5" start="5"/>
-    <Float64 name="lqr_r" valueReference="90" description="model_lqr: weight R of the torque in the LQR cost" causality="parameter" variability="fixed" initial="exact" unit="1/(N.m)2" min="0" start="1"/>
+    <Float64 name="lqr_r" valueReference="90" description="model_lqr: weight R of the torque in the LQR cost" causality="parameter" variability="fixed" initial="exact" declaredType="1/(N.m)2" min="0" start="1"/>
     <Enumeration name="lqr_explore" valueReference="91" description="model_lqr: the torque before the first model" causality="parameter" variability="fixed" initial="exact" declaredType="LqrExplore" start="1"/>
     <Int32 name="settle_steps" valueReference="92" description="A trial this long settles the actor: it trains again only after the next failure (0: never)" causality="parameter" variability="fixed" initial="exact" min="0" start="6000"/>
-    <Float64 name="lqr_q1" valueReference="86" description="model_lqr: weight of q1 in the LQR cost (diagonal of Q)" causality="parameter" variability="fixed" initial="exact" unit="1/rad2" min="0" start="1"/>
-    <Float64 name="lqr_dq1" valueReference="87" description="model_lqr: weight of dq1 in the LQR cost (diagonal of Q)" causality="parameter" variability="fixed" initial="exact" unit="s2/rad2" min="0" start="1"/>
-    <Float64 name="lqr_q2" valueReference="88" description="model_lqr: weight of q2 in the LQR cost (diagonal of Q)" causality="parameter" variability="fixed" initial="exact" unit="1/rad2" min="0" start="1"/>
-    <Float64 name="lqr_dq2" valueReference="89" description="model_lqr: weight of dq2 in the LQR cost (diagonal of Q)" causality="parameter" variability="fixed" initial="exact" unit="s2/rad2" min="0" start="1"/>
-    <Float64 name="gain_q1" valueReference="26" description="model_lqr: the gain K in use, tau = tau_max sign(-K x), its q1 entry (0 before the first model)" causality="output" variability="discrete" initial="exact" unit="N.m/rad" start="0"/>
-    <Float64 name="gain_dq1" valueReference="27" description="model_lqr: the gain K in use, tau = tau_max sign(-K x), its dq1 entry (0 before the first model)" causality="output" variability="discrete" initial="exact" unit="N.m.s/rad" start="0"/>
-    <Float64 name="gain_q2" valueReference="28" description="model_lqr: the gain K in use, tau = tau_max sign(-K x), its q2 entry (0 before the first model)" causality="output" variability="discrete" initial="exact" unit="N.m/rad" start="0"/>
-    <Float64 name="gain_dq2" valueReference="29" description="model_lqr: the gain K in use, tau = tau_max sign(-K x), its dq2 entry (0 before the first model)" causality="output" variability="discrete" initial="exact" unit="N.m.s/rad" start="0"/>
+    <Float64 name="lqr_q1" valueReference="86" description="model_lqr: weight of q1 in the LQR cost (diagonal of Q)" causality="parameter" variability="fixed" initial="exact" declaredType="1/rad2" min="0" start="1"/>
+    <Float64 name="lqr_dq1" valueReference="87" description="model_lqr: weight of dq1 in the LQR cost (diagonal of Q)" causality="parameter" variability="fixed" initial="exact" declaredType="s2/rad2" min="0" start="1"/>
+    <Float64 name="lqr_q2" valueReference="88" description="model_lqr: weight of q2 in the LQR cost (diagonal of Q)" causality="parameter" variability="fixed" initial="exact" declaredType="1/rad2" min="0" start="1"/>
+    <Float64 name="lqr_dq2" valueReference="89" description="model_lqr: weight of dq2 in the LQR cost (diagonal of Q)" causality="parameter" variability="fixed" initial="exact" declaredType="s2/rad2" min="0" start="1"/>
+    <Float64 name="gain_q1" valueReference="26" description="model_lqr: the gain K in use, tau = tau_max sign(-K x), its q1 entry (0 before the first model)" causality="output" variability="discrete" initial="exact" declaredType="N.m/rad" start="0"/>
+    <Float64 name="gain_dq1" valueReference="27" description="model_lqr: the gain K in use, tau = tau_max sign(-K x), its dq1 entry (0 before the first model)" causality="output" variability="discrete" initial="exact" declaredType="N.m.s/rad" start="0"/>
+    <Float64 name="gain_q2" valueReference="28" description="model_lqr: the gain K in use, tau = tau_max sign(-K x), its q2 entry (0 before the first model)" causality="output" variability="discrete" initial="exact" declaredType="N.m/rad" start="0"/>
+    <Float64 name="gain_dq2" valueReference="29" description="model_lqr: the gain K in use, tau = tau_max sign(-K x), its dq2 entry (0 before the first model)" causality="output" variability="discrete" initial="exact" declaredType="N.m.s/rad" start="0"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="10" dependencies="0 1 2 3 4"/>

@@ -84,16 +84,33 @@ struct Interface<'a> {
 
 #[derive(Serialize)]
 struct TypeDefinitions<'a> {
-    #[serde(rename = "EnumerationType")]
-    types: Vec<EnumerationType<'a>>,
+    #[serde(rename = "$value")]
+    types: Vec<TypeXml<'a>>,
 }
 
 #[derive(Serialize)]
-struct EnumerationType<'a> {
-    #[serde(rename = "@name")]
-    name: &'a str,
-    #[serde(rename = "Item")]
-    items: Vec<ItemXml<'a>>,
+enum TypeXml<'a> {
+    /// The unit (and display unit) of Float64 variables, which refer to it by `declaredType`.
+    Float64Type {
+        #[serde(rename = "@name")]
+        name: String,
+        #[serde(rename = "@unit")]
+        unit: &'static str,
+        #[serde(rename = "@displayUnit", skip_serializing_if = "Option::is_none")]
+        display_unit: Option<&'static str>,
+    },
+    EnumerationType {
+        #[serde(rename = "@name")]
+        name: &'a str,
+        #[serde(rename = "Item")]
+        items: Vec<ItemXml<'a>>,
+    },
+}
+
+/// The name of the Float64Type of a unit and display unit: FMI 3.0 Float64 variables carry their
+/// units through a declared type, which every importer reads (some reject `unit` on a variable).
+fn unit_type(unit: &str, display_unit: Option<&str>) -> String {
+    display_unit.map_or_else(|| unit.to_owned(), |d| format!("{unit}, shown in {d}"))
 }
 
 #[derive(Serialize)]
@@ -130,10 +147,9 @@ enum VariableXml<'a> {
     Float64 {
         #[serde(flatten)]
         common: Common<'a>,
-        #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
-        unit: Option<&'static str>,
-        #[serde(rename = "@displayUnit", skip_serializing_if = "Option::is_none")]
-        display_unit: Option<&'static str>,
+        /// The Float64Type of its unit ([`unit_type`]).
+        #[serde(rename = "@declaredType", skip_serializing_if = "Option::is_none")]
+        declared_type: Option<String>,
         #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
         min: Option<f64>,
         #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
@@ -223,8 +239,7 @@ fn variable<'a, M>(vars: &'a [Variable<M>], v: &'a Variable<M>, model_exchange: 
     match &v.ty {
         VarType::Real { unit, display_unit, min, max, start } => VariableXml::Float64 {
             common,
-            unit: *unit,
-            display_unit: *display_unit,
+            declared_type: unit.map(|u| unit_type(u, *display_unit)),
             min: *min,
             max: *max,
             start: *start,
@@ -266,10 +281,18 @@ pub(crate) fn render<M>(
         early_return: co_simulation.then_some(false),
         has_event_mode: co_simulation.then_some(false),
     };
-    let enumerations: Vec<EnumerationType> = vars
-        .iter()
-        .filter_map(|v| match &v.ty {
-            VarType::Enumeration { type_name, items, .. } => Some(EnumerationType {
+    let mut types: Vec<TypeXml> = vec![];
+    for v in vars {
+        if let VarType::Real { unit: Some(unit), display_unit, .. } = &v.ty {
+            let name = unit_type(unit, *display_unit);
+            if !types.iter().any(|t| matches!(t, TypeXml::Float64Type { name: n, .. } if *n == name)) {
+                types.push(TypeXml::Float64Type { name, unit, display_unit: *display_unit });
+            }
+        }
+    }
+    types.extend(vars.iter().filter_map(|v| {
+        match &v.ty {
+            VarType::Enumeration { type_name, items, .. } => Some(TypeXml::EnumerationType {
                 name: type_name,
                 items: items
                     .iter()
@@ -282,8 +305,8 @@ pub(crate) fn render<M>(
                     .collect(),
             }),
             _ => None,
-        })
-        .collect();
+        }
+    }));
     let time = VariableXml::Float64 {
         common: Common {
             name: "time",
@@ -293,8 +316,7 @@ pub(crate) fn render<M>(
             variability: "continuous",
             initial: None,
         },
-        unit: None,
-        display_unit: None,
+        declared_type: None,
         min: None,
         max: None,
         start: None,
@@ -343,7 +365,7 @@ pub(crate) fn render<M>(
         model_exchange: model_exchange.then(|| interface(false)),
         co_simulation: interface(true),
         unit_definitions: unit_definitions(info, vars),
-        type_definitions: (!enumerations.is_empty()).then_some(TypeDefinitions { types: enumerations }),
+        type_definitions: (!types.is_empty()).then_some(TypeDefinitions { types }),
         log_categories: log_categories(info),
         default_experiment: default_experiment(info),
         model_variables: ModelVariables {
