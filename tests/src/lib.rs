@@ -117,12 +117,22 @@ pub struct RawFmu {
 
 impl RawFmu {
     pub fn open(name: &str) -> Self {
+        Self::open_file(name, &format!("binaries/linux64/{name}.so"))
+    }
+
+    /// The FMI 3.0 FMU `dist/<name>-fmi3.fmu` (the same library, another platform folder).
+    pub fn open3(name: &str) -> Self {
+        Self::open_file(&format!("{name}-fmi3"), &format!("binaries/x86_64-linux/{name}.so"))
+    }
+
+    fn open_file(fmu: &str, library: &str) -> Self {
         let dir = tempfile::tempdir().unwrap();
-        let file = std::fs::File::open(fmu_path(name)).unwrap();
+        let file = std::fs::File::open(fmu_path(fmu)).unwrap();
         zip::ZipArchive::new(file).unwrap().extract(dir.path()).unwrap();
         let model_description = std::fs::read_to_string(dir.path().join("modelDescription.xml")).unwrap();
-        let guid = model_description.split("guid=\"").nth(1).and_then(|s| s.split('"').next()).unwrap().to_owned();
-        let lib_path = dir.path().join(format!("binaries/linux64/{name}.so"));
+        let key = if model_description.contains("instantiationToken=") { "instantiationToken=\"" } else { "guid=\"" };
+        let guid = model_description.split(key).nth(1).and_then(|s| s.split('"').next()).unwrap().to_owned();
+        let lib_path = dir.path().join(library);
         let lib = unsafe { libloading::Library::new(&lib_path) }.unwrap();
         Self { dir, lib, guid, model_description }
     }

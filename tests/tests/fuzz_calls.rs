@@ -1,6 +1,7 @@
-//! A randomized FMI call-sequence fuzzer over the C ABI of all three FMUs: random sequences of
-//! fmi2* calls (fmi2GetDirectionalDerivative and the Model Exchange functions too, on instances of
-//! either interface) in random states with random arguments (null pointers, wrong sizes, unknown value
+//! A randomized FMI call-sequence fuzzer over the C ABI of all three FMUs, through their FMI 2.0 and
+//! their FMI 3.0 functions: random sequences of fmi2* calls (fmi2GetDirectionalDerivative and the
+//! Model Exchange functions too, on instances of either interface), then of fmi3* calls (the
+//! types FMI 3.0 adds, nValues, the out-arguments, adjoint derivatives) in random states with random arguments (null pointers, wrong sizes, unknown value
 //! references, NaN/inf/huge values, non-UTF-8 strings, garbage and mutated state blobs, foreign
 //! state pointers, wrong communication points, and step sizes from subnormal to 1e9 s). Every call
 //! must return fmi2OK, fmi2Warning, fmi2Discard, fmi2Error or fmi2Pending: fmi2Fatal only comes
@@ -574,7 +575,7 @@ fn random_call_sequences_never_crash_hang_or_go_fatal_and_leave_the_fmus_usable(
     let epoch = Instant::now();
     start_watchdog(epoch, Duration::from_secs(env("FMI_FUZZ_TIMEOUT", 20)));
     // Value references go a little past each model's largest.
-    let targets = [Target::open("Pendubot", 34), Target::open("ADHDPController", 95), Target::open("CartPole", 30)];
+    let targets = [Target::open("Pendubot", 36), Target::open("ADHDPController", 95), Target::open("CartPole", 32)];
     let mut calls = 0;
     for k in first..first + total {
         let target = &targets[k % targets.len()];
@@ -591,5 +592,408 @@ fn random_call_sequences_never_crash_hang_or_go_fatal_and_leave_the_fmus_usable(
     for t in &targets {
         t.well_formed();
     }
-    eprintln!("{total} sequences from {first}, {calls} calls, {:.1} s", epoch.elapsed().as_secs_f64());
+    // The same libraries through their FMI 3.0 functions.
+    let targets3 = [Target3::open("Pendubot", 36), Target3::open("ADHDPController", 95), Target3::open("CartPole", 32)];
+    for k in first..first + total {
+        let target = &targets3[k % targets3.len()];
+        let mut rng = ChaCha8Rng::seed_from_u64(3026u64.wrapping_mul(1_000_003).wrapping_add(k as u64));
+        TRACE.lock().unwrap().clear();
+        RUNNING.store(k as u64, Ordering::SeqCst);
+        STARTED_MS.store(epoch.elapsed().as_millis() as u64, Ordering::SeqCst);
+        calls += target.sequence(&mut rng);
+        STARTED_MS.store(u64::MAX, Ordering::SeqCst);
+    }
+    for t in &targets3 {
+        t.well_formed();
+    }
+    eprintln!("{total} sequences from {first} per standard, {calls} calls, {:.1} s", epoch.elapsed().as_secs_f64());
+}
+
+/// FMI 3.0 log messages go nowhere: the fuzzer checks statuses, not texts.
+unsafe extern "C" fn ignore(_: *mut c_void, _: c_int, _: *const c_char, _: *const c_char) {}
+
+type Log3 = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
+
+struct Api3 {
+    instantiate_cs: unsafe extern "C" fn(
+        *const c_char,
+        *const c_char,
+        *const c_char,
+        u8,
+        u8,
+        u8,
+        u8,
+        *const u32,
+        usize,
+        *mut c_void,
+        Option<Log3>,
+        *const c_void,
+    ) -> C,
+    instantiate_me:
+        unsafe extern "C" fn(*const c_char, *const c_char, *const c_char, u8, u8, *mut c_void, Option<Log3>) -> C,
+    free: unsafe extern "C" fn(C),
+    simple: Vec<unsafe extern "C" fn(C) -> St>,
+    enter_init: unsafe extern "C" fn(C, u8, f64, f64, u8, f64) -> St,
+    get_f64: unsafe extern "C" fn(C, *const u32, usize, *mut f64, usize) -> St,
+    set_f64: unsafe extern "C" fn(C, *const u32, usize, *const f64, usize) -> St,
+    get_i32: unsafe extern "C" fn(C, *const u32, usize, *mut i32, usize) -> St,
+    set_i32: unsafe extern "C" fn(C, *const u32, usize, *const i32, usize) -> St,
+    get_i64: unsafe extern "C" fn(C, *const u32, usize, *mut i64, usize) -> St,
+    set_i64: unsafe extern "C" fn(C, *const u32, usize, *const i64, usize) -> St,
+    get_bool: unsafe extern "C" fn(C, *const u32, usize, *mut u8, usize) -> St,
+    set_bool: unsafe extern "C" fn(C, *const u32, usize, *const u8, usize) -> St,
+    set_string: unsafe extern "C" fn(C, *const u32, usize, *const *const c_char, usize) -> St,
+    get_string: unsafe extern "C" fn(C, *const u32, usize, *mut *const c_char, usize) -> St,
+    other: Vec<unsafe extern "C" fn(C, *const u32, usize, *mut c_void, usize) -> St>,
+    do_step: unsafe extern "C" fn(C, f64, f64, u8, *mut u8, *mut u8, *mut u8, *mut f64) -> St,
+    update: unsafe extern "C" fn(C, *mut u8, *mut u8, *mut u8, *mut u8, *mut u8, *mut f64) -> St,
+    partials:
+        Vec<unsafe extern "C" fn(C, *const u32, usize, *const u32, usize, *const f64, usize, *mut f64, usize) -> St>,
+    get_state: unsafe extern "C" fn(C, *mut *mut c_void) -> St,
+    set_state: unsafe extern "C" fn(C, *mut c_void) -> St,
+    serialize: unsafe extern "C" fn(C, *mut c_void, *mut u8, usize) -> St,
+    state_size: unsafe extern "C" fn(C, *mut c_void, *mut usize) -> St,
+    deserialize: unsafe extern "C" fn(C, *const u8, usize, *mut *mut c_void) -> St,
+    set_time: unsafe extern "C" fn(C, f64) -> St,
+    set_states: unsafe extern "C" fn(C, *const f64, usize) -> St,
+    arrays: Vec<unsafe extern "C" fn(C, *mut f64, usize) -> St>,
+    counts: Vec<unsafe extern "C" fn(C, *mut usize) -> St>,
+}
+
+const SIMPLE3: [&str; 9] = [
+    "fmi3ExitInitializationMode",
+    "fmi3EnterEventMode",
+    "fmi3Terminate",
+    "fmi3Reset",
+    "fmi3EnterContinuousTimeMode",
+    "fmi3EnterStepMode",
+    "fmi3EnterConfigurationMode",
+    "fmi3ExitConfigurationMode",
+    "fmi3EvaluateDiscreteStates",
+];
+
+impl Api3 {
+    fn load(raw: &RawFmu) -> Self {
+        Self {
+            instantiate_cs: raw.sym("fmi3InstantiateCoSimulation"),
+            instantiate_me: raw.sym("fmi3InstantiateModelExchange"),
+            free: raw.sym("fmi3FreeInstance"),
+            simple: SIMPLE3.iter().map(|n| raw.sym(n)).collect(),
+            enter_init: raw.sym("fmi3EnterInitializationMode"),
+            get_f64: raw.sym("fmi3GetFloat64"),
+            set_f64: raw.sym("fmi3SetFloat64"),
+            get_i32: raw.sym("fmi3GetInt32"),
+            set_i32: raw.sym("fmi3SetInt32"),
+            get_i64: raw.sym("fmi3GetInt64"),
+            set_i64: raw.sym("fmi3SetInt64"),
+            get_bool: raw.sym("fmi3GetBoolean"),
+            set_bool: raw.sym("fmi3SetBoolean"),
+            set_string: raw.sym("fmi3SetString"),
+            get_string: raw.sym("fmi3GetString"),
+            other: ["fmi3GetFloat32", "fmi3SetUInt8", "fmi3GetUInt64", "fmi3SetBinary", "fmi3GetClock"]
+                .iter()
+                .map(|n| raw.sym(n))
+                .collect(),
+            do_step: raw.sym("fmi3DoStep"),
+            update: raw.sym("fmi3UpdateDiscreteStates"),
+            partials: ["fmi3GetDirectionalDerivative", "fmi3GetAdjointDerivative"].iter().map(|n| raw.sym(n)).collect(),
+            get_state: raw.sym("fmi3GetFMUState"),
+            set_state: raw.sym("fmi3SetFMUState"),
+            serialize: raw.sym("fmi3SerializeFMUState"),
+            state_size: raw.sym("fmi3SerializedFMUStateSize"),
+            deserialize: raw.sym("fmi3DeserializeFMUState"),
+            set_time: raw.sym("fmi3SetTime"),
+            set_states: raw.sym("fmi3SetContinuousStates"),
+            arrays: [
+                "fmi3GetContinuousStates",
+                "fmi3GetContinuousStateDerivatives",
+                "fmi3GetEventIndicators",
+                "fmi3GetNominalsOfContinuousStates",
+            ]
+            .iter()
+            .map(|n| raw.sym(n))
+            .collect(),
+            counts: ["fmi3GetNumberOfContinuousStates", "fmi3GetNumberOfEventIndicators"]
+                .iter()
+                .map(|n| raw.sym(n))
+                .collect(),
+        }
+    }
+}
+
+struct Target3 {
+    _raw: RawFmu,
+    api: Api3,
+    token: CString,
+    max_vr: u32,
+    name: &'static str,
+}
+
+impl Target3 {
+    fn open(name: &'static str, max_vr: u32) -> Self {
+        let raw = RawFmu::open3(name);
+        let api = Api3::load(&raw);
+        let token = CString::new(raw.guid.clone()).unwrap();
+        Self { _raw: raw, api, token, max_vr, name }
+    }
+
+    fn instantiate(&self, rng: &mut ChaCha8Rng) -> C {
+        let bad = c"{not-the-token}";
+        let token = if rng.next_u32().is_multiple_of(10) { bad.as_ptr() } else { self.token.as_ptr() };
+        let name: *const c_char = if rng.next_u32().is_multiple_of(20) { null() } else { c"fuzz".as_ptr() };
+        let log = if rng.next_u32().is_multiple_of(3) { None } else { Some(ignore as Log3) };
+        let logging = (rng.next_u32() % 2) as u8;
+        unsafe {
+            if rng.next_u32().is_multiple_of(3) {
+                (self.api.instantiate_me)(name, token, null(), 0, logging, null_mut(), log)
+            } else {
+                let events = u8::from(rng.next_u32().is_multiple_of(10));
+                (self.api.instantiate_cs)(
+                    name,
+                    token,
+                    null(),
+                    0,
+                    logging,
+                    events,
+                    0,
+                    null(),
+                    0,
+                    null_mut(),
+                    log,
+                    null(),
+                )
+            }
+        }
+    }
+
+    /// `n` value references: the FMU's, just past them, `time`'s, or anything.
+    fn value_references(&self, rng: &mut ChaCha8Rng, n: usize) -> Vec<u32> {
+        (0..n)
+            .map(|_| match rng.next_u32() % 10 {
+                0 => rng.next_u32(),
+                1 => 65_535,
+                _ => rng.next_u32() % (self.max_vr + 1),
+            })
+            .collect()
+    }
+
+    fn sequence(&self, rng: &mut ChaCha8Rng) -> usize {
+        let a = &self.api;
+        let mut c = self.instantiate(rng);
+        note(format!("{} (FMI 3.0): instantiate -> {}", self.name, if c.is_null() { "null" } else { "an instance" }));
+        let mut states: Vec<*mut c_void> = Vec::new();
+        let mut blob: Vec<u8> = Vec::new();
+        let mut t = 0.0;
+        let len = 1 + rng.next_u32() as usize % 40;
+        for _ in 0..len {
+            let target = if rng.next_u32().is_multiple_of(25) { null_mut() } else { c };
+            let n = (rng.next_u32() % 4) as usize;
+            let vrs = self.value_references(rng, n);
+            // nValues: mostly n, sometimes off by one.
+            let nv = if rng.next_u32().is_multiple_of(8) { n + 1 } else { n };
+            let null_arrays = rng.next_u32().is_multiple_of(15);
+            let vr_ptr = if null_arrays { null() } else { vrs.as_ptr() };
+            unsafe {
+                match rng.next_u32() % 22 {
+                    0..=3 => {
+                        let i = rng.next_u32() as usize % a.simple.len();
+                        check((a.simple[i])(target), SIMPLE3[i])
+                    }
+                    4 => {
+                        let (tol, start, stop) = (real(rng), real(rng), real(rng));
+                        let (on1, on2) = ((rng.next_u32() % 2) as u8, (rng.next_u32() % 2) as u8);
+                        check(
+                            (a.enter_init)(target, on1, tol, start, on2, stop),
+                            format!("fmi3EnterInitializationMode({start}, {stop})"),
+                        )
+                    }
+                    5 => {
+                        let v: Vec<f64> = (0..nv).map(|_| real(rng)).collect();
+                        check((a.set_f64)(target, vr_ptr, n, v.as_ptr(), nv), format!("fmi3SetFloat64({vrs:?}, {v:?})"))
+                    }
+                    6 => {
+                        let mut v = vec![0.0; nv];
+                        check((a.get_f64)(target, vr_ptr, n, v.as_mut_ptr(), nv), format!("fmi3GetFloat64({vrs:?})"))
+                    }
+                    7 => {
+                        let v: Vec<i32> = (0..nv).map(|_| pick(rng, &[0, 1, 2, -5, i32::MAX, i32::MIN])).collect();
+                        check((a.set_i32)(target, vr_ptr, n, v.as_ptr(), nv), format!("fmi3SetInt32({vrs:?}, {v:?})"));
+                        let mut w = vec![0; nv];
+                        check((a.get_i32)(target, vr_ptr, n, w.as_mut_ptr(), nv), "fmi3GetInt32")
+                    }
+                    8 => {
+                        let v: Vec<i64> = (0..nv).map(|_| pick(rng, &[0, 1, 2, -1, i64::MAX, 1 << 40])).collect();
+                        check((a.set_i64)(target, vr_ptr, n, v.as_ptr(), nv), format!("fmi3SetInt64({vrs:?}, {v:?})"));
+                        let mut w = vec![0; nv];
+                        check((a.get_i64)(target, vr_ptr, n, w.as_mut_ptr(), nv), "fmi3GetInt64")
+                    }
+                    9 => {
+                        let v: Vec<u8> = (0..nv).map(|_| pick(rng, &[0, 1, 2, 255])).collect();
+                        check(
+                            (a.set_bool)(target, vr_ptr, n, v.as_ptr(), nv),
+                            format!("fmi3SetBoolean({vrs:?}, {v:?})"),
+                        );
+                        let mut w = vec![0; nv];
+                        check((a.get_bool)(target, vr_ptr, n, w.as_mut_ptr(), nv), "fmi3GetBoolean")
+                    }
+                    10 => {
+                        let bad = [0xffu8, 0xfe, 0];
+                        let strings: Vec<*const c_char> = (0..nv)
+                            .map(|_| pick(rng, &[c"/tmp/fuzz3.json".as_ptr(), bad.as_ptr().cast(), null()]))
+                            .collect();
+                        check(
+                            (a.set_string)(target, vr_ptr, n, strings.as_ptr(), nv),
+                            format!("fmi3SetString({vrs:?})"),
+                        );
+                        let mut w = vec![null(); nv];
+                        check((a.get_string)(target, vr_ptr, n, w.as_mut_ptr(), nv), "fmi3GetString")
+                    }
+                    11 => {
+                        let i = rng.next_u32() as usize % a.other.len();
+                        let mut buf = [0u64; 4];
+                        check(
+                            (a.other[i])(target, vr_ptr, n, buf.as_mut_ptr().cast(), nv),
+                            format!("other type {i}({vrs:?})"),
+                        )
+                    }
+                    12 | 13 => {
+                        let tc = pick(rng, &[t, t, t, 0.0, t + 0.01, f64::NAN]);
+                        let h = pick(rng, STEP_SIZES);
+                        let (mut f, mut last) = ([0u8; 3], 0.0);
+                        let [e, s, r] = &mut f;
+                        let stop: *mut u8 = if null_arrays { null_mut() } else { s };
+                        let st = (a.do_step)(target, tc, h, 1, e, stop, r, &mut last);
+                        check(st, format!("fmi3DoStep({tc:e}, {h:e})"));
+                        if st <= 1 {
+                            t = tc + h;
+                        }
+                    }
+                    14 => {
+                        let (mut f, mut next) = ([0u8; 5], 0.0);
+                        let [p, q, r, s, u] = &mut f;
+                        let first: *mut u8 = if null_arrays { null_mut() } else { p };
+                        check((a.update)(target, first, q, r, s, u, &mut next), "fmi3UpdateDiscreteStates")
+                    }
+                    15 => {
+                        let k = (rng.next_u32() % 6) as usize;
+                        let knowns = self.value_references(rng, k);
+                        let (ns, no) = (rng.next_u32() as usize % 6, rng.next_u32() as usize % 6);
+                        let seed: Vec<f64> = (0..ns).map(|_| real(rng)).collect();
+                        let mut out = vec![0.0; no];
+                        let i = rng.next_u32() as usize % 2;
+                        check(
+                            (a.partials[i])(
+                                target,
+                                vr_ptr,
+                                n,
+                                knowns.as_ptr(),
+                                k,
+                                seed.as_ptr(),
+                                ns,
+                                out.as_mut_ptr(),
+                                no,
+                            ),
+                            format!("partials {i}({vrs:?}, {knowns:?}, {ns}, {no})"),
+                        )
+                    }
+                    16 => {
+                        let mut s = null_mut();
+                        check((a.get_state)(target, &mut s), "fmi3GetFMUState");
+                        if !s.is_null() {
+                            states.push(s);
+                            let mut size = 0usize;
+                            check((a.state_size)(target, s, &mut size), "fmi3SerializedFMUStateSize");
+                            let mut buf = vec![0u8; size.min(1 << 20)];
+                            if (a.serialize)(target, s, buf.as_mut_ptr(), buf.len()) == 0 {
+                                blob = buf;
+                            }
+                        }
+                    }
+                    17 => {
+                        let s = if !states.is_empty() && !rng.next_u32().is_multiple_of(4) {
+                            states[rng.next_u32() as usize % states.len()]
+                        } else {
+                            pick(rng, &[null_mut(), 0x1000usize as *mut c_void])
+                        };
+                        check((a.set_state)(target, s), "fmi3SetFMUState")
+                    }
+                    18 => {
+                        let mut bytes = blob.clone();
+                        if !bytes.is_empty() && rng.next_u32().is_multiple_of(2) {
+                            let i = rng.next_u32() as usize % bytes.len();
+                            bytes[i] ^= 1 << (rng.next_u32() % 8);
+                        }
+                        let mut s = null_mut();
+                        check((a.deserialize)(target, bytes.as_ptr(), bytes.len(), &mut s), "fmi3DeserializeFMUState");
+                        if !s.is_null() {
+                            states.push(s);
+                        }
+                    }
+                    19 => {
+                        let any = real(rng);
+                        check((a.set_time)(target, pick(rng, &[t, any, f64::NAN])), "fmi3SetTime");
+                        let k = pick(rng, &[4usize, 4, 3, 0]);
+                        let x: Vec<f64> = (0..k).map(|_| real(rng)).collect();
+                        check(
+                            (a.set_states)(target, if null_arrays { null() } else { x.as_ptr() }, k),
+                            format!("fmi3SetContinuousStates({x:?})"),
+                        )
+                    }
+                    20 => {
+                        let i = rng.next_u32() as usize % a.arrays.len();
+                        let k = pick(rng, &[4usize, 2, 3, 0]);
+                        let mut v = vec![0.0; k];
+                        check((a.arrays[i])(target, v.as_mut_ptr(), k), format!("ME array {i}({k})"));
+                        let mut count = 0usize;
+                        let j = rng.next_u32() as usize % a.counts.len();
+                        check((a.counts[j])(target, if null_arrays { null_mut() } else { &mut count }), "a count")
+                    }
+                    _ => {
+                        (a.free)(c);
+                        states.clear();
+                        c = self.instantiate(rng);
+                        note(format!(
+                            "freed, then instantiate -> {}",
+                            if c.is_null() { "null" } else { "an instance" }
+                        ));
+                        t = 0.0;
+                    }
+                }
+            }
+        }
+        unsafe { (a.free)(c) };
+        len
+    }
+
+    /// A Co-Simulation run that must work after any amount of abuse.
+    fn well_formed(&self) {
+        let a = &self.api;
+        unsafe {
+            let c = (a.instantiate_cs)(
+                c"ok".as_ptr(),
+                self.token.as_ptr(),
+                null(),
+                0,
+                0,
+                0,
+                0,
+                null(),
+                0,
+                null_mut(),
+                None,
+                null(),
+            );
+            assert!(!c.is_null(), "{}: FMI 3.0 instantiation after the campaign", self.name);
+            assert_eq!((a.enter_init)(c, 0, 0.0, 0.0, 0, 0.0), 0);
+            assert_eq!((a.simple[0])(c), 0);
+            let (mut f, mut last) = ([0u8; 3], 0.0);
+            let [e, s, r] = &mut f;
+            for k in 0..20 {
+                assert_eq!((a.do_step)(c, k as f64 * 0.01, 0.01, 1, e, s, r, &mut last), 0);
+            }
+            assert!((last - 0.2).abs() < 1e-9);
+            assert_eq!((a.simple[2])(c), 0);
+            (a.free)(c);
+        }
+    }
 }

@@ -337,7 +337,8 @@ fn require(log: &Log, phase: Phase, interface: Interface, standard: Standard, ca
 }
 
 /// Why a variable may not be set in this phase, if it may not.
-fn set_refusal<M>(v: &Variable<M>, phase: Phase) -> Option<String> {
+fn set_refusal<M>(v: &Variable<M>, phase: Phase, standard: Standard) -> Option<String> {
+    let fmi = standard.prefix();
     let what = match v.causality {
         Causality::Output => return Some(format!("'{}' is an output; outputs cannot be set", v.name)),
         Causality::CalculatedParameter => {
@@ -347,7 +348,7 @@ fn set_refusal<M>(v: &Variable<M>, phase: Phase) -> Option<String> {
         _ if v.variability == Variability::Constant => return Some(format!("'{}' is a constant", v.name)),
         Causality::Input if phase == ContinuousTimeMode && v.variability != Variability::Continuous => {
             return Some(format!(
-                "'{}' is a discrete input: set it in Event Mode (call fmi2EnterEventMode first)",
+                "'{}' is a discrete input: set it in Event Mode (call {fmi}EnterEventMode first)",
                 v.name
             ));
         }
@@ -360,12 +361,12 @@ fn set_refusal<M>(v: &Variable<M>, phase: Phase) -> Option<String> {
         (Variability::Tunable, _) => Some(format!(
             "'{}' is a tunable parameter: in Model Exchange set it in Event Mode (now in state {})",
             v.name,
-            phase.name()
+            phase.name_in(standard)
         )),
         _ => Some(format!(
-            "'{}' is a fixed parameter: set it before fmi2ExitInitializationMode (now in state {})",
+            "'{}' is a fixed parameter: set it before {fmi}ExitInitializationMode (now in state {})",
             v.name,
-            phase.name()
+            phase.name_in(standard)
         )),
     }
 }
@@ -481,7 +482,7 @@ impl<M: Model> Core<M> {
                 return Err(log.error("'time' is the independent variable: set it with fmi3SetTime (Model Exchange)"));
             }
             let v = self.table.lookup_as(log, vr, requested)?;
-            if let Some(why) = set_refusal(v, self.phase) {
+            if let Some(why) = set_refusal(v, self.phase, self.standard) {
                 return Err(log.error(&why));
             }
             let verdict = match &values {
