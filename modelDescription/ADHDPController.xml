@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{537124a6-49dc-5b53-914a-407951190353}" description="Learning controller with bang-bang torque output, trained online from the plant's state and reward: ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace critic), HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares and its discrete LQR), chosen by the algorithm parameter" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{e9cca9c7-596b-59cc-9d35-7a1a910e9955}" description="Learning controller with bang-bang torque output, trained online from the plant's state and reward: ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace critic), HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares and its discrete LQR), chosen by the algorithm parameter" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ADHDPController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -237,7 +237,7 @@
     <ScalarVariable name="learning" valueReference="47" description="Train the networks; false freezes them (evaluation)" causality="parameter" variability="tunable" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="weights_file" valueReference="48" description="JSON weights file: loaded at initialization when it exists, saved at fmi2Terminate and on save_weights; empty for none; tunable: set after initialization, it only moves where the next save goes" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="weights_file" valueReference="48" description="JSON weights file: loaded at initialization when it exists, saved at termination (fmi2Terminate, fmi3Terminate) and on save_weights; empty for none; tunable: set after initialization, it only moves where the next save goes" causality="parameter" variability="tunable" initial="exact">
       <String start=""/>
     </ScalarVariable>
     <ScalarVariable name="init_range" valueReference="49" description="Initial weights uniform in [-init_range, init_range)" causality="parameter" variability="fixed" initial="exact">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CartPole" guid="{3f157b6e-5240-5577-97cb-3403d2ec0244}" description="Cart-pole of Barto, Sutton &amp; Anderson (1983) with friction, as Si &amp; Wang (2001) used it for ADHDP; trials restart at zero after |theta| &gt; 12 deg or |x| &gt; 2.4 m; optional actuator and sensor noise" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
+<fmiModelDescription fmiVersion="2.0" modelName="CartPole" guid="{1b04261c-1443-5395-83dd-260cbc80be73}" description="Cart-pole of Barto, Sutton &amp; Anderson (1983) with friction, as Si &amp; Wang (2001) used it for ADHDP; trials restart at zero after |theta| &gt; 12 deg or |x| &gt; 2.4 m; optional actuator and sensor noise" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
   <ModelExchange modelIdentifier="CartPole" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="CartPole" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -132,7 +132,7 @@
     <ScalarVariable name="seed" valueReference="22" description="Seed of trial starts (stream 0) and noise (stream 2)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="max_substeps" valueReference="23" description="Most integrator substeps one fmi2DoStep may take; a longer step is refused with fmi2Error and no effect" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="max_substeps" valueReference="23" description="Most integrator substeps one doStep may take; a longer step is refused with an Error status and no effect" causality="parameter" variability="tunable" initial="exact">
       <Integer min="1" max="1000000000" start="10000000"/>
     </ScalarVariable>
     <ScalarVariable name="restart_delay" valueReference="28" description="Model Exchange: time from the state event at which a trial fails to the time event at which the next trial starts (0: at the failure event itself); Co-Simulation restarts on the step after the failing one" causality="parameter" variability="fixed" initial="exact">

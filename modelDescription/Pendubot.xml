@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Pendubot" guid="{8a3dc0a4-bae6-53e9-bf97-f35c4c6ffd98}" description="Pendubot (two-link arm, torque on joint 1) balanced around upright, eq. 21 of the ADHDP(lambda) paper; trials restart from a seeded random state after leaving the failure box" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
+<fmiModelDescription fmiVersion="2.0" modelName="Pendubot" guid="{9eca55da-7b77-5857-b0b2-9fc002c14712}" description="Pendubot (two-link arm, torque on joint 1) balanced around upright, eq. 21 of the ADHDP(lambda) paper; trials restart from a seeded random state after leaving the failure box" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
   <ModelExchange modelIdentifier="Pendubot" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="Pendubot" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -141,7 +141,7 @@
     <ScalarVariable name="seed" valueReference="26" description="Seed of the trial-start random stream (ChaCha8)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="max_substeps" valueReference="27" description="Most integrator substeps one fmi2DoStep may take; a longer step is refused with fmi2Error and no effect" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="max_substeps" valueReference="27" description="Most integrator substeps one doStep may take; a longer step is refused with an Error status and no effect" causality="parameter" variability="tunable" initial="exact">
       <Integer min="1" max="1000000000" start="10000000"/>
     </ScalarVariable>
     <ScalarVariable name="restart_delay" valueReference="32" description="Model Exchange: time from the state event at which a trial fails to the time event at which the next trial starts (0: at the failure event itself); Co-Simulation restarts on the step after the failing one" causality="parameter" variability="fixed" initial="exact">

@@ -246,7 +246,7 @@ impl Model for ControllerSlave {
                 "weights_file",
                 48,
                 "",
-                "JSON weights file: loaded at initialization when it exists, saved at fmi2Terminate and on save_weights; empty for none; \
+                "JSON weights file: loaded at initialization when it exists, saved at termination (fmi2Terminate, fmi3Terminate) and on save_weights; empty for none; \
                  tunable: set after initialization, it only moves where the next save goes",
             )
             .tunable()

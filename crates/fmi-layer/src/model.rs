@@ -691,7 +691,7 @@ pub mod work {
             MAX_SUBSTEPS,
             vr,
             DEFAULT_MAX_SUBSTEPS,
-            "Most integrator substeps one fmi2DoStep may take; a longer step is refused with fmi2Error and no effect",
+            "Most integrator substeps one doStep may take; a longer step is refused with an Error status and no effect",
         )
         .integer_range(Some(1), Some(MAX_MAX_SUBSTEPS))
         .tunable()
