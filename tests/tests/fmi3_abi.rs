@@ -323,7 +323,7 @@ fn the_types_fmi3_adds_are_checked_and_named() {
         assert_eq!(i, [1]);
         let s = p.raw.sym::<SetBool>("fmi3SetBoolean")(c, &restart, 1, &2u8, 1);
         assert_eq!(s, Status::Error);
-        p.expect_error(&["neither true (1) nor false (0)"]);
+        p.expect_error(&["neither fmi3True (1) nor fmi3False (0)"]);
         let time = 65_535u32;
         assert_eq!(p.raw.sym::<SetF64>("fmi3SetFloat64")(c, &time, 1, &1.0, 1), Status::Error);
         p.expect_error(&["'time' is the independent variable"]);

@@ -492,7 +492,8 @@ impl<M: Model> Core<M> {
                     .map_err(|_| format!("value {} for '{}' is not an item of its enumeration", x[i], v.name))
                     .and_then(|x| check_integer(v, x)),
                 Incoming::Boolean(x) if !matches!(x[i], 0 | 1) => {
-                    Err(format!("value {} for '{}' is neither true (1) nor false (0)", x[i], v.name))
+                    let fmi = self.standard.prefix();
+                    Err(format!("value {} for '{}' is neither {fmi}True (1) nor {fmi}False (0)", x[i], v.name))
                 }
                 Incoming::Boolean(_) | Incoming::String(_) => Ok(()),
             };
