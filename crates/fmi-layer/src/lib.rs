@@ -1,22 +1,29 @@
-//! A generic FMI 2.0 export layer: Co-Simulation, and Model Exchange for models that provide it.
+//! A generic FMI export layer: FMI 2.0 and FMI 3.0, Co-Simulation, and Model Exchange for models
+//! that provide it, from one model and one variable table.
 //!
 //! A model implements [`Model`] (its variable table, getters and setters, initialization and
 //! `do_step`; for Model Exchange its state derivatives, event indicators and discrete update);
-//! [`export_fmi2!`] then generates the 44 `fmi2*` functions of an FMI 2.0 FMU over it, and
-//! [`xml::model_description`] writes its modelDescription.xml. The layer owns everything the
-//! standard asks of an FMU and nothing about the model:
+//! [`export_fmi2!`] and [`export_fmi3!`] then generate the 44 `fmi2*` and the 75 `fmi3*`
+//! functions over it in one library, and [`xml::model_description`] and
+//! [`xml::model_description_fmi3`] write the two modelDescription.xml. The shared core owns
+//! everything that does not depend on the standard, and nothing about the model:
 //!
-//! - the call-sequence state machines of both interfaces in one allowed-state table
-//!   (`instance`): a call in the wrong state (or of the other interface), an unknown value
-//!   reference, a variable that may not be set now, a non-finite Real, a step that does not start
-//!   at the FMU's time, or a non-positive step size is refused with fmi2Error and a message, and
-//!   has no effect;
-//! - pointer checks and `catch_unwind` at every entry point (`entry`): no panic crosses the C ABI;
-//! - logging with declared categories through the host's logger, always as `"%s"` + message, and
-//!   folding of the statuses reported in a call into its return value (`log`);
+//! - the call-sequence state machines of both interfaces and both standards in one
+//!   allowed-state table (`instance`): a call in the wrong state (or of the other interface), an
+//!   unknown value reference, a variable that may not be set now, a non-finite Real, a step that
+//!   does not start at the FMU's time, or a non-positive step size is refused with an Error status
+//!   and a message, and has no effect;
+//! - the bodies of every function both standards share, with pointer checks and `catch_unwind`
+//!   (`boundary`): no panic crosses the C ABI;
+//! - logging with declared categories through the host's logger (FMI 2.0: always `"%s"` +
+//!   message), and folding of the statuses reported in a call into its return value (`log`);
 //! - FMU states: snapshots owned by the instance, and a versioned, length- and checksum-guarded
-//!   serialized form that restores in a fresh process (`state`);
+//!   serialized form that restores in a fresh process, through either standard (`state`);
 //! - no process-wide mutable state: instances are independent and may live on different threads.
+//!
+//! The front ends (`fmi2`, `fmi3`) decode their standard's arguments, add what only their
+//! standard has (FMI 2.0's status functions; FMI 3.0's array counts, byte Booleans, Int64
+//! Enumerations, the independent variable, out-arguments) and write their standard's XML.
 
 pub mod boundary;
 pub mod fmi2;

@@ -4,7 +4,7 @@ pub mod entry;
 pub mod types;
 pub mod xml;
 
-/// Exports the FMI 2.0 functions of both interfaces for a [`Model`] (a Model Exchange function of
+/// Exports the FMI 2.0 functions of both interfaces for a [`crate::Model`] (a Model Exchange function of
 /// a Co-Simulation-only model returns fmi2Error: no instance of it is ever in Model Exchange). Invoke it once, in the cdylib of
 /// one FMU.
 #[macro_export]

@@ -239,53 +239,9 @@ macro_rules! export_fmi3 {
             ) -> Fmi3Status {
                 unsafe { b::deserialize_fmu_state::<M>(c, "fmi3DeserializeFMUState", bytes, size, s) }
             }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
-                c: I,
-                unknowns: Vr,
-                n_unknowns: usize,
-                knowns: Vr,
-                n_knowns: usize,
-                seed: *const f64,
-                n_seed: usize,
-                sensitivity: *mut f64,
-                n_sensitivity: usize,
-            ) -> Fmi3Status {
-                let p = b::Partials {
-                    unknowns,
-                    n_unknowns,
-                    knowns,
-                    n_knowns,
-                    seed,
-                    n_seed,
-                    out: sensitivity,
-                    n_out: n_sensitivity,
-                };
-                unsafe { b::get_partial_derivatives::<M>(c, "fmi3GetDirectionalDerivative", b::Product::Directional, p) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetAdjointDerivative(
-                c: I,
-                unknowns: Vr,
-                n_unknowns: usize,
-                knowns: Vr,
-                n_knowns: usize,
-                seed: *const f64,
-                n_seed: usize,
-                sensitivity: *mut f64,
-                n_sensitivity: usize,
-            ) -> Fmi3Status {
-                let p = b::Partials {
-                    unknowns,
-                    n_unknowns,
-                    knowns,
-                    n_knowns,
-                    seed,
-                    n_seed,
-                    out: sensitivity,
-                    n_out: n_sensitivity,
-                };
-                unsafe { b::get_partial_derivatives::<M>(c, "fmi3GetAdjointDerivative", b::Product::Adjoint, p) }
+            $crate::fmi3_partials! {
+                fmi3GetDirectionalDerivative: Directional;
+                fmi3GetAdjointDerivative: Adjoint;
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
@@ -388,6 +344,30 @@ macro_rules! fmi3_unsupported {
         #[unsafe(no_mangle)]
         pub unsafe extern "C" fn $name(c: I) -> Fmi3Status {
             unsafe { b::unsupported::<M>(c, stringify!($name), $why) }
+        }
+    )*};
+}
+
+/// fmi3GetDirectionalDerivative and fmi3GetAdjointDerivative, inside `export_fmi3!`: the same
+/// arguments, two products of the Jacobian.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! fmi3_partials {
+    ($($name:ident: $product:ident;)*) => {$(
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $name(
+            c: I,
+            unknowns: Vr,
+            n_unknowns: usize,
+            knowns: Vr,
+            n_knowns: usize,
+            seed: *const f64,
+            n_seed: usize,
+            sensitivity: *mut f64,
+            n_sensitivity: usize,
+        ) -> Fmi3Status {
+            let p = b::Partials { unknowns, n_unknowns, knowns, n_knowns, seed, n_seed, out: sensitivity, n_out: n_sensitivity };
+            unsafe { b::get_partial_derivatives::<M>(c, stringify!($name), b::Product::$product, p) }
         }
     )*};
 }
