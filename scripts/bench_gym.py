@@ -9,7 +9,7 @@ measured in one process, in rounds that alternate the loops (the median round is
   gym.make step      the same through gymnasium.make's wrappers (order enforcing, passive checker)
 
 The action alternates 0, 1 (the torque changes sign at every step) but in "env.step, held". Writes
-results/bench-gym.json and, with --doc, the figures into README.md's "Speed" item of "The plants in
+results/bench-gym.json and, with --doc, the figures into docs/gymnasium.md's "Speed" item of "The plants in
 Gymnasium". Run it through scripts/bench-gym."""
 
 import argparse
@@ -73,7 +73,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--steps", type=int, default=20_000, help="steps per loop and round")
     ap.add_argument("--rounds", type=int, default=7)
-    ap.add_argument("--doc", action="store_true", help="write the figures into README.md")
+    ap.add_argument("--doc", action="store_true", help="write the figures into docs/gymnasium.md")
     args = ap.parse_args()
     results = {}
     for env_id, plant in harness.envs.ENV_IDS.items():
@@ -118,7 +118,7 @@ def main():
             "The environment calls the FMU's functions through ctypes with preallocated arguments, three calls "
             "a step; fmpy's own wrappers check and convert every argument."
         )
-        replace_block(ROOT / "README.md", "<!-- bench-gym:begin -->", "<!-- bench-gym:end -->", body)
+        replace_block(ROOT / "docs" / "gymnasium.md", "<!-- bench-gym:begin -->", "<!-- bench-gym:end -->", body)
     out = ROOT / "results" / "bench-gym.json"
     out.parent.mkdir(exist_ok=True)
     out.write_text(json.dumps({"steps": args.steps, "rounds": args.rounds, "plants": results}, indent=1))

@@ -314,4 +314,4 @@ fmi_layer::export_fmi2!(CartPoleSlave);
 fmi_layer::export_fmi3!(CartPoleSlave);
 
 #[cfg(test)]
-fmi_layer::model_test!(CartPoleSlave, "CartPole");
+fmi_layer::model_test!(CartPoleSlave, "CartPole", "cartpole-fmu");

@@ -287,7 +287,7 @@ impl Model for ControllerSlave {
                 75,
                 false,
                 "Start from the weights packed in this FMU's resources/ for the chosen algorithm (adhdp and model_lqr have them; \
-                 trained by the project's learners, held-out rates in README), unless weights_file names an existing file",
+                 trained by the project's learners, held-out rates in docs/controller-fmu.md), unless weights_file names an existing file",
             )
             .bind(|s| s.pretrained, |s, v| s.pretrained = v),
             flag!("forward_view", 72, forward_view.enabled, "At each failure, also fit the critic to the recorded trial's lambda-returns (eq. 17-18, offline)"),
@@ -427,4 +427,4 @@ fmi_layer::export_fmi2!(ControllerSlave);
 fmi_layer::export_fmi3!(ControllerSlave);
 
 #[cfg(test)]
-fmi_layer::model_test!(ControllerSlave, "ADHDPController");
+fmi_layer::model_test!(ControllerSlave, "ADHDPController", "controller-fmu");

@@ -2,7 +2,8 @@
 //! inside fmi2DoStep) and Model Exchange (the host's solver; the failure box as event indicators,
 //! trial restarts as events, [`fmu_common::TrialEvents`]).
 //!
-//! [`PendubotSlave::variables`] declares every variable once, with its access; README documents them.
+//! [`PendubotSlave::variables`] declares every variable once, with its access; docs/pendubot-fmu.md
+//! lists them (generated from this table).
 
 use fmi_layer::model::work;
 use fmi_layer::{
@@ -326,4 +327,4 @@ fmi_layer::export_fmi2!(PendubotSlave);
 fmi_layer::export_fmi3!(PendubotSlave);
 
 #[cfg(test)]
-fmi_layer::model_test!(PendubotSlave, "Pendubot");
+fmi_layer::model_test!(PendubotSlave, "Pendubot", "pendubot-fmu");

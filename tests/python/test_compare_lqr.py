@@ -85,7 +85,7 @@ def test_a_short_comparison_runs_end_to_end(tmp_path):
         "pretrained adhdp (packaged, frozen)",
         "pretrained model_lqr (packaged, frozen)",
     }
-    # From 1° starts the saturated continuous LQR holds the plant (README's start-region table),
+    # From 1° starts the saturated continuous LQR holds the plant (docs/pendubot-fmu.md's start-region table),
     # and so does model_lqr, which succeeds within the two training seeds.
     assert rows["LQR saturated"]["balanced"] >= 3
     assert rows["model_lqr (frozen)"]["balanced"] >= 3

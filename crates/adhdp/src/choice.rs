@@ -1,7 +1,7 @@
 //! Options with a fixed set of values, declared once with their names, codes and meanings.
 
 /// An option with a fixed set of values. Each value has a name (configuration files,
-/// `adhdp-run --set`, README) and a code (its index in [`Choice::ITEMS`], the Integer value of
+/// `adhdp-run --set`, docs/learners.md) and a code (its index in [`Choice::ITEMS`], the Integer value of
 /// the FMU parameter); configuration files may give either. Binary formats (FMU state blobs)
 /// store the code.
 pub trait Choice: Copy + PartialEq + Sized + 'static {

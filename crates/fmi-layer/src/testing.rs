@@ -1,6 +1,6 @@
 //! What each FMU crate's tests check of its model (feature `testing`, for dev-dependencies only).
 
-use crate::model::Model;
+use crate::model::{Causality, Model, VarType, Variability};
 
 /// Checks the variable table (every variable bound, every settable one with a setter, the rules
 /// of [`crate::xml::check_variable_table`]) and compares the checked-in modelDescription.xml at
@@ -29,12 +29,12 @@ fn check_file(path: &std::path::Path, fresh: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// A test of the model `$model` against `modelDescription/$id.xml` and
-/// `modelDescription/fmi3/$id.xml` beside the crate (see [`check_model`]); invoke it once in each
-/// FMU crate.
+/// A test of the model `$model` against `modelDescription/$id.xml`,
+/// `modelDescription/fmi3/$id.xml` and the variable table of `docs/$page.md` beside the crate (see
+/// [`check_model`], [`check_variable_page`]); invoke it once in each FMU crate.
 #[macro_export]
 macro_rules! model_test {
-    ($model:ty, $id:literal) => {
+    ($model:ty, $id:literal, $page:literal) => {
         #[cfg(test)]
         #[test]
         fn variable_table_is_consistent_and_model_description_current() {
@@ -47,6 +47,109 @@ macro_rules! model_test {
                 ".xml"
             ));
             $crate::testing::check_model_fmi3::<$model>(&path).unwrap();
+            let page = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(concat!("../docs/", $page, ".md"));
+            $crate::testing::check_variable_page::<$model>(&page).unwrap();
         }
     };
+}
+
+/// The lines that delimit a generated variable table in a documentation page.
+pub const TABLE_BEGIN: &str =
+    "<!-- variables:begin (generated from the variable table: scripts/update-model-descriptions) -->";
+pub const TABLE_END: &str = "<!-- variables:end -->";
+
+/// The variable table of a model as a Markdown table: one row per variable, in value-reference
+/// order, with what modelDescription.xml says of it.
+pub fn variable_table<M: Model>() -> String {
+    let mut vars = M::variables();
+    vars.sort_by_key(|v| v.vr);
+    let mut out = String::from(
+        "| name | vr | causality | variability | type | unit | start | description |\n|---|---|---|---|---|---|---|---|\n",
+    );
+    for v in &vars {
+        let causality = match v.causality {
+            Causality::Parameter => "parameter",
+            Causality::CalculatedParameter => "calculated parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Local if v.derivative_of.is_some() => "local (state derivative)",
+            Causality::Local if v.event_indicator => "local (event indicator)",
+            Causality::Local => "local",
+        };
+        let variability = match v.variability {
+            Variability::Constant => "constant",
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Discrete => "discrete",
+            Variability::Continuous => "continuous",
+        };
+        let range = |lo: Option<String>, hi: Option<String>| match (lo, hi) {
+            (None, None) => String::new(),
+            (lo, hi) => format!(", {} … {}", lo.unwrap_or_else(|| "−∞".into()), hi.unwrap_or_else(|| "∞".into())),
+        };
+        let (ty, unit, start) = match &v.ty {
+            VarType::Real { unit, display_unit, min, max, start } => (
+                format!("Real{}", range(min.map(|x| x.to_string()), max.map(|x| x.to_string()))),
+                match (unit, display_unit) {
+                    (Some(u), Some(d)) => format!("{u} (shown in {d})"),
+                    (Some(u), None) => (*u).to_owned(),
+                    _ => String::new(),
+                },
+                start.map(|x| x.to_string()).unwrap_or_default(),
+            ),
+            VarType::Integer { min, max, start } => (
+                format!("Integer{}", range(min.map(|x| x.to_string()), max.map(|x| x.to_string()))),
+                String::new(),
+                start.map(|x| x.to_string()).unwrap_or_default(),
+            ),
+            VarType::Boolean { start } => {
+                ("Boolean".into(), String::new(), start.map(|x| x.to_string()).unwrap_or_default())
+            }
+            VarType::String { start } => {
+                ("String".into(), String::new(), start.as_ref().map(|x| format!("\"{x}\"")).unwrap_or_default())
+            }
+            VarType::Enumeration { type_name, items, start } => (
+                format!(
+                    "Enumeration {type_name}: {}",
+                    items
+                        .iter()
+                        .enumerate()
+                        .map(|(i, item)| format!("`{}` = {i}", item.name))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+                String::new(),
+                start.and_then(|s| items.get(s as usize)).map(|item| format!("`{}`", item.name)).unwrap_or_default(),
+            ),
+        };
+        let description = v.description.replace('|', "\\|");
+        out.push_str(&format!(
+            "| `{}` | {} | {causality} | {variability} | {ty} | {unit} | {start} | {description} |\n",
+            v.name, v.vr
+        ));
+    }
+    out
+}
+
+/// Compares the generated variable table of `M` with the block between [`TABLE_BEGIN`] and
+/// [`TABLE_END`] of the page at `path`; with `UPDATE_MODEL_DESCRIPTION` set it rewrites the block.
+pub fn check_variable_page<M: Model>(path: &std::path::Path) -> Result<(), String> {
+    let page = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let (Some(begin), Some(end)) = (page.find(TABLE_BEGIN), page.find(TABLE_END)) else {
+        return Err(format!("{} has no generated variable table ({TABLE_BEGIN} … {TABLE_END})", path.display()));
+    };
+    let start = begin + TABLE_BEGIN.len();
+    let fresh = format!("\n{}", variable_table::<M>());
+    if std::env::var_os("UPDATE_MODEL_DESCRIPTION").is_some() {
+        let updated = format!("{}{fresh}{}", &page[..start], &page[end..]);
+        std::fs::write(path, updated).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        return Ok(());
+    }
+    if page[start..end] != fresh {
+        return Err(format!(
+            "the variable table of {} is stale: regenerate it with scripts/update-model-descriptions and commit it",
+            path.display()
+        ));
+    }
+    Ok(())
 }

@@ -1,0 +1,117 @@
+"""Every command shown in README.md and docs/*.md runs, and every link between the pages resolves.
+
+Each shell or Python block of the pages is preceded by a marker line:
+
+    <!-- run -->                              the block runs as shown
+    <!-- run: COMMAND -->                     a short variant (one shell line) runs instead: the
+                                              block is a whole study, or shows a long run
+    <!-- run (requires TOOL): COMMAND -->     as above where TOOL is on PATH; skipped elsewhere
+
+A block without a marker fails: a command a reader sees must be one the tests run. Python blocks
+run in the project's .venv (which has the harness installed), shell blocks under bash -euo
+pipefail, both from the repository's root, after scripts/build."""
+
+import re
+import shutil
+import subprocess
+import sys
+
+import pytest
+from conftest import ROOT
+
+PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+MARKER = re.compile(r"^<!-- run(?: \(requires (?P<tool>[^)]+)\))?(?:: (?P<command>.*))? -->$")
+FENCE = re.compile(r"^```(\w*)")
+
+
+def blocks():
+    """(page, line, language, marker match or None, text) of every fenced block."""
+    found = []
+    for page in PAGES:
+        lines = page.read_text().split("\n")
+        i = 0
+        while i < len(lines):
+            m = FENCE.match(lines[i])
+            if not m:
+                i += 1
+                continue
+            end = next(j for j in range(i + 1, len(lines)) if lines[j].startswith("```"))
+            previous = next((lines[k] for k in range(i - 1, -1, -1) if lines[k].strip()), "")
+            found.append((page, i + 1, m.group(1), MARKER.match(previous), "\n".join(lines[i + 1 : end])))
+            i = end + 1
+    return found
+
+
+RUNNABLE = [b for b in blocks() if b[2] in ("sh", "bash", "python")]
+
+
+def test_every_shell_and_python_block_is_marked():
+    unmarked = [f"{page.relative_to(ROOT)}:{line}" for page, line, _, marker, _ in RUNNABLE if marker is None]
+    assert not unmarked, f"blocks without a <!-- run --> marker: {unmarked}"
+    assert len(RUNNABLE) >= 20, "the pages show their commands"
+
+
+@pytest.mark.parametrize(
+    "page, line, language, marker, text",
+    [b for b in RUNNABLE if b[3] is not None],
+    ids=[f"{b[0].relative_to(ROOT)}:{b[1]}" for b in RUNNABLE if b[3] is not None],
+)
+def test_every_shown_command_runs(page, line, language, marker, text, tmp_path):
+    tool, command = marker.group("tool"), marker.group("command")
+    if tool and shutil.which(tool) is None:
+        pytest.skip(f"{tool} is not installed here")
+    if command is None and language == "python":
+        script = tmp_path / "block.py"
+        script.write_text(text + "\n")
+        args = [sys.executable, str(script)]
+    else:
+        args = ["bash", "-euo", "pipefail", "-c", command if command is not None else text]
+    done = subprocess.run(args, cwd=ROOT, capture_output=True, text=True, timeout=600)
+    where = f"{page.relative_to(ROOT)}:{line}"
+    assert done.returncode == 0, f"{where} failed ({done.returncode}):\n{done.stdout[-2000:]}\n{done.stderr[-2000:]}"
+
+
+def slug(heading):
+    """GitHub's anchor of a heading: lower case, punctuation dropped, spaces as hyphens."""
+    return re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
+
+
+def anchors(page):
+    text = re.sub(r"```.*?```", "", page.read_text(), flags=re.S)
+    return {slug(m.group(1)) for m in re.finditer(r"^#{1,6} (.+)$", text, flags=re.M)}
+
+
+LINK = re.compile(r"\]\(([^)\s]+)\)")
+
+
+def test_links_between_the_pages_resolve():
+    broken = []
+    checked = 0
+    for page in PAGES:
+        text = re.sub(r"```.*?```", "", page.read_text(), flags=re.S)
+        for target in LINK.findall(text):
+            if re.match(r"^[a-z]+:", target):
+                continue  # a web address
+            path, _, anchor = target.partition("#")
+            resolved = (page.parent / path).resolve() if path else page
+            checked += 1
+            if not resolved.exists():
+                broken.append(f"{page.relative_to(ROOT)}: {target} (no such file)")
+            elif anchor and resolved.suffix == ".md" and anchor not in anchors(resolved):
+                broken.append(f"{page.relative_to(ROOT)}: {target} (no such heading)")
+    assert not broken, "\n".join(broken)
+    assert checked >= 20
+
+
+def test_the_readme_is_a_front_door():
+    readme = (ROOT / "README.md").read_text()
+    lines = readme.split("\n")
+    assert len(lines) <= 200, f"README.md has {len(lines)} lines"
+    first_screen = "\n".join(lines[:60])
+    for needed in ("scripts/benchmark", "scripts/test", "Table I"):
+        assert needed in readme
+    for needed in ("scripts/benchmark", "scripts/test", "simulate_fmu", "Headline"):
+        assert needed in first_screen, f"{needed} is not on the README's first screen"
+    linked = set(LINK.findall(readme))
+    pages = {f"docs/{p.name}" for p in PAGES if p.parent.name == "docs"}
+    assert pages <= linked, f"pages the README's map leaves out: {sorted(pages - linked)}"
