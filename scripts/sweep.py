@@ -8,7 +8,7 @@ this machine by default, or an existing scheduler given by --scheduler).
 
 A grid file (TOML) may hold: name, runs, first_seed, batch, config (a preset path), set (a list of
 fixed key=value), mode ("native" or "fmpy"), and a [grid] table of key = [values]. Keys are
-option names, the same for adhdp-run and the FMUs (`adhdp-run options`, README).
+option names, the same for adhdp-run and the FMUs (`adhdp-run options`, docs/learners.md).
 
 Each finished task appends one line to <out>/tasks.jsonl, so an interrupted sweep resumes where
 it stopped: tasks already in the file are not run again. Each line carries the sweep's key, a
