@@ -11,6 +11,7 @@ A block without a marker fails: a command a reader sees must be one the tests ru
 run in the project's .venv (which has the harness installed), shell blocks under bash -euo
 pipefail, both from the repository's root, after scripts/build."""
 
+import json
 import re
 import shutil
 import subprocess
@@ -115,3 +116,73 @@ def test_the_readme_is_a_front_door():
     linked = set(LINK.findall(readme))
     pages = {f"docs/{p.name}" for p in PAGES if p.parent.name == "docs"}
     assert pages <= linked, f"pages the README's map leaves out: {sorted(pages - linked)}"
+
+
+def paragraphs(page):
+    """The prose paragraphs of a page (no code blocks, tables, headings or generated blocks)."""
+    text = re.sub(r"```.*?```", "", page.read_text(), flags=re.S)
+    text = re.sub(r"<!-- (\w[\w-]*):begin.*?<!-- \1:end -->", "", text, flags=re.S)
+    found = []
+    for block in re.split(r"\n\s*\n", text):
+        lines = [ln for ln in block.split("\n") if ln.strip() and not ln.lstrip().startswith(("|", "#", "<!--", "!["))]
+        prose = " ".join(" ".join(lines).split())
+        if len(prose) >= 160:
+            found.append(prose)
+    return found
+
+
+def test_no_page_repeats_another():
+    seen, repeated = {}, []
+    for page in PAGES:
+        for p in paragraphs(page):
+            if p in seen and seen[p] != page:
+                repeated.append(f"{seen[p].relative_to(ROOT)} and {page.relative_to(ROOT)}: {p[:80]}…")
+            seen.setdefault(p, page)
+    assert not repeated, "\n".join(repeated)
+    assert len(seen) > 100
+
+
+RATE = re.compile(r"\d+ % \[\d+, \d+\]")
+
+
+def readme_table(heading_cell):
+    """The rows (cells) of the README table whose header row starts with `heading_cell`."""
+    lines = (ROOT / "README.md").read_text().split("\n")
+    start = next(i for i, ln in enumerate(lines) if ln.startswith(f"| {heading_cell}"))
+    rows = []
+    for ln in lines[start + 2 :]:
+        if not ln.startswith("|"):
+            break
+        rows.append([c.strip() for c in ln.strip("|").split("|")])
+    return rows
+
+
+def test_the_readme_figures_are_the_generated_ones():
+    """README's results tables quote results/table1.json (scripts/benchmark) and the learners
+    block of docs/REPRODUCTION.md (scripts/learners --doc): a figure typed by hand, or left stale
+    by a new run, fails here."""
+    summaries = json.loads((ROOT / "results" / "table1.json").read_text())["summaries"]
+    table1 = readme_table("algorithm")
+    for name, key in (("ADHDP", "ADHDP"), ("ADHDP(λ = 0.85)", "ADHDP(λ)")):
+        s = summaries[key]
+        lo, hi = s["success_ci95"]
+        row = next(r for r in table1 if r[0] == name)
+        assert row[1] == f"{round(s['success_rate'] * 100)} % [{round(lo * 100)}, {round(hi * 100)}]", row
+        assert row[2] == f"{s['trials_mean']:.1f} ± {s['trials_sd']:.1f}", row
+    study = (ROOT / "docs" / "REPRODUCTION.md").read_text()
+    block = study[study.index("<!-- learners:begin") : study.index("<!-- learners:end")]
+    generated = {r.split("|")[1].strip(): r for r in block.split("\n") if r.startswith("| ")}
+    learners = readme_table("learner")
+    assert len(learners) >= 4
+    # README's short labels, and the start of the generated row each one quotes.
+    quoted = {
+        "ADHDP(λ = 0.85)": "ADHDP(λ = 0.85)",
+        "HDP(λ = 0.85), with a model network": "HDP(λ = 0.85)",
+        "`model_lqr`": "model_lqr",
+        "cross-entropy method, through Gymnasium": "cross-entropy method",
+        "DQN (stable-baselines3), through Gymnasium, 20 runs": "DQN",
+    }
+    for row in learners:
+        prefix = quoted[row[0]]
+        source = generated.get(prefix) or next(v for k, v in generated.items() if k.startswith(prefix))
+        assert RATE.findall(" ".join(row[1:])) == RATE.findall(source), (row, source)
