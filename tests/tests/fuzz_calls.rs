@@ -11,7 +11,7 @@
 //! still work.
 //!
 //! Sequence k is drawn from its own seed, so `FMI_FUZZ_FIRST=k FMI_FUZZ_SEQUENCES=1` replays it.
-//! CI runs 10 000 sequences; `FMI_FUZZ_SEQUENCES=1000000 cargo test --release -p importer-tests
+//! CI runs 10 000 sequences per standard; `FMI_FUZZ_SEQUENCES=1000000 cargo test --release -p importer-tests
 //! --test fuzz_calls` runs a long campaign. Non-null garbage *instance* pointers are out of scope:
 //! no FMU can check memory it does not own without a process-wide registry.
 
