@@ -111,6 +111,11 @@ class PlantEnv(gym.Env):
         self._initialized = False
         self._seed = None  # the FMU seed of the current stream; None until the first reset
         try:
+            if not self.fmu.md.fmiVersion.startswith("2."):
+                raise ValueError(
+                    f"{self.fmu.path} is an FMI {self.fmu.md.fmiVersion} FMU; the environments load the FMI 2.0 "
+                    f"ones ({spec.fmu}), which give the same runs as their FMI 3.0 twins"
+                )
             settable = {v.name for v in self.fmu.md.modelVariables if v.causality == "parameter"} - {"seed"}
             unknown = [k for k in self.parameters if k not in settable]
             if unknown:

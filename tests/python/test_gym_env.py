@@ -172,6 +172,8 @@ def test_a_refused_fmu_call_raises_with_the_fmus_message():
         make("pendubot", parameters={"gravity": 9.81})
     with pytest.raises(ValueError, match="q1: not a parameter of Pendubot.fmu"):
         make("pendubot", parameters={"q1": 0.1})  # an output, not a parameter
+    with pytest.raises(ValueError, match=r"FMI 3.0 FMU; the environments load the FMI 2.0 ones \(Pendubot.fmu\)"):
+        PlantEnv("pendubot", fmu_path=fmu_file("Pendubot-fmi3"))
     env = make("pendubot")
     with pytest.raises(ValueError, match="seeds 0 .. 2147483647"):
         env.reset(seed=2**40)
