@@ -11,7 +11,6 @@ A block without a marker fails: a command a reader sees must be one the tests ru
 run in the project's .venv (which has the harness installed), shell blocks under bash -euo
 pipefail, both from the repository's root, after scripts/build."""
 
-import json
 import re
 import shutil
 import subprocess
@@ -158,17 +157,21 @@ def readme_table(heading_cell):
 
 
 def test_the_readme_figures_are_the_generated_ones():
-    """README's results tables quote results/table1.json (scripts/benchmark) and the learners
-    block of docs/REPRODUCTION.md (scripts/learners --doc): a figure typed by hand, or left stale
-    by a new run, fails here."""
-    summaries = json.loads((ROOT / "results" / "table1.json").read_text())["summaries"]
+    """README's results tables quote the measured output of `scripts/benchmark` in
+    docs/benchmark.md and the learners block of docs/REPRODUCTION.md (`scripts/learners --doc`): a
+    figure typed by hand, or left stale by a new run, fails here."""
+    measured = {}
+    for line in (ROOT / "docs" / "benchmark.md").read_text().split("\n"):
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        if line.startswith("| ADHDP") and len(cells) == 6 and cells[0] in ("ADHDP", "ADHDP(λ)"):
+            measured.setdefault(cells[0], cells)  # the first table: Table I under the defaults
     table1 = readme_table("algorithm")
     for name, key in (("ADHDP", "ADHDP"), ("ADHDP(λ = 0.85)", "ADHDP(λ)")):
-        s = summaries[key]
-        lo, hi = s["success_ci95"]
+        rate, ci, trials = measured[key][1], measured[key][2], measured[key][3]
+        lo, hi = re.findall(r"\d+", ci)
         row = next(r for r in table1 if r[0] == name)
-        assert row[1] == f"{round(s['success_rate'] * 100)} % [{round(lo * 100)}, {round(hi * 100)}]", row
-        assert row[2] == f"{s['trials_mean']:.1f} ± {s['trials_sd']:.1f}", row
+        assert row[1] == f"{rate.split(' (')[0]} [{lo}, {hi}]", (row, measured[key])
+        assert row[2] == trials, (row, measured[key])
     study = (ROOT / "docs" / "REPRODUCTION.md").read_text()
     block = study[study.index("<!-- learners:begin") : study.index("<!-- learners:end")]
     generated = {r.split("|")[1].strip(): r for r in block.split("\n") if r.startswith("| ")}
