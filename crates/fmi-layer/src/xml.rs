@@ -300,11 +300,10 @@ pub(crate) struct Capabilities {
 }
 
 impl Capabilities {
-    pub(crate) fn of<M: Model>() -> Self {
+    pub(crate) fn of<M: Model>(vars: &[Variable<M>]) -> Self {
         Self {
             directional_derivative: M::provides_directional_derivative(),
-            model_exchange: M::provides_model_exchange()
-                .then(|| M::variables().iter().filter(|v| v.event_indicator).count()),
+            model_exchange: M::provides_model_exchange().then(|| vars.iter().filter(|v| v.event_indicator).count()),
         }
     }
 }
@@ -312,7 +311,8 @@ impl Capabilities {
 /// The GUID of a model: a v5 UUID of its descriptions for both standards rendered with an empty
 /// GUID, which FMI 2.0 calls `guid` and FMI 3.0 `instantiationToken`; one binary serves both.
 pub fn guid<M: Model>() -> String {
-    let (info, vars, capabilities) = (M::info(), M::variables(), Capabilities::of::<M>());
+    let (info, vars) = (M::info(), M::variables());
+    let capabilities = Capabilities::of(&vars);
     let unsigned = crate::fmi2::xml::render(&info, &vars, String::new(), &capabilities)
         + &crate::fmi3::xml::render(&info, &vars, "", &capabilities, GENERATION_TOOL);
     format!("{{{}}}", uuid::Uuid::new_v5(&GUID_NAMESPACE, unsigned.as_bytes()))
@@ -322,12 +322,12 @@ pub fn guid<M: Model>() -> String {
 pub fn model_description<M: Model>() -> Result<String, String> {
     let (info, vars) = (M::info(), M::variables());
     check_variable_table(&info, &vars)?;
-    Ok(crate::fmi2::xml::render(&info, &vars, guid::<M>(), &Capabilities::of::<M>()))
+    Ok(crate::fmi2::xml::render(&info, &vars, guid::<M>(), &Capabilities::of(&vars)))
 }
 
 /// The complete FMI 3.0 modelDescription.xml of a model.
 pub fn model_description_fmi3<M: Model>() -> Result<String, String> {
     let (info, vars) = (M::info(), M::variables());
     check_variable_table(&info, &vars)?;
-    Ok(crate::fmi3::xml::render(&info, &vars, &guid::<M>(), &Capabilities::of::<M>(), GENERATION_TOOL))
+    Ok(crate::fmi3::xml::render(&info, &vars, &guid::<M>(), &Capabilities::of(&vars), GENERATION_TOOL))
 }

@@ -69,81 +69,39 @@ fn check_scalars(log: &Log, nvr: usize, n_values: usize) -> Result<(), Status> {
     )))
 }
 
-/// # Safety
-/// Pointers as in the FMI 3.0 standard.
-pub unsafe fn get_float64<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *mut f64, nv: usize) -> Status {
-    unsafe {
-        call::<M>(c, "fmi3GetFloat64", |core, log| {
-            check_scalars(log, nvr, nv)?;
-            let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice_mut(log, v, nvr, "values")?);
-            core.get_values(log, vrs, Outgoing::Real(values))
-        })
-    }
+/// A get or set of scalars of one type: `nValues` checked, then the shared body of the core.
+macro_rules! scalars {
+    ($get:ident, $get_name:literal, $set:ident, $set_name:literal, $t:ty, $variant:ident) => {
+        /// # Safety
+        /// Pointers as in the FMI 3.0 standard.
+        pub unsafe fn $get<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *mut $t, nv: usize) -> Status {
+            unsafe {
+                call::<M>(c, $get_name, |core, log| {
+                    check_scalars(log, nvr, nv)?;
+                    let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice_mut(log, v, nvr, "values")?);
+                    core.get_values(log, vrs, Outgoing::$variant(values))
+                })
+            }
+        }
+
+        /// # Safety
+        /// Pointers as in the FMI 3.0 standard.
+        pub unsafe fn $set<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *const $t, nv: usize) -> Status {
+            unsafe {
+                call::<M>(c, $set_name, |core, log| {
+                    check_scalars(log, nvr, nv)?;
+                    let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice(log, v, nvr, "values")?);
+                    core.set_values(log, vrs, Incoming::$variant(values))
+                })
+            }
+        }
+    };
 }
 
-/// # Safety
-/// Pointers as in the FMI 3.0 standard.
-pub unsafe fn set_float64<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *const f64, nv: usize) -> Status {
-    unsafe {
-        call::<M>(c, "fmi3SetFloat64", |core, log| {
-            check_scalars(log, nvr, nv)?;
-            let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice(log, v, nvr, "values")?);
-            core.set_values(log, vrs, Incoming::Real(values))
-        })
-    }
-}
-
-/// # Safety
-/// Pointers as in the FMI 3.0 standard.
-pub unsafe fn get_int32<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *mut i32, nv: usize) -> Status {
-    unsafe {
-        call::<M>(c, "fmi3GetInt32", |core, log| {
-            check_scalars(log, nvr, nv)?;
-            let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice_mut(log, v, nvr, "values")?);
-            core.get_values(log, vrs, Outgoing::Integer(values))
-        })
-    }
-}
-
-/// # Safety
-/// Pointers as in the FMI 3.0 standard.
-pub unsafe fn set_int32<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *const i32, nv: usize) -> Status {
-    unsafe {
-        call::<M>(c, "fmi3SetInt32", |core, log| {
-            check_scalars(log, nvr, nv)?;
-            let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice(log, v, nvr, "values")?);
-            core.set_values(log, vrs, Incoming::Integer(values))
-        })
-    }
-}
-
-/// fmi3GetInt64: the Enumerations.
-///
-/// # Safety
-/// Pointers as in the FMI 3.0 standard.
-pub unsafe fn get_int64<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *mut i64, nv: usize) -> Status {
-    unsafe {
-        call::<M>(c, "fmi3GetInt64", |core, log| {
-            check_scalars(log, nvr, nv)?;
-            let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice_mut(log, v, nvr, "values")?);
-            core.get_values(log, vrs, Outgoing::Int64(values))
-        })
-    }
-}
-
-/// fmi3SetInt64: the Enumerations.
-///
-/// # Safety
-/// Pointers as in the FMI 3.0 standard.
-pub unsafe fn set_int64<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *const i64, nv: usize) -> Status {
-    unsafe {
-        call::<M>(c, "fmi3SetInt64", |core, log| {
-            check_scalars(log, nvr, nv)?;
-            let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice(log, v, nvr, "values")?);
-            core.set_values(log, vrs, Incoming::Int64(values))
-        })
-    }
-}
+scalars!(get_float64, "fmi3GetFloat64", set_float64, "fmi3SetFloat64", f64, Real);
+scalars!(get_int32, "fmi3GetInt32", set_int32, "fmi3SetInt32", i32, Integer);
+// fmi3Get/SetInt64: the Enumerations.
+scalars!(get_int64, "fmi3GetInt64", set_int64, "fmi3SetInt64", i64, Int64);
 
 /// # Safety
 /// Pointers as in the FMI 3.0 standard.
