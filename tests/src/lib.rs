@@ -221,3 +221,50 @@ pub mod abi {
     pub type Deserialize = unsafe extern "C" fn(Component, *const c_char, usize, *mut *mut c_void) -> Fmi2Status;
     pub type StatusOf<T> = unsafe extern "C" fn(Component, c_int, *mut T) -> Fmi2Status;
 }
+
+/// The departures from the standards' call-state tables of `dist/<fmu>.fmu`: the layer's, and
+/// the controller's own (its outputs are its learner's, so it takes no start values for them).
+pub fn deviations(fmu: &str) -> Vec<fmi_conformance::Deviation> {
+    use fmi_conformance::{Deviation, State, Verdict, description::Causality, description::Initial};
+    let mut all = fmi_conformance::layer_deviations();
+    if fmu.starts_with("ADHDPController") {
+        all.push(Deviation {
+            standard: None,
+            interface: None,
+            states: &[State::Instantiated, State::InitializationMode],
+            functions: &[
+                "fmi2SetReal",
+                "fmi2SetInteger",
+                "fmi2SetBoolean",
+                "fmi3SetFloat64",
+                "fmi3SetInt32",
+                "fmi3SetBoolean",
+            ],
+            applies: |d, v| v.is_some_and(|v| v.causality == Causality::Output && d.initial(v) == Some(Initial::Exact)),
+            verdict: Verdict::Refused,
+            why: "the controller's outputs are its learner's: it takes no start values for them (they hold their \
+                  declared start values until the first evaluation)",
+        });
+    }
+    all
+}
+
+/// The call-state conformance check of a packaged FMU through its library; `misbehaviour` makes
+/// its steps fail where the model can be made to.
+pub fn conformance(raw: &RawFmu, misbehaviour: Option<fmi_conformance::Misbehaviour>) -> fmi_conformance::Fmu<'_> {
+    let description = fmi_conformance::Description::parse(&raw.model_description).unwrap();
+    let fmi3 = description.standard == fmi_conformance::Standard::Fmi3;
+    let resources = if fmi3 {
+        CString::new(format!("{}/resources/", raw.dir.path().display())).unwrap()
+    } else {
+        raw.resource_uri()
+    };
+    let deviations = deviations(&description.model_identifier);
+    fmi_conformance::Fmu {
+        description,
+        resolve: Box::new(move |name: &str| unsafe { raw.lib.get::<*const c_void>(name.as_bytes()) }.ok().map(|s| *s)),
+        resources: Some(resources),
+        misbehaviour,
+        deviations,
+    }
+}

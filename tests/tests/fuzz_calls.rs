@@ -7,8 +7,11 @@
 //! must return fmi2OK, fmi2Warning, fmi2Discard, fmi2Error or fmi2Pending: fmi2Fatal only comes
 //! from a panic caught at the boundary, so it fails the test like a crash does, and so does a
 //! sequence that runs longer than `FMI_FUZZ_TIMEOUT` seconds (default 20): a hang must fail, not
-//! stall CI. A failure prints the calls of its sequence. Afterwards a well-formed sequence must
-//! still work.
+//! stall CI. An oracle follows each instance through the standards' state machines
+//! (`fmi-conformance`): a call their tables refuse in the state it is in, one naming an unknown
+//! value reference, and any call without an instance must return Error and leave the serialized
+//! FMU state as it was. A failure prints the calls of its sequence. Afterwards a well-formed
+//! sequence must still work.
 //!
 //! Sequence k is drawn from its own seed, so `FMI_FUZZ_FIRST=k FMI_FUZZ_SEQUENCES=1` replays it.
 //! CI runs 10 000 sequences per standard; `FMI_FUZZ_SEQUENCES=1000000 cargo test --release -p importer-tests
@@ -21,7 +24,9 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
-use importer_tests::{Capture, Fmi2CallbackFunctions, RawFmu};
+use fmi_conformance::{Description, Deviation, Interface, Standard, State, machine::Machine};
+use fmi_layer::state::Phase;
+use importer_tests::{Capture, Fmi2CallbackFunctions, RawFmu, deviations};
 use rand_chacha::ChaCha8Rng;
 use rand_core::{Rng, SeedableRng};
 
@@ -92,10 +97,7 @@ impl Api {
             state_size: raw.sym("fmi2SerializedFMUstateSize"),
             serialize: raw.sym("fmi2SerializeFMUstate"),
             deserialize: raw.sym("fmi2DeSerializeFMUstate"),
-            status_int: ["fmi2GetStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus"]
-                .iter()
-                .map(|n| raw.sym(n))
-                .collect(),
+            status_int: STATUS_INT.iter().map(|n| raw.sym(n)).collect(),
             status_real: raw.sym("fmi2GetRealStatus"),
             status_string: raw.sym("fmi2GetStringStatus"),
             directional: raw.sym("fmi2GetDirectionalDerivative"),
@@ -117,6 +119,8 @@ const SIMPLE: [&str; 7] = [
     "fmi2EnterEventMode",
     "fmi2EnterContinuousTimeMode",
 ];
+
+const STATUS_INT: [&str; 3] = ["fmi2GetStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus"];
 
 const ME_ARRAYS: [&str; 4] =
     ["fmi2GetContinuousStates", "fmi2GetDerivatives", "fmi2GetEventIndicators", "fmi2GetNominalsOfContinuousStates"];
@@ -209,6 +213,105 @@ fn start_watchdog(epoch: Instant, limit: Duration) {
     });
 }
 
+/// The oracle of a sequence: the instance's state as the standards' state machines follow it
+/// (`fmi-conformance`), and the check that every call the tables refuse (or that names an
+/// unknown value reference, or no instance) returns Error and leaves the instance's serialized
+/// FMU state as it was.
+struct Oracle<'a> {
+    description: &'a Description,
+    deviations: &'a [Deviation],
+    machine: Option<Machine>,
+    /// The instance's serialized FMU state, where it can be read.
+    snapshot: &'a dyn Fn(C) -> Option<Vec<u8>>,
+}
+
+fn fail(message: String) -> ! {
+    panic!("sequence {}: {message}; its calls:\n  {}", RUNNING.load(Ordering::SeqCst), trace_text())
+}
+
+impl Oracle<'_> {
+    /// Follows a new instance of `interface` (or none, when instantiation returned null).
+    fn instantiated(&mut self, c: C, interface: Interface) {
+        self.machine = (!c.is_null()).then(|| Machine::new(self.description.standard, interface));
+    }
+
+    /// Why the tables refuse `function` on `target` naming `vrs`, if they do, with the instance's
+    /// state before the call.
+    fn refusal(&self, c: C, target: C, function: &str, vrs: &[u32]) -> Option<(String, Option<Vec<u8>>)> {
+        if target.is_null() {
+            return Some(("no instance was given".into(), None));
+        }
+        let machine = self.machine.as_ref()?;
+        if machine.state == State::Fatal {
+            return None;
+        }
+        let mut named = Vec::new();
+        for &vr in vrs {
+            match self.description.variables.iter().find(|v| v.vr == vr) {
+                Some(v) => named.push(v),
+                None => return Some((format!("value reference {vr} is unknown"), (self.snapshot)(c))),
+            }
+        }
+        let why = machine.refuses(self.description, function, &named, self.deviations)?;
+        Some((why, (self.snapshot)(c)))
+    }
+
+    /// Makes one call and checks it: `f` calls `function` on `target` (the instance `c`, or null)
+    /// naming `vrs`.
+    fn call(
+        &mut self,
+        c: C,
+        target: C,
+        function: &str,
+        vrs: &[u32],
+        what: impl AsRef<str>,
+        f: impl FnOnce() -> St,
+    ) -> St {
+        let refused = self.refusal(c, target, function, vrs);
+        let status = f();
+        let what = what.as_ref();
+        check(status, what);
+        if let Some((why, before)) = refused {
+            if status != 3 {
+                fail(format!("{what} returned {status}, but the standard's tables refuse it: {why}"));
+            }
+            if let Some(before) = before
+                && (self.snapshot)(c).as_ref() != Some(&before)
+            {
+                fail(format!("{what} was refused but changed the instance's state ({why})"));
+            }
+        }
+        if target == c
+            && let Some(m) = &mut self.machine
+        {
+            m.after(function, status);
+            if m.unknown {
+                let blob =
+                    (self.snapshot)(c).unwrap_or_else(|| fail(format!("after {what}: the state cannot be read")));
+                let phase = fmi_layer::state::phase_of(&blob).unwrap_or_else(|e| fail(format!("after {what}: {e}")));
+                m.resync(state_of(phase, m.standard));
+            }
+        }
+        status
+    }
+}
+
+/// The standards' state of a phase the layer saved.
+fn state_of(phase: Phase, standard: Standard) -> State {
+    match phase {
+        Phase::Instantiated => State::Instantiated,
+        Phase::InitializationMode => State::InitializationMode,
+        Phase::StepComplete => State::StepComplete,
+        Phase::StepFailed => State::StepFailed,
+        Phase::Terminated => State::Terminated,
+        // FMI 3.0, section 2.3.1: an Error leaves the instance in Terminated.
+        Phase::Error if standard == Standard::Fmi3 => State::Terminated,
+        Phase::Error => State::Error,
+        Phase::EventMode => State::EventMode,
+        Phase::ContinuousTimeMode => State::ContinuousTimeMode,
+    }
+}
+
 struct Target {
     // Keeps the library loaded for as long as its function pointers are used.
     _raw: RawFmu,
@@ -218,6 +321,8 @@ struct Target {
     callbacks: Box<Fmi2CallbackFunctions>,
     max_vr: u32,
     name: &'static str,
+    description: Description,
+    deviations: Vec<Deviation>,
 }
 
 impl Target {
@@ -227,17 +332,36 @@ impl Target {
         let guid = CString::new(raw.guid.clone()).unwrap();
         let capture = Capture::default();
         let callbacks = Box::new(capture.callbacks());
-        Self { _raw: raw, api, guid, capture, callbacks, max_vr, name }
+        let description = Description::parse(&raw.model_description).unwrap();
+        Self { _raw: raw, api, guid, capture, callbacks, max_vr, name, description, deviations: deviations(name) }
     }
 
-    fn instantiate(&self, rng: &mut ChaCha8Rng) -> C {
+    /// A new instance (null when refused) and the interface asked for.
+    fn instantiate(&self, rng: &mut ChaCha8Rng) -> (C, Interface) {
         let bad_guid = CString::new("{not-the-guid}").unwrap();
         let guid = if rng.next_u32().is_multiple_of(10) { &bad_guid } else { &self.guid };
         // Model Exchange (0) a third of the time, an invalid type now and then.
         let kind = pick(rng, &[0, 0, 1, 1, 1, 1, 7]);
         let name: *const c_char = if rng.next_u32().is_multiple_of(20) { null() } else { c"fuzz".as_ptr() };
         let logging = (rng.next_u32() % 2) as c_int;
-        unsafe { (self.api.instantiate)(name, kind, guid.as_ptr(), null(), &*self.callbacks, 0, logging) }
+        let c = unsafe { (self.api.instantiate)(name, kind, guid.as_ptr(), null(), &*self.callbacks, 0, logging) };
+        (c, if kind == 0 { Interface::ModelExchange } else { Interface::CoSimulation })
+    }
+
+    /// The serialized FMU state of `c`.
+    fn snapshot(&self, c: C) -> Option<Vec<u8>> {
+        let a = &self.api;
+        let mut s = null_mut();
+        let mut size = 0usize;
+        unsafe {
+            if (a.get_state)(c, &mut s) != 0 || (a.state_size)(c, s, &mut size) != 0 {
+                return None;
+            }
+            let mut bytes = vec![0u8; size];
+            let status = (a.serialize)(c, s, bytes.as_mut_ptr() as *mut c_char, size);
+            (a.free_state)(c, &mut s);
+            (status == 0).then_some(bytes)
+        }
     }
 
     /// One random sequence; returns the number of calls made.
@@ -250,7 +374,11 @@ impl Target {
 
     fn sequence(&self, rng: &mut ChaCha8Rng) -> usize {
         let a = &self.api;
-        let mut c = self.instantiate(rng);
+        let snapshot = |c: C| self.snapshot(c);
+        let mut o =
+            Oracle { description: &self.description, deviations: &self.deviations, machine: None, snapshot: &snapshot };
+        let (mut c, interface) = self.instantiate(rng);
+        o.instantiated(c, interface);
         note(format!("{}: fmi2Instantiate -> {}", self.name, if c.is_null() { "null" } else { "an instance" }));
         let mut states: Vec<*mut c_void> = Vec::new();
         let mut blob: Vec<u8> = Vec::new();
@@ -267,7 +395,7 @@ impl Target {
                 match rng.next_u32() % 29 {
                     0..=4 => {
                         let i = rng.next_u32() as usize % a.simple.len();
-                        check((a.simple[i])(target), SIMPLE[i])
+                        o.call(c, target, SIMPLE[i], &[], SIMPLE[i], || (a.simple[i])(target));
                     }
                     5 => {
                         let (tol_on, tol, start, stop_on, stop) = (
@@ -277,40 +405,52 @@ impl Target {
                             (rng.next_u32() % 2) as c_int,
                             real(rng),
                         );
-                        check(
-                            (a.setup)(target, tol_on, tol, start, stop_on, stop),
+                        o.call(
+                            c,
+                            target,
+                            "fmi2SetupExperiment",
+                            &[],
                             format!("fmi2SetupExperiment({tol_on}, {tol}, {start}, {stop_on}, {stop})"),
-                        )
+                            || (a.setup)(target, tol_on, tol, start, stop_on, stop),
+                        );
                     }
                     6 => {
                         let v: Vec<f64> = (0..n).map(|_| real(rng)).collect();
-                        check(
-                            (a.set_real)(target, vr_ptr, n, if null_arrays { null() } else { v.as_ptr() }),
-                            format!("fmi2SetReal({vrs:?}, {v:?}, null arrays {null_arrays})"),
-                        )
+                        let what = format!("fmi2SetReal({vrs:?}, {v:?}, null arrays {null_arrays})");
+                        o.call(c, target, "fmi2SetReal", &vrs, what, || {
+                            (a.set_real)(target, vr_ptr, n, if null_arrays { null() } else { v.as_ptr() })
+                        });
                     }
                     7 => {
                         let mut v = vec![0.0; n];
-                        check(
-                            (a.get_real)(target, vr_ptr, n, if null_arrays { null_mut() } else { v.as_mut_ptr() }),
-                            format!("fmi2GetReal({vrs:?}, null arrays {null_arrays})"),
-                        )
+                        let what = format!("fmi2GetReal({vrs:?}, null arrays {null_arrays})");
+                        o.call(c, target, "fmi2GetReal", &vrs, what, || {
+                            (a.get_real)(target, vr_ptr, n, if null_arrays { null_mut() } else { v.as_mut_ptr() })
+                        });
                     }
                     8 => {
                         let v: Vec<c_int> = (0..n).map(|_| pick(rng, &[0, 1, 2, -5, 6, i32::MAX, i32::MIN])).collect();
-                        check((a.set_int)(target, vr_ptr, n, v.as_ptr()), format!("fmi2SetInteger({vrs:?}, {v:?})"))
+                        let what = format!("fmi2SetInteger({vrs:?}, {v:?})");
+                        o.call(c, target, "fmi2SetInteger", &vrs, what, || (a.set_int)(target, vr_ptr, n, v.as_ptr()));
                     }
                     9 => {
                         let mut v = vec![0; n];
-                        check((a.get_int)(target, vr_ptr, n, v.as_mut_ptr()), format!("fmi2GetInteger({vrs:?})"))
+                        let what = format!("fmi2GetInteger({vrs:?})");
+                        o.call(c, target, "fmi2GetInteger", &vrs, what, || {
+                            (a.get_int)(target, vr_ptr, n, v.as_mut_ptr())
+                        });
                     }
                     10 => {
                         let v: Vec<c_int> = (0..n).map(|_| pick(rng, &[0, 1, 2, -1])).collect();
-                        check((a.set_bool)(target, vr_ptr, n, v.as_ptr()), format!("fmi2SetBoolean({vrs:?}, {v:?})"))
+                        let what = format!("fmi2SetBoolean({vrs:?}, {v:?})");
+                        o.call(c, target, "fmi2SetBoolean", &vrs, what, || (a.set_bool)(target, vr_ptr, n, v.as_ptr()));
                     }
                     11 => {
                         let mut v = vec![0; n];
-                        check((a.get_bool)(target, vr_ptr, n, v.as_mut_ptr()), format!("fmi2GetBoolean({vrs:?})"))
+                        let what = format!("fmi2GetBoolean({vrs:?})");
+                        o.call(c, target, "fmi2GetBoolean", &vrs, what, || {
+                            (a.get_bool)(target, vr_ptr, n, v.as_mut_ptr())
+                        });
                     }
                     12 => {
                         let bad = [0xffu8, 0xfe, 0];
@@ -327,17 +467,24 @@ impl Target {
                                 )
                             })
                             .collect();
-                        check((a.set_string)(target, vr_ptr, n, strings.as_ptr()), format!("fmi2SetString({vrs:?})"))
+                        let what = format!("fmi2SetString({vrs:?})");
+                        o.call(c, target, "fmi2SetString", &vrs, what, || {
+                            (a.set_string)(target, vr_ptr, n, strings.as_ptr())
+                        });
                     }
                     13 => {
                         let mut v = vec![null(); n];
-                        check((a.get_string)(target, vr_ptr, n, v.as_mut_ptr()), format!("fmi2GetString({vrs:?})"))
+                        let what = format!("fmi2GetString({vrs:?})");
+                        o.call(c, target, "fmi2GetString", &vrs, what, || {
+                            (a.get_string)(target, vr_ptr, n, v.as_mut_ptr())
+                        });
                     }
                     14 | 15 => {
                         let tc = pick(rng, &[t, t, t, 0.0, t + 0.01, f64::NAN, -1.0]);
                         let h = pick(rng, STEP_SIZES);
-                        let s = (a.do_step)(target, tc, h, 1);
-                        check(s, format!("fmi2DoStep({tc:e}, {h:e})"));
+                        let s = o.call(c, target, "fmi2DoStep", &[], format!("fmi2DoStep({tc:e}, {h:e})"), || {
+                            (a.do_step)(target, tc, h, 1)
+                        });
                         if s <= 1 {
                             t = tc + h;
                         }
@@ -351,20 +498,16 @@ impl Target {
                             bad.as_ptr() as *const c_char,
                         ];
                         let chosen: Vec<*const c_char> = (0..n).map(|_| pick(rng, &cats)).collect();
-                        check(
-                            (a.debug)(
-                                target,
-                                (rng.next_u32() % 2) as c_int,
-                                n,
-                                if null_arrays { null() } else { chosen.as_ptr() },
-                            ),
-                            "fmi2SetDebugLogging",
-                        )
+                        let on = (rng.next_u32() % 2) as c_int;
+                        o.call(c, target, "fmi2SetDebugLogging", &[], "fmi2SetDebugLogging", || {
+                            (a.debug)(target, on, n, if null_arrays { null() } else { chosen.as_ptr() })
+                        });
                     }
                     17 => {
                         let mut s = null_mut();
-                        let r = (a.get_state)(target, if null_arrays { null_mut() } else { &mut s });
-                        check(r, "fmi2GetFMUstate");
+                        o.call(c, target, "fmi2GetFMUstate", &[], "fmi2GetFMUstate", || {
+                            (a.get_state)(target, if null_arrays { null_mut() } else { &mut s })
+                        });
                         if !s.is_null() {
                             states.push(s);
                         }
@@ -375,29 +518,37 @@ impl Target {
                         } else {
                             pick(rng, &[null_mut(), 0x1000usize as *mut c_void, 0xdead_beefusize as *mut c_void])
                         };
-                        check((a.set_state)(target, s), "fmi2SetFMUstate")
+                        o.call(c, target, "fmi2SetFMUstate", &[], "fmi2SetFMUstate", || (a.set_state)(target, s));
                     }
                     19 => {
                         if !states.is_empty() {
                             let i = rng.next_u32() as usize % states.len();
                             let mut s = states[i];
-                            let r = (a.free_state)(target, &mut s);
-                            check(r, "fmi2FreeFMUstate");
+                            let r = o.call(c, target, "fmi2FreeFMUstate", &[], "fmi2FreeFMUstate", || {
+                                (a.free_state)(target, &mut s)
+                            });
                             if r == 0 {
                                 states.swap_remove(i);
                             }
                         } else {
                             let mut garbage = 0x2000usize as *mut c_void;
-                            check((a.free_state)(target, &mut garbage), "fmi2FreeFMUstate");
+                            o.call(c, target, "fmi2FreeFMUstate", &[], "fmi2FreeFMUstate", || {
+                                (a.free_state)(target, &mut garbage)
+                            });
                         }
                     }
                     20 => {
                         let s = states.first().copied().unwrap_or(0x3000usize as *mut c_void);
                         let mut size = 0usize;
-                        check((a.state_size)(target, s, &mut size), "fmi2SerializedFMUstateSize");
+                        o.call(c, target, "fmi2SerializedFMUstateSize", &[], "fmi2SerializedFMUstateSize", || {
+                            (a.state_size)(target, s, &mut size)
+                        });
                         let mut buf = vec![0u8; size.min(1 << 20)];
                         let given = pick(rng, &[buf.len(), buf.len().saturating_sub(1), 0]);
-                        if (a.serialize)(target, s, buf.as_mut_ptr() as *mut c_char, given.min(buf.len())) == 0 {
+                        let r = o.call(c, target, "fmi2SerializeFMUstate", &[], "fmi2SerializeFMUstate", || {
+                            (a.serialize)(target, s, buf.as_mut_ptr() as *mut c_char, given.min(buf.len()))
+                        });
+                        if r == 0 {
                             blob = buf;
                         }
                     }
@@ -416,10 +567,9 @@ impl Target {
                             bytes.truncate(rng.next_u32() as usize % bytes.len());
                         }
                         let mut s = null_mut();
-                        check(
-                            (a.deserialize)(target, bytes.as_ptr() as *const c_char, bytes.len(), &mut s),
-                            "fmi2DeSerializeFMUstate",
-                        );
+                        o.call(c, target, "fmi2DeSerializeFMUstate", &[], "fmi2DeSerializeFMUstate", || {
+                            (a.deserialize)(target, bytes.as_ptr() as *const c_char, bytes.len(), &mut s)
+                        });
                         if !s.is_null() {
                             states.push(s);
                         }
@@ -429,16 +579,17 @@ impl Target {
                         let mut vi = 0;
                         let mut vr = 0.0;
                         let mut vs = null();
-                        check(
-                            (a.status_int[rng.next_u32() as usize % a.status_int.len()])(
-                                target,
-                                kind,
-                                if null_arrays { null_mut() } else { &mut vi },
-                            ),
-                            "a status",
-                        );
-                        check((a.status_real)(target, kind, &mut vr), "fmi2GetRealStatus");
-                        check((a.status_string)(target, kind, &mut vs), "fmi2GetStringStatus");
+                        let i = rng.next_u32() as usize % a.status_int.len();
+                        let name = STATUS_INT[i];
+                        o.call(c, target, name, &[], name, || {
+                            (a.status_int[i])(target, kind, if null_arrays { null_mut() } else { &mut vi })
+                        });
+                        o.call(c, target, "fmi2GetRealStatus", &[], "fmi2GetRealStatus", || {
+                            (a.status_real)(target, kind, &mut vr)
+                        });
+                        o.call(c, target, "fmi2GetStringStatus", &[], "fmi2GetStringStatus", || {
+                            (a.status_string)(target, kind, &mut vs)
+                        });
                     }
                     23 => {
                         // Unknowns and knowns drawn alike, a direction of any value.
@@ -446,7 +597,8 @@ impl Target {
                         let knowns = self.value_references(rng, k);
                         let seed: Vec<f64> = (0..k).map(|_| real(rng)).collect();
                         let mut out = vec![0.0; n];
-                        check(
+                        let what = format!("fmi2GetDirectionalDerivative({vrs:?}, {knowns:?}, {seed:?})");
+                        o.call(c, target, "fmi2GetDirectionalDerivative", &[], what, || {
                             (a.directional)(
                                 target,
                                 vr_ptr,
@@ -455,54 +607,54 @@ impl Target {
                                 k,
                                 if null_arrays { null() } else { seed.as_ptr() },
                                 if null_arrays { null_mut() } else { out.as_mut_ptr() },
-                            ),
-                            format!("fmi2GetDirectionalDerivative({vrs:?}, {knowns:?}, {seed:?})"),
-                        );
+                            )
+                        });
                     }
                     24 => {
                         let mut info = fmi_layer::fmi2::types::Fmi2EventInfo::default();
-                        check(
-                            (a.new_discrete_states)(target, if null_arrays { null_mut() } else { &mut info }),
-                            "fmi2NewDiscreteStates",
-                        );
+                        o.call(c, target, "fmi2NewDiscreteStates", &[], "fmi2NewDiscreteStates", || {
+                            (a.new_discrete_states)(target, if null_arrays { null_mut() } else { &mut info })
+                        });
                         let (mut enter, mut stop) = (0, 0);
-                        check(
+                        o.call(c, target, "fmi2CompletedIntegratorStep", &[], "fmi2CompletedIntegratorStep", || {
                             (a.completed_integrator_step)(
                                 target,
                                 1,
                                 &mut enter,
                                 if null_arrays { null_mut() } else { &mut stop },
-                            ),
-                            "fmi2CompletedIntegratorStep",
-                        );
+                            )
+                        });
                     }
                     25 => {
                         let any = real(rng);
                         let time = pick(rng, &[t, t + 0.01, any, f64::NAN, 1e300]);
-                        check((a.set_time)(target, time), format!("fmi2SetTime({time:e})"))
+                        o.call(c, target, "fmi2SetTime", &[], format!("fmi2SetTime({time:e})"), || {
+                            (a.set_time)(target, time)
+                        });
                     }
                     26 => {
                         let k = pick(rng, &[4usize, 4, 4, 3, 5, 0]);
                         let x: Vec<f64> = (0..k).map(|_| real(rng)).collect();
-                        check(
-                            (a.set_states)(target, if null_arrays { null() } else { x.as_ptr() }, k),
-                            format!("fmi2SetContinuousStates({x:?})"),
-                        )
+                        let what = format!("fmi2SetContinuousStates({x:?})");
+                        o.call(c, target, "fmi2SetContinuousStates", &[], what, || {
+                            (a.set_states)(target, if null_arrays { null() } else { x.as_ptr() }, k)
+                        });
                     }
                     27 => {
                         let i = rng.next_u32() as usize % a.me_arrays.len();
                         let k = pick(rng, &[4usize, 2, 2, 3, 5, 0]);
                         let mut v = vec![0.0; k];
-                        check(
-                            (a.me_arrays[i])(target, if null_arrays { null_mut() } else { v.as_mut_ptr() }, k),
-                            format!("{}({k})", ME_ARRAYS[i]),
-                        )
+                        o.call(c, target, ME_ARRAYS[i], &[], format!("{}({k})", ME_ARRAYS[i]), || {
+                            (a.me_arrays[i])(target, if null_arrays { null_mut() } else { v.as_mut_ptr() }, k)
+                        });
                     }
                     _ => {
                         // Re-instantiate now and then (the old instance is freed first).
                         (a.free)(c);
                         states.clear();
-                        c = self.instantiate(rng);
+                        let (fresh, interface) = self.instantiate(rng);
+                        c = fresh;
+                        o.instantiated(c, interface);
                         note(format!(
                             "fmi2FreeInstance, then fmi2Instantiate -> {}",
                             if c.is_null() { "null" } else { "an instance" }
@@ -651,6 +803,7 @@ struct Api3 {
         Vec<unsafe extern "C" fn(C, *const u32, usize, *const u32, usize, *const f64, usize, *mut f64, usize) -> St>,
     get_state: unsafe extern "C" fn(C, *mut *mut c_void) -> St,
     set_state: unsafe extern "C" fn(C, *mut c_void) -> St,
+    free_state: unsafe extern "C" fn(C, *mut *mut c_void) -> St,
     serialize: unsafe extern "C" fn(C, *mut c_void, *mut u8, usize) -> St,
     state_size: unsafe extern "C" fn(C, *mut c_void, *mut usize) -> St,
     deserialize: unsafe extern "C" fn(C, *const u8, usize, *mut *mut c_void) -> St,
@@ -672,6 +825,16 @@ const SIMPLE3: [&str; 9] = [
     "fmi3EvaluateDiscreteStates",
 ];
 
+/// Gets and sets of the types no variable of these FMUs has.
+const OTHER3: [&str; 5] = ["fmi3GetFloat32", "fmi3SetUInt8", "fmi3GetUInt64", "fmi3SetBinary", "fmi3GetClock"];
+const ARRAYS3: [&str; 4] = [
+    "fmi3GetContinuousStates",
+    "fmi3GetContinuousStateDerivatives",
+    "fmi3GetEventIndicators",
+    "fmi3GetNominalsOfContinuousStates",
+];
+const COUNTS3: [&str; 2] = ["fmi3GetNumberOfContinuousStates", "fmi3GetNumberOfEventIndicators"];
+
 impl Api3 {
     fn load(raw: &RawFmu) -> Self {
         Self {
@@ -690,33 +853,20 @@ impl Api3 {
             set_bool: raw.sym("fmi3SetBoolean"),
             set_string: raw.sym("fmi3SetString"),
             get_string: raw.sym("fmi3GetString"),
-            other: ["fmi3GetFloat32", "fmi3SetUInt8", "fmi3GetUInt64", "fmi3SetBinary", "fmi3GetClock"]
-                .iter()
-                .map(|n| raw.sym(n))
-                .collect(),
+            other: OTHER3.iter().map(|n| raw.sym(n)).collect(),
             do_step: raw.sym("fmi3DoStep"),
             update: raw.sym("fmi3UpdateDiscreteStates"),
             partials: ["fmi3GetDirectionalDerivative", "fmi3GetAdjointDerivative"].iter().map(|n| raw.sym(n)).collect(),
             get_state: raw.sym("fmi3GetFMUState"),
             set_state: raw.sym("fmi3SetFMUState"),
+            free_state: raw.sym("fmi3FreeFMUState"),
             serialize: raw.sym("fmi3SerializeFMUState"),
             state_size: raw.sym("fmi3SerializedFMUStateSize"),
             deserialize: raw.sym("fmi3DeserializeFMUState"),
             set_time: raw.sym("fmi3SetTime"),
             set_states: raw.sym("fmi3SetContinuousStates"),
-            arrays: [
-                "fmi3GetContinuousStates",
-                "fmi3GetContinuousStateDerivatives",
-                "fmi3GetEventIndicators",
-                "fmi3GetNominalsOfContinuousStates",
-            ]
-            .iter()
-            .map(|n| raw.sym(n))
-            .collect(),
-            counts: ["fmi3GetNumberOfContinuousStates", "fmi3GetNumberOfEventIndicators"]
-                .iter()
-                .map(|n| raw.sym(n))
-                .collect(),
+            arrays: ARRAYS3.iter().map(|n| raw.sym(n)).collect(),
+            counts: COUNTS3.iter().map(|n| raw.sym(n)).collect(),
         }
     }
 }
@@ -727,6 +877,8 @@ struct Target3 {
     token: CString,
     max_vr: u32,
     name: &'static str,
+    description: Description,
+    deviations: Vec<Deviation>,
 }
 
 impl Target3 {
@@ -734,10 +886,28 @@ impl Target3 {
         let raw = RawFmu::open3(name);
         let api = Api3::load(&raw);
         let token = CString::new(raw.guid.clone()).unwrap();
-        Self { _raw: raw, api, token, max_vr, name }
+        let description = Description::parse(&raw.model_description).unwrap();
+        Self { _raw: raw, api, token, max_vr, name, description, deviations: deviations(name) }
     }
 
-    fn instantiate(&self, rng: &mut ChaCha8Rng) -> C {
+    /// The serialized FMU state of `c`.
+    fn snapshot(&self, c: C) -> Option<Vec<u8>> {
+        let a = &self.api;
+        let mut s = null_mut();
+        let mut size = 0usize;
+        unsafe {
+            if (a.get_state)(c, &mut s) != 0 || (a.state_size)(c, s, &mut size) != 0 {
+                return None;
+            }
+            let mut bytes = vec![0u8; size];
+            let status = (a.serialize)(c, s, bytes.as_mut_ptr(), size);
+            (a.free_state)(c, &mut s);
+            (status == 0).then_some(bytes)
+        }
+    }
+
+    /// A new instance (null when refused) and the interface asked for.
+    fn instantiate(&self, rng: &mut ChaCha8Rng) -> (C, Interface) {
         let bad = c"{not-the-token}";
         let token = if rng.next_u32().is_multiple_of(10) { bad.as_ptr() } else { self.token.as_ptr() };
         let name: *const c_char = if rng.next_u32().is_multiple_of(20) { null() } else { c"fuzz".as_ptr() };
@@ -745,10 +915,10 @@ impl Target3 {
         let logging = (rng.next_u32() % 2) as u8;
         unsafe {
             if rng.next_u32().is_multiple_of(3) {
-                (self.api.instantiate_me)(name, token, null(), 0, logging, null_mut(), log)
+                ((self.api.instantiate_me)(name, token, null(), 0, logging, null_mut(), log), Interface::ModelExchange)
             } else {
                 let events = u8::from(rng.next_u32().is_multiple_of(10));
-                (self.api.instantiate_cs)(
+                let c = (self.api.instantiate_cs)(
                     name,
                     token,
                     null(),
@@ -761,7 +931,8 @@ impl Target3 {
                     null_mut(),
                     log,
                     null(),
-                )
+                );
+                (c, Interface::CoSimulation)
             }
         }
     }
@@ -779,7 +950,11 @@ impl Target3 {
 
     fn sequence(&self, rng: &mut ChaCha8Rng) -> usize {
         let a = &self.api;
-        let mut c = self.instantiate(rng);
+        let snapshot = |c: C| self.snapshot(c);
+        let mut o =
+            Oracle { description: &self.description, deviations: &self.deviations, machine: None, snapshot: &snapshot };
+        let (mut c, interface) = self.instantiate(rng);
+        o.instantiated(c, interface);
         note(format!("{} (FMI 3.0): instantiate -> {}", self.name, if c.is_null() { "null" } else { "an instance" }));
         let mut states: Vec<*mut c_void> = Vec::new();
         let mut blob: Vec<u8> = Vec::new();
@@ -797,64 +972,84 @@ impl Target3 {
                 match rng.next_u32() % 22 {
                     0..=3 => {
                         let i = rng.next_u32() as usize % a.simple.len();
-                        check((a.simple[i])(target), SIMPLE3[i])
+                        o.call(c, target, SIMPLE3[i], &[], SIMPLE3[i], || (a.simple[i])(target));
                     }
                     4 => {
                         let (tol, start, stop) = (real(rng), real(rng), real(rng));
                         let (on1, on2) = ((rng.next_u32() % 2) as u8, (rng.next_u32() % 2) as u8);
-                        check(
-                            (a.enter_init)(target, on1, tol, start, on2, stop),
-                            format!("fmi3EnterInitializationMode({start}, {stop})"),
-                        )
+                        let what = format!("fmi3EnterInitializationMode({start}, {stop})");
+                        o.call(c, target, "fmi3EnterInitializationMode", &[], what, || {
+                            (a.enter_init)(target, on1, tol, start, on2, stop)
+                        });
                     }
                     5 => {
                         let v: Vec<f64> = (0..nv).map(|_| real(rng)).collect();
-                        check((a.set_f64)(target, vr_ptr, n, v.as_ptr(), nv), format!("fmi3SetFloat64({vrs:?}, {v:?})"))
+                        let what = format!("fmi3SetFloat64({vrs:?}, {v:?})");
+                        o.call(c, target, "fmi3SetFloat64", &vrs, what, || {
+                            (a.set_f64)(target, vr_ptr, n, v.as_ptr(), nv)
+                        });
                     }
                     6 => {
                         let mut v = vec![0.0; nv];
-                        check((a.get_f64)(target, vr_ptr, n, v.as_mut_ptr(), nv), format!("fmi3GetFloat64({vrs:?})"))
+                        let what = format!("fmi3GetFloat64({vrs:?})");
+                        o.call(c, target, "fmi3GetFloat64", &vrs, what, || {
+                            (a.get_f64)(target, vr_ptr, n, v.as_mut_ptr(), nv)
+                        });
                     }
                     7 => {
                         let v: Vec<i32> = (0..nv).map(|_| pick(rng, &[0, 1, 2, -5, i32::MAX, i32::MIN])).collect();
-                        check((a.set_i32)(target, vr_ptr, n, v.as_ptr(), nv), format!("fmi3SetInt32({vrs:?}, {v:?})"));
+                        let what = format!("fmi3SetInt32({vrs:?}, {v:?})");
+                        o.call(c, target, "fmi3SetInt32", &vrs, what, || {
+                            (a.set_i32)(target, vr_ptr, n, v.as_ptr(), nv)
+                        });
                         let mut w = vec![0; nv];
-                        check((a.get_i32)(target, vr_ptr, n, w.as_mut_ptr(), nv), "fmi3GetInt32")
+                        o.call(c, target, "fmi3GetInt32", &vrs, "fmi3GetInt32", || {
+                            (a.get_i32)(target, vr_ptr, n, w.as_mut_ptr(), nv)
+                        });
                     }
                     8 => {
                         let v: Vec<i64> = (0..nv).map(|_| pick(rng, &[0, 1, 2, -1, i64::MAX, 1 << 40])).collect();
-                        check((a.set_i64)(target, vr_ptr, n, v.as_ptr(), nv), format!("fmi3SetInt64({vrs:?}, {v:?})"));
+                        let what = format!("fmi3SetInt64({vrs:?}, {v:?})");
+                        o.call(c, target, "fmi3SetInt64", &vrs, what, || {
+                            (a.set_i64)(target, vr_ptr, n, v.as_ptr(), nv)
+                        });
                         let mut w = vec![0; nv];
-                        check((a.get_i64)(target, vr_ptr, n, w.as_mut_ptr(), nv), "fmi3GetInt64")
+                        o.call(c, target, "fmi3GetInt64", &vrs, "fmi3GetInt64", || {
+                            (a.get_i64)(target, vr_ptr, n, w.as_mut_ptr(), nv)
+                        });
                     }
                     9 => {
                         let v: Vec<u8> = (0..nv).map(|_| pick(rng, &[0, 1, 2, 255])).collect();
-                        check(
-                            (a.set_bool)(target, vr_ptr, n, v.as_ptr(), nv),
-                            format!("fmi3SetBoolean({vrs:?}, {v:?})"),
-                        );
+                        let what = format!("fmi3SetBoolean({vrs:?}, {v:?})");
+                        o.call(c, target, "fmi3SetBoolean", &vrs, what, || {
+                            (a.set_bool)(target, vr_ptr, n, v.as_ptr(), nv)
+                        });
                         let mut w = vec![0; nv];
-                        check((a.get_bool)(target, vr_ptr, n, w.as_mut_ptr(), nv), "fmi3GetBoolean")
+                        o.call(c, target, "fmi3GetBoolean", &vrs, "fmi3GetBoolean", || {
+                            (a.get_bool)(target, vr_ptr, n, w.as_mut_ptr(), nv)
+                        });
                     }
                     10 => {
                         let bad = [0xffu8, 0xfe, 0];
                         let strings: Vec<*const c_char> = (0..nv)
                             .map(|_| pick(rng, &[c"/tmp/fuzz3.json".as_ptr(), bad.as_ptr().cast(), null()]))
                             .collect();
-                        check(
-                            (a.set_string)(target, vr_ptr, n, strings.as_ptr(), nv),
-                            format!("fmi3SetString({vrs:?})"),
-                        );
+                        let what = format!("fmi3SetString({vrs:?})");
+                        o.call(c, target, "fmi3SetString", &vrs, what, || {
+                            (a.set_string)(target, vr_ptr, n, strings.as_ptr(), nv)
+                        });
                         let mut w = vec![null(); nv];
-                        check((a.get_string)(target, vr_ptr, n, w.as_mut_ptr(), nv), "fmi3GetString")
+                        o.call(c, target, "fmi3GetString", &vrs, "fmi3GetString", || {
+                            (a.get_string)(target, vr_ptr, n, w.as_mut_ptr(), nv)
+                        });
                     }
                     11 => {
                         let i = rng.next_u32() as usize % a.other.len();
                         let mut buf = [0u64; 4];
-                        check(
-                            (a.other[i])(target, vr_ptr, n, buf.as_mut_ptr().cast(), nv),
-                            format!("other type {i}({vrs:?})"),
-                        )
+                        // No variable has these types: any value reference named is refused.
+                        o.call(c, target, OTHER3[i], &vrs, format!("{}({vrs:?})", OTHER3[i]), || {
+                            (a.other[i])(target, vr_ptr, n, buf.as_mut_ptr().cast(), nv)
+                        });
                     }
                     12 | 13 => {
                         let tc = pick(rng, &[t, t, t, 0.0, t + 0.01, f64::NAN]);
@@ -862,8 +1057,9 @@ impl Target3 {
                         let (mut f, mut last) = ([0u8; 3], 0.0);
                         let [e, s, r] = &mut f;
                         let stop: *mut u8 = if null_arrays { null_mut() } else { s };
-                        let st = (a.do_step)(target, tc, h, 1, e, stop, r, &mut last);
-                        check(st, format!("fmi3DoStep({tc:e}, {h:e})"));
+                        let st = o.call(c, target, "fmi3DoStep", &[], format!("fmi3DoStep({tc:e}, {h:e})"), || {
+                            (a.do_step)(target, tc, h, 1, e, stop, r, &mut last)
+                        });
                         if st <= 1 {
                             t = tc + h;
                         }
@@ -872,7 +1068,9 @@ impl Target3 {
                         let (mut f, mut next) = ([0u8; 5], 0.0);
                         let [p, q, r, s, u] = &mut f;
                         let first: *mut u8 = if null_arrays { null_mut() } else { p };
-                        check((a.update)(target, first, q, r, s, u, &mut next), "fmi3UpdateDiscreteStates")
+                        o.call(c, target, "fmi3UpdateDiscreteStates", &[], "fmi3UpdateDiscreteStates", || {
+                            (a.update)(target, first, q, r, s, u, &mut next)
+                        });
                     }
                     15 => {
                         let k = (rng.next_u32() % 6) as usize;
@@ -881,7 +1079,9 @@ impl Target3 {
                         let seed: Vec<f64> = (0..ns).map(|_| real(rng)).collect();
                         let mut out = vec![0.0; no];
                         let i = rng.next_u32() as usize % 2;
-                        check(
+                        let name = ["fmi3GetDirectionalDerivative", "fmi3GetAdjointDerivative"][i];
+                        let what = format!("{name}({vrs:?}, {knowns:?}, {ns}, {no})");
+                        o.call(c, target, name, &[], what, || {
                             (a.partials[i])(
                                 target,
                                 vr_ptr,
@@ -892,19 +1092,23 @@ impl Target3 {
                                 ns,
                                 out.as_mut_ptr(),
                                 no,
-                            ),
-                            format!("partials {i}({vrs:?}, {knowns:?}, {ns}, {no})"),
-                        )
+                            )
+                        });
                     }
                     16 => {
                         let mut s = null_mut();
-                        check((a.get_state)(target, &mut s), "fmi3GetFMUState");
+                        o.call(c, target, "fmi3GetFMUState", &[], "fmi3GetFMUState", || (a.get_state)(target, &mut s));
                         if !s.is_null() {
                             states.push(s);
                             let mut size = 0usize;
-                            check((a.state_size)(target, s, &mut size), "fmi3SerializedFMUStateSize");
+                            o.call(c, target, "fmi3SerializedFMUStateSize", &[], "fmi3SerializedFMUStateSize", || {
+                                (a.state_size)(target, s, &mut size)
+                            });
                             let mut buf = vec![0u8; size.min(1 << 20)];
-                            if (a.serialize)(target, s, buf.as_mut_ptr(), buf.len()) == 0 {
+                            let r = o.call(c, target, "fmi3SerializeFMUState", &[], "fmi3SerializeFMUState", || {
+                                (a.serialize)(target, s, buf.as_mut_ptr(), buf.len())
+                            });
+                            if r == 0 {
                                 blob = buf;
                             }
                         }
@@ -915,7 +1119,7 @@ impl Target3 {
                         } else {
                             pick(rng, &[null_mut(), 0x1000usize as *mut c_void])
                         };
-                        check((a.set_state)(target, s), "fmi3SetFMUState")
+                        o.call(c, target, "fmi3SetFMUState", &[], "fmi3SetFMUState", || (a.set_state)(target, s));
                     }
                     18 => {
                         let mut bytes = blob.clone();
@@ -924,34 +1128,43 @@ impl Target3 {
                             bytes[i] ^= 1 << (rng.next_u32() % 8);
                         }
                         let mut s = null_mut();
-                        check((a.deserialize)(target, bytes.as_ptr(), bytes.len(), &mut s), "fmi3DeserializeFMUState");
+                        o.call(c, target, "fmi3DeserializeFMUState", &[], "fmi3DeserializeFMUState", || {
+                            (a.deserialize)(target, bytes.as_ptr(), bytes.len(), &mut s)
+                        });
                         if !s.is_null() {
                             states.push(s);
                         }
                     }
                     19 => {
                         let any = real(rng);
-                        check((a.set_time)(target, pick(rng, &[t, any, f64::NAN])), "fmi3SetTime");
+                        let time = pick(rng, &[t, any, f64::NAN]);
+                        o.call(c, target, "fmi3SetTime", &[], "fmi3SetTime", || (a.set_time)(target, time));
                         let k = pick(rng, &[4usize, 4, 3, 0]);
                         let x: Vec<f64> = (0..k).map(|_| real(rng)).collect();
-                        check(
-                            (a.set_states)(target, if null_arrays { null() } else { x.as_ptr() }, k),
-                            format!("fmi3SetContinuousStates({x:?})"),
-                        )
+                        let what = format!("fmi3SetContinuousStates({x:?})");
+                        o.call(c, target, "fmi3SetContinuousStates", &[], what, || {
+                            (a.set_states)(target, if null_arrays { null() } else { x.as_ptr() }, k)
+                        });
                     }
                     20 => {
                         let i = rng.next_u32() as usize % a.arrays.len();
                         let k = pick(rng, &[4usize, 2, 3, 0]);
                         let mut v = vec![0.0; k];
-                        check((a.arrays[i])(target, v.as_mut_ptr(), k), format!("ME array {i}({k})"));
+                        o.call(c, target, ARRAYS3[i], &[], format!("{}({k})", ARRAYS3[i]), || {
+                            (a.arrays[i])(target, v.as_mut_ptr(), k)
+                        });
                         let mut count = 0usize;
                         let j = rng.next_u32() as usize % a.counts.len();
-                        check((a.counts[j])(target, if null_arrays { null_mut() } else { &mut count }), "a count")
+                        o.call(c, target, COUNTS3[j], &[], COUNTS3[j], || {
+                            (a.counts[j])(target, if null_arrays { null_mut() } else { &mut count })
+                        });
                     }
                     _ => {
                         (a.free)(c);
                         states.clear();
-                        c = self.instantiate(rng);
+                        let (fresh, interface) = self.instantiate(rng);
+                        c = fresh;
+                        o.instantiated(c, interface);
                         note(format!(
                             "freed, then instantiate -> {}",
                             if c.is_null() { "null" } else { "an instance" }

@@ -71,11 +71,13 @@ fn model_exchange_raises_the_failure_and_restart_events() {
     Common::exit_initialization_mode(&mut inst).unwrap();
     let mut flags = EventFlags::default();
     inst.update_discrete_states(&mut flags).unwrap();
-    inst.enter_continuous_time_mode().unwrap();
+    // FMI 3.0 answers the counts in Instantiated and Event Mode (sections 2.3.2, 2.3.5).
     assert_eq!(
         (inst.get_number_of_continuous_states().unwrap(), inst.get_number_of_event_indicators().unwrap()),
         (4, 2)
     );
+    inst.enter_continuous_time_mode().unwrap();
+    assert!(inst.get_number_of_continuous_states().is_err(), "not in Continuous-Time Mode");
     inst.set_float64(&[*TAU], &[0.5]).unwrap();
     let (h, mut t): (f64, f64) = (1e-3, 0.0);
     let (mut x, mut dx, mut z) = ([0.0; 4], [0.0; 4], [0.0; 2]);

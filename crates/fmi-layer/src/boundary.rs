@@ -198,6 +198,9 @@ pub unsafe fn set_debug_logging<M: Model>(
     categories: *const *const c_char,
 ) -> Status {
     let Some(inst) = (unsafe { instance::<M>(c) }) else { return Status::Error };
+    if inst.fatal {
+        return Log::new(&inst.logger, function).error("the instance is unusable after a fatal error; free it");
+    }
     let names: Result<Vec<String>, Status> = {
         let log = Log::new(&inst.logger, function);
         slice(&log, categories, n, "categories")

@@ -10,8 +10,8 @@ use std::ffi::CString;
 
 use crate::log::{Log, Logger, c_string};
 use crate::model::{
-    Access, BaseType, Causality, EventUpdate, Experiment, InstantiateContext, Interface, Model, StepError, VarType,
-    Variability, Variable, is_item_value, is_state,
+    Access, BaseType, Causality, EventUpdate, Experiment, Initial, InstantiateContext, Interface, Model, StepError,
+    VarType, Variability, Variable, is_initial_unknown, is_item_value, is_state,
 };
 use crate::state::{self, Phase, Snapshot};
 use crate::status::{Standard, Status};
@@ -95,17 +95,23 @@ impl<M> Table<M> {
 
     /// The variable at `vr` if the call names its type: an unknown reference or another type is
     /// refused with a message in the standard's type names.
-    fn lookup_as(&self, log: &Log, vr: u32, requested: Requested) -> Result<&Variable<M>, Status> {
-        match self.get(vr) {
+    fn lookup_as(&self, log: &Log, vr: u32, requested: Requested) -> Result<(usize, &Variable<M>), Status> {
+        let index = self.by_vr.get(vr as usize).copied().flatten().map(usize::from);
+        match index.map(|i| (i, &self.vars[i])) {
             None => Err(log.error(&format!("unknown value reference {vr}: this FMU has no such variable"))),
-            Some(v) if !requested.accepts(&v.ty) => Err(log.error(&format!(
+            Some((_, v)) if !requested.accepts(&v.ty) => Err(log.error(&format!(
                 "value reference {vr} is '{}' of type {}, not {}",
                 v.name,
                 requested.standard_name_of(&v.ty),
                 requested.name()
             ))),
-            Some(v) => Ok(v),
+            Some(found) => Ok(found),
         }
+    }
+
+    /// The position in the state vector of the variable at `index`, if it is a continuous state.
+    fn state_slot(&self, index: usize) -> Option<usize> {
+        self.states.iter().position(|&s| s == index)
     }
 }
 
@@ -269,6 +275,8 @@ pub enum Call {
     GetContinuousStates,
     GetDerivatives,
     GetNominals,
+    /// fmi3GetNumberOfContinuousStates and fmi3GetNumberOfEventIndicators.
+    Counts,
 }
 
 impl Call {
@@ -284,7 +292,8 @@ impl Call {
             | Self::SetContinuousStates
             | Self::GetContinuousStates
             | Self::GetDerivatives
-            | Self::GetNominals => Some(Interface::ModelExchange),
+            | Self::GetNominals
+            | Self::Counts => Some(Interface::ModelExchange),
             _ => None,
         }
     }
@@ -292,13 +301,21 @@ impl Call {
 
 use Phase::*;
 
-/// The one table of the states each call is allowed in, for both interfaces (FMI 2.0, sections
-/// 3.2.3 and 4.2.4): their own states are disjoint, so one table serves both; what variables may
-/// be set in each state is [`set_refusal`]'s.
-pub const fn allowed(call: Call) -> &'static [Phase] {
+/// The states each call is allowed in, for both interfaces: FMI 2.0's tables (sections 3.2.3 and
+/// 4.2.4), whose interfaces' own states are disjoint, and FMI 3.0's allowed function calls of each
+/// state (sections 2.3.1-2.3.8, 3.2.1, 4.2.1) where they differ. Under FMI 3.0 the layer's Error
+/// state is the standard's Terminated entered by an Error (section 2.3.1), and a discarded step
+/// leaves the instance in Step Mode (section 2.2.3). Which variables a get or set may name in each
+/// state is [`get_refusal`]'s and [`set_refusal`]'s.
+pub const fn allowed(call: Call, standard: Standard) -> &'static [Phase] {
     const ANY: &[Phase] =
         &[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, StepComplete, StepFailed, Terminated, Error];
+    let fmi3 = matches!(standard, Standard::Fmi3);
     match call {
+        // FMI 3.0, section 2.3.2: Instantiated reads start values.
+        Call::Get if fmi3 => {
+            &[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, StepComplete, Terminated, Error]
+        }
         Call::Get => &[InitializationMode, EventMode, ContinuousTimeMode, StepComplete, StepFailed, Terminated, Error],
         Call::Set => &[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, StepComplete],
         Call::SetupExperiment | Call::EnterInitialization => &[Instantiated],
@@ -306,17 +323,26 @@ pub const fn allowed(call: Call) -> &'static [Phase] {
         Call::DoStep => &[StepComplete],
         Call::Terminate => &[EventMode, ContinuousTimeMode, StepComplete, StepFailed],
         Call::Reset | Call::State => ANY,
-        Call::Status => &[StepComplete, StepFailed, Terminated, Error],
+        Call::Status => &[StepComplete, StepFailed, Terminated],
         Call::DirectionalDerivative => {
-            &[InitializationMode, EventMode, ContinuousTimeMode, StepComplete, StepFailed, Terminated]
+            &[InitializationMode, EventMode, ContinuousTimeMode, StepComplete, StepFailed, Terminated, Error]
         }
-        Call::EnterEventMode | Call::SetTime => &[EventMode, ContinuousTimeMode],
+        // FMI 3.0 enters Event Mode from Continuous-Time Mode only (section 3.2.1).
+        Call::EnterEventMode if fmi3 => &[ContinuousTimeMode],
+        Call::EnterEventMode => &[EventMode, ContinuousTimeMode],
+        // FMI 2.0 allows fmi2SetTime in Event Mode for a pure discrete-time FMU only: see set_time.
+        Call::SetTime if fmi3 => &[ContinuousTimeMode],
+        Call::SetTime => &[EventMode, ContinuousTimeMode],
         Call::NewDiscreteStates | Call::EnterContinuousTimeMode => &[EventMode],
         Call::CompletedIntegratorStep | Call::SetContinuousStates => &[ContinuousTimeMode],
         Call::GetContinuousStates | Call::GetDerivatives => {
             &[InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error]
         }
+        // FMI 3.0 lists the nominals from Initialization Mode on (sections 2.3.3, 2.3.4, 2.3.8).
+        Call::GetNominals if fmi3 => &[InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error],
         Call::GetNominals => &[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error],
+        // FMI 3.0, sections 2.3.2 and 2.3.5.
+        Call::Counts => &[Instantiated, EventMode],
     }
 }
 
@@ -328,46 +354,95 @@ fn require(log: &Log, phase: Phase, interface: Interface, standard: Standard, ca
             interface.name()
         )));
     }
-    let allowed = allowed(call);
+    let allowed = allowed(call, standard);
     if allowed.contains(&phase) {
         return Ok(());
     }
-    let names: Vec<&str> = allowed.iter().filter(|p| p.belongs_to(interface)).map(|p| p.name_in(standard)).collect();
+    let names: Vec<&str> = allowed
+        .iter()
+        .filter(|p| p.belongs_to(interface) && p.listed_in(standard))
+        .map(|p| p.name_in(standard))
+        .collect();
     Err(log.error(&format!("not allowed in state {}; allowed in: {}", phase.name_in(standard), names.join(", "))))
 }
 
-/// Why a variable may not be set in this phase, if it may not.
-fn set_refusal<M>(v: &Variable<M>, phase: Phase, standard: Standard) -> Option<String> {
+/// Why `v` may not be read in `phase`, if it may not: FMI 2.0 reads only outputs and initial
+/// unknowns in Initialization Mode (condition 2 of sections 3.2.3 and 4.2.4); FMI 3.0 reads any
+/// variable wherever it allows fmi3Get{VariableType}.
+fn get_refusal<M>(vars: &[Variable<M>], v: &Variable<M>, phase: Phase, standard: Standard) -> Option<String> {
+    if standard == Standard::Fmi2
+        && phase == InitializationMode
+        && v.causality != Causality::Output
+        && !is_initial_unknown(vars, v)
+    {
+        return Some(format!(
+            "'{}' is neither an output nor an initial unknown: in Initialization Mode FMI 2.0 reads only those; read it \
+             after fmi2ExitInitializationMode",
+            v.name
+        ));
+    }
+    None
+}
+
+/// Why `v` may not be set in `phase`, if it may not: the conditions of FMI 2.0 sections 3.2.3 and
+/// 4.2.4 (1 to 6) and of FMI 3.0 sections 2.3.2, 2.3.3, 2.3.5, 3.2.1 and 4.2.1, which agree for
+/// every variable this layer has (`state`: `v` is a continuous state). Inputs are taken in
+/// Instantiated under FMI 2.0 too, as FMI 3.0 takes them (their initial is exact there) and as
+/// fmpy sets their start values.
+fn set_refusal<M>(v: &Variable<M>, state: bool, phase: Phase, standard: Standard) -> Option<String> {
     let fmi = standard.prefix();
-    let what = match v.causality {
-        Causality::Output => return Some(format!("'{}' is an output; outputs cannot be set", v.name)),
-        Causality::CalculatedParameter => {
-            return Some(format!("'{}' is a calculated parameter and cannot be set", v.name));
-        }
-        Causality::Local => return Some(format!("'{}' is a local variable and cannot be set", v.name)),
-        _ if v.variability == Variability::Constant => return Some(format!("'{}' is a constant", v.name)),
-        Causality::Input if phase == ContinuousTimeMode && v.variability != Variability::Continuous => {
-            return Some(format!(
-                "'{}' is a discrete input: set it in Event Mode (call {fmi}EnterEventMode first)",
-                v.name
-            ));
-        }
-        Causality::Input => return None,
-        Causality::Parameter => v.variability,
+    let name = v.name;
+    let computed = || {
+        Some(match v.causality {
+            Causality::CalculatedParameter => format!("'{name}' is a calculated parameter and cannot be set"),
+            Causality::Output => format!("'{name}' is an output computed by the FMU; it cannot be set now"),
+            _ => format!("'{name}' is a local variable computed by the FMU; it cannot be set now"),
+        })
     };
-    match (what, phase) {
-        (_, Instantiated | InitializationMode) => None,
-        (Variability::Tunable, StepComplete | EventMode) => None,
-        (Variability::Tunable, _) => Some(format!(
-            "'{}' is a tunable parameter: in Model Exchange set it in Event Mode (now in state {})",
-            v.name,
-            phase.name_in(standard)
-        )),
-        _ => Some(format!(
-            "'{}' is a fixed parameter: set it before {fmi}ExitInitializationMode (now in state {})",
-            v.name,
-            phase.name_in(standard)
-        )),
+    if v.variability == Variability::Constant {
+        return Some(format!("'{name}' is a constant"));
+    }
+    let tunable = v.causality == Causality::Parameter && v.variability == Variability::Tunable;
+    match phase {
+        // Start and guess values (initial = exact or approx); Initialization Mode takes exact ones.
+        Instantiated | InitializationMode => {
+            let start = match phase {
+                Instantiated => matches!(v.initial, Some(Initial::Exact | Initial::Approx)),
+                _ => v.initial == Some(Initial::Exact),
+            };
+            match v.causality {
+                Causality::Input | Causality::Parameter => None,
+                _ if start && (state || v.access.has_setter()) => None,
+                _ if start => Some(format!("'{name}' is computed by this FMU, which takes no start value for it")),
+                _ => computed(),
+            }
+        }
+        EventMode | StepComplete => match v.causality {
+            Causality::Input => None,
+            _ if tunable => None,
+            Causality::Parameter => Some(format!(
+                "'{name}' is a fixed parameter: set it before {fmi}ExitInitializationMode (now in state {})",
+                phase.name_in(standard)
+            )),
+            _ => computed(),
+        },
+        ContinuousTimeMode => match v.causality {
+            Causality::Input if v.variability == Variability::Continuous => None,
+            _ if state => None,
+            Causality::Input => {
+                Some(format!("'{name}' is a discrete input: set it in Event Mode (call {fmi}EnterEventMode first)"))
+            }
+            _ if tunable => Some(format!(
+                "'{name}' is a tunable parameter: in Model Exchange set it in Event Mode (now in state {})",
+                phase.name_in(standard)
+            )),
+            Causality::Parameter => Some(format!(
+                "'{name}' is a fixed parameter: set it before {fmi}ExitInitializationMode (now in state {})",
+                phase.name_in(standard)
+            )),
+            _ => computed(),
+        },
+        _ => Some(format!("nothing can be set in state {}", phase.name_in(standard))),
     }
 }
 
@@ -475,14 +550,27 @@ impl<M: Model> Core<M> {
 
     pub fn set_values(&mut self, log: &Log, vrs: &[u32], values: Incoming) -> CallResult {
         require(log, self.phase, self.interface, self.standard, Call::Set)?;
+        // FMI 2.0, section 3.2.3: fmi2SetInteger, fmi2SetBoolean and fmi2SetString are not allowed
+        // in Continuous-Time Mode, whatever they name.
+        let only_reals = (self.standard == Standard::Fmi2
+            && self.phase == ContinuousTimeMode
+            && !matches!(values, Incoming::Real(_)))
+        .then_some(
+            "in Continuous-Time Mode only Reals can be set (continuous inputs and states); set discrete variables \
+                 in Event Mode (call fmi2EnterEventMode first)",
+        );
+        if let (Some(why), true) = (only_reals, vrs.is_empty()) {
+            return Err(log.error(why));
+        }
         let requested = values.requested(self.standard);
         // Check everything first so that a rejected call changes nothing.
         for (i, &vr) in vrs.iter().enumerate() {
             if self.is_time(vr, requested) {
                 return Err(log.error("'time' is the independent variable: set it with fmi3SetTime (Model Exchange)"));
             }
-            let v = self.table.lookup_as(log, vr, requested)?;
-            if let Some(why) = set_refusal(v, self.phase, self.standard) {
+            let (index, v) = self.table.lookup_as(log, vr, requested)?;
+            let state = self.table.state_slot(index).is_some();
+            if let Some(why) = set_refusal(v, state, self.phase, self.standard).or(only_reals.map(str::to_owned)) {
                 return Err(log.error(&why));
             }
             let verdict = match &values {
@@ -499,8 +587,20 @@ impl<M: Model> Core<M> {
             };
             verdict.map_err(|m| log.error(&m))?;
         }
+        // Continuous states are set through the model's state vector, all of them at once.
+        let mut states: Option<Vec<f64>> = None;
         for (i, &vr) in vrs.iter().enumerate() {
-            let v = self.table.lookup_as(log, vr, requested)?;
+            let (index, v) = self.table.lookup_as(log, vr, requested)?;
+            if let (Some(slot), Incoming::Real(x)) = (self.table.state_slot(index), &values) {
+                let table = &self.table;
+                let model = &self.model;
+                states.get_or_insert_with(|| {
+                    let mut now = vec![0.0; table.state_count()];
+                    table.read_reals(model, &table.states, &mut now);
+                    now
+                })[slot] = x[i];
+                continue;
+            }
             let model = &mut self.model;
             match (&v.access, &values) {
                 (Access::Real(_, Some(f)), Incoming::Real(x)) => f(model, x[i]),
@@ -513,6 +613,9 @@ impl<M: Model> Core<M> {
                 _ => return Err(log.error(&format!("'{}' has no setter of type {}", v.name, requested.name()))),
             }
         }
+        if let Some(x) = states {
+            self.model.set_continuous_states(&x);
+        }
         self.model.after_set(Named { table: &self.table, vrs });
         Ok(())
     }
@@ -522,7 +625,10 @@ impl<M: Model> Core<M> {
         let requested = out.requested(self.standard);
         for &vr in vrs {
             if !self.is_time(vr, requested) {
-                self.table.lookup_as(log, vr, requested)?;
+                let (_, v) = self.table.lookup_as(log, vr, requested)?;
+                if let Some(why) = get_refusal(&self.table.vars, v, self.phase, self.standard) {
+                    return Err(log.error(&why));
+                }
             }
         }
         if self.phase == StepComplete {
@@ -539,7 +645,7 @@ impl<M: Model> Core<M> {
                 }
                 continue;
             }
-            let v = self.table.lookup_as(log, vr, requested)?;
+            let (_, v) = self.table.lookup_as(log, vr, requested)?;
             match (&v.access, &mut out) {
                 (Access::Real(f, _), Outgoing::Real(x)) => x[i] = f(model),
                 (Access::Integer(f, _), Outgoing::Integer(x)) => x[i] = f(model),
@@ -626,7 +732,10 @@ impl<M: Model> Core<M> {
             }
             Err(StepError::Discard(m)) => {
                 log.report(Status::Discard, &m);
-                self.phase = StepFailed;
+                // FMI 3.0, section 2.2.3: after fmi3Discard the FMU is in the state it was in.
+                if self.standard == Standard::Fmi2 {
+                    self.phase = StepFailed;
+                }
                 self.last_step_status = Status::Discard;
                 Err(Status::Discard)
             }
@@ -676,7 +785,7 @@ impl<M: Model> Core<M> {
             return Err(log.error("not supported: providesDirectionalDerivative is false"));
         }
         for &vr in unknowns {
-            let v = self.table.lookup_as(log, vr, requested(self.standard, BaseType::Real, false))?;
+            let (_, v) = self.table.lookup_as(log, vr, requested(self.standard, BaseType::Real, false))?;
             if v.derivative_of.is_none() && v.causality != Causality::Output {
                 return Err(log.error(&format!(
                     "'{}' (value reference {vr}) is not an unknown: give state derivatives or outputs",
@@ -685,7 +794,7 @@ impl<M: Model> Core<M> {
             }
         }
         for &vr in knowns {
-            let v = self.table.lookup_as(log, vr, requested(self.standard, BaseType::Real, false))?;
+            let (_, v) = self.table.lookup_as(log, vr, requested(self.standard, BaseType::Real, false))?;
             if !is_state(&self.table.vars, v.name) && v.causality != Causality::Input {
                 return Err(log.error(&format!(
                     "'{}' (value reference {vr}) is not a known: give continuous states or inputs",
@@ -734,6 +843,15 @@ impl<M: Model> Core<M> {
 
     pub fn set_time(&mut self, log: &Log, time: f64) -> CallResult {
         require(log, self.phase, self.interface, self.standard, Call::SetTime)?;
+        if self.phase == EventMode && self.table.state_count() > 0 {
+            // FMI 2.0, section 3.2.3 (condition 8): only a pure discrete-time FMU sets the time in
+            // Event Mode; FMI 3.0 never does.
+            return Err(log.error(&format!(
+                "not allowed in state Event Mode for an FMU with continuous states; call {}EnterContinuousTimeMode \
+                 first",
+                self.standard.prefix()
+            )));
+        }
         if !time.is_finite() {
             return Err(log.error(&format!("time {time} is not finite")));
         }
@@ -804,6 +922,8 @@ impl<M: Model> Core<M> {
         seed: &[f64],
         out: &mut [f64],
     ) -> CallResult {
+        // Checked here too: with no knowns no directional derivative below checks the state.
+        require(log, self.phase, self.interface, self.standard, Call::DirectionalDerivative)?;
         if let Some(i) = seed.iter().position(|v| !v.is_finite()) {
             return Err(log.error(&format!("seed[{i}] = {} is not finite", seed[i])));
         }
@@ -815,6 +935,12 @@ impl<M: Model> Core<M> {
         }
         out.copy_from_slice(&result);
         Ok(())
+    }
+
+    /// fmi3GetNumberOfContinuousStates (or, with `indicators`, fmi3GetNumberOfEventIndicators).
+    pub fn count(&self, log: &Log, indicators: bool) -> Result<usize, Status> {
+        require(log, self.phase, self.interface, self.standard, Call::Counts)?;
+        Ok(if indicators { self.table.indicator_count() } else { self.table.state_count() })
     }
 
     pub fn last_step_status(&self, log: &Log) -> Result<Status, Status> {

@@ -83,6 +83,15 @@ pub fn is_state<M>(vars: &[Variable<M>], name: &str) -> bool {
     vars.iter().any(|d| d.derivative_of == Some(name))
 }
 
+/// Whether `v` of the table `vars` is listed under ModelStructure/InitialUnknowns: outputs,
+/// continuous states and state derivatives with initial = approx or calculated, and calculated
+/// parameters (FMI 2.0 section 2.2.8, FMI 3.0 section 2.4.8).
+pub fn is_initial_unknown<M>(vars: &[Variable<M>], v: &Variable<M>) -> bool {
+    ((v.causality == Causality::Output || v.derivative_of.is_some() || is_state(vars, v.name))
+        && matches!(v.initial, Some(Initial::Approx | Initial::Calculated)))
+        || v.causality == Causality::CalculatedParameter
+}
+
 /// The four FMI base types, for value-reference look-ups.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BaseType {
@@ -465,16 +474,19 @@ impl<M> Variable<M> {
         self
     }
 
-    /// Whether the layer lists this variable under ModelStructure/InitialUnknowns.
-    pub fn is_initial_unknown(&self) -> bool {
-        ((self.causality == Causality::Output || self.derivative_of.is_some())
-            && matches!(self.initial, Some(Initial::Approx | Initial::Calculated)))
-            || self.causality == Causality::CalculatedParameter
-    }
-
-    /// Whether a host may ever set this variable (in some state).
+    /// Whether the host must be able to set this variable (inputs and parameters), so that it
+    /// needs a setter.
     pub fn is_settable(&self) -> bool {
         matches!(self.causality, Causality::Input | Causality::Parameter) && self.variability != Variability::Constant
+    }
+
+    /// Whether the variable takes a start value although the FMU computes it (an output or local
+    /// with initial = exact or approx): it may have a setter, which the layer calls only before
+    /// initialization ends; without one, such a set is refused.
+    pub fn takes_start_value(&self) -> bool {
+        matches!(self.causality, Causality::Output | Causality::Local)
+            && self.variability != Variability::Constant
+            && matches!(self.initial, Some(Initial::Exact | Initial::Approx))
     }
 
     /// A fixed parameter: set only before initialization ends.

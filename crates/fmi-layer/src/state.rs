@@ -47,11 +47,18 @@ impl Phase {
         }
     }
 
-    /// The state's name in the standard's own words (FMI 3.0 calls Step Complete "Step Mode").
+    /// Whether the state has a name of its own in `standard`: FMI 3.0 has no Step Failed (a
+    /// discarded step stays in Step Mode) and calls the state after an Error Terminated.
+    pub fn listed_in(self, standard: crate::status::Standard) -> bool {
+        standard == crate::status::Standard::Fmi2 || !matches!(self, Self::StepFailed | Self::Error)
+    }
+
+    /// The state's name in the standard's own words (FMI 3.0 calls Step Complete "Step Mode", and
+    /// the state an Error leaves the instance in Terminated).
     pub fn name_in(self, standard: crate::status::Standard) -> &'static str {
         match (self, standard) {
             (Self::StepComplete, crate::status::Standard::Fmi3) => "Step Mode",
-            (Self::StepFailed, crate::status::Standard::Fmi3) => "Step Discarded",
+            (Self::Error, crate::status::Standard::Fmi3) => "Terminated (after an Error)",
             _ => self.name(),
         }
     }
@@ -126,7 +133,8 @@ fn take<'a>(bytes: &mut &'a [u8], n: usize, total: usize) -> Result<&'a [u8], Bl
     Ok(head)
 }
 
-pub fn deserialize<M: Model>(blob: &[u8], guid: &str) -> Result<Snapshot<M>, BlobError> {
+/// The GUID and the payload of a blob whose frame (marker, version, lengths, checksum) is sound.
+fn frame(blob: &[u8]) -> Result<(&[u8], &[u8]), BlobError> {
     let total = blob.len();
     let mut rest = blob;
     if take(&mut rest, 8, total)? != MAGIC {
@@ -138,12 +146,6 @@ pub fn deserialize<M: Model>(blob: &[u8], guid: &str) -> Result<Snapshot<M>, Blo
     }
     let guid_len = u32::from_le_bytes(take(&mut rest, 4, total)?.try_into().expect("4 bytes")) as usize;
     let found = take(&mut rest, guid_len, total)?;
-    if found != guid.as_bytes() {
-        return Err(BlobError::ForeignGuid {
-            found: String::from_utf8_lossy(found).into_owned(),
-            expected: guid.to_owned(),
-        });
-    }
     let payload_len = u64::from_le_bytes(take(&mut rest, 8, total)?.try_into().expect("8 bytes"));
     let expected = (total - rest.len()) as u128 + payload_len as u128 + 4;
     if expected != total as u128 {
@@ -153,7 +155,24 @@ pub fn deserialize<M: Model>(blob: &[u8], guid: &str) -> Result<Snapshot<M>, Blo
     if crc32fast::hash(body) != u32::from_le_bytes(crc.try_into().expect("4 bytes")) {
         return Err(BlobError::Checksum);
     }
-    let payload = &rest[..payload_len as usize];
+    Ok((found, &rest[..payload_len as usize]))
+}
+
+/// The state of the call sequence a blob was saved in: what a host that only sees statuses
+/// cannot always tell (a step refused, or failed).
+pub fn phase_of(blob: &[u8]) -> Result<Phase, BlobError> {
+    let (_, payload) = frame(blob)?;
+    postcard::take_from_bytes::<Phase>(payload).map(|(phase, _)| phase).map_err(|e| BlobError::Payload(e.to_string()))
+}
+
+pub fn deserialize<M: Model>(blob: &[u8], guid: &str) -> Result<Snapshot<M>, BlobError> {
+    let (found, payload) = frame(blob)?;
+    if found != guid.as_bytes() {
+        return Err(BlobError::ForeignGuid {
+            found: String::from_utf8_lossy(found).into_owned(),
+            expected: guid.to_owned(),
+        });
+    }
     let (snapshot, unread): (Snapshot<M>, _) =
         postcard::take_from_bytes(payload).map_err(|e| BlobError::Payload(e.to_string()))?;
     if !unread.is_empty() {

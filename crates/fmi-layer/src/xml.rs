@@ -231,7 +231,14 @@ pub fn check_variable_table<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Result
             Some(_) if v.is_settable() && !v.access.has_setter() => {
                 return Err(format!("'{}' can be set by the host but has no setter", v.name));
             }
-            Some(_) if !v.is_settable() && v.access.has_setter() => {
+            Some(_) if is_state(vars, v.name) && v.access.has_setter() => {
+                return Err(format!(
+                    "'{}' is a continuous state: the layer sets it through Model::set_continuous_states; use \
+                     Variable::read",
+                    v.name
+                ));
+            }
+            Some(_) if !v.is_settable() && !v.takes_start_value() && v.access.has_setter() => {
                 return Err(format!("'{}' cannot be set by the host but has a setter: use Variable::read", v.name));
             }
             Some(_) => {}

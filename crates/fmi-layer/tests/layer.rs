@@ -193,10 +193,10 @@ fn tunable_and_string_variables() {
         let bad = [0xc3u8, 0x28, 0].as_ptr() as *const c_char;
         assert_eq!(b::set_string::<Ramp>(c, "fmi2SetString", &LABEL, 1, &bad), Fmi2Status::Error);
         assert_eq!(b::enter_initialization_mode::<Ramp>(c, "fmi2EnterInitializationMode"), Fmi2Status::Ok);
+        assert_eq!(b::exit_initialization_mode::<Ramp>(c, "fmi2ExitInitializationMode"), Fmi2Status::Ok);
         let mut out: *const c_char = std::ptr::null();
         assert_eq!(b::get_string::<Ramp>(c, "fmi2GetString", &LABEL, 1, &mut out), Fmi2Status::Ok);
         assert_eq!(std::ffi::CStr::from_ptr(out).to_str().unwrap(), "étiquette");
-        assert_eq!(b::exit_initialization_mode::<Ramp>(c, "fmi2ExitInitializationMode"), Fmi2Status::Ok);
         assert_eq!(
             b::set_string::<Ramp>(c, "fmi2SetString", &LABEL, 1, &label.as_ptr()),
             Fmi2Status::Error,
@@ -255,6 +255,7 @@ fn an_enumeration_is_declared_once_and_takes_only_its_items() {
         for bad in [2, -1, i32::MAX] {
             assert_eq!(b::set_integer::<Ramp>(c, "fmi2SetInteger", &SHAPE, 1, &bad), Fmi2Status::Error, "{bad}");
         }
+        assert_eq!(b::exit_initialization_mode::<Ramp>(c, "fmi2ExitInitializationMode"), Fmi2Status::Ok);
         let mut v = -1;
         assert_eq!(b::get_integer::<Ramp>(c, "fmi2GetInteger", &SHAPE, 1, &mut v), Fmi2Status::Ok);
         assert_eq!(v, 1, "a refused value changes nothing");

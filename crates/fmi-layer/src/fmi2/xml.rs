@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use crate::model::{Causality, ModelInfo, VarType, Variable, is_state};
+use crate::model::{Causality, ModelInfo, VarType, Variable, is_initial_unknown, is_state};
 use crate::xml::{
     Capabilities, DefaultExperiment, GENERATION_TOOL, ItemXml, LogCategories, UnitDefinitions, causality,
     default_experiment, initial, log_categories, to_text, unit_definitions, variability,
@@ -259,7 +259,7 @@ pub(crate) fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, ca
     let initial_unknowns: Vec<Unknown> = vars
         .iter()
         .enumerate()
-        .filter(|(_, v)| v.is_initial_unknown())
+        .filter(|(_, v)| is_initial_unknown(vars, v))
         .map(|(i, v)| Unknown { index: i + 1, dependencies: indices(vars, &v.initial_dependencies) })
         .collect();
     let md = ModelDescription {

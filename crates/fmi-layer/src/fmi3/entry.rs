@@ -268,8 +268,8 @@ pub unsafe fn update_discrete_states<M: Model>(
 pub unsafe fn count<M: Model>(c: Handle, function: &'static str, indicators: bool, n: *mut usize) -> Status {
     unsafe {
         call::<M>(c, function, |core, log| {
-            *out(log, n, "the count")? =
-                if indicators { core.table.indicator_count() } else { core.table.state_count() };
+            let slot = out(log, n, "the count")?;
+            *slot = core.count(log, indicators)?;
             Ok(())
         })
     }

@@ -34,7 +34,6 @@ macro_rules! export_fmi3 {
                 fmi3GetUInt32, fmi3SetUInt32, "UInt32";
                 fmi3GetUInt64, fmi3SetUInt64, "UInt64";
                 fmi3GetBinary, fmi3SetBinary, "Binary";
-                fmi3GetClock, fmi3SetClock, "Clock";
             }
 
             $crate::fmi3_unsupported! {
@@ -42,6 +41,8 @@ macro_rules! export_fmi3 {
                 fmi3GetVariableDependencies: "variable dependencies are declared in modelDescription.xml's ModelStructure";
                 fmi3EnterConfigurationMode: "this FMU has no structural parameters";
                 fmi3ExitConfigurationMode: "this FMU has no structural parameters";
+                fmi3GetClock: "this FMU has no clocks";
+                fmi3SetClock: "this FMU has no clocks";
                 fmi3GetIntervalDecimal: "this FMU has no clocks";
                 fmi3GetIntervalFraction: "this FMU has no clocks";
                 fmi3GetShiftDecimal: "this FMU has no clocks";

@@ -6,7 +6,7 @@
 use serde::Serialize;
 
 use crate::instance::TIME_VR;
-use crate::model::{Causality, ModelInfo, VarType, Variable, is_state};
+use crate::model::{Causality, ModelInfo, VarType, Variable, is_initial_unknown, is_state};
 use crate::xml::{
     Capabilities, DefaultExperiment, ItemXml, LogCategories, UnitDefinitions, causality, default_experiment, initial,
     log_categories, to_text, unit_definitions, variability,
@@ -342,7 +342,7 @@ pub(crate) fn render<M>(
     }
     structure.extend(
         vars.iter()
-            .filter(|v| v.is_initial_unknown())
+            .filter(|v| is_initial_unknown(vars, v))
             .map(|v| UnknownXml::InitialUnknown(unknown(v, &v.initial_dependencies))),
     );
     if model_exchange {

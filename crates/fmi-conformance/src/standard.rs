@@ -1,0 +1,491 @@
+//! The call-state tables of FMI 2.0 and FMI 3.0, transcribed once, as data.
+//!
+//! FMI 2.0 gives one table per interface (a row per function, a column per state, `x` where the
+//! call is allowed and a number where it is allowed under a condition); they are copied here mark
+//! for mark in the standard's own column order. FMI 3.0 gives no table: each state's section lists
+//! its "Allowed Function Calls" (and the super states *FMU State Settable* and *Initialized* list
+//! theirs); the tables below gather those lists into the same shape, one column per state, with a
+//! letter for each condition the sections state on the variables. Every table names the sections
+//! it comes from; the legends say what each mark means in the standard's words.
+//!
+//! A `.` is a call the state does not allow. Whether an FMU must also offer a function at all
+//! (its capability flags) is not in these tables: see [`crate::rules`].
+
+/// The standard a table belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Standard {
+    Fmi2,
+    Fmi3,
+}
+
+/// The interface of an instance.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Interface {
+    CoSimulation,
+    ModelExchange,
+}
+
+impl Interface {
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::CoSimulation => "Co-Simulation",
+            Self::ModelExchange => "Model Exchange",
+        }
+    }
+}
+
+/// A state of the standards' state machines (FMI 3.0's Step Mode is FMI 2.0's Step Complete).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum State {
+    StartEnd,
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepInProgress,
+    StepFailed,
+    StepCanceled,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+    Error,
+    Fatal,
+}
+
+impl State {
+    pub fn name(self, standard: Standard) -> &'static str {
+        match (self, standard) {
+            (Self::StepComplete, Standard::Fmi3) => "Step Mode",
+            (Self::StartEnd, _) => "start, end",
+            (Self::Instantiated, _) => "Instantiated",
+            (Self::InitializationMode, _) => "Initialization Mode",
+            (Self::StepComplete, _) => "Step Complete",
+            (Self::StepInProgress, _) => "Step In Progress",
+            (Self::StepFailed, _) => "Step Failed",
+            (Self::StepCanceled, _) => "Step Canceled",
+            (Self::EventMode, _) => "Event Mode",
+            (Self::ContinuousTimeMode, _) => "Continuous-Time Mode",
+            (Self::Terminated, _) => "Terminated",
+            (Self::Error, _) => "Error",
+            (Self::Fatal, _) => "Fatal",
+        }
+    }
+}
+
+/// One cell of a table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cell {
+    /// `.`: the state does not allow the call.
+    No,
+    /// `x`: allowed.
+    Yes,
+    /// Allowed when the condition of the table's legend holds.
+    If(char),
+}
+
+/// One call-state table: an interface of a standard.
+pub struct Table {
+    pub standard: Standard,
+    pub interface: Interface,
+    /// The sections of the standard the table comes from.
+    pub source: &'static str,
+    pub columns: &'static [State],
+    /// (mark, its meaning in the standard's words) for each condition mark of the table.
+    pub legend: &'static [(char, &'static str)],
+    rows: &'static str,
+}
+
+impl Table {
+    /// The rows: (function, a cell per column).
+    pub fn rows(&self) -> Vec<(&'static str, Vec<Cell>)> {
+        self.rows
+            .lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty() && !l.starts_with("//"))
+            .map(|line| {
+                let mut words = line.split_whitespace();
+                let function = words.next().expect("a function name");
+                let cells: Vec<Cell> = words
+                    .map(|w| match w {
+                        "." => Cell::No,
+                        "x" => Cell::Yes,
+                        m if m.len() == 1 => Cell::If(m.chars().next().expect("one char")),
+                        m => panic!("{function}: unreadable mark {m}"),
+                    })
+                    .collect();
+                assert_eq!(cells.len(), self.columns.len(), "{function}: one mark per column");
+                (function, cells)
+            })
+            .collect()
+    }
+
+    /// The cell of `function` in `state`, or None when the table has no row for it (a function
+    /// of another interface) or no column for the state.
+    pub fn cell(&self, function: &str, state: State) -> Option<Cell> {
+        let column = self.columns.iter().position(|c| *c == state)?;
+        self.rows().into_iter().find(|(f, _)| *f == function).map(|(_, cells)| cells[column])
+    }
+
+    pub fn functions(&self) -> Vec<&'static str> {
+        self.rows().into_iter().map(|(f, _)| f).collect()
+    }
+
+    /// What condition mark `m` means.
+    pub fn meaning(&self, m: char) -> &'static str {
+        self.legend.iter().find(|(c, _)| *c == m).map_or("?", |(_, text)| text)
+    }
+}
+
+use State::*;
+
+const FMI2_LEGEND_CS: &[(char, &str)] = &[
+    ('1', "for a variable with variability ≠ constant that has initial = exact or approx"),
+    ('2', "for a variable with causality = output or variables listed under <ModelStructure><InitialUnknowns>"),
+    ('3', "for a variable with variability ≠ constant that has initial = exact, or causality = input"),
+    ('6', "for a variable with causality = input or (causality = parameter and variability = tunable)"),
+    ('7', "always, but retrieved values are usable for debugging only"),
+    ('8', "always, but if status is other than fmi2Terminated, retrieved values are usable for debugging only"),
+];
+
+/// FMI 2.0.5, section 4.2.4 (State Machine of Calling Sequence from Master to Slave), the table of
+/// allowed function calls of Co-Simulation.
+pub const FMI2_CS: Table = Table {
+    standard: Standard::Fmi2,
+    interface: Interface::CoSimulation,
+    source: "FMI 2.0.5, section 4.2.4, table of the allowed function calls (Co-Simulation)",
+    columns: &[
+        StartEnd,
+        Instantiated,
+        InitializationMode,
+        StepComplete,
+        StepInProgress,
+        StepFailed,
+        StepCanceled,
+        Terminated,
+        Error,
+        Fatal,
+    ],
+    legend: FMI2_LEGEND_CS,
+    rows: "
+        // function                  start inst init stepComplete stepInProgress stepFailed stepCanceled terminated error fatal
+        fmi2GetTypesPlatform         x x x x x x x x x .
+        fmi2GetVersion               x x x x x x x x x .
+        fmi2SetDebugLogging          . x x x x x x x x .
+        fmi2Instantiate              x . . . . . . . . .
+        fmi2FreeInstance             . x x x . x x x x .
+        fmi2SetupExperiment          . x . . . . . . . .
+        fmi2EnterInitializationMode  . x . . . . . . . .
+        fmi2ExitInitializationMode   . . x . . . . . . .
+        fmi2Terminate                . . . x . x . . . .
+        fmi2Reset                    . x x x . x x x x .
+        fmi2GetReal                  . . 2 x . 8 7 x 7 .
+        fmi2GetInteger               . . 2 x . 8 7 x 7 .
+        fmi2GetBoolean               . . 2 x . 8 7 x 7 .
+        fmi2GetString                . . 2 x . 8 7 x 7 .
+        fmi2SetReal                  . 1 3 6 . . . . . .
+        fmi2SetInteger               . 1 3 6 . . . . . .
+        fmi2SetBoolean               . 1 3 6 . . . . . .
+        fmi2SetString                . 1 3 6 . . . . . .
+        fmi2GetFMUstate              . x x x . 8 7 x 7 .
+        fmi2SetFMUstate              . x x x . x x x x .
+        fmi2FreeFMUstate             . x x x . x x x x .
+        fmi2SerializedFMUstateSize   . x x x . x x x x .
+        fmi2SerializeFMUstate        . x x x . x x x x .
+        fmi2DeSerializeFMUstate      . x x x . x x x x .
+        fmi2GetDirectionalDerivative . . x x . 8 7 x 7 .
+        fmi2SetRealInputDerivatives  . x x x . . . . . .
+        fmi2GetRealOutputDerivatives . . . x . 8 x x 7 .
+        fmi2DoStep                   . . . x . . . . . .
+        fmi2CancelStep               . . . . x . . . . .
+        fmi2GetStatus                . . . x x x . x . .
+        fmi2GetRealStatus            . . . x x x . x . .
+        fmi2GetIntegerStatus         . . . x x x . x . .
+        fmi2GetBooleanStatus         . . . x x x . x . .
+        fmi2GetStringStatus          . . . x x x . x . .
+    ",
+};
+
+const FMI2_LEGEND_ME: &[(char, &str)] = &[
+    ('1', "for a variable with variability ≠ constant that has initial = exact or approx"),
+    ('2', "for a variable with causality = output or variables listed under <ModelStructure><InitialUnknowns>"),
+    ('3', "for a variable with variability ≠ constant that has initial = exact, or causality = input"),
+    ('4', "for a variable with causality = input, or (causality = parameter and variability = tunable)"),
+    (
+        '5',
+        "for a variable with causality = input and variability = continuous, and for a continuous-time state variable",
+    ),
+    ('7', "always, but retrieved values are usable for debugging only"),
+    ('8', "only for a Pure Discrete-Time FMU"),
+];
+
+/// FMI 2.0.5, section 3.2.3 (State Machine of Calling Sequence), the table of allowed function
+/// calls of Model Exchange.
+pub const FMI2_ME: Table = Table {
+    standard: Standard::Fmi2,
+    interface: Interface::ModelExchange,
+    source: "FMI 2.0.5, section 3.2.3, table of the allowed function calls (Model Exchange)",
+    columns: &[StartEnd, Instantiated, InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error, Fatal],
+    legend: FMI2_LEGEND_ME,
+    rows: "
+        // function                       start inst init event continuousTime terminated error fatal
+        fmi2GetTypesPlatform              x x x x x x x .
+        fmi2GetVersion                    x x x x x x x .
+        fmi2SetDebugLogging               . x x x x x x .
+        fmi2Instantiate                   x . . . . . . .
+        fmi2FreeInstance                  . x x x x x x .
+        fmi2SetupExperiment               . x . . . . . .
+        fmi2EnterInitializationMode       . x . . . . . .
+        fmi2ExitInitializationMode        . . x . . . . .
+        fmi2Terminate                     . . . x x . . .
+        fmi2Reset                         . x x x x x x .
+        fmi2GetReal                       . . 2 x x x 7 .
+        fmi2GetInteger                    . . 2 x x x 7 .
+        fmi2GetBoolean                    . . 2 x x x 7 .
+        fmi2GetString                     . . 2 x x x 7 .
+        fmi2SetReal                       . 1 3 4 5 . . .
+        fmi2SetInteger                    . 1 3 4 . . . .
+        fmi2SetBoolean                    . 1 3 4 . . . .
+        fmi2SetString                     . 1 3 4 . . . .
+        fmi2GetFMUstate                   . x x x x x 7 .
+        fmi2SetFMUstate                   . x x x x x x .
+        fmi2FreeFMUstate                  . x x x x x x .
+        fmi2SerializedFMUstateSize        . x x x x x x .
+        fmi2SerializeFMUstate             . x x x x x x .
+        fmi2DeSerializeFMUstate           . x x x x x x .
+        fmi2GetDirectionalDerivative      . . x x x x 7 .
+        fmi2EnterEventMode                . . . x x . . .
+        fmi2NewDiscreteStates             . . . x . . . .
+        fmi2EnterContinuousTimeMode       . . . x . . . .
+        fmi2CompletedIntegratorStep       . . . . x . . .
+        fmi2SetTime                       . . . 8 x . . .
+        fmi2SetContinuousStates           . . . . x . . .
+        fmi2GetEventIndicators            . . x x x x 7 .
+        fmi2GetContinuousStates           . . x x x x 7 .
+        fmi2GetDerivatives                . . x x x x 7 .
+        fmi2GetNominalsOfContinuousStates . x x x x x 7 .
+    ",
+};
+
+const FMI3_LEGEND: &[(char, &str)] = &[
+    (
+        's',
+        "Instantiated (2.3.2): for variables with variability ≠ constant and with initial = exact or approx \
+         (inputs, parameters and continuous-time states with initial = exact are included)",
+    ),
+    (
+        'e',
+        "Initialization Mode (2.3.3): for variables with variability ≠ constant and with initial = exact \
+         (inputs, parameters and continuous-time states with initial = exact are included)",
+    ),
+    (
+        'v',
+        "Event Mode (2.3.5): for variables with causality = input, causality = parameter and variability = tunable, \
+         and continuous-time states with reinit = false",
+    ),
+    (
+        'c',
+        "Continuous-Time Mode (3.2.1): only for variables with causality = input and variability = continuous, \
+         and continuous-time states",
+    ),
+    (
+        't',
+        "Step Mode (4.2.1): for variables with causality = input, or causality = parameter and variability = tunable",
+    ),
+];
+
+/// FMI 3.0.2, the "Allowed Function Calls" of sections 2.3.1 (super state FMU State Settable:
+/// fmi3SetDebugLogging, fmi3Reset, fmi3FreeInstance and the FMU-state functions in every state),
+/// 2.3.2 (Instantiated; its table of equations also gets start values with fmi3Get{VariableType}),
+/// 2.3.3 (Initialization Mode), 2.3.4 (super state Initialized: fmi3GetNominalsOfContinuousStates
+/// and fmi3Terminate), 2.3.5 (Event Mode), 2.3.8 (Terminated) and 3.2.1 (Continuous-Time Mode);
+/// functions "not allowed in Co-Simulation" belong to this table only.
+pub const FMI3_ME: Table = Table {
+    standard: Standard::Fmi3,
+    interface: Interface::ModelExchange,
+    source: "FMI 3.0.2, sections 2.3.1-2.3.5, 2.3.8 and 3.2.1, the allowed function calls of each state (Model Exchange)",
+    columns: &[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, Terminated],
+    legend: FMI3_LEGEND,
+    rows: "
+        // function                         inst init event continuousTime terminated
+        fmi3SetDebugLogging                 x x x x x
+        fmi3Reset                           x x x x x
+        fmi3GetFMUState                     x x x x x
+        fmi3SetFMUState                     x x x x x
+        fmi3FreeFMUState                    x x x x x
+        fmi3SerializedFMUStateSize          x x x x x
+        fmi3SerializeFMUState               x x x x x
+        fmi3DeserializeFMUState             x x x x x
+        fmi3EnterInitializationMode         x . . . .
+        fmi3ExitInitializationMode          . x . . .
+        fmi3EnterEventMode                  . . . x .
+        fmi3Terminate                       . . x x .
+        fmi3GetFloat32                      x x x x x
+        fmi3GetFloat64                      x x x x x
+        fmi3GetInt8                         x x x x x
+        fmi3GetUInt8                        x x x x x
+        fmi3GetInt16                        x x x x x
+        fmi3GetUInt16                       x x x x x
+        fmi3GetInt32                        x x x x x
+        fmi3GetUInt32                       x x x x x
+        fmi3GetInt64                        x x x x x
+        fmi3GetUInt64                       x x x x x
+        fmi3GetBoolean                      x x x x x
+        fmi3GetString                       x x x x x
+        fmi3GetBinary                       x x x x x
+        fmi3SetFloat32                      s e v c .
+        fmi3SetFloat64                      s e v c .
+        fmi3SetInt8                         s e v c .
+        fmi3SetUInt8                        s e v c .
+        fmi3SetInt16                        s e v c .
+        fmi3SetUInt16                       s e v c .
+        fmi3SetInt32                        s e v c .
+        fmi3SetUInt32                       s e v c .
+        fmi3SetInt64                        s e v c .
+        fmi3SetUInt64                       s e v c .
+        fmi3SetBoolean                      s e v c .
+        fmi3SetString                       s e v c .
+        fmi3SetBinary                       s e v c .
+        fmi3GetClock                        . . x . .
+        fmi3SetClock                        . . x . .
+        fmi3GetIntervalDecimal              . x x . .
+        fmi3GetIntervalFraction             . x x . .
+        fmi3GetShiftDecimal                 . x . . .
+        fmi3GetShiftFraction                . x . . .
+        fmi3SetIntervalDecimal              . x . . .
+        fmi3SetIntervalFraction             . x . . .
+        fmi3SetShiftDecimal                 . x . . .
+        fmi3SetShiftFraction                . x . . .
+        fmi3GetNumberOfVariableDependencies x x x x x
+        fmi3GetVariableDependencies         x x x x x
+        fmi3GetDirectionalDerivative        . x x x x
+        fmi3GetAdjointDerivative            . x x x x
+        fmi3EnterConfigurationMode          x . x . .
+        fmi3ExitConfigurationMode           . . . . .
+        fmi3EvaluateDiscreteStates          . . x . .
+        fmi3UpdateDiscreteStates            . . x . .
+        fmi3EnterContinuousTimeMode         . . x . .
+        fmi3CompletedIntegratorStep         . . . x .
+        fmi3SetTime                         . . . x .
+        fmi3SetContinuousStates             . . . x .
+        fmi3GetContinuousStateDerivatives   . x x x x
+        fmi3GetEventIndicators              . x x x x
+        fmi3GetContinuousStates             . x x x x
+        fmi3GetNominalsOfContinuousStates   . x x x x
+        fmi3GetNumberOfEventIndicators      x . x . .
+        fmi3GetNumberOfContinuousStates     x . x . .
+    ",
+};
+
+/// FMI 3.0.2, the "Allowed Function Calls" of sections 2.3.1-2.3.5 and 2.3.8 as for Model
+/// Exchange, and 4.2.1 (Step Mode; fmi3EnterEventMode there only with eventModeUsed, see
+/// [`crate::rules`]); the Model Exchange functions are "not allowed in Co-Simulation".
+pub const FMI3_CS: Table = Table {
+    standard: Standard::Fmi3,
+    interface: Interface::CoSimulation,
+    source: "FMI 3.0.2, sections 2.3.1-2.3.5, 2.3.8 and 4.2.1, the allowed function calls of each state (Co-Simulation)",
+    columns: &[Instantiated, InitializationMode, EventMode, StepComplete, Terminated],
+    legend: FMI3_LEGEND,
+    rows: "
+        // function                         inst init event step terminated
+        fmi3SetDebugLogging                 x x x x x
+        fmi3Reset                           x x x x x
+        fmi3GetFMUState                     x x x x x
+        fmi3SetFMUState                     x x x x x
+        fmi3FreeFMUState                    x x x x x
+        fmi3SerializedFMUStateSize          x x x x x
+        fmi3SerializeFMUState               x x x x x
+        fmi3DeserializeFMUState             x x x x x
+        fmi3EnterInitializationMode         x . . . .
+        fmi3ExitInitializationMode          . x . . .
+        fmi3EnterEventMode                  . . . x .
+        fmi3Terminate                       . . x x .
+        fmi3GetFloat32                      x x x x x
+        fmi3GetFloat64                      x x x x x
+        fmi3GetInt8                         x x x x x
+        fmi3GetUInt8                        x x x x x
+        fmi3GetInt16                        x x x x x
+        fmi3GetUInt16                       x x x x x
+        fmi3GetInt32                        x x x x x
+        fmi3GetUInt32                       x x x x x
+        fmi3GetInt64                        x x x x x
+        fmi3GetUInt64                       x x x x x
+        fmi3GetBoolean                      x x x x x
+        fmi3GetString                       x x x x x
+        fmi3GetBinary                       x x x x x
+        fmi3SetFloat32                      s e v t .
+        fmi3SetFloat64                      s e v t .
+        fmi3SetInt8                         s e v t .
+        fmi3SetUInt8                        s e v t .
+        fmi3SetInt16                        s e v t .
+        fmi3SetUInt16                       s e v t .
+        fmi3SetInt32                        s e v t .
+        fmi3SetUInt32                       s e v t .
+        fmi3SetInt64                        s e v t .
+        fmi3SetUInt64                       s e v t .
+        fmi3SetBoolean                      s e v t .
+        fmi3SetString                       s e v t .
+        fmi3SetBinary                       s e v t .
+        fmi3GetClock                        . . x . .
+        fmi3SetClock                        . . x . .
+        fmi3GetIntervalDecimal              . x x . .
+        fmi3GetIntervalFraction             . x x . .
+        fmi3GetShiftDecimal                 . x . . .
+        fmi3GetShiftFraction                . x . . .
+        fmi3SetIntervalDecimal              . x . . .
+        fmi3SetIntervalFraction             . x . . .
+        fmi3SetShiftDecimal                 . x . . .
+        fmi3SetShiftFraction                . x . . .
+        fmi3GetNumberOfVariableDependencies x x x x x
+        fmi3GetVariableDependencies         x x x x x
+        fmi3GetDirectionalDerivative        . x x x x
+        fmi3GetAdjointDerivative            . x x x x
+        fmi3EnterConfigurationMode          x . x x .
+        fmi3ExitConfigurationMode           . . . . .
+        fmi3EvaluateDiscreteStates          . . x . .
+        fmi3UpdateDiscreteStates            . . x . .
+        fmi3EnterStepMode                   . . x . .
+        fmi3GetOutputDerivatives            . . . x x
+        fmi3DoStep                          . . . x .
+    ",
+};
+
+/// The table of an interface of a standard.
+pub fn table(standard: Standard, interface: Interface) -> &'static Table {
+    match (standard, interface) {
+        (Standard::Fmi2, Interface::CoSimulation) => &FMI2_CS,
+        (Standard::Fmi2, Interface::ModelExchange) => &FMI2_ME,
+        (Standard::Fmi3, Interface::CoSimulation) => &FMI3_CS,
+        (Standard::Fmi3, Interface::ModelExchange) => &FMI3_ME,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_table_reads_and_every_condition_has_a_meaning() {
+        for t in [&FMI2_CS, &FMI2_ME, &FMI3_CS, &FMI3_ME] {
+            for (function, cells) in t.rows() {
+                for c in cells {
+                    if let Cell::If(m) = c {
+                        assert_ne!(t.meaning(m), "?", "{}: {function}: mark {m}", t.source);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_transcription_has_the_standards_rows() {
+        // FMI 2.0 lists 34 functions for Co-Simulation and 35 for Model Exchange (both with the
+        // common ones); the FMI 3.0 tables hold every function of the two interfaces but the
+        // instantiation functions, fmi3FreeInstance and fmi3GetVersion.
+        assert_eq!(FMI2_CS.functions().len(), 34);
+        assert_eq!(FMI2_ME.functions().len(), 35);
+        assert_eq!(FMI3_ME.functions().len(), 66);
+        assert_eq!(FMI3_CS.functions().len(), 59);
+        assert_eq!(FMI2_CS.cell("fmi2GetReal", StepFailed), Some(Cell::If('8')));
+        assert_eq!(FMI2_ME.cell("fmi2SetReal", ContinuousTimeMode), Some(Cell::If('5')));
+        assert_eq!(FMI2_ME.cell("fmi2DoStep", EventMode), None);
+    }
+}

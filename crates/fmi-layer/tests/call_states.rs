@@ -1,0 +1,347 @@
+//! The layer's call-state rules checked cell by cell against the FMI 2.0 and FMI 3.0 tables
+//! (`fmi-conformance`): a probe model with a variable of every kind the layer supports is
+//! exported through both front ends into this test binary, and every function is called in every
+//! state its instances reach, once per variable for gets and sets. A refused call must return
+//! Error and leave the serialized FMU state unchanged.
+
+use std::ffi::c_void;
+
+use fmi_conformance::{Description, Fmu, Interface, Misbehaviour, Report, State, layer_deviations};
+use fmi_layer::{
+    Causality, EventUpdate, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, VarType, Variability,
+    Variable,
+};
+use serde::{Deserialize, Serialize};
+
+/// A harmonic oscillator x'' = -k x + u, which misbehaves on request.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct Probe {
+    x: f64,
+    v: f64,
+    u: f64,
+    flag: bool,
+    k: f64,
+    gain: f64,
+    misbehaviour: i32,
+    label: String,
+    crossings: i32,
+    order: i32,
+    enabled: bool,
+    note: String,
+    positive: bool,
+}
+
+const NONE: i32 = 0;
+const DISCARD: i32 = 1;
+const ERROR: i32 = 2;
+const PANIC: i32 = 3;
+
+impl Probe {
+    fn derivatives(&self) -> [f64; 2] {
+        [self.v, -self.k * self.x + self.u]
+    }
+
+    fn count_crossing(&mut self) {
+        let positive = self.x > 0.0;
+        if positive != self.positive {
+            self.crossings += 1;
+            self.positive = positive;
+        }
+    }
+}
+
+impl Model for Probe {
+    fn info() -> ModelInfo {
+        ModelInfo {
+            model_identifier: "Probe",
+            description: "a variable of every kind",
+            version: "1",
+            author: "tests",
+            license: "MIT",
+            units: vec![],
+            log_categories: vec![],
+            default_step_size: 0.01,
+            default_stop_time: None,
+        }
+    }
+
+    fn variables() -> Vec<Variable<Self>> {
+        let mut energy = Variable::real_output("energy", 14, Variability::Fixed, None, "k, calculated");
+        energy.causality = Causality::CalculatedParameter;
+        vec![
+            Variable::output("x", 0, Variability::Continuous, VarType::real(None, Some(1.0)), "a state, initial exact")
+                .exact()
+                .depends_on_inputs(&[])
+                .read(|s: &Probe| s.x),
+            Variable::output("v", 1, Variability::Continuous, VarType::real(None, None), "a state, calculated")
+                .initially_from(&[])
+                .depends_on_inputs(&[])
+                .read(|s: &Probe| s.v),
+            Variable::state_derivative("der(x)", 2, "x", None, "dx/dt").depends_on_inputs(&["v"]).read(|s: &Probe| s.v),
+            Variable::state_derivative("der(v)", 3, "v", None, "dv/dt")
+                .depends_on_inputs(&["x", "u"])
+                .read(|s: &Probe| s.derivatives()[1]),
+            Variable::event_indicator("z", 4, None, "x").depends_on_inputs(&["x"]).read(|s: &Probe| s.x),
+            Variable::real_input("u", 5, 0.0, None, "a continuous input").bind(|s: &Probe| s.u, |s, v| s.u = v),
+            Variable::boolean_input("flag", 6, false, "a discrete input").bind(|s: &Probe| s.flag, |s, v| s.flag = v),
+            Variable::real_parameter("k", 7, 1.0, None, "a fixed parameter")
+                .real_range(Some(0.0), Some(10.0))
+                .bind(|s: &Probe| s.k, |s, v| s.k = v),
+            Variable::real_parameter("gain", 8, 2.0, None, "a tunable parameter")
+                .tunable()
+                .bind(|s: &Probe| s.gain, |s, v| s.gain = v),
+            Variable::enumeration_parameter(
+                "misbehaviour",
+                9,
+                NONE,
+                &[("none", "steps"), ("discard", "discards"), ("error", "fails"), ("panic", "panics")],
+                "what the next step (or discrete update) does",
+            )
+            .tunable()
+            .bind(|s: &Probe| s.misbehaviour, |s, v| s.misbehaviour = v),
+            Variable::string_parameter("label", 10, "probe", "a fixed String")
+                .bind(|s: &Probe| s.label.clone(), |s, v| s.label = v),
+            Variable::real_output("y", 11, Variability::Continuous, None, "gain x")
+                .initially_from(&["x", "gain"])
+                .depends_on_inputs(&[])
+                .read(|s: &Probe| s.gain * s.x),
+            Variable::output(
+                "crossings",
+                12,
+                Variability::Discrete,
+                VarType::Integer { min: None, max: None, start: Some(0) },
+                "an exact discrete output",
+            )
+            .exact()
+            .depends_on_inputs(&[])
+            .bind(|s: &Probe| s.crossings, |s, v| s.crossings = v),
+            Variable::output("positive", 13, Variability::Discrete, VarType::Boolean { start: None }, "x > 0")
+                .initially_from(&["x"])
+                .depends_on_inputs(&[])
+                .read(|s: &Probe| s.positive),
+            energy.initially_from(&["k"]).read(|s: &Probe| s.k),
+            Variable::output("pi", 15, Variability::Constant, VarType::real(None, Some(3.5)), "a constant")
+                .exact()
+                .depends_on_inputs(&[])
+                .read(|_: &Probe| 3.5),
+            {
+                let mut w = Variable::real_output("w", 16, Variability::Discrete, None, "a local");
+                w.causality = Causality::Local;
+                w.read(|s: &Probe| 2.0 * s.x)
+            },
+            Variable::integer_parameter("order", 17, 3, "a fixed Integer")
+                .integer_range(Some(1), Some(9))
+                .bind(|s: &Probe| s.order, |s, v| s.order = v),
+            Variable::boolean_parameter("enabled", 18, true, "a fixed Boolean")
+                .bind(|s: &Probe| s.enabled, |s, v| s.enabled = v),
+            Variable::string_parameter("note", 19, "", "a tunable String")
+                .tunable()
+                .bind(|s: &Probe| s.note.clone(), |s, v| s.note = v),
+        ]
+    }
+
+    fn instantiate(_: &InstantiateContext) -> Result<Self, String> {
+        Ok(Self {
+            x: 1.0,
+            v: 0.0,
+            u: 0.0,
+            flag: false,
+            k: 1.0,
+            gain: 2.0,
+            misbehaviour: NONE,
+            label: "probe".into(),
+            crossings: 0,
+            order: 3,
+            enabled: true,
+            note: String::new(),
+            positive: true,
+        })
+    }
+
+    fn exit_initialization(&mut self, _: &Experiment, _: &Log) -> Result<(), String> {
+        self.v = 0.0;
+        self.positive = self.x > 0.0;
+        Ok(())
+    }
+
+    fn do_step(&mut self, _t: f64, h: f64, _: &Log) -> Result<(), StepError> {
+        match self.misbehaviour {
+            DISCARD => return Err(StepError::Discard("discarded on request".into())),
+            ERROR => return Err(StepError::Error("failed on request".into())),
+            PANIC => panic!("a panic on request"),
+            _ => {}
+        }
+        let [dx, dv] = self.derivatives();
+        self.x += h * dx;
+        self.v += h * dv;
+        self.count_crossing();
+        Ok(())
+    }
+
+    fn provides_directional_derivative() -> bool {
+        true
+    }
+
+    fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), String> {
+        // d(der(x), der(v), y)/d(x, v, u).
+        let column = |known: u32| -> [f64; 3] {
+            match known {
+                0 => [0.0, -self.k, self.gain],
+                1 => [1.0, 0.0, 0.0],
+                _ => [0.0, 1.0, 0.0],
+            }
+        };
+        for (o, &unknown) in out.iter_mut().zip(unknowns) {
+            let row = match unknown {
+                2 => 0,
+                3 => 1,
+                _ => 2,
+            };
+            *o = knowns.iter().zip(seed).map(|(&k, s)| column(k)[row] * s).sum();
+        }
+        Ok(())
+    }
+
+    fn provides_model_exchange() -> bool {
+        true
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        (self.x, self.v) = (x[0], x[1]);
+    }
+
+    fn update_discrete_states(&mut self, _time: f64, _log: &Log) -> Result<EventUpdate, String> {
+        if self.misbehaviour == PANIC {
+            panic!("a panic on request");
+        }
+        self.count_crossing();
+        Ok(EventUpdate::default())
+    }
+}
+
+fmi_layer::export_fmi2!(Probe);
+fmi_layer::export_fmi3!(Probe);
+
+/// The exported functions of this binary, by name.
+macro_rules! exports {
+    ($($module:ident: [$($f:ident),* $(,)?])*) => {
+        fn resolve(name: &str) -> Option<*const c_void> {
+            match name {
+                $($(stringify!($f) => Some($module::$f as *const () as *const c_void),)*)*
+                _ => None,
+            }
+        }
+    };
+}
+
+exports! {
+    fmi2_exports: [
+        fmi2GetTypesPlatform, fmi2GetVersion, fmi2SetDebugLogging, fmi2Instantiate, fmi2FreeInstance,
+        fmi2SetupExperiment, fmi2EnterInitializationMode, fmi2ExitInitializationMode, fmi2Terminate, fmi2Reset,
+        fmi2GetReal, fmi2GetInteger, fmi2GetBoolean, fmi2GetString, fmi2SetReal, fmi2SetInteger, fmi2SetBoolean,
+        fmi2SetString, fmi2GetFMUstate, fmi2SetFMUstate, fmi2FreeFMUstate, fmi2SerializedFMUstateSize,
+        fmi2SerializeFMUstate, fmi2DeSerializeFMUstate, fmi2GetDirectionalDerivative, fmi2SetRealInputDerivatives,
+        fmi2GetRealOutputDerivatives, fmi2DoStep, fmi2CancelStep, fmi2EnterEventMode, fmi2NewDiscreteStates,
+        fmi2EnterContinuousTimeMode, fmi2CompletedIntegratorStep, fmi2SetTime, fmi2SetContinuousStates,
+        fmi2GetDerivatives, fmi2GetEventIndicators, fmi2GetContinuousStates, fmi2GetNominalsOfContinuousStates,
+        fmi2GetStatus, fmi2GetRealStatus, fmi2GetIntegerStatus, fmi2GetBooleanStatus, fmi2GetStringStatus,
+    ]
+    fmi3_exports: [
+        fmi3GetFloat32, fmi3SetFloat32, fmi3GetInt8, fmi3SetInt8, fmi3GetUInt8, fmi3SetUInt8, fmi3GetInt16,
+        fmi3SetInt16, fmi3GetUInt16, fmi3SetUInt16, fmi3GetUInt32, fmi3SetUInt32, fmi3GetUInt64, fmi3SetUInt64,
+        fmi3GetBinary, fmi3SetBinary, fmi3GetClock, fmi3SetClock, fmi3GetNumberOfVariableDependencies,
+        fmi3GetVariableDependencies, fmi3EnterConfigurationMode, fmi3ExitConfigurationMode, fmi3GetIntervalDecimal,
+        fmi3GetIntervalFraction, fmi3GetShiftDecimal, fmi3GetShiftFraction, fmi3SetIntervalDecimal,
+        fmi3SetIntervalFraction, fmi3SetShiftDecimal, fmi3SetShiftFraction, fmi3EvaluateDiscreteStates,
+        fmi3EnterStepMode, fmi3GetOutputDerivatives, fmi3ActivateModelPartition, fmi3GetVersion,
+        fmi3SetDebugLogging, fmi3InstantiateModelExchange, fmi3InstantiateCoSimulation,
+        fmi3InstantiateScheduledExecution, fmi3FreeInstance, fmi3EnterInitializationMode,
+        fmi3ExitInitializationMode, fmi3EnterEventMode, fmi3Terminate, fmi3Reset, fmi3GetFloat64, fmi3SetFloat64,
+        fmi3GetInt32, fmi3SetInt32, fmi3GetInt64, fmi3SetInt64, fmi3GetBoolean, fmi3SetBoolean, fmi3GetString,
+        fmi3SetString, fmi3GetFMUState, fmi3SetFMUState, fmi3FreeFMUState, fmi3SerializedFMUStateSize,
+        fmi3SerializeFMUState, fmi3DeserializeFMUState, fmi3GetDirectionalDerivative, fmi3GetAdjointDerivative,
+        fmi3UpdateDiscreteStates, fmi3EnterContinuousTimeMode, fmi3CompletedIntegratorStep, fmi3SetTime,
+        fmi3SetContinuousStates, fmi3GetContinuousStateDerivatives, fmi3GetEventIndicators, fmi3GetContinuousStates,
+        fmi3GetNominalsOfContinuousStates, fmi3GetNumberOfEventIndicators, fmi3GetNumberOfContinuousStates,
+        fmi3DoStep,
+    ]
+}
+
+fn probe(xml: String) -> Fmu<'static> {
+    // The probe's panics on request are caught at the boundary; keep them out of the test output.
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        if !info.to_string().contains("on request") {
+            default(info)
+        }
+    }));
+    Fmu {
+        description: Description::parse(&xml).unwrap(),
+        resolve: Box::new(resolve),
+        resources: None,
+        misbehaviour: Some(Misbehaviour {
+            variable: "misbehaviour".into(),
+            discard: Some(DISCARD.into()),
+            error: Some(ERROR.into()),
+            panic: Some(PANIC.into()),
+            normal: NONE.into(),
+        }),
+        deviations: layer_deviations(),
+    }
+}
+
+fn show(report: &Report) -> String {
+    let mut text = format!("{} mismatches of {} calls:\n", report.mismatches.len(), report.cells());
+    for m in report.mismatches.iter() {
+        text += &format!("  {m}\n");
+    }
+    text
+}
+
+#[test]
+fn every_fmi2_call_in_every_state_is_as_the_standard_says() {
+    let report = probe(fmi_layer::xml::model_description::<Probe>().unwrap()).check();
+    assert!(report.mismatches.is_empty(), "{}", show(&report));
+    println!("FMI 2.0: {} calls in {} states", report.cells(), report.checked.len());
+    let reached: Vec<(Interface, State)> = report.checked.iter().map(|(i, s, _)| (*i, *s)).collect();
+    use Interface::*;
+    use State::*;
+    for cell in [
+        (CoSimulation, Instantiated),
+        (CoSimulation, InitializationMode),
+        (CoSimulation, StepComplete),
+        (CoSimulation, StepFailed),
+        (CoSimulation, Terminated),
+        (CoSimulation, Error),
+        (CoSimulation, Fatal),
+        (ModelExchange, Instantiated),
+        (ModelExchange, InitializationMode),
+        (ModelExchange, EventMode),
+        (ModelExchange, ContinuousTimeMode),
+        (ModelExchange, Terminated),
+        (ModelExchange, Fatal),
+    ] {
+        assert!(reached.contains(&cell), "{cell:?} not reached");
+    }
+    let unreachable: Vec<(Interface, State)> = report.unreachable.iter().map(|(i, s, _)| (*i, *s)).collect();
+    assert_eq!(unreachable, [(ModelExchange, Error), (CoSimulation, StepInProgress), (CoSimulation, StepCanceled)]);
+}
+
+#[test]
+fn every_fmi3_call_in_every_state_is_as_the_standard_says() {
+    let report = probe(fmi_layer::xml::model_description_fmi3::<Probe>().unwrap()).check();
+    assert!(report.mismatches.is_empty(), "{}", show(&report));
+    println!("FMI 3.0: {} calls in {} states", report.cells(), report.checked.len());
+    let unreachable: Vec<(Interface, State)> = report.unreachable.iter().map(|(i, s, _)| (*i, *s)).collect();
+    assert_eq!(unreachable, [(Interface::CoSimulation, State::EventMode)]);
+    // Co-Simulation: Instantiated, Initialization Mode, Step Mode (and again after a discarded
+    // step), Terminated (and again after a failed step), Fatal; Model Exchange: Instantiated,
+    // Initialization Mode, Event Mode, Continuous-Time Mode, Terminated, Fatal.
+    assert_eq!(report.checked.len(), 13);
+}
