@@ -388,3 +388,91 @@ fn move_critic<const N: usize, const I: usize>(
         critic.renormalize(cfg.critic_renorm);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::{CriticRule, FailureValue, StuckRule, TraceKind};
+
+    /// Eq. 11 on the learner's own critic: over a trial with the weights held at W0 (offline
+    /// updating), the temporal-difference critic's updates along its trace, summed (the backward
+    /// view, eq. 19-20: lr delta(t) e(t-1)), equal the forward view's, lr (G(t) - J(t)) dJ(t)/dW with
+    /// the lambda-returns G of eq. 6-7, computed here from the same network.
+    #[test]
+    fn eq_11_holds_for_the_learners_own_temporal_difference_critic() {
+        for (lambda, gamma) in [(0.85, 0.85), (0.0, 0.9), (1.0, 0.95), (0.4, 1.0)] {
+            let cfg = LearnerConfig {
+                critic_rule: CriticRule::TemporalDifference,
+                trace_kind: TraceKind::Accumulating,
+                failure_value: FailureValue::Zero,
+                nc: 1,
+                tc: 0.0,
+                critic_renorm: 0.0,
+                biases: true,
+                lambda,
+                gamma,
+                ..LearnerConfig::default()
+            };
+            let act = cfg.activation;
+            let mut rng = LearnerRng::from_seed(5);
+            let w0 = Critic::<6, 5>::random(&mut rng, 1.0, true);
+            let n = 30;
+            let inputs: Vec<SVector<f64, 5>> = (0..n).map(|_| SVector::from_fn(|_, _| rng.symmetric_unit())).collect();
+            // r(t) arrives with input t; the last step is the failure, a terminal state of value 0.
+            let rewards: Vec<f64> = (0..n).map(|t| if t + 1 == n { -1.0 } else { 0.2 * rng.symmetric_unit() }).collect();
+            let lr = 0.1;
+            let mut critic = TracedCritic::new(w0.clone());
+            let mut backward = Critic::<6, 5>::zeros();
+            for t in 0..n {
+                let failure = t + 1 == n;
+                critic.train(&cfg, lr, &inputs[t], rewards[t], failure, &mut StepReport::default());
+                backward.add_scaled(1.0, &critic.net, true);
+                backward.add_scaled(-1.0, &w0, true);
+                critic.net = w0.clone();
+                if !failure {
+                    critic.remember(&cfg, w0.evaluate(act, inputs[t]).j, inputs[t], false);
+                }
+            }
+            let values: Vec<f64> = inputs.iter().map(|x| w0.evaluate(act, *x).j).collect();
+            let mut forward = Critic::<6, 5>::zeros();
+            // G(t) = r(t+1) + gamma ((1 - lambda) J(t+1) + lambda G(t+1)), J and G of the terminal 0.
+            let (mut g_next, mut j_next) = (0.0, 0.0);
+            for t in (0..n - 1).rev() {
+                let g = rewards[t + 1] + gamma * ((1.0 - lambda) * j_next + lambda * g_next);
+                let pass = w0.evaluate(act, inputs[t]);
+                forward.add_scaled(lr * (g - pass.j), &w0.gradient(&pass), true);
+                (g_next, j_next) = (g, values[t]);
+            }
+            let scale = forward.dot(&forward).sqrt();
+            let mut difference = backward.clone();
+            difference.add_scaled(-1.0, &forward, true);
+            let error = difference.dot(&difference).sqrt() / scale;
+            assert!(scale > 1e-3 && error < 1e-12, "lambda {lambda}, gamma {gamma}: relative difference {error:e}");
+        }
+    }
+
+    /// The stuck rule compares the last `stuck_trials` failed trials: lengths within
+    /// `stuck_tolerance` steps of each other (the spread equal to it included) re-initialise, one
+    /// step more does not.
+    #[test]
+    fn the_stuck_rule_fires_exactly_up_to_its_tolerance() {
+        let cfg = LearnerConfig { stuck: StuckRule { enabled: true, trials: 3, tolerance: 5 }, ..LearnerConfig::default() };
+        let fires = |lengths: &[u64]| {
+            let mut progress = Progress::new(&cfg);
+            lengths
+                .iter()
+                .map(|&n| {
+                    progress.trial_steps = n;
+                    progress.end_trial(&cfg, &mut StepReport::default())
+                })
+                .collect::<Vec<bool>>()
+        };
+        assert_eq!(fires(&[100, 105, 102]), [false, false, true], "a spread of 5 is within a tolerance of 5");
+        assert_eq!(fires(&[100, 106, 102]), [false, false, false], "a spread of 6 is not");
+        assert_eq!(fires(&[7, 7]), [false, false], "two trials do not make three");
+        // After firing, the history starts afresh; the fourth trial is compared with the three
+        // before it only.
+        assert_eq!(fires(&[50, 50, 50, 50, 50, 50]), [false, false, true, false, false, true]);
+        assert_eq!(fires(&[10, 200, 200, 203]), [false, false, false, true], "only the last three count");
+    }
+}
