@@ -19,3 +19,11 @@ def fmu_file(name: str) -> str:
 @pytest.fixture(scope="session")
 def pendubot_fmu() -> str:
     return fmu_file("Pendubot")
+
+
+def pytest_terminal_summary(terminalreporter):
+    """The docs blocks' tally: how many run as shown, shortened, or not at all."""
+    import test_docs
+
+    counts = test_docs.tally()
+    terminalreporter.write_line("docs blocks: " + ", ".join(f"{n} {what}" for what, n in counts.items()))

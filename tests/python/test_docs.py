@@ -3,13 +3,19 @@
 Each shell or Python block of the pages is preceded by a marker line:
 
     <!-- run -->                              the block runs as shown
-    <!-- run: COMMAND -->                     a short variant (one shell line) runs instead: the
-                                              block is a whole study, or shows a long run
-    <!-- run (requires TOOL): COMMAND -->     as above where TOOL is on PATH; skipped elsewhere
+    <!-- run: COMMAND -->                     a shortened variant (one shell line) runs instead,
+                                              where the block would take minutes: it runs every
+                                              program the block runs, with fewer runs or trials
+    <!-- run (requires TOOL)[: COMMAND] -->   as above where TOOL is on PATH (or is a file); skipped,
+                                              and reported as skipped, elsewhere; a Python block
+                                              whose TOOL is a Python runs in that Python
+    *Not run by the tests: REASON.*           a visible line: the block does not run, and the
+                                              reader sees why
 
-A block without a marker fails: a command a reader sees must be one the tests run. Python blocks
-run in the project's .venv (which has the harness installed), shell blocks under bash -euo
-pipefail, both from the repository's root, after scripts/build."""
+A block without one of them fails: a command a reader sees is one the tests run, or says that it is
+not. Python blocks run in the project's .venv (which has the harness installed), shell blocks under
+bash -euo pipefail, both from the repository's root, after scripts/build. The run prints how many
+blocks run as shown, shortened, need a missing tool, or are not run."""
 
 import re
 import shutil
@@ -21,6 +27,7 @@ from conftest import ROOT
 
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 MARKER = re.compile(r"^<!-- run(?: \(requires (?P<tool>[^)]+)\))?(?:: (?P<command>.*))? -->$")
+NOT_RUN = re.compile(r"^\*Not run by the tests: (?P<reason>.+)\*$")
 FENCE = re.compile(r"^```(\w*)")
 
 
@@ -37,33 +44,86 @@ def blocks():
                 continue
             end = next(j for j in range(i + 1, len(lines)) if lines[j].startswith("```"))
             previous = next((lines[k] for k in range(i - 1, -1, -1) if lines[k].strip()), "")
-            found.append((page, i + 1, m.group(1), MARKER.match(previous), "\n".join(lines[i + 1 : end])))
+            marker = MARKER.match(previous) or NOT_RUN.match(previous)
+            found.append((page, i + 1, m.group(1), marker, "\n".join(lines[i + 1 : end])))
             i = end + 1
     return found
 
 
 RUNNABLE = [b for b in blocks() if b[2] in ("sh", "bash", "python")]
+TO_RUN = [b for b in RUNNABLE if b[3] is not None and b[3].re is MARKER]
+
+
+def kind(marker):
+    """How a block is treated: as shown, shortened, not run, or (without a marker) unmarked."""
+    if marker is None:
+        return "unmarked"
+    if marker.re is NOT_RUN:
+        return "not run"
+    return "shortened" if marker.group("command") else "as shown"
+
+
+def tally():
+    """How many blocks of the pages are run as shown, shortened, need a tool this machine lacks,
+    or are not run: the docs tests print it at the end of a run."""
+    counts = {"as shown": 0, "shortened": 0, "not run": 0, "unmarked": 0, "skipped (tool missing)": 0}
+    for _, _, _, marker, _ in RUNNABLE:
+        counts[kind(marker)] += 1
+        if marker is not None and marker.re is MARKER and marker.group("tool") and not available(marker.group("tool")):
+            counts["skipped (tool missing)"] += 1
+    return counts
+
+
+def available(tool):
+    return shutil.which(tool) is not None or (ROOT / tool).is_file()
+
+
+def programs(text):
+    """The programs a shell block runs: the first word of each command line."""
+    found = []
+    for line in text.split("\n"):
+        line = line.split("#")[0].strip()
+        if line:
+            found.append(line.split()[0])
+    return found
 
 
 def test_every_shell_and_python_block_is_marked():
     unmarked = [f"{page.relative_to(ROOT)}:{line}" for page, line, _, marker, _ in RUNNABLE if marker is None]
-    assert not unmarked, f"blocks without a <!-- run --> marker: {unmarked}"
+    assert not unmarked, f"blocks without a <!-- run --> marker or a 'Not run by the tests' line: {unmarked}"
     assert len(RUNNABLE) >= 20, "the pages show their commands"
+    assert len(TO_RUN) >= 0.7 * len(RUNNABLE), tally()
+
+
+def test_a_shortened_variant_runs_the_programs_of_its_block():
+    """A variant is the block's own commands made short, not a stand-in such as --help or bash -n."""
+    stand_ins = []
+    for page, line, language, marker, text in TO_RUN:
+        command = marker.group("command")
+        if command is None or language == "python":
+            continue
+        # The variant's words, with a program named through a variable (R=prog; $R ...) as itself.
+        words = {w.split("=", 1)[-1] for w in re.split(r"[\s;&|()]+", command)}
+        missing = [p for p in programs(text) if p not in words]
+        if missing:
+            stand_ins.append(f"{page.relative_to(ROOT)}:{line}: its variant does not run {missing}")
+    assert not stand_ins, stand_ins
 
 
 @pytest.mark.parametrize(
     "page, line, language, marker, text",
-    [b for b in RUNNABLE if b[3] is not None],
-    ids=[f"{b[0].relative_to(ROOT)}:{b[1]}" for b in RUNNABLE if b[3] is not None],
+    TO_RUN,
+    ids=[f"{b[0].relative_to(ROOT)}:{b[1]}" for b in TO_RUN],
 )
 def test_every_shown_command_runs(page, line, language, marker, text, tmp_path):
     tool, command = marker.group("tool"), marker.group("command")
-    if tool and shutil.which(tool) is None:
+    if tool and not available(tool):
         pytest.skip(f"{tool} is not installed here")
     if command is None and language == "python":
         script = tmp_path / "block.py"
         script.write_text(text + "\n")
-        args = [sys.executable, str(script)]
+        python = str(ROOT / tool) if tool and tool.endswith("/python") else sys.executable
+        args = [python, str(script)]
     else:
         args = ["bash", "-euo", "pipefail", "-c", command if command is not None else text]
     done = subprocess.run(args, cwd=ROOT, capture_output=True, text=True, timeout=600)

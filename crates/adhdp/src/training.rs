@@ -419,7 +419,8 @@ mod tests {
             let n = 30;
             let inputs: Vec<SVector<f64, 5>> = (0..n).map(|_| SVector::from_fn(|_, _| rng.symmetric_unit())).collect();
             // r(t) arrives with input t; the last step is the failure, a terminal state of value 0.
-            let rewards: Vec<f64> = (0..n).map(|t| if t + 1 == n { -1.0 } else { 0.2 * rng.symmetric_unit() }).collect();
+            let rewards: Vec<f64> =
+                (0..n).map(|t| if t + 1 == n { -1.0 } else { 0.2 * rng.symmetric_unit() }).collect();
             let lr = 0.1;
             let mut critic = TracedCritic::new(w0.clone());
             let mut backward = Critic::<6, 5>::zeros();
@@ -456,7 +457,8 @@ mod tests {
     /// step more does not.
     #[test]
     fn the_stuck_rule_fires_exactly_up_to_its_tolerance() {
-        let cfg = LearnerConfig { stuck: StuckRule { enabled: true, trials: 3, tolerance: 5 }, ..LearnerConfig::default() };
+        let cfg =
+            LearnerConfig { stuck: StuckRule { enabled: true, trials: 3, tolerance: 5 }, ..LearnerConfig::default() };
         let fires = |lengths: &[u64]| {
             let mut progress = Progress::new(&cfg);
             lengths

@@ -5,7 +5,7 @@ use crate::model::{Causality, Model, VarType, Variability};
 /// Checks the variable table (every variable bound, every settable one with a setter, the rules
 /// of [`crate::xml::check_variable_table`]) and compares the checked-in modelDescription.xml at
 /// `path` with the one the table gives now; with `UPDATE_MODEL_DESCRIPTION` set in the
-/// environment it rewrites the file first.
+/// environment a stale file is rewritten, and the check fails all the same (run it again).
 pub fn check_model<M: Model>(path: &std::path::Path) -> Result<(), String> {
     check_file(path, &crate::xml::model_description::<M>()?)
 }
@@ -15,18 +15,18 @@ pub fn check_model_fmi3<M: Model>(path: &std::path::Path) -> Result<(), String> 
     check_file(path, &crate::xml::model_description_fmi3::<M>()?)
 }
 
+/// Compares `path` with `fresh`. With `UPDATE_MODEL_DESCRIPTION` set a stale file is rewritten, and
+/// the check still fails: the switch can make a file current, never a stale one pass.
 fn check_file(path: &std::path::Path, fresh: &str) -> Result<(), String> {
+    let on_disk = std::fs::read_to_string(path).unwrap_or_default();
+    if on_disk == fresh {
+        return Ok(());
+    }
     if std::env::var_os("UPDATE_MODEL_DESCRIPTION").is_some() {
         std::fs::write(path, fresh).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        return Err(format!("{} was stale and is rewritten: commit it", path.display()));
     }
-    let on_disk = std::fs::read_to_string(path).unwrap_or_default();
-    if on_disk != fresh {
-        return Err(format!(
-            "{} is stale: regenerate it with scripts/update-model-descriptions and commit it",
-            path.display()
-        ));
-    }
-    Ok(())
+    Err(format!("{} is stale: regenerate it with scripts/update-model-descriptions and commit it", path.display()))
 }
 
 /// A test of the model `$model` against `modelDescription/$id.xml`,
@@ -38,17 +38,21 @@ macro_rules! model_test {
         #[cfg(test)]
         #[test]
         fn variable_table_is_consistent_and_model_description_current() {
-            let path =
-                std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(concat!("../modelDescription/", $id, ".xml"));
-            $crate::testing::check_model::<$model>(&path).unwrap();
-            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(concat!(
-                "../modelDescription/fmi3/",
-                $id,
-                ".xml"
-            ));
-            $crate::testing::check_model_fmi3::<$model>(&path).unwrap();
-            let page = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(concat!("../docs/", $page, ".md"));
-            $crate::testing::check_variable_page::<$model>(&page).unwrap();
+            let here = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+            // All three checked (and, with the update switch, all three rewritten) before failing.
+            let problems: Vec<String> = [
+                $crate::testing::check_model::<$model>(&here.join(concat!("../modelDescription/", $id, ".xml"))),
+                $crate::testing::check_model_fmi3::<$model>(&here.join(concat!(
+                    "../modelDescription/fmi3/",
+                    $id,
+                    ".xml"
+                ))),
+                $crate::testing::check_variable_page::<$model>(&here.join(concat!("../docs/", $page, ".md"))),
+            ]
+            .into_iter()
+            .filter_map(Result::err)
+            .collect();
+            assert!(problems.is_empty(), "{}", problems.join("\n"));
         }
     };
 }
@@ -132,7 +136,8 @@ pub fn variable_table<M: Model>() -> String {
 }
 
 /// Compares the generated variable table of `M` with the block between [`TABLE_BEGIN`] and
-/// [`TABLE_END`] of the page at `path`; with `UPDATE_MODEL_DESCRIPTION` set it rewrites the block.
+/// [`TABLE_END`] of the page at `path`; with `UPDATE_MODEL_DESCRIPTION` set a stale block is
+/// rewritten and the check still fails, as in [`check_model`].
 pub fn check_variable_page<M: Model>(path: &std::path::Path) -> Result<(), String> {
     let page = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     let (Some(begin), Some(end)) = (page.find(TABLE_BEGIN), page.find(TABLE_END)) else {
@@ -140,16 +145,16 @@ pub fn check_variable_page<M: Model>(path: &std::path::Path) -> Result<(), Strin
     };
     let start = begin + TABLE_BEGIN.len();
     let fresh = format!("\n{}", variable_table::<M>());
+    if page[start..end] == fresh {
+        return Ok(());
+    }
     if std::env::var_os("UPDATE_MODEL_DESCRIPTION").is_some() {
         let updated = format!("{}{fresh}{}", &page[..start], &page[end..]);
         std::fs::write(path, updated).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        return Ok(());
+        return Err(format!("the variable table of {} was stale and is rewritten: commit it", path.display()));
     }
-    if page[start..end] != fresh {
-        return Err(format!(
-            "the variable table of {} is stale: regenerate it with scripts/update-model-descriptions and commit it",
-            path.display()
-        ));
-    }
-    Ok(())
+    Err(format!(
+        "the variable table of {} is stale: regenerate it with scripts/update-model-descriptions and commit it",
+        path.display()
+    ))
 }
