@@ -142,40 +142,46 @@ ADHDP_CASES = list(
 )
 
 
+def adhdp_draw(rng, combo, k):
+    """The options and steps of the k-th drawn ADHDP(lambda) step of a parametrization: the other
+    choices drawn at random (the k-th alternates a failure)."""
+    trace_kind, critic_rule, trace_cycles = combo
+    options = {
+        "trace_kind": trace_kind,
+        "critic_rule": critic_rule,
+        "trace_cycles": trace_cycles,
+        "lambda": [0.85, 0.0, 0.5, 0.95][k % 4],
+        "gamma": float(rng.choice([0.85, 0.95])),
+        "failure_value": str(rng.choice(["critic", "zero"])),
+        "gamma_in_critic_gradient": bool(rng.integers(2)),
+        "stop_rule": str(rng.choice(["half_square", "absolute"])),
+        "activation": str(rng.choice(["bipolar_sigmoid", "tanh"])),
+        "critic_action": str(rng.choice(["continuous", "applied"])),
+        "actor_rule": str(rng.choice(["gradient", "compare"])),
+        "biases": bool(rng.integers(2)),
+        "n_hidden": int(rng.integers(1, 17)),
+        "critic_renorm": float(rng.choice([0.0, 1.5])),
+        "actor_renorm": float(rng.choice([0.0, 2.0])),
+        "init_range": float(rng.uniform(0.3, 2.0)),
+        "Nc": int(rng.integers(1, 60)),
+        "Na": int(rng.integers(1, 120)),
+        "lr_every": int(rng.integers(0, 4)),
+        "forward_view": bool(rng.integers(2)),
+        "seed": int(rng.integers(2**31)),
+    }
+    steps = [s + [0.0] for s in states(rng, int(rng.integers(2, 9)))]
+    if k % 2:
+        steps[-1][4] = -1.0  # the step is a failure
+    return options, steps
+
+
 @pytest.mark.parametrize("trace_kind,critic_rule,trace_cycles", ADHDP_CASES)
 def test_adhdp_lambda_steps_as_the_numpy_reference(learner_step, trace_kind, critic_rule, trace_cycles):
-    # The other choices drawn for each case, from a seed of the case.
-    case = ADHDP_CASES.index((trace_kind, critic_rule, trace_cycles))
-    rng = np.random.default_rng(1000 + case)
+    combo = (trace_kind, critic_rule, trace_cycles)
+    rng = np.random.default_rng(1000 + ADHDP_CASES.index(combo))
     checked = 0
     for k in range(16):
-        options = {
-            "trace_kind": trace_kind,
-            "critic_rule": critic_rule,
-            "trace_cycles": trace_cycles,
-            "lambda": [0.85, 0.0, 0.5, 0.95][k % 4],
-            "gamma": float(rng.choice([0.85, 0.95])),
-            "failure_value": str(rng.choice(["critic", "zero"])),
-            "gamma_in_critic_gradient": bool(rng.integers(2)),
-            "stop_rule": str(rng.choice(["half_square", "absolute"])),
-            "activation": str(rng.choice(["bipolar_sigmoid", "tanh"])),
-            "critic_action": str(rng.choice(["continuous", "applied"])),
-            "actor_rule": str(rng.choice(["gradient", "compare"])),
-            "biases": bool(rng.integers(2)),
-            "n_hidden": int(rng.integers(1, 17)),
-            "critic_renorm": float(rng.choice([0.0, 1.5])),
-            "actor_renorm": float(rng.choice([0.0, 2.0])),
-            "init_range": float(rng.uniform(0.3, 2.0)),
-            "Nc": int(rng.integers(1, 60)),
-            "Na": int(rng.integers(1, 120)),
-            "lr_every": int(rng.integers(0, 4)),
-            "forward_view": bool(rng.integers(2)),
-            "seed": int(rng.integers(2**31)),
-        }
-        steps = [s + [0.0] for s in states(rng, int(rng.integers(2, 9)))]
-        if k % 2:
-            steps[-1][4] = -1.0  # the step is a failure
-        checked += check_step(learner_step, options, steps) is not None
+        checked += check_step(learner_step, *adhdp_draw(rng, combo, k)) is not None
         if checked == 4:
             break
     assert checked == 4, f"only {checked} of {k + 1} drawn steps were well-conditioned"
@@ -191,35 +197,41 @@ HDP_CASES = list(
 )
 
 
+def hdp_draw(rng, combo, k):
+    """As adhdp_draw, for HDP(lambda) (every third a failure)."""
+    model_action, model_target, critic_rule, trace_kind = combo
+    options = {
+        "algorithm": "hdp",
+        "model_action": model_action,
+        "model_target": model_target,
+        "critic_rule": critic_rule,
+        "trace_kind": trace_kind,
+        "trace_cycles": str(rng.choice(["refresh", "frozen", "first_cycle_only"])),
+        "lambda": float(rng.choice([0.0, 0.85])),
+        "failure_value": str(rng.choice(["critic", "zero"])),
+        "stop_rule": str(rng.choice(["half_square", "absolute"])),
+        "activation": str(rng.choice(["bipolar_sigmoid", "tanh"])),
+        "biases": bool(rng.integers(2)),
+        "n_hidden": int(rng.integers(1, 17)),
+        "critic_renorm": float(rng.choice([0.0, 1.5])),
+        "Nc": int(rng.integers(1, 60)),
+        "Na": int(rng.integers(1, 120)),
+        "Nm": int(rng.integers(1, 20)),
+        "seed": int(rng.integers(2**31)),
+    }
+    steps = [s + [0.0] for s in states(rng, int(rng.integers(2, 9)))]
+    if k % 3 == 2:
+        steps[-1][4] = -1.0
+    return options, steps
+
+
 @pytest.mark.parametrize("model_action,model_target,critic_rule,trace_kind", HDP_CASES)
 def test_hdp_lambda_steps_as_the_numpy_reference(learner_step, model_action, model_target, critic_rule, trace_kind):
-    case = HDP_CASES.index((model_action, model_target, critic_rule, trace_kind))
-    rng = np.random.default_rng(2000 + case)
+    combo = (model_action, model_target, critic_rule, trace_kind)
+    rng = np.random.default_rng(2000 + HDP_CASES.index(combo))
     checked = 0
     for k in range(12):
-        options = {
-            "algorithm": "hdp",
-            "model_action": model_action,
-            "model_target": model_target,
-            "critic_rule": critic_rule,
-            "trace_kind": trace_kind,
-            "trace_cycles": str(rng.choice(["refresh", "frozen", "first_cycle_only"])),
-            "lambda": float(rng.choice([0.0, 0.85])),
-            "failure_value": str(rng.choice(["critic", "zero"])),
-            "stop_rule": str(rng.choice(["half_square", "absolute"])),
-            "activation": str(rng.choice(["bipolar_sigmoid", "tanh"])),
-            "biases": bool(rng.integers(2)),
-            "n_hidden": int(rng.integers(1, 17)),
-            "critic_renorm": float(rng.choice([0.0, 1.5])),
-            "Nc": int(rng.integers(1, 60)),
-            "Na": int(rng.integers(1, 120)),
-            "Nm": int(rng.integers(1, 20)),
-            "seed": int(rng.integers(2**31)),
-        }
-        steps = [s + [0.0] for s in states(rng, int(rng.integers(2, 9)))]
-        if k % 3 == 2:
-            steps[-1][4] = -1.0
-        out = check_step(learner_step, options, steps)
+        out = check_step(learner_step, *hdp_draw(rng, combo, k))
         if out is not None:
             assert out["report"]["e_m"] > 0, "the model was trained on the step's transition"
             checked += 1
@@ -254,6 +266,11 @@ def lqr_design(run, options, steps):
 
 def matrix4(flat):
     return np.array(flat, dtype=float).reshape(4, 4).T
+
+
+def flat4(m):
+    """A 4 x 4 matrix in nalgebra's column-major storage."""
+    return list(np.asarray(m, dtype=float).T.reshape(-1))
 
 
 @pytest.mark.parametrize("forgetting", [1.0, 0.97])
@@ -304,3 +321,21 @@ def test_model_lqr_design_equals_scipy_and_python_control(learner_step, q, r):
     ]:
         error = np.abs(ours - theirs).max() / np.abs(theirs).max()
         assert error < 1e-9, f"{what}: relative error {error:.2e}"
+
+
+def test_the_learner_crates_reference_steps_are_the_references_answers():
+    """crates/adhdp/tests/data/reference_steps.json, which `cargo test -p adhdp` checks the learners
+    against, holds what the independent references compute from its states (regenerate it with
+    tests/python/make_reference_steps.py after a change of arithmetic)."""
+    import make_reference_steps
+
+    cases = json.loads(make_reference_steps.FIXTURE.read_text())["cases"]
+    assert len(cases) >= 45
+    for k, case in enumerate(cases):
+        if "ModelLqr" in case["expected"]:
+            expected, report = make_reference_steps.lqr_expected(case["before"], case["step"])
+            recomputed = {"before": case["before"], "step": case["step"], "expected": {"ModelLqr": expected}}
+            recomputed["report"] = report
+        else:
+            recomputed = make_reference_steps.network_case(case["before"], case["step"])
+        assert json.loads(json.dumps(recomputed)) == case, f"case {k} is not the reference's answer"
