@@ -23,6 +23,9 @@ def pendubot_fmu() -> str:
 
 def pytest_terminal_summary(terminalreporter):
     """The docs blocks' tally: how many run as shown, shortened, or not at all."""
+    ran = (r for reports in terminalreporter.stats.values() for r in reports if hasattr(r, "nodeid"))
+    if not any("test_docs.py" in r.nodeid for r in ran):
+        return
     import test_docs
 
     counts = test_docs.tally()

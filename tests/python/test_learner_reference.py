@@ -167,6 +167,10 @@ def adhdp_draw(rng, combo, k):
         "Na": int(rng.integers(1, 120)),
         "lr_every": int(rng.integers(0, 4)),
         "forward_view": bool(rng.integers(2)),
+        "Uc": float(rng.choice([0.0, -0.4, 0.3])),
+        "Tc": float(rng.choice([0.05, 0.002])),
+        "Ta": float(rng.choice([0.005, 0.05])),
+        "compare_margin": float(rng.choice([0.1, 0.6])),
         "seed": int(rng.integers(2**31)),
     }
     steps = [s + [0.0] for s in states(rng, int(rng.integers(2, 9)))]
@@ -217,6 +221,11 @@ def hdp_draw(rng, combo, k):
         "Nc": int(rng.integers(1, 60)),
         "Na": int(rng.integers(1, 120)),
         "Nm": int(rng.integers(1, 20)),
+        "Tm": float(rng.choice([1e-6, 1e-3, 0.02])),
+        "lm": float(rng.choice([0.1, 0.4])),
+        "Uc": float(rng.choice([0.0, -0.4, 0.3])),
+        "Tc": float(rng.choice([0.05, 0.002])),
+        "Ta": float(rng.choice([0.005, 0.05])),
         "seed": int(rng.integers(2**31)),
     }
     steps = [s + [0.0] for s in states(rng, int(rng.integers(2, 9)))]

@@ -1,0 +1,252 @@
+//! The learners' small rules, each at its edge: what `act`, `probe` and `learning_rates` answer,
+//! the torque's sign convention at u = 0, learning switched off, the stop rules and the learning-rate
+//! schedule at their thresholds, the choices' codes, the speed scale, the exploration noise in the
+//! applied torque, and the roll-back of a step that diverges in one network only.
+
+use adhdp::{
+    Algorithm, AnyLearner, Choice, CriticAction, Exploration, LearnerConfig, LqrExplore, Schedule, StopRule,
+    TraceCycles, TraceKind, WeightsFile,
+};
+use nalgebra::{Matrix4, RowVector4, Vector4};
+
+fn learner(cfg: LearnerConfig) -> AnyLearner {
+    AnyLearner::new(cfg).unwrap()
+}
+
+const X: [f64; 4] = [0.1, -0.4, 0.05, 0.9];
+
+fn sign_torque(u: f64, tau_max: f64) -> f64 {
+    if u > 0.0 { tau_max } else { -tau_max }
+}
+
+#[test]
+fn act_answers_the_actors_output_and_its_bang_bang_torque() {
+    for algorithm in [Algorithm::Adhdp, Algorithm::Hdp] {
+        let l = learner(LearnerConfig { algorithm, tau_max: 0.7, ..Default::default() });
+        let (u, tau) = l.act(&X);
+        assert_eq!(u, l.probe(&X).u, "{algorithm:?}: act's u is the actor's");
+        assert!(u.abs() < 1.0 && u != 0.0, "{algorithm:?}: {u}");
+        assert_eq!(tau, sign_torque(u, 0.7), "{algorithm:?}");
+    }
+}
+
+/// A model_lqr learner frozen on a known design.
+fn lqr_with(k: [f64; 4], tau_max: f64) -> AnyLearner {
+    let cfg = LearnerConfig { algorithm: Algorithm::ModelLqr, tau_max, learning: false, ..LearnerConfig::default() };
+    let a = Matrix4::new(1.0, 0.01, 0.0, 0.0, 0.6, 1.0, -0.1, 0.0, 0.0, 0.0, 1.0, 0.01, -0.6, 0.0, 0.3, 1.0);
+    let b = Vector4::new(0.002, 0.36, -0.002, -0.47);
+    let x = Matrix4::from_diagonal(&Vector4::new(5.0, 1.0, 4.0, 0.5));
+    let file = WeightsFile::from_design(&cfg, a, b, x, RowVector4::from(k));
+    let mut l = learner(cfg);
+    l.load_weights(&file).unwrap();
+    l
+}
+
+#[test]
+fn model_lqr_acts_and_probes_with_its_gain_and_cost() {
+    let (k, tau_max) = ([-40.0, -10.0, -45.0, -9.0], 0.5);
+    let l = lqr_with(k, tau_max);
+    let kx: f64 = k.iter().zip(X).map(|(k, x)| k * x).sum();
+    let (u, tau) = l.act(&X);
+    assert_eq!(u, -kx / tau_max);
+    assert_eq!(tau, sign_torque(u, tau_max));
+    // The probe: J of the model's next state, -x'Xx, and its derivative in u, at +-tau_max too.
+    let a = Matrix4::new(1.0, 0.01, 0.0, 0.0, 0.6, 1.0, -0.1, 0.0, 0.0, 0.0, 1.0, 0.01, -0.6, 0.0, 0.3, 1.0);
+    let b = Vector4::new(0.002, 0.36, -0.002, -0.47);
+    let x_cost = Vector4::new(5.0, 1.0, 4.0, 0.5);
+    let value = |tau: f64| {
+        let next = a * Vector4::from(X) + b * tau;
+        let weighted = next.component_mul(&x_cost);
+        (-next.dot(&weighted), -2.0 * b.dot(&weighted))
+    };
+    let p = l.probe(&X);
+    let (j, d_j_d_tau) = value(tau_max * u);
+    assert!((p.j - j).abs() <= 1e-12 * j.abs() && (p.d_j_d_u - d_j_d_tau * tau_max).abs() <= 1e-12 * d_j_d_tau.abs());
+    assert!((p.j_plus - value(tau_max).0).abs() <= 1e-12 * p.j_plus.abs());
+    assert!((p.j_minus - value(-tau_max).0).abs() <= 1e-12 * p.j_minus.abs());
+    assert_eq!(l.learning_rates(), (0.0, 0.0), "model_lqr has no learning rates");
+    assert_eq!(l.gain(), Some(k));
+}
+
+#[test]
+fn a_continuous_action_of_exactly_zero_gives_the_negative_torque() {
+    // "+tau_max if u > 0, else -tau_max": at the origin -Kx is 0.
+    let mut l = lqr_with([-40.0, -10.0, -45.0, -9.0], 0.5);
+    assert_eq!(l.act(&[0.0; 4]), (-0.0, -0.5));
+    assert_eq!(l.step(&[0.0; 4], 0.0).tau, -0.5);
+}
+
+#[test]
+fn model_lqr_reports_its_models_prediction_error_in_the_input_scaling() {
+    let mut l = lqr_with([-40.0, -10.0, -45.0, -9.0], 0.5);
+    let first = l.step(&X, 0.0);
+    assert_eq!(first.e_m, 0.0, "no transition yet");
+    let after = [0.12, -0.3, 0.06, 0.7];
+    let second = l.step(&after, 0.0);
+    let a = Matrix4::new(1.0, 0.01, 0.0, 0.0, 0.6, 1.0, -0.1, 0.0, 0.0, 0.0, 1.0, 0.01, -0.6, 0.0, 0.3, 1.0);
+    let b = Vector4::new(0.002, 0.36, -0.002, -0.47);
+    let predicted = a * Vector4::from(X) + b * first.tau;
+    let s = LearnerConfig::default().input_scale;
+    let e: f64 = (0..4).map(|i| ((predicted[i] - after[i]) / s[i]).powi(2)).sum::<f64>().sqrt();
+    assert!((second.e_m - e).abs() <= 1e-12 * e, "{} against {e}", second.e_m);
+}
+
+#[test]
+fn learning_off_leaves_every_network_as_it_was() {
+    for algorithm in [Algorithm::Adhdp, Algorithm::Hdp] {
+        let mut l = learner(LearnerConfig { algorithm, ..Default::default() });
+        l.step(&X, 0.0);
+        l.set_learning(false);
+        assert!(!l.config().learning);
+        let before = l.weights();
+        for k in 0..5 {
+            l.step(&[0.01 * k as f64, 0.2, -0.03, 0.5], if k == 4 { -1.0 } else { 0.0 });
+        }
+        let after = l.weights();
+        assert_eq!(before.networks, after.networks, "{algorithm:?}");
+        assert!(after.networks.is_some());
+    }
+}
+
+#[test]
+fn the_stop_rules_stop_strictly_below_their_threshold() {
+    // Half the square: 0.5 e^2 < T.
+    assert!(StopRule::HalfSquare.done(0.1, 0.0051));
+    assert!(!StopRule::HalfSquare.done(0.1, 0.005), "0.005 is not below 0.005");
+    assert!(StopRule::HalfSquare.done(-0.1, 0.0051));
+    assert!(!StopRule::HalfSquare.done(0.2, 0.0051));
+    // The magnitude: |e| < T.
+    assert!(StopRule::Absolute.done(0.04, 0.05));
+    assert!(StopRule::Absolute.done(-0.04, 0.05));
+    assert!(!StopRule::Absolute.done(0.05, 0.05));
+    assert!(!StopRule::Absolute.done(-0.06, 0.05));
+}
+
+#[test]
+fn the_schedule_lowers_a_rate_at_its_threshold_too() {
+    let s = Schedule { decrement: 0.004, threshold: 0.01, floor: 0.001, ..Schedule::default() };
+    // At the threshold a rate is lowered (it is not below it); below it, it stays.
+    assert_eq!(s.next(0.01), 0.001, "0.01 - 0.004 falls below the threshold: the floor");
+    assert_eq!(s.next(0.02), 0.016);
+    assert_eq!(s.next(0.009), 0.009);
+    assert!(s.due(10) && !s.due(11) && !Schedule { every: 0, ..s }.due(10));
+}
+
+#[test]
+fn a_choices_code_is_its_position() {
+    assert_eq!(TraceKind::Accumulating.code(), 0);
+    assert_eq!(TraceKind::Dutch.code(), 2);
+    assert_eq!(TraceCycles::FirstCycleOnly.code(), 2);
+    assert_eq!(CriticAction::Applied.code(), 1);
+    assert_eq!(LqrExplore::RandomSign.code(), 1);
+    for (i, (value, ..)) in TraceKind::ITEMS.iter().enumerate() {
+        assert_eq!(value.code(), i as i32);
+        assert_eq!(TraceKind::from_code(i as i32), Some(*value));
+    }
+    assert_eq!(TraceKind::from_code(3), None);
+}
+
+#[test]
+fn the_speeds_are_scaled_by_240_degrees_a_second() {
+    let s = LearnerConfig::default().input_scale;
+    assert!((s[1] - 240f64.to_radians()).abs() < 1e-15 && s[1] == s[3]);
+    assert!((s[0] - 40f64.to_radians()).abs() < 1e-15 && (s[2] - 12f64.to_radians()).abs() < 1e-15);
+}
+
+#[test]
+fn validation_takes_its_bounds_and_refuses_past_them() {
+    let ok = |c: LearnerConfig| c.validate().unwrap();
+    let bad = |c: LearnerConfig, what: &str| assert!(c.validate().unwrap_err().contains(what), "{what}");
+    ok(LearnerConfig { critic_renorm: 1.0, ..Default::default() });
+    bad(LearnerConfig { critic_renorm: 0.999, ..Default::default() }, "critic_renorm");
+    let explore =
+        |decay: f64| LearnerConfig { exploration: Exploration { decay, ..Default::default() }, ..Default::default() };
+    ok(explore(1.0));
+    bad(explore(1.5), "explore_decay");
+    bad(explore(0.0), "explore_decay");
+}
+
+/// With exploration the applied torque is the sign of u plus this step's noise, which the learner
+/// keeps (serialized) for the next step's correlated draw.
+#[test]
+fn the_applied_torque_carries_the_exploration_noise() {
+    for algorithm in [Algorithm::Adhdp, Algorithm::Hdp] {
+        let exploration = Exploration { sigma: 0.5, ..Default::default() };
+        let mut l = learner(LearnerConfig { algorithm, init_range: 0.01, exploration, ..Default::default() });
+        let mut flipped = 0;
+        for k in 0..200 {
+            let rep = l.step(&[0.001 * (k % 5) as f64, 0.0, 0.0, 0.0], 0.0);
+            let state = serde_json::to_value(&l).unwrap();
+            let inner = state.as_object().unwrap().values().next().unwrap();
+            let noise = inner["progress"]["noise"].as_f64().unwrap();
+            assert_eq!(rep.tau, sign_torque(rep.u + noise, 0.5), "{algorithm:?}, step {k}");
+            flipped += usize::from(rep.tau.signum() != rep.u.signum());
+        }
+        assert!(flipped > 20, "{algorithm:?}: the noise decides the torque in {flipped} of 200 steps");
+    }
+}
+
+/// A step whose actor alone goes non-finite (a huge actor rate toward an objective far away, a
+/// tiny critic rate) is rolled back whole: the learner reports it, keeps finite weights and a finite torque.
+#[test]
+fn a_step_that_diverges_in_the_actor_alone_is_rolled_back() {
+    for algorithm in [Algorithm::Adhdp, Algorithm::Hdp] {
+        let schedule = Schedule { la0: 1e308, lc0: 1e-12, every: 0, ..Default::default() };
+        let mut l = learner(LearnerConfig { algorithm, schedule, uc: 10.0, ta: 0.0, ..Default::default() });
+        let mut diverged = 0;
+        for k in 0..20 {
+            let rep = l.step(&[0.05 * (k % 3) as f64, 0.3, -0.02, 0.4], 0.0);
+            diverged += usize::from(rep.diverged);
+            assert!(rep.u.is_finite() && rep.j.is_finite() && rep.tau.abs() == 0.5, "{algorithm:?}: {rep:?}");
+            assert!(serde_json::to_string(&l.weights()).unwrap().find("null").is_none(), "finite weights");
+        }
+        assert!(diverged > 0, "{algorithm:?}: the actor's rate makes some step diverge");
+        assert_eq!(l.counters().divergences as usize, diverged);
+    }
+}
+
+/// Every weight, biases included, starts uniform in [-init_range, init_range).
+#[test]
+fn the_initial_weights_lie_in_the_init_range() {
+    for algorithm in [Algorithm::Adhdp, Algorithm::Hdp] {
+        let l = learner(LearnerConfig { algorithm, init_range: 0.01, biases: true, ..Default::default() });
+        let weights = serde_json::to_value(l.weights().networks.unwrap()).unwrap();
+        let mut values = Vec::new();
+        for part in ["actor", "critic", "model"] {
+            let Some(layers) = weights[part].as_object() else { continue };
+            for layer in layers.values() {
+                let flat = layer.as_array().map_or_else(|| vec![layer.clone()], |rows| rows.clone());
+                for v in flat {
+                    match v.as_array() {
+                        Some(row) => values.extend(row.iter().map(|x| x.as_f64().unwrap())),
+                        None => values.push(v.as_f64().unwrap()),
+                    }
+                }
+            }
+        }
+        assert!(values.len() > 60, "{algorithm:?}: {} weights", values.len());
+        assert!(values.iter().all(|w| (-0.01..0.01).contains(w)), "{algorithm:?}: {values:?}");
+        assert!(values.iter().any(|w| w.abs() > 0.005), "{algorithm:?}: spread over the range");
+    }
+}
+
+/// Before its first model, `random_surface` acts by the sign of w . x / input_scale.
+#[test]
+fn model_lqr_explores_by_its_random_surface_before_its_first_model() {
+    let cfg = LearnerConfig {
+        algorithm: Algorithm::ModelLqr,
+        model_lqr: adhdp::ModelLqr { explore: LqrExplore::RandomSurface, ..Default::default() },
+        ..Default::default()
+    };
+    let mut l = learner(cfg);
+    let s = LearnerConfig::default().input_scale;
+    for k in 0..4 {
+        let x = [0.1 * k as f64 - 0.15, 0.7, -0.05, -1.3 + k as f64];
+        let state = serde_json::to_value(&l).unwrap();
+        let w: Vec<f64> = serde_json::from_value(state["ModelLqr"]["surface"].clone()).unwrap();
+        let expected: f64 = (0..4).map(|i| w[i] * x[i] / s[i]).sum();
+        let rep = l.step(&x, 0.0);
+        assert!((rep.u - expected).abs() <= 1e-15 * (1.0 + expected.abs()), "{} against {expected}", rep.u);
+        assert_eq!(rep.tau, sign_torque(expected, 0.5));
+    }
+}
