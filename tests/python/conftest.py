@@ -1,6 +1,9 @@
-"""Shared fixtures of the Python importer tests: where the built FMUs are."""
+"""Shared fixtures of the Python importer tests: where the built FMUs are, and the native learner
+laid bare (tests/src/bin/learner_step.rs)."""
 
+import json
 import os
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -19,6 +22,37 @@ def fmu_file(name: str) -> str:
 @pytest.fixture(scope="session")
 def pendubot_fmu() -> str:
     return fmu_file("Pendubot")
+
+
+def learner_step_runner():
+    """Builds learner_step and returns run(options, steps, reports=False): a learner of the default
+    configuration with `options` (names as in configuration files; a nested group's options by
+    their own names) steps through `steps` ([q1, dq1, q2, dq2, r] each). It answers the last step's
+    learner before and after it and its report, or with `reports` every step's report."""
+    subprocess.run(
+        ["cargo", "build", "--release", "--quiet", "-p", "importer-tests", "--bin", "learner_step"],
+        cwd=ROOT,
+        check=True,
+    )
+    tool = ROOT / "target/release/learner_step"
+    defaults = json.loads(subprocess.run([tool, "--defaults"], capture_output=True, check=True, text=True).stdout)
+
+    def run(options, steps, reports=False):
+        config = json.loads(json.dumps(defaults))
+        for key, value in options.items():
+            group = next((g for g, v in config.items() if isinstance(v, dict) and key in v), None)
+            assert group or key in config, key
+            (config[group] if group else config)[key] = value
+        request = {"config": config, "steps": [[float(v) for v in s] for s in steps], "reports": reports}
+        out = subprocess.run([tool], input=json.dumps(request), capture_output=True, check=True, text=True).stdout
+        return json.loads(out)
+
+    return run
+
+
+@pytest.fixture(scope="session")
+def learner_step():
+    return learner_step_runner()
 
 
 def pytest_terminal_summary(terminalreporter):

@@ -10,7 +10,6 @@ references compute from its states.
 """
 
 import json
-import subprocess
 import sys
 from pathlib import Path
 
@@ -18,6 +17,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).parent))
 import adhdp_reference  # noqa: E402
+import conftest  # noqa: E402
 import test_learner_reference as t  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -25,26 +25,6 @@ FIXTURE = ROOT / "crates" / "adhdp" / "tests" / "data" / "reference_steps.json"
 # Hidden layers of at most this many neurons keep the file small; every size is in the
 # reference tests of test_learner_reference.py.
 SMALLEST = 5
-
-
-def runner():
-    subprocess.run(
-        ["cargo", "build", "--release", "--quiet", "-p", "importer-tests", "--bin", "learner_step"],
-        cwd=ROOT,
-        check=True,
-    )
-    tool = ROOT / "target/release/learner_step"
-    defaults = json.loads(subprocess.run([tool, "--defaults"], capture_output=True, check=True, text=True).stdout)
-
-    def run(options, steps):
-        config = json.loads(json.dumps(defaults))
-        for key, value in options.items():
-            group = next((g for g, v in config.items() if isinstance(v, dict) and key in v), None)
-            (config[group] if group else config)[key] = value
-        request = json.dumps({"config": config, "steps": [[float(v) for v in s] for s in steps]})
-        return json.loads(subprocess.run([tool], input=request, capture_output=True, check=True, text=True).stdout)
-
-    return run
 
 
 def network_case(before, step):
@@ -85,7 +65,7 @@ def lqr_expected(before, step):
 
 
 def main():
-    run = runner()
+    run = conftest.learner_step_runner()
     cases = []
     for combo in t.ADHDP_CASES:
         rng = np.random.default_rng(5000 + t.ADHDP_CASES.index(combo))

@@ -9,40 +9,14 @@ after its last step, in its serde form."""
 
 import itertools
 import json
-import subprocess
 
 import adhdp_reference
 import control
 import numpy as np
 import pytest
 import scipy.linalg
-from conftest import ROOT
 
 TOLERANCE = 1e-12
-
-
-@pytest.fixture(scope="module")
-def learner_step():
-    subprocess.run(
-        ["cargo", "build", "--release", "--quiet", "-p", "importer-tests", "--bin", "learner_step"],
-        cwd=ROOT,
-        check=True,
-    )
-    tool = ROOT / "target/release/learner_step"
-    defaults = json.loads(subprocess.run([tool, "--defaults"], capture_output=True, check=True, text=True).stdout)
-
-    def run(options, steps):
-        config = json.loads(json.dumps(defaults))
-        for key, value in options.items():
-            # Nested groups of the serde form (schedule, model_network, ...) hold their own names.
-            group = next((g for g, v in config.items() if isinstance(v, dict) and key in v), None)
-            (config[group] if group else config)[key] = value
-            assert group or key in config, key
-        request = json.dumps({"config": config, "steps": [list(s) for s in steps]})
-        out = subprocess.run([tool], input=request, capture_output=True, check=True, text=True).stdout
-        return json.loads(out)
-
-    return run
 
 
 def states(rng, n):
@@ -222,7 +196,8 @@ def hdp_draw(rng, combo, k):
         "Na": int(rng.integers(1, 120)),
         "Nm": int(rng.integers(1, 20)),
         "Tm": float(rng.choice([1e-6, 1e-3, 0.02])),
-        "lm": float(rng.choice([0.1, 0.4])),
+        "forward_view": bool(rng.integers(2)),
+        "lm": float(rng.choice([0.1, 0.2])),
         "Uc": float(rng.choice([0.0, -0.4, 0.3])),
         "Tc": float(rng.choice([0.05, 0.002])),
         "Ta": float(rng.choice([0.005, 0.05])),

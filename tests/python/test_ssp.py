@@ -47,7 +47,8 @@ def test_connectors_match_the_packed_fmus_and_the_loop_is_wired(ssp):
     assert {("plant", n, "controller", n) for n in ("q1", "dq1", "q2", "dq2", "r")} <= wired
 
 
-def test_simulate_ssp_plays_the_loop(ssp):
+def play(ssp, stop_time):
+    """simulate_ssp of the packed system with its packed parameters, and those parameters."""
     # fmpy applies no ParameterBindings itself: hand it the packed parameter files, prefixed, with
     # typed values (its set_value would take the string "false" for true).
     typed = {"Real": float, "Integer": int, "Boolean": lambda v: v == "true"}
@@ -56,10 +57,29 @@ def test_simulate_ssp_plays_the_loop(ssp):
         for p in read_ssv(ssp, resource=f"resources/{name}.ssv").parameters:
             p.name, p.value = f"{name}.{p.name}", typed[p.type](p.value)
             params.parameters.append(p)
-    result = simulate_ssp(ssp, stop_time=3.0, step_size=0.01, parameter_set=params)
+    result = simulate_ssp(ssp, stop_time=stop_time, step_size=0.01, parameter_set=params)
+    return result, {p.name: p.value for p in params.parameters}
+
+
+def test_simulate_ssp_plays_the_loop_the_native_learner_computes(ssp, learner_step):
+    """The controller in simulate_ssp's loop computes what the native learner of the packed
+    parameters computes from the same inputs: fmpy's Jacobi master sets each component's inputs
+    from the outputs of the previous step (all 0 before the first), steps it, and reads its
+    outputs, so the controller's k-th step sees the plant's outputs recorded at row k - 1."""
+    result, packed = play(ssp, 3.0)
     assert len(result) >= 300
     tau = result["controller.tau"]
     assert set(np.unique(tau[1:])) <= {-0.5, 0.5}
     trials = result["plant.trial"]
     assert trials[-1] > trials[0], "trials fail and restart"
     assert np.all(np.abs(result["plant.q2"]) < 0.5)
+    names = ("q1", "dq1", "q2", "dq2", "r")
+    seen = np.column_stack([result[f"controller.{n}"] for n in names])
+    inputs = np.vstack([np.zeros(5), seen[:-1]])
+    assert np.array_equal(seen[:, :4], np.column_stack([result[f"plant.{n}"] for n in names[:4]]))
+    c = {k.removeprefix("controller."): v for k, v in packed.items() if k.startswith("controller.")}
+    assert c.pop("algorithm") == 0 and c.pop("pretrained") is False
+    replayed = learner_step({"algorithm": "adhdp", **c}, inputs, reports=True)["reports"]
+    assert [r["tau"] for r in replayed] == list(tau), "the torques of the native learner"
+    assert [r["u"] for r in replayed] == list(result["controller.u"])
+    assert np.count_nonzero(inputs[:, 4]) >= 2, "failures among the replayed steps"

@@ -4,7 +4,7 @@
 //! applied torque, and the roll-back of a step that diverges in one network only.
 
 use adhdp::{
-    Algorithm, AnyLearner, Choice, CriticAction, Exploration, LearnerConfig, LqrExplore, Schedule, StopRule,
+    Algorithm, AnyLearner, Choice, CriticAction, Exploration, LearnerConfig, LqrExplore, Schedule, StopRule, StuckRule,
     TraceCycles, TraceKind, WeightsFile,
 };
 use nalgebra::{Matrix4, RowVector4, Vector4};
@@ -129,6 +129,10 @@ fn the_schedule_lowers_a_rate_at_its_threshold_too() {
     assert_eq!(s.next(0.01), 0.001, "0.01 - 0.004 falls below the threshold: the floor");
     assert_eq!(s.next(0.02), 0.016);
     assert_eq!(s.next(0.009), 0.009);
+    // A rate lowered exactly onto the threshold is not below it: it stays (binary fractions, exact).
+    let exact = Schedule { decrement: 0.25, threshold: 0.25, floor: 0.125, ..Schedule::default() };
+    assert_eq!(exact.next(0.5), 0.25);
+    assert_eq!(exact.next(0.375), 0.125);
     assert!(s.due(10) && !s.due(11) && !Schedule { every: 0, ..s }.due(10));
 }
 
@@ -162,6 +166,17 @@ fn validation_takes_its_bounds_and_refuses_past_them() {
     let explore =
         |decay: f64| LearnerConfig { exploration: Exploration { decay, ..Default::default() }, ..Default::default() };
     ok(explore(1.0));
+    let stuck =
+        |trials| LearnerConfig { stuck: StuckRule { enabled: true, trials, tolerance: 5 }, ..Default::default() };
+    ok(stuck(2));
+    bad(stuck(1), "stuck_trials");
+    let forgetting = |forgetting| LearnerConfig {
+        model_lqr: adhdp::ModelLqr { forgetting, ..Default::default() },
+        ..Default::default()
+    };
+    ok(forgetting(1.0));
+    bad(forgetting(1.5), "rls_forgetting");
+    bad(forgetting(0.0), "rls_forgetting");
     bad(explore(1.5), "explore_decay");
     bad(explore(0.0), "explore_decay");
 }

@@ -4,7 +4,9 @@
 //! but the last, and writes `{"before": <learner>, "report": <StepReport>, "after": <learner>}` of
 //! the last step as JSON (the learner in its serde form, every float exactly). A request may give
 //! `"learner": <learner>` (a `before` of an earlier answer, edited) instead of `"config"`: the steps
-//! then start from it. With `--defaults` it writes the default configuration instead.
+//! then start from it. With `"reports": true` it writes `{"reports": [<StepReport>, ...]}`, one
+//! report per step, instead (a run replayed from recorded inputs). With `--defaults` it writes the
+//! default configuration.
 
 use std::io::Read;
 
@@ -15,6 +17,8 @@ struct Request {
     config: Option<LearnerConfig>,
     learner: Option<AnyLearner>,
     steps: Vec<[f64; 5]>,
+    #[serde(default)]
+    reports: bool,
 }
 
 fn main() {
@@ -30,6 +34,11 @@ fn main() {
         (None, Some(config)) => AnyLearner::new(config).unwrap_or_else(|m| panic!("{m}")),
         (None, None) => panic!("a request gives \"config\" or \"learner\""),
     };
+    if request.reports {
+        let reports: Vec<_> = request.steps.iter().map(|s| learner.step(&[s[0], s[1], s[2], s[3]], s[4])).collect();
+        println!("{}", serde_json::json!({ "reports": reports }));
+        return;
+    }
     let (last, warmup) = request.steps.split_last().expect("at least one step");
     for s in warmup {
         learner.step(&[s[0], s[1], s[2], s[3]], s[4]);
