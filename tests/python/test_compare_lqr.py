@@ -91,9 +91,10 @@ def test_a_short_comparison_runs_end_to_end(tmp_path):
     assert rows["model_lqr (frozen)"]["balanced"] >= 3
     for name in ("adhdp_lambda", "adhdp", "hdp_lambda", "model_lqr"):
         assert (weights / f"{name}.json").exists(), name
-    # Its learned gain beside python-control's dlqr of the exact model, for the learner's cost.
+    # Its learned gain beside python-control's dlqr of the exact model, for the learner's cost: the
+    # model fitted from 1-degree starts is the linearization to within 1 % in the gain.
     gain = doc["model_lqr_gain"]
     assert gain["Q"] == [1.0, 1.0, 1.0, 1.0] and gain["R"] == 1.0
-    assert 0 <= gain["relative_difference"] < 0.5, gain
+    assert 0 <= gain["relative_difference"] < 0.01, gain
     for name in ("compare.md", "compare.csv", "roa_maps.png", "time_responses.png"):
         assert (out / name).stat().st_size > 0

@@ -22,7 +22,6 @@ mod model_lqr;
 pub mod net;
 mod rng;
 mod training;
-pub mod views;
 pub mod weights;
 
 pub use agent::{Agent, Counters, KeptReason, ModelEvent, Probe, StepReport};

@@ -1,8 +1,7 @@
-//! The learner's behaviour: lambda = 0 is plain ADHDP, the two views of eq. 11, determinism,
+//! The learner's behaviour: lambda = 0 is plain ADHDP, determinism,
 //! persistence, divergence handling, the stuck rule and renormalisation.
 
 use adhdp::net::{Actor, Critic};
-use adhdp::views::{Episode, backward_view, forward_view};
 use adhdp::weights::Networks;
 use adhdp::{Agent, AnyLearner, Learner, LearnerConfig, StepReport, TraceCycles, WeightsError, WeightsFile};
 use nalgebra::Vector4;
@@ -138,29 +137,6 @@ fn lambda_changes_the_learning() {
         us
     };
     assert_ne!(run(0.0), run(0.85));
-}
-
-#[test]
-fn eq_11_backward_and_forward_views_agree_offline() {
-    // A tabular critic over 5 states (one-hot features) and a linear one over 3 features, on a
-    // fixed episode with a failure reward at the end.
-    let tabular: Vec<Vec<f64>> =
-        [0, 1, 2, 1, 3, 4, 2, 0].iter().map(|&s| (0..5).map(|i| f64::from(i == s)).collect()).collect();
-    let linear: Vec<Vec<f64>> = (0..9).map(|t| vec![1.0, (t as f64 * 0.7).sin(), (t as f64 * 0.3).cos()]).collect();
-    for (features, w) in [(tabular, vec![0.2, -0.1, 0.4, 0.0, -0.3]), (linear, vec![0.5, -0.2, 0.1])] {
-        let mut rewards = vec![0.0; features.len()];
-        *rewards.last_mut().unwrap() = -1.0;
-        rewards[2] = 0.25;
-        let ep = Episode { features: &features, rewards: &rewards };
-        for (gamma, lambda) in [(0.85, 0.85), (0.95, 0.0), (0.9, 1.0), (0.5, 0.3)] {
-            let back = backward_view(&ep, &w, gamma, lambda, 0.1);
-            let fwd = forward_view(&ep, &w, gamma, lambda, 0.1);
-            for (b, f) in back.iter().zip(&fwd) {
-                assert!((b - f).abs() < 1e-12, "gamma {gamma} lambda {lambda}: {back:?} vs {fwd:?}");
-            }
-            assert!(back.iter().any(|v| v.abs() > 1e-3), "a non-trivial update");
-        }
-    }
 }
 
 #[test]

@@ -190,11 +190,12 @@ fn the_applied_torque_carries_the_exploration_noise() {
         let mut l = learner(LearnerConfig { algorithm, init_range: 0.01, exploration, ..Default::default() });
         let mut flipped = 0;
         for k in 0..200 {
-            let rep = l.step(&[0.001 * (k % 5) as f64, 0.0, 0.0, 0.0], 0.0);
+            let rep = l.step(&[0.01 + 0.001 * (k % 5) as f64, 0.1, -0.01, 0.2], 0.0);
             let state = serde_json::to_value(&l).unwrap();
             let inner = state.as_object().unwrap().values().next().unwrap();
             let noise = inner["progress"]["noise"].as_f64().unwrap();
             assert_eq!(rep.tau, sign_torque(rep.u + noise, 0.5), "{algorithm:?}, step {k}");
+            assert!(rep.u != 0.0);
             flipped += usize::from(rep.tau.signum() != rep.u.signum());
         }
         assert!(flipped > 20, "{algorithm:?}: the noise decides the torque in {flipped} of 200 steps");
@@ -220,28 +221,53 @@ fn a_step_that_diverges_in_the_actor_alone_is_rolled_back() {
     }
 }
 
-/// Every weight, biases included, starts uniform in [-init_range, init_range).
+/// Every weight, biases included, starts uniform in [-init_range, init_range); without biases the
+/// biases are 0 (drawn all the same, so that the weights do not depend on the choice).
 #[test]
 fn the_initial_weights_lie_in_the_init_range() {
     for algorithm in [Algorithm::Adhdp, Algorithm::Hdp] {
-        let l = learner(LearnerConfig { algorithm, init_range: 0.01, biases: true, ..Default::default() });
-        let weights = serde_json::to_value(l.weights().networks.unwrap()).unwrap();
-        let mut values = Vec::new();
-        for part in ["actor", "critic", "model"] {
-            let Some(layers) = weights[part].as_object() else { continue };
-            for layer in layers.values() {
-                let flat = layer.as_array().map_or_else(|| vec![layer.clone()], |rows| rows.clone());
-                for v in flat {
-                    match v.as_array() {
-                        Some(row) => values.extend(row.iter().map(|x| x.as_f64().unwrap())),
-                        None => values.push(v.as_f64().unwrap()),
+        for biases in [true, false] {
+            let l = learner(LearnerConfig { algorithm, init_range: 0.01, biases, ..Default::default() });
+            let weights = serde_json::to_value(l.weights().networks.unwrap()).unwrap();
+            let (mut values, mut bias_values) = (Vec::new(), Vec::new());
+            for part in ["actor", "critic", "model"] {
+                let Some(layers) = weights[part].as_object() else { continue };
+                for (name, layer) in layers {
+                    let into =
+                        if name.starts_with('b') || name.starts_with('c') { &mut bias_values } else { &mut values };
+                    let flat = layer.as_array().map_or_else(|| vec![layer.clone()], |rows| rows.clone());
+                    for v in flat {
+                        match v.as_array() {
+                            Some(row) => into.extend(row.iter().map(|x| x.as_f64().unwrap())),
+                            None => into.push(v.as_f64().unwrap()),
+                        }
                     }
                 }
             }
+            let what = format!("{algorithm:?}, biases {biases}");
+            assert!(values.len() > 50 && bias_values.len() > 10, "{what}: {} weights", values.len());
+            assert!(values.iter().chain(&bias_values).all(|w| (-0.01..0.01).contains(w)), "{what}");
+            assert!(values.iter().any(|w| w.abs() > 0.005), "{what}: spread over the range");
+            if biases {
+                assert!(bias_values.iter().filter(|b| b.abs() > 0.001).count() > bias_values.len() / 2, "{what}");
+            } else {
+                assert!(bias_values.iter().all(|b| *b == 0.0), "{what}: {bias_values:?}");
+            }
         }
-        assert!(values.len() > 60, "{algorithm:?}: {} weights", values.len());
-        assert!(values.iter().all(|w| (-0.01..0.01).contains(w)), "{algorithm:?}: {values:?}");
-        assert!(values.iter().any(|w| w.abs() > 0.005), "{algorithm:?}: spread over the range");
+    }
+}
+
+/// A weights file saved once a trial has lasted `settle_steps` steps records a settled actor.
+#[test]
+fn a_weights_file_records_the_actor_settled_from_settle_steps_on() {
+    for algorithm in [Algorithm::Adhdp, Algorithm::Hdp] {
+        for settle_steps in [3, 0] {
+            let mut l = learner(LearnerConfig { algorithm, settle_steps, ..Default::default() });
+            for k in 0..5u64 {
+                assert_eq!(l.weights().settled, settle_steps > 0 && k >= 3, "{algorithm:?}, {settle_steps}, {k}");
+                l.step(&[0.01, 0.1, -0.01, 0.2], 0.0);
+            }
+        }
     }
 }
 

@@ -328,11 +328,65 @@ mod tests {
         assert!(worst > 0.0, "the differences are real numbers, not a copy");
     }
 
+    /// At the cart at rest the Coulomb friction is 0 and so is its derivative: the Jacobian's
+    /// columns in theta, dtheta and F (which keep the cart at rest) are still the differences'.
+    #[test]
+    fn the_exact_jacobian_holds_with_the_cart_at_rest() {
+        let p = CartPoleParams::default();
+        let (x, f) = (State::new(0.1, -0.4, 0.3, 0.0), 2.0);
+        let exact = p.jacobian(&x, f);
+        for c in [0, 1, 4] {
+            let h = 1e-6;
+            let (mut xp, mut xm, mut fp, mut fm) = (x, x, f, f);
+            if c < 4 {
+                (xp[c], xm[c]) = (x[c] + h, x[c] - h);
+            } else {
+                (fp, fm) = (f + h, f - h);
+            }
+            let numeric = (p.derivative(&xp, fp) - p.derivative(&xm, fm)) / (2.0 * h);
+            assert!((exact.column(c) - numeric).amax() < 1e-7 * exact.column(c).amax().max(1.0), "column {c}");
+        }
+    }
+
+    #[test]
+    fn meaningless_parameters_are_refused_by_name() {
+        CartPoleConfig::default().validate().unwrap();
+        let params = |p: CartPoleParams| CartPoleConfig { params: p, ..Default::default() }.validate();
+        let d = CartPoleParams::default();
+        assert!(params(CartPoleParams { cart_mass: 0.0, ..d }).unwrap_err().contains("cart_mass"));
+        assert!(params(CartPoleParams { half_length: f64::NAN, ..d }).unwrap_err().contains("half_length"));
+        assert!(params(CartPoleParams { cart_friction: -1e-3, ..d }).unwrap_err().contains("cart_friction"));
+        params(CartPoleParams { g: 0.0, cart_friction: 0.0, pole_friction: 0.0, ..d }).unwrap();
+        let config = |c: CartPoleConfig| c.validate();
+        let c = CartPoleConfig::default();
+        assert!(config(CartPoleConfig { theta_max: 0.0, ..c }).unwrap_err().contains("theta_max"));
+        assert!(config(CartPoleConfig { max_step: -0.01, ..c }).unwrap_err().contains("max_step"));
+        config(CartPoleConfig { sensor_noise: 0.0, theta_spread: 0.0, ..c }).unwrap();
+        assert!(config(CartPoleConfig { sensor_noise: -0.1, ..c }).unwrap_err().contains("sensor_noise"));
+    }
+
+    /// The failure box is open: a state on its bound is still inside.
+    #[test]
+    fn the_bounds_are_strict() {
+        let mut c = CartPole::new(CartPoleConfig::default());
+        let (theta_max, x_max) = (c.config.theta_max, c.config.x_max);
+        for (state, outside) in [
+            (State::new(theta_max, 0.0, 0.0, 0.0), false),
+            (State::new(0.0, 0.0, -x_max, 0.0), false),
+            (State::new(theta_max * (1.0 + 1e-12), 0.0, 0.0, 0.0), true),
+            (State::new(0.0, 0.0, x_max + 1e-9, 0.0), true),
+        ] {
+            c.set_state(state);
+            assert_eq!(c.outside(), outside, "{state:?}");
+        }
+    }
+
     #[test]
     fn trials_fail_and_restart_at_zero() {
         let mut c = CartPole::new(CartPoleConfig::default());
         let mut n = 0;
         while !c.failed() {
+            assert_eq!(c.reward(), 0.0, "no failure, no penalty");
             c.step(10.0, 0.02).unwrap();
             n += 1;
             assert!(n < 1000);

@@ -922,8 +922,12 @@ impl<M: Model> Core<M> {
         seed: &[f64],
         out: &mut [f64],
     ) -> CallResult {
-        // Checked here too: with no knowns no directional derivative below checks the state.
+        // Checked here too: with no knowns no directional derivative below checks the state or
+        // the capability.
         require(log, self.phase, self.interface, self.standard, Call::DirectionalDerivative)?;
+        if !M::provides_directional_derivative() {
+            return Err(log.error("not supported: providesAdjointDerivatives is false"));
+        }
         if let Some(i) = seed.iter().position(|v| !v.is_finite()) {
             return Err(log.error(&format!("seed[{i}] = {} is not finite", seed[i])));
         }

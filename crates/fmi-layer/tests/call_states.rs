@@ -4,8 +4,6 @@
 //! state its instances reach, once per variable for gets and sets. A refused call must return
 //! Error and leave the serialized FMU state unchanged.
 
-use std::ffi::c_void;
-
 use fmi_conformance::{Description, Fmu, Interface, Misbehaviour, Report, State, layer_deviations};
 use fmi_layer::{
     Causality, EventUpdate, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, VarType, Variability,
@@ -228,50 +226,9 @@ impl Model for Probe {
 fmi_layer::export_fmi2!(Probe);
 fmi_layer::export_fmi3!(Probe);
 
-/// The exported functions of this binary, by name.
-macro_rules! exports {
-    ($($module:ident: [$($f:ident),* $(,)?])*) => {
-        fn resolve(name: &str) -> Option<*const c_void> {
-            match name {
-                $($(stringify!($f) => Some($module::$f as *const () as *const c_void),)*)*
-                _ => None,
-            }
-        }
-    };
-}
-
-exports! {
-    fmi2_exports: [
-        fmi2GetTypesPlatform, fmi2GetVersion, fmi2SetDebugLogging, fmi2Instantiate, fmi2FreeInstance,
-        fmi2SetupExperiment, fmi2EnterInitializationMode, fmi2ExitInitializationMode, fmi2Terminate, fmi2Reset,
-        fmi2GetReal, fmi2GetInteger, fmi2GetBoolean, fmi2GetString, fmi2SetReal, fmi2SetInteger, fmi2SetBoolean,
-        fmi2SetString, fmi2GetFMUstate, fmi2SetFMUstate, fmi2FreeFMUstate, fmi2SerializedFMUstateSize,
-        fmi2SerializeFMUstate, fmi2DeSerializeFMUstate, fmi2GetDirectionalDerivative, fmi2SetRealInputDerivatives,
-        fmi2GetRealOutputDerivatives, fmi2DoStep, fmi2CancelStep, fmi2EnterEventMode, fmi2NewDiscreteStates,
-        fmi2EnterContinuousTimeMode, fmi2CompletedIntegratorStep, fmi2SetTime, fmi2SetContinuousStates,
-        fmi2GetDerivatives, fmi2GetEventIndicators, fmi2GetContinuousStates, fmi2GetNominalsOfContinuousStates,
-        fmi2GetStatus, fmi2GetRealStatus, fmi2GetIntegerStatus, fmi2GetBooleanStatus, fmi2GetStringStatus,
-    ]
-    fmi3_exports: [
-        fmi3GetFloat32, fmi3SetFloat32, fmi3GetInt8, fmi3SetInt8, fmi3GetUInt8, fmi3SetUInt8, fmi3GetInt16,
-        fmi3SetInt16, fmi3GetUInt16, fmi3SetUInt16, fmi3GetUInt32, fmi3SetUInt32, fmi3GetUInt64, fmi3SetUInt64,
-        fmi3GetBinary, fmi3SetBinary, fmi3GetClock, fmi3SetClock, fmi3GetNumberOfVariableDependencies,
-        fmi3GetVariableDependencies, fmi3EnterConfigurationMode, fmi3ExitConfigurationMode, fmi3GetIntervalDecimal,
-        fmi3GetIntervalFraction, fmi3GetShiftDecimal, fmi3GetShiftFraction, fmi3SetIntervalDecimal,
-        fmi3SetIntervalFraction, fmi3SetShiftDecimal, fmi3SetShiftFraction, fmi3EvaluateDiscreteStates,
-        fmi3EnterStepMode, fmi3GetOutputDerivatives, fmi3ActivateModelPartition, fmi3GetVersion,
-        fmi3SetDebugLogging, fmi3InstantiateModelExchange, fmi3InstantiateCoSimulation,
-        fmi3InstantiateScheduledExecution, fmi3FreeInstance, fmi3EnterInitializationMode,
-        fmi3ExitInitializationMode, fmi3EnterEventMode, fmi3Terminate, fmi3Reset, fmi3GetFloat64, fmi3SetFloat64,
-        fmi3GetInt32, fmi3SetInt32, fmi3GetInt64, fmi3SetInt64, fmi3GetBoolean, fmi3SetBoolean, fmi3GetString,
-        fmi3SetString, fmi3GetFMUState, fmi3SetFMUState, fmi3FreeFMUState, fmi3SerializedFMUStateSize,
-        fmi3SerializeFMUState, fmi3DeserializeFMUState, fmi3GetDirectionalDerivative, fmi3GetAdjointDerivative,
-        fmi3UpdateDiscreteStates, fmi3EnterContinuousTimeMode, fmi3CompletedIntegratorStep, fmi3SetTime,
-        fmi3SetContinuousStates, fmi3GetContinuousStateDerivatives, fmi3GetEventIndicators, fmi3GetContinuousStates,
-        fmi3GetNominalsOfContinuousStates, fmi3GetNumberOfEventIndicators, fmi3GetNumberOfContinuousStates,
-        fmi3DoStep,
-    ]
-}
+#[macro_use]
+mod common;
+resolver!();
 
 fn probe(xml: String) -> Fmu<'static> {
     // The probe's panics on request are caught at the boundary; keep them out of the test output.
@@ -344,4 +301,52 @@ fn every_fmi3_call_in_every_state_is_as_the_standard_says() {
     // step), Terminated (and again after a failed step), Fatal; Model Exchange: Instantiated,
     // Initialization Mode, Event Mode, Continuous-Time Mode, Terminated, Fatal.
     assert_eq!(report.checked.len(), 13);
+}
+
+/// The initial unknowns as the standards define them (FMI 2.0.5 section 2.2.8, FMI 3.0.2 section
+/// 2.4.8): outputs, continuous states and state derivatives with initial = approx or calculated,
+/// and calculated parameters. Of the probe: v (a state, calculated), der(x), der(v), y, positive,
+/// energy; not x, crossings and pi (initial = exact), z and w (locals, no states), the inputs and
+/// parameters. With their dependencies from the variables' declarations, in value references.
+#[test]
+fn the_initial_unknowns_are_the_standards() {
+    for xml in [
+        fmi_layer::xml::model_description::<Probe>().unwrap(),
+        fmi_layer::xml::model_description_fmi3::<Probe>().unwrap(),
+    ] {
+        let d = Description::parse(&xml).unwrap();
+        assert_eq!(d.initial_unknowns, [1, 2, 3, 11, 13, 14], "{:?}", d.standard);
+        // FMI 3.0 names variables by value reference, FMI 2.0 by their 1-based index in the list.
+        let fmi3 = d.standard == fmi_conformance::Standard::Fmi3;
+        let id = |name: &str| {
+            let (i, v) = d.variables.iter().enumerate().find(|(_, v)| v.name == name).unwrap();
+            if fmi3 { v.vr } else { i as u32 + 1 }
+        };
+        for (name, deps) in [("y", ["x", "gain"].as_slice()), ("positive", &["x"]), ("energy", &["k"])] {
+            let mut ids: Vec<u32> = deps.iter().map(|n| id(n)).collect();
+            ids.sort_unstable();
+            let ids: Vec<String> = ids.iter().map(u32::to_string).collect();
+            let element = if fmi3 {
+                format!("<InitialUnknown valueReference=\"{}\" dependencies=\"{}\"", id(name), ids.join(" "))
+            } else {
+                format!("<Unknown index=\"{}\" dependencies=\"{}\"", id(name), ids.join(" "))
+            };
+            assert!(xml.contains(&element), "{name}: no {element} in\n{xml}");
+        }
+    }
+}
+
+/// FMI 3.0 declares an enumeration's items once, as an EnumerationType in TypeDefinitions
+/// (section 2.4.4), and the variable as an Enumeration of that declaredType.
+#[test]
+fn an_fmi3_enumeration_declares_its_items_in_its_type() {
+    let xml = fmi_layer::xml::model_description_fmi3::<Probe>().unwrap();
+    let items = [("none", "steps"), ("discard", "discards"), ("error", "fails"), ("panic", "panics")];
+    let mut declared = String::from("<EnumerationType name=\"Misbehaviour\">");
+    for (value, (name, meaning)) in items.iter().enumerate() {
+        declared += &format!("\n      <Item name=\"{name}\" value=\"{value}\" description=\"{meaning}\"/>");
+    }
+    assert!(xml.contains(&declared), "{declared}\nnot in\n{xml}");
+    assert!(xml.contains(r#"<Enumeration name="misbehaviour" valueReference="9""#), "{xml}");
+    assert!(xml.contains(r#"declaredType="Misbehaviour" start="0"/>"#), "{xml}");
 }

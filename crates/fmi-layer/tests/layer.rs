@@ -7,8 +7,9 @@ use std::ptr::null_mut;
 use fmi_layer::boundary as b;
 use fmi_layer::fmi2::entry as e;
 use fmi_layer::fmi2::types::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status};
+use fmi_layer::model::Unit;
 use fmi_layer::state::{self, BlobError, Phase, Snapshot};
-use fmi_layer::{Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, Variability, Variable};
+use fmi_layer::{Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, VarType, Variability, Variable};
 use serde::{Deserialize, Serialize};
 
 /// x' = k: integrates a gain; misbehaves on demand through `mode`.
@@ -325,4 +326,53 @@ fn model_description_lists_model_categories_and_checks_the_table() {
     let mut vars = Ramp::variables();
     vars[2] = vars[2].clone().bind(|s: &Ramp| s.k, |s, v| s.k = v);
     assert!(fmi_layer::xml::check_variable_table(&info, &vars).unwrap_err().contains("bound to Real accessors"));
+}
+
+#[test]
+fn the_table_check_refuses_undeclared_display_units_and_setters_the_host_cannot_reach() {
+    let mut info = Ramp::info();
+    info.units = vec![fmi_layer::model::Unit { display_units: vec![("deg", 57.29, 0.0)], ..Unit::new("rad", RAD) }];
+    let with_display = |display: &'static str| {
+        let mut vars = Ramp::variables();
+        vars[0].ty =
+            VarType::Real { unit: Some("rad"), display_unit: Some(display), min: None, max: None, start: None };
+        fmi_layer::xml::check_variable_table(&info, &vars)
+    };
+    with_display("deg").unwrap();
+    assert!(with_display("grad").unwrap_err().contains("display unit 'grad' is not defined for unit 'rad'"));
+    // A calculated output the host never sets must not bind a setter.
+    let mut vars = Ramp::variables();
+    vars[0] = vars[0].clone().bind(|s: &Ramp| s.x, |s, v| s.x = v);
+    assert!(
+        fmi_layer::xml::check_variable_table(&Ramp::info(), &vars)
+            .unwrap_err()
+            .contains("'x' cannot be set by the host but has a setter")
+    );
+}
+
+const RAD: [i32; 8] = [0, 0, 0, 0, 0, 0, 0, 1];
+
+/// The checks behind every FMU crate's model-description test: a current file passes, a stale one
+/// fails and names the command that regenerates it (the file is left alone unless the update
+/// switch is set, and then the check fails all the same).
+#[cfg(feature = "testing")]
+#[test]
+fn a_stale_model_description_or_variable_page_fails_its_check() {
+    use fmi_layer::testing::{TABLE_BEGIN, TABLE_END, check_model, check_variable_page, variable_table};
+    let dir = std::env::temp_dir().join(format!("fmi-layer-testing-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let xml = dir.join("Ramp.xml");
+    std::fs::write(&xml, fmi_layer::xml::model_description::<Ramp>().unwrap()).unwrap();
+    check_model::<Ramp>(&xml).unwrap();
+    std::fs::write(&xml, "<fmiModelDescription/>").unwrap();
+    assert!(check_model::<Ramp>(&xml).unwrap_err().contains("Ramp.xml"));
+    let page = dir.join("ramp.md");
+    let current = format!("# Ramp\n\n{TABLE_BEGIN}\n{}{TABLE_END}\n", variable_table::<Ramp>());
+    std::fs::write(&page, &current).unwrap();
+    check_variable_page::<Ramp>(&page).unwrap();
+    std::fs::write(&page, current.replace("integral of k", "integral of k, stale")).unwrap();
+    assert!(check_variable_page::<Ramp>(&page).unwrap_err().contains("ramp.md"));
+    std::fs::write(&page, "# Ramp\n").unwrap();
+    assert!(check_variable_page::<Ramp>(&page).unwrap_err().contains("has no generated variable table"));
+    std::fs::remove_dir_all(&dir).unwrap();
 }

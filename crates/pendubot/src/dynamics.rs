@@ -206,6 +206,16 @@ mod tests {
         let mut p = PendubotParams::PAPER;
         p.g = f64::NAN;
         assert!(p.validate().unwrap_err().contains("g ="));
+        // theta4 and theta5 (mass times length) may be 0, not negative; g likewise.
+        for (i, name) in [(3, "theta4"), (4, "theta5")] {
+            let mut p = PendubotParams::PAPER;
+            p.theta[i] = 0.0;
+            p.validate().unwrap();
+            p.theta[i] = -0.01;
+            assert!(p.validate().unwrap_err().contains(name), "{name}");
+        }
+        PendubotParams { g: 0.0, ..PendubotParams::PAPER }.validate().unwrap();
+        assert!(PendubotParams { g: -9.81, ..PendubotParams::PAPER }.validate().is_err());
     }
 
     #[test]
