@@ -654,7 +654,10 @@ fn fmu_state_round_trips_and_bad_states_are_refused() {
         assert_eq!(de(c, garbage.as_ptr() as *const c_char, 64, &mut fresh), Fmi2Status::Error);
         fmu.expect_error(&["not a serialized FMU state"]);
         let mut foreign = blob.clone();
+        // A blob another FMU wrote: a different GUID under a checksum that matches it.
         foreign[17] ^= 1; // inside the GUID
+        let crc = crc32fast::hash(&foreign[..size - 4]);
+        foreign[size - 4..].copy_from_slice(&crc.to_le_bytes());
         assert_eq!(de(c, foreign.as_ptr() as *const c_char, size, &mut fresh), Fmi2Status::Error);
         fmu.expect_error(&["GUID"]);
         let mut version = blob.clone();
