@@ -376,3 +376,112 @@ fn a_stale_model_description_or_variable_page_fails_its_check() {
     assert!(check_variable_page::<Ramp>(&page).unwrap_err().contains("has no generated variable table"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Units, display units and an event indicator: what the XML writers and the table check say of them.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+struct Gauge {
+    angle: f64,
+    temperature: f64,
+    u: f64,
+}
+
+impl Model for Gauge {
+    fn info() -> ModelInfo {
+        let kelvin = Unit { display_units: vec![("degC", 1.0, -273.15)], ..Unit::new("K", [0, 0, 0, 0, 1, 0, 0, 0]) };
+        ModelInfo {
+            model_identifier: "Gauge",
+            units: vec![
+                Unit { display_units: vec![("deg", 180.0 / std::f64::consts::PI, 0.0)], ..Unit::new("rad", RAD) },
+                kelvin,
+                Unit::new("m", [0, 1, 0, 0, 0, 0, 0, 0]),
+            ],
+            ..Ramp::info()
+        }
+    }
+    fn variables() -> Vec<Variable<Self>> {
+        vec![
+            Variable::real_parameter("angle", 0, 0.0, Some("rad"), "an angle shown in degrees")
+                .display_unit("deg")
+                .bind(|s: &Gauge| s.angle, |s, v| s.angle = v),
+            Variable::real_parameter("angle_raw", 1, 0.0, Some("rad"), "an angle in radians")
+                .bind(|s: &Gauge| s.angle, |s, v| s.angle = v),
+            Variable::real_parameter("other_angle", 2, 0.0, Some("rad"), "another angle shown in degrees")
+                .display_unit("deg")
+                .bind(|s: &Gauge| s.angle, |s, v| s.angle = v),
+            Variable::real_parameter("temperature", 3, 300.0, Some("K"), "shown in degrees Celsius")
+                .display_unit("degC")
+                .bind(|s: &Gauge| s.temperature, |s, v| s.temperature = v),
+            Variable::real_input("u", 4, 0.0, None, "an input").bind(|s: &Gauge| s.u, |s, v| s.u = v),
+            Variable::event_indicator("crossing", 5, None, "changes sign where u does")
+                .depends_on_inputs(&["u"])
+                .read(|s: &Gauge| s.u),
+        ]
+    }
+    fn instantiate(_: &InstantiateContext) -> Result<Self, String> {
+        Ok(Self::default())
+    }
+    fn exit_initialization(&mut self, _: &Experiment, _: &Log) -> Result<(), String> {
+        Ok(())
+    }
+    fn do_step(&mut self, _t: f64, _h: f64, _log: &Log) -> Result<(), StepError> {
+        Ok(())
+    }
+}
+
+#[test]
+fn units_and_their_display_units_are_declared_once_each_as_the_standards_write_them() {
+    let count = |xml: &str, what: &str| xml.matches(what).count();
+    for xml in [
+        fmi_layer::xml::model_description::<Gauge>().unwrap(),
+        fmi_layer::xml::model_description_fmi3::<Gauge>().unwrap(),
+    ] {
+        // The units some variable uses, each once; the unused one not at all.
+        assert_eq!(count(&xml, "<UnitDefinitions>"), 1, "{xml}");
+        assert_eq!(count(&xml, r#"<Unit name="rad">"#), 1, "{xml}");
+        assert_eq!(count(&xml, r#"<Unit name="K">"#), 1, "{xml}");
+        assert_eq!(count(&xml, r#"<Unit name="m""#), 0, "{xml}");
+        // An offset is written where it is not zero, only there.
+        assert_eq!(count(&xml, "offset="), 1, "{xml}");
+        assert!(xml.contains(r#"offset="-273.15""#), "{xml}");
+    }
+    // FMI 3.0 declares one Float64Type per unit and display unit: three here (rad as deg, rad, K as degC).
+    let fmi3 = fmi_layer::xml::model_description_fmi3::<Gauge>().unwrap();
+    assert_eq!(count(&fmi3, "<Float64Type "), 3, "{fmi3}");
+}
+
+#[test]
+fn an_event_indicator_may_depend_on_an_input_and_not_on_a_parameter() {
+    let info = Gauge::info();
+    fmi_layer::xml::check_variable_table(&info, &Gauge::variables()).unwrap();
+    let mut vars = Gauge::variables();
+    vars[5] = vars[5].clone().depends_on_inputs(&["angle"]);
+    assert!(
+        fmi_layer::xml::check_variable_table(&info, &vars)
+            .unwrap_err()
+            .contains("'crossing' depends on 'angle', which is neither a state nor an input")
+    );
+}
+
+/// The variable page shows each Real's unit, with its display unit where it has one.
+#[cfg(feature = "testing")]
+#[test]
+fn the_variable_page_shows_units_and_display_units() {
+    let table = fmi_layer::testing::variable_table::<Gauge>();
+    assert!(table.contains("| `angle` | 0 | parameter | fixed | Real | rad (shown in deg) |"), "{table}");
+    assert!(table.contains("| `angle_raw` | 1 | parameter | fixed | Real | rad |"), "{table}");
+}
+
+/// The FMI 3.0 model description is checked as the FMI 2.0 one is.
+#[cfg(feature = "testing")]
+#[test]
+fn a_stale_fmi3_model_description_fails_its_check() {
+    use fmi_layer::testing::check_model_fmi3;
+    let dir = std::env::temp_dir().join(format!("fmi-layer-testing-fmi3-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let xml = dir.join("Ramp.xml");
+    std::fs::write(&xml, fmi_layer::xml::model_description_fmi3::<Ramp>().unwrap()).unwrap();
+    check_model_fmi3::<Ramp>(&xml).unwrap();
+    std::fs::write(&xml, fmi_layer::xml::model_description::<Ramp>().unwrap()).unwrap();
+    assert!(check_model_fmi3::<Ramp>(&xml).unwrap_err().contains("is stale"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
