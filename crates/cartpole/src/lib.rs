@@ -361,6 +361,16 @@ mod tests {
         let c = CartPoleConfig::default();
         assert!(config(CartPoleConfig { theta_max: 0.0, ..c }).unwrap_err().contains("theta_max"));
         assert!(config(CartPoleConfig { max_step: -0.01, ..c }).unwrap_err().contains("max_step"));
+        // The failure bounds and the substep are > 0: 0 itself is refused, the least positive value not.
+        let tiny = f64::MIN_POSITIVE;
+        for (name, at) in [
+            ("theta_max", CartPoleConfig { theta_max: 0.0, theta_spread: 0.0, ..c }),
+            ("x_max", CartPoleConfig { x_max: 0.0, ..c }),
+            ("max_step", CartPoleConfig { max_step: 0.0, ..c }),
+        ] {
+            assert!(config(at).unwrap_err().contains(&format!("{name} = 0 must be finite and > 0")), "{name}");
+        }
+        config(CartPoleConfig { theta_max: tiny, theta_spread: 0.0, x_max: tiny, max_step: tiny, ..c }).unwrap();
         config(CartPoleConfig { sensor_noise: 0.0, theta_spread: 0.0, ..c }).unwrap();
         assert!(config(CartPoleConfig { sensor_noise: -0.1, ..c }).unwrap_err().contains("sensor_noise"));
     }
