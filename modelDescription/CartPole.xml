@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CartPole" guid="{1b04261c-1443-5395-83dd-260cbc80be73}" description="Cart-pole of Barto, Sutton &amp; Anderson (1983) with friction, as Si &amp; Wang (2001) used it for ADHDP; trials restart at zero after |theta| &gt; 12 deg or |x| &gt; 2.4 m; optional actuator and sensor noise" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
+<fmiModelDescription fmiVersion="2.0" modelName="CartPole" guid="{343b3d19-1a99-517e-9b5d-590745084b52}" description="Cart-pole of Barto, Sutton &amp; Anderson (1983) with friction, as Si &amp; Wang (2001) used it for ADHDP; trials restart at zero after |theta| &gt; 12 deg or |x| &gt; 2.4 m; optional actuator and sensor noise" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
   <ModelExchange modelIdentifier="CartPole" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="CartPole" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -96,14 +96,14 @@
     <ScalarVariable name="g" valueReference="10" description="Gravitational acceleration" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="0" start="9.8"/>
     </ScalarVariable>
-    <ScalarVariable name="cart_mass" valueReference="11" description="Cart mass" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0" start="1"/>
+    <ScalarVariable name="cart_mass" valueReference="11" description="Cart mass; &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="pole_mass" valueReference="12" description="Pole mass" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0" start="0.1"/>
+    <ScalarVariable name="pole_mass" valueReference="12" description="Pole mass; &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="half_length" valueReference="13" description="Half the pole length" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="0.5"/>
+    <ScalarVariable name="half_length" valueReference="13" description="Half the pole length; &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="cart_friction" valueReference="14" description="Friction coefficient of the cart on the track" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="0.0005"/>
@@ -111,17 +111,17 @@
     <ScalarVariable name="pole_friction" valueReference="15" description="Friction coefficient of the pole on the cart" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="0.000002"/>
     </ScalarVariable>
-    <ScalarVariable name="theta_max" valueReference="16" description="Failure bound on |theta|" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="0" start="0.20943951023931956"/>
+    <ScalarVariable name="theta_max" valueReference="16" description="Failure bound on |theta|; &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.20943951023931956"/>
     </ScalarVariable>
-    <ScalarVariable name="x_max" valueReference="17" description="Failure bound on |x|" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="2.4"/>
+    <ScalarVariable name="x_max" valueReference="17" description="Failure bound on |x|; &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="2.4"/>
     </ScalarVariable>
     <ScalarVariable name="theta_spread" valueReference="18" description="Half-width of a uniform random offset of theta at each trial start" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="max_step" valueReference="19" description="Longest RK4 substep inside one communication step" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="0.02"/>
+    <ScalarVariable name="max_step" valueReference="19" description="Longest RK4 substep inside one communication step (a step of h seconds takes ceil(h / max_step) substeps, at most max_substeps); &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.02"/>
     </ScalarVariable>
     <ScalarVariable name="actuator_noise" valueReference="20" description="Relative amplitude of uniform noise on the applied force" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="0"/>
@@ -132,7 +132,7 @@
     <ScalarVariable name="seed" valueReference="22" description="Seed of trial starts (stream 0) and noise (stream 2)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="max_substeps" valueReference="23" description="Most integrator substeps one doStep may take; a longer step is refused with an Error status and no effect" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="max_substeps" valueReference="23" description="Most integrator substeps one doStep may take (a step of h seconds takes ceil(h / max_step) substeps, at most max_substeps); a longer step is refused with an Error status and no effect" causality="parameter" variability="tunable" initial="exact">
       <Integer min="1" max="1000000000" start="10000000"/>
     </ScalarVariable>
     <ScalarVariable name="restart_delay" valueReference="28" description="Model Exchange: time from the state event at which a trial fails to the time event at which the next trial starts (0: at the failure event itself); Co-Simulation restarts on the step after the failing one" causality="parameter" variability="fixed" initial="exact">

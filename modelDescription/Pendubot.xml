@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Pendubot" guid="{9eca55da-7b77-5857-b0b2-9fc002c14712}" description="Pendubot (two-link arm, torque on joint 1) balanced around upright, eq. 21 of the ADHDP(lambda) paper; trials restart from a seeded random state after leaving the failure box" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
+<fmiModelDescription fmiVersion="2.0" modelName="Pendubot" guid="{8ea62dc6-6a97-5062-b3b1-37a37fd43f87}" description="Pendubot (two-link arm, torque on joint 1) balanced around upright, eq. 21 of the ADHDP(lambda) paper; trials restart from a seeded random state after leaving the failure box" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
   <ModelExchange modelIdentifier="Pendubot" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="Pendubot" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -90,13 +90,13 @@
     <ScalarVariable name="margin_q2" valueReference="34" description="q2_max - |q2|: how far q2 is inside its failure bound; the trial fails where it reaches 0 (the event indicator of Model Exchange)" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="theta1" valueReference="10" description="theta1 = m1 lc1^2 + m2 l1^2 + I1 (eq. 21)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" start="0.0308"/>
+    <ScalarVariable name="theta1" valueReference="10" description="theta1 = m1 lc1^2 + m2 l1^2 + I1 (eq. 21); &gt; 0, and theta1 theta2 &gt; theta3^2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.0308"/>
     </ScalarVariable>
-    <ScalarVariable name="theta2" valueReference="11" description="theta2 = m2 lc2^2 + I2 (eq. 21; printed 0.0306, the lab pendubot has 0.0106)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" start="0.0306"/>
+    <ScalarVariable name="theta2" valueReference="11" description="theta2 = m2 lc2^2 + I2 (eq. 21; printed 0.0306, the lab pendubot has 0.0106); &gt; 0, and theta1 theta2 &gt; theta3^2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.0306"/>
     </ScalarVariable>
-    <ScalarVariable name="theta3" valueReference="12" description="theta3 = m2 l1 lc2 (eq. 21)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="theta3" valueReference="12" description="theta3 = m2 l1 lc2 (eq. 21); theta1 theta2 &gt; theta3^2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0" start="0.0095"/>
     </ScalarVariable>
     <ScalarVariable name="theta4" valueReference="13" description="theta4 = m1 lc1 + m2 l1 (eq. 21)" causality="parameter" variability="fixed" initial="exact">
@@ -126,14 +126,14 @@
     <ScalarVariable name="dq_spread" valueReference="21" description="Half-width of the uniform random offset added to dq1 and dq2 at each trial start" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" displayUnit="deg/s" min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="q1_max" valueReference="22" description="Failure bound: a trial fails when |q1| &gt;= q1_max" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="0" start="0.6981317007977318"/>
+    <ScalarVariable name="q1_max" valueReference="22" description="Failure bound: a trial fails when |q1| &gt;= q1_max; &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.6981317007977318"/>
     </ScalarVariable>
-    <ScalarVariable name="q2_max" valueReference="23" description="Failure bound: a trial fails when |q2| &gt;= q2_max" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="0" start="0.20943951023931956"/>
+    <ScalarVariable name="q2_max" valueReference="23" description="Failure bound: a trial fails when |q2| &gt;= q2_max; &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.20943951023931956"/>
     </ScalarVariable>
-    <ScalarVariable name="max_step" valueReference="24" description="Longest RK4 substep inside one communication step" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" displayUnit="ms" min="0" start="0.0025"/>
+    <ScalarVariable name="max_step" valueReference="24" description="Longest RK4 substep inside one communication step; &gt; 0 (a step of h seconds takes ceil(h / max_step) substeps, at most max_substeps)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" displayUnit="ms" start="0.0025"/>
     </ScalarVariable>
     <ScalarVariable name="reset_on_failure" valueReference="25" description="After a failed step, the next step starts a new trial from a fresh random state instead of integrating" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
@@ -141,7 +141,7 @@
     <ScalarVariable name="seed" valueReference="26" description="Seed of the trial-start random stream (ChaCha8)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="max_substeps" valueReference="27" description="Most integrator substeps one doStep may take; a longer step is refused with an Error status and no effect" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="max_substeps" valueReference="27" description="Most integrator substeps one doStep may take (a step of h seconds takes ceil(h / max_step) substeps, at most max_substeps); a longer step is refused with an Error status and no effect" causality="parameter" variability="tunable" initial="exact">
       <Integer min="1" max="1000000000" start="10000000"/>
     </ScalarVariable>
     <ScalarVariable name="restart_delay" valueReference="32" description="Model Exchange: time from the state event at which a trial fails to the time event at which the next trial starts (0: at the failure event itself); Co-Simulation restarts on the step after the failing one" causality="parameter" variability="fixed" initial="exact">

@@ -57,6 +57,12 @@ fn param(name: &'static str, vr: u32, start: f64, unit: Option<&'static str>, do
     Variable::real_parameter(name, vr, start, unit, doc).real_range(Some(0.0), None)
 }
 
+/// A Real parameter that must be > 0: FMI declares inclusive bounds only, so no bound is declared
+/// and the description says it.
+fn positive(name: &'static str, vr: u32, start: f64, unit: Option<&'static str>, doc: &str) -> Variable {
+    Variable::real_parameter(name, vr, start, unit, format!("{doc}; > 0"))
+}
+
 impl Model for CartPoleSlave {
     fn info() -> ModelInfo {
         ModelInfo {
@@ -126,20 +132,20 @@ impl Model for CartPoleSlave {
         vars.extend([
             param("g", 10, p.g, Some("m/s2"), "Gravitational acceleration")
                 .bind(|s| s.config.params.g, |s, v| s.config.params.g = v),
-            param("cart_mass", 11, p.cart_mass, Some("kg"), "Cart mass")
+            positive("cart_mass", 11, p.cart_mass, Some("kg"), "Cart mass")
                 .bind(|s| s.config.params.cart_mass, |s, v| s.config.params.cart_mass = v),
-            param("pole_mass", 12, p.pole_mass, Some("kg"), "Pole mass")
+            positive("pole_mass", 12, p.pole_mass, Some("kg"), "Pole mass")
                 .bind(|s| s.config.params.pole_mass, |s, v| s.config.params.pole_mass = v),
-            param("half_length", 13, p.half_length, Some("m"), "Half the pole length")
+            positive("half_length", 13, p.half_length, Some("m"), "Half the pole length")
                 .bind(|s| s.config.params.half_length, |s, v| s.config.params.half_length = v),
             param("cart_friction", 14, p.cart_friction, None, "Friction coefficient of the cart on the track")
                 .bind(|s| s.config.params.cart_friction, |s, v| s.config.params.cart_friction = v),
             param("pole_friction", 15, p.pole_friction, None, "Friction coefficient of the pole on the cart")
                 .bind(|s| s.config.params.pole_friction, |s, v| s.config.params.pole_friction = v),
-            param("theta_max", 16, d.theta_max, Some("rad"), "Failure bound on |theta|")
+            positive("theta_max", 16, d.theta_max, Some("rad"), "Failure bound on |theta|")
                 .display_unit("deg")
                 .bind(|s| s.config.theta_max, |s, v| s.config.theta_max = v),
-            param("x_max", 17, d.x_max, Some("m"), "Failure bound on |x|")
+            positive("x_max", 17, d.x_max, Some("m"), "Failure bound on |x|")
                 .bind(|s| s.config.x_max, |s, v| s.config.x_max = v),
             param(
                 "theta_spread",
@@ -150,8 +156,14 @@ impl Model for CartPoleSlave {
             )
             .display_unit("deg")
             .bind(|s| s.config.theta_spread, |s, v| s.config.theta_spread = v),
-            param("max_step", 19, d.max_step, Some("s"), "Longest RK4 substep inside one communication step")
-                .bind(|s| s.config.max_step, |s, v| s.config.max_step = v),
+            positive(
+                "max_step",
+                19,
+                d.max_step,
+                Some("s"),
+                &format!("Longest RK4 substep inside one communication step ({})", work::SUBSTEP_RULE),
+            )
+            .bind(|s| s.config.max_step, |s, v| s.config.max_step = v),
             param(
                 "actuator_noise",
                 20,

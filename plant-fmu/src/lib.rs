@@ -32,9 +32,12 @@ pub struct PendubotSlave {
 }
 
 const THETA_DOC: [(&str, &str); 5] = [
-    ("theta1 = m1 lc1^2 + m2 l1^2 + I1 (eq. 21)", "kg.m2"),
-    ("theta2 = m2 lc2^2 + I2 (eq. 21; printed 0.0306, the lab pendubot has 0.0106)", "kg.m2"),
-    ("theta3 = m2 l1 lc2 (eq. 21)", "kg.m2"),
+    ("theta1 = m1 lc1^2 + m2 l1^2 + I1 (eq. 21); > 0, and theta1 theta2 > theta3^2", "kg.m2"),
+    (
+        "theta2 = m2 lc2^2 + I2 (eq. 21; printed 0.0306, the lab pendubot has 0.0106); > 0, and theta1 theta2 > theta3^2",
+        "kg.m2",
+    ),
+    ("theta3 = m2 l1 lc2 (eq. 21); theta1 theta2 > theta3^2", "kg.m2"),
     ("theta4 = m1 lc1 + m2 l1 (eq. 21)", "kg.m"),
     ("theta5 = m2 lc2 (eq. 21)", "kg.m"),
 ];
@@ -132,7 +135,8 @@ impl Model for PendubotSlave {
         for (i, (doc, unit)) in THETA_DOC.into_iter().enumerate() {
             vars.push(
                 Variable::real_parameter(Theta::NAMES[i], 10 + i as u32, start.params.theta[i], Some(unit), doc)
-                    .real_range(Some(0.0), None)
+                    // theta1 and theta2 are > 0: FMI declares inclusive bounds only, the description says it.
+                    .real_range((i >= 2).then_some(0.0), None)
                     .bind(move |s| s.config.params.theta[i], move |s, v| s.config.params.theta[i] = v),
             );
         }
@@ -158,17 +162,14 @@ impl Model for PendubotSlave {
                 .display_unit("deg/s")
                 .real_range(Some(0.0), None)
                 .bind(|s| s.config.start.dq_spread, |s, v| s.config.start.dq_spread = v),
-            Variable::real_parameter("q1_max", 22, start.failure.q1_max, Some("rad"), "Failure bound: a trial fails when |q1| >= q1_max")
+            Variable::real_parameter("q1_max", 22, start.failure.q1_max, Some("rad"), "Failure bound: a trial fails when |q1| >= q1_max; > 0")
                 .display_unit("deg")
-                .real_range(Some(0.0), None)
                 .bind(|s| s.config.failure.q1_max, |s, v| s.config.failure.q1_max = v),
-            Variable::real_parameter("q2_max", 23, start.failure.q2_max, Some("rad"), "Failure bound: a trial fails when |q2| >= q2_max")
+            Variable::real_parameter("q2_max", 23, start.failure.q2_max, Some("rad"), "Failure bound: a trial fails when |q2| >= q2_max; > 0")
                 .display_unit("deg")
-                .real_range(Some(0.0), None)
                 .bind(|s| s.config.failure.q2_max, |s, v| s.config.failure.q2_max = v),
-            Variable::real_parameter("max_step", 24, start.max_step, Some("s"), "Longest RK4 substep inside one communication step")
+            Variable::real_parameter("max_step", 24, start.max_step, Some("s"), format!("Longest RK4 substep inside one communication step; > 0 ({})", work::SUBSTEP_RULE))
                 .display_unit("ms")
-                .real_range(Some(0.0), None)
                 .bind(|s| s.config.max_step, |s, v| s.config.max_step = v),
             Variable::boolean_parameter("reset_on_failure", 25, start.reset_on_failure, "After a failed step, the next step starts a new trial from a fresh random state instead of integrating")
                 .bind(|s| s.config.reset_on_failure, |s, v| s.config.reset_on_failure = v),

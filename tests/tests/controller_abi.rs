@@ -7,7 +7,7 @@ use std::ptr::null;
 use importer_tests::abi::{Component, DoStep, GetInt, GetReal, Instantiate, SetInt, SetReal, SetString, Simple};
 use importer_tests::{Capture, Fmi2CallbackFunctions, Fmi2Status, RawFmu};
 
-importer_tests::value_references!("ADHDPController" { LAMBDA = "lambda", N_HIDDEN = "n_hidden", LC0 = "lc0", SAVE_WEIGHTS = "save_weights", WEIGHTS_FILE = "weights_file" });
+importer_tests::value_references!("ADHDPController" { LAMBDA = "lambda", N_HIDDEN = "n_hidden", LC0 = "lc0", TAU_MAX = "tau_max", SAVE_WEIGHTS = "save_weights", WEIGHTS_FILE = "weights_file" });
 
 struct Ctrl {
     raw: RawFmu,
@@ -69,12 +69,15 @@ fn meaningless_learner_parameters_are_refused_by_name() {
     assert!(f.errors()[0].contains("'lambda' is above its maximum 1"));
     assert_eq!(f.set_int(c, *N_HIDDEN, 0), Fmi2Status::Error);
     assert!(f.errors()[0].contains("'n_hidden' is below its minimum 1"));
-    assert_eq!(f.set_real(c, *LC0, 0.0), Fmi2Status::Ok, "0 is within min; the learner rejects it");
+    assert_eq!(f.set_real(c, *LC0, -0.1), Fmi2Status::Error);
+    assert!(f.errors()[0].contains("'lc0' is below its minimum 0"));
+    // An exclusive bound is not declared (FMI bounds are inclusive): the learner refuses it.
+    assert_eq!(f.set_real(c, *TAU_MAX, 0.0), Fmi2Status::Ok, "no declared min; the learner rejects it");
     assert_eq!(f.call("fmi2EnterInitializationMode", c), Fmi2Status::Ok);
     assert_eq!(f.call("fmi2ExitInitializationMode", c), Fmi2Status::Error);
     let e = f.errors();
-    assert!(e[0].contains("lc0 = 0 must be finite and > 0"), "{e:?}");
-    assert_eq!(f.set_real(c, *LC0, 0.3), Fmi2Status::Ok);
+    assert!(e[0].contains("tau_max = 0 must be finite and > 0"), "{e:?}");
+    assert_eq!(f.set_real(c, *TAU_MAX, 0.5), Fmi2Status::Ok);
     assert_eq!(f.call("fmi2ExitInitializationMode", c), Fmi2Status::Ok);
     f.free(c);
 }
@@ -162,7 +165,7 @@ fn a_diverging_learner_reports_it_and_never_emits_nan_torque() {
         assert!(matches!(s, Fmi2Status::Ok | Fmi2Status::Warning), "{s:?}");
         warnings += (s == Fmi2Status::Warning) as u32;
         let mut out = [0.0; 3];
-        assert_eq!(unsafe { get(c, [10u32, 11, 12].as_ptr(), 3, out.as_mut_ptr()) }, Fmi2Status::Ok);
+        assert_eq!(unsafe { get(c, [vr("u"), vr("tau"), vr("J")].as_ptr(), 3, out.as_mut_ptr()) }, Fmi2Status::Ok);
         assert!(out.iter().all(|v| v.is_finite()) && out[1].abs() == 0.5, "{out:?}");
     }
     let mut n = 0;

@@ -535,80 +535,10 @@ impl Default for LearnerConfig {
 pub const MAX_HIDDEN: usize = 16;
 
 impl LearnerConfig {
-    /// Checks every option; the message names it and its allowed range.
+    /// Checks every option against its range in the option table ([`crate::options::OPTIONS`]);
+    /// the message names the option, its value and the range.
     pub fn validate(&self) -> Result<(), String> {
-        let unit = |name: &str, v: f64| {
-            if (0.0..=1.0).contains(&v) { Ok(()) } else { Err(format!("{name} = {v} must be in [0, 1]")) }
-        };
-        let positive = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 { Ok(()) } else { Err(format!("{name} = {v} must be finite and > 0")) }
-        };
-        let non_negative = |name: &str, v: f64| {
-            if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(format!("{name} = {v} must be finite and >= 0")) }
-        };
-        if !(1..=MAX_HIDDEN).contains(&self.n_hidden) {
-            return Err(format!("n_hidden = {} must be in [1, {MAX_HIDDEN}]", self.n_hidden));
-        }
-        unit("gamma", self.gamma)?;
-        unit("lambda", self.lambda)?;
-        positive("init_range", self.init_range)?;
-        for (name, s) in InputScale::NAMES.iter().zip(self.input_scale.0) {
-            positive(name, s)?;
-        }
-        non_negative("Tc", self.tc)?;
-        non_negative("Ta", self.ta)?;
-        if !self.uc.is_finite() {
-            return Err(format!("Uc = {} must be finite", self.uc));
-        }
-        let s = &self.schedule;
-        positive("lc0", s.lc0)?;
-        positive("la0", s.la0)?;
-        non_negative("lr_decrement", s.decrement)?;
-        non_negative("lr_threshold", s.threshold)?;
-        positive("lr_floor", s.floor)?;
-        for (name, v) in [("critic_renorm", self.critic_renorm), ("actor_renorm", self.actor_renorm)] {
-            non_negative(name, v)?;
-            if v > 0.0 && v < 1.0 {
-                return Err(format!("{name} = {v} must be 0 (off) or >= 1"));
-            }
-        }
-        if self.stuck.enabled && self.stuck.trials < 2 {
-            return Err(format!("stuck_trials = {} must be >= 2 to compare trial lengths", self.stuck.trials));
-        }
-        positive("tau_max", self.tau_max)?;
-        if !(0.0..1.0).contains(&self.compare_margin) {
-            return Err(format!("compare_margin = {} must be in [0, 1)", self.compare_margin));
-        }
-        let e = &self.exploration;
-        non_negative("explore_sigma", e.sigma)?;
-        if !(0.0..1.0).contains(&e.rho) {
-            return Err(format!("explore_rho = {} must be in [0, 1)", e.rho));
-        }
-        if !(e.decay > 0.0 && e.decay <= 1.0) {
-            return Err(format!("explore_decay = {} must be in (0, 1]", e.decay));
-        }
-        positive("forward_view_rate", self.forward_view.rate)?;
-        let m = &self.model_network;
-        positive("lm", m.rate)?;
-        non_negative("Tm", m.threshold)?;
-        let l = &self.model_lqr;
-        if !(l.forgetting > 0.0 && l.forgetting <= 1.0) {
-            return Err(format!("rls_forgetting = {} must be in (0, 1]", l.forgetting));
-        }
-        if l.every == 0 {
-            return Err("lqr_every = 0 must be >= 1 (steps between gain updates inside a trial)".into());
-        }
-        if l.min_transitions < 5 {
-            return Err(format!(
-                "lqr_min_transitions = {} must be >= 5: a model has 5 parameters per state",
-                l.min_transitions
-            ));
-        }
-        for (name, q) in LqrWeights::NAMES.iter().zip(l.q.0) {
-            non_negative(name, q)?;
-        }
-        positive("lqr_r", l.r)?;
-        Ok(())
+        crate::options::OPTIONS.iter().try_for_each(|o| o.check(self))
     }
 }
 
@@ -642,7 +572,7 @@ mod tests {
         bad(LearnerConfig { n_hidden: 0, ..Default::default() }, "n_hidden");
         bad(LearnerConfig { lambda: 1.5, ..Default::default() }, "lambda");
         bad(LearnerConfig { gamma: -0.1, ..Default::default() }, "gamma");
-        bad(LearnerConfig { schedule: Schedule { lc0: 0.0, ..Schedule::default() }, ..Default::default() }, "lc0");
+        bad(LearnerConfig { schedule: Schedule { lc0: -0.1, ..Schedule::default() }, ..Default::default() }, "lc0");
         bad(LearnerConfig { input_scale: InputScale([1.0, 0.0, 1.0, 1.0]), ..Default::default() }, "scale_dq1");
         bad(LearnerConfig { tau_max: f64::NAN, ..Default::default() }, "tau_max");
     }

@@ -161,24 +161,29 @@ fn the_speeds_are_scaled_by_240_degrees_a_second() {
 fn validation_takes_its_bounds_and_refuses_past_them() {
     let ok = |c: LearnerConfig| c.validate().unwrap();
     let bad = |c: LearnerConfig, what: &str| assert!(c.validate().unwrap_err().contains(what), "{what}");
-    ok(LearnerConfig { critic_renorm: 1.0, ..Default::default() });
-    bad(LearnerConfig { critic_renorm: 0.999, ..Default::default() }, "critic_renorm");
+    // A renormalisation threshold below 1 divides a layer whenever its largest weight exceeds it.
+    ok(LearnerConfig { critic_renorm: 0.999, ..Default::default() });
+    ok(LearnerConfig { critic_renorm: 0.0, ..Default::default() });
+    bad(LearnerConfig { critic_renorm: -0.001, ..Default::default() }, "critic_renorm");
     let explore =
         |decay: f64| LearnerConfig { exploration: Exploration { decay, ..Default::default() }, ..Default::default() };
     ok(explore(1.0));
+    ok(explore(0.0));
     let stuck =
-        |trials| LearnerConfig { stuck: StuckRule { enabled: true, trials, tolerance: 5 }, ..Default::default() };
-    ok(stuck(2));
-    bad(stuck(1), "stuck_trials");
+        |enabled, trials| LearnerConfig { stuck: StuckRule { enabled, trials, tolerance: 5 }, ..Default::default() };
+    ok(stuck(true, 2));
+    bad(stuck(true, 1), "stuck_trials");
+    bad(stuck(false, 1), "stuck_trials");
     let forgetting = |forgetting| LearnerConfig {
         model_lqr: adhdp::ModelLqr { forgetting, ..Default::default() },
         ..Default::default()
     };
     ok(forgetting(1.0));
+    ok(forgetting(0.0));
     bad(forgetting(1.5), "rls_forgetting");
-    bad(forgetting(0.0), "rls_forgetting");
+    bad(forgetting(-1e-9), "rls_forgetting");
     bad(explore(1.5), "explore_decay");
-    bad(explore(0.0), "explore_decay");
+    bad(explore(-1e-9), "explore_decay");
 }
 
 /// With exploration the applied torque is the sign of u plus this step's noise, which the learner

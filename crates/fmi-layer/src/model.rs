@@ -696,6 +696,8 @@ pub mod work {
     pub const DEFAULT_MAX_SUBSTEPS: i32 = 10_000_000;
     /// Its maximum: about a minute of CPU for the pendubot's RK4, the longest one call may ever take.
     pub const MAX_MAX_SUBSTEPS: i32 = 1_000_000_000;
+    /// The rule that ties `max_substeps` to a plant's `max_step`, said in both descriptions.
+    pub const SUBSTEP_RULE: &str = "a step of h seconds takes ceil(h / max_step) substeps, at most max_substeps";
 
     /// The `max_substeps` parameter, at value reference `vr`.
     pub fn max_substeps_parameter<M>(vr: u32) -> Variable<M> {
@@ -703,7 +705,7 @@ pub mod work {
             MAX_SUBSTEPS,
             vr,
             DEFAULT_MAX_SUBSTEPS,
-            "Most integrator substeps one doStep may take; a longer step is refused with an Error status and no effect",
+            format!("Most integrator substeps one doStep may take ({SUBSTEP_RULE}); a longer step is refused with an Error status and no effect"),
         )
         .integer_range(Some(1), Some(MAX_MAX_SUBSTEPS))
         .tunable()

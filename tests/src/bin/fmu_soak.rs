@@ -80,7 +80,11 @@ fn main() {
         let ser: unsafe extern "C" fn(C, *mut c_void, *mut c_char, usize) -> c_int = k.sym("fmi2SerializeFMUstate");
         let de: unsafe extern "C" fn(C, *const c_char, usize, *mut *mut c_void) -> c_int =
             k.sym("fmi2DeSerializeFMUstate");
-        let (x_out, x_in, tau) = ([1u32, 2, 3, 4, 5], [0u32, 1, 2, 3, 4], [11u32]);
+        let plant = |n| importer_tests::vr("Pendubot", n);
+        let ctrl = |n| importer_tests::vr("ADHDPController", n);
+        let x_out = ["q1", "dq1", "q2", "dq2", "r"].map(plant);
+        let x_in = ["q1", "dq1", "q2", "dq2", "r"].map(ctrl);
+        let (tau, torque) = ([ctrl("tau")], [plant("tau")]);
         let mut t = 0.0;
         let mut kept: *mut c_void = std::ptr::null_mut();
         for step in 0..2000 {
@@ -90,7 +94,7 @@ fn main() {
             assert!(step_k(kc, t, 0.01, 1) <= 1);
             let mut u = [0.0];
             assert_eq!(get_real_k(kc, tau.as_ptr(), 1, u.as_mut_ptr()), 0);
-            assert_eq!(set_real_p(pc, [0u32].as_ptr(), 1, u.as_ptr()), 0);
+            assert_eq!(set_real_p(pc, torque.as_ptr(), 1, u.as_ptr()), 0);
             assert_eq!(step_p(pc, t, 0.01, 1), 0);
             t += 0.01;
             if step % 500 == 0 {
