@@ -1,5 +1,5 @@
-//! One FMU instance: the FMI 2.0 state machines of Co-Simulation and Model Exchange around a
-//! [`Model`].
+//! One FMU instance: the call-sequence state machines of Co-Simulation and Model Exchange, FMI
+//! 2.0's and FMI 3.0's, around a [`Model`].
 //!
 //! Every method here takes Rust slices and a [`Log`]; the raw-pointer side lives in `entry`.
 //! A call rejected for a bad argument or a wrong call sequence has no effect at all: the

@@ -1,3 +1,6 @@
+//! The build script of every FMU library (plant-fmu, cartpole-fmu, controller-fmu name it in their
+//! Cargo.toml), kept once here.
+
 fn main() {
     // The library stays mapped after the host's dlclose: Rust's standard library registers
     // thread-exit destructors (for example behind std::thread::current, which panics and some
