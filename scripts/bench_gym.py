@@ -28,8 +28,9 @@ def fmpy_loops(spec, n):
     auto = {"reset_on_failure": True} if "reset_on_failure" in fmu.vars else {}
     inst = fmu.instance("bench", **auto, **spec.parameters)
     s, h = inst.slave, spec.step_size
-    outs = [fmu.vr(v) for v in (*spec.state, "r")]
-    act = [fmu.vr(spec.actuator)]
+    outputs, actuator = fmu.plant_io()
+    outs = [fmu.vr(v) for v in outputs]
+    act = [fmu.vr(actuator)]
     torque = (-spec.magnitude, spec.magnitude)
     clock = [0.0]  # the instance's time goes on across loops and rounds
 

@@ -18,7 +18,7 @@ from multiprocessing import Pool
 from pathlib import Path
 
 from harness import params
-from harness.cosim import CARTPOLE_IO, MASTERS, PENDUBOT_IO, coupled_run
+from harness.cosim import MASTERS, coupled_run
 from harness.fmu import DIST, ROOT, Fmu, dist_fmu, reals, refs
 from harness.report import (
     interval_text,
@@ -41,7 +41,7 @@ def _init_worker(plant_path, ctrl_path):
 
 
 def _run_job(job):
-    algorithm, seed, plant_start, ctrl_start, max_trials, success_steps, h, io, master = job
+    algorithm, seed, plant_start, ctrl_start, max_trials, success_steps, h, master = job
     t = time.perf_counter()
     r = coupled_run(
         _fmus["plant"],
@@ -52,7 +52,6 @@ def _run_job(job):
         max_trials,
         success_steps,
         h,
-        plant_io=io,
         master=master,
     )
     r["algorithm"], r["wall_s"] = algorithm, time.perf_counter() - t
@@ -163,7 +162,6 @@ def master_overhead(seeds, lam, rows, plant_start, ctrl_start, sets, max_trials,
                 max_trials,
                 success_steps,
                 setup["h"],
-                plant_io=setup["io"],
             )
             steps += r["steps"]
     fmpy_s = time.perf_counter() - t
@@ -213,7 +211,7 @@ def plots(results, names, out, trajectory, trajectory_label, max_trials, success
         x = np.array(trajectory)
         t = np.arange(len(x)) * setup["h"]
         fig, ax = plt.subplots(figsize=(8, 4))
-        if setup["io"] == CARTPOLE_IO:
+        if setup["system"] == "cartpole":
             ax.plot(t, np.degrees(x[:, 0]), label="pole angle theta (deg)")
             ax.plot(t, x[:, 2], label="cart position x (m)")
             ax.set_ylabel("deg, m")
@@ -296,7 +294,7 @@ def set_up(args):
     setup = {
         "plant_fmu": dist_fmu("Pendubot", fmi),
         "ctrl_fmu": dist_fmu("ADHDPController", fmi),
-        "io": PENDUBOT_IO,
+        "system": "pendubot",
         "h": 0.01,
         "config": None,
         "preset": "defaults",
@@ -307,7 +305,7 @@ def set_up(args):
         preset = params.load_preset(path)
         setup.update(config=path, preset=path.stem)
         if preset["system"] == "cartpole":
-            setup.update(plant_fmu=dist_fmu("CartPole", fmi), io=CARTPOLE_IO)
+            setup.update(plant_fmu=dist_fmu("CartPole", fmi), system="cartpole")
         setup["h"] = preset["protocol"].get("step_size", 0.01)
     if args.gamma is not None:
         args.sets.append(f"gamma={args.gamma}")
@@ -332,7 +330,6 @@ def set_up(args):
             args.max_trials,
             args.success_steps,
             setup["h"],
-            setup["io"],
             args.master,
         )
         for name, lam in rows
@@ -447,7 +444,6 @@ def run(args, study):
         args.success_steps,
         setup["h"],
         record_trial=trial_no,
-        plant_io=setup["io"],
     )
     plant_fmu.close()
     ctrl_fmu.close()

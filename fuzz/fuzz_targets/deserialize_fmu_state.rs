@@ -12,7 +12,7 @@ use libfuzzer_sys::fuzz_target;
 static GUID: OnceLock<String> = OnceLock::new();
 
 fuzz_target!(|data: &[u8]| {
-    let guid = GUID.get_or_init(fmi_layer::xml::guid::<ControllerSlave>);
+    let guid = GUID.get_or_init(fmi_layer::description::guid::<ControllerSlave>);
     if let Ok(snapshot) = state::deserialize::<ControllerSlave>(data, guid) {
         assert_eq!(state::serialize(&snapshot, guid), data);
     }

@@ -41,8 +41,6 @@ def _check(status, what):
 
 
 MASTERS = ("gauss_seidel", "dependencies", "jacobi")
-PENDUBOT_IO = (("q1", "dq1", "q2", "dq2", "r"), "tau")
-CARTPOLE_IO = (("theta", "dtheta", "x", "dx", "r"), "F")
 
 
 def coupled_run(
@@ -56,7 +54,6 @@ def coupled_run(
     h=0.01,
     keep_controller=False,
     record_trial=None,
-    plant_io=PENDUBOT_IO,
     master="gauss_seidel",
     record_starts=False,
 ):
@@ -65,13 +62,13 @@ def coupled_run(
     `plant_start` and `ctrl_start` map parameter names to values; both FMUs get `seed`. With
     `keep_controller` the controller instance is returned (not terminated) under "controller".
     With `record_trial` = k, the states (q1, dq1, q2, dq2) of trial k are returned under
-    "trajectory", one row per communication point. `plant_io` names the plant's four state
-    outputs and reward, and its actuator input (the pendubot's by default; CARTPOLE_IO for
-    CartPole.fmu). With `record_starts`, each trial's first state is returned under
-    "trial_starts". `master` is "gauss_seidel", "dependencies" or "jacobi" (module docstring)."""
+    "trajectory", one row per communication point. The plant's four state outputs, reward and
+    actuator input come from its model description (`Fmu.plant_io`). With `record_starts`, each
+    trial's first state is returned under "trial_starts". `master` is "gauss_seidel",
+    "dependencies" or "jacobi" (module docstring)."""
     if master not in MASTERS:
         raise ValueError(f"master {master!r}: choose one of {', '.join(MASTERS)}")
-    outputs, actuator = plant_io
+    outputs, actuator = plant_fmu.plant_io()
     auto_reset = {"reset_on_failure": True} if "reset_on_failure" in plant_fmu.vars else {}
     plant = plant_fmu.instance("plant", seed=seed, **auto_reset, **(plant_start or {}))
     ctrl = ctrl_fmu.instance("controller", seed=seed, **(ctrl_start or {}))

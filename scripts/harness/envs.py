@@ -68,9 +68,7 @@ class PlantFmuError(RuntimeError):
 class PlantSpec:
     """What an environment needs to know of a plant FMU."""
 
-    fmu: str  # file name in dist/
-    state: tuple[str, str, str, str]  # the four state outputs, in observation order
-    actuator: str  # the input the action drives
+    fmu: str  # file name in dist/; its state outputs and actuator come from its model description
     magnitude: float  # the bang-bang amplitude, in the actuator's unit
     unit: str
     step_size: float  # s
@@ -78,12 +76,10 @@ class PlantSpec:
     parameters: dict = field(default_factory=dict)  # start values of the FMU's parameters
 
 
-_PENDUBOT = ("Pendubot.fmu", ("q1", "dq1", "q2", "dq2"), "tau", 0.5, "N.m", 0.01, ("q1_max", None, "q2_max", None))
+_PENDUBOT = ("Pendubot.fmu", 0.5, "N.m", 0.01, ("q1_max", None, "q2_max", None))
 PENDUBOT = PlantSpec(*_PENDUBOT)
 PENDUBOT_LAB = PlantSpec(*_PENDUBOT, {"theta2": 0.0106})
-CARTPOLE = PlantSpec(
-    "CartPole.fmu", ("theta", "dtheta", "x", "dx"), "F", 10.0, "N", 0.02, ("theta_max", None, "x_max", None)
-)
+CARTPOLE = PlantSpec("CartPole.fmu", 10.0, "N", 0.02, ("theta_max", None, "x_max", None))
 SPECS = {"pendubot": PENDUBOT, "pendubot_lab": PENDUBOT_LAB, "cartpole": CARTPOLE}
 
 
@@ -178,8 +174,9 @@ class PlantEnv(gym.Env):
         self._get_int, self._set_bool = lib.fmi2GetInteger, lib.fmi2SetBoolean
         vr = self.fmu.vr
         spec = self.spec_plant
-        self._out_vrs = (ctypes.c_uint * 5)(*(vr(n) for n in (*spec.state, "r")))
-        self._tau_vr = (ctypes.c_uint * 1)(vr(spec.actuator))
+        outputs, actuator = self.fmu.plant_io()
+        self._out_vrs = (ctypes.c_uint * 5)(*(vr(n) for n in outputs))
+        self._tau_vr = (ctypes.c_uint * 1)(vr(actuator))
         self._restart_vr = (ctypes.c_uint * 1)(vr("restart"))
         self._steps_vr = (ctypes.c_uint * 1)(vr("trial_steps"))
         # Preallocated ctypes arguments: a step is three plain ctypes calls.

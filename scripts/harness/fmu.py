@@ -38,6 +38,22 @@ class Fmu:
     def vr(self, name):
         return self.vars[name].valueReference
 
+    def plant_io(self):
+        """A plant FMU's coupling, from its model description: ((the four state outputs in
+        order, "r"), the actuator input). The state outputs are its continuous Real outputs in
+        the order of the variable table, the reward is the output `r`, the actuator its one
+        continuous Real input."""
+        real = ("Real", "Float64")
+        continuous = [v for v in self.md.modelVariables if v.type in real and v.variability == "continuous"]
+        states = tuple(v.name for v in continuous if v.causality == "output")
+        inputs = [v.name for v in continuous if v.causality == "input"]
+        if len(states) != 4 or len(inputs) != 1 or "r" not in self.vars:
+            raise ValueError(
+                f"{self.path} is not a plant of this project: it needs four continuous Real outputs, "
+                f"one continuous Real input and a reward r (it has outputs {states}, inputs {inputs})"
+            )
+        return (*states, "r"), inputs[0]
+
     def instance(self, name="instance", **start):
         return Instance(self, name, start)
 

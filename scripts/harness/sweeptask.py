@@ -51,7 +51,7 @@ def run_batch(runner, config, sets, seeds, mode="native", files=None):
     import tomllib
 
     from harness import params
-    from harness.cosim import CARTPOLE_IO, PENDUBOT_IO, coupled_run
+    from harness.cosim import coupled_run
     from harness.fmu import Fmu
 
     def fmus(cartpole):
@@ -69,7 +69,6 @@ def run_batch(runner, config, sets, seeds, mode="native", files=None):
         "max_trials": protocol.get("max_trials", 300),
         "success_steps": protocol.get("success_steps", 6000),
         "h": protocol.get("step_size", 0.01),
-        "plant_io": CARTPOLE_IO if cartpole else PENDUBOT_IO,
     }
     plant, ctrl = (Fmu(p) for p in fmus(cartpole))
     try:

@@ -13,7 +13,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Model
 from fmpy.validation import validate_fmu
 from gymnasium.envs.classic_control.cartpole import CartPoleEnv
-from harness.cosim import CARTPOLE_IO, coupled_run
+from harness.cosim import coupled_run
 from harness.fmu import Fmu
 
 # presets/cartpole-si.toml in FMU parameter names.
@@ -41,9 +41,7 @@ def test_coupled_cartpole_matches_the_native_runner(noise):
     plant, ctrl = Fmu(fmu_file("CartPole")), Fmu(fmu_file("ADHDPController"))
     native_sets = [f"{k}={v}" for k, v in noise.items()] + ["max_trials=5", "success_steps=2000"]
     for seed in (0, 1, 2):
-        run = coupled_run(
-            plant, ctrl, seed, noise, SI_CONTROLLER, max_trials=5, success_steps=2000, h=0.02, plant_io=CARTPOLE_IO
-        )
+        run = coupled_run(plant, ctrl, seed, noise, SI_CONTROLLER, max_trials=5, success_steps=2000, h=0.02)
         args = [
             str(ROOT / "target/release/adhdp-run"),
             "run",

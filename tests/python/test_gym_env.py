@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from conftest import fmu_file
 from gymnasium.utils.env_checker import check_env
-from harness.cosim import CARTPOLE_IO, coupled_run
+from harness.cosim import coupled_run
 from harness.envs import ENV_IDS, PlantEnv, PlantFmuError
 from harness.fmu import Fmu
 
@@ -89,7 +89,7 @@ def test_seeded_resets_replay_the_fmpy_masters_trials(plant, ctrl_start):
     noise = {"actuator_noise": 0.1, "sensor_noise": 0.05, "theta_spread": 0.02} if plant == "cartpole" else {}
     env = make(plant, success_steps=3000, parameters=noise)
     plant_fmu, ctrl_fmu = Fmu(fmu_file(PLANT_FMU[plant])), Fmu(fmu_file("ADHDPController"))
-    io = {"plant_io": CARTPOLE_IO, "h": 0.02} if plant == "cartpole" else {}
+    io = {"h": 0.02} if plant == "cartpole" else {}
     for seed in (0, 5, 11):
         master = coupled_run(
             plant_fmu,

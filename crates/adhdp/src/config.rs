@@ -534,14 +534,6 @@ impl Default for LearnerConfig {
 /// The largest hidden layer the learner is compiled for.
 pub const MAX_HIDDEN: usize = 16;
 
-impl LearnerConfig {
-    /// Checks every option against its range in the option table ([`crate::options::OPTIONS`]);
-    /// the message names the option, its value and the range.
-    pub fn validate(&self) -> Result<(), String> {
-        crate::options::OPTIONS.iter().try_for_each(|o| o.check(self))
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

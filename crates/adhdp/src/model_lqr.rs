@@ -20,7 +20,7 @@ use crate::agent::{Agent, Counters, KeptReason, ModelEvent, Probe, StepReport};
 use crate::config::{LearnerConfig, LqrExplore};
 use crate::lqr::{self, Design};
 use crate::rng::LearnerRng;
-use crate::weights::{LinearModelState, WeightsError, WeightsFile};
+use crate::weights::{DesignRows, LinearModelState, WeightsError, WeightsFile, finite, matrix, rows, vector};
 
 /// The regressor counts as singular when, with its diagonal scaled to ones, the reciprocal of
 /// its condition number (estimated from the Cholesky factor) is below this: the model's
@@ -276,5 +276,69 @@ impl Agent for ModelLqrLearner {
 
     fn gain(&self) -> Option<[f64; 4]> {
         self.design.as_ref().map(|d| [d.k[0], d.k[1], d.k[2], d.k[3]])
+    }
+}
+
+/// The weights file's form of model_lqr's learned state: this learner writes and reads it.
+impl From<&LinearDesign> for DesignRows {
+    fn from(d: &LinearDesign) -> Self {
+        Self { a: rows(&d.a), b: d.b.iter().copied().collect(), x: rows(&d.x), k: d.k.iter().copied().collect() }
+    }
+}
+
+impl WeightsFile {
+    /// A model_lqr learner's statistics, transition count and design, if the file fits.
+    #[allow(clippy::type_complexity)]
+    pub fn to_linear_model(
+        &self,
+        cfg: &LearnerConfig,
+    ) -> Result<(Matrix5<f64>, Matrix5x4<f64>, u64, Option<LinearDesign>), WeightsError> {
+        self.check(cfg)?;
+        let state = self.linear_model.as_ref().ok_or(WeightsError::Mismatch("it holds no linear model".into()))?;
+        let l = &cfg.model_lqr;
+        if state.lqr_weights != l.q.0 || state.lqr_r != l.r {
+            return Err(WeightsError::Mismatch(format!(
+                "its gain was designed for lqr_weights {:?}, lqr_r {}; the learner has {:?}, {}",
+                state.lqr_weights, state.lqr_r, l.q.0, l.r
+            )));
+        }
+        let info: Matrix5<f64> = matrix("linear_model.info", &state.info)?;
+        let cross: Matrix5x4<f64> = matrix("linear_model.cross", &state.cross)?;
+        finite(info.iter().chain(&cross).all(|v| v.is_finite()))?;
+        let design = match &state.design {
+            None => None,
+            Some(d) => {
+                let design = LinearDesign {
+                    a: matrix::<4, 4>("design.a", &d.a)?,
+                    b: vector::<4>("design.b", &d.b)?,
+                    x: matrix::<4, 4>("design.x", &d.x)?,
+                    k: RowVector4::from(vector::<4>("design.k", &d.k)?.transpose()),
+                };
+                finite(design.a.iter().chain(&design.b).chain(&design.x).chain(&design.k).all(|v| v.is_finite()))?;
+                Some(design)
+            }
+        };
+        Ok((info, cross, state.transitions, design))
+    }
+
+    /// A model_lqr file holding only a model and the LQR designed for it (no statistics): what
+    /// a frozen learner needs to play that design, such as the exact linearization's.
+    pub fn from_design(
+        cfg: &LearnerConfig,
+        a: Matrix4<f64>,
+        b: Vector4<f64>,
+        x: Matrix4<f64>,
+        k: RowVector4<f64>,
+    ) -> Self {
+        let l = &cfg.model_lqr;
+        let state = LinearModelState {
+            transitions: 0,
+            info: rows(&Matrix5::<f64>::zeros()),
+            cross: rows(&Matrix5x4::<f64>::zeros()),
+            design: Some((&LinearDesign { a, b, x, k }).into()),
+            lqr_weights: l.q.0,
+            lqr_r: l.r,
+        };
+        Self::linear_model(0, state)
     }
 }

@@ -550,6 +550,14 @@ pub static OPTIONS: &[LearnerOption] = &[
     ),
 ];
 
+impl LearnerConfig {
+    /// Checks every option against its range in the option table; the message names the option,
+    /// its value and the range.
+    pub fn validate(&self) -> Result<(), String> {
+        OPTIONS.iter().try_for_each(|o| o.check(self))
+    }
+}
+
 /// The option of this name.
 pub fn option(name: &str) -> Option<&'static LearnerOption> {
     OPTIONS.iter().find(|o| o.name == name)

@@ -6,12 +6,11 @@
 use std::io::Write;
 use std::path::Path;
 
-use nalgebra::{Matrix4, Matrix5, Matrix5x4, RowVector4, SMatrix, SVector, Vector4};
+use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
 use crate::choice::Choice;
 use crate::config::{Algorithm, LearnerConfig};
-use crate::model_lqr::LinearDesign;
 use crate::net::{Activation, Actor, Critic, ModelNet};
 
 pub const FORMAT: &str = "pendubot-adhdp weights";
@@ -174,28 +173,25 @@ pub(crate) fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Ve
     (0..R).map(|i| (0..C).map(|k| m[(i, k)]).collect()).collect()
 }
 
-fn matrix<const R: usize, const C: usize>(name: &str, rows: &[Vec<f64>]) -> Result<SMatrix<f64, R, C>, WeightsError> {
+pub(crate) fn matrix<const R: usize, const C: usize>(
+    name: &str,
+    rows: &[Vec<f64>],
+) -> Result<SMatrix<f64, R, C>, WeightsError> {
     if rows.len() != R || rows.iter().any(|r| r.len() != C) {
         return Err(WeightsError::Mismatch(format!("{name} must be {R} x {C}")));
     }
     Ok(SMatrix::from_fn(|i, k| rows[i][k]))
 }
 
-fn vector<const R: usize>(name: &str, v: &[f64]) -> Result<SVector<f64, R>, WeightsError> {
+pub(crate) fn vector<const R: usize>(name: &str, v: &[f64]) -> Result<SVector<f64, R>, WeightsError> {
     if v.len() != R {
         return Err(WeightsError::Mismatch(format!("{name} must have {R} entries, not {}", v.len())));
     }
     Ok(SVector::from_fn(|i, _| v[i]))
 }
 
-fn finite(all_finite: bool) -> Result<(), WeightsError> {
+pub(crate) fn finite(all_finite: bool) -> Result<(), WeightsError> {
     if all_finite { Ok(()) } else { Err(WeightsError::Mismatch("it holds non-finite weights".into())) }
-}
-
-impl From<&LinearDesign> for DesignRows {
-    fn from(d: &LinearDesign) -> Self {
-        Self { a: rows(&d.a), b: d.b.iter().copied().collect(), x: rows(&d.x), k: d.k.iter().copied().collect() }
-    }
 }
 
 impl ActorWeights {
@@ -296,7 +292,7 @@ impl WeightsFile {
     }
 
     /// Refuses a file of another format, version or algorithm than `cfg`'s.
-    fn check(&self, cfg: &LearnerConfig) -> Result<(), WeightsError> {
+    pub(crate) fn check(&self, cfg: &LearnerConfig) -> Result<(), WeightsError> {
         if self.format != FORMAT {
             return Err(WeightsError::Format(self.format.clone()));
         }
@@ -339,61 +335,6 @@ impl WeightsFile {
         let nets = self.networks_for::<N>(cfg)?;
         let model = nets.model.as_ref().ok_or(WeightsError::Mismatch("it holds no model network".into()))?;
         Ok((nets.actor.to_actor()?, nets.critic.to_critic()?, model.to_model()?))
-    }
-
-    /// A model_lqr learner's statistics, transition count and design, if the file fits.
-    #[allow(clippy::type_complexity)]
-    pub fn to_linear_model(
-        &self,
-        cfg: &LearnerConfig,
-    ) -> Result<(Matrix5<f64>, Matrix5x4<f64>, u64, Option<LinearDesign>), WeightsError> {
-        self.check(cfg)?;
-        let state = self.linear_model.as_ref().ok_or(WeightsError::Mismatch("it holds no linear model".into()))?;
-        let l = &cfg.model_lqr;
-        if state.lqr_weights != l.q.0 || state.lqr_r != l.r {
-            return Err(WeightsError::Mismatch(format!(
-                "its gain was designed for lqr_weights {:?}, lqr_r {}; the learner has {:?}, {}",
-                state.lqr_weights, state.lqr_r, l.q.0, l.r
-            )));
-        }
-        let info: Matrix5<f64> = matrix("linear_model.info", &state.info)?;
-        let cross: Matrix5x4<f64> = matrix("linear_model.cross", &state.cross)?;
-        finite(info.iter().chain(&cross).all(|v| v.is_finite()))?;
-        let design = match &state.design {
-            None => None,
-            Some(d) => {
-                let design = LinearDesign {
-                    a: matrix::<4, 4>("design.a", &d.a)?,
-                    b: vector::<4>("design.b", &d.b)?,
-                    x: matrix::<4, 4>("design.x", &d.x)?,
-                    k: RowVector4::from(vector::<4>("design.k", &d.k)?.transpose()),
-                };
-                finite(design.a.iter().chain(&design.b).chain(&design.x).chain(&design.k).all(|v| v.is_finite()))?;
-                Some(design)
-            }
-        };
-        Ok((info, cross, state.transitions, design))
-    }
-
-    /// A model_lqr file holding only a model and the LQR designed for it (no statistics): what
-    /// a frozen learner needs to play that design, such as the exact linearization's.
-    pub fn from_design(
-        cfg: &LearnerConfig,
-        a: Matrix4<f64>,
-        b: Vector4<f64>,
-        x: Matrix4<f64>,
-        k: RowVector4<f64>,
-    ) -> Self {
-        let l = &cfg.model_lqr;
-        let state = LinearModelState {
-            transitions: 0,
-            info: rows(&Matrix5::<f64>::zeros()),
-            cross: rows(&Matrix5x4::<f64>::zeros()),
-            design: Some((&LinearDesign { a, b, x, k }).into()),
-            lqr_weights: l.q.0,
-            lqr_r: l.r,
-        };
-        Self::linear_model(0, state)
     }
 
     pub fn parse(path: &str, text: &str) -> Result<Self, WeightsError> {

@@ -11,7 +11,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 
 use crate::instance::{CallResult, Core, Incoming, Instance, LIVE, Outgoing};
-use crate::log::{Log, Logger, Sink};
+use crate::log::{Log, LogSink, Logger};
 use crate::model::{InstantiateContext, Interface, Model};
 use crate::status::{Standard, Status};
 
@@ -104,10 +104,12 @@ pub(crate) fn out<'a, T>(log: &Log, ptr: *mut T, what: &str) -> Result<&'a mut T
 pub struct Request<R: FnOnce(&Log) -> Result<Option<PathBuf>, ()>> {
     pub function: &'static str,
     pub standard: Standard,
-    pub sink: Sink,
+    pub sink: Box<dyn LogSink>,
     pub instance_name: *const c_char,
     /// The GUID (FMI 2.0 fmuGUID, FMI 3.0 instantiationToken) and its argument's name.
     pub token: *const c_char,
+    /// The model's own GUID, which `token` must equal (`description::guid`).
+    pub expected_token: String,
     pub token_name: &'static str,
     /// The interface asked for, or why this FMU does not provide it.
     pub interface: Result<Interface, String>,
@@ -122,8 +124,18 @@ pub struct Request<R: FnOnce(&Log) -> Result<Option<PathBuf>, ()>> {
 /// # Safety
 /// The pointers of `request` are null or NUL-terminated strings.
 pub unsafe fn instantiate<M: Model>(request: Request<impl FnOnce(&Log) -> Result<Option<PathBuf>, ()>>) -> Handle {
-    let Request { function, standard, sink, instance_name, token, token_name, interface, resources, logging_on } =
-        request;
+    let Request {
+        function,
+        standard,
+        sink,
+        instance_name,
+        token,
+        expected_token: expected,
+        token_name,
+        interface,
+        resources,
+        logging_on,
+    } = request;
     let result = catch_unwind(AssertUnwindSafe(|| {
         let name = if instance_name.is_null() {
             None
@@ -146,7 +158,6 @@ pub unsafe fn instantiate<M: Model>(request: Request<impl FnOnce(&Log) -> Result
             Ok(i) => i,
             Err(m) => return fail(&m),
         };
-        let expected = crate::xml::guid::<M>();
         let Ok(given) = text(&log, token, token_name) else { return None };
         if given != expected {
             return fail(&format!(

@@ -10,8 +10,8 @@ use std::ffi::CString;
 
 use crate::log::{Log, Logger, c_string};
 use crate::model::{
-    Access, BaseType, Causality, EventUpdate, Experiment, Initial, InstantiateContext, Interface, Model, StepError,
-    VarType, Variability, Variable, is_initial_unknown, is_item_value, is_state,
+    Access, BaseType, Causality, EventUpdate, Experiment, Initial, InstantiateContext, Interface, Model, Named,
+    StepError, TIME_VR, VarType, Variability, Variable, is_initial_unknown, is_item_value, is_state,
 };
 use crate::state::{self, Phase, Snapshot};
 use crate::status::{Standard, Status};
@@ -36,25 +36,7 @@ pub struct Table<M> {
     indicators: Vec<usize>,
 }
 
-/// The variables one get or set call names, already checked against the table: a view, so that
-/// the model's hooks see them without an allocation on the per-step path.
-pub struct Named<'a, M> {
-    table: &'a Table<M>,
-    vrs: &'a [u32],
-}
-
-impl<'a, M> Named<'a, M> {
-    pub fn iter(&self) -> impl Iterator<Item = &'a Variable<M>> + '_ {
-        let table = self.table;
-        self.vrs.iter().filter_map(move |&vr| table.get(vr))
-    }
-}
-
 impl<M> Table<M> {
-    fn get(&self, vr: u32) -> Option<&Variable<M>> {
-        self.by_vr.get(vr as usize).copied().flatten().map(|i| &self.vars[i as usize])
-    }
-
     pub fn new(vars: Vec<Variable<M>>) -> Self {
         let top = vars.iter().map(|v| v.vr as usize + 1).max().unwrap_or(0);
         assert!(top <= 1 << 16 && vars.len() <= 1 << 16, "value references are expected to be small");
@@ -169,10 +151,6 @@ impl Requested {
         }
     }
 }
-
-/// The value reference of FMI 3.0's independent variable `time`, which the layer adds to every
-/// model description (a model's own references stay below it).
-pub const TIME_VR: u32 = 65_535;
 
 pub struct Core<M: Model> {
     pub guid: String,
@@ -616,7 +594,7 @@ impl<M: Model> Core<M> {
         if let Some(x) = states {
             self.model.set_continuous_states(&x);
         }
-        self.model.after_set(Named { table: &self.table, vrs });
+        self.model.after_set(Named::new(&self.table.vars, &self.table.by_vr, vrs));
         Ok(())
     }
 
@@ -632,7 +610,9 @@ impl<M: Model> Core<M> {
             }
         }
         if self.phase == StepComplete {
-            self.model.evaluate_outputs(Named { table: &self.table, vrs }, log).map_err(|m| log.error(&m))?;
+            self.model
+                .evaluate_outputs(Named::new(&self.table.vars, &self.table.by_vr, vrs), log)
+                .map_err(|m| log.error(&m))?;
         }
         if let Outgoing::String(_) = out {
             self.string_buffer.clear();

@@ -4,8 +4,8 @@
 //! A model implements [`Model`] (its variable table, getters and setters, initialization and
 //! `do_step`; for Model Exchange its state derivatives, event indicators and discrete update);
 //! [`export_fmi2!`] and [`export_fmi3!`] then generate the 44 `fmi2*` and the 75 `fmi3*`
-//! functions over it in one library, and [`xml::model_description`] and
-//! [`xml::model_description_fmi3`] write the two modelDescription.xml. The shared core owns
+//! functions over it in one library, and [`description::model_description`] and
+//! [`description::model_description_fmi3`] write the two modelDescription.xml. The shared core owns
 //! everything that does not depend on the standard, and nothing about the model:
 //!
 //! - the call-sequence state machines of both interfaces and both standards in one
@@ -26,6 +26,7 @@
 //! Enumerations, the independent variable, out-arguments) and write their standard's XML.
 
 pub mod boundary;
+pub mod description;
 pub mod fmi2;
 pub mod fmi3;
 pub mod instance;
@@ -38,8 +39,8 @@ pub mod testing;
 pub mod xml;
 
 pub use fmi2::types::Fmi2Status;
-pub use instance::Named;
 pub use log::Log;
+pub use model::Named;
 pub use model::{
     Causality, EnumItem, EventUpdate, Experiment, Initial, InstantiateContext, Interface, Model, ModelInfo, StepError,
     Unit, VarType, Variability, Variable,

@@ -1,11 +1,10 @@
-//! Logging through the host's logger (FMI 2.0's fmi2CallbackLogger or FMI 3.0's
-//! fmi3LogMessageCallback), with log categories and status folding.
+//! Logging through the host's logger, with log categories and status folding. The host's
+//! callback has its standard's shape (FMI 2.0's fmi2CallbackLogger, FMI 3.0's
+//! fmi3LogMessageCallback): each front end implements [`LogSink`] for it.
 
 use std::cell::Cell;
-use std::ffi::CString;
+use std::ffi::{CStr, CString};
 
-use crate::fmi2::types::Fmi2CallbackFunctions;
-use crate::fmi3::types::Fmi3LogMessage;
 use crate::status::Status;
 
 /// The categories every FMU of this layer declares, in modelDescription.xml order, before the
@@ -36,18 +35,15 @@ fn status_category(status: Status) -> &'static str {
     }
 }
 
-/// Where messages go: the callback the host gave at instantiation, in its standard's shape.
-#[derive(Clone, Copy)]
-pub enum Sink {
-    /// printf-style, with the instance name: the layer always passes "%s" and the message.
-    Fmi2(Fmi2CallbackFunctions),
-    /// (instanceEnvironment, status, category, message).
-    Fmi3 { log_message: Option<Fmi3LogMessage>, environment: *mut std::ffi::c_void },
+/// Where messages go: the callback the host gave at instantiation, called in its standard's way.
+pub trait LogSink {
+    /// Passes one message of `status` in `category` from the instance `instance_name` to the host.
+    fn send(&self, status: Status, instance_name: &CStr, category: &CStr, message: &CStr);
 }
 
 /// The host's logger and this instance's category switches.
 pub struct Logger {
-    sink: Sink,
+    sink: Box<dyn LogSink>,
     instance_name: CString,
     categories: Vec<(&'static str, CString, bool)>,
 }
@@ -59,7 +55,7 @@ pub fn c_string(text: &str) -> CString {
 
 impl Logger {
     pub fn new(
-        sink: Sink,
+        sink: Box<dyn LogSink>,
         instance_name: &str,
         model_categories: &[(&'static str, &'static str)],
         logging_on: bool,
@@ -94,32 +90,10 @@ impl Logger {
         self.categories.iter().any(|(c, _, on)| *on && *c == category)
     }
 
-    /// Sends one message. Under FMI 2.0 the format is always "%s", so a '%' in a message is
-    /// printed, not parsed.
+    /// Sends one message, if its category is on.
     pub fn send(&self, status: Status, category: &str, message: &str) {
         let Some((_, c_category, true)) = self.categories.iter().find(|(c, _, _)| *c == category) else { return };
-        let message = c_string(message);
-        // SAFETY: the host gave these function pointers for exactly these call signatures; every
-        // string argument is a valid NUL-terminated string that outlives the call.
-        match self.sink {
-            Sink::Fmi2(callbacks) => {
-                let Some(logger) = callbacks.logger else { return };
-                unsafe {
-                    logger(
-                        callbacks.component_environment,
-                        self.instance_name.as_ptr(),
-                        status as i32,
-                        c_category.as_ptr(),
-                        c"%s".as_ptr(),
-                        message.as_ptr(),
-                    );
-                }
-            }
-            Sink::Fmi3 { log_message: Some(log), environment } => unsafe {
-                log(environment, status as i32, c_category.as_ptr(), message.as_ptr());
-            },
-            Sink::Fmi3 { log_message: None, .. } => {}
-        }
+        self.sink.send(status, &self.instance_name, c_category, &c_string(message));
     }
 }
 

@@ -5,7 +5,6 @@ use std::sync::Arc;
 
 use serde::{Serialize, de::DeserializeOwned};
 
-use crate::instance::Named;
 use crate::log::Log;
 
 /// FMI 2.0 causality of a variable.
@@ -492,6 +491,30 @@ impl<M> Variable<M> {
     /// A fixed parameter: set only before initialization ends.
     pub fn is_fixed_parameter(&self) -> bool {
         self.causality == Causality::Parameter && self.variability == Variability::Fixed
+    }
+}
+
+/// The value reference of FMI 3.0's independent variable `time`, which the layer adds to every
+/// model description (a model's own references stay below it).
+pub const TIME_VR: u32 = 65_535;
+
+/// The variables one get or set call names, already checked against the table: a view, so that
+/// the model's hooks see them without an allocation on the per-step path.
+pub struct Named<'a, M> {
+    vars: &'a [Variable<M>],
+    /// The index in `vars` of each value reference.
+    by_vr: &'a [Option<u16>],
+    vrs: &'a [u32],
+}
+
+impl<'a, M> Named<'a, M> {
+    pub(crate) fn new(vars: &'a [Variable<M>], by_vr: &'a [Option<u16>], vrs: &'a [u32]) -> Self {
+        Self { vars, by_vr, vrs }
+    }
+
+    pub fn iter(&self) -> impl Iterator<Item = &'a Variable<M>> + '_ {
+        let (vars, by_vr) = (self.vars, self.by_vr);
+        self.vrs.iter().filter_map(move |&vr| by_vr.get(vr as usize).copied().flatten().map(|i| &vars[i as usize]))
     }
 }
 

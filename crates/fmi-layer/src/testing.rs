@@ -7,12 +7,12 @@ use crate::model::{Causality, Model, VarType, Variability};
 /// `path` with the one the table gives now; with `UPDATE_MODEL_DESCRIPTION` set in the
 /// environment a stale file is rewritten, and the check fails all the same (run it again).
 pub fn check_model<M: Model>(path: &std::path::Path) -> Result<(), String> {
-    check_file(path, &crate::xml::model_description::<M>()?)
+    check_file(path, &crate::description::model_description::<M>()?)
 }
 
 /// As [`check_model`], for the FMI 3.0 modelDescription.xml at `path`.
 pub fn check_model_fmi3<M: Model>(path: &std::path::Path) -> Result<(), String> {
-    check_file(path, &crate::xml::model_description_fmi3::<M>()?)
+    check_file(path, &crate::description::model_description_fmi3::<M>()?)
 }
 
 /// Compares `path` with `fresh`. With `UPDATE_MODEL_DESCRIPTION` set a stale file is rewritten, and

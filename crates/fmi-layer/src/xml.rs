@@ -13,7 +13,7 @@ use crate::model::{
 
 pub(crate) const GENERATION_TOOL: &str = concat!("fmi-layer ", env!("CARGO_PKG_VERSION"));
 /// Namespace of the name-based GUIDs of this layer's FMUs.
-const GUID_NAMESPACE: uuid::Uuid = uuid::Uuid::from_u128(0x6f0e_5a1c_9b3d_4e27_a8c4_2d1f_7b60_e913);
+pub(crate) const GUID_NAMESPACE: uuid::Uuid = uuid::Uuid::from_u128(0x6f0e_5a1c_9b3d_4e27_a8c4_2d1f_7b60_e913);
 
 #[derive(Serialize)]
 pub(crate) struct UnitDefinitions {
@@ -141,8 +141,8 @@ pub fn check_variable_table<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Result
         if !names.insert(v.name) {
             return Err(format!("variable name '{}' is used twice", v.name));
         }
-        if v.vr >= crate::instance::TIME_VR {
-            return Err(format!("'{}': value references from {} up are the layer's", v.name, crate::instance::TIME_VR));
+        if v.vr >= crate::model::TIME_VR {
+            return Err(format!("'{}': value references from {} up are the layer's", v.name, crate::model::TIME_VR));
         }
         if !vrs.insert(v.vr) {
             return Err(format!("value reference {} is used twice ('{}')", v.vr, v.name));
@@ -313,28 +313,4 @@ impl Capabilities {
             model_exchange: M::provides_model_exchange().then(|| vars.iter().filter(|v| v.event_indicator).count()),
         }
     }
-}
-
-/// The GUID of a model: a v5 UUID of its descriptions for both standards rendered with an empty
-/// GUID, which FMI 2.0 calls `guid` and FMI 3.0 `instantiationToken`; one binary serves both.
-pub fn guid<M: Model>() -> String {
-    let (info, vars) = (M::info(), M::variables());
-    let capabilities = Capabilities::of(&vars);
-    let unsigned = crate::fmi2::xml::render(&info, &vars, String::new(), &capabilities)
-        + &crate::fmi3::xml::render(&info, &vars, "", &capabilities, GENERATION_TOOL);
-    format!("{{{}}}", uuid::Uuid::new_v5(&GUID_NAMESPACE, unsigned.as_bytes()))
-}
-
-/// The complete FMI 2.0 modelDescription.xml of a model.
-pub fn model_description<M: Model>() -> Result<String, String> {
-    let (info, vars) = (M::info(), M::variables());
-    check_variable_table(&info, &vars)?;
-    Ok(crate::fmi2::xml::render(&info, &vars, guid::<M>(), &Capabilities::of(&vars)))
-}
-
-/// The complete FMI 3.0 modelDescription.xml of a model.
-pub fn model_description_fmi3<M: Model>() -> Result<String, String> {
-    let (info, vars) = (M::info(), M::variables());
-    check_variable_table(&info, &vars)?;
-    Ok(crate::fmi3::xml::render(&info, &vars, &guid::<M>(), &Capabilities::of(&vars), GENERATION_TOOL))
 }

@@ -263,7 +263,7 @@ fn show(report: &Report) -> String {
 
 #[test]
 fn every_fmi2_call_in_every_state_is_as_the_standard_says() {
-    let report = probe(fmi_layer::xml::model_description::<Probe>().unwrap()).check();
+    let report = probe(fmi_layer::description::model_description::<Probe>().unwrap()).check();
     assert!(report.mismatches.is_empty(), "{}", show(&report));
     println!("FMI 2.0: {} calls in {} states", report.cells(), report.checked.len());
     let reached: Vec<(Interface, State)> = report.checked.iter().map(|(i, s, _)| (*i, *s)).collect();
@@ -292,7 +292,7 @@ fn every_fmi2_call_in_every_state_is_as_the_standard_says() {
 
 #[test]
 fn every_fmi3_call_in_every_state_is_as_the_standard_says() {
-    let report = probe(fmi_layer::xml::model_description_fmi3::<Probe>().unwrap()).check();
+    let report = probe(fmi_layer::description::model_description_fmi3::<Probe>().unwrap()).check();
     assert!(report.mismatches.is_empty(), "{}", show(&report));
     println!("FMI 3.0: {} calls in {} states", report.cells(), report.checked.len());
     let unreachable: Vec<(Interface, State)> = report.unreachable.iter().map(|(i, s, _)| (*i, *s)).collect();
@@ -311,8 +311,8 @@ fn every_fmi3_call_in_every_state_is_as_the_standard_says() {
 #[test]
 fn the_initial_unknowns_are_the_standards() {
     for xml in [
-        fmi_layer::xml::model_description::<Probe>().unwrap(),
-        fmi_layer::xml::model_description_fmi3::<Probe>().unwrap(),
+        fmi_layer::description::model_description::<Probe>().unwrap(),
+        fmi_layer::description::model_description_fmi3::<Probe>().unwrap(),
     ] {
         let d = Description::parse(&xml).unwrap();
         assert_eq!(d.initial_unknowns, [1, 2, 3, 11, 13, 14], "{:?}", d.standard);
@@ -340,7 +340,7 @@ fn the_initial_unknowns_are_the_standards() {
 /// (section 2.4.4), and the variable as an Enumeration of that declaredType.
 #[test]
 fn an_fmi3_enumeration_declares_its_items_in_its_type() {
-    let xml = fmi_layer::xml::model_description_fmi3::<Probe>().unwrap();
+    let xml = fmi_layer::description::model_description_fmi3::<Probe>().unwrap();
     let items = [("none", "steps"), ("discard", "discards"), ("error", "fails"), ("panic", "panics")];
     let mut declared = String::from("<EnumerationType name=\"Misbehaviour\">");
     for (value, (name, meaning)) in items.iter().enumerate() {

@@ -135,7 +135,7 @@ fn tally(xml: String) -> Fmu<'static> {
 
 #[test]
 fn every_fmi2_call_on_a_pure_discrete_time_model_is_as_the_standard_says() {
-    let description = fmi_layer::xml::model_description::<Tally>().unwrap();
+    let description = fmi_layer::description::model_description::<Tally>().unwrap();
     let fmu = tally(description);
     assert_eq!(fmu.description.state_count(), 0);
     assert_eq!(fmu.description.event_indicators, 0);
@@ -146,7 +146,7 @@ fn every_fmi2_call_on_a_pure_discrete_time_model_is_as_the_standard_says() {
 
 #[test]
 fn every_fmi3_call_on_a_pure_discrete_time_model_is_as_the_standard_says() {
-    let report = tally(fmi_layer::xml::model_description_fmi3::<Tally>().unwrap()).check();
+    let report = tally(fmi_layer::description::model_description_fmi3::<Tally>().unwrap()).check();
     assert!(report.mismatches.is_empty(), "{:#?}", report.mismatches);
     assert!(report.cells() > 300, "{} calls", report.cells());
 }

@@ -98,7 +98,7 @@ fn callbacks() -> Box<Fmi2CallbackFunctions> {
 }
 
 fn start(cb: &Fmi2CallbackFunctions) -> Fmi2Component {
-    let guid = CString::new(fmi_layer::xml::guid::<Ramp>()).unwrap();
+    let guid = CString::new(fmi_layer::description::guid::<Ramp>()).unwrap();
     unsafe {
         let c = e::instantiate::<Ramp>(c"ramp".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), cb, 0, 0);
         assert!(!c.is_null());
@@ -186,7 +186,7 @@ fn warnings_fold_into_the_return_status() {
 #[test]
 fn tunable_and_string_variables() {
     let cb = callbacks();
-    let guid = CString::new(fmi_layer::xml::guid::<Ramp>()).unwrap();
+    let guid = CString::new(fmi_layer::description::guid::<Ramp>()).unwrap();
     unsafe {
         let c = e::instantiate::<Ramp>(c"ramp".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &*cb, 0, 0);
         let label = CString::new("étiquette").unwrap();
@@ -212,7 +212,7 @@ fn tunable_and_string_variables() {
 
 #[test]
 fn blobs_round_trip_and_every_corruption_is_named() {
-    let guid = fmi_layer::xml::guid::<Ramp>();
+    let guid = fmi_layer::description::guid::<Ramp>();
     let snapshot = Snapshot {
         phase: Phase::StepComplete,
         time: 1.5,
@@ -237,7 +237,7 @@ fn blobs_round_trip_and_every_corruption_is_named() {
 
 #[test]
 fn an_enumeration_is_declared_once_and_takes_only_its_items() {
-    let xml = fmi_layer::xml::model_description::<Ramp>().unwrap();
+    let xml = fmi_layer::description::model_description::<Ramp>().unwrap();
     let declared = r#"<SimpleType name="RampShape">
       <Enumeration>
         <Item name="linear" value="0" description="x grows as k t"/>
@@ -248,7 +248,7 @@ fn an_enumeration_is_declared_once_and_takes_only_its_items() {
     assert!(xml.contains(r#"<Enumeration declaredType="RampShape" start="0"/>"#));
     assert!(xml.find("<TypeDefinitions>").unwrap() < xml.find("<LogCategories>").unwrap(), "schema order");
     let cb = callbacks();
-    let guid = CString::new(fmi_layer::xml::guid::<Ramp>()).unwrap();
+    let guid = CString::new(fmi_layer::description::guid::<Ramp>()).unwrap();
     unsafe {
         let c = e::instantiate::<Ramp>(c"ramp".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &*cb, 0, 0);
         assert_eq!(b::enter_initialization_mode::<Ramp>(c, "fmi2EnterInitializationMode"), Fmi2Status::Ok);
@@ -301,7 +301,7 @@ fn an_enumeration_is_declared_once_and_takes_only_its_items() {
 
 #[test]
 fn model_description_lists_model_categories_and_checks_the_table() {
-    let xml = fmi_layer::xml::model_description::<Ramp>().unwrap();
+    let xml = fmi_layer::description::model_description::<Ramp>().unwrap();
     assert!(xml.contains(r#"<Category name="logRamp" description="ramp details"/>"#));
     assert!(xml.contains(r#"<String start="none"/>"#));
     assert!(xml.contains(r#"guid="{"#));
@@ -362,7 +362,7 @@ fn a_stale_model_description_or_variable_page_fails_its_check() {
     let dir = std::env::temp_dir().join(format!("fmi-layer-testing-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let xml = dir.join("Ramp.xml");
-    std::fs::write(&xml, fmi_layer::xml::model_description::<Ramp>().unwrap()).unwrap();
+    std::fs::write(&xml, fmi_layer::description::model_description::<Ramp>().unwrap()).unwrap();
     check_model::<Ramp>(&xml).unwrap();
     std::fs::write(&xml, "<fmiModelDescription/>").unwrap();
     assert!(check_model::<Ramp>(&xml).unwrap_err().contains("Ramp.xml"));
@@ -432,8 +432,8 @@ impl Model for Gauge {
 fn units_and_their_display_units_are_declared_once_each_as_the_standards_write_them() {
     let count = |xml: &str, what: &str| xml.matches(what).count();
     for xml in [
-        fmi_layer::xml::model_description::<Gauge>().unwrap(),
-        fmi_layer::xml::model_description_fmi3::<Gauge>().unwrap(),
+        fmi_layer::description::model_description::<Gauge>().unwrap(),
+        fmi_layer::description::model_description_fmi3::<Gauge>().unwrap(),
     ] {
         // The units some variable uses, each once; the unused one not at all.
         assert_eq!(count(&xml, "<UnitDefinitions>"), 1, "{xml}");
@@ -445,7 +445,7 @@ fn units_and_their_display_units_are_declared_once_each_as_the_standards_write_t
         assert!(xml.contains(r#"offset="-273.15""#), "{xml}");
     }
     // FMI 3.0 declares one Float64Type per unit and display unit: three here (rad as deg, rad, K as degC).
-    let fmi3 = fmi_layer::xml::model_description_fmi3::<Gauge>().unwrap();
+    let fmi3 = fmi_layer::description::model_description_fmi3::<Gauge>().unwrap();
     assert_eq!(count(&fmi3, "<Float64Type "), 3, "{fmi3}");
 }
 
@@ -479,9 +479,9 @@ fn a_stale_fmi3_model_description_fails_its_check() {
     let dir = std::env::temp_dir().join(format!("fmi-layer-testing-fmi3-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let xml = dir.join("Ramp.xml");
-    std::fs::write(&xml, fmi_layer::xml::model_description_fmi3::<Ramp>().unwrap()).unwrap();
+    std::fs::write(&xml, fmi_layer::description::model_description_fmi3::<Ramp>().unwrap()).unwrap();
     check_model_fmi3::<Ramp>(&xml).unwrap();
-    std::fs::write(&xml, fmi_layer::xml::model_description::<Ramp>().unwrap()).unwrap();
+    std::fs::write(&xml, fmi_layer::description::model_description::<Ramp>().unwrap()).unwrap();
     assert!(check_model_fmi3::<Ramp>(&xml).unwrap_err().contains("is stale"));
     std::fs::remove_dir_all(&dir).unwrap();
 }

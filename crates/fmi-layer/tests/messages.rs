@@ -96,7 +96,7 @@ unsafe extern "C" fn record(env: *mut c_void, status: c_int, category: *const c_
 
 /// An FMI 3.0 Co-Simulation instance whose messages land in `messages`.
 fn instance(messages: &Messages, logging_on: bool) -> *mut c_void {
-    let token = CString::new(fmi_layer::xml::guid::<Chatty>()).unwrap();
+    let token = CString::new(fmi_layer::description::guid::<Chatty>()).unwrap();
     let env = messages as *const Messages as *mut c_void;
     let c = unsafe {
         f3::fmi3InstantiateCoSimulation(
@@ -229,7 +229,7 @@ fn a_refused_set_says_why_the_variable_cannot_be_set() {
 /// anything else that is no URI is refused.
 #[test]
 fn the_fmi2_resource_location_reaches_the_model_as_a_directory() {
-    let guid = CString::new(fmi_layer::xml::guid::<Chatty>()).unwrap();
+    let guid = CString::new(fmi_layer::description::guid::<Chatty>()).unwrap();
     let callbacks = Fmi2CallbackFunctions {
         logger: None,
         allocate_memory: None,

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use crate::boundary::{self, Request, call, out, text};
 use crate::fmi2::types::*;
-use crate::log::{Log, Sink};
+use crate::log::{Log, LogSink};
 use crate::model::{Interface, Model};
 use crate::status::Standard;
 
@@ -68,9 +68,10 @@ pub unsafe fn instantiate<M: Model>(
         boundary::instantiate::<M>(Request {
             function: "fmi2Instantiate",
             standard: Standard::Fmi2,
-            sink: Sink::Fmi2(callbacks),
+            sink: Box::new(Fmi2Sink(callbacks)),
             instance_name,
             token: guid,
+            expected_token: crate::description::guid::<M>(),
             token_name: "fmuGUID",
             interface,
             resources,
@@ -188,5 +189,33 @@ pub unsafe fn new_discrete_states<M: Model>(c: Fmi2Component, info: *mut Fmi2Eve
             };
             Ok(())
         })
+    }
+}
+
+/// FMI 2.0's logger: printf-style, with the instance name. The format is always "%s", so a '%'
+/// in a message is printed, not parsed.
+struct Fmi2Sink(Fmi2CallbackFunctions);
+
+impl LogSink for Fmi2Sink {
+    fn send(
+        &self,
+        status: Status,
+        instance_name: &std::ffi::CStr,
+        category: &std::ffi::CStr,
+        message: &std::ffi::CStr,
+    ) {
+        let Some(logger) = self.0.logger else { return };
+        // SAFETY: the host gave this function pointer for exactly this call signature; every
+        // string argument is a valid NUL-terminated string that outlives the call.
+        unsafe {
+            logger(
+                self.0.component_environment,
+                instance_name.as_ptr(),
+                status as i32,
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                message.as_ptr(),
+            );
+        }
     }
 }

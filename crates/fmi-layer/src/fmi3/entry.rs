@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use crate::boundary::{self, Handle, Request, call, out, slice, slice_mut};
 use crate::fmi3::types::*;
 use crate::instance::{Call, Incoming, Outgoing};
-use crate::log::{Log, Sink};
+use crate::log::{Log, LogSink};
 use crate::model::{Interface, Model};
 use crate::status::Standard;
 
@@ -48,9 +48,10 @@ pub unsafe fn instantiate<M: Model>(
         boundary::instantiate::<M>(Request {
             function,
             standard: Standard::Fmi3,
-            sink: Sink::Fmi3 { log_message, environment },
+            sink: Box::new(Fmi3Sink { log_message, environment }),
             instance_name,
             token,
+            expected_token: crate::description::guid::<M>(),
             token_name: "instantiationToken",
             interface,
             resources,
@@ -272,5 +273,26 @@ pub unsafe fn count<M: Model>(c: Handle, function: &'static str, indicators: boo
             *slot = core.count(log, indicators)?;
             Ok(())
         })
+    }
+}
+
+/// FMI 3.0's logger: (instanceEnvironment, status, category, message).
+struct Fmi3Sink {
+    log_message: Option<Fmi3LogMessage>,
+    environment: *mut std::ffi::c_void,
+}
+
+impl LogSink for Fmi3Sink {
+    fn send(
+        &self,
+        status: Status,
+        _instance_name: &std::ffi::CStr,
+        category: &std::ffi::CStr,
+        message: &std::ffi::CStr,
+    ) {
+        let Some(log) = self.log_message else { return };
+        // SAFETY: the host gave this function pointer for exactly this call signature; every
+        // string argument is a valid NUL-terminated string that outlives the call.
+        unsafe { log(self.environment, status as i32, category.as_ptr(), message.as_ptr()) }
     }
 }

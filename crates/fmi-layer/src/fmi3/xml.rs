@@ -5,7 +5,7 @@
 
 use serde::Serialize;
 
-use crate::instance::TIME_VR;
+use crate::model::TIME_VR;
 use crate::model::{Causality, ModelInfo, VarType, Variable, is_initial_unknown, is_state};
 use crate::xml::{
     Capabilities, DefaultExperiment, ItemXml, LogCategories, UnitDefinitions, causality, default_experiment, initial,
