@@ -166,8 +166,10 @@ def test_actions_outside_the_space_are_refused_by_name(action):
 def test_a_refused_fmu_call_raises_with_the_fmus_message():
     with pytest.raises(PlantFmuError, match=r"refused fmi2ExitInitializationMode.*failure box"):
         make("pendubot", parameters={"q_spread": 0.5})
-    with pytest.raises(PlantFmuError, match=r"theta2.*below its minimum"):
-        make("pendubot", parameters={"theta2": -1.0})
+    with pytest.raises(PlantFmuError, match=r"q_spread.*below its minimum"):
+        make("pendubot", parameters={"q_spread": -1.0})  # refused by the set call: q_spread declares min 0
+    with pytest.raises(PlantFmuError, match=r"theta2 = -1 must be > 0"):
+        make("pendubot", parameters={"theta2": -1.0})  # > 0 is not declared (FMI bounds are inclusive)
     with pytest.raises(ValueError, match="gravity: not a parameter of Pendubot.fmu"):
         make("pendubot", parameters={"gravity": 9.81})
     with pytest.raises(ValueError, match="q1: not a parameter of Pendubot.fmu"):

@@ -296,3 +296,80 @@ fn model_lqr_explores_by_its_random_surface_before_its_first_model() {
         assert_eq!(rep.tau, sign_torque(expected, 0.5));
     }
 }
+
+/// The weights file counts the completed trials: one per failure, for every learner.
+#[test]
+fn the_weights_file_counts_the_completed_trials() {
+    for algorithm in [Algorithm::Adhdp, Algorithm::Hdp, Algorithm::ModelLqr] {
+        let mut l = learner(LearnerConfig { algorithm, ..Default::default() });
+        assert_eq!(l.weights().trials, 0, "{algorithm:?}");
+        for failures in 1..=3 {
+            for _ in 0..7 {
+                l.step(&X, 0.0);
+            }
+            l.step(&X, -1.0);
+            assert_eq!(l.weights().trials, failures, "{algorithm:?}");
+        }
+    }
+}
+
+/// A system that model_lqr can identify: x(t+1) = A x + b tau, from a state that keeps it excited.
+fn lqr_plant(x: &[f64; 4], tau: f64) -> [f64; 4] {
+    let a = Matrix4::new(1.0, 0.01, 0.0, 0.0, 0.6, 1.0, -0.1, 0.0, 0.0, 0.0, 1.0, 0.01, -0.6, 0.0, 0.3, 1.0);
+    let b = Vector4::new(0.002, 0.36, -0.002, -0.47);
+    let next = a * Vector4::from(*x) + b * tau;
+    [next[0], next[1], next[2], next[3]]
+}
+
+/// Frozen, model_lqr gathers no statistics; learning, one transition a step.
+#[test]
+fn model_lqr_learns_its_statistics_only_when_learning() {
+    for learning in [false, true] {
+        let mut l = learner(LearnerConfig { algorithm: Algorithm::ModelLqr, learning, ..Default::default() });
+        let mut x = [0.01, 0.0, -0.01, 0.0];
+        for _ in 0..20 {
+            let rep = l.step(&x, 0.0);
+            x = lqr_plant(&x, rep.tau);
+        }
+        let transitions = l.weights().linear_model.unwrap().transitions;
+        assert_eq!(transitions, if learning { 19 } else { 0 }, "learning = {learning}");
+    }
+}
+
+/// Inside a trial the gain is re-designed every `lqr_every` steps once there is a model.
+#[test]
+fn model_lqr_redesigns_every_lqr_every_steps() {
+    let every = 4;
+    let cfg = LearnerConfig {
+        algorithm: Algorithm::ModelLqr,
+        model_lqr: adhdp::ModelLqr { every, ..Default::default() },
+        ..Default::default()
+    };
+    let mut l = learner(cfg);
+    let mut x = [0.02, 0.0, -0.01, 0.0];
+    let mut designs = vec![];
+    for _ in 0..40 {
+        let rep = l.step(&x, 0.0);
+        x = lqr_plant(&x, rep.tau);
+        designs.push(l.counters().designs + l.counters().kept_gains);
+    }
+    let first = designs.iter().position(|&d| d > 0).expect("a first design");
+    for (k, pair) in designs[first..].windows(2).enumerate() {
+        let due = (k + 1) % every as usize == 0;
+        assert_eq!(pair[1] - pair[0], u32::from(due), "step {} after the first design: {designs:?}", k + 1);
+    }
+}
+
+/// Before its first model, `lqr_explore = random_sign` applies both torques.
+#[test]
+fn model_lqr_explores_with_both_signs_before_its_first_model() {
+    let mut l = learner(LearnerConfig {
+        algorithm: Algorithm::ModelLqr,
+        learning: false,
+        model_lqr: adhdp::ModelLqr { explore: LqrExplore::RandomSign, ..Default::default() },
+        ..Default::default()
+    });
+    let taus: Vec<f64> = (0..50).map(|_| l.step(&X, 0.0).tau).collect();
+    let positive = taus.iter().filter(|&&t| t > 0.0).count();
+    assert!(positive > 10 && positive < 40, "{positive} of 50 positive: {taus:?}");
+}
