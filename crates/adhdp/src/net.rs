@@ -407,6 +407,36 @@ mod tests {
 
     const EPS: f64 = 1e-6;
 
+    /// A layer is divided by its largest |weight| only when that exceeds the threshold: on it, it stays.
+    #[test]
+    fn renormalisation_starts_above_its_threshold() {
+        let mut c = Critic::<6, 5>::random(&mut rng(), 0.5, false);
+        c.v2[0] = 1.5;
+        let before = c.clone();
+        c.renormalize(1.5);
+        assert_eq!(c, before, "a largest weight on the threshold is kept");
+        c.v2[0] = 1.5f64.next_up();
+        c.renormalize(1.5);
+        assert_eq!(c.v2[0], 1.0);
+        assert_eq!(c.v2[1], before.v2[1] / 1.5f64.next_up());
+    }
+
+    #[test]
+    fn a_critic_with_one_non_finite_weight_is_not_finite() {
+        let c = Critic::<6, 5>::random(&mut rng(), 0.5, true);
+        assert!(c.is_finite());
+        for i in 0..4 {
+            let mut bad = c.clone();
+            match i {
+                0 => bad.v1[(2, 3)] = f64::NAN,
+                1 => bad.c1[1] = f64::INFINITY,
+                2 => bad.v2[5] = f64::NEG_INFINITY,
+                _ => bad.c2 = f64::NAN,
+            }
+            assert!(!bad.is_finite(), "{i}");
+        }
+    }
+
     fn rng() -> LearnerRng {
         LearnerRng::from_seed(42)
     }

@@ -593,3 +593,21 @@ pub fn markdown(group: Group) -> String {
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An exclusive bound at either end (no option of the table has one at its top yet).
+    #[test]
+    fn exclusive_bounds_refuse_the_bound_itself() {
+        let open = real!("lambda", Common, lambda).range(Exclusive(0.0), Exclusive(1.0));
+        let with = |v| open.check(&LearnerConfig { lambda: v, ..LearnerConfig::default() });
+        with(0.5).unwrap();
+        with(1f64.next_down()).unwrap();
+        with(f64::MIN_POSITIVE).unwrap();
+        for v in [0.0, 1.0, 1.5, -0.5] {
+            assert_eq!(with(v).unwrap_err(), format!("lambda = {v} must be finite and (0, 1)"));
+        }
+    }
+}

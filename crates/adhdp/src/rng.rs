@@ -27,3 +27,22 @@ impl LearnerRng {
         3f64.sqrt() * self.symmetric_unit()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Uniform on [-sqrt 3, sqrt 3): mean 0, variance 1, and every draw inside the interval.
+    #[test]
+    fn unit_variance_draws_have_unit_variance() {
+        let mut rng = LearnerRng::from_seed(7);
+        let n = 200_000;
+        let draws: Vec<f64> = (0..n).map(|_| rng.unit_variance()).collect();
+        let mean = draws.iter().sum::<f64>() / n as f64;
+        let variance = draws.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+        assert!(mean.abs() < 0.01 && (variance - 1.0).abs() < 0.01, "mean {mean}, variance {variance}");
+        assert!(draws.iter().all(|d| d.abs() < 3f64.sqrt()), "a draw outside [-sqrt 3, sqrt 3)");
+        let mut again = LearnerRng::from_seed(7);
+        assert_eq!(again.unit_variance(), 3f64.sqrt() * LearnerRng::from_seed(7).symmetric_unit());
+    }
+}

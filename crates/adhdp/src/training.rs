@@ -394,6 +394,23 @@ mod tests {
     use super::*;
     use crate::config::{CriticRule, FailureValue, StuckRule, TraceKind};
 
+    /// The exploration noise follows n(t) = rho n(t-1) + sigma sqrt(1 - rho^2) w(t), w from the
+    /// learner's unit-variance draws.
+    #[test]
+    fn the_exploration_noise_is_the_correlated_process_it_is_documented_as() {
+        let cfg = LearnerConfig {
+            exploration: crate::config::Exploration { sigma: 0.3, rho: 0.8, decay: 1.0 },
+            ..LearnerConfig::default()
+        };
+        let mut progress = Progress::new(&cfg);
+        let (mut rng, mut twin) = (LearnerRng::from_seed(3), LearnerRng::from_seed(3));
+        let mut n = 0.0;
+        for _ in 0..5 {
+            n = 0.8 * n + 0.3 * (1.0f64 - 0.8 * 0.8).sqrt() * twin.unit_variance();
+            assert_eq!(progress.draw_noise(&cfg, &mut rng), n);
+        }
+    }
+
     /// Eq. 11 on the learner's own critic: over a trial with the weights held at W0 (offline
     /// updating), the temporal-difference critic's updates along its trace, summed (the backward
     /// view, eq. 19-20: lr delta(t) e(t-1)), equal the forward view's, lr (G(t) - J(t)) dJ(t)/dW with

@@ -190,3 +190,15 @@ fn the_learners_page_shows_the_option_table() {
     }
     panic!("the option tables of docs/learners.md are stale: regenerate them with scripts/update-model-descriptions");
 }
+
+/// What an FMU declares of a range: its inclusive bounds, and nothing for an exclusive one.
+#[test]
+fn an_fmu_declares_the_inclusive_bounds_only() {
+    assert_eq!(Bound::Inclusive(0.25).declared(), Some(0.25));
+    assert_eq!(Bound::Exclusive(0.0).declared(), None);
+    assert_eq!(Bound::Unbounded.declared(), None);
+    let lambda = adhdp::options::option("lambda").unwrap();
+    assert_eq!((lambda.min.declared(), lambda.max.declared()), (Some(0.0), Some(1.0)));
+    let tau_max = adhdp::options::option("tau_max").unwrap();
+    assert_eq!((tau_max.min.declared(), tau_max.max.declared()), (None, None));
+}
