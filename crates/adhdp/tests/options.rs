@@ -174,21 +174,12 @@ fn every_learner_runs_at_every_bound() {
 #[test]
 fn the_learners_page_shows_the_option_table() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/learners.md");
-    let page = std::fs::read_to_string(&path).unwrap();
-    let mut fresh = page.clone();
-    for group in Group::ALL {
-        let (begin, end) = table_markers(group);
-        let (a, b) = (fresh.find(&begin).expect("begin marker") + begin.len(), fresh.find(&end).expect("end marker"));
-        fresh = format!("{}\n{}{}", &fresh[..a], markdown(group), &fresh[b..]);
+    let markers: Vec<(String, String)> = Group::ALL.iter().map(|&g| table_markers(g)).collect();
+    let blocks: Vec<(&str, &str, String)> =
+        markers.iter().zip(Group::ALL).map(|((b, e), g)| (b.as_str(), e.as_str(), markdown(g))).collect();
+    if let Err(e) = simkit::generated::check_blocks(&path, "option table", &blocks) {
+        panic!("{e}");
     }
-    if fresh == page {
-        return;
-    }
-    if std::env::var_os("UPDATE_MODEL_DESCRIPTION").is_some() {
-        std::fs::write(&path, &fresh).unwrap();
-        panic!("the option tables of docs/learners.md were stale and are rewritten: commit them");
-    }
-    panic!("the option tables of docs/learners.md are stale: regenerate them with scripts/update-model-descriptions");
 }
 
 /// What an FMU declares of a range: its inclusive bounds, and nothing for an exclusive one.

@@ -7,26 +7,12 @@ use crate::model::{Causality, Model, VarType, Variability};
 /// `path` with the one the table gives now; with `UPDATE_MODEL_DESCRIPTION` set in the
 /// environment a stale file is rewritten, and the check fails all the same (run it again).
 pub fn check_model<M: Model>(path: &std::path::Path) -> Result<(), String> {
-    check_file(path, &crate::description::model_description::<M>()?)
+    simkit::generated::check_file(path, &crate::description::model_description::<M>()?)
 }
 
 /// As [`check_model`], for the FMI 3.0 modelDescription.xml at `path`.
 pub fn check_model_fmi3<M: Model>(path: &std::path::Path) -> Result<(), String> {
-    check_file(path, &crate::description::model_description_fmi3::<M>()?)
-}
-
-/// Compares `path` with `fresh`. With `UPDATE_MODEL_DESCRIPTION` set a stale file is rewritten, and
-/// the check still fails: the switch can make a file current, never a stale one pass.
-fn check_file(path: &std::path::Path, fresh: &str) -> Result<(), String> {
-    let on_disk = std::fs::read_to_string(path).unwrap_or_default();
-    if on_disk == fresh {
-        return Ok(());
-    }
-    if std::env::var_os("UPDATE_MODEL_DESCRIPTION").is_some() {
-        std::fs::write(path, fresh).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        return Err(format!("{} was stale and is rewritten: commit it", path.display()));
-    }
-    Err(format!("{} is stale: regenerate it with scripts/update-model-descriptions and commit it", path.display()))
+    simkit::generated::check_file(path, &crate::description::model_description_fmi3::<M>()?)
 }
 
 /// A test of the model `$model` against `modelDescription/$id.xml`,
@@ -139,22 +125,5 @@ pub fn variable_table<M: Model>() -> String {
 /// [`TABLE_END`] of the page at `path`; with `UPDATE_MODEL_DESCRIPTION` set a stale block is
 /// rewritten and the check still fails, as in [`check_model`].
 pub fn check_variable_page<M: Model>(path: &std::path::Path) -> Result<(), String> {
-    let page = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let (Some(begin), Some(end)) = (page.find(TABLE_BEGIN), page.find(TABLE_END)) else {
-        return Err(format!("{} has no generated variable table ({TABLE_BEGIN} … {TABLE_END})", path.display()));
-    };
-    let start = begin + TABLE_BEGIN.len();
-    let fresh = format!("\n{}", variable_table::<M>());
-    if page[start..end] == fresh {
-        return Ok(());
-    }
-    if std::env::var_os("UPDATE_MODEL_DESCRIPTION").is_some() {
-        let updated = format!("{}{fresh}{}", &page[..start], &page[end..]);
-        std::fs::write(path, updated).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        return Err(format!("the variable table of {} was stale and is rewritten: commit it", path.display()));
-    }
-    Err(format!(
-        "the variable table of {} is stale: regenerate it with scripts/update-model-descriptions and commit it",
-        path.display()
-    ))
+    simkit::generated::check_blocks(path, "variable table", &[(TABLE_BEGIN, TABLE_END, variable_table::<M>())])
 }

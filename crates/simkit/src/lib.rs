@@ -1,9 +1,10 @@
 //! What every simulated system and the learner share, once: the state vector, RK4 over a
-//! communication step, the portable uniform draw of every seeded stream, trial bookkeeping, and
-//! configuration arrays whose items have names.
+//! communication step, the portable uniform draw of every seeded stream, trial bookkeeping,
+//! configuration arrays whose items have names, and the check of what is generated from them.
 
 #![forbid(unsafe_code)]
 
+pub mod generated;
 pub mod random;
 pub mod rk4;
 mod trials;
