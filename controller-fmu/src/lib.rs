@@ -56,20 +56,18 @@ const INPUTS: [(&str, &str, &str); 4] = [
 /// A learner option of the option table as a parameter bound to its field of `cfg`: its name, its
 /// description, the range validation accepts, the default as start value.
 fn option_parameter(o: &'static LearnerOption, vr: u32) -> Variable {
-    let d = LearnerConfig::default();
+    let (d, description) = (LearnerConfig::default(), o.fmu_description());
     match o.access {
-        Access::Real(get, set) => Variable::real_parameter(o.name, vr, get(&d), o.unit, o.description)
+        Access::Real(get, set) => Variable::real_parameter(o.name, vr, get(&d), o.unit, description)
             .real_range(o.min.declared(), o.max.declared())
             .bind(move |s| get(&s.cfg), move |s, v| set(&mut s.cfg, v)),
-        Access::Integer(get, set) => Variable::integer_parameter(o.name, vr, get(&d) as i32, o.description)
+        Access::Integer(get, set) => Variable::integer_parameter(o.name, vr, get(&d) as i32, description)
             .integer_range(Some(o.int_min as i32), o.int_max.map(|hi| hi as i32))
             .bind(move |s| get(&s.cfg).min(i32::MAX as i64) as i32, move |s, v| set(&mut s.cfg, v as i64)),
-        Access::Flag(get, set) => Variable::boolean_parameter(o.name, vr, get(&d), o.description)
+        Access::Flag(get, set) => Variable::boolean_parameter(o.name, vr, get(&d), description)
             .bind(move |s| get(&s.cfg), move |s, v| set(&mut s.cfg, v)),
-        Access::Choice(get, set, items) => {
-            Variable::enumeration_parameter(o.name, vr, get(&d), &items(), o.description)
-                .bind(move |s| get(&s.cfg), move |s, v| set(&mut s.cfg, v))
-        }
+        Access::Choice(get, set, items) => Variable::enumeration_parameter(o.name, vr, get(&d), &items(), &description)
+            .bind(move |s| get(&s.cfg), move |s, v| set(&mut s.cfg, v)),
     }
 }
 

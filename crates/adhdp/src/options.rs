@@ -79,8 +79,8 @@ pub struct LearnerOption {
     pub int_min: i64,
     pub int_max: Option<i64>,
     pub unit: Option<&'static str>,
-    /// One sentence: the FMU parameter's description (the range is added to it where FMI cannot
-    /// declare it).
+    /// One sentence: what the option is ([`Self::fmu_description`] adds the range where FMI
+    /// cannot declare it).
     pub description: &'static str,
     /// More for docs/learners.md: why the default, what the alternatives do, what the paper says.
     pub notes: &'static str,
@@ -125,6 +125,17 @@ impl LearnerOption {
         self.description = description;
         self.notes = notes;
         self
+    }
+
+    /// The FMU parameter's description: [`Self::description`], and the range where a bound is
+    /// exclusive, since FMI declares inclusive bounds only.
+    pub fn fmu_description(&self) -> String {
+        let exclusive = |b: Bound| matches!(b, Bound::Exclusive(_));
+        if matches!(self.access, Access::Real(..)) && (exclusive(self.min) || exclusive(self.max)) {
+            format!("{}; {}", self.description, self.range_text())
+        } else {
+            self.description.to_owned()
+        }
     }
 
     /// The range as docs and messages write it: `[0, 1]`, `> 0`, `1 … 16`; empty for flags and choices.
@@ -310,22 +321,22 @@ pub static OPTIONS: &[LearnerOption] = &[
         "initial weights uniform in `[−init_range, init_range)` (\"random normalized weights\"; 0: all zero)",
     ),
     item!(InputScale::NAMES, 0, Common, "input_scale", input_scale).range(Exclusive(0.0), Unbounded).unit("rad").doc(
-        "Input scaling of q1: the networks see q1 divided by this; > 0",
+        "Input scaling of q1: the networks see q1 divided by this",
         "the failure bound of q1 (as Si & Wang scale by bounds)",
     ),
     item!(InputScale::NAMES, 1, Common, "input_scale", input_scale).range(Exclusive(0.0), Unbounded).unit("rad/s").doc(
-        "Input scaling of dq1: the networks see dq1 divided by this; > 0",
+        "Input scaling of dq1: the networks see dq1 divided by this",
         "240°/s = 4π/3 rad/s for both speeds, the staged search's best reading under the former arithmetic \
          (`scripts/search`, docs/REPRODUCTION.md) and 6–8 times better than the former typical speeds (2 and 4 rad/s, \
          `presets/typical-speeds.toml`: 2 % / 3 % against 17 % / 19 %); the current search goes on to \
          `presets/searched.toml`",
     ),
     item!(InputScale::NAMES, 2, Common, "input_scale", input_scale).range(Exclusive(0.0), Unbounded).unit("rad").doc(
-        "Input scaling of q2: the networks see q2 divided by this; > 0",
+        "Input scaling of q2: the networks see q2 divided by this",
         "the failure bound of q2; all four scales at 1 feed raw SI values",
     ),
     item!(InputScale::NAMES, 3, Common, "input_scale", input_scale).range(Exclusive(0.0), Unbounded).unit("rad/s").doc(
-        "Input scaling of dq2: the networks see dq2 divided by this; > 0",
+        "Input scaling of dq2: the networks see dq2 divided by this",
         "as `scale_dq1`",
     ),
     int!("Nc", Common, nc).ints(0, Some(MAX_CYCLES)).doc(
@@ -426,7 +437,7 @@ pub static OPTIONS: &[LearnerOption] = &[
          without a model keeps exploring); tunable in the FMU",
     ),
     real!("tau_max", Common, tau_max).range(Exclusive(0.0), Unbounded).unit("N.m").doc(
-        "Magnitude of the bang-bang torque; > 0",
+        "Magnitude of the bang-bang torque",
         "bang-bang torque",
     ),
     int!("seed", Common, seed).ints(0, None).doc(
@@ -540,7 +551,7 @@ pub static OPTIONS: &[LearnerOption] = &[
         "as `lqr_q1`",
     ),
     real!("lqr_r", Model, model_lqr.r).range(Exclusive(0.0), Unbounded).unit("1/(N.m)2").doc(
-        "model_lqr: weight R of the torque in the LQR cost; > 0",
+        "model_lqr: weight R of the torque in the LQR cost",
         "model_lqr: R, the torque's weight",
     ),
     choice!("lqr_explore", Model, crate::LqrExplore, model_lqr.explore).doc(
