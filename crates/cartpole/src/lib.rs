@@ -313,19 +313,25 @@ mod tests {
             let exact = p.jacobian(&x, f);
             for c in 0..5 {
                 let h = 1e-6 * (1.0 + if c < 4 { x[c].abs() } else { f.abs() });
-                let (mut xp, mut xm, mut fp, mut fm) = (x, x, f, f);
-                if c < 4 {
-                    (xp[c], xm[c]) = (x[c] + h, x[c] - h);
-                } else {
-                    (fp, fm) = (f + h, f - h);
-                }
-                let numeric = (p.derivative(&xp, fp) - p.derivative(&xm, fm)) / (2.0 * h);
+                let numeric = central_difference(&p, &x, f, c, h);
                 let err = (exact.column(c) - numeric).amax() / exact.column(c).amax().max(1.0);
                 worst = worst.max(err);
                 assert!(err < 1e-7, "state {n} {x:?}, force {f}, column {c}: relative error {err:e}");
             }
         }
         assert!(worst > 0.0, "the differences are real numbers, not a copy");
+    }
+
+    /// Column `c` of the Jacobian by central differences of step `h`: in the state's item `c`, or
+    /// in the force for `c` = 4.
+    fn central_difference(p: &CartPoleParams, x: &State, f: f64, c: usize, h: f64) -> State {
+        let (mut xp, mut xm, mut fp, mut fm) = (*x, *x, f, f);
+        if c < 4 {
+            (xp[c], xm[c]) = (x[c] + h, x[c] - h);
+        } else {
+            (fp, fm) = (f + h, f - h);
+        }
+        (p.derivative(&xp, fp) - p.derivative(&xm, fm)) / (2.0 * h)
     }
 
     /// At the cart at rest the Coulomb friction is 0 and so is its derivative: the Jacobian's
@@ -336,14 +342,7 @@ mod tests {
         let (x, f) = (State::new(0.1, -0.4, 0.3, 0.0), 2.0);
         let exact = p.jacobian(&x, f);
         for c in [0, 1, 4] {
-            let h = 1e-6;
-            let (mut xp, mut xm, mut fp, mut fm) = (x, x, f, f);
-            if c < 4 {
-                (xp[c], xm[c]) = (x[c] + h, x[c] - h);
-            } else {
-                (fp, fm) = (f + h, f - h);
-            }
-            let numeric = (p.derivative(&xp, fp) - p.derivative(&xm, fm)) / (2.0 * h);
+            let numeric = central_difference(&p, &x, f, c, 1e-6);
             assert!((exact.column(c) - numeric).amax() < 1e-7 * exact.column(c).amax().max(1.0), "column {c}");
         }
     }
