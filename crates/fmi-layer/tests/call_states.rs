@@ -4,7 +4,7 @@
 //! state its instances reach, once per variable for gets and sets. A refused call must return
 //! Error and leave the serialized FMU state unchanged.
 
-use fmi_conformance::{Description, Fmu, Interface, Misbehaviour, Report, State, layer_deviations};
+use fmi_conformance::{Description, Fmu, Interface, Report, State};
 use fmi_layer::{
     Causality, EventUpdate, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, VarType, Variability,
     Variable,
@@ -29,10 +29,7 @@ struct Probe {
     positive: bool,
 }
 
-const NONE: i32 = 0;
-const DISCARD: i32 = 1;
-const ERROR: i32 = 2;
-const PANIC: i32 = 3;
+use common::{DISCARD, ERROR, NONE, PANIC};
 
 impl Probe {
     fn derivatives(&self) -> [f64; 2] {
@@ -231,26 +228,7 @@ mod common;
 resolver!();
 
 fn probe(xml: String) -> Fmu<'static> {
-    // The probe's panics on request are caught at the boundary; keep them out of the test output.
-    let default = std::panic::take_hook();
-    std::panic::set_hook(Box::new(move |info| {
-        if !info.to_string().contains("on request") {
-            default(info)
-        }
-    }));
-    Fmu {
-        description: Description::parse(&xml).unwrap(),
-        resolve: Box::new(resolve),
-        resources: None,
-        misbehaviour: Some(Misbehaviour {
-            variable: "misbehaviour".into(),
-            discard: Some(DISCARD.into()),
-            error: Some(ERROR.into()),
-            panic: Some(PANIC.into()),
-            normal: NONE.into(),
-        }),
-        deviations: layer_deviations(),
-    }
+    common::conformance_fmu(&xml, resolve)
 }
 
 fn show(report: &Report) -> String {

@@ -2,7 +2,7 @@
 //! indicators): FMI 2.0 Model Exchange then allows fmi2SetTime in Event Mode (condition 8 of
 //! section 3.2.3), which a model with continuous states refuses (`call_states.rs`).
 
-use fmi_conformance::{Description, Fmu, Misbehaviour, layer_deviations};
+use fmi_conformance::Fmu;
 use fmi_layer::Variable;
 use fmi_layer::{
     Causality, EventUpdate, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, VarType, Variability,
@@ -22,10 +22,7 @@ struct Tally {
     u: f64,
 }
 
-const NONE: i32 = 0;
-const DISCARD: i32 = 1;
-const ERROR: i32 = 2;
-const PANIC: i32 = 3;
+use common::{DISCARD, ERROR, NONE, PANIC};
 
 impl Tally {
     fn advance(&mut self) -> Result<(), StepError> {
@@ -112,25 +109,7 @@ fmi_layer::export_fmi2!(Tally);
 fmi_layer::export_fmi3!(Tally);
 
 fn tally(xml: String) -> Fmu<'static> {
-    let default = std::panic::take_hook();
-    std::panic::set_hook(Box::new(move |info| {
-        if !info.to_string().contains("on request") {
-            default(info)
-        }
-    }));
-    Fmu {
-        description: Description::parse(&xml).unwrap(),
-        resolve: Box::new(resolve),
-        resources: None,
-        misbehaviour: Some(Misbehaviour {
-            variable: "misbehaviour".into(),
-            discard: Some(DISCARD.into()),
-            error: Some(ERROR.into()),
-            panic: Some(PANIC.into()),
-            normal: NONE.into(),
-        }),
-        deviations: layer_deviations(),
-    }
+    common::conformance_fmu(&xml, resolve)
 }
 
 #[test]

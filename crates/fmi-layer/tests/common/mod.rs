@@ -1,4 +1,40 @@
-//! What the call-state tests share: the exported FMI functions of a test binary by name.
+//! What the call-state tests share: the exported FMI functions of a test binary by name, the
+//! codes of a test model's `misbehaviour` parameter, and the model as fmi-conformance drives it.
+
+use fmi_conformance::{Description, Fmu, Misbehaviour, layer_deviations};
+
+/// The values of a test model's Integer parameter `misbehaviour`: behave, or make the next step
+/// or update discard, fail or panic.
+pub const NONE: i32 = 0;
+pub const DISCARD: i32 = 1;
+pub const ERROR: i32 = 2;
+pub const PANIC: i32 = 3;
+
+/// The test model of this binary (its model description `xml`, its functions through `resolve`)
+/// as fmi-conformance drives it, misbehaving through `misbehaviour` and allowed the layer's
+/// documented departures. The model's panics on request are caught at the boundary; they are kept
+/// out of the test output.
+pub fn conformance_fmu(xml: &str, resolve: fn(&str) -> Option<*const std::ffi::c_void>) -> Fmu<'static> {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        if !info.to_string().contains("on request") {
+            default(info)
+        }
+    }));
+    Fmu {
+        description: Description::parse(xml).unwrap(),
+        resolve: Box::new(resolve),
+        resources: None,
+        misbehaviour: Some(Misbehaviour {
+            variable: "misbehaviour".into(),
+            discard: Some(DISCARD.into()),
+            error: Some(ERROR.into()),
+            panic: Some(PANIC.into()),
+            normal: NONE.into(),
+        }),
+        deviations: layer_deviations(),
+    }
+}
 
 /// `fn resolve(name) -> Option<*const c_void>`: the functions `fmi_layer::export_fmi2!` and
 /// `fmi_layer::export_fmi3!` exported into the calling test binary, by their C names.
