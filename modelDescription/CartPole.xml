@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CartPole" guid="{343b3d19-1a99-517e-9b5d-590745084b52}" description="Cart-pole of Barto, Sutton &amp; Anderson (1983) with friction, as Si &amp; Wang (2001) used it for ADHDP; trials restart at zero after |theta| &gt; 12 deg or |x| &gt; 2.4 m; optional actuator and sensor noise" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
+<fmiModelDescription fmiVersion="2.0" modelName="CartPole" guid="{6f825cd4-22c6-5bab-a277-0f2145e04c13}" description="Cart-pole of Barto, Sutton &amp; Anderson (1983) with friction, as Si &amp; Wang (2001) used it for ADHDP; trials restart at zero after |theta| &gt; 12 deg or |x| &gt; 2.4 m; optional actuator and sensor noise" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
   <ModelExchange modelIdentifier="CartPole" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="CartPole" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -75,24 +75,6 @@
     <ScalarVariable name="restart" valueReference="9" description="While true, each step starts the next trial from the seeded start stream instead of integrating, as the step after a failure does; set it for one step to end a trial early" causality="input" variability="discrete">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="der(theta)" valueReference="24" description="Time derivative of theta, the true pole angle from upright (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s" derivative="2"/>
-    </ScalarVariable>
-    <ScalarVariable name="der(dtheta)" valueReference="25" description="Time derivative of dtheta, the true pole angular velocity (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s2" derivative="3"/>
-    </ScalarVariable>
-    <ScalarVariable name="der(x)" valueReference="26" description="Time derivative of x, the true cart position (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="m/s" derivative="4"/>
-    </ScalarVariable>
-    <ScalarVariable name="der(dx)" valueReference="27" description="Time derivative of dx, the true cart velocity (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="m/s2" derivative="5"/>
-    </ScalarVariable>
-    <ScalarVariable name="margin_theta" valueReference="29" description="theta_max - |theta| of the true state; the trial fails where it falls below 0 (the event indicator of Model Exchange)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
-    </ScalarVariable>
-    <ScalarVariable name="margin_x" valueReference="30" description="x_max - |x| of the true state; the trial fails where it falls below 0 (the event indicator of Model Exchange)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="m"/>
-    </ScalarVariable>
     <ScalarVariable name="g" valueReference="10" description="Gravitational acceleration" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="0" start="9.8"/>
     </ScalarVariable>
@@ -135,8 +117,26 @@
     <ScalarVariable name="max_substeps" valueReference="23" description="Most integrator substeps one doStep may take (a step of h seconds takes ceil(h / max_step) substeps, at most max_substeps); a longer step is refused with an Error status and no effect" causality="parameter" variability="tunable" initial="exact">
       <Integer min="1" max="1000000000" start="10000000"/>
     </ScalarVariable>
+    <ScalarVariable name="der(theta)" valueReference="24" description="Time derivative of theta: the true pole angle from upright (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(dtheta)" valueReference="25" description="Time derivative of dtheta: the true pole angular velocity (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="3"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x)" valueReference="26" description="Time derivative of x: the true cart position (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="4"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(dx)" valueReference="27" description="Time derivative of dx: the true cart velocity (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="5"/>
+    </ScalarVariable>
     <ScalarVariable name="restart_delay" valueReference="28" description="Model Exchange: time from the state event at which a trial fails to the time event at which the next trial starts (0: at the failure event itself); Co-Simulation restarts on the step after the failing one" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" displayUnit="ms" min="0" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="margin_theta" valueReference="29" description="theta_max - |theta| of the true state; the trial fails where it falls below 0 (the event indicator of Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="margin_x" valueReference="30" description="x_max - |x| of the true state; the trial fails where it falls below 0 (the event indicator of Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -151,24 +151,24 @@
       <Unknown index="9" dependencies=""/>
     </Outputs>
     <Derivatives>
-      <Unknown index="11" dependencies="3"/>
-      <Unknown index="12" dependencies="1 2 3 5"/>
-      <Unknown index="13" dependencies="5"/>
-      <Unknown index="14" dependencies="1 2 3 5"/>
+      <Unknown index="25" dependencies="3"/>
+      <Unknown index="26" dependencies="1 2 3 5"/>
+      <Unknown index="27" dependencies="5"/>
+      <Unknown index="28" dependencies="1 2 3 5"/>
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="2" dependencies="25 28 29"/>
-      <Unknown index="3" dependencies="25 28 29"/>
-      <Unknown index="4" dependencies="25 28 29"/>
-      <Unknown index="5" dependencies="25 28 29"/>
+      <Unknown index="2" dependencies="19 22 23"/>
+      <Unknown index="3" dependencies="19 22 23"/>
+      <Unknown index="4" dependencies="19 22 23"/>
+      <Unknown index="5" dependencies="19 22 23"/>
       <Unknown index="6" dependencies=""/>
       <Unknown index="7" dependencies=""/>
       <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies=""/>
-      <Unknown index="11"/>
-      <Unknown index="12"/>
-      <Unknown index="13"/>
-      <Unknown index="14"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Pendubot" guid="{8ea62dc6-6a97-5062-b3b1-37a37fd43f87}" description="Pendubot (two-link arm, torque on joint 1) balanced around upright, eq. 21 of the ADHDP(lambda) paper; trials restart from a seeded random state after leaving the failure box" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
+<fmiModelDescription fmiVersion="2.0" modelName="Pendubot" guid="{2c42e8e0-9a8d-5619-a468-4abf9f6a8634}" description="Pendubot (two-link arm, torque on joint 1) balanced around upright, eq. 21 of the ADHDP(lambda) paper; trials restart from a seeded random state after leaving the failure box" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
   <ModelExchange modelIdentifier="Pendubot" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="Pendubot" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -72,24 +72,6 @@
     <ScalarVariable name="restart" valueReference="9" description="While true, each step starts the next trial from the seeded start stream instead of integrating, as the step after a failure does; set it for one step to end a trial early" causality="input" variability="discrete">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="der(q1)" valueReference="28" description="Time derivative of q1: angle of link 1 from upright" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s" derivative="2"/>
-    </ScalarVariable>
-    <ScalarVariable name="der(dq1)" valueReference="29" description="Time derivative of dq1: angular velocity of link 1" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s2" derivative="3"/>
-    </ScalarVariable>
-    <ScalarVariable name="der(q2)" valueReference="30" description="Time derivative of q2: angle of link 2 relative to link 1" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s" derivative="4"/>
-    </ScalarVariable>
-    <ScalarVariable name="der(dq2)" valueReference="31" description="Time derivative of dq2: angular velocity of link 2 relative to link 1" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad/s2" derivative="5"/>
-    </ScalarVariable>
-    <ScalarVariable name="margin_q1" valueReference="33" description="q1_max - |q1|: how far q1 is inside its failure bound; the trial fails where it reaches 0 (the event indicator of Model Exchange)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
-    </ScalarVariable>
-    <ScalarVariable name="margin_q2" valueReference="34" description="q2_max - |q2|: how far q2 is inside its failure bound; the trial fails where it reaches 0 (the event indicator of Model Exchange)" causality="local" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
-    </ScalarVariable>
     <ScalarVariable name="theta1" valueReference="10" description="theta1 = m1 lc1^2 + m2 l1^2 + I1 (eq. 21); &gt; 0, and theta1 theta2 &gt; theta3^2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" start="0.0308"/>
     </ScalarVariable>
@@ -144,8 +126,26 @@
     <ScalarVariable name="max_substeps" valueReference="27" description="Most integrator substeps one doStep may take (a step of h seconds takes ceil(h / max_step) substeps, at most max_substeps); a longer step is refused with an Error status and no effect" causality="parameter" variability="tunable" initial="exact">
       <Integer min="1" max="1000000000" start="10000000"/>
     </ScalarVariable>
+    <ScalarVariable name="der(q1)" valueReference="28" description="Time derivative of q1: angle of link 1 from upright" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(dq1)" valueReference="29" description="Time derivative of dq1: angular velocity of link 1" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="3"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(q2)" valueReference="30" description="Time derivative of q2: angle of link 2 relative to link 1" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="4"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(dq2)" valueReference="31" description="Time derivative of dq2: angular velocity of link 2 relative to link 1" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="5"/>
+    </ScalarVariable>
     <ScalarVariable name="restart_delay" valueReference="32" description="Model Exchange: time from the state event at which a trial fails to the time event at which the next trial starts (0: at the failure event itself); Co-Simulation restarts on the step after the failing one" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" displayUnit="ms" min="0" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="margin_q1" valueReference="33" description="q1_max - |q1|: how far q1 is inside its failure bound; the trial fails where it reaches 0 (the event indicator of Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="margin_q2" valueReference="34" description="q2_max - |q2|: how far q2 is inside its failure bound; the trial fails where it reaches 0 (the event indicator of Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -160,24 +160,24 @@
       <Unknown index="9" dependencies=""/>
     </Outputs>
     <Derivatives>
-      <Unknown index="11" dependencies="3"/>
-      <Unknown index="12" dependencies="1 2 3 4 5"/>
-      <Unknown index="13" dependencies="5"/>
-      <Unknown index="14" dependencies="1 2 3 4 5"/>
+      <Unknown index="29" dependencies="3"/>
+      <Unknown index="30" dependencies="1 2 3 4 5"/>
+      <Unknown index="31" dependencies="5"/>
+      <Unknown index="32" dependencies="1 2 3 4 5"/>
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="2" dependencies="23 27 33"/>
-      <Unknown index="3" dependencies="24 28 33"/>
-      <Unknown index="4" dependencies="25 27 33"/>
-      <Unknown index="5" dependencies="26 28 33"/>
-      <Unknown index="6" dependencies="23 25 27 29 30 33"/>
-      <Unknown index="7" dependencies="23 25 27 29 30 33"/>
+      <Unknown index="2" dependencies="17 21 27"/>
+      <Unknown index="3" dependencies="18 22 27"/>
+      <Unknown index="4" dependencies="19 21 27"/>
+      <Unknown index="5" dependencies="20 22 27"/>
+      <Unknown index="6" dependencies="17 19 21 23 24 27"/>
+      <Unknown index="7" dependencies="17 19 21 23 24 27"/>
       <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies=""/>
-      <Unknown index="11"/>
-      <Unknown index="12"/>
-      <Unknown index="13"/>
-      <Unknown index="14"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

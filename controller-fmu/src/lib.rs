@@ -150,20 +150,15 @@ impl ControllerSlave {
 
 impl Model for ControllerSlave {
     fn info() -> ModelInfo {
-        ModelInfo {
-            model_identifier: "ADHDPController",
-            description: "Learning controller with bang-bang torque output, trained online from the plant's state and \
-                          reward: ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace \
-                          critic), HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares \
-                          and its discrete LQR), chosen by the algorithm parameter",
-            version: env!("CARGO_PKG_VERSION"),
-            author: "pendubot-adhdp",
-            license: "MIT OR Apache-2.0",
-            units: fmu_common::units::all(),
-            log_categories: vec![],
-            default_step_size: 0.01,
-            default_stop_time: Some(60.0),
-        }
+        fmu_common::model_info(
+            "ADHDPController",
+            "Learning controller with bang-bang torque output, trained online from the plant's state and reward: \
+             ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace critic), \
+             HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares and its discrete \
+             LQR), chosen by the algorithm parameter",
+            0.01,
+            60.0,
+        )
     }
 
     /// Value references follow the order of the table: the inputs, the outputs, then the learner

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="CartPole" instantiationToken="{343b3d19-1a99-517e-9b5d-590745084b52}" description="Cart-pole of Barto, Sutton &amp; Anderson (1983) with friction, as Si &amp; Wang (2001) used it for ADHDP; trials restart at zero after |theta| &gt; 12 deg or |x| &gt; 2.4 m; optional actuator and sensor noise" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="CartPole" instantiationToken="{6f825cd4-22c6-5bab-a277-0f2145e04c13}" description="Cart-pole of Barto, Sutton &amp; Anderson (1983) with friction, as Si &amp; Wang (2001) used it for ADHDP; trials restart at zero after |theta| &gt; 12 deg or |x| &gt; 2.4 m; optional actuator and sensor noise" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="CartPole" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="CartPole" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" hasEventMode="false"/>
   <UnitDefinitions>
@@ -41,11 +41,11 @@
     <Float64Type name="rad/s, shown in deg/s" unit="rad/s" displayUnit="deg/s"/>
     <Float64Type name="m" unit="m"/>
     <Float64Type name="m/s" unit="m/s"/>
-    <Float64Type name="rad/s" unit="rad/s"/>
-    <Float64Type name="rad/s2" unit="rad/s2"/>
     <Float64Type name="m/s2" unit="m/s2"/>
     <Float64Type name="kg" unit="kg"/>
     <Float64Type name="s" unit="s"/>
+    <Float64Type name="rad/s" unit="rad/s"/>
+    <Float64Type name="rad/s2" unit="rad/s2"/>
     <Float64Type name="s, shown in ms" unit="s" displayUnit="ms"/>
   </TypeDefinitions>
   <LogCategories>
@@ -69,12 +69,6 @@
     <Int32 name="trial" valueReference="7" description="Trial number, 1 for the first" causality="output" variability="discrete" initial="calculated" min="1"/>
     <Int32 name="trial_steps" valueReference="8" description="Steps taken in the current trial, the failing step included (Co-Simulation; 0 under Model Exchange)" causality="output" variability="discrete" initial="calculated" min="0"/>
     <Boolean name="restart" valueReference="9" description="While true, each step starts the next trial from the seeded start stream instead of integrating, as the step after a failure does; set it for one step to end a trial early" causality="input" variability="discrete" start="false"/>
-    <Float64 name="der(theta)" valueReference="24" description="Time derivative of theta, the true pole angle from upright (Model Exchange state)" causality="local" variability="continuous" initial="calculated" declaredType="rad/s" derivative="1"/>
-    <Float64 name="der(dtheta)" valueReference="25" description="Time derivative of dtheta, the true pole angular velocity (Model Exchange state)" causality="local" variability="continuous" initial="calculated" declaredType="rad/s2" derivative="2"/>
-    <Float64 name="der(x)" valueReference="26" description="Time derivative of x, the true cart position (Model Exchange state)" causality="local" variability="continuous" initial="calculated" declaredType="m/s" derivative="3"/>
-    <Float64 name="der(dx)" valueReference="27" description="Time derivative of dx, the true cart velocity (Model Exchange state)" causality="local" variability="continuous" initial="calculated" declaredType="m/s2" derivative="4"/>
-    <Float64 name="margin_theta" valueReference="29" description="theta_max - |theta| of the true state; the trial fails where it falls below 0 (the event indicator of Model Exchange)" causality="local" variability="continuous" initial="calculated" declaredType="rad, shown in deg"/>
-    <Float64 name="margin_x" valueReference="30" description="x_max - |x| of the true state; the trial fails where it falls below 0 (the event indicator of Model Exchange)" causality="local" variability="continuous" initial="calculated" declaredType="m"/>
     <Float64 name="g" valueReference="10" description="Gravitational acceleration" causality="parameter" variability="fixed" initial="exact" declaredType="m/s2" min="0" start="9.8"/>
     <Float64 name="cart_mass" valueReference="11" description="Cart mass; &gt; 0" causality="parameter" variability="fixed" initial="exact" declaredType="kg" start="1"/>
     <Float64 name="pole_mass" valueReference="12" description="Pole mass; &gt; 0" causality="parameter" variability="fixed" initial="exact" declaredType="kg" start="0.1"/>
@@ -89,7 +83,13 @@
     <Float64 name="sensor_noise" valueReference="21" description="Relative amplitude of uniform noise on each measured output" causality="parameter" variability="fixed" initial="exact" min="0" start="0"/>
     <Int32 name="seed" valueReference="22" description="Seed of trial starts (stream 0) and noise (stream 2)" causality="parameter" variability="fixed" initial="exact" min="0" start="0"/>
     <Int32 name="max_substeps" valueReference="23" description="Most integrator substeps one doStep may take (a step of h seconds takes ceil(h / max_step) substeps, at most max_substeps); a longer step is refused with an Error status and no effect" causality="parameter" variability="tunable" initial="exact" min="1" max="1000000000" start="10000000"/>
+    <Float64 name="der(theta)" valueReference="24" description="Time derivative of theta: the true pole angle from upright (Model Exchange state)" causality="local" variability="continuous" initial="calculated" declaredType="rad/s" derivative="1"/>
+    <Float64 name="der(dtheta)" valueReference="25" description="Time derivative of dtheta: the true pole angular velocity (Model Exchange state)" causality="local" variability="continuous" initial="calculated" declaredType="rad/s2" derivative="2"/>
+    <Float64 name="der(x)" valueReference="26" description="Time derivative of x: the true cart position (Model Exchange state)" causality="local" variability="continuous" initial="calculated" declaredType="m/s" derivative="3"/>
+    <Float64 name="der(dx)" valueReference="27" description="Time derivative of dx: the true cart velocity (Model Exchange state)" causality="local" variability="continuous" initial="calculated" declaredType="m/s2" derivative="4"/>
     <Float64 name="restart_delay" valueReference="28" description="Model Exchange: time from the state event at which a trial fails to the time event at which the next trial starts (0: at the failure event itself); Co-Simulation restarts on the step after the failing one" causality="parameter" variability="fixed" initial="exact" declaredType="s, shown in ms" min="0" start="0.01"/>
+    <Float64 name="margin_theta" valueReference="29" description="theta_max - |theta| of the true state; the trial fails where it falls below 0 (the event indicator of Model Exchange)" causality="local" variability="continuous" initial="calculated" declaredType="rad, shown in deg"/>
+    <Float64 name="margin_x" valueReference="30" description="x_max - |x| of the true state; the trial fails where it falls below 0 (the event indicator of Model Exchange)" causality="local" variability="continuous" initial="calculated" declaredType="m"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="1" dependencies=""/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="Pendubot" instantiationToken="{8ea62dc6-6a97-5062-b3b1-37a37fd43f87}" description="Pendubot (two-link arm, torque on joint 1) balanced around upright, eq. 21 of the ADHDP(lambda) paper; trials restart from a seeded random state after leaving the failure box" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="Pendubot" instantiationToken="{2c42e8e0-9a8d-5619-a468-4abf9f6a8634}" description="Pendubot (two-link arm, torque on joint 1) balanced around upright, eq. 21 of the ADHDP(lambda) paper; trials restart from a seeded random state after leaving the failure box" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="Pendubot" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="Pendubot" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" hasEventMode="false"/>
   <UnitDefinitions>
@@ -36,12 +36,12 @@
     <Float64Type name="N.m" unit="N.m"/>
     <Float64Type name="rad, shown in deg" unit="rad" displayUnit="deg"/>
     <Float64Type name="rad/s, shown in deg/s" unit="rad/s" displayUnit="deg/s"/>
-    <Float64Type name="rad/s" unit="rad/s"/>
-    <Float64Type name="rad/s2" unit="rad/s2"/>
     <Float64Type name="kg.m2" unit="kg.m2"/>
     <Float64Type name="kg.m" unit="kg.m"/>
     <Float64Type name="m/s2" unit="m/s2"/>
     <Float64Type name="s, shown in ms" unit="s" displayUnit="ms"/>
+    <Float64Type name="rad/s" unit="rad/s"/>
+    <Float64Type name="rad/s2" unit="rad/s2"/>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, trial starts and ends, termination, saved and restored states"/>
@@ -64,12 +64,6 @@
     <Int32 name="trial" valueReference="7" description="Trial number, 1 for the first" causality="output" variability="discrete" initial="calculated" min="1"/>
     <Int32 name="trial_steps" valueReference="8" description="Steps taken in the current trial, the failing step included (Co-Simulation; 0 under Model Exchange)" causality="output" variability="discrete" initial="calculated" min="0"/>
     <Boolean name="restart" valueReference="9" description="While true, each step starts the next trial from the seeded start stream instead of integrating, as the step after a failure does; set it for one step to end a trial early" causality="input" variability="discrete" start="false"/>
-    <Float64 name="der(q1)" valueReference="28" description="Time derivative of q1: angle of link 1 from upright" causality="local" variability="continuous" initial="calculated" declaredType="rad/s" derivative="1"/>
-    <Float64 name="der(dq1)" valueReference="29" description="Time derivative of dq1: angular velocity of link 1" causality="local" variability="continuous" initial="calculated" declaredType="rad/s2" derivative="2"/>
-    <Float64 name="der(q2)" valueReference="30" description="Time derivative of q2: angle of link 2 relative to link 1" causality="local" variability="continuous" initial="calculated" declaredType="rad/s" derivative="3"/>
-    <Float64 name="der(dq2)" valueReference="31" description="Time derivative of dq2: angular velocity of link 2 relative to link 1" causality="local" variability="continuous" initial="calculated" declaredType="rad/s2" derivative="4"/>
-    <Float64 name="margin_q1" valueReference="33" description="q1_max - |q1|: how far q1 is inside its failure bound; the trial fails where it reaches 0 (the event indicator of Model Exchange)" causality="local" variability="continuous" initial="calculated" declaredType="rad, shown in deg"/>
-    <Float64 name="margin_q2" valueReference="34" description="q2_max - |q2|: how far q2 is inside its failure bound; the trial fails where it reaches 0 (the event indicator of Model Exchange)" causality="local" variability="continuous" initial="calculated" declaredType="rad, shown in deg"/>
     <Float64 name="theta1" valueReference="10" description="theta1 = m1 lc1^2 + m2 l1^2 + I1 (eq. 21); &gt; 0, and theta1 theta2 &gt; theta3^2" causality="parameter" variability="fixed" initial="exact" declaredType="kg.m2" start="0.0308"/>
     <Float64 name="theta2" valueReference="11" description="theta2 = m2 lc2^2 + I2 (eq. 21; printed 0.0306, the lab pendubot has 0.0106); &gt; 0, and theta1 theta2 &gt; theta3^2" causality="parameter" variability="fixed" initial="exact" declaredType="kg.m2" start="0.0306"/>
     <Float64 name="theta3" valueReference="12" description="theta3 = m2 l1 lc2 (eq. 21); theta1 theta2 &gt; theta3^2" causality="parameter" variability="fixed" initial="exact" declaredType="kg.m2" min="0" start="0.0095"/>
@@ -88,7 +82,13 @@
     <Boolean name="reset_on_failure" valueReference="25" description="After a failed step, the next step starts a new trial from a fresh random state instead of integrating" causality="parameter" variability="fixed" initial="exact" start="true"/>
     <Int32 name="seed" valueReference="26" description="Seed of the trial-start random stream (ChaCha8)" causality="parameter" variability="fixed" initial="exact" min="0" start="0"/>
     <Int32 name="max_substeps" valueReference="27" description="Most integrator substeps one doStep may take (a step of h seconds takes ceil(h / max_step) substeps, at most max_substeps); a longer step is refused with an Error status and no effect" causality="parameter" variability="tunable" initial="exact" min="1" max="1000000000" start="10000000"/>
+    <Float64 name="der(q1)" valueReference="28" description="Time derivative of q1: angle of link 1 from upright" causality="local" variability="continuous" initial="calculated" declaredType="rad/s" derivative="1"/>
+    <Float64 name="der(dq1)" valueReference="29" description="Time derivative of dq1: angular velocity of link 1" causality="local" variability="continuous" initial="calculated" declaredType="rad/s2" derivative="2"/>
+    <Float64 name="der(q2)" valueReference="30" description="Time derivative of q2: angle of link 2 relative to link 1" causality="local" variability="continuous" initial="calculated" declaredType="rad/s" derivative="3"/>
+    <Float64 name="der(dq2)" valueReference="31" description="Time derivative of dq2: angular velocity of link 2 relative to link 1" causality="local" variability="continuous" initial="calculated" declaredType="rad/s2" derivative="4"/>
     <Float64 name="restart_delay" valueReference="32" description="Model Exchange: time from the state event at which a trial fails to the time event at which the next trial starts (0: at the failure event itself); Co-Simulation restarts on the step after the failing one" causality="parameter" variability="fixed" initial="exact" declaredType="s, shown in ms" min="0" start="0.01"/>
+    <Float64 name="margin_q1" valueReference="33" description="q1_max - |q1|: how far q1 is inside its failure bound; the trial fails where it reaches 0 (the event indicator of Model Exchange)" causality="local" variability="continuous" initial="calculated" declaredType="rad, shown in deg"/>
+    <Float64 name="margin_q2" valueReference="34" description="q2_max - |q2|: how far q2 is inside its failure bound; the trial fails where it reaches 0 (the event indicator of Model Exchange)" causality="local" variability="continuous" initial="calculated" declaredType="rad, shown in deg"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="1" dependencies=""/>

@@ -8,7 +8,7 @@ use adhdp::net::{Activation, Actor, Critic};
 use adhdp::{Algorithm, AnyLearner, LearnerConfig, LearnerRng};
 use experiment::ExperimentConfig;
 use nalgebra::Vector4;
-use pendubot::{Plant, PlantConfig};
+use pendubot::{Plant, PlantConfig, TrialPlant};
 use serde::Serialize;
 
 #[derive(Serialize)]

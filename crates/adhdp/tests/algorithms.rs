@@ -8,7 +8,7 @@ use adhdp::{
     WeightsFile,
 };
 use nalgebra::{Matrix4, Vector4};
-use pendubot::{PendubotParams, Plant, PlantConfig};
+use pendubot::{PendubotParams, Plant, PlantConfig, TrialPlant};
 
 fn lqr(extra: impl FnOnce(&mut LearnerConfig)) -> LearnerConfig {
     let mut cfg = LearnerConfig { algorithm: Algorithm::ModelLqr, ..LearnerConfig::default() };

@@ -5,7 +5,7 @@ use adhdp::net::{Actor, Critic};
 use adhdp::weights::Networks;
 use adhdp::{Agent, AnyLearner, Learner, LearnerConfig, StepReport, TraceCycles, WeightsError, WeightsFile};
 use nalgebra::Vector4;
-use pendubot::{Plant, PlantConfig};
+use pendubot::{Plant, PlantConfig, TrialPlant};
 
 /// The networks of an adhdp or hdp weights file.
 fn nets(file: WeightsFile) -> Networks {

@@ -175,8 +175,9 @@ impl CartPoleConfig {
     }
 }
 
-use simkit::Trials;
 use simkit::random::symmetric_unit;
+use simkit::{Progress, Trials};
+pub use simkit::{StepOutcome, TrialPlant};
 
 /// Why a step was refused; the state is kept as it was.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -193,95 +194,90 @@ pub struct CartPole {
     /// Trial starts (stream 0) and noise (stream 2) are separate, so noise does not move starts.
     starts: ChaCha8Rng,
     noise: ChaCha8Rng,
-    state: State,
-    trials: Trials,
+    progress: Progress,
 }
 
 impl CartPole {
-    pub fn new(config: CartPoleConfig) -> Self {
-        let starts = ChaCha8Rng::seed_from_u64(config.seed);
-        let mut noise = ChaCha8Rng::seed_from_u64(config.seed);
-        noise.set_stream(2);
-        let mut c = Self { config, starts, noise, state: State::zeros(), trials: Trials::first(false) };
-        c.state = c.start_state();
-        c
-    }
-
     /// A start at rest with the pole at a uniform random angle within theta_spread (inside the bounds).
     fn start_state(&mut self) -> State {
         State::new(self.config.theta_spread * symmetric_unit(&mut self.starts), 0.0, 0.0, 0.0)
     }
 
-    /// Starts the next trial from a fresh start state.
-    pub fn start_next_trial(&mut self) {
-        self.state = self.start_state();
-        self.trials.next(false);
-    }
-
-    pub fn config(&self) -> &CartPoleConfig {
-        &self.config
-    }
-    pub fn state(&self) -> &State {
-        &self.state
-    }
-    pub fn trials(&self) -> &Trials {
-        &self.trials
-    }
-    pub fn trial(&self) -> u32 {
-        self.trials.trial()
-    }
-    pub fn trial_steps(&self) -> u64 {
-        self.trials.steps()
-    }
-    pub fn failed(&self) -> bool {
-        self.trials.failed()
-    }
-    pub fn reward(&self) -> f64 {
-        if self.failed() { -1.0 } else { 0.0 }
-    }
-
-    /// Whether the true state is outside the bounds (what `failed` becomes at the next step).
-    pub fn outside(&self) -> bool {
-        self.state[0].abs() > self.config.theta_max || self.state[2].abs() > self.config.x_max
-    }
-
-    /// Sets the state as a host's solver integrated it (Model Exchange); the trial bookkeeping
-    /// changes only through [`Self::set_failed`] and [`Self::start_next_trial`] at events.
-    pub fn set_state(&mut self, state: State) {
-        self.state = state;
-    }
-
-    /// Marks the trial failed at an event.
-    pub fn set_failed(&mut self, failed: bool) {
-        self.trials.set_failed(failed);
-    }
-
-    /// The state as the sensors report it; draws fresh sensor noise when it is on.
-    pub fn observe(&mut self) -> State {
-        let s = self.config.sensor_noise;
-        if s == 0.0 {
-            return self.state;
-        }
-        let state = self.state;
-        State::from_fn(|i, _| state[i] * (1.0 + s * symmetric_unit(&mut self.noise)))
-    }
-
-    /// One step with force `f` (N) held over `h`; after a failure, starts the next trial instead.
-    pub fn step(&mut self, f: f64, h: f64) -> Result<(), CartPoleError> {
+    /// [`TrialPlant::step`] with its error typed: one step with force `f` (N) held over `h`;
+    /// after a failure, starts the next trial instead.
+    pub fn step(&mut self, f: f64, h: f64) -> Result<StepOutcome, CartPoleError> {
         if self.failed() {
             self.start_next_trial();
-            return Ok(());
+            return Ok(StepOutcome::Restarted);
         }
         let a = self.config.actuator_noise;
         let force = if a == 0.0 { f } else { f * (1.0 + a * symmetric_unit(&mut self.noise)) };
         let p = self.config.params;
-        let x = simkit::rk4::integrate(|x| p.derivative(x, force), &self.state, h, self.config.max_step);
+        let x = simkit::rk4::integrate(|x| p.derivative(x, force), &self.progress.state, h, self.config.max_step);
         if !x.iter().all(|v| v.is_finite()) {
             return Err(CartPoleError::NonFinite { force });
         }
-        self.state = x;
-        self.trials.stepped(self.outside());
-        Ok(())
+        self.progress.state = x;
+        self.progress.trials.stepped(self.outside());
+        Ok(if self.failed() { StepOutcome::Failed } else { StepOutcome::Inside })
+    }
+}
+
+impl TrialPlant for CartPole {
+    type Config = CartPoleConfig;
+
+    fn new(config: CartPoleConfig) -> Self {
+        let starts = ChaCha8Rng::seed_from_u64(config.seed);
+        let mut noise = ChaCha8Rng::seed_from_u64(config.seed);
+        noise.set_stream(2);
+        let mut c =
+            Self { config, starts, noise, progress: Progress { state: State::zeros(), trials: Trials::first(false) } };
+        c.progress.state = c.start_state();
+        c
+    }
+    fn validate(config: &CartPoleConfig) -> Result<(), String> {
+        config.validate()
+    }
+    fn max_step(config: &CartPoleConfig) -> f64 {
+        config.max_step
+    }
+    fn progress(&self) -> &Progress {
+        &self.progress
+    }
+    fn progress_mut(&mut self) -> &mut Progress {
+        &mut self.progress
+    }
+    fn config(&self) -> &CartPoleConfig {
+        &self.config
+    }
+    /// Whether the true state is outside the bounds.
+    fn outside(&self) -> bool {
+        self.progress.state[0].abs() > self.config.theta_max || self.progress.state[2].abs() > self.config.x_max
+    }
+    fn restarts_on_failure(&self) -> bool {
+        true
+    }
+    fn step(&mut self, f: f64, h: f64) -> Result<StepOutcome, String> {
+        CartPole::step(self, f, h).map_err(|e| e.to_string())
+    }
+    fn start_next_trial(&mut self) {
+        self.progress.state = self.start_state();
+        self.progress.trials.next(false);
+    }
+    fn derivative(&self, f: f64) -> State {
+        self.config.params.derivative(&self.progress.state, f)
+    }
+    fn jacobian(&self, f: f64) -> nalgebra::Matrix4x5<f64> {
+        self.config.params.jacobian(&self.progress.state, f)
+    }
+    /// Draws fresh sensor noise when it is on.
+    fn observe(&mut self) -> State {
+        let s = self.config.sensor_noise;
+        if s == 0.0 {
+            return self.progress.state;
+        }
+        let state = self.progress.state;
+        State::from_fn(|i, _| state[i] * (1.0 + s * symmetric_unit(&mut self.noise)))
     }
 }
 

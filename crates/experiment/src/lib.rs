@@ -14,7 +14,7 @@
 
 use adhdp::{AnyLearner, LearnerConfig, WeightsFile};
 use cartpole::{CartPole, CartPoleConfig};
-use pendubot::{Plant, PlantConfig};
+use pendubot::{Plant, PlantConfig, TrialPlant};
 use serde::{Deserialize, Serialize};
 
 pub mod stats;
@@ -78,44 +78,22 @@ pub trait Environment {
     fn boxed_clone(&self) -> Box<dyn Environment>;
 }
 
-impl Environment for Plant {
+impl<P: TrialPlant + 'static> Environment for P {
     fn observe(&mut self) -> [f64; 4] {
-        let x = self.state();
+        let x = TrialPlant::observe(self);
         [x[0], x[1], x[2], x[3]]
     }
     fn reward(&self) -> f64 {
-        Plant::reward(self)
+        TrialPlant::reward(self)
     }
     fn failed(&self) -> bool {
-        Plant::failed(self)
+        TrialPlant::failed(self)
     }
     fn trial_steps(&self) -> u64 {
-        Plant::trial_steps(self)
+        TrialPlant::trial_steps(self)
     }
     fn advance(&mut self, action: f64, h: f64) -> Result<(), String> {
-        self.step(action, h).map(|_| ()).map_err(|e| e.to_string())
-    }
-    fn boxed_clone(&self) -> Box<dyn Environment> {
-        Box::new(self.clone())
-    }
-}
-
-impl Environment for CartPole {
-    fn observe(&mut self) -> [f64; 4] {
-        let x = CartPole::observe(self);
-        [x[0], x[1], x[2], x[3]]
-    }
-    fn reward(&self) -> f64 {
-        CartPole::reward(self)
-    }
-    fn failed(&self) -> bool {
-        CartPole::failed(self)
-    }
-    fn trial_steps(&self) -> u64 {
-        CartPole::trial_steps(self)
-    }
-    fn advance(&mut self, action: f64, h: f64) -> Result<(), String> {
-        self.step(action, h).map_err(|e| e.to_string())
+        self.step(action, h).map(|_| ())
     }
     fn boxed_clone(&self) -> Box<dyn Environment> {
         Box::new(self.clone())

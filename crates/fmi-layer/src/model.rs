@@ -438,9 +438,9 @@ impl<M> Variable<M> {
         self
     }
 
-    pub fn display_unit(mut self, display: &'static str) -> Self {
+    pub fn display_unit(mut self, display: impl Into<Option<&'static str>>) -> Self {
         if let VarType::Real { display_unit, .. } = &mut self.ty {
-            *display_unit = Some(display);
+            *display_unit = display.into().or(*display_unit);
         }
         self
     }

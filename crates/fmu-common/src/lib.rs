@@ -1,6 +1,6 @@
-//! What the project's FMUs share beyond the generic FMI layer: the unit catalogue, the outputs
-//! and the restart input of trial bookkeeping, and the trial events of the plants under Model
-//! Exchange.
+//! What the project's FMUs share beyond the generic FMI layer: what they say of themselves, the
+//! unit catalogue, the model of every plant FMU ([`PlantSlave`], from a [`PlantDeclaration`]) and
+//! the plants' trial events under Model Exchange.
 
 /// The units the project's models use, for `ModelInfo::units` (modelDescription.xml lists only
 /// those a variable uses). Exponents of (kg, m, s, A, K, mol, cd, rad).
@@ -33,122 +33,28 @@ pub mod units {
     }
 }
 
-use fmi_layer::{VarType, Variability, Variable};
-use simkit::Trials;
+mod plant;
 
-/// The outputs every plant FMU has after its state, at value references `first` .. `first + 3`:
-/// the reward `r` (eq. 22: -1 while the trial has failed, else 0), `failed`, `trial` and
-/// `trial_steps`; `r` and `failed` are initially computed from the parameters `from`. Under Model
-/// Exchange they change at events only, and `trial_steps` stays 0 (there are no steps).
-pub fn trial_outputs<M: 'static>(
-    first: u32,
-    docs: [&str; 2],
-    from: &[&'static str],
-    trials: fn(&M) -> &Trials,
-) -> Vec<Variable<M>> {
-    let int = |lo| VarType::Integer { min: Some(lo), max: None, start: None };
-    vec![
-        Variable::real_output("r", first, Variability::Discrete, None, docs[0])
-            .real_range(Some(-1.0), Some(0.0))
-            .initially_from(from)
-            .read(move |s| if trials(s).failed() { -1.0 } else { 0.0 }),
-        Variable::output("failed", first + 1, Variability::Discrete, VarType::Boolean { start: None }, docs[1])
-            .initially_from(from)
-            .read(move |s| trials(s).failed()),
-        Variable::output("trial", first + 2, Variability::Discrete, int(1), "Trial number, 1 for the first")
-            .initially_from(&[])
-            .read(move |s| trials(s).trial() as i32),
-        Variable::output(
-            "trial_steps",
-            first + 3,
-            Variability::Discrete,
-            int(0),
-            "Steps taken in the current trial, the failing step included (Co-Simulation; 0 under Model Exchange)",
-        )
-        .initially_from(&[])
-        .read(move |s| trials(s).steps().min(i32::MAX as u64) as i32),
-    ]
-}
+pub use plant::{ConfigOf, Margin, PlantDeclaration, PlantSlave, PlantVariable, StateSignal};
 
-/// The `restart` input of every plant FMU: a master that ends a trial itself (a success, an
-/// episode limit of a reinforcement-learning loop) sets it true for one step to start the plant's
-/// next trial, drawn from the same seeded stream as a restart after a failure. A step taken while it
-/// is true draws the start instead of integrating (its torque is ignored, as after a failure); it
-/// is read at each step, not latched, so a master that leaves it true restarts at every step.
-pub fn restart_input<M: 'static>(vr: u32, get: fn(&M) -> bool, set: fn(&mut M, bool)) -> Variable<M> {
-    Variable::boolean_input(
-        "restart",
-        vr,
-        false,
-        "While true, each step starts the next trial from the seeded start stream instead of integrating, \
-         as the step after a failure does; set it for one step to end a trial early",
-    )
-    .bind(get, set)
-}
-
-/// Where a plant's variables of its directional derivative sit: four continuous states at
-/// `state_vr` .. `state_vr + 3` (outputs), their derivatives at `derivative_vr` .. + 3 and the
-/// actuator input at `input_vr`.
-#[derive(Clone, Copy, Debug)]
-pub struct PlantLayout {
-    pub state_vr: u32,
-    pub derivative_vr: u32,
-    pub input_vr: u32,
-}
-
-impl PlantLayout {
-    /// `out = J seed`, with `partial(row, column)` the exact Jacobian of the state derivatives
-    /// (rows in the state order) by (the four states, the input): a state derivative's row is
-    /// that Jacobian's, a state output's the identity's, any other output's (reward, trial
-    /// bookkeeping: piecewise constant) zero. The layer has checked every reference.
-    pub fn directional_derivative(
-        &self,
-        partial: impl Fn(usize, usize) -> f64,
-        unknowns: &[u32],
-        knowns: &[u32],
-        seed: &[f64],
-        out: &mut [f64],
-    ) {
-        let in_block = |vr: u32, first: u32| (first..first + 4).contains(&vr).then(|| (vr - first) as usize);
-        let column = |vr: u32| if vr == self.input_vr { 4 } else { (vr - self.state_vr) as usize };
-        for (o, &unknown) in out.iter_mut().zip(unknowns) {
-            *o = knowns
-                .iter()
-                .zip(seed)
-                .map(|(&known, &dv)| {
-                    let c = column(known);
-                    let value = if let Some(row) = in_block(unknown, self.derivative_vr) {
-                        partial(row, c)
-                    } else if let Some(row) = in_block(unknown, self.state_vr) {
-                        f64::from(u8::from(row == c))
-                    } else {
-                        0.0
-                    };
-                    value * dv
-                })
-                .sum();
-        }
+/// What every FMU of the project says of itself; the rest of its `ModelInfo`.
+pub fn model_info(
+    model_identifier: &'static str,
+    description: &'static str,
+    default_step_size: f64,
+    default_stop_time: f64,
+) -> fmi_layer::ModelInfo {
+    fmi_layer::ModelInfo {
+        model_identifier,
+        description,
+        version: env!("CARGO_PKG_VERSION"),
+        author: "pendubot-adhdp",
+        license: "MIT OR Apache-2.0",
+        units: units::all(),
+        log_categories: vec![],
+        default_step_size,
+        default_stop_time: Some(default_stop_time),
     }
-
-    /// Whether `vr` is one of the state outputs.
-    pub fn is_state_output(&self, vr: u32) -> bool {
-        (self.state_vr..self.state_vr + 4).contains(&vr)
-    }
-}
-
-/// The `restart_delay` parameter of every plant FMU (Model Exchange only).
-pub fn restart_delay_parameter<M: 'static>(vr: u32, get: fn(&M) -> f64, set: fn(&mut M, f64)) -> Variable<M> {
-    Variable::real_parameter(
-        "restart_delay",
-        vr,
-        DEFAULT_RESTART_DELAY,
-        Some("s"),
-        "Model Exchange: time from the state event at which a trial fails to the time event at which the next \
-         trial starts (0: at the failure event itself); Co-Simulation restarts on the step after the failing one",
-    )
-    .display_unit("ms")
-    .real_range(Some(0.0), None)
-    .bind(get, set)
 }
 
 /// The default `restart_delay`: one 10 ms control period, so that a master sampling the plant every

@@ -16,5 +16,6 @@ mod plant;
 mod trial;
 
 pub use dynamics::{PendubotParams, State, Theta};
-pub use plant::{FailureBox, Plant, PlantConfig, PlantError, StepOutcome};
+pub use plant::{FailureBox, Plant, PlantConfig, PlantError};
+pub use simkit::{StepOutcome, TrialPlant};
 pub use trial::{Centre, StartDistribution, TrialRng};

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use simkit::Trials;
+use simkit::{Progress, StepOutcome, TrialPlant, Trials};
 
 use crate::{PendubotParams, StartDistribution, State, TrialRng};
 
@@ -107,17 +107,6 @@ impl PlantConfig {
     }
 }
 
-/// What a step did.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum StepOutcome {
-    /// Integrated; the state is inside the box.
-    Inside,
-    /// Integrated; the state left the box: the trial has failed.
-    Failed,
-    /// The previous step failed: this step started a new trial and did not integrate.
-    Restarted,
-}
-
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum PlantError {
     #[error("the state became non-finite after integrating torque {tau} N.m over {h} s; the previous state is kept")]
@@ -131,66 +120,11 @@ pub enum PlantError {
 pub struct Plant {
     config: PlantConfig,
     rng: TrialRng,
-    state: State,
-    trials: Trials,
+    progress: Progress,
 }
 
 impl Plant {
-    /// A plant at the start of its first trial. The config is not validated here, so that an FMU can
-    /// hold any parameter values before initialization; call [`PlantConfig::validate`] first.
-    pub fn new(config: PlantConfig) -> Self {
-        let mut rng = TrialRng::from_seed(config.seed);
-        let state = rng.draw(&config.start);
-        let trials = Trials::first(!config.failure.contains(&state));
-        Self { config, rng, state, trials }
-    }
-
-    pub fn config(&self) -> &PlantConfig {
-        &self.config
-    }
-    pub fn state(&self) -> &State {
-        &self.state
-    }
-    pub fn trials(&self) -> &Trials {
-        &self.trials
-    }
-    pub fn trial(&self) -> u32 {
-        self.trials.trial()
-    }
-    pub fn trial_steps(&self) -> u64 {
-        self.trials.steps()
-    }
-    pub fn failed(&self) -> bool {
-        self.trials.failed()
-    }
-    /// Eq. 22 for the current state.
-    pub fn reward(&self) -> f64 {
-        self.config.failure.reward(&self.state)
-    }
-
-    /// Whether the state is outside the failure box now (what `failed` becomes at the next step).
-    pub fn outside(&self) -> bool {
-        !self.config.failure.contains(&self.state)
-    }
-
-    /// Sets the state as a host's solver integrated it (Model Exchange); the trial bookkeeping
-    /// changes only through [`Self::set_failed`] and [`Self::start_next_trial`] at events.
-    pub fn set_state(&mut self, state: State) {
-        self.state = state;
-    }
-
-    /// Marks the trial failed (or, without restarts, back inside the box) at an event.
-    pub fn set_failed(&mut self, failed: bool) {
-        self.trials.set_failed(failed);
-    }
-
-    /// Starts the next trial from a fresh random state.
-    pub fn start_next_trial(&mut self) {
-        self.state = self.rng.draw(&self.config.start);
-        self.trials.next(self.outside());
-    }
-
-    /// Advances by one communication step with torque `tau` held over `h` seconds.
+    /// [`TrialPlant::step`] with its error typed.
     ///
     /// After a failed step with `reset_on_failure`, the next call starts a new trial instead of
     /// integrating: the new start state is the output at the end of that interval, and `tau` is
@@ -205,13 +139,62 @@ impl Plant {
             return Ok(StepOutcome::Restarted);
         }
         let params = &self.config.params;
-        let next = simkit::rk4::integrate(|x| params.derivative(x, tau), &self.state, h, self.config.max_step);
+        let next = simkit::rk4::integrate(|x| params.derivative(x, tau), &self.progress.state, h, self.config.max_step);
         if !next.iter().all(|v| v.is_finite()) {
             return Err(PlantError::NonFinite { tau, h });
         }
-        self.state = next;
-        self.trials.stepped(self.outside());
+        self.progress.state = next;
+        self.progress.trials.stepped(self.outside());
         Ok(if self.failed() { StepOutcome::Failed } else { StepOutcome::Inside })
+    }
+}
+
+impl TrialPlant for Plant {
+    type Config = PlantConfig;
+
+    fn new(config: PlantConfig) -> Self {
+        let mut rng = TrialRng::from_seed(config.seed);
+        let state = rng.draw(&config.start);
+        let trials = Trials::first(!config.failure.contains(&state));
+        Self { config, rng, progress: Progress { state, trials } }
+    }
+    fn validate(config: &PlantConfig) -> Result<(), String> {
+        config.validate()
+    }
+    fn max_step(config: &PlantConfig) -> f64 {
+        config.max_step
+    }
+    fn progress(&self) -> &Progress {
+        &self.progress
+    }
+    fn progress_mut(&mut self) -> &mut Progress {
+        &mut self.progress
+    }
+    fn config(&self) -> &PlantConfig {
+        &self.config
+    }
+    fn outside(&self) -> bool {
+        !self.config.failure.contains(&self.progress.state)
+    }
+    fn restarts_on_failure(&self) -> bool {
+        self.config.reset_on_failure
+    }
+    fn step(&mut self, tau: f64, h: f64) -> Result<StepOutcome, String> {
+        Plant::step(self, tau, h).map_err(|e| e.to_string())
+    }
+    fn start_next_trial(&mut self) {
+        self.progress.state = self.rng.draw(&self.config.start);
+        self.progress.trials.next(self.outside());
+    }
+    /// Eq. 22 for the current state.
+    fn reward(&self) -> f64 {
+        self.config.failure.reward(&self.progress.state)
+    }
+    fn derivative(&self, tau: f64) -> State {
+        self.config.params.derivative(&self.progress.state, tau)
+    }
+    fn jacobian(&self, tau: f64) -> nalgebra::Matrix4x5<f64> {
+        self.config.params.jacobian(&self.progress.state, tau)
     }
 }
 

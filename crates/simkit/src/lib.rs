@@ -1,14 +1,17 @@
 //! What every simulated system and the learner share, once: the state vector, RK4 over a
-//! communication step, the portable uniform draw of every seeded stream, trial bookkeeping,
-//! configuration arrays whose items have names, and the check of what is generated from them.
+//! communication step, the portable uniform draw of every seeded stream, trial bookkeeping, what a
+//! plant that plays trials offers ([`TrialPlant`]), configuration arrays whose items have names,
+//! and the check of what is generated from them.
 
 #![forbid(unsafe_code)]
 
 pub mod generated;
+mod plant;
 pub mod random;
 pub mod rk4;
 mod trials;
 
+pub use plant::{Progress, StepOutcome, TrialPlant};
 pub use trials::Trials;
 
 /// The state of a four-state plant: (q1, dq1, q2, dq2) for the pendubot, (theta, dtheta, x, dx)
