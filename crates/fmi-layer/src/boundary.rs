@@ -390,7 +390,7 @@ pub unsafe fn get_partial_derivatives<M: Model>(
 ///
 /// # Safety
 /// `c` as in the FMI standards.
-pub unsafe fn unsupported<M: Model>(c: Handle, function: &'static str, why: &'static str) -> Status {
+pub unsafe fn unsupported<M: Model>(c: Handle, function: &'static str, why: &str) -> Status {
     unsafe { call::<M>(c, function, |_, log| Err(log.error(&format!("not supported: {why}")))) }
 }
 

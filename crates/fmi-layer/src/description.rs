@@ -1,8 +1,9 @@
 //! The two model descriptions of a model and the GUID they share: above both front ends, whose
 //! renderers it calls, and above the core, which knows neither standard's XML.
 
+use crate::capabilities::Capabilities;
 use crate::model::Model;
-use crate::xml::{Capabilities, GENERATION_TOOL, GUID_NAMESPACE, check_variable_table};
+use crate::xml::{GENERATION_TOOL, GUID_NAMESPACE, check_variable_table};
 use crate::{fmi2, fmi3};
 
 /// The GUID of a model: a v5 UUID of its descriptions for both standards rendered with an empty

@@ -8,6 +8,7 @@
 use std::collections::HashSet;
 use std::ffi::CString;
 
+use crate::capabilities::{ADJOINT_DERIVATIVES, DIRECTIONAL_DERIVATIVES};
 use crate::log::{Log, Logger, c_string};
 use crate::model::{
     Access, BaseType, Causality, EventUpdate, Experiment, Initial, InstantiateContext, Interface, Model, Named,
@@ -762,7 +763,8 @@ impl<M: Model> Core<M> {
     ) -> CallResult {
         require(log, self.phase, self.interface, self.standard, Call::DirectionalDerivative)?;
         if !M::provides_directional_derivative() {
-            return Err(log.error("not supported: providesDirectionalDerivative is false"));
+            let fmi3 = self.standard == Standard::Fmi3;
+            return Err(log.error(&format!("not supported: {}", DIRECTIONAL_DERIVATIVES.refusal(fmi3))));
         }
         for &vr in unknowns {
             let (_, v) = self.table.lookup_as(log, vr, requested(self.standard, BaseType::Real, false))?;
@@ -906,7 +908,7 @@ impl<M: Model> Core<M> {
         // the capability.
         require(log, self.phase, self.interface, self.standard, Call::DirectionalDerivative)?;
         if !M::provides_directional_derivative() {
-            return Err(log.error("not supported: providesAdjointDerivatives is false"));
+            return Err(log.error(&format!("not supported: {}", ADJOINT_DERIVATIVES.refusal(true))));
         }
         if let Some(i) = seed.iter().position(|v| !v.is_finite()) {
             return Err(log.error(&format!("seed[{i}] = {} is not finite", seed[i])));

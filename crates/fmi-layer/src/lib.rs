@@ -26,6 +26,7 @@
 //! Enumerations, the independent variable, out-arguments) and write their standard's XML.
 
 pub mod boundary;
+pub mod capabilities;
 pub mod description;
 pub mod fmi2;
 pub mod fmi3;

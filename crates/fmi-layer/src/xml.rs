@@ -7,9 +7,7 @@
 use serde::Serialize;
 
 use crate::log::LAYER_CATEGORIES;
-use crate::model::{
-    BaseType, Causality, Initial, Model, ModelInfo, VarType, Variability, Variable, is_item_value, is_state,
-};
+use crate::model::{BaseType, Causality, Initial, ModelInfo, VarType, Variability, Variable, is_item_value, is_state};
 
 pub(crate) const GENERATION_TOOL: &str = concat!("fmi-layer ", env!("CARGO_PKG_VERSION"));
 /// Namespace of the name-based GUIDs of this layer's FMUs.
@@ -297,20 +295,4 @@ pub(crate) fn to_text(md: impl Serialize) -> String {
     ser.indent(' ', 2);
     md.serialize(ser).expect("the model description serializes");
     format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n")
-}
-
-/// What the model provides beyond Co-Simulation, as the XML declares it.
-pub(crate) struct Capabilities {
-    pub(crate) directional_derivative: bool,
-    /// Model Exchange, with its number of event indicators.
-    pub(crate) model_exchange: Option<usize>,
-}
-
-impl Capabilities {
-    pub(crate) fn of<M: Model>(vars: &[Variable<M>]) -> Self {
-        Self {
-            directional_derivative: M::provides_directional_derivative(),
-            model_exchange: M::provides_model_exchange().then(|| vars.iter().filter(|v| v.event_indicator).count()),
-        }
-    }
 }

@@ -485,3 +485,44 @@ fn a_stale_fmi3_model_description_fails_its_check() {
     assert!(check_model_fmi3::<Ramp>(&xml).unwrap_err().contains("is stale"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn each_fixed_capability_is_declared_as_its_data_says_in_both_standards() {
+    use fmi_layer::capabilities as c;
+    let fmi2 = fmi_layer::description::model_description::<Ramp>().unwrap();
+    let fmi3 = fmi_layer::description::model_description_fmi3::<Ramp>().unwrap();
+    let flags = [
+        c::NEEDS_EXECUTION_TOOL,
+        c::ONLY_ONCE_PER_PROCESS,
+        c::GET_AND_SET_STATE,
+        c::SERIALIZE_STATE,
+        c::NO_MEMORY_MANAGEMENT,
+        c::VARIABLE_STEP,
+        c::INTERPOLATE_INPUTS,
+        c::RUN_ASYNCHRONOUSLY,
+        c::INTERMEDIATE_UPDATE,
+        c::EARLY_RETURN,
+        c::HAS_EVENT_MODE,
+    ];
+    let order = c::MAX_OUTPUT_DERIVATIVE_ORDER;
+    let mut declared = 0;
+    for (xml, name, value) in flags
+        .iter()
+        .flat_map(|a| [(&fmi2, a.fmi2, a.value.to_string()), (&fmi3, a.fmi3, a.value.to_string())])
+        .chain([(&fmi2, order.fmi2, order.value.to_string()), (&fmi3, order.fmi3, order.value.to_string())])
+    {
+        if let Some(name) = name {
+            assert!(xml.contains(&format!(" {name}=\"{value}\"")), "{name}=\"{value}\" not declared");
+            declared += 1;
+        }
+    }
+    assert_eq!(declared, 18, "every attribute of the data is checked in each standard that has it");
+    assert_eq!(
+        c::INTERPOLATE_INPUTS.refusal(false),
+        "canInterpolateInputs is false; inputs are held constant over a step"
+    );
+    assert_eq!(
+        c::DIRECTIONAL_DERIVATIVES.refusal(true),
+        "providesDirectionalDerivatives is false; the model has no Jacobian"
+    );
+}

@@ -237,7 +237,7 @@ macro_rules! export_fmi2 {
                     b::unsupported::<M>(
                         c,
                         "fmi2SetRealInputDerivatives",
-                        "canInterpolateInputs is false; inputs are held constant over a step",
+                        &$crate::capabilities::INTERPOLATE_INPUTS.refusal(false),
                     )
                 }
             }
@@ -249,7 +249,13 @@ macro_rules! export_fmi2 {
                 _order: *const Fmi2Integer,
                 _value: *mut Fmi2Real,
             ) -> Fmi2Status {
-                unsafe { b::unsupported::<M>(c, "fmi2GetRealOutputDerivatives", "maxOutputDerivativeOrder is 0") }
+                unsafe {
+                    b::unsupported::<M>(
+                        c,
+                        "fmi2GetRealOutputDerivatives",
+                        &$crate::capabilities::MAX_OUTPUT_DERIVATIVE_ORDER.refusal(false),
+                    )
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2DoStep(
@@ -263,11 +269,7 @@ macro_rules! export_fmi2 {
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
                 unsafe {
-                    b::unsupported::<M>(
-                        c,
-                        "fmi2CancelStep",
-                        "fmi2DoStep always completes before it returns (canRunAsynchronuously is false)",
-                    )
+                    b::unsupported::<M>(c, "fmi2CancelStep", &$crate::capabilities::RUN_ASYNCHRONOUSLY.refusal(false))
                 }
             }
             #[unsafe(no_mangle)]

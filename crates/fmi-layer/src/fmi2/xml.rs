@@ -3,10 +3,11 @@
 
 use serde::Serialize;
 
+use crate::capabilities::{self as caps, Capabilities};
 use crate::model::{Causality, ModelInfo, VarType, Variable, is_initial_unknown, is_state};
 use crate::xml::{
-    Capabilities, DefaultExperiment, GENERATION_TOOL, ItemXml, LogCategories, UnitDefinitions, causality,
-    default_experiment, initial, log_categories, to_text, unit_definitions, variability,
+    DefaultExperiment, GENERATION_TOOL, ItemXml, LogCategories, UnitDefinitions, causality, default_experiment,
+    initial, log_categories, to_text, unit_definitions, variability,
 };
 
 #[derive(Serialize)]
@@ -275,25 +276,25 @@ pub(crate) fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, ca
         event_indicators: capabilities.model_exchange.unwrap_or(0),
         model_exchange: capabilities.model_exchange.map(|_| ModelExchange {
             model_identifier: info.model_identifier,
-            needs_execution_tool: false,
-            completed_integrator_step_not_needed: true,
-            once_per_process: false,
-            no_memory_functions: true,
-            get_set_state: true,
-            serialize_state: true,
+            needs_execution_tool: caps::NEEDS_EXECUTION_TOOL.value,
+            completed_integrator_step_not_needed: caps::COMPLETED_INTEGRATOR_STEP_NOT_NEEDED.value,
+            once_per_process: caps::ONLY_ONCE_PER_PROCESS.value,
+            no_memory_functions: caps::NO_MEMORY_MANAGEMENT.value,
+            get_set_state: caps::GET_AND_SET_STATE.value,
+            serialize_state: caps::SERIALIZE_STATE.value,
             directional_derivative,
         }),
         co_simulation: CoSimulation {
             model_identifier: info.model_identifier,
-            needs_execution_tool: false,
-            variable_step: true,
-            interpolate_inputs: false,
-            max_output_derivative_order: 0,
-            asynchronous: false,
-            once_per_process: false,
-            no_memory_functions: true,
-            get_set_state: true,
-            serialize_state: true,
+            needs_execution_tool: caps::NEEDS_EXECUTION_TOOL.value,
+            variable_step: caps::VARIABLE_STEP.value,
+            interpolate_inputs: caps::INTERPOLATE_INPUTS.value,
+            max_output_derivative_order: caps::MAX_OUTPUT_DERIVATIVE_ORDER.value,
+            asynchronous: caps::RUN_ASYNCHRONOUSLY.value,
+            once_per_process: caps::ONLY_ONCE_PER_PROCESS.value,
+            no_memory_functions: caps::NO_MEMORY_MANAGEMENT.value,
+            get_set_state: caps::GET_AND_SET_STATE.value,
+            serialize_state: caps::SERIALIZE_STATE.value,
             directional_derivative,
         },
         unit_definitions: unit_definitions(info, vars),

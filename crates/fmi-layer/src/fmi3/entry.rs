@@ -31,9 +31,8 @@ pub unsafe fn instantiate<M: Model>(
         Interface::ModelExchange if !M::provides_model_exchange() => {
             Err(format!("{id} is a Co-Simulation FMU only: it has no Model Exchange interface"))
         }
-        Interface::CoSimulation if event_mode_used => {
-            Err("eventModeUsed is true, but this FMU has no Event Mode in Co-Simulation (hasEventMode=\"false\")"
-                .into())
+        Interface::CoSimulation if event_mode_used && !crate::capabilities::HAS_EVENT_MODE.value => {
+            Err(format!("eventModeUsed is true, but {}", crate::capabilities::HAS_EVENT_MODE.refusal(true)))
         }
         i => Ok(i),
     };

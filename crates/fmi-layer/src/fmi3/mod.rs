@@ -51,9 +51,9 @@ macro_rules! export_fmi3 {
                 fmi3SetIntervalFraction: "this FMU has no clocks";
                 fmi3SetShiftDecimal: "this FMU has no clocks";
                 fmi3SetShiftFraction: "this FMU has no clocks";
-                fmi3EvaluateDiscreteStates: "providesEvaluateDiscreteStates is false";
-                fmi3EnterStepMode: "hasEventMode is false: fmi3ExitInitializationMode enters Step Mode";
-                fmi3GetOutputDerivatives: "maxOutputDerivativeOrder is 0";
+                fmi3EvaluateDiscreteStates: &$crate::capabilities::EVALUATE_DISCRETE_STATES.refusal(true);
+                fmi3EnterStepMode: &$crate::capabilities::HAS_EVENT_MODE.refusal(true);
+                fmi3GetOutputDerivatives: &$crate::capabilities::MAX_OUTPUT_DERIVATIVE_ORDER.refusal(true);
                 fmi3ActivateModelPartition: "this FMU has no Scheduled Execution interface";
             }
 
@@ -341,7 +341,7 @@ macro_rules! fmi3_other_types {
 #[doc(hidden)]
 #[macro_export]
 macro_rules! fmi3_unsupported {
-    ($($name:ident: $why:literal;)*) => {$(
+    ($($name:ident: $why:expr;)*) => {$(
         #[unsafe(no_mangle)]
         pub unsafe extern "C" fn $name(c: I) -> Fmi3Status {
             unsafe { b::unsupported::<M>(c, stringify!($name), $why) }

@@ -5,11 +5,12 @@
 
 use serde::Serialize;
 
+use crate::capabilities::{self as caps, Capabilities};
 use crate::model::TIME_VR;
 use crate::model::{Causality, ModelInfo, VarType, Variable, is_initial_unknown, is_state};
 use crate::xml::{
-    Capabilities, DefaultExperiment, ItemXml, LogCategories, UnitDefinitions, causality, default_experiment, initial,
-    log_categories, to_text, unit_definitions, variability,
+    DefaultExperiment, ItemXml, LogCategories, UnitDefinitions, causality, default_experiment, initial, log_categories,
+    to_text, unit_definitions, variability,
 };
 
 #[derive(Serialize)]
@@ -268,18 +269,18 @@ pub(crate) fn render<M>(
     let directional = capabilities.directional_derivative;
     let interface = |co_simulation: bool| Interface {
         model_identifier: info.model_identifier,
-        needs_execution_tool: false,
-        once_per_process: false,
-        get_set_state: true,
-        serialize_state: true,
+        needs_execution_tool: caps::NEEDS_EXECUTION_TOOL.value,
+        once_per_process: caps::ONLY_ONCE_PER_PROCESS.value,
+        get_set_state: caps::GET_AND_SET_STATE.value,
+        serialize_state: caps::SERIALIZE_STATE.value,
         directional,
         adjoint: directional,
-        needs_completed_integrator_step: (!co_simulation).then_some(false),
-        variable_step: co_simulation.then_some(true),
-        max_output_derivative_order: co_simulation.then_some(0),
-        intermediate_update: co_simulation.then_some(false),
-        early_return: co_simulation.then_some(false),
-        has_event_mode: co_simulation.then_some(false),
+        needs_completed_integrator_step: (!co_simulation).then_some(!caps::COMPLETED_INTEGRATOR_STEP_NOT_NEEDED.value),
+        variable_step: co_simulation.then_some(caps::VARIABLE_STEP.value),
+        max_output_derivative_order: co_simulation.then_some(caps::MAX_OUTPUT_DERIVATIVE_ORDER.value),
+        intermediate_update: co_simulation.then_some(caps::INTERMEDIATE_UPDATE.value),
+        early_return: co_simulation.then_some(caps::EARLY_RETURN.value),
+        has_event_mode: co_simulation.then_some(caps::HAS_EVENT_MODE.value),
     };
     let mut types: Vec<TypeXml> = vec![];
     for v in vars {

@@ -1,0 +1,133 @@
+//! What every FMU of the layer can and cannot do, once: both model-description writers declare
+//! these values, and the functions of what an FMU does not do refuse with the reason given here.
+//! What depends on the model (Model Exchange, directional derivatives, the event indicators) is
+//! [`Capabilities::of`].
+
+use crate::model::{Model, Variable};
+
+/// A capability attribute of `<CoSimulation>` / `<ModelExchange>`, its value for every FMU of the
+/// layer, and what follows from that value for a caller.
+#[derive(Clone, Copy, Debug)]
+pub struct Attribute<T> {
+    /// The attribute's name in FMI 2.0 (`None`: FMI 3.0 only).
+    pub fmi2: Option<&'static str>,
+    /// The attribute's name in FMI 3.0 (`None`: FMI 2.0 only).
+    pub fmi3: Option<&'static str>,
+    pub value: T,
+    /// What the value means for a caller, said in a refusal.
+    pub consequence: &'static str,
+}
+
+impl<T: std::fmt::Display> Attribute<T> {
+    /// Why a call that needs the other value is refused: "canInterpolateInputs is false; ...".
+    pub fn refusal(&self, fmi3: bool) -> String {
+        let name = if fmi3 { self.fmi3.or(self.fmi2) } else { self.fmi2.or(self.fmi3) };
+        format!("{} is {}; {}", name.unwrap_or_default(), self.value, self.consequence)
+    }
+}
+
+const fn both<T>(name: &'static str, value: T, consequence: &'static str) -> Attribute<T> {
+    Attribute { fmi2: Some(name), fmi3: Some(name), value, consequence }
+}
+
+pub const NEEDS_EXECUTION_TOOL: Attribute<bool> = both("needsExecutionTool", false, "the FMU runs on its own");
+pub const ONLY_ONCE_PER_PROCESS: Attribute<bool> =
+    both("canBeInstantiatedOnlyOncePerProcess", false, "instances are independent");
+pub const GET_AND_SET_STATE: Attribute<bool> = Attribute {
+    fmi2: Some("canGetAndSetFMUstate"),
+    fmi3: Some("canGetAndSetFMUState"),
+    value: true,
+    consequence: "FMU states can be saved and restored",
+};
+pub const SERIALIZE_STATE: Attribute<bool> = Attribute {
+    fmi2: Some("canSerializeFMUstate"),
+    fmi3: Some("canSerializeFMUState"),
+    value: true,
+    consequence: "FMU states can be serialized",
+};
+pub const NO_MEMORY_MANAGEMENT: Attribute<bool> = Attribute {
+    fmi2: Some("canNotUseMemoryManagementFunctions"),
+    fmi3: None,
+    value: true,
+    consequence: "the FMU allocates its own memory",
+};
+pub const VARIABLE_STEP: Attribute<bool> =
+    both("canHandleVariableCommunicationStepSize", true, "each step may have its own size");
+pub const MAX_OUTPUT_DERIVATIVE_ORDER: Attribute<u32> =
+    both("maxOutputDerivativeOrder", 0, "the FMU provides no output derivatives");
+pub const INTERPOLATE_INPUTS: Attribute<bool> = Attribute {
+    fmi2: Some("canInterpolateInputs"),
+    fmi3: None,
+    value: false,
+    consequence: "inputs are held constant over a step",
+};
+pub const RUN_ASYNCHRONOUSLY: Attribute<bool> = Attribute {
+    fmi2: Some("canRunAsynchronuously"),
+    fmi3: None,
+    value: false,
+    consequence: "fmi2DoStep always completes before it returns",
+};
+/// Model Exchange: the integrator need not call CompletedIntegratorStep (FMI 3.0 states it the
+/// other way round, `needsCompletedIntegratorStep = false`).
+pub const COMPLETED_INTEGRATOR_STEP_NOT_NEEDED: Attribute<bool> = Attribute {
+    fmi2: Some("completedIntegratorStepNotNeeded"),
+    fmi3: None,
+    value: true,
+    consequence: "completed integrator steps need not be reported",
+};
+pub const INTERMEDIATE_UPDATE: Attribute<bool> = Attribute {
+    fmi2: None,
+    fmi3: Some("providesIntermediateUpdate"),
+    value: false,
+    consequence: "the FMU calls no intermediate update",
+};
+pub const EARLY_RETURN: Attribute<bool> = Attribute {
+    fmi2: None,
+    fmi3: Some("mightReturnEarlyFromDoStep"),
+    value: false,
+    consequence: "fmi3DoStep always completes the step",
+};
+pub const HAS_EVENT_MODE: Attribute<bool> = Attribute {
+    fmi2: None,
+    fmi3: Some("hasEventMode"),
+    value: false,
+    consequence: "Co-Simulation has no Event Mode: fmi3ExitInitializationMode enters Step Mode",
+};
+/// Not written (its default is false) but refused by its function.
+pub const EVALUATE_DISCRETE_STATES: Attribute<bool> = Attribute {
+    fmi2: None,
+    fmi3: Some("providesEvaluateDiscreteStates"),
+    value: false,
+    consequence: "discrete states change only in Event Mode",
+};
+
+/// Of a model without directional derivatives (for one with them the value is true): what its
+/// refusal says. FMI 3.0 names the adjoint ones apart ([`ADJOINT_DERIVATIVES`]).
+pub const DIRECTIONAL_DERIVATIVES: Attribute<bool> = Attribute {
+    fmi2: Some("providesDirectionalDerivative"),
+    fmi3: Some("providesDirectionalDerivatives"),
+    value: false,
+    consequence: "the model has no Jacobian",
+};
+pub const ADJOINT_DERIVATIVES: Attribute<bool> = Attribute {
+    fmi2: None,
+    fmi3: Some("providesAdjointDerivatives"),
+    value: false,
+    consequence: "the model has no Jacobian",
+};
+
+/// What the model provides beyond Co-Simulation, as the XML declares it.
+pub(crate) struct Capabilities {
+    pub(crate) directional_derivative: bool,
+    /// Model Exchange, with its number of event indicators.
+    pub(crate) model_exchange: Option<usize>,
+}
+
+impl Capabilities {
+    pub(crate) fn of<M: Model>(vars: &[Variable<M>]) -> Self {
+        Self {
+            directional_derivative: M::provides_directional_derivative(),
+            model_exchange: M::provides_model_exchange().then(|| vars.iter().filter(|v| v.event_indicator).count()),
+        }
+    }
+}
