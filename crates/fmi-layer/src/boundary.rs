@@ -10,7 +10,7 @@ use std::ffi::{CStr, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 
-use crate::instance::{CallResult, Core, Incoming, Instance, LIVE, Outgoing};
+use crate::instance::{CallResult, CallTable, Core, Incoming, Instance, LIVE, Outgoing};
 use crate::log::{Log, LogSink, Logger};
 use crate::model::{InstantiateContext, Interface, Model};
 use crate::status::{Standard, Status};
@@ -104,6 +104,8 @@ pub(crate) fn out<'a, T>(log: &Log, ptr: *mut T, what: &str) -> Result<&'a mut T
 pub struct Request<R: FnOnce(&Log) -> Result<Option<PathBuf>, ()>> {
     pub function: &'static str,
     pub standard: Standard,
+    /// The standard's call-state table.
+    pub allowed: CallTable,
     pub sink: Box<dyn LogSink>,
     pub instance_name: *const c_char,
     /// The GUID (FMI 2.0 fmuGUID, FMI 3.0 instantiationToken) and its argument's name.
@@ -127,6 +129,7 @@ pub unsafe fn instantiate<M: Model>(request: Request<impl FnOnce(&Log) -> Result
     let Request {
         function,
         standard,
+        allowed,
         sink,
         instance_name,
         token,
@@ -166,7 +169,7 @@ pub unsafe fn instantiate<M: Model>(request: Request<impl FnOnce(&Log) -> Result
         }
         let Ok(resource_dir) = resources(&log) else { return None };
         let ctx = InstantiateContext { instance_name: name, interface, resource_dir };
-        match Instance::<M>::new(logger, expected, &ctx, standard) {
+        match Instance::<M>::new(logger, expected, &ctx, standard, allowed) {
             Ok(inst) => {
                 let resources = ctx.resource_dir.as_ref().map_or("none".into(), |d| d.display().to_string());
                 Log::new(&inst.logger, function).event(&format!(

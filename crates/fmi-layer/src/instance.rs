@@ -158,6 +158,8 @@ pub struct Core<M: Model> {
     pub interface: Interface,
     /// The standard the instance was created through: what its messages call states and types.
     pub standard: Standard,
+    /// Its call-state table, as its front end states it.
+    pub allowed: CallTable,
     pub table: Table<M>,
     pub phase: Phase,
     pub time: f64,
@@ -188,6 +190,7 @@ impl<M: Model> Instance<M> {
         guid: String,
         ctx: &InstantiateContext,
         standard: Standard,
+        allowed: CallTable,
     ) -> Result<Self, (Logger, String)> {
         let vars = M::variables();
         if let Err(m) = crate::xml::check_variable_table(&M::info(), &vars) {
@@ -201,6 +204,7 @@ impl<M: Model> Instance<M> {
                     guid,
                     interface: ctx.interface,
                     standard,
+                    allowed,
                     table: Table::new(vars),
                     phase: Phase::Instantiated,
                     time: 0.0,
@@ -280,22 +284,19 @@ impl Call {
 
 use Phase::*;
 
-/// The states each call is allowed in, for both interfaces: FMI 2.0's tables (sections 3.2.3 and
-/// 4.2.4), whose interfaces' own states are disjoint, and FMI 3.0's allowed function calls of each
-/// state (sections 2.3.1-2.3.8, 3.2.1, 4.2.1) where they differ. Under FMI 3.0 the layer's Error
-/// state is the standard's Terminated entered by an Error (section 2.3.1), and a discarded step
-/// leaves the instance in Step Mode (section 2.2.3). Which variables a get or set may name in each
-/// state is [`get_refusal`]'s and [`set_refusal`]'s.
-pub const fn allowed(call: Call, standard: Standard) -> &'static [Phase] {
+/// The states each call is allowed in, for both interfaces, where FMI 2.0's tables (sections
+/// 3.2.3 and 4.2.4, whose interfaces' own states are disjoint) and FMI 3.0's allowed function calls
+/// of each state (sections 2.3.1-2.3.8, 3.2.1, 4.2.1) agree; `None` for the calls where they
+/// differ, whose rows each front end states in its own [`CallTable`] (`fmi2::entry::allowed`,
+/// `fmi3::entry::allowed`). Under FMI 3.0 the layer's Error state is the standard's Terminated
+/// entered by an Error (section 2.3.1), and a discarded step leaves the instance in Step Mode
+/// (section 2.2.3). Which variables a get or set may name in each state is [`get_refusal`]'s and
+/// [`set_refusal`]'s.
+pub const fn allowed_in_both(call: Call) -> Option<&'static [Phase]> {
     const ANY: &[Phase] =
         &[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, StepComplete, StepFailed, Terminated, Error];
-    let fmi3 = matches!(standard, Standard::Fmi3);
-    match call {
-        // FMI 3.0, section 2.3.2: Instantiated reads start values.
-        Call::Get if fmi3 => {
-            &[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, StepComplete, Terminated, Error]
-        }
-        Call::Get => &[InitializationMode, EventMode, ContinuousTimeMode, StepComplete, StepFailed, Terminated, Error],
+    Some(match call {
+        Call::Get | Call::EnterEventMode | Call::SetTime | Call::GetNominals => return None,
         Call::Set => &[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, StepComplete],
         Call::SetupExperiment | Call::EnterInitialization => &[Instantiated],
         Call::ExitInitialization => &[InitializationMode],
@@ -306,43 +307,45 @@ pub const fn allowed(call: Call, standard: Standard) -> &'static [Phase] {
         Call::DirectionalDerivative => {
             &[InitializationMode, EventMode, ContinuousTimeMode, StepComplete, StepFailed, Terminated, Error]
         }
-        // FMI 3.0 enters Event Mode from Continuous-Time Mode only (section 3.2.1).
-        Call::EnterEventMode if fmi3 => &[ContinuousTimeMode],
-        Call::EnterEventMode => &[EventMode, ContinuousTimeMode],
-        // FMI 2.0 allows fmi2SetTime in Event Mode for a pure discrete-time FMU only: see set_time.
-        Call::SetTime if fmi3 => &[ContinuousTimeMode],
-        Call::SetTime => &[EventMode, ContinuousTimeMode],
         Call::NewDiscreteStates | Call::EnterContinuousTimeMode => &[EventMode],
         Call::CompletedIntegratorStep | Call::SetContinuousStates => &[ContinuousTimeMode],
         Call::GetContinuousStates | Call::GetDerivatives => {
             &[InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error]
         }
-        // FMI 3.0 lists the nominals from Initialization Mode on (sections 2.3.3, 2.3.4, 2.3.8).
-        Call::GetNominals if fmi3 => &[InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error],
-        Call::GetNominals => &[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error],
-        // FMI 3.0, sections 2.3.2 and 2.3.5.
+        // FMI 3.0 only (sections 2.3.2 and 2.3.5).
         Call::Counts => &[Instantiated, EventMode],
-    }
+    })
 }
 
-fn require(log: &Log, phase: Phase, interface: Interface, standard: Standard, call: Call) -> CallResult {
-    if let Some(own) = call.interface().filter(|own| *own != interface) {
-        return Err(log.error(&format!(
-            "a {} function, but this instance was instantiated for {}",
-            own.name(),
-            interface.name()
-        )));
+/// A standard's call-state table: the states each call is allowed in.
+pub type CallTable = fn(Call) -> &'static [Phase];
+
+impl<M: Model> Core<M> {
+    /// Refuses a call of the other interface, or one not allowed in the current state.
+    fn require(&self, log: &Log, call: Call) -> CallResult {
+        if let Some(own) = call.interface().filter(|own| *own != self.interface) {
+            return Err(log.error(&format!(
+                "a {} function, but this instance was instantiated for {}",
+                own.name(),
+                self.interface.name()
+            )));
+        }
+        let allowed = (self.allowed)(call);
+        if allowed.contains(&self.phase) {
+            return Ok(());
+        }
+        let standard = self.standard;
+        let names: Vec<&str> = allowed
+            .iter()
+            .filter(|p| p.belongs_to(self.interface) && p.listed_in(standard))
+            .map(|p| p.name_in(standard))
+            .collect();
+        Err(log.error(&format!(
+            "not allowed in state {}; allowed in: {}",
+            self.phase.name_in(standard),
+            names.join(", ")
+        )))
     }
-    let allowed = allowed(call, standard);
-    if allowed.contains(&phase) {
-        return Ok(());
-    }
-    let names: Vec<&str> = allowed
-        .iter()
-        .filter(|p| p.belongs_to(interface) && p.listed_in(standard))
-        .map(|p| p.name_in(standard))
-        .collect();
-    Err(log.error(&format!("not allowed in state {}; allowed in: {}", phase.name_in(standard), names.join(", "))))
 }
 
 /// Why `v` may not be read in `phase`, if it may not: FMI 2.0 reads only outputs and initial
@@ -528,7 +531,7 @@ impl<M: Model> Core<M> {
     }
 
     pub fn set_values(&mut self, log: &Log, vrs: &[u32], values: Incoming) -> CallResult {
-        require(log, self.phase, self.interface, self.standard, Call::Set)?;
+        self.require(log, Call::Set)?;
         // FMI 2.0, section 3.2.3: fmi2SetInteger, fmi2SetBoolean and fmi2SetString are not allowed
         // in Continuous-Time Mode, whatever they name.
         let only_reals = (self.standard == Standard::Fmi2
@@ -600,7 +603,7 @@ impl<M: Model> Core<M> {
     }
 
     pub fn get_values(&mut self, log: &Log, vrs: &[u32], mut out: Outgoing) -> CallResult {
-        require(log, self.phase, self.interface, self.standard, Call::Get)?;
+        self.require(log, Call::Get)?;
         let requested = out.requested(self.standard);
         for &vr in vrs {
             if !self.is_time(vr, requested) {
@@ -646,7 +649,7 @@ impl<M: Model> Core<M> {
     /// A get or set of an FMI 3.0 type no variable of this layer has: refused with the type of
     /// the first variable named, or Ok for an empty call.
     pub fn refuse_type(&self, log: &Log, vrs: &[u32], type_name: &'static str, call: Call) -> CallResult {
-        require(log, self.phase, self.interface, self.standard, call)?;
+        self.require(log, call)?;
         match vrs.first() {
             None => Ok(()),
             Some(&vr) => self.table.lookup_as(log, vr, Requested::Other(type_name)).map(|_| ()),
@@ -654,7 +657,7 @@ impl<M: Model> Core<M> {
     }
 
     pub fn setup_experiment(&mut self, log: &Log, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> CallResult {
-        require(log, self.phase, self.interface, self.standard, Call::SetupExperiment)?;
+        self.require(log, Call::SetupExperiment)?;
         if let Some(tol) = tolerance.filter(|t| !(t.is_finite() && *t > 0.0)) {
             return Err(log.error(&format!("tolerance {tol} must be finite and > 0")));
         }
@@ -670,13 +673,13 @@ impl<M: Model> Core<M> {
     }
 
     pub fn enter_initialization_mode(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, self.interface, self.standard, Call::EnterInitialization)?;
+        self.require(log, Call::EnterInitialization)?;
         self.phase = InitializationMode;
         Ok(())
     }
 
     pub fn exit_initialization_mode(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, self.interface, self.standard, Call::ExitInitialization)?;
+        self.require(log, Call::ExitInitialization)?;
         let experiment = self.experiment;
         self.model.exit_initialization(&experiment, log).map_err(|m| {
             log.error(&format!("{m}; the instance stays in Initialization Mode, correct it and call again"))
@@ -690,7 +693,7 @@ impl<M: Model> Core<M> {
     }
 
     pub fn do_step(&mut self, log: &Log, t: f64, h: f64) -> CallResult {
-        require(log, self.phase, self.interface, self.standard, Call::DoStep)?;
+        self.require(log, Call::DoStep)?;
         if !(h.is_finite() && h > 0.0) {
             return Err(log.error(&format!("communicationStepSize {h} must be finite and > 0")));
         }
@@ -729,7 +732,7 @@ impl<M: Model> Core<M> {
     }
 
     pub fn terminate(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, self.interface, self.standard, Call::Terminate)?;
+        self.require(log, Call::Terminate)?;
         // The state changes only once the model accepted: a refused terminate leaves the instance
         // usable where it was.
         self.model
@@ -741,7 +744,7 @@ impl<M: Model> Core<M> {
     }
 
     pub fn reset(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, self.interface, self.standard, Call::Reset)?;
+        self.require(log, Call::Reset)?;
         self.model = self.pristine.clone();
         self.phase = Instantiated;
         self.time = 0.0;
@@ -761,7 +764,7 @@ impl<M: Model> Core<M> {
         seed: &[f64],
         out: &mut [f64],
     ) -> CallResult {
-        require(log, self.phase, self.interface, self.standard, Call::DirectionalDerivative)?;
+        self.require(log, Call::DirectionalDerivative)?;
         if !M::provides_directional_derivative() {
             let fmi3 = self.standard == Standard::Fmi3;
             return Err(log.error(&format!("not supported: {}", DIRECTIONAL_DERIVATIVES.refusal(fmi3))));
@@ -797,14 +800,14 @@ impl<M: Model> Core<M> {
     }
 
     pub fn enter_event_mode(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, self.interface, self.standard, Call::EnterEventMode)?;
+        self.require(log, Call::EnterEventMode)?;
         self.phase = EventMode;
         Ok(())
     }
 
     /// fmi2NewDiscreteStates: the model's discrete update at the current time.
     pub fn new_discrete_states(&mut self, log: &Log) -> Result<EventUpdate, Status> {
-        require(log, self.phase, self.interface, self.standard, Call::NewDiscreteStates)?;
+        self.require(log, Call::NewDiscreteStates)?;
         let update = self.model.update_discrete_states(self.time, log).map_err(|m| log.error(&m))?;
         if let Some(t) = update.next_event_time.filter(|t| !(t.is_finite() && *t >= self.time)) {
             return Err(log.error(&format!("the model scheduled its next event at {t}, before now ({})", self.time)));
@@ -813,18 +816,18 @@ impl<M: Model> Core<M> {
     }
 
     pub fn enter_continuous_time_mode(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, self.interface, self.standard, Call::EnterContinuousTimeMode)?;
+        self.require(log, Call::EnterContinuousTimeMode)?;
         self.phase = ContinuousTimeMode;
         Ok(())
     }
 
     /// fmi2CompletedIntegratorStep: the models of this layer have no step events.
     pub fn completed_integrator_step(&mut self, log: &Log) -> CallResult {
-        require(log, self.phase, self.interface, self.standard, Call::CompletedIntegratorStep)
+        self.require(log, Call::CompletedIntegratorStep)
     }
 
     pub fn set_time(&mut self, log: &Log, time: f64) -> CallResult {
-        require(log, self.phase, self.interface, self.standard, Call::SetTime)?;
+        self.require(log, Call::SetTime)?;
         if self.phase == EventMode && self.table.state_count() > 0 {
             // FMI 2.0, section 3.2.3 (condition 8): only a pure discrete-time FMU sets the time in
             // Event Mode; FMI 3.0 never does.
@@ -850,7 +853,7 @@ impl<M: Model> Core<M> {
     }
 
     pub fn set_continuous_states(&mut self, log: &Log, x: &[f64]) -> CallResult {
-        require(log, self.phase, self.interface, self.standard, Call::SetContinuousStates)?;
+        self.require(log, Call::SetContinuousStates)?;
         Self::check_count(log, "continuous states", x.len(), self.table.state_count())?;
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
             let name = self.table.vars[self.table.states[i]].name;
@@ -861,14 +864,14 @@ impl<M: Model> Core<M> {
     }
 
     pub fn get_continuous_states(&self, log: &Log, out: &mut [f64]) -> CallResult {
-        require(log, self.phase, self.interface, self.standard, Call::GetContinuousStates)?;
+        self.require(log, Call::GetContinuousStates)?;
         Self::check_count(log, "continuous states", out.len(), self.table.state_count())?;
         self.table.read_reals(&self.model, &self.table.states, out);
         Ok(())
     }
 
     pub fn get_derivatives(&self, log: &Log, out: &mut [f64]) -> CallResult {
-        require(log, self.phase, self.interface, self.standard, Call::GetDerivatives)?;
+        self.require(log, Call::GetDerivatives)?;
         Self::check_count(log, "continuous states", out.len(), self.table.state_count())?;
         let mut values = vec![0.0; out.len()];
         self.table.read_reals(&self.model, &self.table.derivatives, &mut values);
@@ -881,14 +884,14 @@ impl<M: Model> Core<M> {
     }
 
     pub fn get_event_indicators(&self, log: &Log, out: &mut [f64]) -> CallResult {
-        require(log, self.phase, self.interface, self.standard, Call::GetContinuousStates)?;
+        self.require(log, Call::GetContinuousStates)?;
         Self::check_count(log, "event indicators", out.len(), self.table.indicators.len())?;
         self.table.read_reals(&self.model, &self.table.indicators, out);
         Ok(())
     }
 
     pub fn get_nominals(&self, log: &Log, out: &mut [f64]) -> CallResult {
-        require(log, self.phase, self.interface, self.standard, Call::GetNominals)?;
+        self.require(log, Call::GetNominals)?;
         Self::check_count(log, "continuous states", out.len(), self.table.state_count())?;
         self.model.nominals_of_continuous_states(out);
         Ok(())
@@ -906,7 +909,7 @@ impl<M: Model> Core<M> {
     ) -> CallResult {
         // Checked here too: with no knowns no directional derivative below checks the state or
         // the capability.
-        require(log, self.phase, self.interface, self.standard, Call::DirectionalDerivative)?;
+        self.require(log, Call::DirectionalDerivative)?;
         if !M::provides_directional_derivative() {
             return Err(log.error(&format!("not supported: {}", ADJOINT_DERIVATIVES.refusal(true))));
         }
@@ -925,22 +928,22 @@ impl<M: Model> Core<M> {
 
     /// fmi3GetNumberOfContinuousStates (or, with `indicators`, fmi3GetNumberOfEventIndicators).
     pub fn count(&self, log: &Log, indicators: bool) -> Result<usize, Status> {
-        require(log, self.phase, self.interface, self.standard, Call::Counts)?;
+        self.require(log, Call::Counts)?;
         Ok(if indicators { self.table.indicator_count() } else { self.table.state_count() })
     }
 
     pub fn last_step_status(&self, log: &Log) -> Result<Status, Status> {
-        require(log, self.phase, self.interface, self.standard, Call::Status)?;
+        self.require(log, Call::Status)?;
         Ok(self.last_step_status)
     }
 
     pub fn last_successful_time(&self, log: &Log) -> Result<f64, Status> {
-        require(log, self.phase, self.interface, self.standard, Call::Status)?;
+        self.require(log, Call::Status)?;
         Ok(self.time)
     }
 
     pub fn require_status_phase(&self, log: &Log) -> CallResult {
-        require(log, self.phase, self.interface, self.standard, Call::Status)
+        self.require(log, Call::Status)
     }
 
     fn snapshot(&self) -> Snapshot<M> {
@@ -981,13 +984,13 @@ impl<M: Model> Core<M> {
     }
 
     pub fn get_state(&mut self, log: &Log, slot: usize) -> Result<usize, Status> {
-        require(log, self.phase, self.interface, self.standard, Call::State)?;
+        self.require(log, Call::State)?;
         let snapshot = self.snapshot();
         self.store(log, slot, snapshot)
     }
 
     pub fn set_state(&mut self, log: &Log, addr: usize) -> CallResult {
-        require(log, self.phase, self.interface, self.standard, Call::State)?;
+        self.require(log, Call::State)?;
         let snapshot = self.owned_snapshot(log, addr)?.clone();
         self.check_interface(log, &snapshot)?;
         self.restore(&snapshot);
@@ -1008,12 +1011,12 @@ impl<M: Model> Core<M> {
     }
 
     pub fn serialize_state(&self, log: &Log, addr: usize) -> Result<Vec<u8>, Status> {
-        require(log, self.phase, self.interface, self.standard, Call::State)?;
+        self.require(log, Call::State)?;
         Ok(state::serialize(self.owned_snapshot(log, addr)?, &self.guid))
     }
 
     pub fn deserialize_state(&mut self, log: &Log, blob: &[u8], slot: usize) -> Result<usize, Status> {
-        require(log, self.phase, self.interface, self.standard, Call::State)?;
+        self.require(log, Call::State)?;
         let snapshot = state::deserialize::<M>(blob, &self.guid).map_err(|e| log.error(&e.to_string()))?;
         self.check_interface(log, &snapshot)?;
         self.store(log, slot, snapshot)

@@ -8,8 +8,8 @@
 //! [`description::model_description_fmi3`] write the two modelDescription.xml. The shared core owns
 //! everything that does not depend on the standard, and nothing about the model:
 //!
-//! - the call-sequence state machines of both interfaces and both standards in one
-//!   allowed-state table (`instance`): a call in the wrong state (or of the other interface), an
+//! - the call-sequence state machines of both interfaces, from the rows of the call-state table
+//!   both standards share and each front end's own rows (`instance`): a call in the wrong state (or of the other interface), an
 //!   unknown value reference, a variable that may not be set now, a non-finite Real, a step that
 //!   does not start at the FMU's time, or a non-positive step size is refused with an Error status
 //!   and a message, and has no effect;

@@ -6,9 +6,26 @@ use std::path::PathBuf;
 
 use crate::boundary::{self, Request, call, out, text};
 use crate::fmi2::types::*;
+use crate::instance::{Call, allowed_in_both};
 use crate::log::{Log, LogSink};
 use crate::model::{Interface, Model};
+use crate::state::Phase::{self, *};
 use crate::status::Standard;
+
+/// FMI 2.0's call-state table (sections 3.2.3 and 4.2.4): its own rows where FMI 3.0's differ,
+/// the shared ones otherwise.
+pub fn allowed(call: Call) -> &'static [Phase] {
+    match call {
+        // Initialization Mode on: FMI 2.0 reads no start values in Instantiated.
+        Call::Get => &[InitializationMode, EventMode, ContinuousTimeMode, StepComplete, StepFailed, Terminated, Error],
+        // fmi2EnterEventMode may repeat in Event Mode.
+        Call::EnterEventMode => &[EventMode, ContinuousTimeMode],
+        // fmi2SetTime in Event Mode for a pure discrete-time FMU only: see `Core::set_time`.
+        Call::SetTime => &[EventMode, ContinuousTimeMode],
+        Call::GetNominals => &[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error],
+        shared => allowed_in_both(shared).unwrap_or(&[]),
+    }
+}
 
 /// The directory named by fmuResourceLocation. FMI 2.0 gives a URI; a plain absolute path is
 /// accepted too, with a warning, since some hosts pass one.
@@ -68,6 +85,7 @@ pub unsafe fn instantiate<M: Model>(
         boundary::instantiate::<M>(Request {
             function: "fmi2Instantiate",
             standard: Standard::Fmi2,
+            allowed,
             sink: Box::new(Fmi2Sink(callbacks)),
             instance_name,
             token: guid,

@@ -7,10 +7,27 @@ use std::path::PathBuf;
 
 use crate::boundary::{self, Handle, Request, call, out, slice, slice_mut};
 use crate::fmi3::types::*;
-use crate::instance::{Call, Incoming, Outgoing};
+use crate::instance::{Call, Incoming, Outgoing, allowed_in_both};
 use crate::log::{Log, LogSink};
 use crate::model::{Interface, Model};
+use crate::state::Phase::{self, *};
 use crate::status::Standard;
+
+/// FMI 3.0's call-state table: its own rows where FMI 2.0's differ, the shared ones otherwise.
+pub fn allowed(call: Call) -> &'static [Phase] {
+    match call {
+        // Instantiated reads start values (section 2.3.2); Step Failed is no state of FMI 3.0.
+        Call::Get => {
+            &[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, StepComplete, Terminated, Error]
+        }
+        // Event Mode is entered from Continuous-Time Mode only (section 3.2.1).
+        Call::EnterEventMode => &[ContinuousTimeMode],
+        Call::SetTime => &[ContinuousTimeMode],
+        // The nominals from Initialization Mode on (sections 2.3.3, 2.3.4, 2.3.8).
+        Call::GetNominals => &[InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error],
+        shared => allowed_in_both(shared).unwrap_or(&[]),
+    }
+}
 
 /// # Safety
 /// Pointer arguments as in the FMI 3.0 standard; each is checked for null.
@@ -47,6 +64,7 @@ pub unsafe fn instantiate<M: Model>(
         boundary::instantiate::<M>(Request {
             function,
             standard: Standard::Fmi3,
+            allowed,
             sink: Box::new(Fmi3Sink { log_message, environment }),
             instance_name,
             token,
