@@ -26,13 +26,9 @@ checks the count against the plant's trial_steps at every failure.
 
 import ctypes
 
-from .fmu import Fmu, ints, reals, refs
+from .fmu import Fmu, FmuError, ints, reals, refs
 
 FMI2_OK = 0
-
-
-class FmuError(RuntimeError):
-    pass
 
 
 def _check(status, what):

@@ -19,49 +19,23 @@ An episode is one trial of the plant FMU. The observation is the plant's four st
 `truncated` comes at `success_steps` steps (6000: the benchmark's success). One FMU instance
 serves every episode: `reset()` starts the plant's next trial through its `restart` input, so
 the starts follow the FMU's seeded stream exactly as under an fmpy master, and `reset(seed=s)`
-returns the FMU to trial 1 of seed s through fmi2Reset. `close()` frees the instance.
+returns the FMU to trial 1 of seed s through fmi2Reset (fmi3Reset). `close()` frees the
+instance. The FMI 2.0 and FMI 3.0 FMUs (`fmu_path` to a `-fmi3.fmu`) give the same episodes.
 """
 
 import ctypes
-import itertools
 import math
 from dataclasses import dataclass, field
 
 import gymnasium as gym
 import numpy as np
-from fmpy.fmi1 import FMICallException, printLogMessage
-from fmpy.fmi2 import FMU2Slave, defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
-from fmpy.logging import addLoggerProxy
 
-from .fmu import DIST, Fmu, set_value
+from .fmu import DIST, Fmu, FmuError, Instance
 
-STATUS = ("ok", "warning", "discard", "error", "fatal", "pending")
 SEED_MAX = 2**31 - 1  # the FMUs' seed parameter is an FMI Integer
 _INTEGERS = (int, np.int64, np.int32, np.intp)
 
-
-# The FMUs log "%s" with the message as a variadic argument, which only fmpy's native logger proxy
-# can format. That proxy forwards to one logger per process (each addLoggerProxy replaces it, for
-# fmpy's default callbacks too), so the one logger here lives as long as the process and routes
-# by the componentEnvironment each environment's instance was given: an environment's messages to
-# its own list, every other instance's to fmpy's default printer, as without this module.
-_MESSAGES = {}  # componentEnvironment -> the messages of that environment's instance
-_KEYS = itertools.count(1)
-
-
-def _route(env, name, status, category, message):
-    messages = _MESSAGES.get(env or 0)
-    if messages is None:
-        printLogMessage(env, name, status, category, message)
-    else:
-        messages.append(f"[{STATUS[status] if 0 <= status < 6 else status}] {message.decode(errors='replace')}")
-
-
-_LOGGER = fmi2CallbackLoggerTYPE(_route)
-
-
-class PlantFmuError(RuntimeError):
-    """A plant FMU refused a call; the message names the call and what the FMU logged."""
+PlantFmuError = FmuError  # a plant FMU refused a call; the message names the call and what the FMU logged
 
 
 @dataclass(frozen=True)
@@ -103,26 +77,20 @@ class PlantEnv(gym.Env):
         self.success_steps = success_steps
         self.parameters = {**spec.parameters, **(parameters or {})}
         self.fmu = Fmu(fmu_path or DIST / spec.fmu)
-        self._component = None  # set once the instance exists; fmi2Reset reuses it
-        self._initialized = False
+        self.instance = None
         self._seed = None  # the FMU seed of the current stream; None until the first reset
         try:
-            if not self.fmu.md.fmiVersion.startswith("2."):
-                raise ValueError(
-                    f"{self.fmu.path} is an FMI {self.fmu.md.fmiVersion} FMU; the environments load the FMI 2.0 "
-                    f"ones ({spec.fmu}), which give the same runs as their FMI 3.0 twins"
-                )
             settable = {v.name for v in self.fmu.md.modelVariables if v.causality == "parameter"} - {"seed"}
             unknown = [k for k in self.parameters if k not in settable]
             if unknown:
                 raise ValueError(
                     f"{', '.join(unknown)}: not a parameter of {spec.fmu} here; its parameters are {sorted(settable)}"
                 )
-            self._setup_instance()
             # Initialized once here, so that parameters the FMU refuses fail at construction; the
             # first reset chooses the seed.
-            self._initialize(0)
-            self._seed = None
+            name = f"{self.fmu.md.modelName}Env"
+            self.instance = Instance(self.fmu, name, {**self.parameters, "seed": 0}, capture_log=True)
+            self._setup_calls()
         except BaseException:
             self.close()
             raise
@@ -149,94 +117,49 @@ class PlantEnv(gym.Env):
 
     # -- the FMU instance ------------------------------------------------------------------------
 
-    def _setup_instance(self):
-        self._messages = []
-        self._log_key = next(_KEYS)
-        _MESSAGES[self._log_key] = self._messages
-        cb = fmi2CallbackFunctions()
-        cb.logger = _LOGGER
-        cb.allocateMemory, cb.freeMemory = defaultCallbacks.allocateMemory, defaultCallbacks.freeMemory
-        cb.componentEnvironment = self._log_key
-        addLoggerProxy(ctypes.byref(cb))  # formats the message, then calls _LOGGER
-        self._callbacks = cb  # the instance keeps a pointer to it: alive as long as the instance
-        md = self.fmu.md
-        self.slave = FMU2Slave(
-            guid=md.guid,
-            unzipDirectory=self.fmu.dir,
-            modelIdentifier=md.coSimulation.modelIdentifier,
-            instanceName=f"{md.modelName}Env",
-        )
-        self._call("fmi2Instantiate", lambda: self.slave.instantiate(callbacks=cb, loggingOn=False))
-        self._component = self.slave.component
-        lib = ctypes.CDLL(self.slave.dll._name)
-        self._c = ctypes.c_void_p(self._component)
-        self._set_real, self._get_real, self._do_step = lib.fmi2SetReal, lib.fmi2GetReal, lib.fmi2DoStep
-        self._get_int, self._set_bool = lib.fmi2GetInteger, lib.fmi2SetBoolean
+    def _setup_calls(self):
+        """The per-step calls, with preallocated ctypes arguments: a step is three plain ctypes calls."""
+        inst = self.instance
+        self._get_real, self._set_real, self._get_int, self._do_step = inst.calls()
+        self._c = ctypes.c_void_p(inst.component)
         vr = self.fmu.vr
-        spec = self.spec_plant
         outputs, actuator = self.fmu.plant_io()
         self._out_vrs = (ctypes.c_uint * 5)(*(vr(n) for n in outputs))
         self._tau_vr = (ctypes.c_uint * 1)(vr(actuator))
-        self._restart_vr = (ctypes.c_uint * 1)(vr("restart"))
         self._steps_vr = (ctypes.c_uint * 1)(vr("trial_steps"))
-        # Preallocated ctypes arguments: a step is three plain ctypes calls.
         self._out = (ctypes.c_double * 5)()
         self._states = np.frombuffer(self._out, count=4)  # a view of the four states in _out
         self._tau = (ctypes.c_double * 1)()
+        self._tau[0] = math.nan  # the actuator input is at its start value: set it at the first step
         self._int = (ctypes.c_int * 1)()
-        self._true, self._false = (ctypes.c_int * 1)(1), (ctypes.c_int * 1)(0)
-        self._h = ctypes.c_double(spec.step_size)
+        self._h = ctypes.c_double(self.spec_plant.step_size)
         self._time = ctypes.c_double(0.0)
         self._n1, self._n5, self._no_prior = ctypes.c_size_t(1), ctypes.c_size_t(5), ctypes.c_int(1)
+        self._t = 0.0
 
-    def _call(self, function, call):
-        """Runs an fmpy call; an error status becomes a PlantFmuError with the FMU's messages."""
-        self._messages.clear()
-        try:
-            return call()
-        except FMICallException as e:
-            raise self._error(function, e.status) from None
-        except Exception as e:
-            raise PlantFmuError(f"{self.spec_plant.fmu}: {function} failed: {e}; {self._logged()}") from None
-
-    def _logged(self):
-        return "the FMU logged: " + " | ".join(self._messages) if self._messages else "the FMU logged nothing"
-
-    def _error(self, function, status):
-        label = STATUS[status] if 0 <= status < 6 else "illegal status"
-        return PlantFmuError(f"{self.spec_plant.fmu} refused {function} (status {status}, {label}); {self._logged()}")
+    @property
+    def _component(self):
+        """The FMU instance's address; None once closed."""
+        return None if self.instance is None else self.instance.component
 
     def _initialize(self, seed):
-        s = self.slave
-        if self._initialized:
-            self._call("fmi2Reset", s.reset)
-        self._call("fmi2SetupExperiment", lambda: s.setupExperiment(startTime=0.0))
-        self._call("fmi2EnterInitializationMode", s.enterInitializationMode)
-        for name, value in {**self.parameters, "seed": seed}.items():
-            variable = self.fmu.vars[name]
-            self._call(f"setting {name} = {value!r}", lambda v=variable, x=value: set_value(s, v, x))
-        self._initialized = True  # from here on fmi2Reset applies, even if the exit fails
-        self._call("fmi2ExitInitializationMode", s.exitInitializationMode)
+        self.instance.initialize({**self.parameters, "seed": seed})
         self._tau[0] = math.nan  # the actuator input is back at its start value: set it at the first step
         self._t = 0.0
         self._seed = seed
 
     def _raw(self, status, function):
         if status > 1:
-            raise self._error(function, status)
+            raise self.instance.error(function, status)
 
     def _advance(self):
         self._time.value = self._t
-        status = self._do_step(self._c, self._time, self._h, self._no_prior)
-        if status > 1:
-            raise self._error("fmi2DoStep", status)
+        self._raw(self._do_step(self._c, self._time, self._h, self._no_prior), "DoStep")
         self._t += self._h.value
-        status = self._get_real(self._c, self._out_vrs, self._n5, self._out)
-        if status > 1:
-            raise self._error("fmi2GetReal", status)
+        self._raw(self._get_real(self._c, self._out_vrs, self._n5, self._out), "GetReal")
 
     def _plant_trial_steps(self):
-        self._raw(self._get_int(self._c, self._steps_vr, self._n1, self._int), "fmi2GetInteger")
+        self._raw(self._get_int(self._c, self._steps_vr, self._n1, self._int), "GetInteger")
         return self._int[0]
 
     # -- Gymnasium -------------------------------------------------------------------------------
@@ -251,16 +174,17 @@ class PlantEnv(gym.Env):
             if not (isinstance(seed, int | np.integer) and 0 <= seed <= SEED_MAX):
                 raise ValueError(f"seed = {seed!r}: the plant FMU takes seeds 0 .. {SEED_MAX}")
             self._initialize(int(seed))
-            self._raw(self._get_real(self._c, self._out_vrs, self._n5, self._out), "fmi2GetReal")
+            self._raw(self._get_real(self._c, self._out_vrs, self._n5, self._out), "GetReal")
             self._trial = 1
         else:
             # The next trial of the seeded stream: one step with restart set draws its start, as the
             # step after a failure does.
-            self._raw(self._set_bool(self._c, self._restart_vr, self._n1, self._true), "fmi2SetBoolean")
+            inst = self.instance
+            inst.call("SetBoolean", lambda: inst.set("restart", True))
             try:
                 self._advance()
             finally:
-                self._set_bool(self._c, self._restart_vr, self._n1, self._false)
+                inst.call("SetBoolean", lambda: inst.set("restart", False))
             self._trial += 1
         self._steps, self._ended = 0, False
         return self._observation(), {"trial": self._trial, "seed": self._seed}
@@ -279,13 +203,13 @@ class PlantEnv(gym.Env):
                 unit = self.spec_plant.unit
                 raise ValueError(f"action {action!r} is not in Discrete(2): 0 = {t0:g} {unit}, 1 = +{t1:g} {unit}")
             torque = self.torques[int(action)]
-        self._messages.clear()
+        self.instance.messages.clear()
         if torque != self._tau[0]:  # an FMU input keeps its value: set it only when it changes
             self._tau[0] = torque
             status = self._set_real(self._c, self._tau_vr, self._n1, self._tau)
             if status > 1:
                 self._tau[0] = math.nan  # unknown now: set it again at the next step
-                raise self._error("fmi2SetReal", status)
+                raise self.instance.error("SetReal", status)
         self._advance()
         self._steps += 1
         reward = self._out[4]
@@ -301,16 +225,9 @@ class PlantEnv(gym.Env):
         return self._observation(), reward, terminated, truncated, {"trial": self._trial, "trial_steps": self._steps}
 
     def close(self):
-        if self._component is not None:
-            try:
-                if self._initialized:
-                    self.slave.terminate()
-            except FMICallException:
-                pass  # freeing is what matters; a refused terminate loses nothing here
-            self.slave.freeInstance()
-            self._component = None
-            self._initialized = False
-        _MESSAGES.pop(getattr(self, "_log_key", None), None)
+        if self.instance is not None:
+            self.instance.close()
+            self.instance = None
         self.fmu.close()
         super().close()
 

@@ -3,15 +3,20 @@
 fmpy's FMU2Slave or FMU3Slave does the loading, instantiation and error checking; the per-step
 calls go to the library's functions directly with preallocated ctypes arrays, so that a coupled
 step costs a handful of ctypes calls and no Python lists. `Instance.calls` gives those functions
-with FMI 2.0's argument lists whatever the standard, so a master is written once."""
+with FMI 2.0's argument lists whatever the standard, so a master is written once. One instance
+setup serves every FMU and both standards: the masters, the Gymnasium environments and the
+tools all make their instances here."""
 
 import ctypes
+import itertools
 import shutil
 from pathlib import Path
 
 from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi1 import FMICallException, printLogMessage
+from fmpy.fmi2 import FMU2Slave, defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 from fmpy.fmi3 import FMU3Slave
+from fmpy.logging import addLoggerProxy
 
 ROOT = Path(__file__).resolve().parents[2]
 DIST = ROOT / "dist"
@@ -19,6 +24,42 @@ DIST = ROOT / "dist"
 _real = ctypes.c_double
 _uint = ctypes.c_uint
 _int = ctypes.c_int
+
+
+STATUS = ("ok", "warning", "discard", "error", "fatal", "pending")
+
+
+class FmuError(RuntimeError):
+    """An FMU refused a call; the message names the call and, where they were captured, what the
+    FMU logged."""
+
+
+# The FMI 2.0 FMUs log "%s" with the message as a variadic argument, which only fmpy's native
+# logger proxy can format. That proxy forwards to one logger per process (each addLoggerProxy
+# replaces it, for fmpy's default callbacks too), so the one logger here lives as long as the
+# process and routes by the componentEnvironment each capturing instance was given: its messages to
+# its own list, every other instance's to fmpy's default printer, as without this module. FMI 3.0's
+# logger is not variadic: each capturing instance has its own.
+_MESSAGES = {}  # componentEnvironment -> the messages of that instance
+_KEYS = itertools.count(1)
+
+
+def _label(status):
+    return STATUS[status] if 0 <= status < len(STATUS) else f"illegal status {status}"
+
+
+def _route(env, name, status, category, message):
+    messages = _MESSAGES.get(env or 0)
+    if messages is None:
+        printLogMessage(env, name, status, category, message)
+    else:
+        messages.append(f"[{_label(status)}] {message.decode(errors='replace')}")
+
+
+_LOGGER = fmi2CallbackLoggerTYPE(_route)
+
+# FMI 3.0's names of the FMI 2.0 functions the masters call.
+_FMI3_NAMES = {"GetReal": "GetFloat64", "SetReal": "SetFloat64", "GetInteger": "GetInt32"}
 
 
 def dist_fmu(model, fmi_version=2):
@@ -54,8 +95,8 @@ class Fmu:
             )
         return (*states, "r"), inputs[0]
 
-    def instance(self, name="instance", **start):
-        return Instance(self, name, start)
+    def instance(self, name="instance", capture_log=False, **start):
+        return Instance(self, name, start, capture_log)
 
     def close(self):
         shutil.rmtree(self.dir, ignore_errors=True)
@@ -64,11 +105,17 @@ class Fmu:
 class Instance:
     """One instance, in Step Complete (FMI 3.0: Step Mode) after construction (start values set in
     Initialization Mode). `start` maps variable names to values; the type comes from the model
-    description."""
+    description. With `capture_log` the FMU's messages are kept in `messages` and a refused call
+    of `call`, the construction or `initialize` raises FmuError with them; otherwise fmpy's
+    FMICallException, and the messages go to fmpy's printer."""
 
-    def __init__(self, fmu, name, start):
+    def __init__(self, fmu, name, start, capture_log=False):
         self.fmu = fmu
         self.fmi3 = fmu.md.fmiVersion.startswith("3.")
+        self.prefix = "fmi3" if self.fmi3 else "fmi2"
+        self.messages = [] if capture_log else None
+        self.initialized = False
+        self.component = None
         kwargs = dict(
             guid=fmu.md.guid,
             unzipDirectory=fmu.dir,
@@ -76,16 +123,80 @@ class Instance:
             instanceName=name,
         )
         s = self.slave = FMU3Slave(**kwargs) if self.fmi3 else FMU2Slave(**kwargs)
-        s.instantiate()
-        if self.fmi3:
-            s.enterInitializationMode(startTime=0.0)
-        else:
-            s.setupExperiment(startTime=0.0)
-            s.enterInitializationMode()
-        for key, value in start.items():
-            self.set(key, value)
-        s.exitInitializationMode()
+        self.call("Instantiate", lambda: s.instantiate(**self._logging()))
         self.component = s.component
+        try:
+            self.initialize(start)
+        except BaseException:
+            self.close(terminate=False)
+            raise
+
+    def _logging(self):
+        """The logger arguments of fmpy's instantiate: its default, or this instance's list."""
+        if self.messages is None:
+            return {}
+        if self.fmi3:
+            return {"logMessage": lambda env, status, category, message: self._log(status, message)}
+        self._log_key = next(_KEYS)
+        _MESSAGES[self._log_key] = self.messages
+        cb = fmi2CallbackFunctions()
+        cb.logger = _LOGGER
+        cb.allocateMemory, cb.freeMemory = defaultCallbacks.allocateMemory, defaultCallbacks.freeMemory
+        cb.componentEnvironment = self._log_key
+        addLoggerProxy(ctypes.byref(cb))  # formats the message, then calls _LOGGER
+        self._callbacks = cb  # the instance keeps a pointer to it: alive as long as the instance
+        return {"callbacks": cb}
+
+    def _log(self, status, message):
+        self.messages.append(f"[{_label(status)}] {message.decode(errors='replace')}")
+
+    def call(self, function, run):
+        """Runs an fmpy call named `function` (without the standard's prefix, or a description
+        such as "setting q_spread = 0.5"); with `capture_log`, a refusal raises FmuError."""
+        if self.messages is None:
+            return run()
+        self.messages.clear()
+        try:
+            return run()
+        except FMICallException as e:
+            raise self.error(function, e.status) from None
+        except Exception as e:
+            raise FmuError(f"{self.fmu.md.modelName}: {self.name(function)} failed: {e}; {self.logged()}") from None
+
+    def name(self, function):
+        """A function's name in this instance's standard ("DoStep" -> "fmi3DoStep", "GetReal" ->
+        "fmi3GetFloat64"); a description is kept as it is."""
+        if not function[:1].isupper():
+            return function
+        return self.prefix + (_FMI3_NAMES.get(function, function) if self.fmi3 else function)
+
+    def logged(self):
+        if not self.messages:
+            return "the FMU logged nothing"
+        return "the FMU logged: " + " | ".join(self.messages)
+
+    def error(self, function, status):
+        """The FmuError of a call that returned `status`."""
+        return FmuError(
+            f"{self.fmu.md.modelName}.fmu refused {self.name(function)} (status {status}, {_label(status)}); "
+            f"{self.logged()}"
+        )
+
+    def initialize(self, start):
+        """Initializes with the start values `start`; an initialized instance is reset first
+        (fmi2Reset / fmi3Reset), so one instance serves any number of runs."""
+        s = self.slave
+        if self.initialized:
+            self.call("Reset", s.reset)
+        if self.fmi3:
+            self.call("EnterInitializationMode", lambda: s.enterInitializationMode(startTime=0.0))
+        else:
+            self.call("SetupExperiment", lambda: s.setupExperiment(startTime=0.0))
+            self.call("EnterInitializationMode", s.enterInitializationMode)
+        for key, value in start.items():
+            self.call(f"setting {key} = {value!r}", lambda k=key, v=value: self.set(k, v))
+        self.initialized = True  # from here on a reset applies, even if the exit fails
+        self.call("ExitInitializationMode", s.exitInitializationMode)
         self.time = 0.0
 
     def set(self, name, value):
@@ -126,9 +237,21 @@ class Instance:
         )
 
     def close(self, terminate=True):
-        if terminate:
-            self.slave.terminate()
-        self.slave.freeInstance()
+        """Frees the instance (terminating it first if asked and initialized); a second close
+        does nothing."""
+        if self.component is not None:
+            try:
+                if terminate and self.initialized:
+                    self.slave.terminate()
+            except FMICallException:
+                if self.messages is None:
+                    raise
+                # a capturing caller is freeing: a refused terminate loses nothing here
+            finally:
+                self.slave.freeInstance()
+                self.component = None
+                self.initialized = False
+        _MESSAGES.pop(getattr(self, "_log_key", None), None)
 
 
 def set_value(slave, v, value):

@@ -174,13 +174,39 @@ def test_a_refused_fmu_call_raises_with_the_fmus_message():
         make("pendubot", parameters={"gravity": 9.81})
     with pytest.raises(ValueError, match="q1: not a parameter of Pendubot.fmu"):
         make("pendubot", parameters={"q1": 0.1})  # an output, not a parameter
-    with pytest.raises(ValueError, match=r"FMI 3.0 FMU; the environments load the FMI 2.0 ones \(Pendubot.fmu\)"):
-        PlantEnv("pendubot", fmu_path=fmu_file("Pendubot-fmi3"))
+    with pytest.raises(PlantFmuError, match=r"refused fmi3ExitInitializationMode.*failure box"):
+        PlantEnv("pendubot", fmu_path=fmu_file("Pendubot-fmi3"), parameters={"q_spread": 0.5})
     env = make("pendubot")
     with pytest.raises(ValueError, match="seeds 0 .. 2147483647"):
         env.reset(seed=2**40)
     env.reset(seed=1)
     env.close()
+
+
+@pytest.mark.parametrize("plant, parameters", [("pendubot", {}), ("cartpole", {"sensor_noise": 0.05})])
+def test_the_fmi3_fmus_give_the_fmi2_fmus_episodes_through_the_same_instance_setup(plant, parameters):
+    """The same seeds, actions and resets: every observation, reward and flag is the same bit for bit."""
+    envs = [
+        PlantEnv(plant, fmu_path=fmu_file(PLANT_FMU[plant] + suffix), parameters=parameters, success_steps=400)
+        for suffix in ("", "-fmi3")
+    ]
+    assert [e.instance.fmi3 for e in envs] == [False, True]
+    runs = []
+    for env in envs:
+        rng = np.random.default_rng(3)
+        seen = [env.reset(seed=21)[0]]
+        for _ in range(3):
+            done = False
+            while not done:
+                obs, reward, terminated, truncated, info = env.step(int(rng.integers(2)))
+                seen.append((obs, reward, terminated, truncated, info["trial_steps"]))
+                done = terminated or truncated
+            seen.append(env.reset()[0])
+        runs.append(seen)
+        env.close()
+    assert len(runs[0]) > 20
+    for a, b in zip(*runs, strict=True):
+        np.testing.assert_equal(a, b)
 
 
 def test_close_frees_the_instance_and_its_extraction():
