@@ -10,7 +10,7 @@ use std::ffi::{CStr, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 
-use crate::instance::{CallResult, CallTable, Core, Incoming, Instance, LIVE, Outgoing};
+use crate::instance::{CallResult, CallTable, Core, Instance, LIVE};
 use crate::log::{Log, LogSink, Logger};
 use crate::model::{InstantiateContext, Interface, Model};
 use crate::status::{Standard, Status};
@@ -227,78 +227,63 @@ pub unsafe fn set_debug_logging<M: Model>(
     }
 }
 
-macro_rules! getter {
-    ($fn_name:ident, $t:ty, $variant:ident) => {
-        /// # Safety
-        /// Pointers as in the FMI standards.
-        pub unsafe fn $fn_name<M: Model>(
-            c: Handle,
-            function: &'static str,
-            vr: *const u32,
-            n: usize,
-            values: *mut $t,
-        ) -> Status {
-            unsafe {
-                call::<M>(c, function, |core, log| {
-                    let vrs = slice(log, vr, n, "vr")?;
-                    let values = slice_mut(log, values, n, "value")?;
-                    core.get_values(log, vrs, Outgoing::$variant(values))
-                })
-            }
-        }
-    };
-}
+/// The names of a get's or set's array arguments in a standard: (value references, values).
+pub type ArrayNames = (&'static str, &'static str);
 
-getter!(get_real, f64, Real);
-getter!(get_integer, i32, Integer);
-getter!(get_boolean, i32, Boolean);
-getter!(get_string, *const c_char, String);
-
-macro_rules! setter {
-    ($fn_name:ident, $t:ty, $variant:ident) => {
-        /// # Safety
-        /// Pointers as in the FMI standards.
-        pub unsafe fn $fn_name<M: Model>(
-            c: Handle,
-            function: &'static str,
-            vr: *const u32,
-            n: usize,
-            values: *const $t,
-        ) -> Status {
-            unsafe {
-                call::<M>(c, function, |core, log| {
-                    let vrs = slice(log, vr, n, "vr")?;
-                    let values = slice(log, values, n, "value")?;
-                    core.set_values(log, vrs, Incoming::$variant(values))
-                })
-            }
-        }
-    };
-}
-
-setter!(set_real, f64, Real);
-setter!(set_integer, i32, Integer);
-setter!(set_boolean, i32, Boolean);
-
+/// The body of every get of one type: `guard` first (what the standard checks beyond the pointers,
+/// such as FMI 3.0's `nValues`), then the pointers, then `read` of the `n` values into the host's
+/// array (through the core's [`Outgoing`]).
+///
 /// # Safety
-/// Pointers as in the FMI standards.
-pub unsafe fn set_string<M: Model>(
+/// Pointers as in the FMI standards: `vr` and `values` null or valid for `n` items.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn get<M: Model, T>(
     c: Handle,
     function: &'static str,
+    names: ArrayNames,
     vr: *const u32,
     n: usize,
-    values: *const *const c_char,
+    values: *mut T,
+    guard: impl FnOnce(&Log) -> CallResult,
+    read: impl FnOnce(&mut Core<M>, &Log, &[u32], &mut [T]) -> CallResult,
 ) -> Status {
     unsafe {
         call::<M>(c, function, |core, log| {
-            let vrs = slice(log, vr, n, "vr")?;
-            let strings = slice(log, values, n, "value")?
-                .iter()
-                .map(|&p| text(log, p, "a string value"))
-                .collect::<Result<Vec<_>, _>>()?;
-            core.set_values(log, vrs, Incoming::String(&strings))
+            guard(log)?;
+            let (vrs, values) = (slice(log, vr, n, names.0)?, slice_mut(log, values, n, names.1)?);
+            read(core, log, vrs, values)
         })
     }
+}
+
+/// The body of every set of one type, as [`get`]: `write` hands the host's values to the core
+/// (through [`Incoming`]).
+///
+/// # Safety
+/// Pointers as in the FMI standards: `vr` and `values` null or valid for `n` items.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn set<M: Model, T>(
+    c: Handle,
+    function: &'static str,
+    names: ArrayNames,
+    vr: *const u32,
+    n: usize,
+    values: *const T,
+    guard: impl FnOnce(&Log) -> CallResult,
+    write: impl FnOnce(&mut Core<M>, &Log, &[u32], &[T]) -> CallResult,
+) -> Status {
+    unsafe {
+        call::<M>(c, function, |core, log| {
+            guard(log)?;
+            let (vrs, values) = (slice(log, vr, n, names.0)?, slice(log, values, n, names.1)?);
+            write(core, log, vrs, values)
+        })
+    }
+}
+
+/// Strings the host passed, as the core takes them.
+pub fn strings(log: &Log, values: &[*const c_char]) -> Result<Vec<String>, Status> {
+    values.iter().map(|&p| text(log, p, "a string value")).collect()
 }
 
 /// # Safety

@@ -94,7 +94,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *mut Fmi2Real,
             ) -> Fmi2Status {
-                unsafe { b::get_real::<M>(c, "fmi2GetReal", vr, n, v) }
+                unsafe { e::get_real::<M>(c, "fmi2GetReal", vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetInteger(
@@ -103,7 +103,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *mut Fmi2Integer,
             ) -> Fmi2Status {
-                unsafe { b::get_integer::<M>(c, "fmi2GetInteger", vr, n, v) }
+                unsafe { e::get_integer::<M>(c, "fmi2GetInteger", vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetBoolean(
@@ -112,7 +112,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *mut Fmi2Boolean,
             ) -> Fmi2Status {
-                unsafe { b::get_boolean::<M>(c, "fmi2GetBoolean", vr, n, v) }
+                unsafe { e::get_boolean::<M>(c, "fmi2GetBoolean", vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetString(
@@ -121,7 +121,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *mut Fmi2String,
             ) -> Fmi2Status {
-                unsafe { b::get_string::<M>(c, "fmi2GetString", vr, n, v) }
+                unsafe { e::get_string::<M>(c, "fmi2GetString", vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetReal(
@@ -130,7 +130,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *const Fmi2Real,
             ) -> Fmi2Status {
-                unsafe { b::set_real::<M>(c, "fmi2SetReal", vr, n, v) }
+                unsafe { e::set_real::<M>(c, "fmi2SetReal", vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetInteger(
@@ -139,7 +139,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *const Fmi2Integer,
             ) -> Fmi2Status {
-                unsafe { b::set_integer::<M>(c, "fmi2SetInteger", vr, n, v) }
+                unsafe { e::set_integer::<M>(c, "fmi2SetInteger", vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetBoolean(
@@ -148,7 +148,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *const Fmi2Boolean,
             ) -> Fmi2Status {
-                unsafe { b::set_boolean::<M>(c, "fmi2SetBoolean", vr, n, v) }
+                unsafe { e::set_boolean::<M>(c, "fmi2SetBoolean", vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetString(
@@ -157,7 +157,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *const Fmi2String,
             ) -> Fmi2Status {
-                unsafe { b::set_string::<M>(c, "fmi2SetString", vr, n, v) }
+                unsafe { e::set_string::<M>(c, "fmi2SetString", vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, s: *mut Fmi2FmuState) -> Fmi2Status {

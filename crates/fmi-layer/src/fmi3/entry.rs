@@ -5,9 +5,9 @@
 
 use std::path::PathBuf;
 
-use crate::boundary::{self, Handle, Request, call, out, slice, slice_mut};
+use crate::boundary::{self, ArrayNames, Handle, Request, call, out, slice, strings};
 use crate::fmi3::types::*;
-use crate::instance::{Call, Incoming, Outgoing, allowed_in_both};
+use crate::instance::{Call, CallResult, Core, Incoming, Outgoing, allowed_in_both};
 use crate::log::{Log, LogSink};
 use crate::model::{Interface, Model};
 use crate::state::Phase::{self, *};
@@ -77,41 +77,41 @@ pub unsafe fn instantiate<M: Model>(
     }
 }
 
+/// FMI 3.0's names of a get's or set's arrays.
+const ARRAYS: ArrayNames = ("valueReferences", "values");
+
 /// Refuses `nValues` other than `nvr`: every variable of this layer is a scalar.
-fn check_scalars(log: &Log, nvr: usize, n_values: usize) -> Result<(), Status> {
-    if n_values == nvr {
-        return Ok(());
+fn scalars(nvr: usize, n_values: usize) -> impl FnOnce(&Log) -> CallResult {
+    move |log| {
+        if n_values == nvr {
+            return Ok(());
+        }
+        Err(log.error(&format!(
+            "nValues = {n_values} for {nvr} value references: every variable of this FMU is a scalar, so they must be \
+             equal"
+        )))
     }
-    Err(log.error(&format!(
-        "nValues = {n_values} for {nvr} value references: every variable of this FMU is a scalar, so they must be equal"
-    )))
 }
 
-/// A get or set of scalars of one type: `nValues` checked, then the shared body of the core.
+/// A get and a set of scalars of one type: [`boundary::get`] and [`boundary::set`] with `nValues`
+/// checked.
 macro_rules! scalars {
     ($get:ident, $get_name:literal, $set:ident, $set_name:literal, $t:ty, $variant:ident) => {
         /// # Safety
         /// Pointers as in the FMI 3.0 standard.
         pub unsafe fn $get<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *mut $t, nv: usize) -> Status {
-            unsafe {
-                call::<M>(c, $get_name, |core, log| {
-                    check_scalars(log, nvr, nv)?;
-                    let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice_mut(log, v, nvr, "values")?);
-                    core.get_values(log, vrs, Outgoing::$variant(values))
-                })
-            }
+            let read = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &mut [$t]| {
+                core.get_values(log, vrs, Outgoing::$variant(v))
+            };
+            unsafe { boundary::get(c, $get_name, ARRAYS, vr, nvr, v, scalars(nvr, nv), read) }
         }
 
         /// # Safety
         /// Pointers as in the FMI 3.0 standard.
         pub unsafe fn $set<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *const $t, nv: usize) -> Status {
-            unsafe {
-                call::<M>(c, $set_name, |core, log| {
-                    check_scalars(log, nvr, nv)?;
-                    let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice(log, v, nvr, "values")?);
-                    core.set_values(log, vrs, Incoming::$variant(values))
-                })
-            }
+            let write =
+                |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &[$t]| core.set_values(log, vrs, Incoming::$variant(v));
+            unsafe { boundary::set(c, $set_name, ARRAYS, vr, nvr, v, scalars(nvr, nv), write) }
         }
     };
 }
@@ -121,60 +121,46 @@ scalars!(get_int32, "fmi3GetInt32", set_int32, "fmi3SetInt32", i32, Integer);
 // fmi3Get/SetInt64: the Enumerations.
 scalars!(get_int64, "fmi3GetInt64", set_int64, "fmi3SetInt64", i64, Int64);
 
+/// fmi3Boolean is one byte: read as FMI 2.0's 0 or 1, then narrowed.
+///
 /// # Safety
 /// Pointers as in the FMI 3.0 standard.
 pub unsafe fn get_boolean<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *mut Fmi3Boolean, nv: usize) -> Status {
-    unsafe {
-        call::<M>(c, "fmi3GetBoolean", |core, log| {
-            check_scalars(log, nvr, nv)?;
-            let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice_mut(log, v, nvr, "values")?);
-            let mut read = vec![0; nvr];
-            core.get_values(log, vrs, Outgoing::Boolean(&mut read))?;
-            values.iter_mut().zip(read).for_each(|(v, r)| *v = u8::from(r == 1));
-            Ok(())
-        })
-    }
+    let read = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &mut [Fmi3Boolean]| {
+        let mut read = vec![0; vrs.len()];
+        core.get_values(log, vrs, Outgoing::Boolean(&mut read))?;
+        v.iter_mut().zip(read).for_each(|(v, r)| *v = u8::from(r == 1));
+        Ok(())
+    };
+    unsafe { boundary::get(c, "fmi3GetBoolean", ARRAYS, vr, nvr, v, scalars(nvr, nv), read) }
 }
 
 /// # Safety
 /// Pointers as in the FMI 3.0 standard.
 pub unsafe fn set_boolean<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *const Fmi3Boolean, nv: usize) -> Status {
-    unsafe {
-        call::<M>(c, "fmi3SetBoolean", |core, log| {
-            check_scalars(log, nvr, nv)?;
-            let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice(log, v, nvr, "values")?);
-            let bytes: Vec<i32> = values.iter().map(|&b| i32::from(b)).collect();
-            core.set_values(log, vrs, Incoming::Boolean(&bytes))
-        })
-    }
+    let write = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &[Fmi3Boolean]| {
+        let bytes: Vec<i32> = v.iter().map(|&b| i32::from(b)).collect();
+        core.set_values(log, vrs, Incoming::Boolean(&bytes))
+    };
+    unsafe { boundary::set(c, "fmi3SetBoolean", ARRAYS, vr, nvr, v, scalars(nvr, nv), write) }
 }
 
 /// # Safety
 /// Pointers as in the FMI 3.0 standard.
 pub unsafe fn get_string<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *mut Fmi3String, nv: usize) -> Status {
-    unsafe {
-        call::<M>(c, "fmi3GetString", |core, log| {
-            check_scalars(log, nvr, nv)?;
-            let (vrs, values) = (slice(log, vr, nvr, "valueReferences")?, slice_mut(log, v, nvr, "values")?);
-            core.get_values(log, vrs, Outgoing::String(values))
-        })
-    }
+    let read = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &mut [Fmi3String]| {
+        core.get_values(log, vrs, Outgoing::String(v))
+    };
+    unsafe { boundary::get(c, "fmi3GetString", ARRAYS, vr, nvr, v, scalars(nvr, nv), read) }
 }
 
 /// # Safety
 /// Pointers as in the FMI 3.0 standard.
 pub unsafe fn set_string<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *const Fmi3String, nv: usize) -> Status {
-    unsafe {
-        call::<M>(c, "fmi3SetString", |core, log| {
-            check_scalars(log, nvr, nv)?;
-            let vrs = slice(log, vr, nvr, "valueReferences")?;
-            let strings = slice(log, v, nvr, "values")?
-                .iter()
-                .map(|&p| boundary::text(log, p, "a string value"))
-                .collect::<Result<Vec<_>, _>>()?;
-            core.set_values(log, vrs, Incoming::String(&strings))
-        })
-    }
+    let write = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &[Fmi3String]| {
+        core.set_values(log, vrs, Incoming::String(&strings(log, v)?))
+    };
+    unsafe { boundary::set(c, "fmi3SetString", ARRAYS, vr, nvr, v, scalars(nvr, nv), write) }
 }
 
 /// A get or set of a type no variable of this FMU has (Float32, Int8 … UInt64, Binary, Clock).
