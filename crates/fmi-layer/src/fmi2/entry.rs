@@ -51,8 +51,11 @@ fn resource_dir(log: &Log, location: &str) -> Result<Option<PathBuf>, String> {
 }
 
 /// # Safety
-/// Pointer arguments as in the FMI 2.0 standard; each is checked for null.
+/// Pointer arguments as in the FMI 2.0 standard; each is checked for null. `expected_guid` is the
+/// model's own (`description::guid`, which the export macro passes from above the front end).
+#[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate<M: Model>(
+    expected_guid: String,
     instance_name: Fmi2String,
     fmu_type: c_int,
     guid: Fmi2String,
@@ -89,7 +92,7 @@ pub unsafe fn instantiate<M: Model>(
             sink: Box::new(Fmi2Sink(callbacks)),
             instance_name,
             token: guid,
-            expected_token: crate::description::guid::<M>(),
+            expected_token: expected_guid,
             token_name: "fmuGUID",
             interface,
             resources,

@@ -46,7 +46,10 @@ macro_rules! export_fmi2 {
                 visible: Fmi2Boolean,
                 logging_on: Fmi2Boolean,
             ) -> Fmi2Component {
-                unsafe { e::instantiate::<M>(name, fmu_type, guid, resources, functions, visible, logging_on) }
+                let expected = $crate::description::guid::<M>();
+                unsafe {
+                    e::instantiate::<M>(expected, name, fmu_type, guid, resources, functions, visible, logging_on)
+                }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {

@@ -30,9 +30,11 @@ pub fn allowed(call: Call) -> &'static [Phase] {
 }
 
 /// # Safety
-/// Pointer arguments as in the FMI 3.0 standard; each is checked for null.
+/// Pointer arguments as in the FMI 3.0 standard; each is checked for null. `expected_token` is the
+/// model's own (`description::guid`, which the export macro passes from above the front end).
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate<M: Model>(
+    expected_token: String,
     function: &'static str,
     interface: Interface,
     instance_name: Fmi3String,
@@ -68,7 +70,7 @@ pub unsafe fn instantiate<M: Model>(
             sink: Box::new(Fmi3Sink { log_message, environment }),
             instance_name,
             token,
-            expected_token: crate::description::guid::<M>(),
+            expected_token,
             token_name: "instantiationToken",
             interface,
             resources,
