@@ -10,10 +10,10 @@ use std::ffi::{CStr, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 
-use crate::instance::{CallResult, CallTable, Core, Instance, LIVE};
+use crate::instance::{CallResult, Core, Dialect, Instance, LIVE};
 use crate::log::{Log, LogSink, Logger};
 use crate::model::{InstantiateContext, Interface, Model};
-use crate::status::{Standard, Status};
+use crate::status::Status;
 
 /// An instance pointer as both standards pass it (fmi2Component, fmi3Instance).
 pub type Handle = *mut c_void;
@@ -103,9 +103,8 @@ pub(crate) fn out<'a, T>(log: &Log, ptr: *mut T, what: &str) -> Result<&'a mut T
 /// What a host asked for at instantiation, decoded from either standard's arguments.
 pub struct Request<R: FnOnce(&Log) -> Result<Option<PathBuf>, ()>> {
     pub function: &'static str,
-    pub standard: Standard,
-    /// The standard's call-state table.
-    pub allowed: CallTable,
+    /// The standard's rules and names, from its front end.
+    pub dialect: &'static Dialect,
     pub sink: Box<dyn LogSink>,
     pub instance_name: *const c_char,
     /// The GUID (FMI 2.0 fmuGUID, FMI 3.0 instantiationToken) and its argument's name.
@@ -128,8 +127,7 @@ pub struct Request<R: FnOnce(&Log) -> Result<Option<PathBuf>, ()>> {
 pub unsafe fn instantiate<M: Model>(request: Request<impl FnOnce(&Log) -> Result<Option<PathBuf>, ()>>) -> Handle {
     let Request {
         function,
-        standard,
-        allowed,
+        dialect,
         sink,
         instance_name,
         token,
@@ -169,7 +167,7 @@ pub unsafe fn instantiate<M: Model>(request: Request<impl FnOnce(&Log) -> Result
         }
         let Ok(resource_dir) = resources(&log) else { return None };
         let ctx = InstantiateContext { instance_name: name, interface, resource_dir };
-        match Instance::<M>::new(logger, expected, &ctx, standard, allowed) {
+        match Instance::<M>::new(logger, expected, &ctx, dialect) {
             Ok(inst) => {
                 let resources = ctx.resource_dir.as_ref().map_or("none".into(), |d| d.display().to_string());
                 Log::new(&inst.logger, function).event(&format!(

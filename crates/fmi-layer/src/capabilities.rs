@@ -3,6 +3,7 @@
 //! What depends on the model (Model Exchange, directional derivatives, the event indicators) is
 //! [`Capabilities::of`].
 
+use crate::dialect::Dialect;
 use crate::model::{Model, Variable};
 
 /// A capability attribute of `<CoSimulation>` / `<ModelExchange>`, its value for every FMU of the
@@ -19,9 +20,10 @@ pub struct Attribute<T> {
 }
 
 impl<T: std::fmt::Display> Attribute<T> {
-    /// Why a call that needs the other value is refused: "canInterpolateInputs is false; ...".
-    pub fn refusal(&self, fmi3: bool) -> String {
-        let name = if fmi3 { self.fmi3.or(self.fmi2) } else { self.fmi2.or(self.fmi3) };
+    /// Why a call that needs the other value is refused, in the attribute names of the caller's
+    /// standard: "canInterpolateInputs is false; ...".
+    pub fn refusal(&self, dialect: &Dialect) -> String {
+        let name = (dialect.attribute_name)(self.fmi2, self.fmi3).or(self.fmi2).or(self.fmi3);
         format!("{} is {}; {}", name.unwrap_or_default(), self.value, self.consequence)
     }
 }

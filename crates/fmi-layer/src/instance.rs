@@ -9,13 +9,14 @@ use std::collections::HashSet;
 use std::ffi::CString;
 
 use crate::capabilities::{ADJOINT_DERIVATIVES, DIRECTIONAL_DERIVATIVES};
+pub use crate::dialect::{Call, CallTable, Dialect, Values};
 use crate::log::{Log, Logger, c_string};
 use crate::model::{
-    Access, BaseType, Causality, EventUpdate, Experiment, Initial, InstantiateContext, Interface, Model, Named,
-    StepError, TIME_VR, VarType, Variability, Variable, is_initial_unknown, is_item_value, is_state,
+    Access, Causality, EventUpdate, Experiment, Initial, InstantiateContext, Interface, Model, Named, StepError,
+    VarType, Variability, Variable, is_initial_unknown, is_item_value, is_state,
 };
 use crate::state::{self, Phase, Snapshot};
-use crate::status::{Standard, Status};
+use crate::status::Status;
 
 /// Marks a live instance; cleared when it is freed, which catches a use after free as long as the
 /// memory has not been reused.
@@ -78,15 +79,21 @@ impl<M> Table<M> {
 
     /// The variable at `vr` if the call names its type: an unknown reference or another type is
     /// refused with a message in the standard's type names.
-    fn lookup_as(&self, log: &Log, vr: u32, requested: Requested) -> Result<(usize, &Variable<M>), Status> {
+    fn lookup_as(
+        &self,
+        log: &Log,
+        vr: u32,
+        requested: Requested,
+        dialect: &Dialect,
+    ) -> Result<(usize, &Variable<M>), Status> {
         let index = self.by_vr.get(vr as usize).copied().flatten().map(usize::from);
         match index.map(|i| (i, &self.vars[i])) {
             None => Err(log.error(&format!("unknown value reference {vr}: this FMU has no such variable"))),
-            Some((_, v)) if !requested.accepts(&v.ty) => Err(log.error(&format!(
+            Some((_, v)) if !requested.accepts(&v.ty, dialect) => Err(log.error(&format!(
                 "value reference {vr} is '{}' of type {}, not {}",
                 v.name,
-                requested.standard_name_of(&v.ty),
-                requested.name()
+                (dialect.type_name)(&v.ty),
+                requested.name(dialect)
             ))),
             Some(found) => Ok(found),
         }
@@ -98,57 +105,31 @@ impl<M> Table<M> {
     }
 }
 
-/// The type a get or set call names. FMI 2.0 reads Enumerations as Integers; FMI 3.0 has Int32
-/// variables (the table's Integers) and reads Enumerations as Int64.
+/// The type a get or set call names: the kind of its values, or an FMI 3.0 type no variable of
+/// this layer has (Float32, Int8, UInt64, Binary, Clock, ...).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Requested {
-    Fmi2(BaseType),
-    Float64,
-    Int32,
-    /// fmi3Get/SetInt64: the Enumerations.
-    Enumeration,
-    Boolean3,
-    String3,
-    /// An FMI 3.0 type no variable of this layer has (Float32, Int8, UInt64, Binary, Clock, ...).
+    Values(Values),
     Other(&'static str),
 }
 
 impl Requested {
-    fn accepts(self, ty: &VarType) -> bool {
-        match self {
-            Self::Fmi2(base) => ty.base() == base,
-            Self::Float64 => matches!(ty, VarType::Real { .. }),
-            Self::Int32 => matches!(ty, VarType::Integer { .. }),
-            Self::Enumeration => matches!(ty, VarType::Enumeration { .. }),
-            Self::Boolean3 => matches!(ty, VarType::Boolean { .. }),
-            Self::String3 => matches!(ty, VarType::String { .. }),
-            Self::Other(_) => false,
+    fn accepts(self, ty: &VarType, dialect: &Dialect) -> bool {
+        match (self, ty) {
+            (Self::Values(Values::Real), VarType::Real { .. })
+            | (Self::Values(Values::Integer), VarType::Integer { .. })
+            | (Self::Values(Values::Int64), VarType::Enumeration { .. })
+            | (Self::Values(Values::Boolean), VarType::Boolean { .. })
+            | (Self::Values(Values::String), VarType::String { .. }) => true,
+            (Self::Values(Values::Integer), VarType::Enumeration { .. }) => dialect.enumerations_as_integers,
+            _ => false,
         }
     }
 
-    fn name(self) -> &'static str {
+    fn name(self, dialect: &Dialect) -> &'static str {
         match self {
-            Self::Fmi2(base) => base.name(),
-            Self::Float64 => "Float64",
-            Self::Int32 => "Int32",
-            Self::Enumeration => "Enumeration (Int64)",
-            Self::Boolean3 => "Boolean",
-            Self::String3 => "String",
+            Self::Values(values) => (dialect.values_name)(values),
             Self::Other(name) => name,
-        }
-    }
-
-    /// The type of a variable in the names of the call's standard.
-    fn standard_name_of(self, ty: &VarType) -> &'static str {
-        match self {
-            Self::Fmi2(_) => ty.base().name(),
-            _ => match ty {
-                VarType::Real { .. } => "Float64",
-                VarType::Integer { .. } => "Int32",
-                VarType::Enumeration { .. } => "Enumeration (Int64)",
-                VarType::Boolean { .. } => "Boolean",
-                VarType::String { .. } => "String",
-            },
         }
     }
 }
@@ -156,10 +137,9 @@ impl Requested {
 pub struct Core<M: Model> {
     pub guid: String,
     pub interface: Interface,
-    /// The standard the instance was created through: what its messages call states and types.
-    pub standard: Standard,
-    /// Its call-state table, as its front end states it.
-    pub allowed: CallTable,
+    /// The standard the instance was created through, as its front end states it: its call-state
+    /// table and what its messages call states and types.
+    pub dialect: &'static Dialect,
     pub table: Table<M>,
     pub phase: Phase,
     pub time: f64,
@@ -189,8 +169,7 @@ impl<M: Model> Instance<M> {
         logger: Logger,
         guid: String,
         ctx: &InstantiateContext,
-        standard: Standard,
-        allowed: CallTable,
+        dialect: &'static Dialect,
     ) -> Result<Self, (Logger, String)> {
         let vars = M::variables();
         if let Err(m) = crate::xml::check_variable_table(&M::info(), &vars) {
@@ -203,8 +182,7 @@ impl<M: Model> Instance<M> {
                 core: Core {
                     guid,
                     interface: ctx.interface,
-                    standard,
-                    allowed,
+                    dialect,
                     table: Table::new(vars),
                     phase: Phase::Instantiated,
                     time: 0.0,
@@ -228,56 +206,6 @@ impl<M: Model> Drop for Core<M> {
             // SAFETY: every address in the set came from Box::into_raw of a Snapshot<M> of this
             // instance and was removed from the set when it was freed.
             drop(unsafe { Box::from_raw(addr as *mut Snapshot<M>) });
-        }
-    }
-}
-
-/// The calls of the state machine, for [`allowed`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Call {
-    Get,
-    Set,
-    SetupExperiment,
-    EnterInitialization,
-    ExitInitialization,
-    DoStep,
-    Terminate,
-    Reset,
-    /// fmi2Get/Set/Free/Serialize/DeSerializeFMUstate.
-    State,
-    /// fmi2Get*Status.
-    Status,
-    DirectionalDerivative,
-    EnterEventMode,
-    NewDiscreteStates,
-    EnterContinuousTimeMode,
-    CompletedIntegratorStep,
-    SetTime,
-    SetContinuousStates,
-    /// fmi2GetContinuousStates and fmi2GetEventIndicators.
-    GetContinuousStates,
-    GetDerivatives,
-    GetNominals,
-    /// fmi3GetNumberOfContinuousStates and fmi3GetNumberOfEventIndicators.
-    Counts,
-}
-
-impl Call {
-    /// The interface a call belongs to, if only one.
-    pub const fn interface(self) -> Option<Interface> {
-        match self {
-            Self::DoStep | Self::Status => Some(Interface::CoSimulation),
-            Self::EnterEventMode
-            | Self::NewDiscreteStates
-            | Self::EnterContinuousTimeMode
-            | Self::CompletedIntegratorStep
-            | Self::SetTime
-            | Self::SetContinuousStates
-            | Self::GetContinuousStates
-            | Self::GetDerivatives
-            | Self::GetNominals
-            | Self::Counts => Some(Interface::ModelExchange),
-            _ => None,
         }
     }
 }
@@ -317,9 +245,6 @@ pub const fn allowed_in_both(call: Call) -> Option<&'static [Phase]> {
     })
 }
 
-/// A standard's call-state table: the states each call is allowed in.
-pub type CallTable = fn(Call) -> &'static [Phase];
-
 impl<M: Model> Core<M> {
     /// Refuses a call of the other interface, or one not allowed in the current state.
     fn require(&self, log: &Log, call: Call) -> CallResult {
@@ -330,19 +255,19 @@ impl<M: Model> Core<M> {
                 self.interface.name()
             )));
         }
-        let allowed = (self.allowed)(call);
+        let d = self.dialect;
+        let allowed = (d.allowed)(call);
         if allowed.contains(&self.phase) {
             return Ok(());
         }
-        let standard = self.standard;
         let names: Vec<&str> = allowed
             .iter()
-            .filter(|p| p.belongs_to(self.interface) && p.listed_in(standard))
-            .map(|p| p.name_in(standard))
+            .filter(|&&p| p.belongs_to(self.interface) && (d.lists_phase)(p))
+            .map(|&p| (d.phase_name)(p))
             .collect();
         Err(log.error(&format!(
             "not allowed in state {}; allowed in: {}",
-            self.phase.name_in(standard),
+            (d.phase_name)(self.phase),
             names.join(", ")
         )))
     }
@@ -351,16 +276,16 @@ impl<M: Model> Core<M> {
 /// Why `v` may not be read in `phase`, if it may not: FMI 2.0 reads only outputs and initial
 /// unknowns in Initialization Mode (condition 2 of sections 3.2.3 and 4.2.4); FMI 3.0 reads any
 /// variable wherever it allows fmi3Get{VariableType}.
-fn get_refusal<M>(vars: &[Variable<M>], v: &Variable<M>, phase: Phase, standard: Standard) -> Option<String> {
-    if standard == Standard::Fmi2
+fn get_refusal<M>(vars: &[Variable<M>], v: &Variable<M>, phase: Phase, dialect: &Dialect) -> Option<String> {
+    if dialect.initialization_reads_initial_unknowns_only
         && phase == InitializationMode
         && v.causality != Causality::Output
         && !is_initial_unknown(vars, v)
     {
         return Some(format!(
-            "'{}' is neither an output nor an initial unknown: in Initialization Mode FMI 2.0 reads only those; read it \
-             after fmi2ExitInitializationMode",
-            v.name
+            "'{}' is neither an output nor an initial unknown: in Initialization Mode {} reads only those; read it \
+             after {}ExitInitializationMode",
+            v.name, dialect.name, dialect.prefix
         ));
     }
     None
@@ -371,8 +296,8 @@ fn get_refusal<M>(vars: &[Variable<M>], v: &Variable<M>, phase: Phase, standard:
 /// every variable this layer has (`state`: `v` is a continuous state). Inputs are taken in
 /// Instantiated under FMI 2.0 too, as FMI 3.0 takes them (their initial is exact there) and as
 /// fmpy sets their start values.
-fn set_refusal<M>(v: &Variable<M>, state: bool, phase: Phase, standard: Standard) -> Option<String> {
-    let fmi = standard.prefix();
+fn set_refusal<M>(v: &Variable<M>, state: bool, phase: Phase, dialect: &Dialect) -> Option<String> {
+    let fmi = dialect.prefix;
     let name = v.name;
     let computed = || {
         Some(match v.causality {
@@ -404,7 +329,7 @@ fn set_refusal<M>(v: &Variable<M>, state: bool, phase: Phase, standard: Standard
             _ if tunable => None,
             Causality::Parameter => Some(format!(
                 "'{name}' is a fixed parameter: set it before {fmi}ExitInitializationMode (now in state {})",
-                phase.name_in(standard)
+                (dialect.phase_name)(phase)
             )),
             _ => computed(),
         },
@@ -416,15 +341,15 @@ fn set_refusal<M>(v: &Variable<M>, state: bool, phase: Phase, standard: Standard
             }
             _ if tunable => Some(format!(
                 "'{name}' is a tunable parameter: in Model Exchange set it in Event Mode (now in state {})",
-                phase.name_in(standard)
+                (dialect.phase_name)(phase)
             )),
             Causality::Parameter => Some(format!(
                 "'{name}' is a fixed parameter: set it before {fmi}ExitInitializationMode (now in state {})",
-                phase.name_in(standard)
+                (dialect.phase_name)(phase)
             )),
             _ => computed(),
         },
-        _ => Some(format!("nothing can be set in state {}", phase.name_in(standard))),
+        _ => Some(format!("nothing can be set in state {}", (dialect.phase_name)(phase))),
     }
 }
 
@@ -488,71 +413,65 @@ pub enum Outgoing<'a> {
     String(&'a mut [*const std::ffi::c_char]),
 }
 
-/// The type a call names, in its standard.
-fn requested(standard: Standard, base: BaseType, int64: bool) -> Requested {
-    match (standard, base) {
-        (Standard::Fmi2, base) => Requested::Fmi2(base),
-        (Standard::Fmi3, _) if int64 => Requested::Enumeration,
-        (Standard::Fmi3, BaseType::Real) => Requested::Float64,
-        (Standard::Fmi3, BaseType::Integer) => Requested::Int32,
-        (Standard::Fmi3, BaseType::Boolean) => Requested::Boolean3,
-        (Standard::Fmi3, BaseType::String) => Requested::String3,
-    }
-}
-
 impl Incoming<'_> {
-    fn requested(&self, standard: Standard) -> Requested {
-        match self {
-            Self::Real(_) => requested(standard, BaseType::Real, false),
-            Self::Integer(_) => requested(standard, BaseType::Integer, false),
-            Self::Int64(_) => requested(standard, BaseType::Integer, true),
-            Self::Boolean(_) => requested(standard, BaseType::Boolean, false),
-            Self::String(_) => requested(standard, BaseType::String, false),
-        }
+    fn requested(&self) -> Requested {
+        Requested::Values(match self {
+            Self::Real(_) => Values::Real,
+            Self::Integer(_) => Values::Integer,
+            Self::Int64(_) => Values::Int64,
+            Self::Boolean(_) => Values::Boolean,
+            Self::String(_) => Values::String,
+        })
     }
 }
 
 impl Outgoing<'_> {
-    fn requested(&self, standard: Standard) -> Requested {
-        match self {
-            Self::Real(_) => requested(standard, BaseType::Real, false),
-            Self::Integer(_) => requested(standard, BaseType::Integer, false),
-            Self::Int64(_) => requested(standard, BaseType::Integer, true),
-            Self::Boolean(_) => requested(standard, BaseType::Boolean, false),
-            Self::String(_) => requested(standard, BaseType::String, false),
-        }
+    fn requested(&self) -> Requested {
+        Requested::Values(match self {
+            Self::Real(_) => Values::Real,
+            Self::Integer(_) => Values::Integer,
+            Self::Int64(_) => Values::Int64,
+            Self::Boolean(_) => Values::Boolean,
+            Self::String(_) => Values::String,
+        })
     }
 }
 
 impl<M: Model> Core<M> {
-    /// Whether `vr` is FMI 3.0's independent variable, which the layer keeps itself.
+    /// Whether `vr` is the standard's independent variable, which the layer keeps itself.
     fn is_time(&self, vr: u32, requested: Requested) -> bool {
-        self.standard == Standard::Fmi3 && vr == TIME_VR && requested == Requested::Float64
+        self.dialect.independent == Some(vr) && requested == Requested::Values(Values::Real)
     }
 
     pub fn set_values(&mut self, log: &Log, vrs: &[u32], values: Incoming) -> CallResult {
         self.require(log, Call::Set)?;
         // FMI 2.0, section 3.2.3: fmi2SetInteger, fmi2SetBoolean and fmi2SetString are not allowed
         // in Continuous-Time Mode, whatever they name.
-        let only_reals = (self.standard == Standard::Fmi2
+        let only_reals = (self.dialect.continuous_time_sets_reals_only
             && self.phase == ContinuousTimeMode
             && !matches!(values, Incoming::Real(_)))
-        .then_some(
-            "in Continuous-Time Mode only Reals can be set (continuous inputs and states); set discrete variables \
-                 in Event Mode (call fmi2EnterEventMode first)",
-        );
-        if let (Some(why), true) = (only_reals, vrs.is_empty()) {
+        .then(|| {
+            format!(
+                "in Continuous-Time Mode only Reals can be set (continuous inputs and states); set discrete variables \
+                 in Event Mode (call {}EnterEventMode first)",
+                self.dialect.prefix
+            )
+        });
+        if let (Some(why), true) = (&only_reals, vrs.is_empty()) {
             return Err(log.error(why));
         }
-        let requested = values.requested(self.standard);
+        let requested = values.requested();
         // Check everything first so that a rejected call changes nothing.
         for (i, &vr) in vrs.iter().enumerate() {
             if self.is_time(vr, requested) {
-                return Err(log.error("'time' is the independent variable: set it with fmi3SetTime (Model Exchange)"));
+                return Err(log.error(&format!(
+                    "'time' is the independent variable: set it with {}SetTime (Model Exchange)",
+                    self.dialect.prefix
+                )));
             }
-            let (index, v) = self.table.lookup_as(log, vr, requested)?;
+            let (index, v) = self.table.lookup_as(log, vr, requested, self.dialect)?;
             let state = self.table.state_slot(index).is_some();
-            if let Some(why) = set_refusal(v, state, self.phase, self.standard).or(only_reals.map(str::to_owned)) {
+            if let Some(why) = set_refusal(v, state, self.phase, self.dialect).or(only_reals.clone()) {
                 return Err(log.error(&why));
             }
             let verdict = match &values {
@@ -562,7 +481,7 @@ impl<M: Model> Core<M> {
                     .map_err(|_| format!("value {} for '{}' is not an item of its enumeration", x[i], v.name))
                     .and_then(|x| check_integer(v, x)),
                 Incoming::Boolean(x) if !matches!(x[i], 0 | 1) => {
-                    let fmi = self.standard.prefix();
+                    let fmi = self.dialect.prefix;
                     Err(format!("value {} for '{}' is neither {fmi}True (1) nor {fmi}False (0)", x[i], v.name))
                 }
                 Incoming::Boolean(_) | Incoming::String(_) => Ok(()),
@@ -572,7 +491,7 @@ impl<M: Model> Core<M> {
         // Continuous states are set through the model's state vector, all of them at once.
         let mut states: Option<Vec<f64>> = None;
         for (i, &vr) in vrs.iter().enumerate() {
-            let (index, v) = self.table.lookup_as(log, vr, requested)?;
+            let (index, v) = self.table.lookup_as(log, vr, requested, self.dialect)?;
             if let (Some(slot), Incoming::Real(x)) = (self.table.state_slot(index), &values) {
                 let table = &self.table;
                 let model = &self.model;
@@ -592,7 +511,13 @@ impl<M: Model> Core<M> {
                 (Access::Boolean(_, Some(f)), Incoming::Boolean(x)) => f(model, x[i] == 1),
                 (Access::String(_, Some(f)), Incoming::String(x)) => f(model, x[i].clone()),
                 // The table check at instantiation proves every settable variable has a setter of its type.
-                _ => return Err(log.error(&format!("'{}' has no setter of type {}", v.name, requested.name()))),
+                _ => {
+                    return Err(log.error(&format!(
+                        "'{}' has no setter of type {}",
+                        v.name,
+                        requested.name(self.dialect)
+                    )));
+                }
             }
         }
         if let Some(x) = states {
@@ -604,11 +529,11 @@ impl<M: Model> Core<M> {
 
     pub fn get_values(&mut self, log: &Log, vrs: &[u32], mut out: Outgoing) -> CallResult {
         self.require(log, Call::Get)?;
-        let requested = out.requested(self.standard);
+        let requested = out.requested();
         for &vr in vrs {
             if !self.is_time(vr, requested) {
-                let (_, v) = self.table.lookup_as(log, vr, requested)?;
-                if let Some(why) = get_refusal(&self.table.vars, v, self.phase, self.standard) {
+                let (_, v) = self.table.lookup_as(log, vr, requested, self.dialect)?;
+                if let Some(why) = get_refusal(&self.table.vars, v, self.phase, self.dialect) {
                     return Err(log.error(&why));
                 }
             }
@@ -629,7 +554,7 @@ impl<M: Model> Core<M> {
                 }
                 continue;
             }
-            let (_, v) = self.table.lookup_as(log, vr, requested)?;
+            let (_, v) = self.table.lookup_as(log, vr, requested, self.dialect)?;
             match (&v.access, &mut out) {
                 (Access::Real(f, _), Outgoing::Real(x)) => x[i] = f(model),
                 (Access::Integer(f, _), Outgoing::Integer(x)) => x[i] = f(model),
@@ -640,7 +565,13 @@ impl<M: Model> Core<M> {
                     x[i] = self.string_buffer.last().expect("just pushed").as_ptr();
                 }
                 // The table check at instantiation proves every variable has a getter of its type.
-                _ => return Err(log.error(&format!("'{}' has no getter of type {}", v.name, requested.name()))),
+                _ => {
+                    return Err(log.error(&format!(
+                        "'{}' has no getter of type {}",
+                        v.name,
+                        requested.name(self.dialect)
+                    )));
+                }
             }
         }
         Ok(())
@@ -652,7 +583,7 @@ impl<M: Model> Core<M> {
         self.require(log, call)?;
         match vrs.first() {
             None => Ok(()),
-            Some(&vr) => self.table.lookup_as(log, vr, Requested::Other(type_name)).map(|_| ()),
+            Some(&vr) => self.table.lookup_as(log, vr, Requested::Other(type_name), self.dialect).map(|_| ()),
         }
     }
 
@@ -717,7 +648,7 @@ impl<M: Model> Core<M> {
             Err(StepError::Discard(m)) => {
                 log.report(Status::Discard, &m);
                 // FMI 3.0, section 2.2.3: after fmi3Discard the FMU is in the state it was in.
-                if self.standard == Standard::Fmi2 {
+                if self.dialect.discard_fails_step {
                     self.phase = StepFailed;
                 }
                 self.last_step_status = Status::Discard;
@@ -750,7 +681,7 @@ impl<M: Model> Core<M> {
         self.time = 0.0;
         self.experiment = DEFAULT_EXPERIMENT;
         self.last_step_status = Status::Ok;
-        log.event("reset to the state after fmi2Instantiate");
+        log.event(&format!("reset to the state after {}Instantiate", self.dialect.prefix));
         Ok(())
     }
 
@@ -766,11 +697,10 @@ impl<M: Model> Core<M> {
     ) -> CallResult {
         self.require(log, Call::DirectionalDerivative)?;
         if !M::provides_directional_derivative() {
-            let fmi3 = self.standard == Standard::Fmi3;
-            return Err(log.error(&format!("not supported: {}", DIRECTIONAL_DERIVATIVES.refusal(fmi3))));
+            return Err(log.error(&format!("not supported: {}", DIRECTIONAL_DERIVATIVES.refusal(self.dialect))));
         }
         for &vr in unknowns {
-            let (_, v) = self.table.lookup_as(log, vr, requested(self.standard, BaseType::Real, false))?;
+            let (_, v) = self.table.lookup_as(log, vr, Requested::Values(Values::Real), self.dialect)?;
             if v.derivative_of.is_none() && v.causality != Causality::Output {
                 return Err(log.error(&format!(
                     "'{}' (value reference {vr}) is not an unknown: give state derivatives or outputs",
@@ -779,7 +709,7 @@ impl<M: Model> Core<M> {
             }
         }
         for &vr in knowns {
-            let (_, v) = self.table.lookup_as(log, vr, requested(self.standard, BaseType::Real, false))?;
+            let (_, v) = self.table.lookup_as(log, vr, Requested::Values(Values::Real), self.dialect)?;
             if !is_state(&self.table.vars, v.name) && v.causality != Causality::Input {
                 return Err(log.error(&format!(
                     "'{}' (value reference {vr}) is not a known: give continuous states or inputs",
@@ -834,7 +764,7 @@ impl<M: Model> Core<M> {
             return Err(log.error(&format!(
                 "not allowed in state Event Mode for an FMU with continuous states; call {}EnterContinuousTimeMode \
                  first",
-                self.standard.prefix()
+                self.dialect.prefix
             )));
         }
         if !time.is_finite() {
@@ -911,7 +841,7 @@ impl<M: Model> Core<M> {
         // the capability.
         self.require(log, Call::DirectionalDerivative)?;
         if !M::provides_directional_derivative() {
-            return Err(log.error(&format!("not supported: {}", ADJOINT_DERIVATIVES.refusal(true))));
+            return Err(log.error(&format!("not supported: {}", ADJOINT_DERIVATIVES.refusal(self.dialect))));
         }
         if let Some(i) = seed.iter().position(|v| !v.is_finite()) {
             return Err(log.error(&format!("seed[{i}] = {} is not finite", seed[i])));

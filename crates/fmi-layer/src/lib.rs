@@ -23,11 +23,15 @@
 //!
 //! The front ends (`fmi2`, `fmi3`) decode their standard's arguments, add what only their
 //! standard has (FMI 2.0's status functions; FMI 3.0's array counts, byte Booleans, Int64
-//! Enumerations, the independent variable, out-arguments) and write their standard's XML.
+//! Enumerations, the independent variable, out-arguments), state their standard's rules and names
+//! as a [`Dialect`] (its own call-state rows, state and type names, the rules only FMI 2.0 has),
+//! and write their standard's XML. The core branches on a dialect's data only, never on which
+//! standard it serves.
 
 pub mod boundary;
 pub mod capabilities;
 pub mod description;
+pub mod dialect;
 pub mod fmi2;
 pub mod fmi3;
 pub mod instance;
@@ -39,6 +43,7 @@ pub mod status;
 pub mod testing;
 pub mod xml;
 
+pub use dialect::Dialect;
 pub use fmi2::types::Fmi2Status;
 pub use log::Log;
 pub use model::Named;
@@ -46,4 +51,4 @@ pub use model::{
     Causality, EnumItem, EventUpdate, Experiment, Initial, InstantiateContext, Interface, Model, ModelInfo, StepError,
     Unit, VarType, Variability, Variable,
 };
-pub use status::{Standard, Status};
+pub use status::Status;

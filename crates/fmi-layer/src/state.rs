@@ -47,22 +47,6 @@ impl Phase {
         }
     }
 
-    /// Whether the state has a name of its own in `standard`: FMI 3.0 has no Step Failed (a
-    /// discarded step stays in Step Mode) and calls the state after an Error Terminated.
-    pub fn listed_in(self, standard: crate::status::Standard) -> bool {
-        standard == crate::status::Standard::Fmi2 || !matches!(self, Self::StepFailed | Self::Error)
-    }
-
-    /// The state's name in the standard's own words (FMI 3.0 calls Step Complete "Step Mode", and
-    /// the state an Error leaves the instance in Terminated).
-    pub fn name_in(self, standard: crate::status::Standard) -> &'static str {
-        match (self, standard) {
-            (Self::StepComplete, crate::status::Standard::Fmi3) => "Step Mode",
-            (Self::Error, crate::status::Standard::Fmi3) => "Terminated (after an Error)",
-            _ => self.name(),
-        }
-    }
-
     pub fn name(self) -> &'static str {
         match self {
             Self::Instantiated => "Instantiated",

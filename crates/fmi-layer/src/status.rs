@@ -1,4 +1,4 @@
-//! The status every call returns, and the two standards' names for things.
+//! The status every call returns.
 
 /// The status of a call, ordered from best to worst so that folding is `max`: the codes of
 /// fmi2Status and fmi3Status alike (FMI 3.0 has no Pending, which this layer never returns).
@@ -17,23 +17,5 @@ impl Status {
     /// The status of two things done in one call: the worse of the two (Pending is not folded).
     pub fn fold(self, other: Self) -> Self {
         self.max(other)
-    }
-}
-
-/// The FMI standard an instance was created through: what its messages call things.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Standard {
-    #[default]
-    Fmi2,
-    Fmi3,
-}
-
-impl Standard {
-    /// The function-name prefix of the standard.
-    pub fn prefix(self) -> &'static str {
-        match self {
-            Self::Fmi2 => "fmi2",
-            Self::Fmi3 => "fmi3",
-        }
     }
 }

@@ -545,11 +545,11 @@ fn each_fixed_capability_is_declared_as_its_data_says_in_both_standards() {
     }
     assert_eq!(declared, 18, "every attribute of the data is checked in each standard that has it");
     assert_eq!(
-        c::INTERPOLATE_INPUTS.refusal(false),
+        c::INTERPOLATE_INPUTS.refusal(&fmi_layer::fmi2::entry::DIALECT),
         "canInterpolateInputs is false; inputs are held constant over a step"
     );
     assert_eq!(
-        c::DIRECTIONAL_DERIVATIVES.refusal(true),
+        c::DIRECTIONAL_DERIVATIVES.refusal(&fmi_layer::fmi3::entry::DIALECT),
         "providesDirectionalDerivatives is false; the model has no Jacobian"
     );
 }

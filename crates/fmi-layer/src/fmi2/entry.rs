@@ -6,11 +6,33 @@ use std::path::PathBuf;
 
 use crate::boundary::{self, ArrayNames, Handle, Request, call, out, strings, text};
 use crate::fmi2::types::*;
-use crate::instance::{Call, CallResult, Core, Incoming, Outgoing, allowed_in_both};
+use crate::instance::{Call, CallResult, Core, Dialect, Incoming, Outgoing, Values, allowed_in_both};
 use crate::log::{Log, LogSink};
+use crate::model::VarType;
 use crate::model::{Interface, Model};
 use crate::state::Phase::{self, *};
-use crate::status::Standard;
+
+/// FMI 2.0's rules and names, where they differ from FMI 3.0's.
+pub static DIALECT: Dialect = Dialect {
+    name: "FMI 2.0",
+    prefix: "fmi2",
+    allowed,
+    phase_name: Phase::name,
+    lists_phase: |_| true,
+    type_name: |ty: &VarType| ty.base().name(),
+    values_name: |values| match values {
+        Values::Real => "Real",
+        Values::Integer | Values::Int64 => "Integer",
+        Values::Boolean => "Boolean",
+        Values::String => "String",
+    },
+    attribute_name: |fmi2, _| fmi2,
+    enumerations_as_integers: true,
+    independent: None,
+    initialization_reads_initial_unknowns_only: true,
+    continuous_time_sets_reals_only: true,
+    discard_fails_step: true,
+};
 
 /// FMI 2.0's call-state table (sections 3.2.3 and 4.2.4): its own rows where FMI 3.0's differ,
 /// the shared ones otherwise.
@@ -87,8 +109,7 @@ pub unsafe fn instantiate<M: Model>(
     unsafe {
         boundary::instantiate::<M>(Request {
             function: "fmi2Instantiate",
-            standard: Standard::Fmi2,
-            allowed,
+            dialect: &DIALECT,
             sink: Box::new(Fmi2Sink(callbacks)),
             instance_name,
             token: guid,

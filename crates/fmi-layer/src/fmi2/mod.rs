@@ -240,7 +240,7 @@ macro_rules! export_fmi2 {
                     b::unsupported::<M>(
                         c,
                         "fmi2SetRealInputDerivatives",
-                        &$crate::capabilities::INTERPOLATE_INPUTS.refusal(false),
+                        &$crate::capabilities::INTERPOLATE_INPUTS.refusal(&e::DIALECT),
                     )
                 }
             }
@@ -256,7 +256,7 @@ macro_rules! export_fmi2 {
                     b::unsupported::<M>(
                         c,
                         "fmi2GetRealOutputDerivatives",
-                        &$crate::capabilities::MAX_OUTPUT_DERIVATIVE_ORDER.refusal(false),
+                        &$crate::capabilities::MAX_OUTPUT_DERIVATIVE_ORDER.refusal(&e::DIALECT),
                     )
                 }
             }
@@ -272,7 +272,11 @@ macro_rules! export_fmi2 {
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
                 unsafe {
-                    b::unsupported::<M>(c, "fmi2CancelStep", &$crate::capabilities::RUN_ASYNCHRONOUSLY.refusal(false))
+                    b::unsupported::<M>(
+                        c,
+                        "fmi2CancelStep",
+                        &$crate::capabilities::RUN_ASYNCHRONOUSLY.refusal(&e::DIALECT),
+                    )
                 }
             }
             #[unsafe(no_mangle)]

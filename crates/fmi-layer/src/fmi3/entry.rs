@@ -7,11 +7,46 @@ use std::path::PathBuf;
 
 use crate::boundary::{self, ArrayNames, Handle, Request, call, out, slice, strings};
 use crate::fmi3::types::*;
-use crate::instance::{Call, CallResult, Core, Incoming, Outgoing, allowed_in_both};
+use crate::instance::{Call, CallResult, Core, Dialect, Incoming, Outgoing, Values, allowed_in_both};
 use crate::log::{Log, LogSink};
 use crate::model::{Interface, Model};
+use crate::model::{TIME_VR, VarType};
 use crate::state::Phase::{self, *};
-use crate::status::Standard;
+
+/// FMI 3.0's rules and names, where they differ from FMI 2.0's.
+pub static DIALECT: Dialect = Dialect {
+    name: "FMI 3.0",
+    prefix: "fmi3",
+    allowed,
+    // Step Complete is Step Mode; the state an Error leaves is Terminated (section 2.3.1).
+    phase_name: |phase| match phase {
+        Phase::StepComplete => "Step Mode",
+        Phase::Error => "Terminated (after an Error)",
+        other => other.name(),
+    },
+    // A discarded step stays in Step Mode (section 2.2.3): no Step Failed.
+    lists_phase: |phase| !matches!(phase, Phase::StepFailed | Phase::Error),
+    type_name: |ty: &VarType| match ty {
+        VarType::Real { .. } => "Float64",
+        VarType::Integer { .. } => "Int32",
+        VarType::Enumeration { .. } => "Enumeration (Int64)",
+        VarType::Boolean { .. } => "Boolean",
+        VarType::String { .. } => "String",
+    },
+    values_name: |values| match values {
+        Values::Real => "Float64",
+        Values::Integer => "Int32",
+        Values::Int64 => "Enumeration (Int64)",
+        Values::Boolean => "Boolean",
+        Values::String => "String",
+    },
+    attribute_name: |_, fmi3| fmi3,
+    enumerations_as_integers: false,
+    independent: Some(TIME_VR),
+    initialization_reads_initial_unknowns_only: false,
+    continuous_time_sets_reals_only: false,
+    discard_fails_step: false,
+};
 
 /// FMI 3.0's call-state table: its own rows where FMI 2.0's differ, the shared ones otherwise.
 pub fn allowed(call: Call) -> &'static [Phase] {
@@ -51,7 +86,7 @@ pub unsafe fn instantiate<M: Model>(
             Err(format!("{id} is a Co-Simulation FMU only: it has no Model Exchange interface"))
         }
         Interface::CoSimulation if event_mode_used && !crate::capabilities::HAS_EVENT_MODE.value => {
-            Err(format!("eventModeUsed is true, but {}", crate::capabilities::HAS_EVENT_MODE.refusal(true)))
+            Err(format!("eventModeUsed is true, but {}", crate::capabilities::HAS_EVENT_MODE.refusal(&DIALECT)))
         }
         i => Ok(i),
     };
@@ -65,8 +100,7 @@ pub unsafe fn instantiate<M: Model>(
     unsafe {
         boundary::instantiate::<M>(Request {
             function,
-            standard: Standard::Fmi3,
-            allowed,
+            dialect: &DIALECT,
             sink: Box::new(Fmi3Sink { log_message, environment }),
             instance_name,
             token,

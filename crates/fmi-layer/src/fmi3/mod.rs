@@ -51,9 +51,9 @@ macro_rules! export_fmi3 {
                 fmi3SetIntervalFraction: "this FMU has no clocks";
                 fmi3SetShiftDecimal: "this FMU has no clocks";
                 fmi3SetShiftFraction: "this FMU has no clocks";
-                fmi3EvaluateDiscreteStates: &$crate::capabilities::EVALUATE_DISCRETE_STATES.refusal(true);
-                fmi3EnterStepMode: &$crate::capabilities::HAS_EVENT_MODE.refusal(true);
-                fmi3GetOutputDerivatives: &$crate::capabilities::MAX_OUTPUT_DERIVATIVE_ORDER.refusal(true);
+                fmi3EvaluateDiscreteStates: &$crate::capabilities::EVALUATE_DISCRETE_STATES.refusal(&e::DIALECT);
+                fmi3EnterStepMode: &$crate::capabilities::HAS_EVENT_MODE.refusal(&e::DIALECT);
+                fmi3GetOutputDerivatives: &$crate::capabilities::MAX_OUTPUT_DERIVATIVE_ORDER.refusal(&e::DIALECT);
                 fmi3ActivateModelPartition: "this FMU has no Scheduled Execution interface";
             }
 
