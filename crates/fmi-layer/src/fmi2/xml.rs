@@ -34,9 +34,9 @@ struct ModelDescription<'a> {
     #[serde(rename = "@numberOfEventIndicators")]
     event_indicators: usize,
     #[serde(rename = "ModelExchange", skip_serializing_if = "Option::is_none")]
-    model_exchange: Option<ModelExchange<'a>>,
+    model_exchange: Option<Interface<'a>>,
     #[serde(rename = "CoSimulation")]
-    co_simulation: CoSimulation<'a>,
+    co_simulation: Interface<'a>,
     #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
     unit_definitions: Option<UnitDefinitions>,
     #[serde(rename = "TypeDefinitions", skip_serializing_if = "Option::is_none")]
@@ -51,40 +51,24 @@ struct ModelDescription<'a> {
     model_structure: ModelStructure,
 }
 
+/// `<ModelExchange>` or `<CoSimulation>`: the attributes both have, in the schema's order around
+/// each interface's own (`None` where the interface has no such attribute).
 #[derive(Serialize)]
-struct CoSimulation<'a> {
+struct Interface<'a> {
     #[serde(rename = "@modelIdentifier")]
     model_identifier: &'a str,
     #[serde(rename = "@needsExecutionTool")]
     needs_execution_tool: bool,
-    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
-    variable_step: bool,
-    #[serde(rename = "@canInterpolateInputs")]
-    interpolate_inputs: bool,
-    #[serde(rename = "@maxOutputDerivativeOrder")]
-    max_output_derivative_order: u32,
-    #[serde(rename = "@canRunAsynchronuously")]
-    asynchronous: bool,
-    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
-    once_per_process: bool,
-    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
-    no_memory_functions: bool,
-    #[serde(rename = "@canGetAndSetFMUstate")]
-    get_set_state: bool,
-    #[serde(rename = "@canSerializeFMUstate")]
-    serialize_state: bool,
-    #[serde(rename = "@providesDirectionalDerivative")]
-    directional_derivative: bool,
-}
-
-#[derive(Serialize)]
-struct ModelExchange<'a> {
-    #[serde(rename = "@modelIdentifier")]
-    model_identifier: &'a str,
-    #[serde(rename = "@needsExecutionTool")]
-    needs_execution_tool: bool,
-    #[serde(rename = "@completedIntegratorStepNotNeeded")]
-    completed_integrator_step_not_needed: bool,
+    #[serde(rename = "@completedIntegratorStepNotNeeded", skip_serializing_if = "Option::is_none")]
+    completed_integrator_step_not_needed: Option<bool>,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize", skip_serializing_if = "Option::is_none")]
+    variable_step: Option<bool>,
+    #[serde(rename = "@canInterpolateInputs", skip_serializing_if = "Option::is_none")]
+    interpolate_inputs: Option<bool>,
+    #[serde(rename = "@maxOutputDerivativeOrder", skip_serializing_if = "Option::is_none")]
+    max_output_derivative_order: Option<u32>,
+    #[serde(rename = "@canRunAsynchronuously", skip_serializing_if = "Option::is_none")]
+    asynchronous: Option<bool>,
     #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
     once_per_process: bool,
     #[serde(rename = "@canNotUseMemoryManagementFunctions")]
@@ -224,7 +208,6 @@ fn indices<M>(vars: &[Variable<M>], names: &Option<Vec<&'static str>>) -> Option
 }
 
 pub(crate) fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, capabilities: &Capabilities) -> String {
-    let directional_derivative = capabilities.directional_derivative;
     let simple_types: Vec<_> = vars
         .iter()
         .filter_map(|v| match &v.ty {
@@ -263,6 +246,21 @@ pub(crate) fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, ca
         .filter(|(_, v)| is_initial_unknown(vars, v))
         .map(|(i, v)| Unknown { index: i + 1, dependencies: indices(vars, &v.initial_dependencies) })
         .collect();
+    let interface = |co_simulation: bool| Interface {
+        model_identifier: info.model_identifier,
+        needs_execution_tool: caps::NEEDS_EXECUTION_TOOL.value,
+        completed_integrator_step_not_needed: (!co_simulation)
+            .then_some(caps::COMPLETED_INTEGRATOR_STEP_NOT_NEEDED.value),
+        variable_step: co_simulation.then_some(caps::VARIABLE_STEP.value),
+        interpolate_inputs: co_simulation.then_some(caps::INTERPOLATE_INPUTS.value),
+        max_output_derivative_order: co_simulation.then_some(caps::MAX_OUTPUT_DERIVATIVE_ORDER.value),
+        asynchronous: co_simulation.then_some(caps::RUN_ASYNCHRONOUSLY.value),
+        once_per_process: caps::ONLY_ONCE_PER_PROCESS.value,
+        no_memory_functions: caps::NO_MEMORY_MANAGEMENT.value,
+        get_set_state: caps::GET_AND_SET_STATE.value,
+        serialize_state: caps::SERIALIZE_STATE.value,
+        directional_derivative: capabilities.directional_derivative,
+    };
     let md = ModelDescription {
         fmi_version: "2.0",
         model_name: info.model_identifier,
@@ -274,29 +272,8 @@ pub(crate) fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, ca
         generation_tool: GENERATION_TOOL,
         naming: "flat",
         event_indicators: capabilities.model_exchange.unwrap_or(0),
-        model_exchange: capabilities.model_exchange.map(|_| ModelExchange {
-            model_identifier: info.model_identifier,
-            needs_execution_tool: caps::NEEDS_EXECUTION_TOOL.value,
-            completed_integrator_step_not_needed: caps::COMPLETED_INTEGRATOR_STEP_NOT_NEEDED.value,
-            once_per_process: caps::ONLY_ONCE_PER_PROCESS.value,
-            no_memory_functions: caps::NO_MEMORY_MANAGEMENT.value,
-            get_set_state: caps::GET_AND_SET_STATE.value,
-            serialize_state: caps::SERIALIZE_STATE.value,
-            directional_derivative,
-        }),
-        co_simulation: CoSimulation {
-            model_identifier: info.model_identifier,
-            needs_execution_tool: caps::NEEDS_EXECUTION_TOOL.value,
-            variable_step: caps::VARIABLE_STEP.value,
-            interpolate_inputs: caps::INTERPOLATE_INPUTS.value,
-            max_output_derivative_order: caps::MAX_OUTPUT_DERIVATIVE_ORDER.value,
-            asynchronous: caps::RUN_ASYNCHRONOUSLY.value,
-            once_per_process: caps::ONLY_ONCE_PER_PROCESS.value,
-            no_memory_functions: caps::NO_MEMORY_MANAGEMENT.value,
-            get_set_state: caps::GET_AND_SET_STATE.value,
-            serialize_state: caps::SERIALIZE_STATE.value,
-            directional_derivative,
-        },
+        model_exchange: capabilities.model_exchange.map(|_| interface(false)),
+        co_simulation: interface(true),
         unit_definitions: unit_definitions(info, vars),
         type_definitions: (!simple_types.is_empty()).then_some(TypeDefinitions { types: simple_types }),
         log_categories: log_categories(info),
