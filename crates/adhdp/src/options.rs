@@ -295,7 +295,7 @@ pub const MAX_STUCK_TRIALS: i64 = 1_000;
 
 /// Every option of [`LearnerConfig`], in the controller FMU's parameter order.
 pub static OPTIONS: &[LearnerOption] = &[
-    choice!("algorithm", Common, crate::Algorithm, algorithm).doc(
+    choice!("algorithm", Common, crate::config::Algorithm, algorithm).doc(
         "Learner: ADHDP(lambda) (lambda = 0 is ADHDP), HDP(lambda) with a model network, or a linear model's LQR re-solved online",
         "the learner: `adhdp` (0), `hdp` (1) or `model_lqr` (2), above",
     ),
@@ -304,11 +304,11 @@ pub static OPTIONS: &[LearnerOption] = &[
         "trace decay λ; 0 is ADHDP (HDP with `hdp`)",
     ),
     real!("gamma", Common, gamma).range(Inclusive(0.0), Inclusive(1.0)).doc("Discount factor gamma", "discount γ"),
-    int!("n_hidden", Common, n_hidden).ints(1, Some(crate::MAX_HIDDEN as i64)).doc(
+    int!("n_hidden", Common, n_hidden).ints(1, Some(crate::config::MAX_HIDDEN as i64)).doc(
         "Hidden neurons of every network (structural)",
         "hidden neurons of every network",
     ),
-    choice!("activation", Common, crate::Activation, activation).doc(
+    choice!("activation", Common, crate::net::Activation, activation).doc(
         "Activation of the hidden layers of the actor and critic",
         "hidden and actor-output activation: `(1 − e^−z)/(1 + e^−z)` (Si & Wang), or `tanh` (1)",
     ),
@@ -356,7 +356,7 @@ pub static OPTIONS: &[LearnerOption] = &[
         "the actor cycles stop once the actor error passes it",
     ),
     real!("Uc", Common, uc).doc("Desired ultimate objective of the actor error J - Uc", "desired objective `U_c`"),
-    choice!("stop_rule", Common, crate::StopRule, stop_rule).doc(
+    choice!("stop_rule", Common, crate::config::StopRule, stop_rule).doc(
         "Inner-loop stop rule: when a critic or actor cycle loop stops before its Nc or Na cycles",
         "stop a loop when `½e² < T` (Si & Wang's program) or `absolute` (1): `|e| < T` (the paper's words)",
     ),
@@ -388,14 +388,14 @@ pub static OPTIONS: &[LearnerOption] = &[
         "Restart the learning-rate schedule at every trial (else once per run)",
         "the schedule restarts at every trial (Si & Wang) or runs once over the whole run",
     ),
-    choice!("trace_cycles", Common, crate::TraceCycles, trace_cycles).doc(
+    choice!("trace_cycles", Common, crate::config::TraceCycles, trace_cycles).doc(
         "How the eligibility trace is used over the critic cycles of one step",
         "how the trace meets the internal cycles: each cycle moves along `γλ e(t−1) + ∂J(t)/∂W_c` at the current \
          weights (`refresh`), along the first cycle's trace unchanged (`frozen`, 1), or along the trace in the first \
          cycle and the plain gradient after (`first_cycle_only`, 2); the trace kept for the next step is always \
          `γλ e(t−1)` plus the gradient at the step's first evaluation",
     ),
-    choice!("failure_value", Common, crate::FailureValue, failure_value).doc(
+    choice!("failure_value", Common, crate::config::FailureValue, failure_value).doc(
         "The critic's target J(t) at a failure",
         "`J(t)` in `e_c` at a failure: the critic's own output (Si & Wang) or `zero` (1), a terminal value",
     ),
@@ -445,19 +445,19 @@ pub static OPTIONS: &[LearnerOption] = &[
         "initial weights and re-initialisations (ChaCha8, stream 1; the plant uses stream 0, so both may take the \
          run's seed)",
     ),
-    choice!("critic_rule", Adhdp, crate::CriticRule, critic_rule).doc(
+    choice!("critic_rule", Adhdp, crate::config::CriticRule, critic_rule).doc(
         "The critic's error and update rule",
         "the critic update as eq. 4 and 19-20 print it and Si & Wang's program does it (the gradient through J(t), J(t) \
          fitted to (J(t−1) − r)/γ, trace of ∂J(t)/∂W_c), or `temporal_difference` (1): TD(λ), J(t−1) moved toward \
          r + γJ(t) along a trace of ∂J(t−1)/∂W_c — the reading under which the paper's forward view (eq. 17-18) and \
          its equivalence (eq. 11) hold",
     ),
-    choice!("critic_action", Adhdp, crate::CriticAction, critic_action).doc(
+    choice!("critic_action", Adhdp, crate::config::CriticAction, critic_action).doc(
         "The action the critic sees",
         "the critic's action input: the actor's continuous u (the paper), or `applied` (1): the ±1 the plant received \
          (after exploration); the gradient actor rule then takes ∂J/∂u at ±1, straight through the sign",
     ),
-    choice!("actor_rule", Adhdp, crate::ActorRule, actor_rule).doc(
+    choice!("actor_rule", Adhdp, crate::config::ActorRule, actor_rule).doc(
         "The actor's update rule",
         "the actor update: gradient of `J − U_c` through ∂J/∂u (eq. 3, 5); `compare` (1): u moved toward the better of \
          J(x, +1) and J(x, −1) until `u a* > compare_margin`; `random_sign` (2): a diagnostic control, not a remedy — \
@@ -467,7 +467,7 @@ pub static OPTIONS: &[LearnerOption] = &[
         "With actor_rule = compare: the agreement u a* the actor is trained to",
         "agreement `u a*` the `compare` rule trains to (1 is never reached: the rule then runs all `Na` cycles)",
     ),
-    choice!("trace_kind", Adhdp, crate::TraceKind, trace_kind).doc(
+    choice!("trace_kind", Adhdp, crate::config::TraceKind, trace_kind).doc(
         "Kind of eligibility trace of the critic (eq. 19-20)",
         "the eligibility trace: eq. 20's `γλe + g`; `replacing` (1): per weight the larger in magnitude of `γλe` and \
          `g`; `dutch` (2): `γλe + (1 − l_c γλ e·g) g`. With λ = 0 all three are plain ADHDP bit for bit",
@@ -500,12 +500,12 @@ pub static OPTIONS: &[LearnerOption] = &[
         "Passes of the offline forward-view fit over the trial",
         "passes of the offline fit over the recorded trial",
     ),
-    choice!("model_action", Model, crate::ModelAction, model_network.action).doc(
+    choice!("model_action", Model, crate::config::ModelAction, model_network.action).doc(
         "hdp: how the actor's gradient reaches u through the bang-bang torque",
         "hdp: how ∂J/∂u reaches u through the bang-bang torque: the model at τ_max u (`surrogate`), or at the applied \
          ±τ_max, straight through the sign (`applied`, 1)",
     ),
-    choice!("model_target", Model, crate::ModelTarget, model_network.target).doc(
+    choice!("model_target", Model, crate::config::ModelTarget, model_network.target).doc(
         "hdp: what the model network predicts",
         "hdp: the model network predicts the scaled state's change over the step, or `next_state` (1)",
     ),
@@ -554,7 +554,7 @@ pub static OPTIONS: &[LearnerOption] = &[
         "model_lqr: weight R of the torque in the LQR cost",
         "model_lqr: R, the torque's weight",
     ),
-    choice!("lqr_explore", Model, crate::LqrExplore, model_lqr.explore).doc(
+    choice!("lqr_explore", Model, crate::config::LqrExplore, model_lqr.explore).doc(
         "model_lqr: the torque before the first model",
         "model_lqr: the torque before the first model: a random sign each step, or `random_surface` (0), τ_max \
          sign(w·x/scale) with w drawn per trial",

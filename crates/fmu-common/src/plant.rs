@@ -16,7 +16,7 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use simkit::{State, StepOutcome, TrialPlant, Trials};
 
-use crate::{DEFAULT_RESTART_DELAY, TrialEvent, TrialEvents};
+use crate::events::{DEFAULT_RESTART_DELAY, TrialEvent, TrialEvents};
 
 /// The parameters a plant is built from.
 pub type ConfigOf<D> = <<D as PlantDeclaration>::Plant as TrialPlant>::Config;
@@ -142,7 +142,7 @@ impl<D: PlantDeclaration> PlantSlave<D> {
 
 impl<D: PlantDeclaration> Model for PlantSlave<D> {
     fn info() -> ModelInfo {
-        crate::model_info(D::MODEL_IDENTIFIER, D::DESCRIPTION, D::DEFAULT_STEP_SIZE, D::DEFAULT_STOP_TIME)
+        crate::info::model_info(D::MODEL_IDENTIFIER, D::DESCRIPTION, D::DEFAULT_STEP_SIZE, D::DEFAULT_STOP_TIME)
     }
 
     fn variables() -> Vec<PlantVariable<D>> {

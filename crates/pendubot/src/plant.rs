@@ -5,7 +5,8 @@ use serde::{Deserialize, Serialize};
 
 use simkit::{Progress, StepOutcome, TrialPlant, Trials};
 
-use crate::{PendubotParams, StartDistribution, State, TrialRng};
+use crate::dynamics::{PendubotParams, State};
+use crate::trial::{StartDistribution, TrialRng};
 
 /// The box outside which a trial has failed (eq. 22): |q1| < q1_max and |q2| < q2_max.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -4,7 +4,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_core::SeedableRng;
 use serde::{Deserialize, Serialize};
 
-use crate::State;
+use crate::dynamics::State;
 
 simkit::named_reals! {
     /// The centre of the trial starts, (q1, dq1, q2, dq2) in rad and rad/s.

@@ -9,14 +9,12 @@ pub mod generated;
 mod plant;
 pub mod random;
 pub mod rk4;
+mod state;
 mod trials;
 
 pub use plant::{Progress, StepOutcome, TrialPlant};
+pub use state::State;
 pub use trials::Trials;
-
-/// The state of a four-state plant: (q1, dq1, q2, dq2) for the pendubot, (theta, dtheta, x, dx)
-/// for the cart-pole.
-pub type State = nalgebra::Vector4<f64>;
 
 /// A fixed-size array of reals whose items have names: configuration files, `adhdp-run --set` and
 /// the FMUs use the names (`theta2`, `scale_dq1`), the code indexes it like the array it derefs to.

@@ -2,7 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::{State, Trials};
+use crate::state::State;
+use crate::trials::Trials;
 
 /// Where a plant is: its state and its trial bookkeeping.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -3,7 +3,7 @@
 //! integrator of every plant of the project, so that their arithmetic, and hence their seeded
 //! runs, are the same everywhere.
 
-use crate::State;
+use crate::state::State;
 
 /// One RK4 step of length `dt` of dx/dt = f(x).
 #[inline]
