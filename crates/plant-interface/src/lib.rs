@@ -1,0 +1,301 @@
+//! A plant's interface as a learning controller sees it, read from a TOML file: the measured
+//! states (name, unit, input scale, optional failure bound), the actuators (name, unit, limits,
+//! bang-bang or continuous), where failures come from, the sample period, and the learner with
+//! its options. `interfaces/pendubot.toml` and `interfaces/cartpole.toml` are the shipped examples;
+//! docs/own-plant.md describes every field.
+//!
+//! Pure code: no FMI. Reading a file checks everything it can say on its own, naming the field;
+//! [`PlantInterface::learner_config`] turns it into the learner's configuration through the option
+//! table (`adhdp::OPTIONS`), refusing what the learners of this build cannot take, by name.
+
+#![forbid(unsafe_code)]
+
+use adhdp::{Access, Algorithm, Choice, LearnerConfig};
+use serde::Deserialize;
+
+/// The most measured states an interface may declare.
+pub const MAX_STATES: usize = 12;
+/// The most actuators an interface may declare.
+pub const MAX_ACTUATORS: usize = 4;
+/// The plant shape the learners of this build take: (states, actuators). Interfaces of other
+/// shapes are read and checked, and refused by [`PlantInterface::learner_config`].
+pub const LEARNER_SHAPE: (usize, usize) = (4, 1);
+
+/// The learner options an interface sets through its own fields, not through `[learner.options]`.
+const FROM_THE_INTERFACE: [(&str, &str); 6] = [
+    ("algorithm", "learner.algorithm"),
+    ("tau_max", "the actuator's min and max"),
+    ("scale_q1", "the scale of the first state"),
+    ("scale_dq1", "the scale of the second state"),
+    ("scale_q2", "the scale of the third state"),
+    ("scale_dq2", "the scale of the fourth state"),
+];
+
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlantInterface {
+    pub plant: Plant,
+    pub states: Vec<State>,
+    pub actuators: Vec<Actuator>,
+    pub failure: Failure,
+    pub learner: Learner,
+}
+
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Plant {
+    /// The plant's name, for the packaged controller's description.
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// Seconds between two controller steps.
+    pub sample_period: f64,
+}
+
+/// A measured state, an input of the controller.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct State {
+    pub name: String,
+    #[serde(default)]
+    pub unit: Option<String>,
+    #[serde(default)]
+    pub description: String,
+    /// The learner sees the state divided by this (> 0).
+    pub scale: f64,
+    /// With `failure.source = "box"`: the trial fails when |state| reaches this (> 0).
+    #[serde(default)]
+    pub failure_bound: Option<f64>,
+}
+
+/// How an actuator acts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ActuatorKind {
+    /// `max` when the learner's action is positive, else `min`.
+    BangBang,
+    /// The learner's action scaled into [min, max].
+    Continuous,
+}
+
+/// An actuator, an output of the controller.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Actuator {
+    pub name: String,
+    #[serde(default)]
+    pub unit: Option<String>,
+    #[serde(default)]
+    pub description: String,
+    pub min: f64,
+    pub max: f64,
+    pub kind: ActuatorKind,
+}
+
+/// Where the controller learns that a trial has failed.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(tag = "source", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Failure {
+    /// A reward input from the plant: 0, or -1 on the step that failed (eq. 22).
+    Reward {
+        #[serde(default = "reward_input")]
+        input: String,
+    },
+    /// A Boolean failure input from the plant.
+    Failure {
+        #[serde(default = "failure_input")]
+        input: String,
+    },
+    /// The controller's own failure box: a trial fails when a state with a `failure_bound`
+    /// reaches it.
+    Box,
+}
+
+fn reward_input() -> String {
+    "r".into()
+}
+
+fn failure_input() -> String {
+    "failed".into()
+}
+
+impl Failure {
+    /// The plant's input the controller reads failures from, if any.
+    pub fn input(&self) -> Option<&str> {
+        match self {
+            Self::Reward { input } | Self::Failure { input } => Some(input),
+            Self::Box => None,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Learner {
+    /// `adhdp`, `hdp` or `model_lqr`.
+    pub algorithm: String,
+    /// Learner options by their names (docs/learners.md#options); the others keep their defaults.
+    #[serde(default)]
+    pub options: toml::Table,
+}
+
+/// Whether `name` can name a variable of a packaged FMU and a key of the harness: a letter or `_`,
+/// then letters, digits and `_`.
+fn is_identifier(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+fn positive(what: &str, v: f64) -> Result<(), String> {
+    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(format!("{what} = {v} must be finite and > 0")) }
+}
+
+impl PlantInterface {
+    /// Reads and checks an interface file's text; a message names the field at fault.
+    pub fn from_toml(text: &str) -> Result<Self, String> {
+        let interface: Self = toml::from_str(text).map_err(|e| e.to_string())?;
+        interface.check()?;
+        Ok(interface)
+    }
+
+    /// Reads and checks an interface file.
+    pub fn read(path: &std::path::Path) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        Self::from_toml(&text).map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    /// Everything the file can say wrong on its own.
+    pub fn check(&self) -> Result<(), String> {
+        positive("plant.sample_period", self.plant.sample_period)?;
+        let (n, m) = (self.states.len(), self.actuators.len());
+        if !(1..=MAX_STATES).contains(&n) {
+            return Err(format!("{n} states: an interface has 1 to {MAX_STATES} [[states]]"));
+        }
+        if !(1..=MAX_ACTUATORS).contains(&m) {
+            return Err(format!("{m} actuators: an interface has 1 to {MAX_ACTUATORS} [[actuators]]"));
+        }
+        let mut names: Vec<(&str, String)> = Vec::new();
+        for (i, s) in self.states.iter().enumerate() {
+            names.push((&s.name, format!("states[{i}]")));
+            positive(&format!("states[{i}] ({}).scale", s.name), s.scale)?;
+            if let Some(bound) = s.failure_bound {
+                positive(&format!("states[{i}] ({}).failure_bound", s.name), bound)?;
+            }
+        }
+        for (i, a) in self.actuators.iter().enumerate() {
+            names.push((&a.name, format!("actuators[{i}]")));
+            let at = format!("actuators[{i}] ({})", a.name);
+            if !(a.min.is_finite() && a.max.is_finite() && a.min < a.max) {
+                return Err(format!("{at}: min = {} and max = {} must be finite with min < max", a.min, a.max));
+            }
+        }
+        if let Some(input) = self.failure.input() {
+            names.push((input, "failure.input".into()));
+        }
+        for (k, (name, at)) in names.iter().enumerate() {
+            if !is_identifier(name) {
+                return Err(format!(
+                    "{at}: name '{name}' must start with a letter or '_' and hold only letters, digits and '_'"
+                ));
+            }
+            if let Some((_, first)) = names[..k].iter().find(|(other, _)| other == name) {
+                return Err(format!("{at}: name '{name}' is already the name of {first}"));
+            }
+        }
+        if self.failure == Failure::Box && self.states.iter().all(|s| s.failure_bound.is_none()) {
+            return Err("failure.source = \"box\" needs a failure_bound on at least one state".into());
+        }
+        if Algorithm::from_name(&self.learner.algorithm).is_none() {
+            return Err(format!(
+                "learner.algorithm = '{}' is none of {}",
+                self.learner.algorithm,
+                Algorithm::ITEMS.iter().map(|(_, name, _)| *name).collect::<Vec<_>>().join(", ")
+            ));
+        }
+        Ok(())
+    }
+
+    /// The learner's configuration: the defaults, the algorithm, the states' scales and the
+    /// actuator's torque, then `[learner.options]` through the option table, validated. What the
+    /// learners of this build cannot take is refused by name.
+    pub fn learner_config(&self) -> Result<LearnerConfig, String> {
+        let (n, m) = (self.states.len(), self.actuators.len());
+        let algorithm = Algorithm::from_name(&self.learner.algorithm).expect("checked");
+        if (n, m) != LEARNER_SHAPE {
+            return Err(format!(
+                "{n} states and {m} actuators: the learners of this build ({}) take {} states and {} actuator",
+                self.learner.algorithm, LEARNER_SHAPE.0, LEARNER_SHAPE.1
+            ));
+        }
+        let a = &self.actuators[0];
+        if a.kind == ActuatorKind::Continuous {
+            return Err(format!(
+                "actuators[0] ({}): the learners of this build drive bang-bang actuators only",
+                a.name
+            ));
+        }
+        if a.min != -a.max {
+            return Err(format!(
+                "actuators[0] ({}): min = {} and max = {}: the learners' bang-bang action is +-tau_max, so min must be -max",
+                a.name, a.min, a.max
+            ));
+        }
+        if self.failure == Failure::Box {
+            return Err("failure.source = \"box\": the learners of this build read failures from a reward input".into());
+        }
+        let mut cfg = LearnerConfig { algorithm, tau_max: a.max, ..LearnerConfig::default() };
+        for (i, s) in self.states.iter().enumerate() {
+            cfg.input_scale[i] = s.scale;
+        }
+        for (key, value) in &self.learner.options {
+            if let Some((_, place)) = FROM_THE_INTERFACE.iter().find(|(name, _)| name == key) {
+                return Err(format!("learner.options.{key}: set by {place}, not as an option"));
+            }
+            let option = adhdp::options::option(key).ok_or_else(|| {
+                format!("learner.options.{key}: no such option (the options are in docs/learners.md#options)")
+            })?;
+            set(option, &mut cfg, value).map_err(|e| format!("learner.options.{key}: {e}"))?;
+        }
+        cfg.validate().map_err(|e| format!("learner.options: {e}"))?;
+        Ok(cfg)
+    }
+}
+
+/// Sets one option from its TOML value: a real from a float or an integer, an integer, a flag, a
+/// choice by its name or its code.
+fn set(option: &adhdp::LearnerOption, cfg: &mut LearnerConfig, value: &toml::Value) -> Result<(), String> {
+    use toml::Value as V;
+    match (option.access, value) {
+        (Access::Real(_, set), V::Float(v)) => set(cfg, *v),
+        (Access::Real(_, set), V::Integer(v)) => set(cfg, *v as f64),
+        (Access::Integer(_, set), V::Integer(v)) => {
+            if *v < option.int_min || option.int_max.is_some_and(|hi| *v > hi) {
+                return Err(format!("{} = {v} must be {}", option.name, option.range_text()));
+            }
+            set(cfg, *v)
+        }
+        (Access::Flag(_, set), V::Boolean(v)) => set(cfg, *v),
+        (Access::Choice(_, set, items), value) => {
+            let items = items();
+            let code = match value {
+                V::String(name) => items.iter().position(|(item, _)| item == name).map(|i| i as i64),
+                V::Integer(code) => (0..items.len() as i64).contains(code).then_some(*code),
+                _ => None,
+            };
+            let listed: Vec<String> = items.iter().enumerate().map(|(i, (name, _))| format!("{i} = {name}")).collect();
+            let code = code.ok_or_else(|| format!("{value} is none of {}", listed.join(", ")))?;
+            set(cfg, code as i32)
+        }
+        (access, value) => {
+            let wanted = match access {
+                Access::Real(..) => "a number",
+                Access::Integer(..) => "an integer",
+                Access::Flag(..) => "true or false",
+                Access::Choice(..) => "a choice",
+            };
+            return Err(format!("{value} is not {wanted}"));
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,160 @@
+//! The shipped interface files describe the shipped FMUs and give the learners' configurations
+//! the project uses for them; a wrong field is refused with a message that names it.
+
+use std::path::Path;
+
+use adhdp::{Algorithm, LearnerConfig};
+use plant_interface::{ActuatorKind, Failure, PlantInterface};
+
+fn root() -> &'static Path {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+}
+
+fn example(name: &str) -> PlantInterface {
+    PlantInterface::read(&root().join("interfaces").join(format!("{name}.toml"))).unwrap()
+}
+
+/// The `<ScalarVariable ...>` opening tag of `name` in a checked-in model description.
+fn variable<'a>(xml: &'a str, name: &str) -> &'a str {
+    let start = xml.find(&format!("<ScalarVariable name=\"{name}\" ")).unwrap_or_else(|| panic!("no {name}"));
+    &xml[start..start + xml[start..].find('>').unwrap()]
+}
+
+#[test]
+fn each_example_names_its_fmus_variables_and_step() {
+    for (file, model) in [("pendubot", "Pendubot"), ("cartpole", "CartPole")] {
+        let interface = example(file);
+        let xml = std::fs::read_to_string(root().join(format!("modelDescription/{model}.xml"))).unwrap();
+        assert_eq!(interface.plant.name, model);
+        for s in &interface.states {
+            let v = variable(&xml, &s.name);
+            assert!(v.contains("causality=\"output\""), "{file}: {} is an output of {model}.fmu", s.name);
+            let unit = s.unit.as_deref().unwrap();
+            assert!(
+                xml.contains(&format!("name=\"{}\"", s.name))
+                    && xml[xml.find(v).unwrap()..].contains(&format!("unit=\"{unit}\""))
+            );
+        }
+        for a in &interface.actuators {
+            assert!(variable(&xml, &a.name).contains("causality=\"input\""), "{file}: {} is an input", a.name);
+        }
+        let input = interface.failure.input().unwrap();
+        assert!(variable(&xml, input).contains("causality=\"output\""), "{file}: {input} is an output of the plant");
+        assert!(xml.contains(&format!("stepSize=\"{}\"", interface.plant.sample_period)), "{file}: the FMU's step");
+    }
+}
+
+#[test]
+fn the_pendubot_example_is_the_default_model_lqr_controller() {
+    let cfg = example("pendubot").learner_config().unwrap();
+    assert_eq!(cfg, LearnerConfig { algorithm: Algorithm::ModelLqr, ..LearnerConfig::default() });
+}
+
+#[test]
+fn the_cartpole_example_takes_the_scales_and_force_of_si_and_wangs_preset() {
+    let interface = example("cartpole");
+    let preset: toml::Table =
+        toml::from_str(&std::fs::read_to_string(root().join("presets/cartpole-si.toml")).unwrap()).unwrap();
+    let learner = preset["learner"].as_table().unwrap();
+    let scales = learner["input_scale"].as_table().unwrap();
+    let cfg = interface.learner_config().unwrap();
+    let mut expected = LearnerConfig {
+        algorithm: Algorithm::ModelLqr,
+        tau_max: learner["tau_max"].as_float().unwrap(),
+        gamma: learner["gamma"].as_float().unwrap(),
+        ..LearnerConfig::default()
+    };
+    for (i, name) in ["scale_q1", "scale_dq1", "scale_q2", "scale_dq2"].into_iter().enumerate() {
+        expected.input_scale[i] = scales[name].as_float().unwrap();
+    }
+    assert_eq!(cfg, expected);
+    assert_eq!(interface.actuators[0].kind, ActuatorKind::BangBang);
+    assert_eq!(interface.failure, Failure::Reward { input: "r".into() });
+}
+
+#[test]
+fn options_are_set_by_name_with_their_types_and_ranges() {
+    let base = std::fs::read_to_string(root().join("interfaces/pendubot.toml")).unwrap();
+    let with = |options: &str| {
+        let text = base.replace("[learner.options]\nseed = 0", &format!("[learner.options]\n{options}"));
+        PlantInterface::from_toml(&text).and_then(|i| i.learner_config())
+    };
+    let cfg = with("lqr_r = 2\nlqr_every = 7\nlearning = false\nlqr_explore = \"random_surface\"\nstop_rule = 1").unwrap();
+    assert_eq!(
+        (cfg.model_lqr.r, cfg.model_lqr.every, cfg.learning, cfg.stop_rule),
+        (2.0, 7, false, adhdp::StopRule::Absolute)
+    );
+    assert_eq!(format!("{:?}", cfg.model_lqr.explore), "RandomSurface");
+    for (options, message) in [
+        ("lqr_r = 0.0", "learner.options: lqr_r = 0 must be finite and > 0"),
+        ("Nc = 10001", "learner.options.Nc: Nc = 10001 must be 0 … 10000"),
+        ("Nc = -1", "learner.options.Nc: Nc = -1 must be"),
+        ("learning = 1", "learner.options.learning: 1 is not true or false"),
+        ("lqr_every = 1.5", "learner.options.lqr_every: 1.5 is not an integer"),
+        ("stop_rule = \"sometimes\"", "learner.options.stop_rule: \"sometimes\" is none of 0 = half_square"),
+        ("stop_rule = 7", "learner.options.stop_rule: 7 is none of"),
+        ("gravity = 9.81", "learner.options.gravity: no such option"),
+        ("tau_max = 1.0", "learner.options.tau_max: set by the actuator's min and max"),
+        ("scale_dq2 = 1.0", "learner.options.scale_dq2: set by the scale of the fourth state"),
+        ("algorithm = \"adhdp\"", "learner.options.algorithm: set by learner.algorithm"),
+    ] {
+        let error = with(options).unwrap_err();
+        assert!(error.contains(message), "{options}: {error}");
+    }
+}
+
+#[test]
+fn a_wrong_field_is_refused_by_name() {
+    let base = std::fs::read_to_string(root().join("interfaces/pendubot.toml")).unwrap();
+    for (from, to, message) in [
+        ("sample_period = 0.01", "sample_period = 0.0", "plant.sample_period = 0 must be finite and > 0"),
+        ("scale = 0.6981317007977318 # 40 deg", "scale = -1.0", "states[0] (q1).scale = -1 must be finite and > 0"),
+        (
+            "failure_bound = 0.20943951023931956",
+            "failure_bound = 0.0",
+            "states[2] (q2).failure_bound = 0 must be finite and > 0",
+        ),
+        ("min = -0.5", "min = 0.5", "actuators[0] (tau): min = 0.5 and max = 0.5 must be finite with min < max"),
+        ("name = \"dq2\"", "name = \"q1\"", "states[3]: name 'q1' is already the name of states[0]"),
+        ("name = \"tau\"", "name = \"2tau\"", "actuators[0]: name '2tau' must start with a letter"),
+        ("input = \"r\"", "input = \"q2\"", "failure.input: name 'q2' is already the name of states[2]"),
+        ("kind = \"bang_bang\"", "kind = \"pwm\"", "unknown variant `pwm`"),
+        (
+            "algorithm = \"model_lqr\"",
+            "algorithm = \"pid\"",
+            "learner.algorithm = 'pid' is none of adhdp, hdp, model_lqr",
+        ),
+        ("source = \"reward\"\ninput = \"r\"", "source = \"sensor\"", "unknown variant `sensor`"),
+        ("[plant]", "[plant]\ncolour = \"red\"", "unknown field `colour`"),
+    ] {
+        assert!(base.contains(from), "{from}");
+        let error = PlantInterface::from_toml(&base.replacen(from, to, 1)).unwrap_err();
+        assert!(error.contains(message), "{to}: {error}");
+    }
+    let unbounded =
+        base.replace("failure_bound = 0.6981317007977318", "").replace("failure_bound = 0.20943951023931956", "");
+    let error = PlantInterface::from_toml(&unbounded.replace("source = \"reward\"\ninput = \"r\"", "source = \"box\""))
+        .unwrap_err();
+    assert!(error.contains("failure.source = \"box\" needs a failure_bound"), "{error}");
+}
+
+#[test]
+fn shapes_and_actuators_the_learners_cannot_take_are_refused_at_configuration() {
+    let base = std::fs::read_to_string(root().join("interfaces/pendubot.toml")).unwrap();
+    let extra_state = base.replace("[[actuators]]", "[[states]]\nname = \"x5\"\nscale = 1.0\n\n[[actuators]]");
+    let interface = PlantInterface::from_toml(&extra_state).unwrap();
+    let error = interface.learner_config().unwrap_err();
+    assert!(
+        error.contains("5 states and 1 actuators: the learners of this build (model_lqr) take 4 states"),
+        "{error}"
+    );
+    for (from, to, message) in [
+        ("kind = \"bang_bang\"", "kind = \"continuous\"", "bang-bang actuators only"),
+        ("min = -0.5", "min = -0.25", "min must be -max"),
+        ("source = \"reward\"\ninput = \"r\"", "source = \"box\"", "read failures from a reward input"),
+    ] {
+        let interface = PlantInterface::from_toml(&base.replacen(from, to, 1)).unwrap();
+        let error = interface.learner_config().unwrap_err();
+        assert!(error.contains(message), "{to}: {error}");
+    }
+}
