@@ -101,7 +101,7 @@ pub(crate) struct DefaultExperiment {
     step_size: f64,
 }
 
-pub(crate) fn causality(c: Causality) -> &'static str {
+fn causality(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
         Causality::CalculatedParameter => "calculatedParameter",
@@ -111,7 +111,7 @@ pub(crate) fn causality(c: Causality) -> &'static str {
     }
 }
 
-pub(crate) fn variability(v: Variability) -> &'static str {
+fn variability(v: Variability) -> &'static str {
     match v {
         Variability::Constant => "constant",
         Variability::Fixed => "fixed",
@@ -121,7 +121,7 @@ pub(crate) fn variability(v: Variability) -> &'static str {
     }
 }
 
-pub(crate) fn initial(i: Initial) -> &'static str {
+fn initial(i: Initial) -> &'static str {
     match i {
         Initial::Exact => "exact",
         Initial::Approx => "approx",
@@ -289,6 +289,122 @@ pub(crate) fn default_experiment(info: &ModelInfo) -> DefaultExperiment {
 }
 
 /// A model description as text, with the XML declaration.
+/// The attributes every variable element has, in both standards.
+#[derive(Serialize)]
+pub(crate) struct Common<'a> {
+    #[serde(rename = "@name")]
+    pub(crate) name: &'static str,
+    #[serde(rename = "@valueReference")]
+    pub(crate) vr: u32,
+    #[serde(rename = "@description", skip_serializing_if = "str::is_empty")]
+    pub(crate) description: &'a str,
+    #[serde(rename = "@causality")]
+    pub(crate) causality: &'static str,
+    #[serde(rename = "@variability")]
+    pub(crate) variability: &'static str,
+    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+    pub(crate) initial: Option<&'static str>,
+}
+
+impl<'a> Common<'a> {
+    pub(crate) fn of<M>(v: &'a Variable<M>) -> Self {
+        Self {
+            name: v.name,
+            vr: v.vr,
+            description: &v.description,
+            causality: causality(v.causality),
+            variability: variability(v.variability),
+            initial: v.initial.map(initial),
+        }
+    }
+}
+
+/// `<fmiModelDescription>` of either standard: the attributes and sections both have, in the
+/// schemas' order, around each standard's own (the name of its token's attribute, FMI 2.0's
+/// `numberOfEventIndicators`) and with its own element types: interfaces `I`, type definitions
+/// `T`, model variables `V`, model structure `S`.
+#[derive(Serialize)]
+#[serde(rename = "fmiModelDescription")]
+pub(crate) struct Document<'a, I, T, V, S> {
+    #[serde(rename = "@fmiVersion")]
+    pub(crate) fmi_version: &'static str,
+    #[serde(rename = "@modelName")]
+    pub(crate) model_name: &'a str,
+    #[serde(rename = "@guid", skip_serializing_if = "Option::is_none")]
+    pub(crate) guid: Option<&'a str>,
+    #[serde(rename = "@instantiationToken", skip_serializing_if = "Option::is_none")]
+    pub(crate) instantiation_token: Option<&'a str>,
+    #[serde(rename = "@description")]
+    pub(crate) description: &'a str,
+    #[serde(rename = "@author")]
+    pub(crate) author: &'a str,
+    #[serde(rename = "@version")]
+    pub(crate) version: &'a str,
+    #[serde(rename = "@license")]
+    pub(crate) license: &'a str,
+    #[serde(rename = "@generationTool")]
+    pub(crate) generation_tool: &'static str,
+    #[serde(rename = "@variableNamingConvention")]
+    pub(crate) naming: &'static str,
+    #[serde(rename = "@numberOfEventIndicators", skip_serializing_if = "Option::is_none")]
+    pub(crate) event_indicators: Option<usize>,
+    #[serde(rename = "ModelExchange", skip_serializing_if = "Option::is_none")]
+    pub(crate) model_exchange: Option<I>,
+    #[serde(rename = "CoSimulation")]
+    pub(crate) co_simulation: I,
+    #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
+    pub(crate) unit_definitions: Option<UnitDefinitions>,
+    #[serde(rename = "TypeDefinitions", skip_serializing_if = "Option::is_none")]
+    pub(crate) type_definitions: Option<T>,
+    #[serde(rename = "LogCategories")]
+    pub(crate) log_categories: LogCategories<'a>,
+    #[serde(rename = "DefaultExperiment")]
+    pub(crate) default_experiment: DefaultExperiment,
+    #[serde(rename = "ModelVariables")]
+    pub(crate) model_variables: V,
+    #[serde(rename = "ModelStructure")]
+    pub(crate) model_structure: S,
+}
+
+impl<'a, I, T, V, S> Document<'a, I, T, V, S> {
+    /// The document of `info` with the sections of one standard; `guid` or `instantiation_token`
+    /// and `event_indicators` are the caller's to set.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn new<M>(
+        fmi_version: &'static str,
+        info: &'a ModelInfo,
+        vars: &[Variable<M>],
+        generation_tool: &'static str,
+        interface: impl Fn(bool) -> I,
+        model_exchange: bool,
+        type_definitions: Option<T>,
+        model_variables: V,
+        model_structure: S,
+    ) -> Self {
+        Self {
+            fmi_version,
+            model_name: info.model_identifier,
+            guid: None,
+            instantiation_token: None,
+            description: info.description,
+            author: info.author,
+            version: info.version,
+            license: info.license,
+            generation_tool,
+            naming: "flat",
+            event_indicators: None,
+            model_exchange: model_exchange.then(|| interface(false)),
+            co_simulation: interface(true),
+            unit_definitions: unit_definitions(info, vars),
+            type_definitions,
+            log_categories: log_categories(info),
+            default_experiment: default_experiment(info),
+            model_variables,
+            model_structure,
+        }
+    }
+}
+
 pub(crate) fn to_text(md: impl Serialize) -> String {
     let mut body = String::new();
     let mut ser = quick_xml::se::Serializer::new(&mut body);

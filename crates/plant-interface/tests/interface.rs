@@ -79,7 +79,8 @@ fn options_are_set_by_name_with_their_types_and_ranges() {
         let text = base.replace("[learner.options]\nseed = 0", &format!("[learner.options]\n{options}"));
         PlantInterface::from_toml(&text).and_then(|i| i.learner_config())
     };
-    let cfg = with("lqr_r = 2\nlqr_every = 7\nlearning = false\nlqr_explore = \"random_surface\"\nstop_rule = 1").unwrap();
+    let cfg =
+        with("lqr_r = 2\nlqr_every = 7\nlearning = false\nlqr_explore = \"random_surface\"\nstop_rule = 1").unwrap();
     assert_eq!(
         (cfg.model_lqr.r, cfg.model_lqr.every, cfg.learning, cfg.stop_rule),
         (2.0, 7, false, adhdp::StopRule::Absolute)

@@ -5,51 +5,7 @@ use serde::Serialize;
 
 use crate::capabilities::{self as caps, Capabilities};
 use crate::model::{Causality, ModelInfo, VarType, Variable, is_initial_unknown, is_state};
-use crate::xml::{
-    DefaultExperiment, GENERATION_TOOL, ItemXml, LogCategories, UnitDefinitions, causality, default_experiment,
-    initial, log_categories, to_text, unit_definitions, variability,
-};
-
-#[derive(Serialize)]
-#[serde(rename = "fmiModelDescription")]
-struct ModelDescription<'a> {
-    #[serde(rename = "@fmiVersion")]
-    fmi_version: &'static str,
-    #[serde(rename = "@modelName")]
-    model_name: &'a str,
-    #[serde(rename = "@guid")]
-    guid: String,
-    #[serde(rename = "@description")]
-    description: &'a str,
-    #[serde(rename = "@author")]
-    author: &'a str,
-    #[serde(rename = "@version")]
-    version: &'a str,
-    #[serde(rename = "@license")]
-    license: &'a str,
-    #[serde(rename = "@generationTool")]
-    generation_tool: &'static str,
-    #[serde(rename = "@variableNamingConvention")]
-    naming: &'static str,
-    #[serde(rename = "@numberOfEventIndicators")]
-    event_indicators: usize,
-    #[serde(rename = "ModelExchange", skip_serializing_if = "Option::is_none")]
-    model_exchange: Option<Interface<'a>>,
-    #[serde(rename = "CoSimulation")]
-    co_simulation: Interface<'a>,
-    #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
-    unit_definitions: Option<UnitDefinitions>,
-    #[serde(rename = "TypeDefinitions", skip_serializing_if = "Option::is_none")]
-    type_definitions: Option<TypeDefinitions<'a>>,
-    #[serde(rename = "LogCategories")]
-    log_categories: LogCategories<'a>,
-    #[serde(rename = "DefaultExperiment")]
-    default_experiment: DefaultExperiment,
-    #[serde(rename = "ModelVariables")]
-    model_variables: ModelVariables<'a>,
-    #[serde(rename = "ModelStructure")]
-    model_structure: ModelStructure,
-}
+use crate::xml::{Common, Document, GENERATION_TOOL, ItemXml, to_text};
 
 /// `<ModelExchange>` or `<CoSimulation>`: the attributes both have, in the schema's order around
 /// each interface's own (`None` where the interface has no such attribute).
@@ -109,18 +65,8 @@ struct ModelVariables<'a> {
 
 #[derive(Serialize)]
 struct ScalarVariable<'a> {
-    #[serde(rename = "@name")]
-    name: &'static str,
-    #[serde(rename = "@valueReference")]
-    vr: u32,
-    #[serde(rename = "@description", skip_serializing_if = "str::is_empty")]
-    description: &'a str,
-    #[serde(rename = "@causality")]
-    causality: &'static str,
-    #[serde(rename = "@variability")]
-    variability: &'static str,
-    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
-    initial: Option<&'static str>,
+    #[serde(flatten)]
+    common: Common<'a>,
     #[serde(rename = "$value")]
     ty: TypeXml<'a>,
 }
@@ -261,60 +207,41 @@ pub(crate) fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, ca
         serialize_state: caps::SERIALIZE_STATE.value,
         directional_derivative: capabilities.directional_derivative,
     };
-    let md = ModelDescription {
-        fmi_version: "2.0",
-        model_name: info.model_identifier,
-        guid,
-        description: info.description,
-        author: info.author,
-        version: info.version,
-        license: info.license,
-        generation_tool: GENERATION_TOOL,
-        naming: "flat",
-        event_indicators: capabilities.model_exchange.unwrap_or(0),
-        model_exchange: capabilities.model_exchange.map(|_| interface(false)),
-        co_simulation: interface(true),
-        unit_definitions: unit_definitions(info, vars),
-        type_definitions: (!simple_types.is_empty()).then_some(TypeDefinitions { types: simple_types }),
-        log_categories: log_categories(info),
-        default_experiment: default_experiment(info),
-        model_variables: ModelVariables {
-            variables: vars
-                .iter()
-                .map(|v| ScalarVariable {
-                    name: v.name,
-                    vr: v.vr,
-                    description: &v.description,
-                    causality: causality(v.causality),
-                    variability: variability(v.variability),
-                    initial: v.initial.map(initial),
-                    ty: match &v.ty {
-                        VarType::Real { unit, display_unit, min, max, start } => TypeXml::Real {
-                            unit: *unit,
-                            display_unit: *display_unit,
-                            min: *min,
-                            max: *max,
-                            start: *start,
-                            derivative: v.derivative_of.map(|of| position(vars, of)),
-                            reinit: (capabilities.model_exchange.is_some() && is_state(vars, v.name)).then_some(true),
-                        },
-                        VarType::Integer { min, max, start } => {
-                            TypeXml::Integer { min: *min, max: *max, start: *start }
-                        }
-                        VarType::Boolean { start } => TypeXml::Boolean { start: *start },
-                        VarType::String { start } => TypeXml::String { start: start.clone() },
-                        VarType::Enumeration { type_name, start, .. } => {
-                            TypeXml::Enumeration { declared_type: type_name, start: *start }
-                        }
+    let variables = ModelVariables {
+        variables: vars
+            .iter()
+            .map(|v| ScalarVariable {
+                common: Common::of(v),
+                ty: match &v.ty {
+                    VarType::Real { unit, display_unit, min, max, start } => TypeXml::Real {
+                        unit: *unit,
+                        display_unit: *display_unit,
+                        min: *min,
+                        max: *max,
+                        start: *start,
+                        derivative: v.derivative_of.map(|of| position(vars, of)),
+                        reinit: (capabilities.model_exchange.is_some() && is_state(vars, v.name)).then_some(true),
                     },
-                })
-                .collect(),
-        },
-        model_structure: ModelStructure {
-            outputs: (!outputs.is_empty()).then_some(Unknowns { unknowns: outputs }),
-            derivatives: (!derivatives.is_empty()).then_some(Unknowns { unknowns: derivatives }),
-            initial_unknowns: (!initial_unknowns.is_empty()).then_some(Unknowns { unknowns: initial_unknowns }),
-        },
+                    VarType::Integer { min, max, start } => TypeXml::Integer { min: *min, max: *max, start: *start },
+                    VarType::Boolean { start } => TypeXml::Boolean { start: *start },
+                    VarType::String { start } => TypeXml::String { start: start.clone() },
+                    VarType::Enumeration { type_name, start, .. } => {
+                        TypeXml::Enumeration { declared_type: type_name, start: *start }
+                    }
+                },
+            })
+            .collect(),
     };
+    let structure = ModelStructure {
+        outputs: (!outputs.is_empty()).then_some(Unknowns { unknowns: outputs }),
+        derivatives: (!derivatives.is_empty()).then_some(Unknowns { unknowns: derivatives }),
+        initial_unknowns: (!initial_unknowns.is_empty()).then_some(Unknowns { unknowns: initial_unknowns }),
+    };
+    let model_exchange = capabilities.model_exchange.is_some();
+    let types = (!simple_types.is_empty()).then_some(TypeDefinitions { types: simple_types });
+    let mut md =
+        Document::new("2.0", info, vars, GENERATION_TOOL, interface, model_exchange, types, variables, structure);
+    md.guid = Some(&guid);
+    md.event_indicators = Some(capabilities.model_exchange.unwrap_or(0));
     to_text(md)
 }

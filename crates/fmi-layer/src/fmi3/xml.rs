@@ -8,49 +8,7 @@ use serde::Serialize;
 use crate::capabilities::{self as caps, Capabilities};
 use crate::model::TIME_VR;
 use crate::model::{Causality, ModelInfo, VarType, Variable, is_initial_unknown, is_state};
-use crate::xml::{
-    DefaultExperiment, ItemXml, LogCategories, UnitDefinitions, causality, default_experiment, initial, log_categories,
-    to_text, unit_definitions, variability,
-};
-
-#[derive(Serialize)]
-#[serde(rename = "fmiModelDescription")]
-struct ModelDescription<'a> {
-    #[serde(rename = "@fmiVersion")]
-    fmi_version: &'static str,
-    #[serde(rename = "@modelName")]
-    model_name: &'a str,
-    #[serde(rename = "@instantiationToken")]
-    token: &'a str,
-    #[serde(rename = "@description")]
-    description: &'a str,
-    #[serde(rename = "@author")]
-    author: &'a str,
-    #[serde(rename = "@version")]
-    version: &'a str,
-    #[serde(rename = "@license")]
-    license: &'a str,
-    #[serde(rename = "@generationTool")]
-    generation_tool: &'static str,
-    #[serde(rename = "@variableNamingConvention")]
-    naming: &'static str,
-    #[serde(rename = "ModelExchange", skip_serializing_if = "Option::is_none")]
-    model_exchange: Option<Interface<'a>>,
-    #[serde(rename = "CoSimulation")]
-    co_simulation: Interface<'a>,
-    #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
-    unit_definitions: Option<UnitDefinitions>,
-    #[serde(rename = "TypeDefinitions", skip_serializing_if = "Option::is_none")]
-    type_definitions: Option<TypeDefinitions<'a>>,
-    #[serde(rename = "LogCategories")]
-    log_categories: LogCategories<'a>,
-    #[serde(rename = "DefaultExperiment")]
-    default_experiment: DefaultExperiment,
-    #[serde(rename = "ModelVariables")]
-    model_variables: ModelVariables<'a>,
-    #[serde(rename = "ModelStructure")]
-    model_structure: ModelStructure,
-}
+use crate::xml::{Common, Document, ItemXml, to_text};
 
 /// `<ModelExchange>` or `<CoSimulation>`: the attributes both have, and Co-Simulation's own.
 #[derive(Serialize)]
@@ -118,23 +76,6 @@ fn unit_type(unit: &str, display_unit: Option<&str>) -> String {
 struct ModelVariables<'a> {
     #[serde(rename = "$value")]
     variables: Vec<VariableXml<'a>>,
-}
-
-/// The attributes every variable element has.
-#[derive(Serialize)]
-struct Common<'a> {
-    #[serde(rename = "@name")]
-    name: &'static str,
-    #[serde(rename = "@valueReference")]
-    vr: u32,
-    #[serde(rename = "@description", skip_serializing_if = "str::is_empty")]
-    description: &'a str,
-    #[serde(rename = "@causality")]
-    causality: &'static str,
-    #[serde(rename = "@variability")]
-    variability: &'static str,
-    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
-    initial: Option<&'static str>,
 }
 
 #[derive(Serialize)]
@@ -229,14 +170,7 @@ fn references<M>(vars: &[Variable<M>], names: &Option<Vec<&'static str>>) -> Opt
 }
 
 fn variable<'a, M>(vars: &'a [Variable<M>], v: &'a Variable<M>, model_exchange: bool) -> VariableXml<'a> {
-    let common = Common {
-        name: v.name,
-        vr: v.vr,
-        description: &v.description,
-        causality: causality(v.causality),
-        variability: variability(v.variability),
-        initial: v.initial.map(initial),
-    };
+    let common = Common::of(v);
     match &v.ty {
         VarType::Real { unit, display_unit, min, max, start } => VariableXml::Float64 {
             common,
@@ -353,26 +287,13 @@ pub(crate) fn render<M>(
                 .map(|v| UnknownXml::EventIndicator(unknown(v, &v.output_dependencies))),
         );
     }
-    let md = ModelDescription {
-        fmi_version: "3.0",
-        model_name: info.model_identifier,
-        token,
-        description: info.description,
-        author: info.author,
-        version: info.version,
-        license: info.license,
-        generation_tool,
-        naming: "flat",
-        model_exchange: model_exchange.then(|| interface(false)),
-        co_simulation: interface(true),
-        unit_definitions: unit_definitions(info, vars),
-        type_definitions: (!types.is_empty()).then_some(TypeDefinitions { types }),
-        log_categories: log_categories(info),
-        default_experiment: default_experiment(info),
-        model_variables: ModelVariables {
-            variables: std::iter::once(time).chain(vars.iter().map(|v| variable(vars, v, model_exchange))).collect(),
-        },
-        model_structure: ModelStructure { unknowns: structure },
+    let variables = ModelVariables {
+        variables: std::iter::once(time).chain(vars.iter().map(|v| variable(vars, v, model_exchange))).collect(),
     };
+    let types = (!types.is_empty()).then_some(TypeDefinitions { types });
+    let structure = ModelStructure { unknowns: structure };
+    let mut md =
+        Document::new("3.0", info, vars, generation_tool, interface, model_exchange, types, variables, structure);
+    md.instantiation_token = Some(token);
     to_text(md)
 }
