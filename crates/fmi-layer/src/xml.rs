@@ -7,7 +7,9 @@
 use serde::Serialize;
 
 use crate::log::LAYER_CATEGORIES;
-use crate::model::{BaseType, Causality, Initial, ModelInfo, VarType, Variability, Variable, is_item_value, is_state};
+use crate::model::{
+    BaseType, Causality, EnumItem, Initial, ModelInfo, VarType, Variability, Variable, is_item_value, is_state,
+};
 
 pub(crate) const GENERATION_TOOL: &str = concat!("fmi-layer ", env!("CARGO_PKG_VERSION"));
 /// Namespace of the name-based GUIDs of this layer's FMUs.
@@ -75,6 +77,18 @@ pub(crate) struct ItemXml<'a> {
     pub(crate) value: i32,
     #[serde(rename = "@description", skip_serializing_if = "str::is_empty")]
     pub(crate) description: &'a str,
+}
+
+impl<'a> ItemXml<'a> {
+    /// The items of an enumeration, valued 0 .. n - 1 in order.
+    pub(crate) fn all(items: &'a [EnumItem]) -> Vec<Self> {
+        let item = |(value, item): (usize, &'a EnumItem)| ItemXml {
+            name: &item.name,
+            value: value as i32,
+            description: &item.description,
+        };
+        items.iter().enumerate().map(item).collect()
+    }
 }
 
 #[derive(Serialize)]

@@ -157,20 +157,9 @@ pub(crate) fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, ca
     let simple_types: Vec<_> = vars
         .iter()
         .filter_map(|v| match &v.ty {
-            VarType::Enumeration { type_name, items, .. } => Some(SimpleType {
-                name: type_name,
-                enumeration: EnumerationType {
-                    items: items
-                        .iter()
-                        .enumerate()
-                        .map(|(value, item)| ItemXml {
-                            name: &item.name,
-                            value: value as i32,
-                            description: &item.description,
-                        })
-                        .collect(),
-                },
-            }),
+            VarType::Enumeration { type_name, items, .. } => {
+                Some(SimpleType { name: type_name, enumeration: EnumerationType { items: ItemXml::all(items) } })
+            }
             _ => None,
         })
         .collect();

@@ -225,22 +225,11 @@ pub(crate) fn render<M>(
             }
         }
     }
-    types.extend(vars.iter().filter_map(|v| {
-        match &v.ty {
-            VarType::Enumeration { type_name, items, .. } => Some(TypeXml::EnumerationType {
-                name: type_name,
-                items: items
-                    .iter()
-                    .enumerate()
-                    .map(|(value, item)| ItemXml {
-                        name: &item.name,
-                        value: value as i32,
-                        description: &item.description,
-                    })
-                    .collect(),
-            }),
-            _ => None,
+    types.extend(vars.iter().filter_map(|v| match &v.ty {
+        VarType::Enumeration { type_name, items, .. } => {
+            Some(TypeXml::EnumerationType { name: type_name, items: ItemXml::all(items) })
         }
+        _ => None,
     }));
     let time = VariableXml::Float64 {
         common: Common {
