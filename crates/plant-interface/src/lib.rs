@@ -220,8 +220,10 @@ impl PlantInterface {
     /// actuator's torque, then `[learner.options]` through the option table, validated. What the
     /// learners of this build cannot take is refused by name.
     pub fn learner_config(&self) -> Result<LearnerConfig, String> {
+        // The fields are public: what `check` proves of a file read is proved again here.
+        self.check()?;
         let (n, m) = (self.states.len(), self.actuators.len());
-        let algorithm = Algorithm::from_name(&self.learner.algorithm).expect("checked");
+        let algorithm = Algorithm::from_name(&self.learner.algorithm).ok_or("learner.algorithm is unknown")?;
         if (n, m) != LEARNER_SHAPE {
             return Err(format!(
                 "{n} states and {m} actuators: the learners of this build ({}) take {} states and {} actuator",
