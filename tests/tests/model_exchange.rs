@@ -378,3 +378,45 @@ fn the_cart_pole_refuses_noise_under_model_exchange() {
     assert_eq!(p.simple("fmi2ExitInitializationMode", c), Fmi2Status::Ok, "corrected, it initializes");
     unsafe { p.raw.sym::<Free>("fmi2FreeInstance")(c) };
 }
+
+#[test]
+fn without_restarts_a_failure_schedules_nothing_and_the_trial_follows_the_box() {
+    // Pendubot.fmu with reset_on_failure = false, and (for comparison) with its default true.
+    for restarts in [false, true] {
+        let p = Plant::open("Pendubot");
+        let c = p.instantiate(0);
+        assert!(!c.is_null(), "{:?}", p.capture.errors());
+        let set_bool: SetBool = p.raw.sym("fmi2SetBoolean");
+        let reset_vr = p.vr("reset_on_failure");
+        unsafe {
+            assert_eq!(p.raw.sym::<Setup>("fmi2SetupExperiment")(c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::Ok);
+            assert_eq!(set_bool(c, &reset_vr, 1, &c_int::from(restarts)), Fmi2Status::Ok);
+        }
+        assert_eq!(p.simple("fmi2EnterInitializationMode", c), Fmi2Status::Ok);
+        assert_eq!(p.simple("fmi2ExitInitializationMode", c), Fmi2Status::Ok);
+        p.new_discrete_states(c);
+        let event_at = |x: &[f64], t: f64| {
+            assert_eq!(p.simple("fmi2EnterContinuousTimeMode", c), Fmi2Status::Ok);
+            assert_eq!(p.set_time(c, t), Fmi2Status::Ok);
+            assert_eq!(p.set_states(c, x), Fmi2Status::Ok);
+            assert_eq!(p.simple("fmi2EnterEventMode", c), Fmi2Status::Ok);
+            p.new_discrete_states(c)
+        };
+        let outside = [1.0, 0.0, 0.0, 0.0]; // q1 = 1 rad, beyond q1_max = 40 deg
+        let info = event_at(&outside, 0.5);
+        assert!(p.failed(c), "restarts = {restarts}: the trial has failed");
+        assert_eq!(p.get_int(c, "trial"), 1);
+        assert_eq!(p.states(c), outside, "the failure event moves no state");
+        if restarts {
+            assert_eq!((info.next_event_time_defined, info.next_event_time), (1, 0.51), "restart_delay later");
+            continue;
+        }
+        assert_eq!(info.next_event_time_defined, 0, "without restarts nothing is scheduled");
+        let inside = [0.1, 0.0, 0.0, 0.0];
+        let info = event_at(&inside, 0.6);
+        assert!(!p.failed(c), "back inside the box, the trial is no longer failed");
+        assert_eq!((p.get_int(c, "trial"), info.values_of_continuous_states_changed), (1, 0));
+        assert_eq!(p.states(c), inside);
+        unsafe { p.raw.sym::<Free>("fmi2FreeInstance")(c) };
+    }
+}
