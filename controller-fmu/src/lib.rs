@@ -243,7 +243,7 @@ impl Model for ControllerSlave {
             v.vr = vr as u32;
             if v.causality == Causality::Output {
                 // Direct feedthrough: each output is computed from the inputs at the same point.
-                v.output_dependencies = Some(vec!["q1", "dq1", "q2", "dq2", "r"]);
+                v.output_dependencies = Some(["q1", "dq1", "q2", "dq2", "r"].map(Into::into).to_vec());
             }
         }
         vars

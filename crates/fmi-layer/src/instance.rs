@@ -50,7 +50,9 @@ impl<M> Table<M> {
         let states = derivatives
             .iter()
             .map(|&d| {
-                vars.iter().position(|v| Some(v.name) == vars[d].derivative_of).expect("checked by the table check")
+                vars.iter()
+                    .position(|v| Some(&v.name) == vars[d].derivative_of.as_ref())
+                    .expect("checked by the table check")
             })
             .collect();
         let indicators = (0..vars.len()).filter(|&i| vars[i].event_indicator).collect();
@@ -298,7 +300,7 @@ fn get_refusal<M>(vars: &[Variable<M>], v: &Variable<M>, phase: Phase, dialect: 
 /// fmpy sets their start values.
 fn set_refusal<M>(v: &Variable<M>, state: bool, phase: Phase, dialect: &Dialect) -> Option<String> {
     let fmi = dialect.prefix;
-    let name = v.name;
+    let name = &v.name;
     let computed = || {
         Some(match v.causality {
             Causality::CalculatedParameter => format!("'{name}' is a calculated parameter and cannot be set"),
@@ -710,7 +712,7 @@ impl<M: Model> Core<M> {
         }
         for &vr in knowns {
             let (_, v) = self.table.lookup_as(log, vr, Requested::Values(Values::Real), self.dialect)?;
-            if !is_state(&self.table.vars, v.name) && v.causality != Causality::Input {
+            if !is_state(&self.table.vars, &v.name) && v.causality != Causality::Input {
                 return Err(log.error(&format!(
                     "'{}' (value reference {vr}) is not a known: give continuous states or inputs",
                     v.name
@@ -786,7 +788,7 @@ impl<M: Model> Core<M> {
         self.require(log, Call::SetContinuousStates)?;
         Self::check_count(log, "continuous states", x.len(), self.table.state_count())?;
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-            let name = self.table.vars[self.table.states[i]].name;
+            let name = &self.table.vars[self.table.states[i]].name;
             return Err(log.error(&format!("x[{i}] = {} (state '{name}') is not finite", x[i])));
         }
         self.model.set_continuous_states(x);
@@ -806,7 +808,7 @@ impl<M: Model> Core<M> {
         let mut values = vec![0.0; out.len()];
         self.table.read_reals(&self.model, &self.table.derivatives, &mut values);
         if let Some(i) = values.iter().position(|v| !v.is_finite()) {
-            let name = self.table.vars[self.table.derivatives[i]].name;
+            let name = &self.table.vars[self.table.derivatives[i]].name;
             return Err(log.error(&format!("'{name}' is not finite at this state and input")));
         }
         out.copy_from_slice(&values);

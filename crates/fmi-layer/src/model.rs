@@ -79,14 +79,14 @@ pub fn is_item_value(items: &[EnumItem], value: i32) -> bool {
 
 /// Whether the variable `name` is a continuous state: some variable is declared its derivative.
 pub fn is_state<M>(vars: &[Variable<M>], name: &str) -> bool {
-    vars.iter().any(|d| d.derivative_of == Some(name))
+    vars.iter().any(|d| d.derivative_of.as_deref() == Some(name))
 }
 
 /// Whether `v` of the table `vars` is listed under ModelStructure/InitialUnknowns: outputs,
 /// continuous states and state derivatives with initial = approx or calculated, and calculated
 /// parameters (FMI 2.0 section 2.2.8, FMI 3.0 section 2.4.8).
 pub fn is_initial_unknown<M>(vars: &[Variable<M>], v: &Variable<M>) -> bool {
-    ((v.causality == Causality::Output || v.derivative_of.is_some() || is_state(vars, v.name))
+    ((v.causality == Causality::Output || v.derivative_of.is_some() || is_state(vars, &v.name))
         && matches!(v.initial, Some(Initial::Approx | Initial::Calculated)))
         || v.causality == Causality::CalculatedParameter
 }
@@ -198,10 +198,13 @@ value!(i32, Integer);
 value!(bool, Boolean);
 value!(String, String);
 
+/// A variable's name: a literal, or text a model made (a packaged controller's plant signals).
+pub type Name = std::borrow::Cow<'static, str>;
+
 /// One row of the variable table of model `M`: everything modelDescription.xml says about a
 /// variable, everything the layer needs to check a get or set, and how to read and write it.
 pub struct Variable<M> {
-    pub name: &'static str,
+    pub name: Name,
     /// Unique over all variables of the model, whatever their type.
     pub vr: u32,
     pub description: String,
@@ -212,13 +215,13 @@ pub struct Variable<M> {
     /// For outputs: the names of the inputs the output depends on directly (in the same
     /// communication point, without a doStep). `Some(vec![])` is "no direct feedthrough"; `None`
     /// declares a dependency on every input.
-    pub output_dependencies: Option<Vec<&'static str>>,
+    pub output_dependencies: Option<Vec<Name>>,
     /// For initial unknowns: the names of the parameters and inputs the initial value is computed
     /// from. `None` declares a dependency on every known.
-    pub initial_dependencies: Option<Vec<&'static str>>,
+    pub initial_dependencies: Option<Vec<Name>>,
     /// For a state derivative: the continuous state it is the derivative of, by name. Its direct
     /// dependencies (states and inputs) are in `output_dependencies`.
-    pub derivative_of: Option<&'static str>,
+    pub derivative_of: Option<Name>,
     /// An event indicator (Model Exchange): a state event is where its value changes sign. Its
     /// direct dependencies (states and inputs) are in `output_dependencies`.
     pub event_indicator: bool,
@@ -228,7 +231,7 @@ pub struct Variable<M> {
 impl<M> Clone for Variable<M> {
     fn clone(&self) -> Self {
         Self {
-            name: self.name,
+            name: self.name.clone(),
             vr: self.vr,
             description: self.description.clone(),
             causality: self.causality,
@@ -237,7 +240,7 @@ impl<M> Clone for Variable<M> {
             ty: self.ty.clone(),
             output_dependencies: self.output_dependencies.clone(),
             initial_dependencies: self.initial_dependencies.clone(),
-            derivative_of: self.derivative_of,
+            derivative_of: self.derivative_of.clone(),
             event_indicator: self.event_indicator,
             access: self.access.clone(),
         }
@@ -252,7 +255,7 @@ impl<M> std::fmt::Debug for Variable<M> {
 
 impl<M> Variable<M> {
     fn new(
-        name: &'static str,
+        name: impl Into<Name>,
         vr: u32,
         causality: Causality,
         variability: Variability,
@@ -260,7 +263,7 @@ impl<M> Variable<M> {
         description: impl Into<String>,
     ) -> Self {
         Self {
-            name,
+            name: name.into(),
             vr,
             description: description.into(),
             causality,
@@ -275,7 +278,7 @@ impl<M> Variable<M> {
         }
     }
 
-    fn parameter(name: &'static str, vr: u32, ty: VarType, description: impl Into<String>) -> Self {
+    fn parameter(name: impl Into<Name>, vr: u32, ty: VarType, description: impl Into<String>) -> Self {
         Self {
             initial: Some(Initial::Exact),
             ..Self::new(name, vr, Causality::Parameter, Variability::Fixed, ty, description)
@@ -284,7 +287,7 @@ impl<M> Variable<M> {
 
     /// A fixed Real parameter with a start value; see [`Self::tunable`].
     pub fn real_parameter(
-        name: &'static str,
+        name: impl Into<Name>,
         vr: u32,
         start: f64,
         unit: Option<&'static str>,
@@ -293,15 +296,15 @@ impl<M> Variable<M> {
         Self::parameter(name, vr, VarType::real(unit, Some(start)), description)
     }
 
-    pub fn integer_parameter(name: &'static str, vr: u32, start: i32, description: impl Into<String>) -> Self {
+    pub fn integer_parameter(name: impl Into<Name>, vr: u32, start: i32, description: impl Into<String>) -> Self {
         Self::parameter(name, vr, VarType::Integer { min: None, max: None, start: Some(start) }, description)
     }
 
-    pub fn boolean_parameter(name: &'static str, vr: u32, start: bool, description: impl Into<String>) -> Self {
+    pub fn boolean_parameter(name: impl Into<Name>, vr: u32, start: bool, description: impl Into<String>) -> Self {
         Self::parameter(name, vr, VarType::Boolean { start: Some(start) }, description)
     }
 
-    pub fn string_parameter(name: &'static str, vr: u32, start: &str, description: impl Into<String>) -> Self {
+    pub fn string_parameter(name: impl Into<Name>, vr: u32, start: &str, description: impl Into<String>) -> Self {
         Self::parameter(name, vr, VarType::String { start: Some(start.to_owned()) }, description)
     }
 
@@ -309,12 +312,13 @@ impl<M> Variable<M> {
     /// items.len() - 1, declared as the SimpleType named after the parameter (`stop_rule` ->
     /// `StopRule`); the layer refuses a value that is not an item's.
     pub fn enumeration_parameter(
-        name: &'static str,
+        name: impl Into<Name>,
         vr: u32,
         start: i32,
         items: &[(&str, &str)],
         description: &str,
     ) -> Self {
+        let name = name.into();
         let type_name = name.split('_').map(|w| w[..1].to_uppercase() + &w[1..]).collect::<String>();
         let items = items
             .iter()
@@ -325,7 +329,7 @@ impl<M> Variable<M> {
 
     /// A continuous Real input with a start value.
     pub fn real_input(
-        name: &'static str,
+        name: impl Into<Name>,
         vr: u32,
         start: f64,
         unit: Option<&'static str>,
@@ -335,7 +339,7 @@ impl<M> Variable<M> {
     }
 
     /// A Boolean input with a start value (discrete).
-    pub fn boolean_input(name: &'static str, vr: u32, start: bool, description: impl Into<String>) -> Self {
+    pub fn boolean_input(name: impl Into<Name>, vr: u32, start: bool, description: impl Into<String>) -> Self {
         Self::new(
             name,
             vr,
@@ -351,15 +355,15 @@ impl<M> Variable<M> {
     /// directional derivatives. Declare its direct dependencies with `depends_on_inputs`, naming
     /// states and inputs.
     pub fn state_derivative(
-        name: &'static str,
+        name: impl Into<Name>,
         vr: u32,
-        of: &'static str,
+        of: impl Into<Name>,
         unit: Option<&'static str>,
         description: impl Into<String>,
     ) -> Self {
         Self {
             initial: Some(Initial::Calculated),
-            derivative_of: Some(of),
+            derivative_of: Some(of.into()),
             ..Self::new(name, vr, Causality::Local, Variability::Continuous, VarType::real(unit, None), description)
         }
     }
@@ -368,7 +372,7 @@ impl<M> Variable<M> {
     /// Model Exchange a state event is where it changes sign. Declare its direct dependencies with
     /// `depends_on_inputs`, naming states and inputs.
     pub fn event_indicator(
-        name: &'static str,
+        name: impl Into<Name>,
         vr: u32,
         unit: Option<&'static str>,
         description: impl Into<String>,
@@ -382,7 +386,7 @@ impl<M> Variable<M> {
 
     /// A calculated output of the given variability.
     pub fn output(
-        name: &'static str,
+        name: impl Into<Name>,
         vr: u32,
         variability: Variability,
         ty: VarType,
@@ -395,7 +399,7 @@ impl<M> Variable<M> {
     }
 
     pub fn real_output(
-        name: &'static str,
+        name: impl Into<Name>,
         vr: u32,
         variability: Variability,
         unit: Option<&'static str>,
@@ -463,13 +467,13 @@ impl<M> Variable<M> {
 
     /// Declares the direct (same-instant) dependencies of an output on inputs, by name.
     pub fn depends_on_inputs(mut self, names: &[&'static str]) -> Self {
-        self.output_dependencies = Some(names.to_vec());
+        self.output_dependencies = Some(names.iter().map(|&n| Name::Borrowed(n)).collect());
         self
     }
 
     /// Declares what an initial unknown is computed from in Initialization Mode, by name.
     pub fn initially_from(mut self, names: &[&'static str]) -> Self {
-        self.initial_dependencies = Some(names.to_vec());
+        self.initial_dependencies = Some(names.iter().map(|&n| Name::Borrowed(n)).collect());
         self
     }
 

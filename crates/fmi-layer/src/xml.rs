@@ -150,7 +150,7 @@ pub fn check_variable_table<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Result
     let mut vrs = std::collections::HashSet::new();
     let mut type_names = std::collections::HashSet::new();
     for v in vars {
-        if !names.insert(v.name) {
+        if !names.insert(&v.name) {
             return Err(format!("variable name '{}' is used twice", v.name));
         }
         if v.vr >= crate::model::TIME_VR {
@@ -185,10 +185,10 @@ pub fn check_variable_table<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Result
                 }
             }
         }
-        if let Some(of) = v.derivative_of {
+        if let Some(of) = &v.derivative_of {
             let state = vars
                 .iter()
-                .find(|s| s.name == of)
+                .find(|s| s.name == *of)
                 .ok_or_else(|| format!("'{}' is the derivative of '{of}', which is not a variable", v.name))?;
             if state.ty.base() != BaseType::Real || state.variability != Variability::Continuous {
                 return Err(format!("'{}': its state '{of}' must be a continuous Real", v.name));
@@ -243,7 +243,7 @@ pub fn check_variable_table<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Result
             Some(_) if v.is_settable() && !v.access.has_setter() => {
                 return Err(format!("'{}' can be set by the host but has no setter", v.name));
             }
-            Some(_) if is_state(vars, v.name) && v.access.has_setter() => {
+            Some(_) if is_state(vars, &v.name) && v.access.has_setter() => {
                 return Err(format!(
                     "'{}' is a continuous state: the layer sets it through Model::set_continuous_states; use \
                      Variable::read",
@@ -307,7 +307,7 @@ pub(crate) fn default_experiment(info: &ModelInfo) -> DefaultExperiment {
 #[derive(Serialize)]
 pub(crate) struct Common<'a> {
     #[serde(rename = "@name")]
-    pub(crate) name: &'static str,
+    pub(crate) name: &'a str,
     #[serde(rename = "@valueReference")]
     pub(crate) vr: u32,
     #[serde(rename = "@description", skip_serializing_if = "str::is_empty")]
@@ -323,7 +323,7 @@ pub(crate) struct Common<'a> {
 impl<'a> Common<'a> {
     pub(crate) fn of<M>(v: &'a Variable<M>) -> Self {
         Self {
-            name: v.name,
+            name: &v.name,
             vr: v.vr,
             description: &v.description,
             causality: causality(v.causality),

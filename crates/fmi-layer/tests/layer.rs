@@ -321,7 +321,7 @@ fn an_enumeration_is_declared_once_and_takes_only_its_items() {
     assert!(with(enumeration(vec![item("a")], Some(1))).contains("start 1 is not an item's value"));
     let mut vars = Ramp::variables();
     let mut twin = vars[4].clone();
-    (twin.name, twin.vr) = ("twin", 9);
+    (twin.name, twin.vr) = ("twin".into(), 9);
     vars.push(twin);
     assert!(fmi_layer::xml::check_variable_table(&info, &vars).unwrap_err().contains("RampShape is declared twice"));
 }

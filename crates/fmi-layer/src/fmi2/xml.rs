@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use crate::capabilities::{self as caps, Capabilities};
-use crate::model::{Causality, ModelInfo, VarType, Variable, is_initial_unknown, is_state};
+use crate::model::{Causality, ModelInfo, Name, VarType, Variable, is_initial_unknown, is_state};
 use crate::xml::{Common, Document, GENERATION_TOOL, ItemXml, to_text};
 
 /// `<ModelExchange>` or `<CoSimulation>`: the attributes both have, in the schema's order around
@@ -145,7 +145,7 @@ fn position<M>(vars: &[Variable<M>], name: &str) -> usize {
     vars.iter().position(|v| v.name == name).expect("checked") + 1
 }
 
-fn indices<M>(vars: &[Variable<M>], names: &Option<Vec<&'static str>>) -> Option<String> {
+fn indices<M>(vars: &[Variable<M>], names: &Option<Vec<Name>>) -> Option<String> {
     names.as_ref().map(|names| {
         let mut idx: Vec<usize> = names.iter().map(|name| position(vars, name)).collect();
         idx.sort_unstable();
@@ -208,8 +208,8 @@ pub(crate) fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, ca
                         min: *min,
                         max: *max,
                         start: *start,
-                        derivative: v.derivative_of.map(|of| position(vars, of)),
-                        reinit: (capabilities.model_exchange.is_some() && is_state(vars, v.name)).then_some(true),
+                        derivative: v.derivative_of.as_deref().map(|of| position(vars, of)),
+                        reinit: (capabilities.model_exchange.is_some() && is_state(vars, &v.name)).then_some(true),
                     },
                     VarType::Integer { min, max, start } => TypeXml::Integer { min: *min, max: *max, start: *start },
                     VarType::Boolean { start } => TypeXml::Boolean { start: *start },

@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use crate::capabilities::{self as caps, Capabilities};
 use crate::model::TIME_VR;
-use crate::model::{Causality, ModelInfo, VarType, Variable, is_initial_unknown, is_state};
+use crate::model::{Causality, ModelInfo, Name, VarType, Variable, is_initial_unknown, is_state};
 use crate::xml::{Common, Document, ItemXml, to_text};
 
 /// `<ModelExchange>` or `<CoSimulation>`: the attributes both have, and Co-Simulation's own.
@@ -160,7 +160,7 @@ enum UnknownXml {
 }
 
 /// The value references of the variables `names` (checked to exist by the table check), sorted.
-fn references<M>(vars: &[Variable<M>], names: &Option<Vec<&'static str>>) -> Option<String> {
+fn references<M>(vars: &[Variable<M>], names: &Option<Vec<Name>>) -> Option<String> {
     names.as_ref().map(|names| {
         let mut vrs: Vec<u32> =
             names.iter().map(|name| vars.iter().find(|v| v.name == *name).expect("checked").vr).collect();
@@ -178,8 +178,8 @@ fn variable<'a, M>(vars: &'a [Variable<M>], v: &'a Variable<M>, model_exchange: 
             min: *min,
             max: *max,
             start: *start,
-            derivative: v.derivative_of.map(|of| vars.iter().find(|s| s.name == of).expect("checked").vr),
-            reinit: (model_exchange && is_state(vars, v.name)).then_some(true),
+            derivative: v.derivative_of.as_ref().map(|of| vars.iter().find(|s| &s.name == of).expect("checked").vr),
+            reinit: (model_exchange && is_state(vars, &v.name)).then_some(true),
         },
         VarType::Integer { min, max, start } => VariableXml::Int32 { common, min: *min, max: *max, start: *start },
         VarType::Boolean { start } => VariableXml::Boolean { common, start: *start },
@@ -247,7 +247,7 @@ pub(crate) fn render<M>(
         derivative: None,
         reinit: None,
     };
-    let unknown = |v: &Variable<M>, dependencies: &Option<Vec<&'static str>>| Unknown {
+    let unknown = |v: &Variable<M>, dependencies: &Option<Vec<Name>>| Unknown {
         vr: v.vr,
         dependencies: references(vars, dependencies),
     };
