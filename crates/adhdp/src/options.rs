@@ -187,15 +187,17 @@ impl LearnerOption {
                     Err(format!("{} = {v} must be finite and {}", self.name, self.range_text()))
                 }
             }
-            Access::Integer(get, _) => {
-                let v = get(cfg);
-                if v >= self.int_min && self.int_max.is_none_or(|hi| v <= hi) {
-                    Ok(())
-                } else {
-                    Err(format!("{} = {v} must be {}", self.name, self.range_text()))
-                }
-            }
+            Access::Integer(get, _) => self.check_integer(get(cfg)),
             Access::Flag(..) | Access::Choice(..) => Ok(()),
+        }
+    }
+
+    /// Whether `v` is in an integer option's range, before it is cast into the field's type.
+    pub fn check_integer(&self, v: i64) -> Result<(), String> {
+        if v >= self.int_min && self.int_max.is_none_or(|hi| v <= hi) {
+            Ok(())
+        } else {
+            Err(format!("{} = {v} must be {}", self.name, self.range_text()))
         }
     }
 

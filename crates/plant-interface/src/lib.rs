@@ -272,9 +272,7 @@ fn set(option: &adhdp::LearnerOption, cfg: &mut LearnerConfig, value: &toml::Val
         (Access::Real(_, set), V::Float(v)) => set(cfg, *v),
         (Access::Real(_, set), V::Integer(v)) => set(cfg, *v as f64),
         (Access::Integer(_, set), V::Integer(v)) => {
-            if *v < option.int_min || option.int_max.is_some_and(|hi| *v > hi) {
-                return Err(format!("{} = {v} must be {}", option.name, option.range_text()));
-            }
+            option.check_integer(*v)?;
             set(cfg, *v)
         }
         (Access::Flag(_, set), V::Boolean(v)) => set(cfg, *v),
