@@ -239,15 +239,19 @@ impl<D: PlantDeclaration> Model for PlantSlave<D> {
             self.plant.step(self.input, h).map_err(StepError::Error)?
         };
         self.observed = self.plant.observe();
+        // The messages are only formatted for a host that asked for events.
+        if !log.enabled(fmi_layer::log::EVENTS) {
+            return Ok(());
+        }
         let trial = self.plant.trial();
         match outcome {
             StepOutcome::Failed => {
                 log.event(&format!("trial {trial} failed after {} steps at t = {}", self.plant.trial_steps(), t + h))
             }
-            StepOutcome::Restarted if log.enabled(fmi_layer::log::EVENTS) => {
+            StepOutcome::Restarted => {
                 log.event(&format!("trial {trial} starts at t = {} from {}", t + h, describe::<D>(self.plant.state())))
             }
-            _ => {}
+            StepOutcome::Inside => {}
         }
         Ok(())
     }
