@@ -97,20 +97,18 @@ fn callbacks() -> Box<Fmi2CallbackFunctions> {
     })
 }
 
-fn start(cb: &Fmi2CallbackFunctions) -> Fmi2Component {
+/// A Ramp Co-Simulation instance in Instantiated.
+fn instantiated(cb: &Fmi2CallbackFunctions) -> Fmi2Component {
     let guid = CString::new(fmi_layer::description::guid::<Ramp>()).unwrap();
+    let expected = fmi_layer::description::guid::<Ramp>();
+    let c = unsafe { e::instantiate::<Ramp>(expected, c"ramp".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), cb, 0, 0) };
+    assert!(!c.is_null());
+    c
+}
+
+fn start(cb: &Fmi2CallbackFunctions) -> Fmi2Component {
+    let c = instantiated(cb);
     unsafe {
-        let c = e::instantiate::<Ramp>(
-            fmi_layer::description::guid::<Ramp>(),
-            c"ramp".as_ptr(),
-            1,
-            guid.as_ptr(),
-            std::ptr::null(),
-            cb,
-            0,
-            0,
-        );
-        assert!(!c.is_null());
         assert_eq!(b::enter_initialization_mode::<Ramp>(c, "fmi2EnterInitializationMode"), Fmi2Status::Ok);
         assert_eq!(b::exit_initialization_mode::<Ramp>(c, "fmi2ExitInitializationMode"), Fmi2Status::Ok);
         c
@@ -195,18 +193,8 @@ fn warnings_fold_into_the_return_status() {
 #[test]
 fn tunable_and_string_variables() {
     let cb = callbacks();
-    let guid = CString::new(fmi_layer::description::guid::<Ramp>()).unwrap();
     unsafe {
-        let c = e::instantiate::<Ramp>(
-            fmi_layer::description::guid::<Ramp>(),
-            c"ramp".as_ptr(),
-            1,
-            guid.as_ptr(),
-            std::ptr::null(),
-            &*cb,
-            0,
-            0,
-        );
+        let c = instantiated(&cb);
         let label = CString::new("étiquette").unwrap();
         assert_eq!(e::set_string::<Ramp>(c, "fmi2SetString", &LABEL, 1, &label.as_ptr()), Fmi2Status::Ok);
         let bad = [0xc3u8, 0x28, 0].as_ptr() as *const c_char;
@@ -266,18 +254,8 @@ fn an_enumeration_is_declared_once_and_takes_only_its_items() {
     assert!(xml.contains(r#"<Enumeration declaredType="RampShape" start="0"/>"#));
     assert!(xml.find("<TypeDefinitions>").unwrap() < xml.find("<LogCategories>").unwrap(), "schema order");
     let cb = callbacks();
-    let guid = CString::new(fmi_layer::description::guid::<Ramp>()).unwrap();
     unsafe {
-        let c = e::instantiate::<Ramp>(
-            fmi_layer::description::guid::<Ramp>(),
-            c"ramp".as_ptr(),
-            1,
-            guid.as_ptr(),
-            std::ptr::null(),
-            &*cb,
-            0,
-            0,
-        );
+        let c = instantiated(&cb);
         assert_eq!(b::enter_initialization_mode::<Ramp>(c, "fmi2EnterInitializationMode"), Fmi2Status::Ok);
         assert_eq!(e::set_integer::<Ramp>(c, "fmi2SetInteger", &SHAPE, 1, &1), Fmi2Status::Ok);
         for bad in [2, -1, i32::MAX] {
