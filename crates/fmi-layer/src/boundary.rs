@@ -12,7 +12,7 @@ use std::path::PathBuf;
 
 use crate::instance::{CallResult, Core, Dialect, Instance, LIVE};
 use crate::log::{Log, LogSink, Logger};
-use crate::model::{InstantiateContext, Interface, Model};
+use crate::model::{InstantiateContext, Interface, Model, Token};
 use crate::status::Status;
 
 /// An instance pointer as both standards pass it (fmi2Component, fmi3Instance).
@@ -101,7 +101,7 @@ pub(crate) fn out<'a, T>(log: &Log, ptr: *mut T, what: &str) -> Result<&'a mut T
 }
 
 /// What a host asked for at instantiation, decoded from either standard's arguments.
-pub struct Request<R: FnOnce(&Log) -> Result<Option<PathBuf>, ()>> {
+pub struct Request<M, R: FnOnce(&Log) -> Result<Option<PathBuf>, ()>> {
     pub function: &'static str,
     /// The standard's rules and names, from its front end.
     pub dialect: &'static Dialect,
@@ -109,8 +109,8 @@ pub struct Request<R: FnOnce(&Log) -> Result<Option<PathBuf>, ()>> {
     pub instance_name: *const c_char,
     /// The GUID (FMI 2.0 fmuGUID, FMI 3.0 instantiationToken) and its argument's name.
     pub token: *const c_char,
-    /// The model's own GUID, which `token` must equal (`description::guid`).
-    pub expected_token: String,
+    /// The GUID `token` must equal, of the instance's declaration (`description::token`).
+    pub expected_token: Token<M>,
     pub token_name: &'static str,
     /// The interface asked for, or why this FMU does not provide it.
     pub interface: Result<Interface, String>,
@@ -124,7 +124,7 @@ pub struct Request<R: FnOnce(&Log) -> Result<Option<PathBuf>, ()>> {
 ///
 /// # Safety
 /// The pointers of `request` are null or NUL-terminated strings.
-pub unsafe fn instantiate<M: Model>(request: Request<impl FnOnce(&Log) -> Result<Option<PathBuf>, ()>>) -> Handle {
+pub unsafe fn instantiate<M: Model>(request: Request<M, impl FnOnce(&Log) -> Result<Option<PathBuf>, ()>>) -> Handle {
     let Request {
         function,
         dialect,
@@ -160,14 +160,9 @@ pub unsafe fn instantiate<M: Model>(request: Request<impl FnOnce(&Log) -> Result
             Err(m) => return fail(&m),
         };
         let Ok(given) = text(&log, token, token_name) else { return None };
-        if given != expected {
-            return fail(&format!(
-                "{token_name} {given} does not match this binary's {expected}: modelDescription.xml and binary come from different builds"
-            ));
-        }
         let Ok(resource_dir) = resources(&log) else { return None };
         let ctx = InstantiateContext { instance_name: name, interface, resource_dir };
-        match Instance::<M>::new(logger, expected, &ctx, dialect) {
+        match Instance::<M>::new(logger, (token_name, given, expected), &ctx, dialect) {
             Ok(inst) => {
                 let resources = ctx.resource_dir.as_ref().map_or("none".into(), |d| d.display().to_string());
                 Log::new(&inst.logger, function).event(&format!(

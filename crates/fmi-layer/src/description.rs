@@ -2,30 +2,51 @@
 //! renderers it calls, and above the core, which knows neither standard's XML.
 
 use crate::capabilities::Capabilities;
-use crate::model::Model;
+use crate::model::{Declaration, Model, ModelInfo, Variable};
 use crate::xml::{GENERATION_TOOL, GUID_NAMESPACE, check_variable_table};
 use crate::{fmi2, fmi3};
 
-/// The GUID of a model: a v5 UUID of its descriptions for both standards rendered with an empty
-/// GUID, which FMI 2.0 calls `guid` and FMI 3.0 `instantiationToken`; one binary serves both.
+/// The GUID of a model's own declaration: a v5 UUID of its descriptions for both standards
+/// rendered with an empty GUID, which FMI 2.0 calls `guid` and FMI 3.0 `instantiationToken`; one
+/// binary serves both.
 pub fn guid<M: Model>() -> String {
-    let (info, vars) = (M::info(), M::variables());
-    let capabilities = Capabilities::of(&vars);
-    let unsigned = fmi2::xml::render(&info, &vars, String::new(), &capabilities)
-        + &fmi3::xml::render(&info, &vars, "", &capabilities, GENERATION_TOOL);
+    guid_of(&M::info(), &M::variables())
+}
+
+/// The GUID of a description and variable table (see [`guid`]).
+pub fn guid_of<M: Model>(info: &ModelInfo, vars: &[Variable<M>]) -> String {
+    let capabilities = Capabilities::of(vars);
+    let unsigned = fmi2::xml::render(info, vars, String::new(), &capabilities)
+        + &fmi3::xml::render(info, vars, "", &capabilities, GENERATION_TOOL);
     format!("{{{}}}", uuid::Uuid::new_v5(&GUID_NAMESPACE, unsigned.as_bytes()))
+}
+
+/// The GUID an instance must be instantiated with: its own declaration's, or the build's. The
+/// export macros hand this to the front ends.
+pub fn token<M: Model>(declared: Option<&Declaration<M>>) -> String {
+    declared.map_or_else(guid::<M>, |d| guid_of(&d.info, &d.variables))
 }
 
 /// The complete FMI 2.0 modelDescription.xml of a model.
 pub fn model_description<M: Model>() -> Result<String, String> {
-    let (info, vars) = (M::info(), M::variables());
-    check_variable_table(&info, &vars)?;
-    Ok(fmi2::xml::render(&info, &vars, guid::<M>(), &Capabilities::of(&vars)))
+    model_description_of(&Declaration::<M>::of_build())
 }
 
 /// The complete FMI 3.0 modelDescription.xml of a model.
 pub fn model_description_fmi3<M: Model>() -> Result<String, String> {
-    let (info, vars) = (M::info(), M::variables());
-    check_variable_table(&info, &vars)?;
-    Ok(fmi3::xml::render(&info, &vars, &guid::<M>(), &Capabilities::of(&vars), GENERATION_TOOL))
+    model_description_fmi3_of(&Declaration::<M>::of_build())
+}
+
+/// The FMI 2.0 modelDescription.xml of a declaration (a packaged FMU's, see [`Model::declaration`]).
+pub fn model_description_of<M: Model>(d: &Declaration<M>) -> Result<String, String> {
+    check_variable_table(&d.info, &d.variables)?;
+    let guid = guid_of(&d.info, &d.variables);
+    Ok(fmi2::xml::render(&d.info, &d.variables, guid, &Capabilities::of(&d.variables)))
+}
+
+/// The FMI 3.0 modelDescription.xml of a declaration.
+pub fn model_description_fmi3_of<M: Model>(d: &Declaration<M>) -> Result<String, String> {
+    check_variable_table(&d.info, &d.variables)?;
+    let guid = guid_of(&d.info, &d.variables);
+    Ok(fmi3::xml::render(&d.info, &d.variables, &guid, &Capabilities::of(&d.variables), GENERATION_TOOL))
 }

@@ -12,8 +12,8 @@ use crate::capabilities::{ADJOINT_DERIVATIVES, DIRECTIONAL_DERIVATIVES};
 pub use crate::dialect::{Call, CallTable, Dialect, Values};
 use crate::log::{Log, Logger, c_string};
 use crate::model::{
-    Access, Causality, EventUpdate, Experiment, Initial, InstantiateContext, Interface, Model, Named, StepError,
-    VarType, Variability, Variable, is_initial_unknown, is_item_value, is_state,
+    Access, Causality, Declaration, EventUpdate, Experiment, Initial, InstantiateContext, Interface, Model, Named,
+    StepError, Token, VarType, Variability, Variable, is_initial_unknown, is_item_value, is_state,
 };
 use crate::state::{self, Phase, Snapshot};
 use crate::status::Status;
@@ -167,38 +167,53 @@ pub struct Instance<M: Model> {
 const DEFAULT_EXPERIMENT: Experiment = Experiment { start_time: 0.0, stop_time: None, tolerance: None };
 
 impl<M: Model> Instance<M> {
+    /// The instance `ctx` asks for, if the host's GUID (`token`: its argument's name, its value,
+    /// and the function giving the GUID of a declaration) is the one of the instance's
+    /// declaration, the build's or its own (see [`Model::declaration`]).
     pub fn new(
         logger: Logger,
-        guid: String,
+        (token_name, given, expected): (&str, String, Token<M>),
         ctx: &InstantiateContext,
         dialect: &'static Dialect,
     ) -> Result<Self, (Logger, String)> {
-        let vars = M::variables();
-        if let Err(m) = crate::xml::check_variable_table(&M::info(), &vars) {
+        let model = match M::instantiate(ctx) {
+            Ok(model) => model,
+            Err(message) => return Err((logger, message)),
+        };
+        let declared = model.declaration();
+        let guid = expected(declared.as_ref());
+        if given != guid {
+            let origin = match declared {
+                Some(_) => {
+                    "the interface this FMU's resources/ declare: modelDescription.xml and resources/ come from different packagings"
+                }
+                None => "this binary: modelDescription.xml and binary come from different builds",
+            };
+            return Err((logger, format!("{token_name} {given} does not match {guid}, the GUID of {origin}")));
+        }
+        let Declaration { info, variables: vars } = declared.unwrap_or_else(Declaration::of_build);
+        if let Err(m) = crate::xml::check_variable_table(&info, &vars) {
             return Err((logger, format!("the FMU's variable table is inconsistent: {m}")));
         }
-        match M::instantiate(ctx) {
-            Ok(model) => Ok(Self {
-                live: LIVE,
-                logger,
-                core: Core {
-                    guid,
-                    interface: ctx.interface,
-                    dialect,
-                    table: Table::new(vars),
-                    phase: Phase::Instantiated,
-                    time: 0.0,
-                    experiment: DEFAULT_EXPERIMENT,
-                    pristine: model.clone(),
-                    model,
-                    last_step_status: Status::Ok,
-                    snapshots: HashSet::new(),
-                    string_buffer: Vec::new(),
-                },
-                fatal: false,
-            }),
-            Err(message) => Err((logger, message)),
-        }
+        Ok(Self {
+            live: LIVE,
+            logger,
+            core: Core {
+                guid,
+                interface: ctx.interface,
+                dialect,
+                table: Table::new(vars),
+                phase: Phase::Instantiated,
+                time: 0.0,
+                experiment: DEFAULT_EXPERIMENT,
+                pristine: model.clone(),
+                model,
+                last_step_status: Status::Ok,
+                snapshots: HashSet::new(),
+                string_buffer: Vec::new(),
+            },
+            fatal: false,
+        })
     }
 }
 
@@ -360,7 +375,7 @@ fn check_real<M>(v: &Variable<M>, value: f64) -> Result<(), String> {
         return Err(format!("value {value} for '{}' (vr {}) is not finite", v.name, v.vr));
     }
     if let VarType::Real { min, max, unit, .. } = &v.ty {
-        let unit = unit.map(|u| format!(" {u}")).unwrap_or_default();
+        let unit = unit.as_ref().map(|u| format!(" {u}")).unwrap_or_default();
         if let Some(lo) = min.filter(|lo| value < *lo) {
             return Err(format!("value {value} for '{}' is below its minimum {lo}{unit}", v.name));
         }
@@ -950,6 +965,9 @@ impl<M: Model> Core<M> {
     pub fn deserialize_state(&mut self, log: &Log, blob: &[u8], slot: usize) -> Result<usize, Status> {
         self.require(log, Call::State)?;
         let snapshot = state::deserialize::<M>(blob, &self.guid).map_err(|e| log.error(&e.to_string()))?;
+        if !self.model.same_declaration(&snapshot.model) {
+            return Err(log.error("the FMU state was saved by an instance of another declaration than this one's"));
+        }
         self.check_interface(log, &snapshot)?;
         self.store(log, slot, snapshot)
     }

@@ -39,7 +39,7 @@ pub enum Initial {
 #[derive(Clone, Debug, PartialEq)]
 pub enum VarType {
     Real {
-        unit: Option<&'static str>,
+        unit: Option<Name>,
         display_unit: Option<&'static str>,
         min: Option<f64>,
         max: Option<f64>,
@@ -115,7 +115,7 @@ impl VarType {
     /// A Real of `unit` with an optional start value and no display unit or bounds (see
     /// [`Variable::display_unit`] and [`Variable::real_range`]).
     pub fn real(unit: Option<&'static str>, start: Option<f64>) -> Self {
-        Self::Real { unit, display_unit: None, min: None, max: None, start }
+        Self::Real { unit: unit.map(Name::from), display_unit: None, min: None, max: None, start }
     }
 
     pub fn base(&self) -> BaseType {
@@ -525,9 +525,10 @@ impl<'a, M> Named<'a, M> {
 /// A unit as in `<UnitDefinitions>`: SI base-unit exponents and optional display units.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Unit {
-    pub name: &'static str,
-    /// Exponents of (kg, m, s, A, K, mol, cd, rad).
-    pub base: [i32; 8],
+    pub name: Name,
+    /// Exponents of (kg, m, s, A, K, mol, cd, rad); `None` for a unit the model knows only by its
+    /// name (a user's unit), declared without `<BaseUnit>`.
+    pub base: Option<[i32; 8]>,
     /// (name, factor, offset): display value = factor * value + offset.
     pub display_units: Vec<(&'static str, f64, f64)>,
 }
@@ -535,7 +536,12 @@ pub struct Unit {
 impl Unit {
     /// A unit with its exponents of (kg, m, s, A, K, mol, cd, rad).
     pub fn new(name: &'static str, base: [i32; 8]) -> Self {
-        Self { name, base, display_units: vec![] }
+        Self { name: name.into(), base: Some(base), display_units: vec![] }
+    }
+
+    /// A unit known only by its name: no base-unit exponents, no display units.
+    pub fn named(name: impl Into<Name>) -> Self {
+        Self { name: name.into(), base: None, display_units: vec![] }
     }
 
     /// Adds a display unit: display value = factor * value.
@@ -549,8 +555,8 @@ impl Unit {
 #[derive(Clone, Debug, PartialEq)]
 pub struct ModelInfo {
     /// modelName and modelIdentifier (the shared library's base name).
-    pub model_identifier: &'static str,
-    pub description: &'static str,
+    pub model_identifier: Name,
+    pub description: Name,
     pub version: &'static str,
     pub author: &'static str,
     pub license: &'static str,
@@ -559,6 +565,28 @@ pub struct ModelInfo {
     pub log_categories: Vec<(&'static str, &'static str)>,
     pub default_step_size: f64,
     pub default_stop_time: Option<f64>,
+}
+
+/// What a model description says of a model: its description and its variable table.
+pub struct Declaration<M> {
+    pub info: ModelInfo,
+    pub variables: Vec<Variable<M>>,
+}
+
+/// The GUID an instance must be instantiated with, from its declaration (`description::token`,
+/// which the export macros hand to the front ends).
+pub type Token<M> = fn(Option<&Declaration<M>>) -> String;
+
+impl<M: Model> Declaration<M> {
+    /// The build's own: [`Model::info`] and [`Model::variables`].
+    pub fn of_build() -> Self {
+        Self { info: M::info(), variables: M::variables() }
+    }
+
+    /// The declaration an instance uses: its own, or the build's.
+    pub fn of(model: &M) -> Self {
+        model.declaration().unwrap_or_else(Self::of_build)
+    }
 }
 
 /// Which FMI 2.0 interface an instance was instantiated for (fmi2Type).
@@ -626,11 +654,28 @@ pub struct EventUpdate {
 /// The whole model state is the value of `Self`: the layer clones it for fmi2GetFMUstate and
 /// serializes it with serde for fmi2SerializeFMUstate, so every field must be plain data.
 pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
+    /// The description of the build's own model description (and of every instance whose
+    /// [`Model::declaration`] is `None`).
     fn info() -> ModelInfo;
+    /// The build's own variable table.
     fn variables() -> Vec<Variable<Self>>;
 
     /// A model with every variable at its start value.
     fn instantiate(ctx: &InstantiateContext) -> Result<Self, String>;
+
+    /// The description and variable table of this instance, when it declared its own at
+    /// instantiation (from a file in its resources/) instead of the build's. The host's GUID must
+    /// then be the GUID of this declaration (`description::guid_of`), so a model description and
+    /// resources from different packagings are refused at instantiation.
+    fn declaration(&self) -> Option<Declaration<Self>> {
+        None
+    }
+
+    /// Whether a state restored from a blob was saved by an instance of the same declaration:
+    /// the blob's GUID says so for blobs this FMU wrote; this checks the model's own record of it.
+    fn same_declaration(&self, _restored: &Self) -> bool {
+        true
+    }
 
     /// Called after every accepted fmi2Set* call with the variables it set, once their setters ran:
     /// for what depends on several variables at once (rebuilding a plant from its parameters).

@@ -82,7 +82,7 @@ pub fn variable_table<M: Model>() -> String {
                 format!("Real{}", range(min.map(|x| x.to_string()), max.map(|x| x.to_string()))),
                 match (unit, display_unit) {
                     (Some(u), Some(d)) => format!("{u} (shown in {d})"),
-                    (Some(u), None) => (*u).to_owned(),
+                    (Some(u), None) => u.to_string(),
                     _ => String::new(),
                 },
                 start.map(|x| x.to_string()).unwrap_or_default(),

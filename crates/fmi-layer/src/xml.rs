@@ -16,17 +16,17 @@ pub(crate) const GENERATION_TOOL: &str = concat!("fmi-layer ", env!("CARGO_PKG_V
 pub(crate) const GUID_NAMESPACE: uuid::Uuid = uuid::Uuid::from_u128(0x6f0e_5a1c_9b3d_4e27_a8c4_2d1f_7b60_e913);
 
 #[derive(Serialize)]
-pub(crate) struct UnitDefinitions {
+pub(crate) struct UnitDefinitions<'a> {
     #[serde(rename = "Unit")]
-    units: Vec<UnitXml>,
+    units: Vec<UnitXml<'a>>,
 }
 
 #[derive(Serialize)]
-pub(crate) struct UnitXml {
+pub(crate) struct UnitXml<'a> {
     #[serde(rename = "@name")]
-    name: &'static str,
-    #[serde(rename = "BaseUnit")]
-    base: BaseUnitXml,
+    name: &'a str,
+    #[serde(rename = "BaseUnit", skip_serializing_if = "Option::is_none")]
+    base: Option<BaseUnitXml>,
     #[serde(rename = "DisplayUnit", skip_serializing_if = "Vec::is_empty")]
     display: Vec<DisplayUnitXml>,
 }
@@ -260,23 +260,14 @@ pub fn check_variable_table<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Result
 }
 
 /// `<UnitDefinitions>` of the units some variable uses (the same in both standards).
-pub(crate) fn unit_definitions<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Option<UnitDefinitions> {
+pub(crate) fn unit_definitions<'a, M>(info: &'a ModelInfo, vars: &[Variable<M>]) -> Option<UnitDefinitions<'a>> {
     let used_units: Vec<_> = info
         .units
         .iter()
-        .filter(|u| vars.iter().any(|v| matches!(v.ty, VarType::Real { unit: Some(name), .. } if name == u.name)))
+        .filter(|u| vars.iter().any(|v| matches!(&v.ty, VarType::Real { unit: Some(name), .. } if *name == u.name)))
         .map(|u| UnitXml {
-            name: u.name,
-            base: BaseUnitXml {
-                kg: u.base[0],
-                m: u.base[1],
-                s: u.base[2],
-                a: u.base[3],
-                k: u.base[4],
-                mol: u.base[5],
-                cd: u.base[6],
-                rad: u.base[7],
-            },
+            name: &u.name,
+            base: u.base.map(|[kg, m, s, a, k, mol, cd, rad]| BaseUnitXml { kg, m, s, a, k, mol, cd, rad }),
             display: u
                 .display_units
                 .iter()
@@ -367,7 +358,7 @@ pub(crate) struct Document<'a, I, T, V, S> {
     #[serde(rename = "CoSimulation")]
     pub(crate) co_simulation: I,
     #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
-    pub(crate) unit_definitions: Option<UnitDefinitions>,
+    pub(crate) unit_definitions: Option<UnitDefinitions<'a>>,
     #[serde(rename = "TypeDefinitions", skip_serializing_if = "Option::is_none")]
     pub(crate) type_definitions: Option<T>,
     #[serde(rename = "LogCategories")]
@@ -397,10 +388,10 @@ impl<'a, I, T, V, S> Document<'a, I, T, V, S> {
     ) -> Self {
         Self {
             fmi_version,
-            model_name: info.model_identifier,
+            model_name: &info.model_identifier,
             guid: None,
             instantiation_token: None,
-            description: info.description,
+            description: &info.description,
             author: info.author,
             version: info.version,
             license: info.license,

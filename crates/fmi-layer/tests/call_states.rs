@@ -48,8 +48,8 @@ impl Probe {
 impl Model for Probe {
     fn info() -> ModelInfo {
         ModelInfo {
-            model_identifier: "Probe",
-            description: "a variable of every kind",
+            model_identifier: "Probe".into(),
+            description: "a variable of every kind".into(),
             version: "1",
             author: "tests",
             license: "MIT",

@@ -40,8 +40,8 @@ impl Tally {
 impl Model for Tally {
     fn info() -> ModelInfo {
         ModelInfo {
-            model_identifier: "Tally",
-            description: "a pure discrete-time counter",
+            model_identifier: "Tally".into(),
+            description: "a pure discrete-time counter".into(),
             version: "1",
             author: "tests",
             license: "MIT",

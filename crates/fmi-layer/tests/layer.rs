@@ -35,8 +35,8 @@ const WARN: i32 = 4;
 impl Model for Ramp {
     fn info() -> ModelInfo {
         ModelInfo {
-            model_identifier: "Ramp",
-            description: "test model",
+            model_identifier: "Ramp".into(),
+            description: "test model".into(),
             version: "1",
             author: "tests",
             license: "MIT",
@@ -100,7 +100,7 @@ fn callbacks() -> Box<Fmi2CallbackFunctions> {
 /// A Ramp Co-Simulation instance in Instantiated.
 fn instantiated(cb: &Fmi2CallbackFunctions) -> Fmi2Component {
     let guid = CString::new(fmi_layer::description::guid::<Ramp>()).unwrap();
-    let expected = fmi_layer::description::guid::<Ramp>();
+    let expected = fmi_layer::description::token::<Ramp>;
     let c = unsafe { e::instantiate::<Ramp>(expected, c"ramp".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), cb, 0, 0) };
     assert!(!c.is_null());
     c
@@ -340,7 +340,7 @@ fn the_table_check_refuses_undeclared_display_units_and_setters_the_host_cannot_
     let with_display = |display: &'static str| {
         let mut vars = Ramp::variables();
         vars[0].ty =
-            VarType::Real { unit: Some("rad"), display_unit: Some(display), min: None, max: None, start: None };
+            VarType::Real { unit: Some("rad".into()), display_unit: Some(display), min: None, max: None, start: None };
         fmi_layer::xml::check_variable_table(&info, &vars)
     };
     with_display("deg").unwrap();
@@ -394,7 +394,7 @@ impl Model for Gauge {
     fn info() -> ModelInfo {
         let kelvin = Unit { display_units: vec![("degC", 1.0, -273.15)], ..Unit::new("K", [0, 0, 0, 0, 1, 0, 0, 0]) };
         ModelInfo {
-            model_identifier: "Gauge",
+            model_identifier: "Gauge".into(),
             units: vec![
                 Unit { display_units: vec![("deg", 180.0 / std::f64::consts::PI, 0.0)], ..Unit::new("rad", RAD) },
                 kelvin,

@@ -31,8 +31,8 @@ const PANIC: i32 = 2;
 impl Model for Chatty {
     fn info() -> ModelInfo {
         ModelInfo {
-            model_identifier: "Chatty",
-            description: "a model that talks",
+            model_identifier: "Chatty".into(),
+            description: "a model that talks".into(),
             version: "1",
             author: "tests",
             license: "MIT",

@@ -33,14 +33,14 @@ pub mod units {
 
 /// What every FMU of the project says of itself; the rest of its `ModelInfo`.
 pub fn model_info(
-    model_identifier: &'static str,
-    description: &'static str,
+    model_identifier: impl Into<fmi_layer::Name>,
+    description: impl Into<fmi_layer::Name>,
     default_step_size: f64,
     default_stop_time: f64,
 ) -> fmi_layer::ModelInfo {
     fmi_layer::ModelInfo {
-        model_identifier,
-        description,
+        model_identifier: model_identifier.into(),
+        description: description.into(),
         version: env!("CARGO_PKG_VERSION"),
         author: "pendubot-adhdp",
         license: "MIT OR Apache-2.0",

@@ -77,7 +77,7 @@ fn resource_dir(log: &Log, location: &str) -> Result<Option<PathBuf>, String> {
 /// model's own (`description::guid`, which the export macro passes from above the front end).
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate<M: Model>(
-    expected_guid: String,
+    expected_guid: crate::model::Token<M>,
     instance_name: Fmi2String,
     fmu_type: c_int,
     guid: Fmi2String,

@@ -46,7 +46,7 @@ macro_rules! export_fmi2 {
                 visible: Fmi2Boolean,
                 logging_on: Fmi2Boolean,
             ) -> Fmi2Component {
-                let expected = $crate::description::guid::<M>();
+                let expected = $crate::description::token::<M>;
                 unsafe {
                     e::instantiate::<M>(expected, name, fmu_type, guid, resources, functions, visible, logging_on)
                 }

@@ -75,7 +75,7 @@ struct ScalarVariable<'a> {
 enum TypeXml<'a> {
     Real {
         #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
-        unit: Option<&'static str>,
+        unit: Option<&'a str>,
         #[serde(rename = "@displayUnit", skip_serializing_if = "Option::is_none")]
         display_unit: Option<&'static str>,
         #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
@@ -182,7 +182,7 @@ pub(crate) fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, ca
         .map(|(i, v)| Unknown { index: i + 1, dependencies: indices(vars, &v.initial_dependencies) })
         .collect();
     let interface = |co_simulation: bool| Interface {
-        model_identifier: info.model_identifier,
+        model_identifier: &info.model_identifier,
         needs_execution_tool: caps::NEEDS_EXECUTION_TOOL.value,
         completed_integrator_step_not_needed: (!co_simulation)
             .then_some(caps::COMPLETED_INTEGRATOR_STEP_NOT_NEEDED.value),
@@ -203,7 +203,7 @@ pub(crate) fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, ca
                 common: Common::of(v),
                 ty: match &v.ty {
                     VarType::Real { unit, display_unit, min, max, start } => TypeXml::Real {
-                        unit: *unit,
+                        unit: unit.as_deref(),
                         display_unit: *display_unit,
                         min: *min,
                         max: *max,

@@ -69,7 +69,7 @@ pub fn allowed(call: Call) -> &'static [Phase] {
 /// model's own (`description::guid`, which the export macro passes from above the front end).
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate<M: Model>(
-    expected_token: String,
+    expected_token: crate::model::Token<M>,
     function: &'static str,
     interface: Interface,
     instance_name: Fmi3String,

@@ -81,7 +81,7 @@ macro_rules! export_fmi3 {
                 log: Option<Fmi3LogMessage>,
             ) -> I {
                 let f = "fmi3InstantiateModelExchange";
-                unsafe { e::instantiate::<M>($crate::description::guid::<M>(), f, Interface::ModelExchange, name, token, resources, logging_on, false, env, log) }
+                unsafe { e::instantiate::<M>($crate::description::token::<M>, f, Interface::ModelExchange, name, token, resources, logging_on, false, env, log) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
@@ -99,7 +99,7 @@ macro_rules! export_fmi3 {
                 _intermediate_update: Option<Fmi3IntermediateUpdate>,
             ) -> I {
                 let (f, events) = ("fmi3InstantiateCoSimulation", event_mode_used != FMI3_FALSE);
-                unsafe { e::instantiate::<M>($crate::description::guid::<M>(), f, Interface::CoSimulation, name, token, resources, logging_on, events, env, log) }
+                unsafe { e::instantiate::<M>($crate::description::token::<M>, f, Interface::CoSimulation, name, token, resources, logging_on, events, env, log) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(

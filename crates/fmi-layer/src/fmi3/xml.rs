@@ -54,7 +54,7 @@ enum TypeXml<'a> {
         #[serde(rename = "@name")]
         name: String,
         #[serde(rename = "@unit")]
-        unit: &'static str,
+        unit: &'a str,
         #[serde(rename = "@displayUnit", skip_serializing_if = "Option::is_none")]
         display_unit: Option<&'static str>,
     },
@@ -174,7 +174,7 @@ fn variable<'a, M>(vars: &'a [Variable<M>], v: &'a Variable<M>, model_exchange: 
     match &v.ty {
         VarType::Real { unit, display_unit, min, max, start } => VariableXml::Float64 {
             common,
-            declared_type: unit.map(|u| unit_type(u, *display_unit)),
+            declared_type: unit.as_deref().map(|u| unit_type(u, *display_unit)),
             min: *min,
             max: *max,
             start: *start,
@@ -202,7 +202,7 @@ pub(crate) fn render<M>(
     let model_exchange = capabilities.model_exchange.is_some();
     let directional = capabilities.directional_derivative;
     let interface = |co_simulation: bool| Interface {
-        model_identifier: info.model_identifier,
+        model_identifier: &info.model_identifier,
         needs_execution_tool: caps::NEEDS_EXECUTION_TOOL.value,
         once_per_process: caps::ONLY_ONCE_PER_PROCESS.value,
         get_set_state: caps::GET_AND_SET_STATE.value,
