@@ -1,6 +1,10 @@
 //! ADHDPController.fmu: the [`adhdp::AnyLearner`] behind the FMI 2.0 Co-Simulation layer: ADHDP(λ),
 //! HDP(λ) or model_lqr, chosen by the `algorithm` parameter.
 //!
+//! The same library is every packaged controller ([`package`]): an FMU whose resources/ hold a
+//! plant interface file (`interface.toml`, docs/own-plant.md) declares the variables that file
+//! names, with its algorithm fixed and only that algorithm's options as parameters.
+//!
 //! Timing: every output depends directly on the inputs q1, dq1, q2, dq2, r (declared in
 //! ModelStructure). At a communication point t the learner trains on x(t), r(t) exactly once, when
 //! first needed: on the first fmi2Get after inputs were set at t, or in fmi2DoStep if nothing was
@@ -12,8 +16,14 @@
 use std::path::PathBuf;
 
 use adhdp::{Access, AnyLearner, Choice, LearnerConfig, LearnerOption, ModelEvent, OPTIONS, StepReport, WeightsFile};
-use fmi_layer::{Causality, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, VarType, Variability};
+use fmi_layer::{
+    Causality, Declaration, Experiment, InstantiateContext, Log, Model, ModelInfo, Name, StepError, VarType,
+    Variability,
+};
 use serde::{Deserialize, Serialize};
+
+mod package;
+pub use package::{INTERFACE_FILE, Packaged, package};
 
 /// The packaged weights `pretrained` starts from for `algorithm`, in the FMU's resources/
 /// (scripts/pretrain).
@@ -25,7 +35,7 @@ pub fn pretrained_file(algorithm: adhdp::Algorithm) -> String {
 pub struct ControllerSlave {
     cfg: LearnerConfig,
     weights_file: String,
-    /// q1, dq1, q2, dq2, r as last set.
+    /// The states (q1, dq1, q2, dq2 for the pendubot) and the reward, as last set.
     inputs: [f64; 5],
     save_weights: bool,
     /// save_weights at the previous step, to save on its rising edge.
@@ -42,37 +52,284 @@ pub struct ControllerSlave {
     pretrained: bool,
     /// The FMU's resources/ directory, from fmuResourceLocation.
     resource_dir: Option<PathBuf>,
+    /// The text of the plant interface in resources/, for a packaged controller: what its
+    /// variables are declared from ([`Model::declaration`]).
+    interface: Option<String>,
 }
 
 type Variable = fmi_layer::Variable<ControllerSlave>;
 
-const INPUTS: [(&str, &str, &str); 4] = [
-    ("q1", "rad", "Plant state: angle of link 1 from upright"),
-    ("dq1", "rad/s", "Plant state: angular velocity of link 1"),
-    ("q2", "rad", "Plant state: angle of link 2 relative to link 1"),
-    ("dq2", "rad/s", "Plant state: angular velocity of link 2"),
-];
+/// A plant signal as the controller declares it.
+pub(crate) struct Signal {
+    pub name: Name,
+    pub unit: Option<Name>,
+    pub display_unit: Option<&'static str>,
+    pub description: String,
+}
 
-/// A learner option of the option table as a parameter bound to its field of `cfg`: its name, its
-/// description, the range validation accepts, the default as start value.
-fn option_parameter(o: &'static LearnerOption, vr: u32) -> Variable {
-    let (d, description) = (LearnerConfig::default(), o.fmu_description());
-    match o.access {
-        Access::Real(get, set) => Variable::real_parameter(o.name, vr, get(&d), o.unit, description)
-            .real_range(o.min.declared(), o.max.declared())
-            .bind(move |s| get(&s.cfg), move |s, v| set(&mut s.cfg, v)),
-        Access::Integer(get, set) => Variable::integer_parameter(o.name, vr, get(&d) as i32, description)
-            .integer_range(Some(o.int_min as i32), o.int_max.map(|hi| hi as i32))
-            .bind(move |s| get(&s.cfg).min(i32::MAX as i64) as i32, move |s, v| set(&mut s.cfg, v as i64)),
-        Access::Flag(get, set) => Variable::boolean_parameter(o.name, vr, get(&d), description)
-            .bind(move |s| get(&s.cfg), move |s, v| set(&mut s.cfg, v)),
-        Access::Choice(get, set, items) => Variable::enumeration_parameter(o.name, vr, get(&d), &items(), &description)
-            .bind(move |s| get(&s.cfg), move |s, v| set(&mut s.cfg, v)),
+/// How the plant reports a failed trial.
+pub(crate) enum FailureInput {
+    /// A Real reward: 0, or -1 on the step that failed.
+    Reward(Name),
+    /// A Boolean, true on the step that failed (the learner's reward -1).
+    Flag(Name),
+}
+
+/// Which learners compute an output; a packaged controller declares those of its algorithm.
+#[derive(Clone, Copy, PartialEq)]
+enum Producer {
+    Every,
+    /// ADHDP(λ) and HDP(λ): their networks' training.
+    Networks,
+    /// HDP(λ)'s model network and model_lqr's linear model.
+    Models,
+    ModelLqr,
+}
+
+impl Producer {
+    fn of(self, algorithm: Option<adhdp::Algorithm>) -> bool {
+        use adhdp::Algorithm as A;
+        match (self, algorithm) {
+            (_, None) | (Self::Every, _) => true,
+            (Self::Networks, Some(a)) => a != A::ModelLqr,
+            (Self::Models, Some(a)) => a != A::Adhdp,
+            (Self::ModelLqr, Some(a)) => a == A::ModelLqr,
+        }
+    }
+}
+
+/// What a controller's variable table is made of: the pendubot's signals and every option for
+/// ADHDPController.fmu ([`Signals::pendubot`]), an interface file's for a packaged controller.
+pub(crate) struct Signals {
+    /// The measured states, in the learner's order.
+    pub states: Vec<Signal>,
+    pub failure: FailureInput,
+    /// The actuator and the sentence that says how it acts.
+    pub actuator: Signal,
+    /// The gain outputs of model_lqr, one per state.
+    pub gains: Vec<Signal>,
+    /// The algorithm a packaged controller fixes; `None`: the `algorithm` parameter chooses.
+    pub algorithm: Option<adhdp::Algorithm>,
+    /// The options declared as parameters, with their start values.
+    pub options: Vec<&'static LearnerOption>,
+    pub defaults: LearnerConfig,
+    /// The `pretrained` parameter (weights for the pendubot in resources/).
+    pub pretrained: bool,
+}
+
+impl Signals {
+    /// ADHDPController.fmu's: Pendubot.fmu's outputs and input, every option.
+    fn pendubot() -> Self {
+        let state = |name: &'static str, unit: &'static str, description: &str| Signal {
+            name: name.into(),
+            unit: Some(unit.into()),
+            display_unit: Some(if unit == "rad" { "deg" } else { "deg/s" }),
+            description: format!("Plant state: {description}"),
+        };
+        let gain = |state: &str, unit: &'static str| Signal {
+            name: format!("gain_{state}").into(),
+            unit: Some(unit.into()),
+            display_unit: None,
+            description: format!(
+                "model_lqr: the gain K in use, tau = tau_max sign(-K x), its {state} entry (0 before the first model)"
+            ),
+        };
+        Self {
+            states: vec![
+                state("q1", "rad", "angle of link 1 from upright"),
+                state("dq1", "rad/s", "angular velocity of link 1"),
+                state("q2", "rad", "angle of link 2 relative to link 1"),
+                state("dq2", "rad/s", "angular velocity of link 2"),
+            ],
+            failure: FailureInput::Reward("r".into()),
+            actuator: Signal {
+                name: "tau".into(),
+                unit: Some("N.m".into()),
+                display_unit: None,
+                description: "Bang-bang torque: +tau_max if u > 0, else -tau_max (0 before the first step)".into(),
+            },
+            gains: vec![
+                gain("q1", "N.m/rad"),
+                gain("dq1", "N.m.s/rad"),
+                gain("q2", "N.m/rad"),
+                gain("dq2", "N.m.s/rad"),
+            ],
+            algorithm: None,
+            options: OPTIONS.iter().collect(),
+            defaults: LearnerConfig::default(),
+            pretrained: true,
+        }
+    }
+
+    /// A learner option as a parameter bound to its field of `cfg`: its name, its description,
+    /// the range validation accepts, the start value of `defaults`. An option that holds one
+    /// entry per state names that state in a packaged controller, whose states have their own
+    /// units.
+    fn option_parameter(&self, o: &'static LearnerOption) -> Variable {
+        let (d, mut description, mut unit) = (&self.defaults, o.fmu_description(), o.unit);
+        // Every unit of the option table is one of the pendubot's signals: a packaged controller,
+        // whose plant has its own units, declares its options without units and names the state
+        // an option per state is for.
+        if self.algorithm.is_some() {
+            unit = None;
+            if let Some(i) = o.state_index() {
+                description = format!("{description} (here: the state {})", self.states[i].name);
+            }
+        }
+        match o.access {
+            Access::Real(get, set) => Variable::real_parameter(o.name, 0, get(d), unit, description)
+                .real_range(o.min.declared(), o.max.declared())
+                .bind(move |s| get(&s.cfg), move |s, v| set(&mut s.cfg, v)),
+            Access::Integer(get, set) => Variable::integer_parameter(o.name, 0, get(d) as i32, description)
+                .integer_range(Some(o.int_min as i32), o.int_max.map(|hi| hi as i32))
+                .bind(move |s| get(&s.cfg).min(i32::MAX as i64) as i32, move |s, v| set(&mut s.cfg, v as i64)),
+            Access::Flag(get, set) => Variable::boolean_parameter(o.name, 0, get(d), description)
+                .bind(move |s| get(&s.cfg), move |s, v| set(&mut s.cfg, v)),
+            Access::Choice(get, set, items) => {
+                Variable::enumeration_parameter(o.name, 0, get(d), &items(), &description)
+                    .bind(move |s| get(&s.cfg), move |s, v| set(&mut s.cfg, v))
+            }
+        }
+    }
+
+    /// The variable table. Value references follow its order: the inputs, the outputs, then the
+    /// learner options in the option table's order, then the weights' parameters.
+    fn table(&self) -> Vec<Variable> {
+        let s = self.defaults.schedule;
+        let counters = |s: &ControllerSlave| s.learner().map(|l| l.counters()).unwrap_or_default();
+        let rates =
+            |s: &ControllerSlave| s.learner().map_or((s.cfg.schedule.lc0, s.cfg.schedule.la0), |l| l.learning_rates());
+        let mut vars = Vec::new();
+        for (i, state) in self.states.iter().enumerate() {
+            let mut v = Variable::real_input(state.name.clone(), 0, 0.0, None, state.description.clone());
+            v.ty =
+                VarType::Real { unit: state.unit.clone(), display_unit: None, min: None, max: None, start: Some(0.0) };
+            if let Some(display) = state.display_unit {
+                v = v.display_unit(display);
+            }
+            vars.push(v.bind(move |s| s.inputs[i], move |s, v| s.set_input(i, v)));
+        }
+        let failure = self.states.len();
+        vars.push(match &self.failure {
+            FailureInput::Reward(name) => Variable::real_input(
+                name.clone(),
+                0,
+                0.0,
+                None,
+                "Reward from the plant: 0, or -1 at a failure (ends the trial)",
+            )
+            .discrete()
+            .real_range(Some(-1.0), Some(0.0))
+            .bind(move |s| s.inputs[failure], move |s, v| s.set_input(failure, v)),
+            FailureInput::Flag(name) => Variable::boolean_input(
+                name.clone(),
+                0,
+                false,
+                "Failure signal from the plant: true on the step that ends the trial (the learner's reward -1)",
+            )
+            .bind(move |s| s.inputs[failure] < 0.0, move |s, v| s.set_input(failure, if v { -1.0 } else { 0.0 })),
+        });
+        vars.push(
+            Variable::boolean_input(
+                "save_weights",
+                0,
+                false,
+                "Set true to save the weights to weights_file at the next step (on the rising edge)",
+            )
+            .bind(|s| s.save_weights, |s, v| s.save_weights = v),
+        );
+        let actuator = &self.actuator;
+        let outputs: Vec<(Producer, Variable)> = vec![
+            (Producer::Every, real_out("u", None, 0.0, "Continuous action before the sign: the action network's output in (-1, 1) after this step's training (adhdp, hdp), -Kx/tau_max (model_lqr)").read(|s| s.last.u)),
+            (Producer::Every, output(actuator.name.clone(), VarType::real(None, Some(0.0)), actuator.description.clone()).read(|s| s.last.tau)),
+            (Producer::Every, real_out("J", None, 0.0, "Critic output J(t): the estimated discounted sum of rewards to come (model_lqr: -x'Xx)").read(|s| s.last.j)),
+            (Producer::Networks, real_out("e_c", None, 0.0, "Critic error r + gamma J(t) - J(t-1) after the last critic cycle").read(|s| s.last.e_c)),
+            (Producer::Networks, real_out("e_a", None, 0.0, "Actor error J(t) - Uc after the last actor cycle").read(|s| s.last.e_a)),
+            (Producer::Every, int_out("trial", 1, "Trial the learner is in: 1 for the first, +1 after each failure").read(|s| s.learner().map_or(1, |l| l.trial() as i32))),
+            (Producer::Networks, int_out("critic_cycles", 0, "Critic training cycles used in this step").read(|s| s.last.critic_cycles as i32)),
+            (Producer::Networks, int_out("actor_cycles", 0, "Actor training cycles used in this step").read(|s| s.last.actor_cycles as i32)),
+            (Producer::Networks, real_out("lr_c", None, s.lc0, "Critic learning rate for the next step").read(move |s| rates(s).0)),
+            (Producer::Networks, real_out("lr_a", None, s.la0, "Actor learning rate for the next step").read(move |s| rates(s).1)),
+            (Producer::Every, int_out("divergences", 0, "Steps whose training went non-finite and was rolled back").read(move |s| counters(s).divergences as i32)),
+            (Producer::Networks, int_out("reinitializations", 0, "Weight re-initialisations by the stuck rule").read(move |s| counters(s).reinitializations as i32)),
+            (Producer::Models, real_out("e_m", None, 0.0, "The model's prediction error on the last transition, before learning from it, in the networks' input scaling (hdp, model_lqr; 0 without a model)").read(|s| s.last.e_m)),
+            (Producer::Networks, output("settled", VarType::Boolean { start: Some(false) }, "The actor is settled (settle_steps): it trains again after the next failure").read(|s| s.last.settled)),
+            (Producer::ModelLqr, int_out("designs", 0, "model_lqr: gains designed from a fitted model").read(move |s| counters(s).designs as i32)),
+            (Producer::ModelLqr, int_out("kept_gains", 0, "model_lqr: gain updates refused (singular regressor, model not stabilizable, Riccati failure), the last good gain kept").read(move |s| counters(s).kept_gains as i32)),
+        ];
+        vars.extend(outputs.into_iter().filter(|(p, _)| p.of(self.algorithm)).map(|(_, mut v)| {
+            if v.name == actuator.name {
+                v.ty = VarType::Real {
+                    unit: actuator.unit.clone(),
+                    display_unit: None,
+                    min: None,
+                    max: None,
+                    start: Some(0.0),
+                };
+            }
+            v
+        }));
+        if Producer::ModelLqr.of(self.algorithm) {
+            for (i, gain) in self.gains.iter().enumerate() {
+                vars.push(
+                    output(gain.name.clone(), VarType::real(None, Some(0.0)), gain.description.clone())
+                        .read(move |s| s.learner().and_then(|l| l.gain()).map_or(0.0, |k| k[i])),
+                );
+                if let VarType::Real { unit, .. } = &mut vars.last_mut().expect("pushed").ty {
+                    unit.clone_from(&gain.unit);
+                }
+            }
+        }
+        for &o in &self.options {
+            let parameter = self.option_parameter(o);
+            // `learning` is tunable: it reaches the learner now, and the learner as it was at this point.
+            vars.push(if o.name == "learning" {
+                parameter.tunable().bind(|s| s.cfg.learning, |s, v| s.set_learning(v))
+            } else {
+                parameter
+            });
+        }
+        vars.push(
+            Variable::string_parameter(
+                "weights_file",
+                0,
+                "",
+                "JSON weights file: loaded at initialization when it exists, saved at termination (fmi2Terminate, fmi3Terminate) and on save_weights; empty for none; \
+                 tunable: set after initialization, it only moves where the next save goes",
+            )
+            .tunable()
+            .bind(|s| s.weights_file.clone(), |s, v| s.weights_file = v),
+        );
+        if self.pretrained {
+            vars.push(
+                Variable::boolean_parameter(
+                    "pretrained",
+                    0,
+                    false,
+                    "Start from the weights packed in this FMU's resources/ for the chosen algorithm (adhdp and model_lqr have them; \
+                     trained by the project's learners, held-out rates in docs/controller-fmu.md), unless weights_file names an existing file",
+                )
+                .bind(|s| s.pretrained, |s, v| s.pretrained = v),
+            );
+        }
+        let inputs: Vec<Name> = vars
+            .iter()
+            .filter(|v| v.causality == Causality::Input && v.name != "save_weights")
+            .map(|v| v.name.clone())
+            .collect();
+        for (vr, v) in vars.iter_mut().enumerate() {
+            v.vr = vr as u32;
+            if v.causality == Causality::Output {
+                // Direct feedthrough: each output is computed from the plant's signals at the same point.
+                v.output_dependencies = Some(inputs.clone());
+            }
+        }
+        vars
     }
 }
 
 /// Outputs hold their start values until the first evaluation computes them (initial = exact).
-fn output(name: &'static str, ty: VarType, description: impl Into<String>) -> Variable {
+fn output(name: impl Into<Name>, ty: VarType, description: impl Into<String>) -> Variable {
     Variable::output(name, 0, Variability::Discrete, ty, description).exact()
 }
 
@@ -110,9 +367,9 @@ impl ControllerSlave {
             Some(before) => learner.clone_from(before),
             None => self.at_point = Some(Box::new(learner.clone())),
         }
-        let [q1, dq1, q2, dq2, r] = self.inputs;
+        let [x0, x1, x2, x3, r] = self.inputs;
         let (trial, steps) = (learner.trial(), learner.trial_steps());
-        self.last = learner.step(&[q1, dq1, q2, dq2], r);
+        self.last = learner.step(&[x0, x1, x2, x3], r);
         self.inputs_changed = false;
         if self.last.failure {
             log.event(&format!("trial {trial} ended by a failure after {steps} steps"));
@@ -161,97 +418,30 @@ impl Model for ControllerSlave {
         )
     }
 
-    /// Value references follow the order of the table: the inputs, the outputs, then the learner
-    /// options in the option table's order, then the weights' parameters.
     fn variables() -> Vec<Variable> {
-        let s = LearnerConfig::default().schedule;
-        let counters = |s: &ControllerSlave| s.learner().map(|l| l.counters()).unwrap_or_default();
-        let rates =
-            |s: &ControllerSlave| s.learner().map_or((s.cfg.schedule.lc0, s.cfg.schedule.la0), |l| l.learning_rates());
-        let mut vars = Vec::new();
-        for (i, (name, unit, doc)) in INPUTS.into_iter().enumerate() {
-            vars.push(
-                Variable::real_input(name, 0, 0.0, Some(unit), doc)
-                    .display_unit(if unit == "rad" { "deg" } else { "deg/s" })
-                    .bind(move |s| s.inputs[i], move |s, v| s.set_input(i, v)),
-            );
-        }
-        vars.extend([
-            Variable::real_input("r", 0, 0.0, None, "Reward from the plant: 0, or -1 at a failure (ends the trial)")
-                .discrete()
-                .real_range(Some(-1.0), Some(0.0))
-                .bind(|s| s.inputs[4], |s, v| s.set_input(4, v)),
-            Variable::boolean_input("save_weights", 0, false, "Set true to save the weights to weights_file at the next step (on the rising edge)")
-                .bind(|s| s.save_weights, |s, v| s.save_weights = v),
-            real_out("u", None, 0.0, "Continuous action before the sign: the action network's output in (-1, 1) after this step's training (adhdp, hdp), -Kx/tau_max (model_lqr)").read(|s| s.last.u),
-            real_out("tau", Some("N.m"), 0.0, "Bang-bang torque: +tau_max if u > 0, else -tau_max (0 before the first step)").read(|s| s.last.tau),
-            real_out("J", None, 0.0, "Critic output J(t): the estimated discounted sum of rewards to come (model_lqr: -x'Xx)").read(|s| s.last.j),
-            real_out("e_c", None, 0.0, "Critic error r + gamma J(t) - J(t-1) after the last critic cycle").read(|s| s.last.e_c),
-            real_out("e_a", None, 0.0, "Actor error J(t) - Uc after the last actor cycle").read(|s| s.last.e_a),
-            int_out("trial", 1, "Trial the learner is in: 1 for the first, +1 after each failure").read(|s| s.learner().map_or(1, |l| l.trial() as i32)),
-            int_out("critic_cycles", 0, "Critic training cycles used in this step").read(|s| s.last.critic_cycles as i32),
-            int_out("actor_cycles", 0, "Actor training cycles used in this step").read(|s| s.last.actor_cycles as i32),
-            real_out("lr_c", None, s.lc0, "Critic learning rate for the next step").read(move |s| rates(s).0),
-            real_out("lr_a", None, s.la0, "Actor learning rate for the next step").read(move |s| rates(s).1),
-            int_out("divergences", 0, "Steps whose training went non-finite and was rolled back").read(move |s| counters(s).divergences as i32),
-            int_out("reinitializations", 0, "Weight re-initialisations by the stuck rule").read(move |s| counters(s).reinitializations as i32),
-            real_out("e_m", None, 0.0, "The model's prediction error on the last transition, before learning from it, in the networks' input scaling (hdp, model_lqr; 0 without a model)").read(|s| s.last.e_m),
-            output("settled", VarType::Boolean { start: Some(false) }, "The actor is settled (settle_steps): it trains again after the next failure").read(|s| s.last.settled),
-            int_out("designs", 0, "model_lqr: gains designed from a fitted model").read(move |s| counters(s).designs as i32),
-            int_out("kept_gains", 0, "model_lqr: gain updates refused (singular regressor, model not stabilizable, Riccati failure), the last good gain kept").read(move |s| counters(s).kept_gains as i32),
-        ]);
-        for (i, name) in ["gain_q1", "gain_dq1", "gain_q2", "gain_dq2"].into_iter().enumerate() {
-            let unit = if i % 2 == 0 { "N.m/rad" } else { "N.m.s/rad" };
-            let doc = format!(
-                "model_lqr: the gain K in use, tau = tau_max sign(-K x), its {} entry (0 before the first model)",
-                &name[5..]
-            );
-            vars.push(
-                output(name, VarType::real(Some(unit), Some(0.0)), doc)
-                    .read(move |s| s.learner().and_then(|l| l.gain()).map_or(0.0, |k| k[i])),
-            );
-        }
-        for o in OPTIONS {
-            let parameter = option_parameter(o, 0);
-            // `learning` is tunable: it reaches the learner now, and the learner as it was at this point.
-            vars.push(if o.name == "learning" {
-                parameter.tunable().bind(|s| s.cfg.learning, |s, v| s.set_learning(v))
-            } else {
-                parameter
-            });
-        }
-        vars.extend([
-            Variable::string_parameter(
-                "weights_file",
-                0,
-                "",
-                "JSON weights file: loaded at initialization when it exists, saved at termination (fmi2Terminate, fmi3Terminate) and on save_weights; empty for none; \
-                 tunable: set after initialization, it only moves where the next save goes",
-            )
-            .tunable()
-            .bind(|s| s.weights_file.clone(), |s, v| s.weights_file = v),
-            Variable::boolean_parameter(
-                "pretrained",
-                0,
-                false,
-                "Start from the weights packed in this FMU's resources/ for the chosen algorithm (adhdp and model_lqr have them; \
-                 trained by the project's learners, held-out rates in docs/controller-fmu.md), unless weights_file names an existing file",
-            )
-            .bind(|s| s.pretrained, |s, v| s.pretrained = v),
-        ]);
-        for (vr, v) in vars.iter_mut().enumerate() {
-            v.vr = vr as u32;
-            if v.causality == Causality::Output {
-                // Direct feedthrough: each output is computed from the inputs at the same point.
-                v.output_dependencies = Some(["q1", "dq1", "q2", "dq2", "r"].map(Into::into).to_vec());
-            }
-        }
-        vars
+        Signals::pendubot().table()
     }
 
     fn instantiate(ctx: &InstantiateContext) -> Result<Self, String> {
         // Every variable at its start value: the learner's defaults, no inputs yet, nothing learned.
-        Ok(Self { resource_dir: ctx.resource_dir.clone(), ..Self::default() })
+        let mut slave = Self { resource_dir: ctx.resource_dir.clone(), ..Self::default() };
+        if let Some(path) = ctx.resource_dir.as_ref().map(|d| d.join(INTERFACE_FILE)).filter(|p| p.exists()) {
+            let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            let packaged = Packaged::from_toml(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+            slave.cfg = packaged.config;
+            slave.interface = Some(text);
+        }
+        Ok(slave)
+    }
+
+    fn declaration(&self) -> Option<Declaration<Self>> {
+        // Read and checked at instantiation: it cannot fail here.
+        let packaged = Packaged::from_toml(self.interface.as_deref()?).ok()?;
+        Some(Declaration { info: packaged.info, variables: packaged.signals.table() })
+    }
+
+    fn same_declaration(&self, restored: &Self) -> bool {
+        self.interface == restored.interface
     }
 
     fn exit_initialization(&mut self, _experiment: &Experiment, log: &Log) -> Result<(), String> {

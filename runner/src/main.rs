@@ -25,6 +25,7 @@ macro_rules! outln {
 mod bench;
 mod diagnose;
 mod options;
+mod package;
 mod table;
 
 use std::path::PathBuf;
@@ -164,6 +165,19 @@ enum Command {
         #[arg(long)]
         workload_only: bool,
         #[arg(long, default_value = "results/native")]
+        out: PathBuf,
+    },
+    /// A controller FMU for your own plant: writes <out>/<plant.name>Controller.fmu (FMI 2.0) and
+    /// -fmi3.fmu from a plant interface file (docs/own-plant.md), with the library of the built
+    /// ADHDPController FMUs in --from.
+    Package {
+        /// The plant interface file (TOML).
+        interface: PathBuf,
+        /// Where ADHDPController.fmu and ADHDPController-fmi3.fmu are.
+        #[arg(long, default_value = "dist")]
+        from: PathBuf,
+        /// Where the packaged FMUs go.
+        #[arg(long, default_value = "dist")]
         out: PathBuf,
     },
 }
@@ -313,6 +327,12 @@ fn main_result() -> Result<(), String> {
                     rec.oracle.len(),
                     path.display()
                 );
+            }
+            Ok(())
+        }
+        Command::Package { interface, from, out } => {
+            for path in package::run(&interface, &from, &out)? {
+                outln!("wrote {}", path.display());
             }
             Ok(())
         }

@@ -38,6 +38,19 @@ def _check(status, what):
 
 MASTERS = ("gauss_seidel", "dependencies", "jacobi")
 
+# ADHDPController.fmu's inputs and actuator, which take any plant's signals in their order.
+PENDUBOT_SIGNALS = ("q1", "dq1", "q2", "dq2", "r")
+PENDUBOT_ACTUATOR = "tau"
+
+
+def controller_io(ctrl_fmu: Fmu, plant_outputs, plant_actuator):
+    """The controller's inputs for the plant's outputs and its output for the plant's actuator:
+    variables of the plant's names where the controller has them (a controller packaged for this
+    plant), else ADHDPController.fmu's, in the same order."""
+    if all(n in ctrl_fmu.vars for n in (*plant_outputs, plant_actuator)):
+        return tuple(plant_outputs), plant_actuator
+    return PENDUBOT_SIGNALS, PENDUBOT_ACTUATOR
+
 
 def coupled_run(
     plant_fmu: Fmu,
@@ -75,8 +88,9 @@ def coupled_run(
     p_get_real, p_set_real, p_get_int, p_step = plant.calls()
     c_get_real, c_set_real, _, c_step = ctrl.calls()
     x_out = refs(*(plant_fmu.vr(n) for n in outputs))
-    x_in = refs(*(ctrl_fmu.vr(n) for n in ("q1", "dq1", "q2", "dq2", "r")))
-    tau_out, tau_in = refs(ctrl_fmu.vr("tau")), refs(plant_fmu.vr(actuator))
+    inputs, action = controller_io(ctrl_fmu, outputs, actuator)
+    x_in = refs(*(ctrl_fmu.vr(n) for n in inputs))
+    tau_out, tau_in = refs(ctrl_fmu.vr(action)), refs(plant_fmu.vr(actuator))
     steps_ref = refs(plant_fmu.vr("trial_steps"))
     x, tau, trial_steps = reals(5), reals(1), ints(1)
     five, one, true = ctypes.c_size_t(5), ctypes.c_size_t(1), ctypes.c_int(1)

@@ -563,6 +563,43 @@ pub static OPTIONS: &[LearnerOption] = &[
     ),
 ];
 
+/// The options of the common group that model_lqr reads: it has no networks, no training loops
+/// and no learning-rate schedule; its own options are the model group's `model_lqr` fields.
+const COMMON_OPTIONS_OF_MODEL_LQR: [&str; 4] = ["algorithm", "learning", "tau_max", "seed"];
+/// The options of the ADHDP group that only the action-dependent critic reads (the critic's action
+/// input and the actor's rule); HDP(λ) reads the others (the trace, exploration, forward view).
+const ACTION_DEPENDENT_OPTIONS: [&str; 3] = ["critic_action", "actor_rule", "compare_margin"];
+
+impl LearnerOption {
+    /// Whether the learner `algorithm` reads this option (a packaged controller declares only
+    /// those): the common group's options are every learner's, except that model_lqr reads only
+    /// the input scaling and [`COMMON_OPTIONS_OF_MODEL_LQR`]; the ADHDP group's are adhdp's and,
+    /// but for [`ACTION_DEPENDENT_OPTIONS`], hdp's; the model group's `model_lqr` fields are
+    /// model_lqr's and the others (the model network) hdp's.
+    pub fn used_by(&self, algorithm: crate::Algorithm) -> bool {
+        use crate::Algorithm as A;
+        let model_lqr_field = self.field.starts_with("model_lqr.");
+        match (self.group, algorithm) {
+            (Group::Common, A::ModelLqr) => {
+                self.state_index().is_some() || COMMON_OPTIONS_OF_MODEL_LQR.contains(&self.name)
+            }
+            (Group::Common, _) => true,
+            (Group::Adhdp, A::Adhdp) => true,
+            (Group::Adhdp, A::Hdp) => !ACTION_DEPENDENT_OPTIONS.contains(&self.name),
+            (Group::Adhdp, A::ModelLqr) => false,
+            (Group::Model, A::ModelLqr) => model_lqr_field,
+            (Group::Model, a) => a == A::Hdp && !model_lqr_field,
+        }
+    }
+
+    /// For an option that holds one entry per measured state (an input scale, a weight of
+    /// model_lqr's cost), the state's index: its field ends in `[i]`.
+    pub fn state_index(&self) -> Option<usize> {
+        let (_, index) = self.field.strip_suffix(']')?.rsplit_once('[')?;
+        index.parse().ok()
+    }
+}
+
 impl LearnerConfig {
     /// Checks every option against its range in the option table; the message names the option,
     /// its value and the range.

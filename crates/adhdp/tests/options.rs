@@ -193,3 +193,50 @@ fn an_fmu_declares_the_inclusive_bounds_only() {
     let tau_max = adhdp::options::option("tau_max").unwrap();
     assert_eq!((tau_max.min.declared(), tau_max.max.declared()), (None, None));
 }
+
+/// The steps of a learner on a toy linear plant, with a failure every 97 steps.
+fn reports(cfg: LearnerConfig) -> Vec<String> {
+    let mut l = AnyLearner::new(cfg).unwrap();
+    let mut x = [0.05, -0.1, 0.02, 0.3];
+    (0..400)
+        .map(|k| {
+            let rep = l.step(&x, if k % 97 == 96 { -1.0 } else { 0.0 });
+            x = [x[1] * 0.01 + x[0], -x[0] + 0.5 * rep.tau, x[3] * 0.01 + x[2], -x[2] - 0.5 * rep.tau];
+            format!("{rep:?}")
+        })
+        .collect()
+}
+
+/// What a packaged controller leaves out is what its learner never reads: another value of any
+/// option a learner does not use leaves every step of that learner as it was, from the defaults
+/// and from a configuration whose optional parts (exploration, the forward view) are on.
+#[test]
+fn an_option_a_learner_does_not_use_changes_none_of_its_steps() {
+    let mut gates_on = LearnerConfig::default();
+    for o in ["explore_sigma", "forward_view"].map(|n| adhdp::options::option(n).unwrap()) {
+        other(o, &mut gates_on);
+    }
+    for (algorithm, start) in [adhdp::Algorithm::Adhdp, adhdp::Algorithm::Hdp, adhdp::Algorithm::ModelLqr]
+        .into_iter()
+        .flat_map(|a| [(a, LearnerConfig::default()), (a, gates_on.clone())])
+    {
+        let base = LearnerConfig { algorithm, ..start };
+        let expected = reports(base.clone());
+        let unused: Vec<_> = OPTIONS.iter().filter(|o| !o.used_by(algorithm)).collect();
+        let read: Vec<&str> = unused
+            .iter()
+            .filter(|o| {
+                let mut cfg = base.clone();
+                other(o, &mut cfg);
+                reports(cfg) != expected
+            })
+            .map(|o| o.name)
+            .collect();
+        assert!(read.is_empty(), "{algorithm:?} reads {read:?}, which used_by says it does not");
+        let used = OPTIONS.len() - unused.len();
+        println!("{algorithm:?}: {used} of {} options used", OPTIONS.len());
+        if algorithm == adhdp::Algorithm::ModelLqr {
+            assert!(used < 20, "model_lqr reads {used} options");
+        }
+    }
+}

@@ -10,11 +10,9 @@
 //! `x86_64-linux`), and each `--resource` file as `resources/<file name>`. Entries carry a fixed timestamp so that equal inputs give
 //! byte-identical archives.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use quick_xml::events::Event;
-use zip::write::SimpleFileOptions;
 
 #[derive(Debug, thiserror::Error)]
 enum PackError {
@@ -30,8 +28,8 @@ enum PackError {
     Platform(&'static str, &'static str, &'static str),
     #[error("{0}: fmiVersion is neither 2.0 nor 3.0")]
     Version(PathBuf),
-    #[error("writing the archive: {0}")]
-    Zip(#[from] zip::result::ZipError),
+    #[error("writing the archive {0}")]
+    Write(String),
 }
 
 /// The `fmiVersion` and the `modelIdentifier` of the first interface element.
@@ -98,28 +96,16 @@ fn run() -> Result<PathBuf, PackError> {
     }
     let entry = format!("binaries/{}/{id}{}", platform(&version)?, std::env::consts::DLL_SUFFIX);
 
-    if let Some(dir) = out_path.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| PackError::Io(dir.into(), e))?;
-    }
-    // Write next to the target and rename, so that a failed pack never leaves a broken .fmu.
-    let tmp = out_path.with_extension("fmu.tmp");
-    let file = std::fs::File::create(&tmp).map_err(|e| PackError::Io(tmp.clone(), e))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let options = SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated)
-        .last_modified_time(zip::DateTime::default());
-    zip.start_file("modelDescription.xml", options)?;
-    zip.write_all(xml.as_bytes()).map_err(|e| PackError::Io(tmp.clone(), e))?;
-    zip.start_file(&entry, options.unix_permissions(0o755))?;
-    zip.write_all(&lib).map_err(|e| PackError::Io(tmp.clone(), e))?;
+    let mut entries = vec![
+        fmu_pack::Entry { name: "modelDescription.xml".into(), bytes: xml.into_bytes(), executable: false },
+        fmu_pack::Entry { name: entry, bytes: lib, executable: true },
+    ];
     for path in resources {
         let bytes = std::fs::read(path).map_err(|e| PackError::Io(path.clone(), e))?;
         let name = path.file_name().ok_or(PackError::Usage)?.to_string_lossy();
-        zip.start_file(format!("resources/{name}"), options)?;
-        zip.write_all(&bytes).map_err(|e| PackError::Io(tmp.clone(), e))?;
+        entries.push(fmu_pack::Entry { name: format!("resources/{name}"), bytes, executable: false });
     }
-    zip.finish()?;
-    std::fs::rename(&tmp, out_path).map_err(|e| PackError::Io(out_path.clone(), e))?;
+    fmu_pack::write_archive(out_path, &entries).map_err(PackError::Write)?;
     Ok(out_path.clone())
 }
 

@@ -13,11 +13,10 @@
 //! OMSimulator refuses). Entries carry a fixed timestamp: equal inputs give identical archives.
 
 use std::collections::BTreeMap;
-use std::io::{Read, Write};
+use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use quick_xml::events::Event;
-use zip::write::SimpleFileOptions;
 
 /// Communication step of the paper's loop (s).
 const STEP: f64 = 0.01;
@@ -64,6 +63,8 @@ enum SspError {
     Io(PathBuf, std::io::Error),
     #[error("{0}: {1}")]
     Zip(PathBuf, zip::result::ZipError),
+    #[error("writing the archive {0}")]
+    Write(String),
     #[error("{0}: modelDescription.xml: {1}")]
     Xml(PathBuf, String),
     #[error("{0} has no variable '{1}' for the SSP's connector")]
@@ -257,19 +258,9 @@ fn run() -> Result<PathBuf, SspError> {
             std::fs::read(ctrl_path).map_err(|e| SspError::Io(ctrl_path.clone(), e))?,
         ),
     ];
-    let tmp = out_path.with_extension("ssp.tmp");
-    let zip_err = |e| SspError::Zip(tmp.clone(), e);
-    let file = std::fs::File::create(&tmp).map_err(|e| SspError::Io(tmp.clone(), e))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let options = SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated)
-        .last_modified_time(zip::DateTime::default());
-    for (name, bytes) in &files {
-        zip.start_file(name.as_str(), options).map_err(zip_err)?;
-        zip.write_all(bytes).map_err(|e| SspError::Io(tmp.clone(), e))?;
-    }
-    zip.finish().map_err(zip_err)?;
-    std::fs::rename(&tmp, out_path).map_err(|e| SspError::Io(out_path.clone(), e))?;
+    let entries: Vec<fmu_pack::Entry> =
+        files.into_iter().map(|(name, bytes)| fmu_pack::Entry { name, bytes, executable: false }).collect();
+    fmu_pack::write_archive(out_path, &entries).map_err(SspError::Write)?;
     Ok(out_path.clone())
 }
 

@@ -21,8 +21,9 @@ pub const MAX_ACTUATORS: usize = 4;
 /// shapes are read and checked, and refused by [`PlantInterface::learner_config`].
 pub const LEARNER_SHAPE: (usize, usize) = (4, 1);
 
-/// The learner options an interface sets through its own fields, not through `[learner.options]`.
-const FROM_THE_INTERFACE: [(&str, &str); 6] = [
+/// The learner options an interface sets through its own fields, not through `[learner.options]`
+/// (nor as parameters of a packaged controller).
+pub const FROM_THE_INTERFACE: [(&str, &str); 6] = [
     ("algorithm", "learner.algorithm"),
     ("tau_max", "the actuator's min and max"),
     ("scale_q1", "the scale of the first state"),

@@ -1,0 +1,168 @@
+//! A controller packaged for a plant interface file: its description and variables from the file,
+//! and the two model descriptions the packager writes beside the file in resources/.
+
+use adhdp::{Algorithm, LearnerConfig, OPTIONS};
+use fmi_layer::{Declaration, ModelInfo, Unit};
+use plant_interface::{ActuatorKind, FROM_THE_INTERFACE, Failure, PlantInterface};
+
+use crate::{ControllerSlave, FailureInput, Signal, Signals};
+
+/// The plant interface a packaged controller's resources/ hold.
+pub const INTERFACE_FILE: &str = "interface.toml";
+
+/// What a packaged controller is made of: its description, its signals and its learner's
+/// configuration, all from one interface file.
+pub struct Packaged {
+    pub info: ModelInfo,
+    pub(crate) signals: Signals,
+    /// The learner's configuration the parameters start from.
+    pub config: LearnerConfig,
+}
+
+/// The model description's units: the project's, and a user's unit by its name only.
+fn unit_of(name: &str) -> Unit {
+    fmu_common::units::all().into_iter().find(|u| u.name == name).unwrap_or_else(|| Unit::named(name.to_owned()))
+}
+
+fn plain(name: &str, unit: Option<&str>, description: &str, fallback: String) -> Signal {
+    Signal {
+        name: name.to_owned().into(),
+        unit: unit.map(|u| u.to_owned().into()),
+        display_unit: None,
+        description: if description.is_empty() { fallback } else { description.to_owned() },
+    }
+}
+
+impl Packaged {
+    /// Reads an interface file's text; a message names what is wrong.
+    pub fn from_toml(text: &str) -> Result<Self, String> {
+        let interface = PlantInterface::from_toml(text)?;
+        let config = interface.learner_config()?;
+        let name = &interface.plant.name;
+        let model_identifier = format!("{name}Controller");
+        if !model_identifier.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+            || !name.starts_with(|c: char| c.is_ascii_alphabetic())
+        {
+            return Err(format!(
+                "plant.name '{name}' names the FMU ({model_identifier}) and its library: it must start with a letter and \
+                 hold only letters, digits and '_'"
+            ));
+        }
+        let algorithm = config.algorithm;
+        let states: Vec<Signal> = interface
+            .states
+            .iter()
+            .map(|s| plain(&s.name, s.unit.as_deref(), &s.description, format!("Plant state {}", s.name)))
+            .collect();
+        let a = &interface.actuators[0];
+        let acts = match a.kind {
+            ActuatorKind::BangBang => format!("bang-bang: {} if u > 0, else {}; 0 before the first step", a.max, a.min),
+            ActuatorKind::Continuous => format!("within [{}, {}]; 0 before the first step", a.min, a.max),
+        };
+        let what = if a.description.is_empty() { format!("Actuator {}", a.name) } else { a.description.clone() };
+        let actuator = plain(&a.name, a.unit.as_deref(), "", format!("{what} ({acts})"));
+        let per = |s: &Signal| s.unit.as_deref().map_or(String::new(), |u| format!(" per {u}"));
+        let gains = states
+            .iter()
+            .map(|s| Signal {
+                name: format!("gain_{}", s.name).into(),
+                unit: None,
+                display_unit: None,
+                description: format!(
+                    "model_lqr: the gain K in use, {} = {} sign(-K x), its {} entry, in {}{} (0 before the first model)",
+                    a.name,
+                    a.max,
+                    s.name,
+                    a.unit.as_deref().unwrap_or("actuator units"),
+                    per(s)
+                ),
+            })
+            .collect();
+        let failure = match &interface.failure {
+            Failure::Reward { input } => FailureInput::Reward(input.clone().into()),
+            Failure::Failure { input } => FailureInput::Flag(input.clone().into()),
+            Failure::Box => unreachable!("learner_config refuses the failure box"),
+        };
+        let options = OPTIONS
+            .iter()
+            .filter(|o| o.used_by(algorithm) && !FROM_THE_INTERFACE.iter().any(|(n, _)| *n == o.name))
+            .filter(|o| o.state_index().is_none_or(|i| i < states.len()))
+            .collect();
+        let signals = Signals {
+            states,
+            failure,
+            actuator,
+            gains,
+            algorithm: Some(algorithm),
+            options,
+            defaults: config.clone(),
+            pretrained: false,
+        };
+        let mut info = fmu_common::model_info(
+            model_identifier,
+            format!(
+                "Learning controller for {name}{}: {} trained online from the plant's states and failures, packaged from \
+                 the plant interface in resources/{INTERFACE_FILE}",
+                if interface.plant.description.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({})", interface.plant.description)
+                },
+                algorithm_text(algorithm)
+            ),
+            interface.plant.sample_period,
+            60.0,
+        );
+        let mut units: Vec<&str> = interface.states.iter().filter_map(|s| s.unit.as_deref()).collect();
+        units.extend(a.unit.as_deref());
+        for u in units {
+            if !info.units.iter().any(|known| known.name == u) {
+                info.units.push(unit_of(u));
+            }
+        }
+        let packaged = Self { info, signals, config };
+        packaged.check_names()?;
+        Ok(packaged)
+    }
+
+    /// A plant signal may not take the name of one of the controller's own variables.
+    fn check_names(&self) -> Result<(), String> {
+        let vars = self.signals.table();
+        for (k, v) in vars.iter().enumerate() {
+            if let Some(first) = vars[..k].iter().find(|w| w.name == v.name) {
+                return Err(format!(
+                    "the name '{}' is taken twice in the packaged controller: by '{}' ({}) and by '{}' ({}); rename the \
+                     plant's signal in the interface file",
+                    v.name, first.name, first.description, v.name, v.description
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    pub fn declaration(&self) -> Declaration<ControllerSlave> {
+        Declaration { info: self.info.clone(), variables: self.signals.table() }
+    }
+}
+
+fn algorithm_text(algorithm: Algorithm) -> &'static str {
+    match algorithm {
+        Algorithm::Adhdp => {
+            "ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace critic)"
+        }
+        Algorithm::Hdp => "HDP(lambda) (a critic of the state and a model network)",
+        Algorithm::ModelLqr => "model_lqr (a linear model by recursive least squares and its discrete LQR)",
+    }
+}
+
+/// A packaged controller's model identifier and its FMI 2.0 and FMI 3.0 model descriptions, from
+/// the text of an interface file (which the FMU carries as resources/interface.toml).
+pub fn package(interface: &str) -> Result<(String, String, String), String> {
+    let packaged = Packaged::from_toml(interface)?;
+    let declaration = packaged.declaration();
+    Ok((
+        packaged.info.model_identifier.to_string(),
+        fmi_layer::description::model_description_of(&declaration)?,
+        fmi_layer::description::model_description_fmi3_of(&declaration)?,
+    ))
+}
