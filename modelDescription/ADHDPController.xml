@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{253f6aa4-a81f-5be1-8519-9bd8368074c3}" description="Learning controller with bang-bang torque output, trained online from the plant's state and reward: ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace critic), HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares and its discrete LQR), chosen by the algorithm parameter" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{6c722b03-90c6-54b4-b690-b7e474580338}" description="Learning controller with bang-bang (or continuous) torque output, trained online from the plant's state and reward: ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace critic), HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares and its discrete LQR), chosen by the algorithm parameter" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ADHDPController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -106,6 +106,12 @@
         <Item name="random_sign" value="1" description="a random torque sign at each step"/>
       </Enumeration>
     </SimpleType>
+    <SimpleType name="Actuation">
+      <Enumeration>
+        <Item name="bang_bang" value="0" description="tau_max sign(u): +tau_max if u &gt; 0, else -tau_max"/>
+        <Item name="continuous" value="1" description="tau_max u, saturated at +-tau_max (model_lqr: the saturated -Kx)"/>
+      </Enumeration>
+    </SimpleType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, trial starts and ends, termination, saved and restored states"/>
@@ -138,7 +144,7 @@
     <ScalarVariable name="u" valueReference="6" description="Continuous action before the sign: the action network's output in (-1, 1) after this step's training (adhdp, hdp), -Kx/tau_max (model_lqr)" causality="output" variability="discrete" initial="exact">
       <Real start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="tau" valueReference="7" description="Bang-bang torque: +tau_max if u &gt; 0, else -tau_max (0 before the first step)" causality="output" variability="discrete" initial="exact">
+    <ScalarVariable name="tau" valueReference="7" description="Torque: +tau_max if u &gt; 0, else -tau_max (actuation = bang_bang), or tau_max u within +-tau_max (continuous); 0 before the first step" causality="output" variability="discrete" initial="exact">
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="J" valueReference="8" description="Critic output J(t): the estimated discounted sum of rewards to come (model_lqr: -x'Xx)" causality="output" variability="discrete" initial="exact">
@@ -378,10 +384,13 @@
     <ScalarVariable name="lqr_explore" valueReference="86" description="model_lqr: the torque before the first model" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="LqrExplore" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="weights_file" valueReference="87" description="JSON weights file: loaded at initialization when it exists, saved at termination (fmi2Terminate, fmi3Terminate) and on save_weights; empty for none; tunable: set after initialization, it only moves where the next save goes" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="actuation" valueReference="87" description="How the action becomes the torque: bang-bang tau_max sign(u) (the paper), or continuous tau_max u within +-tau_max" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Actuation" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="weights_file" valueReference="88" description="JSON weights file: loaded at initialization when it exists, saved at termination (fmi2Terminate, fmi3Terminate) and on save_weights; empty for none; tunable: set after initialization, it only moves where the next save goes" causality="parameter" variability="tunable" initial="exact">
       <String start=""/>
     </ScalarVariable>
-    <ScalarVariable name="pretrained" valueReference="88" description="Start from the weights packed in this FMU's resources/ for the chosen algorithm (adhdp and model_lqr have them; trained by the project's learners, held-out rates in docs/controller-fmu.md), unless weights_file names an existing file" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pretrained" valueReference="89" description="Start from the weights packed in this FMU's resources/ for the chosen algorithm (adhdp and model_lqr have them; trained by the project's learners, held-out rates in docs/controller-fmu.md), unless weights_file names an existing file" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
   </ModelVariables>

@@ -146,7 +146,10 @@ impl Signals {
                 name: "tau".into(),
                 unit: Some("N.m".into()),
                 display_unit: None,
-                description: "Bang-bang torque: +tau_max if u > 0, else -tau_max (0 before the first step)".into(),
+                description:
+                    "Torque: +tau_max if u > 0, else -tau_max (actuation = bang_bang), or tau_max u within +-tau_max \
+                              (continuous); 0 before the first step"
+                        .into(),
             },
             gains: vec![
                 gain("q1", "N.m/rad"),
@@ -409,7 +412,8 @@ impl Model for ControllerSlave {
     fn info() -> ModelInfo {
         fmu_common::model_info(
             "ADHDPController",
-            "Learning controller with bang-bang torque output, trained online from the plant's state and reward: \
+            "Learning controller with bang-bang (or continuous) torque output, trained online from the plant's state \
+             and reward: \
              ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace critic), \
              HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares and its discrete \
              LQR), chosen by the algorithm parameter",

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ADHDPController" instantiationToken="{253f6aa4-a81f-5be1-8519-9bd8368074c3}" description="Learning controller with bang-bang torque output, trained online from the plant's state and reward: ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace critic), HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares and its discrete LQR), chosen by the algorithm parameter" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ADHDPController" instantiationToken="{6c722b03-90c6-54b4-b690-b7e474580338}" description="Learning controller with bang-bang (or continuous) torque output, trained online from the plant's state and reward: ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace critic), HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares and its discrete LQR), chosen by the algorithm parameter" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="ADHDPController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -92,6 +92,10 @@
       <Item name="random_surface" value="0" description="tau_max sign(w . x) with w drawn at each trial start"/>
       <Item name="random_sign" value="1" description="a random torque sign at each step"/>
     </EnumerationType>
+    <EnumerationType name="Actuation">
+      <Item name="bang_bang" value="0" description="tau_max sign(u): +tau_max if u &gt; 0, else -tau_max"/>
+      <Item name="continuous" value="1" description="tau_max u, saturated at +-tau_max (model_lqr: the saturated -Kx)"/>
+    </EnumerationType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, trial starts and ends, termination, saved and restored states"/>
@@ -111,7 +115,7 @@
     <Float64 name="r" valueReference="4" description="Reward from the plant: 0, or -1 at a failure (ends the trial)" causality="input" variability="discrete" min="-1" max="0" start="0"/>
     <Boolean name="save_weights" valueReference="5" description="Set true to save the weights to weights_file at the next step (on the rising edge)" causality="input" variability="discrete" start="false"/>
     <Float64 name="u" valueReference="6" description="Continuous action before the sign: the action network's output in (-1, 1) after this step's training (adhdp, hdp), -Kx/tau_max (model_lqr)" causality="output" variability="discrete" initial="exact" start="0"/>
-    <Float64 name="tau" valueReference="7" description="Bang-bang torque: +tau_max if u &gt; 0, else -tau_max (0 before the first step)" causality="output" variability="discrete" initial="exact" declaredType="N.m" start="0"/>
+    <Float64 name="tau" valueReference="7" description="Torque: +tau_max if u &gt; 0, else -tau_max (actuation = bang_bang), or tau_max u within +-tau_max (continuous); 0 before the first step" causality="output" variability="discrete" initial="exact" declaredType="N.m" start="0"/>
     <Float64 name="J" valueReference="8" description="Critic output J(t): the estimated discounted sum of rewards to come (model_lqr: -x'Xx)" causality="output" variability="discrete" initial="exact" start="0"/>
     <Float64 name="e_c" valueReference="9" description="Critic error r + gamma J(t) - J(t-1) after the last critic cycle" causality="output" variability="discrete" initial="exact" start="0"/>
     <Float64 name="e_a" valueReference="10" description="Actor error J(t) - Uc after the last actor cycle" causality="output" variability="discrete" initial="exact" start="0"/>
@@ -191,10 +195,11 @@
     <Float64 name="lqr_dq2" valueReference="84" description="model_lqr: weight of dq2 in the LQR cost (diagonal of Q)" causality="parameter" variability="fixed" initial="exact" declaredType="s2/rad2" min="0" start="1"/>
     <Float64 name="lqr_r" valueReference="85" description="model_lqr: weight R of the torque in the LQR cost; &gt; 0" causality="parameter" variability="fixed" initial="exact" declaredType="1/(N.m)2" start="1"/>
     <Enumeration name="lqr_explore" valueReference="86" description="model_lqr: the torque before the first model" causality="parameter" variability="fixed" initial="exact" declaredType="LqrExplore" start="1"/>
-    <String name="weights_file" valueReference="87" description="JSON weights file: loaded at initialization when it exists, saved at termination (fmi2Terminate, fmi3Terminate) and on save_weights; empty for none; tunable: set after initialization, it only moves where the next save goes" causality="parameter" variability="tunable" initial="exact">
+    <Enumeration name="actuation" valueReference="87" description="How the action becomes the torque: bang-bang tau_max sign(u) (the paper), or continuous tau_max u within +-tau_max" causality="parameter" variability="fixed" initial="exact" declaredType="Actuation" start="0"/>
+    <String name="weights_file" valueReference="88" description="JSON weights file: loaded at initialization when it exists, saved at termination (fmi2Terminate, fmi3Terminate) and on save_weights; empty for none; tunable: set after initialization, it only moves where the next save goes" causality="parameter" variability="tunable" initial="exact">
       <Start value=""/>
     </String>
-    <Boolean name="pretrained" valueReference="88" description="Start from the weights packed in this FMU's resources/ for the chosen algorithm (adhdp and model_lqr have them; trained by the project's learners, held-out rates in docs/controller-fmu.md), unless weights_file names an existing file" causality="parameter" variability="fixed" initial="exact" start="false"/>
+    <Boolean name="pretrained" valueReference="89" description="Start from the weights packed in this FMU's resources/ for the chosen algorithm (adhdp and model_lqr have them; trained by the project's learners, held-out rates in docs/controller-fmu.md), unless weights_file names an existing file" causality="parameter" variability="fixed" initial="exact" start="false"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="6" dependencies="0 1 2 3 4"/>

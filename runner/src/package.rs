@@ -14,14 +14,13 @@ const LIBRARY_FMU: &str = "ADHDPController";
 /// `<from>/ADHDPController.fmu` and `<from>/ADHDPController-fmi3.fmu` (every platform they
 /// carry); returns the paths written.
 pub fn run(interface: &Path, from: &Path, out: &Path) -> Result<Vec<PathBuf>, String> {
-    let text =
-        std::fs::read_to_string(interface).map_err(|e| format!("cannot read {}: {e}", interface.display()))?;
-    let (id, fmi2, fmi3) =
-        adhdp_controller_fmu::package(&text).map_err(|e| format!("{}: {e}", interface.display()))?;
+    let text = std::fs::read_to_string(interface).map_err(|e| format!("cannot read {}: {e}", interface.display()))?;
+    let (id, fmi2, fmi3) = adhdp_controller_fmu::package(&text).map_err(|e| format!("{}: {e}", interface.display()))?;
     let mut written = Vec::new();
     for (suffix, xml) in [("", fmi2), ("-fmi3", fmi3)] {
         let source = from.join(format!("{LIBRARY_FMU}{suffix}.fmu"));
-        let mut entries = vec![Entry { name: "modelDescription.xml".into(), bytes: xml.into_bytes(), executable: false }];
+        let mut entries =
+            vec![Entry { name: "modelDescription.xml".into(), bytes: xml.into_bytes(), executable: false }];
         let mut libraries = 0;
         for e in fmu_pack::read_archive(&source).map_err(|e| format!("{e} (scripts/build writes it)"))? {
             let Some((platform, file)) = e.name.strip_prefix("binaries/").and_then(|p| p.split_once('/')) else {

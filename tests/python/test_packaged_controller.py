@@ -132,3 +132,27 @@ def test_a_broken_interface_is_refused_at_packaging_by_name(tmp_path):
     assert done.returncode != 0
     assert "'trial' is taken twice" in done.stderr, done.stderr
     shutil.rmtree(tmp_path, ignore_errors=True)
+
+
+def test_a_continuous_actuator_applies_the_saturated_gain_and_plays_the_native_runs(tmp_path):
+    interface = tmp_path / "pendubot-continuous.toml"
+    text = (INTERFACES / "pendubot.toml").read_text()
+    interface.write_text(text.replace('kind = "bang_bang"', 'kind = "continuous"', 1))
+    subprocess.run([RUNNER, "package", interface, "--from", DIST, "--out", tmp_path], check=True, capture_output=True)
+    plant, ctrl = Fmu(str(DIST / "Pendubot.fmu")), Fmu(str(tmp_path / "PendubotController.fmu"))
+    try:
+        assert "within [-0.5, 0.5]" in ctrl.vars["tau"].description
+        for seed in (0, 1, 2):
+            run = coupled_run(plant, ctrl, seed, max_trials=5, success_steps=3000, keep_controller=True)
+            sets = ("algorithm=model_lqr", "actuation=continuous", "max_trials=5", "success_steps=3000")
+            native = native_run(seed, *(a for s in sets for a in ("--set", s)))
+            assert run["trial_lengths"] == native["trial_lengths"], f"seed {seed}"
+            inst = run["controller"]
+            tau = inst.get("tau")
+            gain = [inst.get(f"gain_{n}") for n in ("q1", "dq1", "q2", "dq2")]
+            inst.close()
+            assert 0 < abs(tau) < 0.5, "a balancing continuous torque is inside its limits"
+            assert all(k < 0 for k in gain), gain
+    finally:
+        plant.close()
+        ctrl.close()

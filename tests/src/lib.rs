@@ -223,11 +223,12 @@ pub mod abi {
 }
 
 /// The departures from the standards' call-state tables of `dist/<fmu>.fmu`: the layer's, and
-/// the controller's own (its outputs are its learner's, so it takes no start values for them).
+/// a controller's own (its outputs are its learner's, so it takes no start values for them), for
+/// ADHDPController and every controller packaged from it.
 pub fn deviations(fmu: &str) -> Vec<fmi_conformance::Deviation> {
     use fmi_conformance::{Deviation, State, Verdict, description::Causality, description::Initial};
     let mut all = fmi_conformance::layer_deviations();
-    if fmu.starts_with("ADHDPController") {
+    if fmu.contains("Controller") {
         all.push(Deviation {
             standard: None,
             interface: None,

@@ -40,11 +40,14 @@ fn the_plants_answer_every_call_in_every_state_as_the_standards_say() {
 }
 
 #[test]
-fn the_controller_answers_every_call_in_every_state_as_the_standards_say() {
-    for fmu in [RawFmu::open("ADHDPController"), RawFmu::open3("ADHDPController")] {
-        let report = check(&fmu, None);
-        let interfaces: Vec<Interface> = report.checked.iter().map(|(i, _, _)| *i).collect();
-        assert!(interfaces.iter().all(|i| *i == Interface::CoSimulation), "Co-Simulation only");
-        eprintln!("ADHDPController: {} calls in {} states", report.cells(), report.checked.len());
+fn the_controllers_answer_every_call_in_every_state_as_the_standards_say() {
+    // ADHDPController and a controller packaged for an interface file (scripts/build packages the shipped ones).
+    for name in ["ADHDPController", "CartPoleController"] {
+        for fmu in [RawFmu::open(name), RawFmu::open3(name)] {
+            let report = check(&fmu, None);
+            let interfaces: Vec<Interface> = report.checked.iter().map(|(i, _, _)| *i).collect();
+            assert!(interfaces.iter().all(|i| *i == Interface::CoSimulation), "Co-Simulation only");
+            eprintln!("{name}: {} calls in {} states", report.cells(), report.checked.len());
+        }
     }
 }

@@ -317,6 +317,8 @@ struct Target {
     _raw: RawFmu,
     api: Api,
     guid: CString,
+    /// fmuResourceLocation: a packaged controller reads its interface there.
+    resources: CString,
     capture: Capture,
     callbacks: Box<Fmi2CallbackFunctions>,
     max_vr: u32,
@@ -330,10 +332,12 @@ impl Target {
         let raw = RawFmu::open(name);
         let api = Api::load(&raw);
         let guid = CString::new(raw.guid.clone()).unwrap();
+        let resources = raw.resource_uri();
         let capture = Capture::default();
         let callbacks = Box::new(capture.callbacks());
         let description = Description::parse(&raw.model_description).unwrap();
-        Self { _raw: raw, api, guid, capture, callbacks, max_vr, name, description, deviations: deviations(name) }
+        let deviations = deviations(name);
+        Self { _raw: raw, api, guid, resources, capture, callbacks, max_vr, name, description, deviations }
     }
 
     /// A new instance (null when refused) and the interface asked for.
@@ -344,7 +348,8 @@ impl Target {
         let kind = pick(rng, &[0, 0, 1, 1, 1, 1, 7]);
         let name: *const c_char = if rng.next_u32().is_multiple_of(20) { null() } else { c"fuzz".as_ptr() };
         let logging = (rng.next_u32() % 2) as c_int;
-        let c = unsafe { (self.api.instantiate)(name, kind, guid.as_ptr(), null(), &*self.callbacks, 0, logging) };
+        let resources = self.resources.as_ptr();
+        let c = unsafe { (self.api.instantiate)(name, kind, guid.as_ptr(), resources, &*self.callbacks, 0, logging) };
         (c, if kind == 0 { Interface::ModelExchange } else { Interface::CoSimulation })
     }
 
@@ -678,7 +683,8 @@ impl Target {
     fn well_formed(&self) {
         let a = &self.api;
         unsafe {
-            let c = (a.instantiate)(c"ok".as_ptr(), 1, self.guid.as_ptr(), null(), &*self.callbacks, 0, 0);
+            let c =
+                (a.instantiate)(c"ok".as_ptr(), 1, self.guid.as_ptr(), self.resources.as_ptr(), &*self.callbacks, 0, 0);
             assert!(!c.is_null(), "{:?}", self.capture.take());
             assert_eq!((a.setup)(c, 0, 0.0, 0.0, 0, 0.0), 0);
             assert_eq!((a.simple[0])(c), 0);
@@ -693,11 +699,12 @@ impl Target {
             assert!(v[0].is_finite());
             assert_eq!((a.simple[2])(c), 0);
             (a.free)(c);
-            if self.name == "ADHDPController" {
+            if self.name.ends_with("Controller") {
                 return;
             }
             // The plants under Model Exchange: initialize, one event iteration, a few Euler steps.
-            let c = (a.instantiate)(c"ok".as_ptr(), 0, self.guid.as_ptr(), null(), &*self.callbacks, 0, 0);
+            let c =
+                (a.instantiate)(c"ok".as_ptr(), 0, self.guid.as_ptr(), self.resources.as_ptr(), &*self.callbacks, 0, 0);
             assert!(!c.is_null(), "{:?}", self.capture.take());
             assert_eq!((a.simple[0])(c), 0);
             assert_eq!((a.simple[1])(c), 0);
@@ -727,7 +734,13 @@ fn random_call_sequences_never_crash_hang_or_go_fatal_and_leave_the_fmus_usable(
     let epoch = Instant::now();
     start_watchdog(epoch, Duration::from_secs(env("FMI_FUZZ_TIMEOUT", 20)));
     // Value references go a little past each model's largest.
-    let targets = [Target::open("Pendubot", 36), Target::open("ADHDPController", 95), Target::open("CartPole", 32)];
+    // CartPoleController: a controller packaged for an interface file (scripts/build packages the shipped ones).
+    let targets = [
+        Target::open("Pendubot", 36),
+        Target::open("ADHDPController", 95),
+        Target::open("CartPole", 32),
+        Target::open("CartPoleController", 34),
+    ];
     let mut calls = 0;
     for k in first..first + total {
         let target = &targets[k % targets.len()];
@@ -745,7 +758,12 @@ fn random_call_sequences_never_crash_hang_or_go_fatal_and_leave_the_fmus_usable(
         t.well_formed();
     }
     // The same libraries through their FMI 3.0 functions.
-    let targets3 = [Target3::open("Pendubot", 36), Target3::open("ADHDPController", 95), Target3::open("CartPole", 32)];
+    let targets3 = [
+        Target3::open("Pendubot", 36),
+        Target3::open("ADHDPController", 95),
+        Target3::open("CartPole", 32),
+        Target3::open("CartPoleController", 34),
+    ];
     for k in first..first + total {
         let target = &targets3[k % targets3.len()];
         let mut rng = ChaCha8Rng::seed_from_u64(3026u64.wrapping_mul(1_000_003).wrapping_add(k as u64));
@@ -875,6 +893,8 @@ struct Target3 {
     _raw: RawFmu,
     api: Api3,
     token: CString,
+    /// resourcePath: a packaged controller reads its interface there.
+    resources: CString,
     max_vr: u32,
     name: &'static str,
     description: Description,
@@ -886,8 +906,9 @@ impl Target3 {
         let raw = RawFmu::open3(name);
         let api = Api3::load(&raw);
         let token = CString::new(raw.guid.clone()).unwrap();
+        let resources = CString::new(format!("{}/resources/", raw.dir.path().display())).unwrap();
         let description = Description::parse(&raw.model_description).unwrap();
-        Self { _raw: raw, api, token, max_vr, name, description, deviations: deviations(name) }
+        Self { _raw: raw, api, token, resources, max_vr, name, description, deviations: deviations(name) }
     }
 
     /// The serialized FMU state of `c`.
@@ -915,13 +936,17 @@ impl Target3 {
         let logging = (rng.next_u32() % 2) as u8;
         unsafe {
             if rng.next_u32().is_multiple_of(3) {
-                ((self.api.instantiate_me)(name, token, null(), 0, logging, null_mut(), log), Interface::ModelExchange)
+                let resources = self.resources.as_ptr();
+                (
+                    (self.api.instantiate_me)(name, token, resources, 0, logging, null_mut(), log),
+                    Interface::ModelExchange,
+                )
             } else {
                 let events = u8::from(rng.next_u32().is_multiple_of(10));
                 let c = (self.api.instantiate_cs)(
                     name,
                     token,
-                    null(),
+                    self.resources.as_ptr(),
                     0,
                     logging,
                     events,
@@ -1185,7 +1210,7 @@ impl Target3 {
             let c = (a.instantiate_cs)(
                 c"ok".as_ptr(),
                 self.token.as_ptr(),
-                null(),
+                self.resources.as_ptr(),
                 0,
                 0,
                 0,

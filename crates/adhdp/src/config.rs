@@ -23,6 +23,10 @@ choice!(LqrExplore {
     RandomSurface = "random_surface": "tau_max sign(w . x) with w drawn at each trial start",
     RandomSign = "random_sign": "a random torque sign at each step",
 });
+choice!(Actuation {
+    BangBang = "bang_bang": "tau_max sign(u): +tau_max if u > 0, else -tau_max",
+    Continuous = "continuous": "tau_max u, saturated at +-tau_max (model_lqr: the saturated -Kx)",
+});
 choice!(StopRule {
     HalfSquare = "half_square": "E = e^2/2 < T, Si & Wang",
     Absolute = "absolute": "|e| < T, the paper",
@@ -54,6 +58,28 @@ choice!(TraceKind {
     Replacing = "replacing": "each weight's trace: the gradient where it is at least the decayed trace in size",
     Dutch = "dutch": "the decayed trace plus (1 - lc e . grad) grad, van Seijen & Sutton",
 });
+
+/// How the learner's continuous action u becomes the torque it applies.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Actuation {
+    /// The paper's bang-bang torque: tau_max sign(u).
+    #[default]
+    BangBang,
+    /// A continuous torque: tau_max u within [-tau_max, tau_max]. The networks' u lies in (-1, 1);
+    /// model_lqr's u = -Kx / tau_max, so its torque is -Kx saturated.
+    Continuous,
+}
+
+impl Actuation {
+    /// The torque of action `u` at magnitude `tau_max`.
+    pub fn torque(self, u: f64, tau_max: f64) -> f64 {
+        match self {
+            Self::BangBang if u > 0.0 => tau_max,
+            Self::BangBang => -tau_max,
+            Self::Continuous => tau_max * u.clamp(-1.0, 1.0),
+        }
+    }
+}
 
 /// Which learner runs. Each keeps its learned state across trials, in its weights file and in FMU
 /// state; a weights file of one is refused by another.
@@ -478,8 +504,10 @@ pub struct LearnerConfig {
     pub settle_steps: u64,
     /// Train the networks; off freezes them (evaluation, no-learning baselines).
     pub learning: bool,
-    /// Bang-bang torque magnitude (N.m): +tau_max if u > 0, else -tau_max.
+    /// Torque magnitude (N.m): the bang-bang torque +-tau_max, or the limit of a continuous one.
     pub tau_max: f64,
+    /// Bang-bang or continuous torque.
+    pub actuation: Actuation,
     /// Seed of the initial weights and of every re-initialisation.
     pub seed: u64,
 }
@@ -526,6 +554,7 @@ impl Default for LearnerConfig {
             settle_steps: 6000,
             learning: true,
             tau_max: 0.5,
+            actuation: Actuation::BangBang,
             seed: 0,
         }
     }

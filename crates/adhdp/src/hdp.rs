@@ -64,7 +64,7 @@ impl<const N: usize> HdpLearner<N> {
     }
 
     fn torque(&self, u: f64) -> f64 {
-        if u > 0.0 { self.cfg.tau_max } else { -self.cfg.tau_max }
+        self.cfg.actuation.torque(u, self.cfg.tau_max)
     }
 
     /// What the model network is trained to output for the transition `before` -> `after`.
@@ -217,15 +217,11 @@ impl<const N: usize> Agent for HdpLearner<N> {
     }
 }
 
-fn sign(v: f64) -> f64 {
-    if v > 0.0 { 1.0 } else { -1.0 }
-}
-
 /// The model's torque input (tau / tau_max) for actor output `u` with exploration noise `noise`.
 fn torque_input(cfg: &LearnerConfig, u: f64, noise: f64) -> f64 {
     match cfg.model_network.action {
         ModelAction::Surrogate => u,
-        ModelAction::Applied => sign(u + noise),
+        ModelAction::Applied => cfg.actuation.torque(u + noise, 1.0),
     }
 }
 

@@ -58,12 +58,12 @@ impl<const N: usize> Learner<N> {
     }
 
     fn torque(&self, u: f64) -> f64 {
-        if u > 0.0 { self.cfg.tau_max } else { -self.cfg.tau_max }
+        self.cfg.actuation.torque(u, self.cfg.tau_max)
     }
 
     /// The critic's action input for actor output `u` with exploration noise `noise`.
     fn critic_u(&self, u: f64, noise: f64) -> f64 {
-        critic_input(self.cfg.critic_action, u, noise)
+        critic_input(&self.cfg, u, noise)
     }
 
     /// Trains the actor from its pass `pa` at x(t) and, when given, the critic's pass `pc` at
@@ -82,7 +82,7 @@ impl<const N: usize> Learner<N> {
         }
         let cfg = &self.cfg;
         let act = cfg.activation;
-        let critic_u = |u| critic_input(cfg.critic_action, u, noise);
+        let critic_u = |u| critic_input(cfg, u, noise);
         let mut pa = pa;
         let mut pc = pc.unwrap_or_else(|| self.critic.net.forward(act, xs, critic_u(pa.u)));
         let flip = if cfg.actor_rule == ActorRule::RandomSign && self.rng.symmetric_unit() < 0.0 { -1.0 } else { 1.0 };
@@ -227,15 +227,13 @@ impl<const N: usize> Agent for Learner<N> {
     }
 }
 
-fn sign(v: f64) -> f64 {
-    if v > 0.0 { 1.0 } else { -1.0 }
-}
-
-/// The critic's action input for actor output `u` with exploration noise `noise`.
-fn critic_input(action: CriticAction, u: f64, noise: f64) -> f64 {
-    match action {
+/// The critic's action input for actor output `u` with exploration noise `noise`: the applied
+/// torque over tau_max is the sign for a bang-bang actuator, the saturated action for a
+/// continuous one.
+fn critic_input(cfg: &LearnerConfig, u: f64, noise: f64) -> f64 {
+    match cfg.critic_action {
         CriticAction::Continuous => u + noise,
-        CriticAction::Applied => sign(u + noise),
+        CriticAction::Applied => cfg.actuation.torque(u + noise, 1.0),
     }
 }
 

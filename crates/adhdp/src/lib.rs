@@ -29,9 +29,9 @@ pub use agent::{Agent, Counters, KeptReason, ModelEvent, Probe, StepReport};
 pub use any::AnyLearner;
 pub use choice::Choice;
 pub use config::{
-    ActorRule, Algorithm, CriticAction, CriticRule, Exploration, FailureValue, ForwardView, InputScale, LearnerConfig,
-    LqrExplore, LqrWeights, MAX_HIDDEN, ModelAction, ModelLqr, ModelNetwork, ModelTarget, Schedule, StopRule,
-    StuckRule, TraceCycles, TraceKind,
+    ActorRule, Actuation, Algorithm, CriticAction, CriticRule, Exploration, FailureValue, ForwardView, InputScale,
+    LearnerConfig, LqrExplore, LqrWeights, MAX_HIDDEN, ModelAction, ModelLqr, ModelNetwork, ModelTarget, Schedule,
+    StopRule, StuckRule, TraceCycles, TraceKind,
 };
 pub use hdp::HdpLearner;
 pub use learner::Learner;

@@ -134,7 +134,7 @@ impl ModelLqrLearner {
     }
 
     fn torque(&self, u: f64) -> f64 {
-        if u > 0.0 { self.cfg.tau_max } else { -self.cfg.tau_max }
+        self.cfg.actuation.torque(u, self.cfg.tau_max)
     }
 
     /// The continuous action: -Kx / tau_max with a design, else the exploration rule's (the sign

@@ -561,11 +561,17 @@ pub static OPTIONS: &[LearnerOption] = &[
         "model_lqr: the torque before the first model: a random sign each step, or `random_surface` (0), τ_max \
          sign(w·x/scale) with w drawn per trial",
     ),
+    // Last, so that ADHDPController.fmu's value references of the other options stay as they were.
+    choice!("actuation", Common, crate::config::Actuation, actuation).doc(
+        "How the action becomes the torque: bang-bang tau_max sign(u) (the paper), or continuous tau_max u within +-tau_max",
+        "`bang_bang` (0): τ_max sign(u), the paper's; `continuous` (1): τ_max u saturated at ±τ_max (model_lqr: the \
+         saturated −Kx; the networks: the action before the sign)",
+    ),
 ];
 
 /// The options of the common group that model_lqr reads: it has no networks, no training loops
 /// and no learning-rate schedule; its own options are the model group's `model_lqr` fields.
-const COMMON_OPTIONS_OF_MODEL_LQR: [&str; 4] = ["algorithm", "learning", "tau_max", "seed"];
+const COMMON_OPTIONS_OF_MODEL_LQR: [&str; 5] = ["algorithm", "learning", "tau_max", "seed", "actuation"];
 /// The options of the ADHDP group that only the action-dependent critic reads (the critic's action
 /// input and the actor's rule); HDP(λ) reads the others (the trace, exploration, forward view).
 const ACTION_DEPENDENT_OPTIONS: [&str; 3] = ["critic_action", "actor_rule", "compare_margin"];

@@ -118,6 +118,40 @@ fn model_lqr_balances_the_pendubot_within_a_few_trials() {
     }
 }
 
+/// With a continuous actuator model_lqr applies its own gain's -Kx saturated at +-tau_max
+/// (recomputed here from the gain it reports), and balances the pendubot as with bang-bang.
+#[test]
+fn model_lqr_with_a_continuous_actuator_applies_the_saturated_gain_and_balances() {
+    for seed in 0..5 {
+        let cfg = lqr(|c| {
+            c.seed = seed;
+            c.actuation = adhdp::Actuation::Continuous;
+        });
+        let mut learner = AnyLearner::new(cfg.clone()).unwrap();
+        let mut plant = Plant::new(PlantConfig { seed, ..PlantConfig::default() });
+        let (mut longest, mut checked, mut saturated) = (0, 0, 0);
+        while learner.trial() <= 10 && longest < 6000 {
+            let x = *plant.state();
+            let gain_before = learner.gain();
+            let rep = learner.step(&[x[0], x[1], x[2], x[3]], plant.reward());
+            if let (Some(k), Some(k_before)) = (learner.gain(), gain_before)
+                && k == k_before
+            {
+                let kx: f64 = (0..4).map(|i| k[i] * x[i]).sum();
+                let expected = (-kx).clamp(-cfg.tau_max, cfg.tau_max);
+                assert!((rep.tau - expected).abs() <= 1e-12 * cfg.tau_max, "seed {seed}: {} != {expected}", rep.tau);
+                checked += 1;
+                saturated += usize::from(expected.abs() == cfg.tau_max);
+            }
+            assert!(rep.tau.abs() <= cfg.tau_max);
+            plant.step(rep.tau, 0.01).unwrap();
+            longest = longest.max(plant.trial_steps());
+        }
+        assert!(longest >= 6000, "seed {seed}: no 60 s trial within 10 trials");
+        assert!(checked > 1000 && saturated < checked, "seed {seed}: {checked} steps checked, {saturated} saturated");
+    }
+}
+
 #[test]
 fn weights_files_carry_every_algorithm_and_refuse_another() {
     let dir = tempfile::tempdir().unwrap();

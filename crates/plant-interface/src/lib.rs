@@ -10,22 +10,24 @@
 
 #![forbid(unsafe_code)]
 
-use adhdp::{Access, Algorithm, Choice, LearnerConfig};
+use adhdp::{Access, Actuation, Algorithm, Choice, LearnerConfig};
 use serde::Deserialize;
 
 /// The most measured states an interface may declare.
 pub const MAX_STATES: usize = 12;
 /// The most actuators an interface may declare.
 pub const MAX_ACTUATORS: usize = 4;
-/// The plant shape the learners of this build take: (states, actuators). Interfaces of other
-/// shapes are read and checked, and refused by [`PlantInterface::learner_config`].
+/// The plant shape the learners of this build take: (states, actuators), the actuator bang-bang
+/// or continuous. Interfaces of other shapes are read and checked, and refused by
+/// [`PlantInterface::learner_config`].
 pub const LEARNER_SHAPE: (usize, usize) = (4, 1);
 
 /// The learner options an interface sets through its own fields, not through `[learner.options]`
 /// (nor as parameters of a packaged controller).
-pub const FROM_THE_INTERFACE: [(&str, &str); 6] = [
+pub const FROM_THE_INTERFACE: [(&str, &str); 7] = [
     ("algorithm", "learner.algorithm"),
     ("tau_max", "the actuator's min and max"),
+    ("actuation", "the actuator's kind"),
     ("scale_q1", "the scale of the first state"),
     ("scale_dq1", "the scale of the second state"),
     ("scale_q2", "the scale of the third state"),
@@ -232,22 +234,20 @@ impl PlantInterface {
             ));
         }
         let a = &self.actuators[0];
-        if a.kind == ActuatorKind::Continuous {
-            return Err(format!(
-                "actuators[0] ({}): the learners of this build drive bang-bang actuators only",
-                a.name
-            ));
-        }
         if a.min != -a.max {
             return Err(format!(
-                "actuators[0] ({}): min = {} and max = {}: the learners' bang-bang action is +-tau_max, so min must be -max",
+                "actuators[0] ({}): min = {} and max = {}: the learners act within +-tau_max, so min must be -max",
                 a.name, a.min, a.max
             ));
         }
         if self.failure == Failure::Box {
             return Err("failure.source = \"box\": the learners of this build read failures from a reward input".into());
         }
-        let mut cfg = LearnerConfig { algorithm, tau_max: a.max, ..LearnerConfig::default() };
+        let actuation = match a.kind {
+            ActuatorKind::BangBang => Actuation::BangBang,
+            ActuatorKind::Continuous => Actuation::Continuous,
+        };
+        let mut cfg = LearnerConfig { algorithm, tau_max: a.max, actuation, ..LearnerConfig::default() };
         for (i, s) in self.states.iter().enumerate() {
             cfg.input_scale[i] = s.scale;
         }

@@ -150,7 +150,6 @@ fn shapes_and_actuators_the_learners_cannot_take_are_refused_at_configuration() 
         "{error}"
     );
     for (from, to, message) in [
-        ("kind = \"bang_bang\"", "kind = \"continuous\"", "bang-bang actuators only"),
         ("min = -0.5", "min = -0.25", "min must be -max"),
         ("source = \"reward\"\ninput = \"r\"", "source = \"box\"", "read failures from a reward input"),
     ] {
@@ -158,4 +157,19 @@ fn shapes_and_actuators_the_learners_cannot_take_are_refused_at_configuration() 
         let error = interface.learner_config().unwrap_err();
         assert!(error.contains(message), "{to}: {error}");
     }
+}
+
+#[test]
+fn a_continuous_actuator_sets_the_learners_continuous_actuation() {
+    let base = std::fs::read_to_string(root().join("interfaces/pendubot.toml")).unwrap();
+    let cfg = PlantInterface::from_toml(&base.replacen("kind = \"bang_bang\"", "kind = \"continuous\"", 1))
+        .unwrap()
+        .learner_config()
+        .unwrap();
+    assert_eq!((cfg.actuation, cfg.tau_max), (adhdp::Actuation::Continuous, 0.5));
+    let error = PlantInterface::from_toml(&base.replace("seed = 0", "actuation = \"continuous\""))
+        .unwrap()
+        .learner_config()
+        .unwrap_err();
+    assert!(error.contains("learner.options.actuation: set by the actuator's kind"), "{error}");
 }
