@@ -30,19 +30,29 @@ ALGORITHM_CODES = {"adhdp": 0, "hdp": 1, "model_lqr": 2}
 
 
 def with_values(src, dst, values):
-    """A copy of the SSP whose .ssv files carry `values` ({(component, name): text})."""
+    """A copy of the SSP whose .ssv files carry `values` ({(component, name): text}). A parameter
+    the SSP does not bind (the shipped SSPs bind no Enumeration, which libcosim drops) is added as
+    an Integer, with its connector in the SSD: OMSimulator sets an Enumeration through it."""
     with zipfile.ZipFile(src) as zin, zipfile.ZipFile(dst, "w", zipfile.ZIP_DEFLATED) as zout:
         for item in zin.infolist():
-            data = zin.read(item.filename)
+            text = zin.read(item.filename).decode() if item.filename.endswith((".ssv", ".ssd")) else None
             for (component, name), value in values.items():
-                if item.filename == f"resources/{component}.ssv":
-                    text = data.decode()
+                if text is not None and item.filename == f"resources/{component}.ssv":
                     text, n = re.subn(
                         rf'(<ssv:Parameter name="{name}"><ssv:\w+ value=")[^"]*"', rf'\g<1>{value}"', text
                     )
-                    assert n == 1, f"{component}.ssv has no parameter {name}"
-                    data = text.encode()
-            zout.writestr(item, data)
+                    if n == 0:
+                        added = f'    <ssv:Parameter name="{name}"><ssv:Integer value="{value}"/></ssv:Parameter>\n'
+                        text = text.replace("  </ssv:Parameters>", added + "  </ssv:Parameters>")
+                if text is not None and item.filename == "SystemStructure.ssd":
+                    start = text.index(f'<ssd:Component name="{component}"')
+                    end = text.index("        </ssd:Connectors>", start)
+                    if f'<ssd:Connector name="{name}"' not in text[start:end]:
+                        connector = (
+                            f'          <ssd:Connector name="{name}" kind="parameter"><ssc:Integer/></ssd:Connector>\n'
+                        )
+                        text = text[:end] + connector + text[end:]
+            zout.writestr(item, text.encode() if text is not None else zin.read(item.filename))
 
 
 def oms_lengths(oms, ssp, stop_time, workdir):

@@ -1,6 +1,8 @@
-"""dist/PendubotADHDP.ssp: the paper's closed loop as an SSP 1.0 system. It validates against the
-SSP schemas shipped in fmpy, its connectors match the FMUs it packs, and fmpy's simulate_ssp (a
-Jacobi master blind to dependencies) plays it."""
+"""The shipped SSPs: dist/PendubotADHDP.ssp, the paper's closed loop as an SSP 1.0 system, and
+dist/<Plant>Packaged.ssp, each shipped plant with the controller packaged for it. They validate
+against the SSP schemas shipped in fmpy, their connectors match the FMUs they pack and wire the loop
+by name, no binding names an Enumeration (which libcosim drops), and fmpy's simulate_ssp (a Jacobi
+master blind to dependencies) plays the paper's loop."""
 
 import zipfile
 
@@ -12,6 +14,12 @@ from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import ParameterSet, read_ssd, read_ssv
 
 SSP = DIST / "PendubotADHDP.ssp"
+# Each shipped SSP: its FMUs, the plant's step, its state signals and its actuator.
+SHIPPED = {
+    "PendubotADHDP": ("Pendubot", "ADHDPController", "0.01", ("q1", "dq1", "q2", "dq2"), "tau"),
+    "PendubotPackaged": ("Pendubot", "PendubotController", "0.01", ("q1", "dq1", "q2", "dq2"), "tau"),
+    "CartPolePackaged": ("CartPole", "CartPoleController", "0.02", ("theta", "dtheta", "x", "dx"), "F"),
+}
 
 
 @pytest.fixture(scope="module")
@@ -21,30 +29,37 @@ def ssp():
     return str(SSP)
 
 
-def test_ssd_and_ssv_validate_against_the_ssp_schemas(ssp):
-    ssd = read_ssd(ssp, validate=True)
-    assert ssd.version == "1.0" and ssd.name == "PendubotADHDP"
-    for name in ("plant", "controller"):
-        read_ssv(ssp, resource=f"resources/{name}.ssv", validate=True)
+@pytest.mark.parametrize("name", SHIPPED)
+def test_ssd_and_ssv_validate_against_the_ssp_schemas(name):
+    path = str(DIST / f"{name}.ssp")
+    ssd = read_ssd(path, validate=True)
+    assert ssd.version == "1.0" and ssd.name == name
+    for component in ("plant", "controller"):
+        read_ssv(path, resource=f"resources/{component}.ssv", validate=True)
 
 
-def test_connectors_match_the_packed_fmus_and_the_loop_is_wired(ssp):
-    ssd = read_ssd(ssp)
-    with zipfile.ZipFile(ssp) as z:
+@pytest.mark.parametrize("name", SHIPPED)
+def test_connectors_match_the_packed_fmus_and_the_loop_is_wired(name):
+    plant, controller, step, states, actuator = SHIPPED[name]
+    path = str(DIST / f"{name}.ssp")
+    ssd = read_ssd(path)
+    with zipfile.ZipFile(path) as z:
         text = z.read("SystemStructure.ssd").decode()
-        assert 'oms:FixedStepMaster description="oms-ma" stepSize="0.01"' in text
+        assert f'oms:FixedStepMaster description="oms-ma" stepSize="{step}"' in text
         assert "String" not in text, "OMSimulator refuses String connectors"
         names = set(z.namelist())
-    assert {"resources/Pendubot.fmu", "resources/ADHDPController.fmu"} <= names
+    assert {f"resources/{plant}.fmu", f"resources/{controller}.fmu"} <= names
     kinds = {"input": "input", "output": "output", "parameter": "parameter"}
     for component in ssd.system.elements:
         md = read_model_description(str(DIST / component.source.split("/")[-1]))
         variables = {v.name: v for v in md.modelVariables}
         for c in component.connectors:
             assert kinds[variables[c.name].causality] == c.kind, (component.name, c.name)
+            assert variables[c.name].type != "Enumeration", f"libcosim drops the Enumeration {c.name}"
     wired = {(c.startElement, c.startConnector, c.endElement, c.endConnector) for c in ssd.system.connections}
-    assert ("controller", "tau", "plant", "tau") in wired
-    assert {("plant", n, "controller", n) for n in ("q1", "dq1", "q2", "dq2", "r")} <= wired
+    assert wired == {("controller", actuator, "plant", actuator)} | {
+        ("plant", n, "controller", n) for n in (*states, "r")
+    }
 
 
 def play(ssp, stop_time):
@@ -78,7 +93,8 @@ def test_simulate_ssp_plays_the_loop_the_native_learner_computes(ssp, learner_st
     inputs = np.vstack([np.zeros(5), seen[:-1]])
     assert np.array_equal(seen[:, :4], np.column_stack([result[f"plant.{n}"] for n in names[:4]]))
     c = {k.removeprefix("controller."): v for k, v in packed.items() if k.startswith("controller.")}
-    assert c.pop("algorithm") == 0 and c.pop("pretrained") is False
+    assert "algorithm" not in c, "an Enumeration is not bound: the controller runs its default, adhdp"
+    assert c.pop("pretrained") is False
     replayed = learner_step({"algorithm": "adhdp", **c}, inputs, reports=True)["reports"]
     assert [r["tau"] for r in replayed] == list(tau), "the torques of the native learner"
     assert [r["u"] for r in replayed] == list(result["controller.u"])

@@ -62,18 +62,34 @@ pub const FMI2_SETTERS: &[&str] = &["fmi2SetReal", "fmi2SetInteger", "fmi2SetBoo
 
 /// The departures of this project's FMI layer from the tables, for every FMU it builds.
 pub fn layer_deviations() -> Vec<Deviation> {
-    vec![Deviation {
-        standard: Some(Standard::Fmi2),
-        interface: None,
-        states: &[State::Instantiated],
-        functions: FMI2_SETTERS,
-        applies: |_, v| v.is_some_and(|v| v.causality == Causality::Input),
-        verdict: Verdict::Allowed,
-        why: "FMI 2.0 sets inputs from Initialization Mode on (condition 1 names initial = exact or approx, which \
+    vec![
+        Deviation {
+            standard: Some(Standard::Fmi2),
+            interface: None,
+            states: &[State::Instantiated],
+            functions: FMI2_SETTERS,
+            applies: |_, v| v.is_some_and(|v| v.causality == Causality::Input),
+            verdict: Verdict::Allowed,
+            why: "FMI 2.0 sets inputs from Initialization Mode on (condition 1 names initial = exact or approx, which \
               inputs have not); the layer takes them in Instantiated too, as FMI 3.0 does (inputs have initial = \
               exact there) and as fmpy's simulate_fmu sets their start values",
-    }]
+        },
+        Deviation {
+            standard: Some(Standard::Fmi2),
+            interface: None,
+            states: &[State::InitializationMode],
+            functions: FMI2_GETTERS,
+            applies: |_, v| v.is_some(),
+            verdict: Verdict::Allowed,
+            why: "FMI 2.0 reads only outputs and initial unknowns in Initialization Mode (condition 2); the layer \
+              answers a read of any variable there, as FMI 3.0 does, because masters read every variable (libcosim \
+              does, and stops on an error)",
+        },
+    ]
 }
+
+/// FMI 2.0's get functions.
+pub const FMI2_GETTERS: &[&str] = &["fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString"];
 
 /// Whether the FMU offers `function` at all, from its capability flags and what it declares; None
 /// when it does, or the reason it does not.

@@ -95,9 +95,6 @@ pub struct Dialect {
     /// The value reference of the independent variable, whose value is the instance's time and
     /// which no set reaches (FMI 3.0's `time`).
     pub independent: Option<u32>,
-    /// In Initialization Mode only outputs and initial unknowns are read (FMI 2.0, condition 2 of
-    /// sections 3.2.3 and 4.2.4).
-    pub initialization_reads_initial_unknowns_only: bool,
     /// In Continuous-Time Mode only Reals are set (FMI 2.0, section 3.2.3).
     pub continuous_time_sets_reals_only: bool,
     /// A discarded step leaves the instance in Step Failed (FMI 2.0); FMI 3.0 keeps it where it

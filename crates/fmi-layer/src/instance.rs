@@ -13,7 +13,7 @@ pub use crate::dialect::{Call, CallTable, Dialect, Values};
 use crate::log::{Log, Logger, c_string};
 use crate::model::{
     Access, Causality, Declaration, EventUpdate, Experiment, Initial, InstantiateContext, Interface, Model, Named,
-    StepError, Token, VarType, Variability, Variable, is_initial_unknown, is_item_value, is_state,
+    StepError, Token, VarType, Variability, Variable, is_item_value, is_state,
 };
 use crate::state::{self, Phase, Snapshot};
 use crate::status::Status;
@@ -235,8 +235,8 @@ use Phase::*;
 /// differ, whose rows each front end states in its own [`CallTable`] (`fmi2::entry::allowed`,
 /// `fmi3::entry::allowed`). Under FMI 3.0 the layer's Error state is the standard's Terminated
 /// entered by an Error (section 2.3.1), and a discarded step leaves the instance in Step Mode
-/// (section 2.2.3). Which variables a get or set may name in each state is [`get_refusal`]'s and
-/// [`set_refusal`]'s.
+/// (section 2.2.3). Which variables a set may name in each state is [`set_refusal`]'s; a get may
+/// name any.
 pub const fn allowed_in_both(call: Call) -> Option<&'static [Phase]> {
     const ANY: &[Phase] =
         &[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, StepComplete, StepFailed, Terminated, Error];
@@ -288,24 +288,6 @@ impl<M: Model> Core<M> {
             names.join(", ")
         )))
     }
-}
-
-/// Why `v` may not be read in `phase`, if it may not: FMI 2.0 reads only outputs and initial
-/// unknowns in Initialization Mode (condition 2 of sections 3.2.3 and 4.2.4); FMI 3.0 reads any
-/// variable wherever it allows fmi3Get{VariableType}.
-fn get_refusal<M>(vars: &[Variable<M>], v: &Variable<M>, phase: Phase, dialect: &Dialect) -> Option<String> {
-    if dialect.initialization_reads_initial_unknowns_only
-        && phase == InitializationMode
-        && v.causality != Causality::Output
-        && !is_initial_unknown(vars, v)
-    {
-        return Some(format!(
-            "'{}' is neither an output nor an initial unknown: in Initialization Mode {} reads only those; read it \
-             after {}ExitInitializationMode",
-            v.name, dialect.name, dialect.prefix
-        ));
-    }
-    None
 }
 
 /// Why `v` may not be set in `phase`, if it may not: the conditions of FMI 2.0 sections 3.2.3 and
@@ -548,11 +530,12 @@ impl<M: Model> Core<M> {
         self.require(log, Call::Get)?;
         let requested = out.requested();
         for &vr in vrs {
+            // Every variable is read wherever a get is allowed: FMI 3.0's rule, and under FMI 2.0
+            // more than its condition 2 (outputs and initial unknowns in Initialization Mode)
+            // asks, because masters read every variable there (libcosim does, and stops on an
+            // error).
             if !self.is_time(vr, requested) {
-                let (_, v) = self.table.lookup_as(log, vr, requested, self.dialect)?;
-                if let Some(why) = get_refusal(&self.table.vars, v, self.phase, self.dialect) {
-                    return Err(log.error(&why));
-                }
+                self.table.lookup_as(log, vr, requested, self.dialect)?;
             }
         }
         if self.phase == StepComplete {

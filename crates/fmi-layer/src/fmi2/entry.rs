@@ -29,7 +29,6 @@ pub static DIALECT: Dialect = Dialect {
     attribute_name: |fmi2, _| fmi2,
     enumerations_as_integers: true,
     independent: None,
-    initialization_reads_initial_unknowns_only: true,
     continuous_time_sets_reals_only: true,
     discard_fails_step: true,
 };

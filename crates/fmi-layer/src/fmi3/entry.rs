@@ -43,7 +43,6 @@ pub static DIALECT: Dialect = Dialect {
     attribute_name: |_, fmi3| fmi3,
     enumerations_as_integers: false,
     independent: Some(TIME_VR),
-    initialization_reads_initial_unknowns_only: false,
     continuous_time_sets_reals_only: false,
     discard_fails_step: false,
 };
