@@ -247,3 +247,6 @@ def register():
 
 
 register()
+
+# The ids of the environments made from interface files (continuous actions) register with these.
+from . import interface_env  # noqa: E402, F401
