@@ -106,6 +106,9 @@ pub(crate) struct Signals {
     pub failure: FailureInput,
     /// The actuator and the sentence that says how it acts.
     pub actuator: Signal,
+    /// The name of the learner's continuous action u: `u`, or in a packaged controller `action`
+    /// (plants often call their input u).
+    pub action: Name,
     /// The gain outputs of model_lqr, one per state.
     pub gains: Vec<Signal>,
     /// The algorithm a packaged controller fixes; `None`: the `algorithm` parameter chooses.
@@ -151,6 +154,7 @@ impl Signals {
                               (continuous); 0 before the first step"
                         .into(),
             },
+            action: "u".into(),
             gains: vec![
                 gain("q1", "N.m/rad"),
                 gain("dq1", "N.m.s/rad"),
@@ -243,7 +247,7 @@ impl Signals {
         );
         let actuator = &self.actuator;
         let outputs: Vec<(Producer, Variable)> = vec![
-            (Producer::Every, real_out("u", None, 0.0, "Continuous action before the sign: the action network's output in (-1, 1) after this step's training (adhdp, hdp), -Kx/tau_max (model_lqr)").read(|s| s.last.u)),
+            (Producer::Every, output(self.action.clone(), VarType::real(None, Some(0.0)), "Continuous action before the sign: the action network's output in (-1, 1) after this step's training (adhdp, hdp), -Kx/tau_max (model_lqr)").read(|s| s.last.u)),
             (Producer::Every, output(actuator.name.clone(), VarType::real(None, Some(0.0)), actuator.description.clone()).read(|s| s.last.tau)),
             (Producer::Every, real_out("J", None, 0.0, "Critic output J(t): the estimated discounted sum of rewards to come (model_lqr: -x'Xx)").read(|s| s.last.j)),
             (Producer::Networks, real_out("e_c", None, 0.0, "Critic error r + gamma J(t) - J(t-1) after the last critic cycle").read(|s| s.last.e_c)),

@@ -92,6 +92,7 @@ impl Packaged {
             states,
             failure,
             actuator,
+            action: "action".into(),
             gains,
             algorithm: Some(algorithm),
             options,

@@ -1,0 +1,69 @@
+"""A Gauss-Seidel master for any plant FMU and the controller packaged for its interface file
+(docs/own-plant.md), for plants that do not restart themselves: the plant is initialized afresh
+for each trial (fmi2Reset / fmi3Reset, then initialization, with the seed `trial_seed(seed, k)`
+where it has a `seed` parameter), the controller runs on across trials and learns.
+
+    at each communication point t:
+        x(t), failure(t)     <- plant outputs (the file's states and failure input)
+        controller inputs    <- x(t), failure(t)
+        controller.doStep(t, h)
+        if failure(t): the trial ends; the plant is initialized for the next one
+        else: plant actuators <- controller actuators; plant.doStep(t, h)
+
+A run ends after `max_trials` failed trials, or at a trial of `success_steps` steps (a success)."""
+
+import tomllib
+
+from .fmu import Fmu
+
+
+def trial_seed(seed, k):
+    """The plant's seed for trial k (1, 2, ...) of the run with `seed`."""
+    return seed * 1000 + k
+
+
+def interface_run(interface, plant_fmu: Fmu, ctrl_fmu: Fmu, seed, max_trials=10, success_steps=3000, plant_start=None):
+    """One run; returns {"seed", "success", "trials", "trial_lengths"}."""
+    with open(interface, "rb") as f:
+        spec = tomllib.load(f)
+    states = [s["name"] for s in spec["states"]]
+    actuators = [a["name"] for a in spec["actuators"]]
+    failure = spec["failure"]
+    source = failure["source"]
+    if source not in ("reward", "failure"):
+        raise ValueError(f"failure.source {source!r}: this master reads a reward or failure output of the plant")
+    failure_input = failure.get("input", "r" if source == "reward" else "failed")
+    h = float(spec["plant"]["sample_period"])
+    has_seed = "seed" in plant_fmu.vars
+    start = lambda k: {**(plant_start or {}), **({"seed": trial_seed(seed, k)} if has_seed else {})}  # noqa: E731
+    plant = plant_fmu.instance("plant", **start(1))
+    ctrl = ctrl_fmu.instance("controller", seed=seed)
+    lengths, steps, success = [], 0, False
+    try:
+        while True:
+            x = [plant.get(n) for n in states]
+            signal = plant.get(failure_input)
+            failed = signal < 0.0 if source == "reward" else bool(signal)
+            for n, v in zip(states, x, strict=True):
+                ctrl.set(n, v)
+            ctrl.set(failure_input, signal)
+            ctrl.step(h)
+            if failed:
+                lengths.append(steps)
+                if len(lengths) >= max_trials:
+                    break
+                plant.initialize(start(len(lengths) + 1))
+                steps = 0
+                continue
+            for n in actuators:
+                plant.set(n, ctrl.get(n))
+            plant.step(h)
+            steps += 1
+            if steps >= success_steps:
+                lengths.append(steps)
+                success = True
+                break
+    finally:
+        plant.close()
+        ctrl.close()
+    return {"seed": seed, "success": success, "trials": len(lengths), "trial_lengths": lengths}
