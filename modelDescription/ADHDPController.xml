@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{6c722b03-90c6-54b4-b690-b7e474580338}" description="Learning controller with bang-bang (or continuous) torque output, trained online from the plant's state and reward: ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace critic), HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares and its discrete LQR), chosen by the algorithm parameter" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ADHDPController" guid="{d8afb301-7dc5-56ce-ba19-3f02ba22e1d8}" description="Learning controller with bang-bang (or continuous) torque output, trained online from the plant's state and reward: ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace critic), HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares and its discrete LQR), chosen by the algorithm parameter" author="pendubot-adhdp" version="0.1.0" license="MIT OR Apache-2.0" generationTool="fmi-layer 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ADHDPController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -384,13 +384,16 @@
     <ScalarVariable name="lqr_explore" valueReference="86" description="model_lqr: the torque before the first model" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="LqrExplore" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="actuation" valueReference="87" description="How the action becomes the torque: bang-bang tau_max sign(u) (the paper), or continuous tau_max u within +-tau_max" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="lqr_delay" valueReference="87" description="model_lqr: steps the master delays the torque (0: Gauss-Seidel or dependency order; 1: FMUs stepped side by side, as libcosim and fmpy's simulate_ssp do)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="actuation" valueReference="88" description="How the action becomes the torque: bang-bang tau_max sign(u) (the paper), or continuous tau_max u within +-tau_max" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Actuation" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="weights_file" valueReference="88" description="JSON weights file: loaded at initialization when it exists, saved at termination (fmi2Terminate, fmi3Terminate) and on save_weights; empty for none; tunable: set after initialization, it only moves where the next save goes" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="weights_file" valueReference="89" description="JSON weights file: loaded at initialization when it exists, saved at termination (fmi2Terminate, fmi3Terminate) and on save_weights; empty for none; tunable: set after initialization, it only moves where the next save goes" causality="parameter" variability="tunable" initial="exact">
       <String start=""/>
     </ScalarVariable>
-    <ScalarVariable name="pretrained" valueReference="89" description="Start from the weights packed in this FMU's resources/ for the chosen algorithm (adhdp and model_lqr have them; trained by the project's learners, held-out rates in docs/controller-fmu.md), unless weights_file names an existing file" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pretrained" valueReference="90" description="Start from the weights packed in this FMU's resources/ for the chosen algorithm (adhdp and model_lqr have them; trained by the project's learners, held-out rates in docs/controller-fmu.md), unless weights_file names an existing file" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
   </ModelVariables>

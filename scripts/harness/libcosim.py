@@ -3,8 +3,8 @@
 outputs of the previous communication point (no Gauss-Seidel), so a loop played there carries
 one step of delay from the plant's state to the torque it holds.
 
-`play` runs in this process; `python -m harness.libcosim SSP SEED SECONDS` prints the same
-result as JSON, for callers that keep a crashing engine out of their own process."""
+`play` runs in this process; `python -m harness.libcosim SSP SEED SECONDS [LQR_DELAY]` prints the
+same result as JSON, for callers that keep a crashing engine out of their own process."""
 
 import json
 import sys
@@ -12,8 +12,9 @@ import sys
 STEP_NS = 10_000_000  # 10 ms: libcosim reads no step size from an SSP without its own annotation
 
 
-def play(ssp, seed, seconds, step_ns=STEP_NS):
-    """The system of `ssp` with both components' `seed` set, stepped for `seconds`: the plant's
+def play(ssp, seed, seconds, step_ns=STEP_NS, lqr_delay=1):
+    """The system of `ssp` with both components' `seed` set, and the controller's `lqr_delay`
+    where it has one (1: libcosim delays the torque one step), stepped for `seconds`: the plant's
     trial lengths (the steps of each failed trial), its trial and trial_steps at the end, and the
     controller's trial at the end."""
     from libcosimpy.CosimExecution import CosimExecution
@@ -31,6 +32,8 @@ def play(ssp, seed, seconds, step_ns=STEP_NS):
     }
     for name in ("plant", "controller"):
         ex.integer_initial_value(index[name], refs[name]["seed"], seed)
+    if "lqr_delay" in refs["controller"]:
+        ex.integer_initial_value(index["controller"], refs["controller"]["lqr_delay"], lqr_delay)
     plant, p = index["plant"], refs["plant"]
     lengths, trial, steps = [], 1, 0
     for k in range(round(seconds * 1e9 / step_ns)):
@@ -47,4 +50,5 @@ def play(ssp, seed, seconds, step_ns=STEP_NS):
 
 if __name__ == "__main__":
     ssp, seed, seconds = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
-    print(json.dumps(play(ssp, seed, seconds)))
+    delay = int(sys.argv[4]) if len(sys.argv) > 4 else 1
+    print(json.dumps(play(ssp, seed, seconds, lqr_delay=delay)))

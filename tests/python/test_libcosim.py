@@ -1,6 +1,7 @@
 """The shipped SSPs in libcosim, the Open Simulation Platform's co-simulation engine: each loads
 with every parameter binding kept, and the loop of the pendubot with its packaged model_lqr
-controller learns there, under libcosim's side-by-side stepping (one step of delay)."""
+controller learns there, under libcosim's side-by-side stepping (one step of delay), fastest with
+the controller's model of that delay (lqr_delay = 1)."""
 
 import json
 import re
@@ -14,10 +15,10 @@ from conftest import DIST, ROOT
 SSPS = sorted(DIST.glob("*.ssp"))
 
 
-def play(ssp, seed, seconds):
+def play(ssp, seed, seconds, lqr_delay=1):
     """harness.libcosim.play in its own process (an engine crash fails the test, not pytest)."""
     done = subprocess.run(
-        [sys.executable, "-m", "harness.libcosim", str(ssp), str(seed), str(seconds)],
+        [sys.executable, "-m", "harness.libcosim", str(ssp), str(seed), str(seconds), str(lqr_delay)],
         capture_output=True,
         text=True,
         cwd=ROOT / "scripts",
@@ -52,11 +53,14 @@ def test_every_ssp_loads_and_keeps_every_binding(ssp):
         )
 
 
-def test_the_packaged_pendubot_loop_learns_in_libcosim():
+@pytest.mark.parametrize("lqr_delay", [1, 0])
+def test_the_packaged_pendubot_loop_learns_in_libcosim(lqr_delay):
+    """libcosim delays the torque one step: with lqr_delay = 1 (the model of that delay) model_lqr
+    balances within 3 trials; with 0 (the Gauss-Seidel model) it learns more slowly."""
     seeds, seconds = range(10), 120.0
     balanced, within_three = [], []
     for seed in seeds:
-        run, _ = play(DIST / "PendubotPackaged.ssp", seed, seconds)
+        run, _ = play(DIST / "PendubotPackaged.ssp", seed, seconds, lqr_delay)
         assert run["controller_trial"] == run["trial"], f"seed {seed}: plant and controller count other failures"
         assert all(n >= 1 for n in run["trial_lengths"])
         if run["trial_steps"] >= 6000:
@@ -64,9 +68,10 @@ def test_the_packaged_pendubot_loop_learns_in_libcosim():
             if run["trial"] <= 3:
                 within_three.append(seed)
     print(
-        f"libcosim, {seconds:.0f} s: balanced (a 60 s trial) {len(balanced)}/10, within 3 trials {len(within_three)}/10"
+        f"libcosim, lqr_delay = {lqr_delay}, {seconds:.0f} s: balanced (a 60 s trial) {len(balanced)}/10, "
+        f"within 3 trials {len(within_three)}/10"
     )
-    # Measured 8/10 and 4/10 (docs/other-masters.md): the one-step delay of side-by-side stepping
-    # costs model_lqr, which models x(t+1) from the torque it sent at t, more trials than the
-    # Gauss-Seidel loop (about one).
-    assert len(balanced) >= 7, balanced
+    if lqr_delay == 1:
+        assert len(within_three) >= 9, within_three
+    else:  # measured 8/10 and 4/10 (docs/other-masters.md)
+        assert len(balanced) >= 7, balanced

@@ -195,6 +195,13 @@ pub struct ModelLqr {
     /// The torque before the first model.
     #[serde(rename = "lqr_explore")]
     pub explore: LqrExplore,
+    /// Steps between the learner's torque and the plant's: 0 where the master passes the torque
+    /// computed from x(t) on at t (Gauss-Seidel, or ordered by the declared dependencies); 1 where
+    /// it steps the FMUs side by side, so the plant holds over [t, t+h] the torque computed from
+    /// x(t-h) (libcosim, fmpy's simulate_ssp). With 1 the model is fitted to the torque the plant
+    /// held, and the gain acts on the state predicted for when the torque arrives.
+    #[serde(rename = "lqr_delay")]
+    pub delay: u32,
 }
 
 impl Default for ModelLqr {
@@ -209,6 +216,7 @@ impl Default for ModelLqr {
             q: LqrWeights::default(),
             r: 1.0,
             explore: LqrExplore::RandomSign,
+            delay: 0,
         }
     }
 }

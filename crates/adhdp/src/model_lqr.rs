@@ -48,8 +48,12 @@ pub struct ModelLqrLearner {
     transitions: u64,
     /// The design in use; None until the first good one.
     design: Option<LinearDesign>,
-    /// x(t-1) and the torque applied after it, within the current trial.
+    /// x(t-1) and the torque the plant held after it, within the current trial.
     previous: Option<([f64; 4], f64)>,
+    /// The torque sent at the last step (across trials): with `lqr_delay` = 1 the one the plant
+    /// holds over the coming step.
+    #[serde(default)]
+    sent: f64,
     /// The exploration rule's switching surface for the current trial.
     surface: Vector4<f64>,
     /// Steps since a gain update was last due.
@@ -75,6 +79,7 @@ impl ModelLqrLearner {
             transitions: 0,
             design: None,
             previous: None,
+            sent: 0.0,
             surface,
             since_update: 0,
             trial: 1,
@@ -141,6 +146,11 @@ impl ModelLqrLearner {
     /// of w . x / input_scale, or +-1 at random when `random` is given).
     fn action(&self, x: &[f64; 4], random: Option<f64>) -> f64 {
         match (&self.design, self.cfg.model_lqr.explore, random) {
+            (Some(d), ..) if self.cfg.model_lqr.delay == 1 => {
+                // The torque sent now acts from the next step on: the gain acts on the state the
+                // model predicts for then, under the torque the plant holds until then.
+                -(d.k * (d.a * Vector4::from(*x) + d.b * self.sent))[0] / self.cfg.tau_max
+            }
             (Some(d), ..) => -(d.k * Vector4::from(*x))[0] / self.cfg.tau_max,
             (None, LqrExplore::RandomSign, Some(draw)) => draw,
             (None, ..) => {
@@ -208,9 +218,12 @@ impl Agent for ModelLqrLearner {
             self.trial_steps = 0;
             self.surface = Vector4::from_fn(|_, _| self.rng.symmetric_unit());
         } else {
-            self.previous = Some((*x, rep.tau));
+            // The torque the plant holds over the next step: this one, or with a delay the last.
+            let held = if self.cfg.model_lqr.delay == 1 { self.sent } else { rep.tau };
+            self.previous = Some((*x, held));
             self.trial_steps += 1;
         }
+        self.sent = rep.tau;
         rep
     }
 

@@ -562,6 +562,12 @@ pub static OPTIONS: &[LearnerOption] = &[
          sign(w·x/scale) with w drawn per trial",
     ),
     // Last, so that ADHDPController.fmu's value references of the other options stay as they were.
+    int!("lqr_delay", Model, model_lqr.delay).ints(0, Some(1)).doc(
+        "model_lqr: steps the master delays the torque (0: Gauss-Seidel or dependency order; 1: FMUs stepped side by side, as libcosim and fmpy's simulate_ssp do)",
+        "model_lqr: the master's torque delay in steps: 0 (Gauss-Seidel, or ordered by the declared \
+         dependencies: OMSimulator, the project's master), 1 (side by side: libcosim, fmpy's `simulate_ssp`); with 1 \
+         the model is fitted to the torque the plant held and the gain acts on the state predicted one step ahead",
+    ),
     choice!("actuation", Common, crate::config::Actuation, actuation).doc(
         "How the action becomes the torque: bang-bang tau_max sign(u) (the paper), or continuous tau_max u within +-tau_max",
         "`bang_bang` (0): τ_max sign(u), the paper's; `continuous` (1): τ_max u saturated at ±τ_max (model_lqr: the \

@@ -65,6 +65,36 @@ fn model_lqr_recovers_a_linear_plant_and_its_lqr() {
     assert_eq!(learner.gain().unwrap()[0], d.k[0]);
 }
 
+/// Under a master that holds over [t, t+h] the torque computed from x(t-h), `lqr_delay = 1` fits
+/// the plant itself (its model pairs each transition with the torque held), and its torque is
+/// the gain applied to the state predicted one step ahead, -K (A x + b tau_held), recomputed here.
+#[test]
+fn model_lqr_with_a_delayed_torque_recovers_the_plant_and_acts_one_step_ahead() {
+    let (a, b) = exact_model();
+    let cfg = lqr(|c| {
+        c.model_lqr.delay = 1;
+        c.actuation = adhdp::Actuation::Continuous;
+    });
+    let mut learner = ModelLqrLearner::new(cfg.clone());
+    let (mut x, mut held) = (Vector4::new(0.01, 0.0, -0.01, 0.0), 0.0);
+    let mut checked = 0;
+    for step in 0..2000 {
+        let rep = learner.step(&[x[0], x[1], x[2], x[3]], 0.0);
+        if let Some(d) = learner.design().filter(|_| !matches!(rep.model_event, ModelEvent::Designed { .. })) {
+            let predicted = d.a * x + d.b * held;
+            let expected = (-(d.k * predicted)[0]).clamp(-cfg.tau_max, cfg.tau_max);
+            assert!((rep.tau - expected).abs() <= 1e-12, "step {step}: {} != {expected}", rep.tau);
+            checked += 1;
+        }
+        x = a * x + b * held; // the plant holds the torque sent at the previous step
+        held = rep.tau;
+    }
+    let d = learner.design().unwrap();
+    assert!((d.a - a).norm() < 1e-8 * a.norm(), "A = {}", d.a);
+    assert!((d.b - b).norm() < 1e-8 * b.norm(), "b = {}", d.b);
+    assert!(checked > 1000 && x.norm() < 1e-6, "{checked} steps checked; the state ends at {x}");
+}
+
 #[test]
 fn model_lqr_keeps_its_last_good_gain_on_bad_data() {
     // A state that never moves: the regressor (x, tau) has rank 1.

@@ -29,7 +29,7 @@ const STOP_TIME: f64 = 600.0;
 /// The parameters each component binds in its parameter file, where its FMU has them: the seed of
 /// both, and the controller's learner choices (a packaged controller fixes its algorithm).
 const PLANT_PARAMETERS: &[&str] = &["seed"];
-const CONTROLLER_PARAMETERS: &[&str] = &["seed", "algorithm", "lambda", "gamma", "learning", "pretrained"];
+const CONTROLLER_PARAMETERS: &[&str] = &["seed", "algorithm", "lambda", "gamma", "learning", "pretrained", "lqr_delay"];
 /// Outputs listed as connectors for a master to observe, where the FMU has them.
 const PLANT_OBSERVED: &[&str] = &["trial"];
 const CONTROLLER_OBSERVED: &[&str] = &["u", "J", "trial"];
