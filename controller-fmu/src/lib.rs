@@ -23,7 +23,10 @@ use fmi_layer::{
 use serde::{Deserialize, Serialize};
 
 mod package;
-pub use package::{INTERFACE_FILE, Packaged, package};
+mod signals;
+
+pub use package::{INTERFACE_FILE, Packaged};
+use signals::{FailureInput, Signal, Signals};
 
 /// The packaged weights `pretrained` starts from for `algorithm`, in the FMU's resources/
 /// (scripts/pretrain).
@@ -59,22 +62,6 @@ pub struct ControllerSlave {
 
 type Variable = fmi_layer::Variable<ControllerSlave>;
 
-/// A plant signal as the controller declares it.
-pub(crate) struct Signal {
-    pub name: Name,
-    pub unit: Option<Name>,
-    pub display_unit: Option<&'static str>,
-    pub description: String,
-}
-
-/// How the plant reports a failed trial.
-pub(crate) enum FailureInput {
-    /// A Real reward: 0, or -1 on the step that failed.
-    Reward(Name),
-    /// A Boolean, true on the step that failed (the learner's reward -1).
-    Flag(Name),
-}
-
 /// Which learners compute an output; a packaged controller declares those of its algorithm.
 #[derive(Clone, Copy, PartialEq)]
 enum Producer {
@@ -96,28 +83,6 @@ impl Producer {
             (Self::ModelLqr, Some(a)) => a == A::ModelLqr,
         }
     }
-}
-
-/// What a controller's variable table is made of: the pendubot's signals and every option for
-/// ADHDPController.fmu ([`Signals::pendubot`]), an interface file's for a packaged controller.
-pub(crate) struct Signals {
-    /// The measured states, in the learner's order.
-    pub states: Vec<Signal>,
-    pub failure: FailureInput,
-    /// The actuator and the sentence that says how it acts.
-    pub actuator: Signal,
-    /// The name of the learner's continuous action u: `u`, or in a packaged controller `action`
-    /// (plants often call their input u).
-    pub action: Name,
-    /// The gain outputs of model_lqr, one per state.
-    pub gains: Vec<Signal>,
-    /// The algorithm a packaged controller fixes; `None`: the `algorithm` parameter chooses.
-    pub algorithm: Option<adhdp::Algorithm>,
-    /// The options declared as parameters, with their start values.
-    pub options: Vec<&'static LearnerOption>,
-    pub defaults: LearnerConfig,
-    /// The `pretrained` parameter (weights for the pendubot in resources/).
-    pub pretrained: bool,
 }
 
 impl Signals {
@@ -348,6 +313,33 @@ fn int_out(name: &'static str, start: i32, doc: &'static str) -> Variable {
     output(name, VarType::Integer { min: Some(0), max: None, start: Some(start) }, doc)
 }
 
+/// A packaged controller's declaration: the variable table of its signals, in which a plant
+/// signal may not take the name of one of the controller's own variables.
+fn declare(packaged: Packaged) -> Result<Declaration<ControllerSlave>, String> {
+    let vars = packaged.signals.table();
+    for (k, v) in vars.iter().enumerate() {
+        if let Some(first) = vars[..k].iter().find(|w| w.name == v.name) {
+            return Err(format!(
+                "the name '{}' is taken twice in the packaged controller: by '{}' ({}) and by '{}' ({}); rename the \
+                 plant's signal in the interface file",
+                v.name, first.name, first.description, v.name, v.description
+            ));
+        }
+    }
+    Ok(Declaration { info: packaged.info, variables: vars })
+}
+
+/// A packaged controller's model identifier and its FMI 2.0 and FMI 3.0 model descriptions, from
+/// the text of an interface file (which the FMU carries as resources/interface.toml).
+pub fn package(interface: &str) -> Result<(String, String, String), String> {
+    let declaration = declare(Packaged::from_toml(interface)?)?;
+    Ok((
+        declaration.info.model_identifier.to_string(),
+        fmi_layer::description::model_description_of(&declaration)?,
+        fmi_layer::description::model_description_fmi3_of(&declaration)?,
+    ))
+}
+
 impl ControllerSlave {
     fn set_input(&mut self, i: usize, v: f64) {
         self.inputs[i] = v;
@@ -436,7 +428,8 @@ impl Model for ControllerSlave {
         if let Some(path) = ctx.resource_dir.as_ref().map(|d| d.join(INTERFACE_FILE)).filter(|p| p.exists()) {
             let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
             let packaged = Packaged::from_toml(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-            slave.cfg = packaged.config;
+            slave.cfg = packaged.config.clone();
+            declare(packaged).map_err(|e| format!("{}: {e}", path.display()))?;
             slave.interface = Some(text);
         }
         Ok(slave)
@@ -444,8 +437,7 @@ impl Model for ControllerSlave {
 
     fn declaration(&self) -> Option<Declaration<Self>> {
         // Read and checked at instantiation: it cannot fail here.
-        let packaged = Packaged::from_toml(self.interface.as_deref()?).ok()?;
-        Some(Declaration { info: packaged.info, variables: packaged.signals.table() })
+        declare(Packaged::from_toml(self.interface.as_deref()?).ok()?).ok()
     }
 
     fn same_declaration(&self, restored: &Self) -> bool {

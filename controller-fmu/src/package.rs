@@ -1,11 +1,11 @@
-//! A controller packaged for a plant interface file: its description and variables from the file,
-//! and the two model descriptions the packager writes beside the file in resources/.
+//! A controller packaged for a plant interface file: its description, its signals and its
+//! learner's configuration, from the file alone.
 
 use adhdp::{Algorithm, LearnerConfig, OPTIONS};
-use fmi_layer::{Declaration, ModelInfo, Unit};
+use fmi_layer::{ModelInfo, Unit};
 use plant_interface::{ActuatorKind, FROM_THE_INTERFACE, Failure, PlantInterface};
 
-use crate::{ControllerSlave, FailureInput, Signal, Signals};
+use crate::signals::{FailureInput, Signal, Signals};
 
 /// The plant interface a packaged controller's resources/ hold.
 pub const INTERFACE_FILE: &str = "interface.toml";
@@ -121,28 +121,7 @@ impl Packaged {
                 info.units.push(unit_of(u));
             }
         }
-        let packaged = Self { info, signals, config };
-        packaged.check_names()?;
-        Ok(packaged)
-    }
-
-    /// A plant signal may not take the name of one of the controller's own variables.
-    fn check_names(&self) -> Result<(), String> {
-        let vars = self.signals.table();
-        for (k, v) in vars.iter().enumerate() {
-            if let Some(first) = vars[..k].iter().find(|w| w.name == v.name) {
-                return Err(format!(
-                    "the name '{}' is taken twice in the packaged controller: by '{}' ({}) and by '{}' ({}); rename the \
-                     plant's signal in the interface file",
-                    v.name, first.name, first.description, v.name, v.description
-                ));
-            }
-        }
-        Ok(())
-    }
-
-    pub fn declaration(&self) -> Declaration<ControllerSlave> {
-        Declaration { info: self.info.clone(), variables: self.signals.table() }
+        Ok(Self { info, signals, config })
     }
 }
 
@@ -154,16 +133,4 @@ fn algorithm_text(algorithm: Algorithm) -> &'static str {
         Algorithm::Hdp => "HDP(lambda) (a critic of the state and a model network)",
         Algorithm::ModelLqr => "model_lqr (a linear model by recursive least squares and its discrete LQR)",
     }
-}
-
-/// A packaged controller's model identifier and its FMI 2.0 and FMI 3.0 model descriptions, from
-/// the text of an interface file (which the FMU carries as resources/interface.toml).
-pub fn package(interface: &str) -> Result<(String, String, String), String> {
-    let packaged = Packaged::from_toml(interface)?;
-    let declaration = packaged.declaration();
-    Ok((
-        packaged.info.model_identifier.to_string(),
-        fmi_layer::description::model_description_of(&declaration)?,
-        fmi_layer::description::model_description_fmi3_of(&declaration)?,
-    ))
 }

@@ -588,8 +588,8 @@ impl LearnerOption {
     /// the input scaling and [`COMMON_OPTIONS_OF_MODEL_LQR`]; the ADHDP group's are adhdp's and,
     /// but for [`ACTION_DEPENDENT_OPTIONS`], hdp's; the model group's `model_lqr` fields are
     /// model_lqr's and the others (the model network) hdp's.
-    pub fn used_by(&self, algorithm: crate::Algorithm) -> bool {
-        use crate::Algorithm as A;
+    pub fn used_by(&self, algorithm: crate::config::Algorithm) -> bool {
+        use crate::config::Algorithm as A;
         let model_lqr_field = self.field.starts_with("model_lqr.");
         match (self.group, algorithm) {
             (Group::Common, A::ModelLqr) => {

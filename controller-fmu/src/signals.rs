@@ -1,0 +1,43 @@
+//! What a controller's variable table is made of: its plant's signals, its learner's options and
+//! their start values.
+
+use adhdp::{LearnerConfig, LearnerOption};
+use fmi_layer::Name;
+
+/// A plant signal as the controller declares it.
+pub struct Signal {
+    pub name: Name,
+    pub unit: Option<Name>,
+    pub display_unit: Option<&'static str>,
+    pub description: String,
+}
+
+/// How the plant reports a failed trial.
+pub enum FailureInput {
+    /// A Real reward: 0, or -1 on the step that failed.
+    Reward(Name),
+    /// A Boolean, true on the step that failed (the learner's reward -1).
+    Flag(Name),
+}
+
+/// What a controller's variable table is made of: the pendubot's signals and every option for
+/// ADHDPController.fmu ([`Signals::pendubot`]), an interface file's for a packaged controller.
+pub struct Signals {
+    /// The measured states, in the learner's order.
+    pub states: Vec<Signal>,
+    pub failure: FailureInput,
+    /// The actuator and the sentence that says how it acts.
+    pub actuator: Signal,
+    /// The name of the learner's continuous action u: `u`, or in a packaged controller `action`
+    /// (plants often call their input u).
+    pub action: Name,
+    /// The gain outputs of model_lqr, one per state.
+    pub gains: Vec<Signal>,
+    /// The algorithm a packaged controller fixes; `None`: the `algorithm` parameter chooses.
+    pub algorithm: Option<adhdp::Algorithm>,
+    /// The options declared as parameters, with their start values.
+    pub options: Vec<&'static LearnerOption>,
+    pub defaults: LearnerConfig,
+    /// The `pretrained` parameter (weights for the pendubot in resources/).
+    pub pretrained: bool,
+}
