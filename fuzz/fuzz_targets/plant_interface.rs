@@ -1,5 +1,7 @@
 //! The interface-file reader on arbitrary text: an error naming what is wrong, or an interface
-//! whose learner configuration is an error or a configuration that validates; never a panic.
+//! whose learner configuration is an error or a configuration that validates; and the packaging of
+//! a controller for it: an error, or model descriptions of both standards that carry one GUID;
+//! never a panic.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
@@ -7,9 +9,18 @@ use plant_interface::PlantInterface;
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else { return };
-    let Ok(interface) = PlantInterface::from_toml(text) else { return };
+    let packaged = adhdp_controller_fmu::package(text);
+    let Ok(interface) = PlantInterface::from_toml(text) else {
+        assert!(packaged.is_err(), "a file the reader refuses is packaged");
+        return;
+    };
     if let Ok(cfg) = interface.learner_config() {
         assert!(cfg.validate().is_ok());
         assert_eq!(cfg.tau_max, interface.actuators[0].max);
+    }
+    if let Ok((id, fmi2, fmi3)) = packaged {
+        assert_eq!(id, format!("{}Controller", interface.plant.name));
+        let guid = fmi2.split("guid=\"").nth(1).and_then(|s| s.split('"').next()).expect("a guid");
+        assert!(fmi3.contains(&format!("instantiationToken=\"{guid}\"")));
     }
 });
