@@ -173,3 +173,18 @@ fn a_continuous_actuator_sets_the_learners_continuous_actuation() {
         .unwrap_err();
     assert!(error.contains("learner.options.actuation: set by the actuator's kind"), "{error}");
 }
+
+#[test]
+fn failure_inputs_default_to_r_and_failed_and_names_may_start_with_an_underscore() {
+    let base = std::fs::read_to_string(root().join("interfaces/pendubot.toml")).unwrap();
+    let without_input = base.replace("input = \"r\"\n", "");
+    assert_eq!(PlantInterface::from_toml(&without_input).unwrap().failure.input(), Some("r"));
+    let flag = without_input.replace("source = \"reward\"", "source = \"failure\"");
+    assert_eq!(PlantInterface::from_toml(&flag).unwrap().failure.input(), Some("failed"));
+    for name in ["_q1", "q_1"] {
+        let renamed = base.replace("name = \"q1\"", &format!("name = \"{name}\""));
+        assert_eq!(PlantInterface::from_toml(&renamed).unwrap().states[0].name, name);
+    }
+    let dashed = base.replace("name = \"q1\"", "name = \"q-1\"");
+    assert!(PlantInterface::from_toml(&dashed).unwrap_err().contains("name 'q-1' must start with a letter"));
+}
