@@ -303,3 +303,16 @@ fn a_settled_actor_trains_again_after_a_failure() {
         assert!((0..5).map(|_| off.step(&x, 0.0)).skip(1).all(|r| !r.settled && r.actor_cycles > 0));
     }
 }
+
+/// Every learner's report says whether the step it learned from ended its trial (r < 0).
+#[test]
+fn every_learner_reports_the_failures_it_is_given() {
+    for algorithm in [Algorithm::Adhdp, Algorithm::Hdp, Algorithm::ModelLqr] {
+        let mut learner = AnyLearner::new(LearnerConfig { algorithm, ..LearnerConfig::default() }).unwrap();
+        for (k, r) in [0.0, 0.0, -1.0, 0.0, -1.0].into_iter().enumerate() {
+            let rep = learner.step(&[0.01, 0.0, -0.01, 0.0], r);
+            assert_eq!(rep.failure, r < 0.0, "{algorithm:?}, step {k}");
+        }
+        assert_eq!(learner.trial(), 3, "{algorithm:?}");
+    }
+}

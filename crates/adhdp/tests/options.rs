@@ -207,36 +207,47 @@ fn reports(cfg: LearnerConfig) -> Vec<String> {
         .collect()
 }
 
+/// Options a learner reads whose effect these two short toy runs never reach: the critic's first
+/// rate and stop threshold at these errors, the renormalization threshold, the stuck rule (off
+/// by default), settling (after long trials) and the compare rule's margin (its rule is off).
+const READ_WITHOUT_EFFECT_HERE: [&str; 7] =
+    ["lc0", "Tc", "critic_renorm", "stuck_trials", "stuck_tolerance", "settle_steps", "compare_margin"];
+
 /// What a packaged controller leaves out is what its learner never reads: another value of any
 /// option a learner does not use leaves every step of that learner as it was, from the defaults
-/// and from a configuration whose optional parts (exploration, the forward view) are on.
+/// and from a configuration whose optional parts (exploration, the forward view) are on. And what
+/// it declares is read: another value of each changes some step, but for the few whose effect
+/// these runs do not reach.
 #[test]
 fn an_option_a_learner_does_not_use_changes_none_of_its_steps() {
     let mut gates_on = LearnerConfig::default();
     for o in ["explore_sigma", "forward_view"].map(|n| adhdp::options::option(n).unwrap()) {
         other(o, &mut gates_on);
     }
-    for (algorithm, start) in [adhdp::Algorithm::Adhdp, adhdp::Algorithm::Hdp, adhdp::Algorithm::ModelLqr]
-        .into_iter()
-        .flat_map(|a| [(a, LearnerConfig::default()), (a, gates_on.clone())])
-    {
-        let base = LearnerConfig { algorithm, ..start };
-        let expected = reports(base.clone());
-        let unused: Vec<_> = OPTIONS.iter().filter(|o| !o.used_by(algorithm)).collect();
-        let read: Vec<&str> = unused
-            .iter()
-            .filter(|o| {
+    for algorithm in [adhdp::Algorithm::Adhdp, adhdp::Algorithm::Hdp, adhdp::Algorithm::ModelLqr] {
+        let mut effect = vec![false; OPTIONS.len()];
+        for start in [LearnerConfig::default(), gates_on.clone()] {
+            let base = LearnerConfig { algorithm, ..start };
+            let expected = reports(base.clone());
+            for (i, o) in OPTIONS.iter().enumerate() {
                 let mut cfg = base.clone();
                 other(o, &mut cfg);
-                reports(cfg) != expected
-            })
-            .map(|o| o.name)
-            .collect();
-        assert!(read.is_empty(), "{algorithm:?} reads {read:?}, which used_by says it does not");
-        let used = OPTIONS.len() - unused.len();
-        println!("{algorithm:?}: {used} of {} options used", OPTIONS.len());
+                let changed = reports(cfg) != expected;
+                assert!(
+                    o.used_by(algorithm) || !changed,
+                    "{algorithm:?} reads {}, which used_by says it does not",
+                    o.name
+                );
+                effect[i] |= changed;
+            }
+        }
+        let used: Vec<&str> = OPTIONS.iter().filter(|o| o.used_by(algorithm)).map(|o| o.name).collect();
+        let idle: Vec<&str> =
+            OPTIONS.iter().zip(&effect).filter(|(o, e)| o.used_by(algorithm) && !**e).map(|(o, _)| o.name).collect();
+        println!("{algorithm:?}: {} of {} options used; without effect here: {idle:?}", used.len(), OPTIONS.len());
+        assert!(idle.iter().all(|n| READ_WITHOUT_EFFECT_HERE.contains(n)), "{algorithm:?} declares unread {idle:?}");
         if algorithm == adhdp::Algorithm::ModelLqr {
-            assert!(used < 20, "model_lqr reads {used} options");
+            assert!(used.len() < 20, "model_lqr reads {used:?}");
         }
     }
 }
