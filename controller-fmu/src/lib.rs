@@ -173,13 +173,12 @@ impl Signals {
             |s: &ControllerSlave| s.learner().map_or((s.cfg.schedule.lc0, s.cfg.schedule.la0), |l| l.learning_rates());
         let mut vars = Vec::new();
         for (i, state) in self.states.iter().enumerate() {
-            let mut v = Variable::real_input(state.name.clone(), 0, 0.0, None, state.description.clone());
-            v.ty =
-                VarType::Real { unit: state.unit.clone(), display_unit: None, min: None, max: None, start: Some(0.0) };
-            if let Some(display) = state.display_unit {
-                v = v.display_unit(display);
-            }
-            vars.push(v.bind(move |s| s.inputs[i], move |s, v| s.set_input(i, v)));
+            vars.push(
+                Variable::real_input(state.name.clone(), 0, 0.0, None, state.description.clone())
+                    .unit(state.unit.clone())
+                    .display_unit(state.display_unit)
+                    .bind(move |s| s.inputs[i], move |s, v| s.set_input(i, v)),
+            );
         }
         let failure = self.states.len();
         vars.push(match &self.failure {
@@ -213,7 +212,7 @@ impl Signals {
         let actuator = &self.actuator;
         let outputs: Vec<(Producer, Variable)> = vec![
             (Producer::Every, output(self.action.clone(), VarType::real(None, Some(0.0)), "Continuous action before the sign: the action network's output in (-1, 1) after this step's training (adhdp, hdp), -Kx/tau_max (model_lqr)").read(|s| s.last.u)),
-            (Producer::Every, output(actuator.name.clone(), VarType::real(None, Some(0.0)), actuator.description.clone()).read(|s| s.last.tau)),
+            (Producer::Every, output(actuator.name.clone(), VarType::real(None, Some(0.0)), actuator.description.clone()).unit(actuator.unit.clone()).read(|s| s.last.tau)),
             (Producer::Every, real_out("J", None, 0.0, "Critic output J(t): the estimated discounted sum of rewards to come (model_lqr: -x'Xx)").read(|s| s.last.j)),
             (Producer::Networks, real_out("e_c", None, 0.0, "Critic error r + gamma J(t) - J(t-1) after the last critic cycle").read(|s| s.last.e_c)),
             (Producer::Networks, real_out("e_a", None, 0.0, "Actor error J(t) - Uc after the last actor cycle").read(|s| s.last.e_a)),
@@ -229,27 +228,14 @@ impl Signals {
             (Producer::ModelLqr, int_out("designs", 0, "model_lqr: gains designed from a fitted model").read(move |s| counters(s).designs as i32)),
             (Producer::ModelLqr, int_out("kept_gains", 0, "model_lqr: gain updates refused (singular regressor, model not stabilizable, Riccati failure), the last good gain kept").read(move |s| counters(s).kept_gains as i32)),
         ];
-        vars.extend(outputs.into_iter().filter(|(p, _)| p.of(self.algorithm)).map(|(_, mut v)| {
-            if v.name == actuator.name {
-                v.ty = VarType::Real {
-                    unit: actuator.unit.clone(),
-                    display_unit: None,
-                    min: None,
-                    max: None,
-                    start: Some(0.0),
-                };
-            }
-            v
-        }));
+        vars.extend(outputs.into_iter().filter(|(p, _)| p.of(self.algorithm)).map(|(_, v)| v));
         if Producer::ModelLqr.of(self.algorithm) {
             for (i, gain) in self.gains.iter().enumerate() {
                 vars.push(
                     output(gain.name.clone(), VarType::real(None, Some(0.0)), gain.description.clone())
+                        .unit(gain.unit.clone())
                         .read(move |s| s.learner().and_then(|l| l.gain()).map_or(0.0, |k| k[i])),
                 );
-                if let VarType::Real { unit, .. } = &mut vars.last_mut().expect("pushed").ty {
-                    unit.clone_from(&gain.unit);
-                }
             }
         }
         for &o in &self.options {
@@ -427,17 +413,18 @@ impl Model for ControllerSlave {
         let mut slave = Self { resource_dir: ctx.resource_dir.clone(), ..Self::default() };
         if let Some(path) = ctx.resource_dir.as_ref().map(|d| d.join(INTERFACE_FILE)).filter(|p| p.exists()) {
             let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-            let packaged = Packaged::from_toml(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-            slave.cfg = packaged.config.clone();
-            declare(packaged).map_err(|e| format!("{}: {e}", path.display()))?;
+            slave.cfg = Packaged::from_toml(&text).map_err(|e| format!("{}: {e}", path.display()))?.config;
             slave.interface = Some(text);
         }
         Ok(slave)
     }
 
-    fn declaration(&self) -> Option<Declaration<Self>> {
-        // Read and checked at instantiation: it cannot fail here.
-        declare(Packaged::from_toml(self.interface.as_deref()?).ok()?).ok()
+    fn declaration(&self) -> Result<Option<Declaration<Self>>, String> {
+        let Some(text) = self.interface.as_deref() else { return Ok(None) };
+        let at = |e: String| {
+            format!("{}: {e}", self.resource_dir.as_deref().unwrap_or(".".as_ref()).join(INTERFACE_FILE).display())
+        };
+        declare(Packaged::from_toml(text).map_err(at)?).map(Some).map_err(at)
     }
 
     fn same_declaration(&self, restored: &Self) -> bool {

@@ -40,9 +40,7 @@ impl Packaged {
         let config = interface.learner_config()?;
         let name = &interface.plant.name;
         let model_identifier = format!("{name}Controller");
-        if !model_identifier.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
-            || !name.starts_with(|c: char| c.is_ascii_alphabetic())
-        {
+        if !plant_interface::is_identifier(name) || !name.starts_with(|c: char| c.is_ascii_alphabetic()) {
             return Err(format!(
                 "plant.name '{name}' names the FMU ({model_identifier}) and its library: it must start with a letter and \
                  hold only letters, digits and '_'"

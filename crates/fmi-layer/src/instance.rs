@@ -180,7 +180,10 @@ impl<M: Model> Instance<M> {
             Ok(model) => model,
             Err(message) => return Err((logger, message)),
         };
-        let declared = model.declaration();
+        let declared = match model.declaration() {
+            Ok(declared) => declared,
+            Err(message) => return Err((logger, message)),
+        };
         let guid = expected(declared.as_ref());
         if given != guid {
             let origin = match declared {

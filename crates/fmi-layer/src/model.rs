@@ -442,6 +442,14 @@ impl<M> Variable<M> {
         self
     }
 
+    /// The unit of a Real variable, by a name the model may have made (a plant interface's).
+    pub fn unit(mut self, name: Option<Name>) -> Self {
+        if let VarType::Real { unit, .. } = &mut self.ty {
+            *unit = name;
+        }
+        self
+    }
+
     pub fn display_unit(mut self, display: impl Into<Option<&'static str>>) -> Self {
         if let VarType::Real { display_unit, .. } = &mut self.ty {
             *display_unit = display.into().or(*display_unit);
@@ -582,11 +590,6 @@ impl<M: Model> Declaration<M> {
     pub fn of_build() -> Self {
         Self { info: M::info(), variables: M::variables() }
     }
-
-    /// The declaration an instance uses: its own, or the build's.
-    pub fn of(model: &M) -> Self {
-        model.declaration().unwrap_or_else(Self::of_build)
-    }
 }
 
 /// Which FMI 2.0 interface an instance was instantiated for (fmi2Type).
@@ -663,12 +666,13 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// A model with every variable at its start value.
     fn instantiate(ctx: &InstantiateContext) -> Result<Self, String>;
 
-    /// The description and variable table of this instance, when it declared its own at
-    /// instantiation (from a file in its resources/) instead of the build's. The host's GUID must
-    /// then be the GUID of this declaration (`description::guid_of`), so a model description and
-    /// resources from different packagings are refused at instantiation.
-    fn declaration(&self) -> Option<Declaration<Self>> {
-        None
+    /// The description and variable table of this instance, when it declares its own (from a
+    /// file in its resources/) instead of the build's; `Err` refuses the instantiation with that
+    /// message. The host's GUID must then be the GUID of this declaration
+    /// (`description::guid_of`), so a model description and resources from different packagings
+    /// are refused at instantiation.
+    fn declaration(&self) -> Result<Option<Declaration<Self>>, String> {
+        Ok(None)
     }
 
     /// Whether a state restored from a blob was saved by an instance of the same declaration:

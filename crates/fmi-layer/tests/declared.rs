@@ -61,8 +61,8 @@ impl Model for Gains {
         let values = (0..names.len()).map(|i| 1.0 + i as f64).collect();
         Ok(Self { names, values })
     }
-    fn declaration(&self) -> Option<Declaration<Self>> {
-        (self.names != ["k"]).then(|| Declaration { info: info("GainsPackaged"), variables: table(&self.names) })
+    fn declaration(&self) -> Result<Option<Declaration<Self>>, String> {
+        Ok((self.names != ["k"]).then(|| Declaration { info: info("GainsPackaged"), variables: table(&self.names) }))
     }
     fn same_declaration(&self, restored: &Self) -> bool {
         self.names == restored.names

@@ -144,7 +144,7 @@ pub struct Learner {
 
 /// Whether `name` can name a variable of a packaged FMU and a key of the harness: a letter or `_`,
 /// then letters, digits and `_`.
-fn is_identifier(name: &str) -> bool {
+pub fn is_identifier(name: &str) -> bool {
     let mut chars = name.chars();
     chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
