@@ -30,9 +30,8 @@ from dataclasses import dataclass, field
 import gymnasium as gym
 import numpy as np
 
-from .fmu import DIST, Fmu, FmuError, Instance
+from .fmu import DIST, SEED_MAX, Fmu, FmuError, Instance
 
-SEED_MAX = 2**31 - 1  # the FMUs' seed parameter is an FMI Integer
 _INTEGERS = (int, np.int64, np.int32, np.intp)
 
 PlantFmuError = FmuError  # a plant FMU refused a call; the message names the call and what the FMU logged

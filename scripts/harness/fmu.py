@@ -58,6 +58,8 @@ def _route(env, name, status, category, message):
 
 _LOGGER = fmi2CallbackLoggerTYPE(_route)
 
+SEED_MAX = 2**31 - 1  # the largest seed: the FMUs' seed parameter is an FMI Integer
+
 # FMI 3.0's names of the FMI 2.0 functions the masters call.
 _FMI3_NAMES = {"GetReal": "GetFloat64", "SetReal": "SetFloat64", "GetInteger": "GetInt32"}
 

@@ -31,9 +31,8 @@ import tomllib
 import gymnasium as gym
 import numpy as np
 
-from .fmu import DIST, ROOT, Fmu, FmuError, Instance
+from .fmu import DIST, ROOT, SEED_MAX, Fmu, FmuError, Instance
 
-SEED_MAX = 2**31 - 1
 ACTUATIONS = ("bang_bang", "continuous")
 
 
