@@ -47,6 +47,19 @@ def read_interface(path):
     return interface
 
 
+# The failure input of each failure.source when the file names none (crates/plant-interface).
+DEFAULT_FAILURE_INPUTS = {"reward": "r", "failure": "failed"}
+
+
+def failure_signal(interface):
+    """(failure.source, the plant's output it reads, or None for the box) of an interface."""
+    failure = interface["failure"]
+    source = failure.get("source")
+    if source not in (*DEFAULT_FAILURE_INPUTS, "box"):
+        raise ValueError(f"failure.source {source!r}: reward, failure or box")
+    return source, failure.get("input", DEFAULT_FAILURE_INPUTS.get(source))
+
+
 class InterfaceEnv(gym.Env):
     """A plant FMU as an environment, by its interface file (module docstring).
 
@@ -114,20 +127,13 @@ class InterfaceEnv(gym.Env):
         big = np.finfo(np.float64).max
         limit = np.array([big if b is None else 2.0 * float(b) for b in self.bounds])
         self.observation_space = gym.spaces.Box(-limit, limit, dtype=np.float64)
-        failure = self.interface["failure"]
-        self.source = failure.get("source")
+        self.source, self.failure_input = failure_signal(self.interface)
         if self.source == "reward":
-            self.failure_input = failure.get("input", "r")
             self._variable(self.failure_input, ("output",), real, "failure.input")
         elif self.source == "failure":
-            self.failure_input = failure.get("input", "failed")
             self._variable(self.failure_input, ("output",), ("Boolean",), "failure.input")
-        elif self.source == "box":
-            self.failure_input = None
-            if all(b is None for b in self.bounds):
-                raise ValueError('failure.source = "box" needs a failure_bound on at least one state')
-        else:
-            raise ValueError(f"failure.source {self.source!r}: reward, failure or box")
+        elif all(b is None for b in self.bounds):
+            raise ValueError('failure.source = "box" needs a failure_bound on at least one state')
         self.step_size = float(self.interface["plant"]["sample_period"])
         self.restarts_itself = "restart" in self.fmu.vars and self.fmu.vars["restart"].causality == "input"
         self.has_seed = "seed" in self.fmu.vars and self.fmu.vars["seed"].causality == "parameter"

@@ -12,9 +12,8 @@ where it has a `seed` parameter), the controller runs on across trials and learn
 
 A run ends after `max_trials` failed trials, or at a trial of `success_steps` steps (a success)."""
 
-import tomllib
-
 from .fmu import Fmu
+from .interface_env import failure_signal, read_interface
 
 
 def trial_seed(seed, k):
@@ -24,15 +23,12 @@ def trial_seed(seed, k):
 
 def interface_run(interface, plant_fmu: Fmu, ctrl_fmu: Fmu, seed, max_trials=10, success_steps=3000, plant_start=None):
     """One run; returns {"seed", "success", "trials", "trial_lengths"}."""
-    with open(interface, "rb") as f:
-        spec = tomllib.load(f)
+    spec = read_interface(interface)
     states = [s["name"] for s in spec["states"]]
     actuators = [a["name"] for a in spec["actuators"]]
-    failure = spec["failure"]
-    source = failure["source"]
-    if source not in ("reward", "failure"):
-        raise ValueError(f"failure.source {source!r}: this master reads a reward or failure output of the plant")
-    failure_input = failure.get("input", "r" if source == "reward" else "failed")
+    source, failure_input = failure_signal(spec)
+    if source == "box":
+        raise ValueError('failure.source = "box": this master reads a reward or failure output of the plant')
     h = float(spec["plant"]["sample_period"])
     has_seed = "seed" in plant_fmu.vars
     start = lambda k: {**(plant_start or {}), **({"seed": trial_seed(seed, k)} if has_seed else {})}  # noqa: E731
