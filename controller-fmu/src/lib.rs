@@ -367,7 +367,7 @@ impl ControllerSlave {
         }
         match self.last.model_event {
             ModelEvent::Designed { transitions, closed_loop_radius } if learner.counters().designs == 1 => {
-                let k = learner.gain().unwrap_or_default();
+                let k: Vec<f64> = learner.gain().map(|k| k.iter().copied().collect()).unwrap_or_default();
                 log.event(&format!(
                     "first linear model from {transitions} transitions: gain K = {k:?}, closed-loop spectral radius \
                      of the model {closed_loop_radius:.4}"

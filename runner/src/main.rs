@@ -242,9 +242,11 @@ fn exact_lqr(cfg: &ExperimentConfig) -> Result<adhdp::WeightsFile, String> {
     let (a, b) = cfg.plant.params.linearize_upright();
     let (ad, bd) = adhdp::lqr::zero_order_hold(&a, &b, cfg.protocol.step_size);
     let l = &cfg.learner.model_lqr;
-    let d = adhdp::lqr::dlqr(&ad, &bd, &nalgebra::Vector4::from(l.q.0), l.r).map_err(|e| e.to_string())?;
+    let (ad, bd) = (adhdp::lqr::dynamic(&ad), adhdp::lqr::dynamic(&bd));
+    let q = nalgebra::DVector::from_column_slice(&l.q.0);
+    let d = adhdp::lqr::dlqr(&ad, &bd, &q, l.r).map_err(|e| e.to_string())?;
     let learner = adhdp::LearnerConfig { algorithm: adhdp::Algorithm::ModelLqr, ..cfg.learner.clone() };
-    Ok(adhdp::WeightsFile::from_design(&learner, ad, bd, d.x, d.k))
+    Ok(adhdp::WeightsFile::from_design(&learner, adhdp::LinearDesign { a: ad, b: bd, x: d.x, k: d.k }))
 }
 
 fn main_result() -> Result<(), String> {

@@ -42,9 +42,9 @@ def lqr_expected(before, step):
     inner = before["ModelLqr"]
     cfg = inner["cfg"]["model_lqr"]
     mu = cfg["rls_forgetting"]
-    info = np.array(inner["info"], dtype=float).reshape(5, 5).T
-    cross = np.array(inner["cross"], dtype=float).reshape(4, 5).T
-    (x0, tau0) = inner["previous"]
+    info = t.from_nalgebra(inner["info"])
+    cross = t.from_nalgebra(inner["cross"])
+    x0, tau0 = (t.from_nalgebra(v)[:, 0] for v in inner["previous"])
     phi = np.append(x0, tau0)
     info = mu * info + np.outer(phi, phi)
     cross = mu * cross + np.outer(phi, step[:4])
@@ -56,12 +56,8 @@ def lqr_expected(before, step):
     k = np.linalg.solve(r + b.T @ x @ b, b.T @ x @ a)
     u = float(-(k @ np.array(step[:4]))[0]) / inner["cfg"]["tau_max"]
     tau = inner["cfg"]["tau_max"] if u > 0 else -inner["cfg"]["tau_max"]
-    design = {"a": t.flat4(a), "b": list(b[:, 0]), "x": t.flat4(x), "k": list(k[0])}
-    return {
-        "info": list(info.T.reshape(-1)),
-        "cross": list(cross.T.reshape(-1)),
-        "design": design,
-    }, {"u": u, "tau": tau}
+    design = {"a": t.to_nalgebra(a), "b": t.to_nalgebra(b), "x": t.to_nalgebra(x), "k": t.to_nalgebra(k)}
+    return {"info": t.to_nalgebra(info), "cross": t.to_nalgebra(cross), "design": design}, {"u": u, "tau": tau}
 
 
 def main():

@@ -248,13 +248,17 @@ def lqr_design(run, options, steps):
     return design, np.array(taus)
 
 
-def matrix4(flat):
-    return np.array(flat, dtype=float).reshape(4, 4).T
+def from_nalgebra(stored):
+    """A matrix from nalgebra's serde form of a dynamic matrix: [column-major entries, rows, columns]
+    (columns null for a vector)."""
+    data, rows, cols = stored
+    return np.array(data, dtype=float).reshape(cols or 1, rows).T
 
 
-def flat4(m):
-    """A 4 x 4 matrix in nalgebra's column-major storage."""
-    return list(np.asarray(m, dtype=float).T.reshape(-1))
+def to_nalgebra(m):
+    """A matrix in nalgebra's serde form of a dynamic matrix."""
+    m = np.asarray(m, dtype=float)
+    return [list(m.T.reshape(-1)), m.shape[0], m.shape[1]]
 
 
 @pytest.mark.parametrize("forgetting", [1.0, 0.97])
@@ -268,7 +272,7 @@ def test_model_lqr_least_squares_equal_a_batch_fit(learner_step, forgetting):
     # A transition k steps old weighs forgetting^k: the weighted least squares of x(t+1) on phi(t).
     w = np.sqrt(forgetting ** np.arange(len(phi) - 1, -1, -1))
     theta, *_ = np.linalg.lstsq(phi * w[:, None], x[1:] * w[:, None], rcond=None)
-    for ours, batch, what in [(matrix4(design["a"]), theta[:4].T, "A"), (np.array(design["b"]), theta[4], "b")]:
+    for ours, batch, what in [(from_nalgebra(design["a"]), theta[:4].T, "A"), (from_nalgebra(design["b"])[:, 0], theta[4], "b")]:
         error = np.abs(ours - batch).max() / np.abs(batch).max()
         assert error < 1e-9, f"{what}: relative error {error:.2e} against the batch fit"
 
@@ -290,9 +294,7 @@ def test_model_lqr_design_equals_scipy_and_python_control(learner_step, q, r):
     out = learner_step({**options, "lqr_min_transitions": 40}, steps)
     design = out["after"]["ModelLqr"]["design"]
     assert design is not None, out["report"]
-    a, x = matrix4(design["a"]), matrix4(design["x"])
-    b = np.array(design["b"], dtype=float).reshape(4, 1)
-    k = np.array(design["k"], dtype=float).reshape(1, 4)
+    a, x, b, k = (from_nalgebra(design[key]) for key in ("a", "x", "b", "k"))
     qm, rm = np.diag(q), np.array([[r]])
     x_scipy = scipy.linalg.solve_discrete_are(a, b, qm, rm)
     k_scipy = np.linalg.solve(rm + b.T @ x_scipy @ b, b.T @ x_scipy @ a)

@@ -101,11 +101,13 @@ pub struct Counters {
 
 /// One learner of any algorithm: what [`crate::AnyLearner`] dispatches to.
 pub trait Agent {
-    /// One time step with state `x` (rad, rad/s) and reward `r` (0, or -1 at a failure).
-    fn step(&mut self, x: &[f64; 4], r: f64) -> StepReport;
-    /// The continuous action and the torque for a state, without any learning or bookkeeping.
-    fn act(&self, x: &[f64; 4]) -> (f64, f64);
-    fn probe(&self, x: &[f64; 4]) -> Probe;
+    /// One time step with state `x` (the pendubot's: rad, rad/s; [`LearnerConfig::states`]
+    /// entries) and reward `r` (0, or -1 at a failure).
+    fn step(&mut self, x: &[f64], r: f64) -> StepReport;
+    /// The continuous action and the torque for a state, without any learning or bookkeeping
+    /// (the first actuator's).
+    fn act(&self, x: &[f64]) -> (f64, f64);
+    fn probe(&self, x: &[f64]) -> Probe;
     fn config(&self) -> &LearnerConfig;
     /// 1 for the first trial.
     fn trial(&self) -> u32;
@@ -121,8 +123,19 @@ pub trait Agent {
     /// Loads a weights file; one of another algorithm, shape or scaling is refused and nothing
     /// changes.
     fn load_weights(&mut self, file: &WeightsFile) -> Result<(), WeightsError>;
-    /// The gain K in use (u = -Kx), for `model_lqr`.
-    fn gain(&self) -> Option<[f64; 4]> {
+    /// The gain K in use (tau = -Kx, one row per actuator), for `model_lqr`.
+    fn gain(&self) -> Option<&nalgebra::DMatrix<f64>> {
         None
     }
+    /// The actions u and the actuators' values of the last step, one per actuator, where the
+    /// learner drives more than one (the report holds the first's).
+    fn last_actions(&self) -> Option<(&[f64], &[f64])> {
+        None
+    }
+}
+
+/// The pendubot's four states from a state of any length: the first four, missing ones NaN
+/// (a learner of the pendubot's shape is only ever given four).
+pub(crate) fn four(x: &[f64]) -> [f64; 4] {
+    std::array::from_fn(|i| x.get(i).copied().unwrap_or(f64::NAN))
 }

@@ -62,15 +62,16 @@ sizes!(1 => Adhdp1 Hdp1, 2 => Adhdp2 Hdp2, 3 => Adhdp3 Hdp3, 4 => Adhdp4 Hdp4, 5
        15 => Adhdp15 Hdp15, 16 => Adhdp16 Hdp16);
 
 impl AnyLearner {
-    /// One time step with state `x` (rad, rad/s) and reward `r` (0, or -1 at a failure).
-    pub fn step(&mut self, x: &[f64; 4], r: f64) -> StepReport {
+    /// One time step with state `x` ([`LearnerConfig::states`] entries; the pendubot's in rad,
+    /// rad/s) and reward `r` (0, or -1 at a failure).
+    pub fn step(&mut self, x: &[f64], r: f64) -> StepReport {
         dispatch!(self, l => l.step(x, r))
     }
     /// The continuous action and the torque for a state, without learning.
-    pub fn act(&self, x: &[f64; 4]) -> (f64, f64) {
+    pub fn act(&self, x: &[f64]) -> (f64, f64) {
         dispatch!(self, l => l.act(x))
     }
-    pub fn probe(&self, x: &[f64; 4]) -> Probe {
+    pub fn probe(&self, x: &[f64]) -> Probe {
         dispatch!(self, l => l.probe(x))
     }
     pub fn config(&self) -> &LearnerConfig {
@@ -91,9 +92,13 @@ impl AnyLearner {
     pub fn set_learning(&mut self, on: bool) {
         dispatch!(self, l => l.set_learning(on))
     }
-    /// The gain K of `model_lqr` (u = -Kx), once it has one.
-    pub fn gain(&self) -> Option<[f64; 4]> {
+    /// The gain K of `model_lqr` (tau = -Kx, one row per actuator), once it has one.
+    pub fn gain(&self) -> Option<&nalgebra::DMatrix<f64>> {
         dispatch!(self, l => l.gain())
+    }
+    /// The actions and actuators' values of the last step, one per actuator (model_lqr).
+    pub fn last_actions(&self) -> Option<(&[f64], &[f64])> {
+        dispatch!(self, l => l.last_actions())
     }
     /// What was learned, as a weights file.
     pub fn weights(&self) -> WeightsFile {

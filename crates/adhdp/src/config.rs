@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::choice::choice;
+use crate::choice::{Choice, choice};
 use crate::net::Activation;
 
 choice!(Algorithm {
@@ -518,6 +518,127 @@ pub struct LearnerConfig {
     pub actuation: Actuation,
     /// Seed of the initial weights and of every re-initialisation.
     pub seed: u64,
+    /// A plant of its own shape (model_lqr only): its states' scales and cost weights and its
+    /// actuators' ranges. None is the pendubot's: four states scaled by `input_scale` and weighed
+    /// by `lqr_weights`, one actuator within +-`tau_max` acting as `actuation` says.
+    pub plant: Option<PlantShape>,
+}
+
+/// The most measured states a plant shape may have.
+pub const MAX_STATES: usize = 12;
+/// The most actuators a plant shape may have.
+pub const MAX_ACTUATORS: usize = 4;
+
+/// A measured state of a plant shape.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StateSpec {
+    /// The state as the learner sees it is divided by this (> 0): the exploration surface and
+    /// the prediction error are in these units.
+    pub scale: f64,
+    /// Its weight in the LQR cost, a diagonal entry of Q (>= 0).
+    pub weight: f64,
+}
+
+/// An actuator: its range and how the action becomes its value.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorSpec {
+    /// min <= 0 < max: the LQR regulates about zero action.
+    pub min: f64,
+    pub max: f64,
+    pub actuation: Actuation,
+}
+
+impl ActuatorSpec {
+    /// The actuator's value for action u (u = 1 is `max`): bang-bang `max` if u > 0, else `min`;
+    /// continuous `max` u within [min, max]. With min = -max this is [`Actuation::torque`].
+    pub fn apply(&self, u: f64) -> f64 {
+        match self.actuation {
+            Actuation::BangBang if u > 0.0 => self.max,
+            Actuation::BangBang => self.min,
+            Actuation::Continuous => (self.max * u).clamp(self.min, self.max),
+        }
+    }
+}
+
+/// The shape of a plant other than the pendubot, for model_lqr.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlantShape {
+    /// 1 to [`MAX_STATES`] states, in the learner's order.
+    pub states: Vec<StateSpec>,
+    /// 1 to [`MAX_ACTUATORS`] actuators; the LQR cost weighs each by `lqr_r` in its own unit.
+    pub actuators: Vec<ActuatorSpec>,
+}
+
+impl LearnerConfig {
+    /// Measured states the learner takes.
+    pub fn states(&self) -> usize {
+        self.plant.as_ref().map_or(4, |p| p.states.len())
+    }
+
+    /// Actuators the learner drives.
+    pub fn actuators(&self) -> usize {
+        self.plant.as_ref().map_or(1, |p| p.actuators.len())
+    }
+
+    /// The scale of state `i` (`i` < [`Self::states`]).
+    pub fn state_scale(&self, i: usize) -> f64 {
+        self.plant.as_ref().map_or_else(|| self.input_scale[i], |p| p.states[i].scale)
+    }
+
+    /// The LQR cost's weight of state `i` (`i` < [`Self::states`]).
+    pub fn lqr_weight(&self, i: usize) -> f64 {
+        self.plant.as_ref().map_or_else(|| self.model_lqr.q[i], |p| p.states[i].weight)
+    }
+
+    /// Actuator `j` (`j` < [`Self::actuators`]).
+    pub fn actuator(&self, j: usize) -> ActuatorSpec {
+        match &self.plant {
+            Some(p) => p.actuators[j],
+            None => ActuatorSpec { min: -self.tau_max, max: self.tau_max, actuation: self.actuation },
+        }
+    }
+
+    /// What the option table cannot check of a plant shape: its sizes and entries, and that only
+    /// model_lqr takes one.
+    pub(crate) fn validate_plant(&self) -> Result<(), String> {
+        let Some(p) = &self.plant else { return Ok(()) };
+        if self.algorithm != Algorithm::ModelLqr {
+            return Err(format!(
+                "algorithm = {}: only model_lqr takes a plant of its own shape; {} takes the pendubot's four states \
+                 and one actuator within +-tau_max",
+                self.algorithm.name(),
+                self.algorithm.name()
+            ));
+        }
+        let (n, m) = (p.states.len(), p.actuators.len());
+        if !(1..=MAX_STATES).contains(&n) {
+            return Err(format!("{n} states: a plant has 1 to {MAX_STATES}"));
+        }
+        if !(1..=MAX_ACTUATORS).contains(&m) {
+            return Err(format!("{m} actuators: a plant has 1 to {MAX_ACTUATORS}"));
+        }
+        for (i, s) in p.states.iter().enumerate() {
+            if !(s.scale.is_finite() && s.scale > 0.0) {
+                return Err(format!("state {i}: scale = {} must be finite and > 0", s.scale));
+            }
+            if !(s.weight.is_finite() && s.weight >= 0.0) {
+                return Err(format!("state {i}: weight = {} must be finite and >= 0", s.weight));
+            }
+        }
+        for (j, a) in p.actuators.iter().enumerate() {
+            if !(a.min.is_finite() && a.max.is_finite() && a.min <= 0.0 && a.max > 0.0) {
+                return Err(format!(
+                    "actuator {j}: min = {} and max = {} must be finite with min <= 0 < max: model_lqr regulates \
+                     about zero action",
+                    a.min, a.max
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// The speed scale of both links: 240 deg/s (4 pi / 3 rad/s). The paper is silent on input
@@ -564,6 +685,7 @@ impl Default for LearnerConfig {
             tau_max: 0.5,
             actuation: Actuation::BangBang,
             seed: 0,
+            plant: None,
         }
     }
 }

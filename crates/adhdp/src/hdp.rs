@@ -123,7 +123,8 @@ impl<const N: usize> HdpLearner<N> {
 }
 
 impl<const N: usize> Agent for HdpLearner<N> {
-    fn step(&mut self, x: &[f64; 4], r: f64) -> StepReport {
+    fn step(&mut self, x: &[f64], r: f64) -> StepReport {
+        let x = &crate::agent::four(x);
         let xs = self.scaled(x);
         let failure = r < 0.0;
         let learning = self.cfg.learning;
@@ -183,12 +184,14 @@ impl<const N: usize> Agent for HdpLearner<N> {
         rep
     }
 
-    fn act(&self, x: &[f64; 4]) -> (f64, f64) {
+    fn act(&self, x: &[f64]) -> (f64, f64) {
+        let x = &crate::agent::four(x);
         let u = self.actor.forward(self.cfg.activation, &self.scaled(x)).u;
         (u, self.torque(u))
     }
 
-    fn probe(&self, x: &[f64; 4]) -> Probe {
+    fn probe(&self, x: &[f64]) -> Probe {
+        let x = &crate::agent::four(x);
         let xs = self.scaled(x);
         let u = self.actor.forward(self.cfg.activation, &xs).u;
         let value = |v| value_through_model(&self.cfg, &self.critic.net, &self.model, &xs, v);

@@ -131,7 +131,8 @@ impl<const N: usize> Learner<N> {
 }
 
 impl<const N: usize> Agent for Learner<N> {
-    fn step(&mut self, x: &[f64; 4], r: f64) -> StepReport {
+    fn step(&mut self, x: &[f64], r: f64) -> StepReport {
+        let x = &crate::agent::four(x);
         let xs = self.scaled(x);
         let failure = r < 0.0;
         let learning = self.cfg.learning;
@@ -189,12 +190,14 @@ impl<const N: usize> Agent for Learner<N> {
         rep
     }
 
-    fn act(&self, x: &[f64; 4]) -> (f64, f64) {
+    fn act(&self, x: &[f64]) -> (f64, f64) {
+        let x = &crate::agent::four(x);
         let u = self.actor.forward(self.cfg.activation, &self.scaled(x)).u;
         (u, self.torque(u))
     }
 
-    fn probe(&self, x: &[f64; 4]) -> Probe {
+    fn probe(&self, x: &[f64]) -> Probe {
+        let x = &crate::agent::four(x);
         let act = self.cfg.activation;
         let xs = self.scaled(x);
         let u = self.actor.forward(act, &xs).u;

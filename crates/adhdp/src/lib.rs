@@ -29,9 +29,9 @@ pub use agent::{Agent, Counters, KeptReason, ModelEvent, Probe, StepReport};
 pub use any::AnyLearner;
 pub use choice::Choice;
 pub use config::{
-    ActorRule, Actuation, Algorithm, CriticAction, CriticRule, Exploration, FailureValue, ForwardView, InputScale,
-    LearnerConfig, LqrExplore, LqrWeights, MAX_HIDDEN, ModelAction, ModelLqr, ModelNetwork, ModelTarget, Schedule,
-    StopRule, StuckRule, TraceCycles, TraceKind,
+    ActorRule, Actuation, ActuatorSpec, Algorithm, CriticAction, CriticRule, Exploration, FailureValue, ForwardView,
+    InputScale, LearnerConfig, LqrExplore, LqrWeights, MAX_ACTUATORS, MAX_HIDDEN, MAX_STATES, ModelAction, ModelLqr,
+    ModelNetwork, ModelTarget, PlantShape, Schedule, StateSpec, StopRule, StuckRule, TraceCycles, TraceKind,
 };
 pub use hdp::HdpLearner;
 pub use learner::Learner;

@@ -616,7 +616,8 @@ impl LearnerConfig {
     /// Checks every option against its range in the option table; the message names the option,
     /// its value and the range.
     pub fn validate(&self) -> Result<(), String> {
-        OPTIONS.iter().try_for_each(|o| o.check(self))
+        OPTIONS.iter().try_for_each(|o| o.check(self))?;
+        self.validate_plant()
     }
 }
 

@@ -86,15 +86,19 @@ pub struct Networks {
     pub model: Option<ModelWeights>,
 }
 
-/// A fitted linear model x(t+1) = A x(t) + b tau(t) and its LQR, as `model_lqr` uses it.
+/// A fitted linear model x(t+1) = A x(t) + B tau(t) and its LQR, as `model_lqr` uses it, for n
+/// states and m actuators.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DesignRows {
+    /// n rows of n.
     pub a: Vec<Vec<f64>>,
+    /// B (n x m) row by row: with one actuator, its column of n entries.
     pub b: Vec<f64>,
-    /// The Riccati solution X (cost-to-go x'Xx).
+    /// The Riccati solution X (cost-to-go x'Xx), n rows of n.
     pub x: Vec<Vec<f64>>,
-    /// The gain K: tau = tau_max sign(-Kx).
+    /// The gain K (m x n, tau = -Kx before the actuators' limits) row by row: with one actuator,
+    /// its row of n entries.
     pub k: Vec<f64>,
 }
 
@@ -104,13 +108,15 @@ pub struct DesignRows {
 pub struct LinearModelState {
     /// Transitions taken in.
     pub transitions: u64,
-    /// The weighted sums of phi phi' (5 x 5) and phi x(t+1)' (5 x 4), phi = (x(t), tau(t)).
+    /// The weighted sums of phi phi' ((n + m) x (n + m)) and phi x(t+1)' ((n + m) x n),
+    /// phi = (x(t), tau(t)), for n states and m actuators (the pendubot: 5 x 5 and 5 x 4).
     pub info: Vec<Vec<f64>>,
     pub cross: Vec<Vec<f64>>,
     /// The model and gain in use; absent before the first good design.
     pub design: Option<DesignRows>,
-    /// The cost the design was made for (lqr_q1 ... lqr_dq2, lqr_r).
-    pub lqr_weights: [f64; 4],
+    /// The cost the design was made for: the diagonal of Q (the pendubot: lqr_q1 ... lqr_dq2)
+    /// and lqr_r.
+    pub lqr_weights: Vec<f64>,
     pub lqr_r: f64,
 }
 
@@ -188,6 +194,32 @@ pub(crate) fn vector<const R: usize>(name: &str, v: &[f64]) -> Result<SVector<f6
         return Err(WeightsError::Mismatch(format!("{name} must have {R} entries, not {}", v.len())));
     }
     Ok(SVector::from_fn(|i, _| v[i]))
+}
+
+/// A matrix as rows, of any size.
+pub(crate) fn dynamic_rows(m: &nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows()).map(|i| (0..m.ncols()).map(|k| m[(i, k)]).collect()).collect()
+}
+
+/// A matrix of `r` x `c` from its rows, or a message naming it.
+pub(crate) fn dynamic_matrix(
+    name: &str,
+    rows: &[Vec<f64>],
+    r: usize,
+    c: usize,
+) -> Result<nalgebra::DMatrix<f64>, WeightsError> {
+    if rows.len() != r || rows.iter().any(|row| row.len() != c) {
+        return Err(WeightsError::Mismatch(format!("{name} must be {r} x {c}")));
+    }
+    Ok(nalgebra::DMatrix::from_fn(r, c, |i, k| rows[i][k]))
+}
+
+/// A matrix of `r` x `c` from its entries row by row, or a message naming it.
+pub(crate) fn flat_matrix(name: &str, v: &[f64], r: usize, c: usize) -> Result<nalgebra::DMatrix<f64>, WeightsError> {
+    if v.len() != r * c {
+        return Err(WeightsError::Mismatch(format!("{name} must have {} entries ({r} x {c}), not {}", r * c, v.len())));
+    }
+    Ok(nalgebra::DMatrix::from_row_slice(r, c, v))
 }
 
 pub(crate) fn finite(all_finite: bool) -> Result<(), WeightsError> {

@@ -2,7 +2,7 @@
 //! failed update keeping the last good gain) and `hdp` (state critic, model network, actor through
 //! the model); the weights file across algorithms; settling.
 
-use adhdp::lqr::{dlqr, zero_order_hold};
+use adhdp::lqr::{dlqr, dynamic, zero_order_hold};
 use adhdp::{
     Agent, Algorithm, AnyLearner, KeptReason, LearnerConfig, ModelEvent, ModelLqrLearner, StepReport, WeightsError,
     WeightsFile,
@@ -52,11 +52,11 @@ fn model_lqr_recovers_a_linear_plant_and_its_lqr() {
     let first = reps.iter().position(|r| matches!(r.model_event, ModelEvent::Designed { .. })).unwrap();
     assert_eq!(first, needed);
     let d = learner.design().unwrap();
-    assert!((d.a - a).norm() < 1e-8 * a.norm(), "A = {}", d.a);
-    assert!((d.b - b).norm() < 1e-8 * b.norm(), "b = {}", d.b);
-    let q = Vector4::from(cfg.model_lqr.q.0);
-    let exact = dlqr(&a, &b, &q, cfg.model_lqr.r).unwrap();
-    assert!((d.k - exact.k).norm() < 1e-6 * exact.k.norm(), "K = {} against {}", d.k, exact.k);
+    assert!((&d.a - dynamic(&a)).norm() < 1e-8 * a.norm(), "A = {}", d.a);
+    assert!((&d.b - dynamic(&b)).norm() < 1e-8 * b.norm(), "b = {}", d.b);
+    let q = nalgebra::DVector::from_column_slice(&cfg.model_lqr.q.0);
+    let exact = dlqr(&dynamic(&a), &dynamic(&b), &q, cfg.model_lqr.r).unwrap();
+    assert!((&d.k - &exact.k).norm() < 1e-6 * exact.k.norm(), "K = {} against {}", d.k, exact.k);
     // From then on the torque follows the LQR's sign, and the gain is re-solved every lqr_every steps.
     for (k, rep) in reps.iter().enumerate().skip(first + 1) {
         assert_eq!(matches!(rep.model_event, ModelEvent::Designed { .. }), (k - first) % every == 0, "step {k}");
@@ -81,8 +81,8 @@ fn model_lqr_with_a_delayed_torque_recovers_the_plant_and_acts_one_step_ahead() 
     for step in 0..2000 {
         let rep = learner.step(&[x[0], x[1], x[2], x[3]], 0.0);
         if let Some(d) = learner.design().filter(|_| !matches!(rep.model_event, ModelEvent::Designed { .. })) {
-            let predicted = d.a * x + d.b * held;
-            let expected = (-(d.k * predicted)[0]).clamp(-cfg.tau_max, cfg.tau_max);
+            let predicted = &d.a * dynamic(&x) + &d.b * held;
+            let expected = (-(&d.k * predicted)[0]).clamp(-cfg.tau_max, cfg.tau_max);
             assert!((rep.tau - expected).abs() <= 1e-12, "step {step}: {} != {expected}", rep.tau);
             checked += 1;
         }
@@ -90,8 +90,8 @@ fn model_lqr_with_a_delayed_torque_recovers_the_plant_and_acts_one_step_ahead() 
         held = rep.tau;
     }
     let d = learner.design().unwrap();
-    assert!((d.a - a).norm() < 1e-8 * a.norm(), "A = {}", d.a);
-    assert!((d.b - b).norm() < 1e-8 * b.norm(), "b = {}", d.b);
+    assert!((&d.a - dynamic(&a)).norm() < 1e-8 * a.norm(), "A = {}", d.a);
+    assert!((&d.b - dynamic(&b)).norm() < 1e-8 * b.norm(), "b = {}", d.b);
     assert!(checked > 1000 && x.norm() < 1e-6, "{checked} steps checked; the state ends at {x}");
 }
 
@@ -120,11 +120,11 @@ fn model_lqr_keeps_its_last_good_gain_on_bad_data() {
     let mut x = Vector4::new(0.003, 0.0, 0.002, 0.01);
     let mut reasons = vec![];
     for _ in 0..80 {
-        let before = learner.design().copied();
+        let before = learner.design().cloned();
         let rep = learner.step(&[x[0], x[1], x[2], x[3]], 0.0);
         x = a * x;
         if let ModelEvent::Kept(reason) = rep.model_event {
-            assert_eq!(learner.design().copied(), before, "a refused update keeps the last good gain");
+            assert_eq!(learner.design().cloned(), before, "a refused update keeps the last good gain");
             reasons.push(reason.to_string());
         }
     }
@@ -162,10 +162,10 @@ fn model_lqr_with_a_continuous_actuator_applies_the_saturated_gain_and_balances(
         let (mut longest, mut checked, mut saturated) = (0, 0, 0);
         while learner.trial() <= 10 && longest < 6000 {
             let x = *plant.state();
-            let gain_before = learner.gain();
+            let gain_before = learner.gain().cloned();
             let rep = learner.step(&[x[0], x[1], x[2], x[3]], plant.reward());
             if let (Some(k), Some(k_before)) = (learner.gain(), gain_before)
-                && k == k_before
+                && *k == k_before
             {
                 let kx: f64 = (0..4).map(|i| k[i] * x[i]).sum();
                 let expected = (-kx).clamp(-cfg.tau_max, cfg.tau_max);
@@ -315,4 +315,91 @@ fn every_learner_reports_the_failures_it_is_given() {
         }
         assert_eq!(learner.trial(), 3, "{algorithm:?}");
     }
+}
+
+/// A plant of its own shape: `n` states, `m` actuators within +-`limit`, continuous.
+fn shaped(n: usize, m: usize, limit: f64) -> LearnerConfig {
+    let states = vec![adhdp::StateSpec { scale: 1.0, weight: 1.0 }; n];
+    let actuator = adhdp::ActuatorSpec { min: -limit, max: limit, actuation: adhdp::Actuation::Continuous };
+    lqr(|c| c.plant = Some(adhdp::PlantShape { states, actuators: vec![actuator; m] }))
+}
+
+/// model_lqr on plants of 2 and 6 states with 1 and 2 actuators: the model it fits is the plant's
+/// (A, B), its gain the LQR of that model, and under it the state goes to zero. Each plant is a
+/// chain of unstable coupled states, the actuators taking turns along it.
+#[test]
+fn model_lqr_identifies_and_stabilizes_plants_of_other_shapes() {
+    use nalgebra::{DMatrix, DVector};
+    for (n, m) in [(2, 1), (6, 2), (4, 2), (3, 3)] {
+        let a = DMatrix::from_fn(n, n, |i, k| match (i, k) {
+            _ if i == k => 1.02,
+            _ if k == i + 1 => 0.05,
+            _ if i == k + 1 => -0.03,
+            _ => 0.0,
+        });
+        // Small enough that the exploration's full-range torques before the first model leave the
+        // state where the saturated gain can still bring it back.
+        let b = DMatrix::from_fn(n, m, |i, j| if i % m == j { 0.01 + 0.002 * i as f64 } else { 0.0 });
+        let cfg = shaped(n, m, 1.0);
+        let mut learner = AnyLearner::new(cfg.clone()).unwrap();
+        let mut x = DVector::from_fn(n, |i, _| 0.01 * (i as f64 + 1.0).sin());
+        for _ in 0..1000 {
+            let rep = learner.step(x.as_slice(), 0.0);
+            assert!(!rep.failure);
+            let (_, tau) = learner.last_actions().unwrap();
+            assert_eq!(tau.len(), m);
+            assert_eq!(tau[0], rep.tau);
+            x = &a * &x + &b * DVector::from_column_slice(tau);
+        }
+        let AnyLearner::ModelLqr(l) = &learner else { unreachable!() };
+        let d = l.design().unwrap();
+        let tolerance = 1e-6;
+        assert!((&d.a - &a).norm() < tolerance * a.norm(), "{n}x{m}: A = {}", d.a);
+        assert!((&d.b - &b).norm() < tolerance * b.norm(), "{n}x{m}: B = {}", d.b);
+        let exact = dlqr(&a, &b, &DVector::from_element(n, 1.0), cfg.model_lqr.r).unwrap();
+        let off = (&d.k - &exact.k).norm() / exact.k.norm();
+        assert!(off < 10.0 * tolerance, "{n}x{m}: K = {} against {}", d.k, exact.k);
+        assert!(x.norm() < 1e-6, "{n}x{m}: the state ends at {x}");
+        // Its weights file round-trips into a learner of the same shape, and no other.
+        let file = learner.weights();
+        let mut again = AnyLearner::new(cfg.clone()).unwrap();
+        again.load_weights(&file).unwrap();
+        assert_eq!(again.gain(), learner.gain());
+        let mut other = AnyLearner::new(shaped(n + 1, m, 1.0)).unwrap();
+        let refused = other.load_weights(&file).unwrap_err().to_string();
+        assert!(refused.contains("lqr_weights") || refused.contains("must be"), "{refused}");
+    }
+}
+
+/// Actuators of their own ranges: bang-bang drives min or max, continuous stays within them; a
+/// plant shape is refused for the network learners and outside its limits, by name.
+#[test]
+fn plant_shapes_are_checked_and_their_actuators_act_within_their_ranges() {
+    let spec = |min, max, actuation| adhdp::ActuatorSpec { min, max, actuation };
+    let (bang, cont) = (adhdp::Actuation::BangBang, adhdp::Actuation::Continuous);
+    assert_eq!(spec(-0.2, 1.0, bang).apply(0.3), 1.0);
+    assert_eq!(spec(-0.2, 1.0, bang).apply(-0.3), -0.2);
+    assert_eq!(spec(-0.2, 1.0, bang).apply(0.0), -0.2);
+    assert_eq!(spec(-0.2, 1.0, cont).apply(0.5), 0.5);
+    assert_eq!(spec(-0.2, 1.0, cont).apply(-0.5), -0.2);
+    assert_eq!(spec(-0.2, 1.0, cont).apply(3.0), 1.0);
+    // With min = -max, the pendubot's rule.
+    for u in [-2.0, -0.3, 0.0, 0.4, 1.7] {
+        for a in [bang, cont] {
+            assert_eq!(spec(-0.5, 0.5, a).apply(u), a.torque(u, 0.5));
+        }
+    }
+    let refused = |cfg: LearnerConfig, what: &str| {
+        let m = cfg.validate().unwrap_err();
+        assert!(m.contains(what), "{m}");
+    };
+    refused(LearnerConfig { algorithm: Algorithm::Adhdp, ..shaped(4, 1, 1.0) }, "only model_lqr");
+    refused(shaped(13, 1, 1.0), "13 states");
+    refused(shaped(2, 5, 1.0), "5 actuators");
+    let mut positive = shaped(2, 1, 1.0);
+    positive.plant.as_mut().unwrap().actuators[0].min = 0.1;
+    refused(positive, "min <= 0 < max");
+    let mut scale = shaped(2, 1, 1.0);
+    scale.plant.as_mut().unwrap().states[1].scale = 0.0;
+    refused(scale, "state 1: scale");
 }

@@ -19,10 +19,18 @@ fn leaves(cfg: &LearnerConfig) -> Vec<(String, Value)> {
     out
 }
 
+/// The fields of the configuration that are no option: a plant's shape comes from its interface
+/// file (docs/own-plant.md), a list of states and actuators, not one value.
+const NOT_OPTIONS: [&str; 1] = ["plant"];
+
 #[test]
 fn every_serialized_field_is_one_option_and_every_option_one_field() {
     let mut names: Vec<&str> = OPTIONS.iter().map(|o| o.name).collect();
-    let mut keys: Vec<String> = leaves(&LearnerConfig::default()).into_iter().map(|(k, _)| k).collect();
+    let mut keys: Vec<String> = leaves(&LearnerConfig::default())
+        .into_iter()
+        .map(|(k, _)| k)
+        .filter(|k| !NOT_OPTIONS.contains(&k.as_str()))
+        .collect();
     names.sort_unstable();
     keys.sort_unstable();
     assert_eq!(names, keys);

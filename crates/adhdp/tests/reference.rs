@@ -54,13 +54,19 @@ fn every_learner_step_gives_the_independent_references_answer() {
             let (mine, theirs) = (&after["ModelLqr"], &case["expected"]["ModelLqr"]);
             close(&mine["info"], &theirs["info"], 1e-12, "info", &mut errors);
             close(&mine["cross"], &theirs["cross"], 1e-12, "cross", &mut errors);
-            // Relative to the design's scale: X is in the tens of thousands.
+            // Relative to the design's scale: X is in the tens of thousands. A matrix is stored as
+            // [column-major entries, rows, columns].
             for (key, value) in theirs["design"].as_object().unwrap() {
-                let scale = value.as_array().unwrap().iter().map(|v| v.as_f64().unwrap().abs()).fold(0.0, f64::max);
-                let scaled = |v: &Value| -> Value {
-                    v.as_array().unwrap().iter().map(|x| Value::from(x.as_f64().unwrap() / scale)).collect()
-                };
-                close(&scaled(&mine["design"][key]), &scaled(value), 1e-9, &format!("design.{key}"), &mut errors);
+                let entries = |v: &Value| v[0].as_array().cloned().unwrap_or_default();
+                let scale = entries(value).iter().map(|v| v.as_f64().unwrap().abs()).fold(0.0, f64::max);
+                let scaled =
+                    |v: &Value| -> Value { entries(v).iter().map(|x| Value::from(x.as_f64().unwrap() / scale)).collect() };
+                let at = format!("design.{key}");
+                close(&scaled(&mine["design"][key]), &scaled(value), 1e-9, &at, &mut errors);
+                let shape = |v: &Value| (v[1].clone(), v[2].clone());
+                if shape(&mine["design"][key]) != shape(value) {
+                    errors.push(format!("{at}: shape {:?} here, {:?} in the reference", shape(&mine["design"][key]), shape(value)));
+                }
             }
         } else {
             close(&after, &case["expected"], 1e-12, "after", &mut errors);

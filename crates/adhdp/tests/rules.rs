@@ -4,9 +4,11 @@
 //! applied torque, and the roll-back of a step that diverges in one network only.
 
 use adhdp::{
-    Algorithm, AnyLearner, Choice, CriticAction, Exploration, LearnerConfig, LqrExplore, Schedule, StopRule, StuckRule,
+    Algorithm, AnyLearner, Choice, CriticAction, Exploration, LearnerConfig, LinearDesign, LqrExplore, Schedule, StopRule,
+    StuckRule,
     TraceCycles, TraceKind, WeightsFile,
 };
+use adhdp::lqr::dynamic;
 use nalgebra::{Matrix4, RowVector4, Vector4};
 
 fn learner(cfg: LearnerConfig) -> AnyLearner {
@@ -36,7 +38,8 @@ fn lqr_with(k: [f64; 4], tau_max: f64) -> AnyLearner {
     let a = Matrix4::new(1.0, 0.01, 0.0, 0.0, 0.6, 1.0, -0.1, 0.0, 0.0, 0.0, 1.0, 0.01, -0.6, 0.0, 0.3, 1.0);
     let b = Vector4::new(0.002, 0.36, -0.002, -0.47);
     let x = Matrix4::from_diagonal(&Vector4::new(5.0, 1.0, 4.0, 0.5));
-    let file = WeightsFile::from_design(&cfg, a, b, x, RowVector4::from(k));
+    let design = LinearDesign { a: dynamic(&a), b: dynamic(&b), x: dynamic(&x), k: dynamic(&RowVector4::from(k)) };
+    let file = WeightsFile::from_design(&cfg, design);
     let mut l = learner(cfg);
     l.load_weights(&file).unwrap();
     l
@@ -65,7 +68,7 @@ fn model_lqr_acts_and_probes_with_its_gain_and_cost() {
     assert!((p.j_plus - value(tau_max).0).abs() <= 1e-12 * p.j_plus.abs());
     assert!((p.j_minus - value(-tau_max).0).abs() <= 1e-12 * p.j_minus.abs());
     assert_eq!(l.learning_rates(), (0.0, 0.0), "model_lqr has no learning rates");
-    assert_eq!(l.gain(), Some(k));
+    assert_eq!(l.gain().map(|g| g.as_slice().to_vec()), Some(k.to_vec()));
 }
 
 #[test]
@@ -289,7 +292,8 @@ fn model_lqr_explores_by_its_random_surface_before_its_first_model() {
     for k in 0..4 {
         let x = [0.1 * k as f64 - 0.15, 0.7, -0.05, -1.3 + k as f64];
         let state = serde_json::to_value(&l).unwrap();
-        let w: Vec<f64> = serde_json::from_value(state["ModelLqr"]["surface"].clone()).unwrap();
+        // One surface per actuator, stored as [column-major entries, rows, columns].
+        let w: Vec<f64> = serde_json::from_value(state["ModelLqr"]["surface"][0].clone()).unwrap();
         let expected: f64 = (0..4).map(|i| w[i] * x[i] / s[i]).sum();
         let rep = l.step(&x, 0.0);
         assert!((rep.u - expected).abs() <= 1e-15 * (1.0 + expected.abs()), "{} against {expected}", rep.u);
