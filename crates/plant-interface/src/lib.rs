@@ -10,17 +10,18 @@
 
 #![forbid(unsafe_code)]
 
-use adhdp::{Access, Actuation, Algorithm, Choice, LearnerConfig};
+use adhdp::{Access, Actuation, ActuatorSpec, Algorithm, Choice, LearnerConfig, PlantShape, StateSpec};
 use serde::Deserialize;
 
-/// The most measured states an interface may declare.
-pub const MAX_STATES: usize = 12;
-/// The most actuators an interface may declare.
-pub const MAX_ACTUATORS: usize = 4;
-/// The plant shape the learners of this build take: (states, actuators), the actuator bang-bang
-/// or continuous. Interfaces of other shapes are read and checked, and refused by
-/// [`PlantInterface::learner_config`].
-pub const LEARNER_SHAPE: (usize, usize) = (4, 1);
+pub use adhdp::{MAX_ACTUATORS, MAX_STATES};
+
+/// The plant shape the network learners (adhdp, hdp) take: (states, actuators), the actuator
+/// within +-max. model_lqr takes any shape up to [`MAX_STATES`] and [`MAX_ACTUATORS`].
+pub const NETWORK_SHAPE: (usize, usize) = (4, 1);
+
+/// The prefix of model_lqr's per-state cost weights in `[learner.options]` and among a packaged
+/// controller's parameters: `lqr_<state name>`.
+pub const STATE_WEIGHT_PREFIX: &str = "lqr_";
 
 /// The learner options an interface sets through its own fields, not through `[learner.options]`
 /// (nor as parameters of a packaged controller).
@@ -220,44 +221,94 @@ impl PlantInterface {
     }
 
     /// The learner's configuration: the defaults, the algorithm, the states' scales and the
-    /// actuator's torque, then `[learner.options]` through the option table, validated. What the
-    /// learners of this build cannot take is refused by name.
+    /// actuators' ranges, then `[learner.options]` through the option table, validated. model_lqr
+    /// takes the plant's shape ([`adhdp::PlantShape`]; its per-state cost weights are the options
+    /// `lqr_<state name>`); the network learners take the pendubot's four states and one actuator
+    /// with min = -max. What a learner cannot take is refused by name.
     pub fn learner_config(&self) -> Result<LearnerConfig, String> {
         // The fields are public: what `check` proves of a file read is proved again here.
         self.check()?;
         let (n, m) = (self.states.len(), self.actuators.len());
-        let algorithm = Algorithm::from_name(&self.learner.algorithm).ok_or("learner.algorithm is unknown")?;
-        if (n, m) != LEARNER_SHAPE {
-            return Err(format!(
-                "{n} states and {m} actuators: the learners of this build ({}) take {} states and {} actuator",
-                self.learner.algorithm, LEARNER_SHAPE.0, LEARNER_SHAPE.1
-            ));
-        }
-        let a = &self.actuators[0];
-        if a.min != -a.max {
-            return Err(format!(
-                "actuators[0] ({}): min = {} and max = {}: the learners act within +-tau_max, so min must be -max",
-                a.name, a.min, a.max
-            ));
-        }
+        let name = &self.learner.algorithm;
+        let algorithm = Algorithm::from_name(name).ok_or("learner.algorithm is unknown")?;
         if self.failure == Failure::Box {
             return Err("failure.source = \"box\": the learners of this build read failures from a reward input".into());
         }
-        let actuation = match a.kind {
+        let actuation = |a: &Actuator| match a.kind {
             ActuatorKind::BangBang => Actuation::BangBang,
             ActuatorKind::Continuous => Actuation::Continuous,
         };
-        let mut cfg = LearnerConfig { algorithm, tau_max: a.max, actuation, ..LearnerConfig::default() };
-        for (i, s) in self.states.iter().enumerate() {
-            cfg.input_scale[i] = s.scale;
+        let first = &self.actuators[0];
+        let mut cfg =
+            LearnerConfig { algorithm, tau_max: first.max, actuation: actuation(first), ..LearnerConfig::default() };
+        if algorithm == Algorithm::ModelLqr {
+            for (j, a) in self.actuators.iter().enumerate() {
+                if !(a.min <= 0.0 && a.max > 0.0) {
+                    return Err(format!(
+                        "actuators[{j}] ({}): min = {} and max = {}: model_lqr regulates about zero action, so min <= 0 < max",
+                        a.name, a.min, a.max
+                    ));
+                }
+            }
+            for (i, s) in self.states.iter().enumerate() {
+                let weight = format!("{STATE_WEIGHT_PREFIX}{}", s.name);
+                if adhdp::options::option(&weight).is_some_and(|o| o.state_index().is_none()) {
+                    return Err(format!(
+                        "states[{i}] ({}): model_lqr names this state's cost weight {weight}, which is another option; \
+                         rename the state",
+                        s.name
+                    ));
+                }
+            }
+            let states = self.states.iter().map(|s| StateSpec { scale: s.scale, weight: 1.0 }).collect();
+            let actuators =
+                self.actuators.iter().map(|a| ActuatorSpec { min: a.min, max: a.max, actuation: actuation(a) }).collect();
+            cfg.plant = Some(PlantShape { states, actuators });
+        } else {
+            if (n, m) != NETWORK_SHAPE {
+                return Err(format!(
+                    "{n} states and {m} actuators: {name} takes {} states and {} actuator (model_lqr takes 1 to \
+                     {MAX_STATES} states and 1 to {MAX_ACTUATORS} actuators)",
+                    NETWORK_SHAPE.0, NETWORK_SHAPE.1
+                ));
+            }
+            if first.min != -first.max {
+                return Err(format!(
+                    "actuators[0] ({}): min = {} and max = {}: {name} acts within +-tau_max, so min must be -max",
+                    first.name, first.min, first.max
+                ));
+            }
+            for (i, s) in self.states.iter().enumerate() {
+                cfg.input_scale[i] = s.scale;
+            }
         }
         for (key, value) in &self.learner.options {
             if let Some((_, place)) = FROM_THE_INTERFACE.iter().find(|(name, _)| name == key) {
                 return Err(format!("learner.options.{key}: set by {place}, not as an option"));
             }
+            if let Some(plant) = cfg.plant.as_mut() {
+                let state = key.strip_prefix(STATE_WEIGHT_PREFIX).and_then(|s| self.states.iter().position(|x| x.name == s));
+                if let Some(i) = state {
+                    let weight = match value {
+                        toml::Value::Float(v) => *v,
+                        toml::Value::Integer(v) => *v as f64,
+                        other => return Err(format!("learner.options.{key}: {other} is not a number")),
+                    };
+                    plant.states[i].weight = weight;
+                    continue;
+                }
+            }
             let option = adhdp::options::option(key).ok_or_else(|| {
                 format!("learner.options.{key}: no such option (the options are in docs/learners.md#options)")
             })?;
+            if cfg.plant.is_some() && option.state_index().is_some() {
+                let names: Vec<String> =
+                    self.states.iter().map(|s| format!("{STATE_WEIGHT_PREFIX}{}", s.name)).collect();
+                return Err(format!(
+                    "learner.options.{key}: model_lqr's per-state options are named by this interface's states: {}",
+                    names.join(", ")
+                ));
+            }
             set(option, &mut cfg, value).map_err(|e| format!("learner.options.{key}: {e}"))?;
         }
         cfg.validate().map_err(|e| format!("learner.options: {e}"))?;

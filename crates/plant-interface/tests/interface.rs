@@ -44,10 +44,41 @@ fn each_example_names_its_fmus_variables_and_step() {
     }
 }
 
+/// The default model_lqr configuration with the plant shape its pendubot defaults amount to.
+fn default_model_lqr_as_a_shape() -> LearnerConfig {
+    let d = LearnerConfig { algorithm: Algorithm::ModelLqr, ..LearnerConfig::default() };
+    let states = (0..4).map(|i| adhdp::StateSpec { scale: d.input_scale[i], weight: d.model_lqr.q[i] }).collect();
+    let actuators = vec![adhdp::ActuatorSpec { min: -d.tau_max, max: d.tau_max, actuation: d.actuation }];
+    LearnerConfig { plant: Some(adhdp::PlantShape { states, actuators }), ..d }
+}
+
 #[test]
 fn the_pendubot_example_is_the_default_model_lqr_controller() {
     let cfg = example("pendubot").learner_config().unwrap();
-    assert_eq!(cfg, LearnerConfig { algorithm: Algorithm::ModelLqr, ..LearnerConfig::default() });
+    assert_eq!(cfg, default_model_lqr_as_a_shape());
+    // And it acts as the default learner, step for step, bit for bit: through trials that fail,
+    // exploration, fits and designs.
+    let mut shaped = adhdp::AnyLearner::new(cfg).unwrap();
+    let mut default =
+        adhdp::AnyLearner::new(LearnerConfig { algorithm: Algorithm::ModelLqr, ..LearnerConfig::default() }).unwrap();
+    let mut x = [0.01, 0.0, -0.02, 0.0];
+    for t in 0..3000 {
+        let r = if t % 400 == 399 { -1.0 } else { 0.0 };
+        let (a, b) = (shaped.step(&x, r), default.step(&x, r));
+        assert_eq!(a, b, "step {t}");
+        assert_eq!(shaped.gain(), default.gain(), "step {t}");
+        // A linear plant of the pendubot's shape, unstable, driven by the torque.
+        x = [
+            x[0] + 0.01 * x[1],
+            x[1] + 0.3 * x[0] - 0.2 * x[2] + 0.5 * a.tau,
+            x[2] + 0.01 * x[3],
+            x[3] - 0.4 * x[0] + 0.6 * x[2] - 0.7 * a.tau,
+        ];
+        if r < 0.0 {
+            x = [0.01 * (t as f64).sin(), 0.0, -0.01, 0.0];
+        }
+    }
+    assert!(default.counters().designs > 10, "{:?}", default.counters());
 }
 
 #[test]
@@ -58,15 +89,13 @@ fn the_cartpole_example_takes_the_scales_and_force_of_si_and_wangs_preset() {
     let learner = preset["learner"].as_table().unwrap();
     let scales = learner["input_scale"].as_table().unwrap();
     let cfg = interface.learner_config().unwrap();
-    let mut expected = LearnerConfig {
-        algorithm: Algorithm::ModelLqr,
-        tau_max: learner["tau_max"].as_float().unwrap(),
-        gamma: learner["gamma"].as_float().unwrap(),
-        ..LearnerConfig::default()
-    };
+    let tau_max = learner["tau_max"].as_float().unwrap();
+    let mut expected = LearnerConfig { tau_max, gamma: learner["gamma"].as_float().unwrap(), ..default_model_lqr_as_a_shape() };
+    let plant = expected.plant.as_mut().unwrap();
     for (i, name) in ["scale_q1", "scale_dq1", "scale_q2", "scale_dq2"].into_iter().enumerate() {
-        expected.input_scale[i] = scales[name].as_float().unwrap();
+        plant.states[i].scale = scales[name].as_float().unwrap();
     }
+    (plant.actuators[0].min, plant.actuators[0].max) = (-tau_max, tau_max);
     assert_eq!(cfg, expected);
     assert_eq!(interface.actuators[0].kind, ActuatorKind::BangBang);
     assert_eq!(interface.failure, Failure::Reward { input: "r".into() });
@@ -142,21 +171,40 @@ fn a_wrong_field_is_refused_by_name() {
 #[test]
 fn shapes_and_actuators_the_learners_cannot_take_are_refused_at_configuration() {
     let base = std::fs::read_to_string(root().join("interfaces/pendubot.toml")).unwrap();
-    let extra_state = base.replace("[[actuators]]", "[[states]]\nname = \"x5\"\nscale = 1.0\n\n[[actuators]]");
-    let interface = PlantInterface::from_toml(&extra_state).unwrap();
-    let error = interface.learner_config().unwrap_err();
-    assert!(
-        error.contains("5 states and 1 actuators: the learners of this build (model_lqr) take 4 states"),
-        "{error}"
-    );
+    let with = |from: &str, to: &str| PlantInterface::from_toml(&base.replacen(from, to, 1)).unwrap().learner_config();
+    // model_lqr takes a fifth state and asymmetric limits; the network learners do not.
+    let extra_state = "[[states]]\nname = \"x5\"\nscale = 1.0\n\n[[actuators]]";
+    let cfg = with("[[actuators]]", extra_state).unwrap();
+    assert_eq!((cfg.states(), cfg.actuators()), (5, 1));
+    let adhdp = |text: String| text.replace("algorithm = \"model_lqr\"", "algorithm = \"adhdp\"");
+    let error = PlantInterface::from_toml(&adhdp(base.replacen("[[actuators]]", extra_state, 1)))
+        .unwrap()
+        .learner_config()
+        .unwrap_err();
+    assert!(error.contains("5 states and 1 actuators: adhdp takes 4 states and 1 actuator"), "{error}");
+    assert_eq!(with("min = -0.5", "min = -0.25").unwrap().actuator(0).min, -0.25);
+    let error =
+        PlantInterface::from_toml(&adhdp(base.replacen("min = -0.5", "min = -0.25", 1))).unwrap().learner_config();
+    assert!(error.unwrap_err().contains("adhdp acts within +-tau_max, so min must be -max"));
     for (from, to, message) in [
-        ("min = -0.5", "min = -0.25", "min must be -max"),
+        ("min = -0.5", "min = 0.1", "model_lqr regulates about zero action, so min <= 0 < max"),
         ("source = \"reward\"\ninput = \"r\"", "source = \"box\"", "read failures from a reward input"),
+        ("seed = 0", "lqr_dq1 = 3.5\nlqr_q7 = 1.0", "learner.options.lqr_q7: no such option"),
+        ("name = \"dq2\"", "name = \"every\"", "names this state's cost weight lqr_every, which is another option"),
+        ("seed = 0", "lqr_dq1 = \"heavy\"", "learner.options.lqr_dq1: \"heavy\" is not a number"),
     ] {
-        let interface = PlantInterface::from_toml(&base.replacen(from, to, 1)).unwrap();
-        let error = interface.learner_config().unwrap_err();
+        let error = with(from, to).unwrap_err();
         assert!(error.contains(message), "{to}: {error}");
     }
+    // A state's weight by its name.
+    let cfg = with("seed = 0", "lqr_dq1 = 3.5").unwrap();
+    assert_eq!((0..4).map(|i| cfg.lqr_weight(i)).collect::<Vec<_>>(), [1.0, 3.5, 1.0, 1.0]);
+    let cartpole = std::fs::read_to_string(root().join("interfaces/cartpole.toml")).unwrap();
+    let error = PlantInterface::from_toml(&cartpole.replacen("gamma = 0.95", "lqr_q1 = 2.0", 1))
+        .unwrap()
+        .learner_config()
+        .unwrap_err();
+    assert!(error.contains("named by this interface's states: lqr_theta, lqr_dtheta, lqr_x, lqr_dx"), "{error}");
 }
 
 #[test]
