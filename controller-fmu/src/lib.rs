@@ -39,7 +39,7 @@ pub struct ControllerSlave {
     cfg: LearnerConfig,
     weights_file: String,
     /// The states (q1, dq1, q2, dq2 for the pendubot) and the reward, as last set.
-    inputs: [f64; 5],
+    inputs: Vec<f64>,
     save_weights: bool,
     /// save_weights at the previous step, to save on its rising edge.
     save_weights_before: bool,
@@ -110,7 +110,7 @@ impl Signals {
                 state("dq2", "rad/s", "angular velocity of link 2"),
             ],
             failure: FailureInput::Reward("r".into()),
-            actuator: Signal {
+            actuators: vec![Signal {
                 name: "tau".into(),
                 unit: Some("N.m".into()),
                 display_unit: None,
@@ -118,14 +118,15 @@ impl Signals {
                     "Torque: +tau_max if u > 0, else -tau_max (actuation = bang_bang), or tau_max u within +-tau_max \
                               (continuous); 0 before the first step"
                         .into(),
-            },
-            action: "u".into(),
+            }],
+            actions: vec!["u".into()],
             gains: vec![
                 gain("q1", "N.m/rad"),
                 gain("dq1", "N.m.s/rad"),
                 gain("q2", "N.m/rad"),
                 gain("dq2", "N.m.s/rad"),
             ],
+            state_weights: Vec::new(),
             algorithm: None,
             options: OPTIONS.iter().collect(),
             defaults: LearnerConfig::default(),
@@ -177,7 +178,7 @@ impl Signals {
                 Variable::real_input(state.name.clone(), 0, 0.0, None, state.description.clone())
                     .unit(state.unit.clone())
                     .display_unit(state.display_unit)
-                    .bind(move |s| s.inputs[i], move |s, v| s.set_input(i, v)),
+                    .bind(move |s| s.input(i), move |s, v| s.set_input(i, v)),
             );
         }
         let failure = self.states.len();
@@ -191,14 +192,14 @@ impl Signals {
             )
             .discrete()
             .real_range(Some(-1.0), Some(0.0))
-            .bind(move |s| s.inputs[failure], move |s, v| s.set_input(failure, v)),
+            .bind(move |s| s.input(failure), move |s, v| s.set_input(failure, v)),
             FailureInput::Flag(name) => Variable::boolean_input(
                 name.clone(),
                 0,
                 false,
                 "Failure signal from the plant: true on the step that ends the trial (the learner's reward -1)",
             )
-            .bind(move |s| s.inputs[failure] < 0.0, move |s, v| s.set_input(failure, if v { -1.0 } else { 0.0 })),
+            .bind(move |s| s.input(failure) < 0.0, move |s, v| s.set_input(failure, if v { -1.0 } else { 0.0 })),
         });
         vars.push(
             Variable::boolean_input(
@@ -209,10 +210,17 @@ impl Signals {
             )
             .bind(|s| s.save_weights, |s, v| s.save_weights = v),
         );
-        let actuator = &self.actuator;
-        let outputs: Vec<(Producer, Variable)> = vec![
-            (Producer::Every, output(self.action.clone(), VarType::real(None, Some(0.0)), "Continuous action before the sign: the action network's output in (-1, 1) after this step's training (adhdp, hdp), -Kx/tau_max (model_lqr)").read(|s| s.last.u)),
-            (Producer::Every, output(actuator.name.clone(), VarType::real(None, Some(0.0)), actuator.description.clone()).unit(actuator.unit.clone()).read(|s| s.last.tau)),
+        let mut outputs: Vec<(Producer, Variable)> = Vec::new();
+        for (j, (action, actuator)) in self.actions.iter().zip(&self.actuators).enumerate() {
+            outputs.push((Producer::Every, output(action.clone(), VarType::real(None, Some(0.0)), "Continuous action before the sign: the action network's output in (-1, 1) after this step's training (adhdp, hdp), -Kx/tau_max (model_lqr)").read(move |s| s.action(j).0)));
+            outputs.push((
+                Producer::Every,
+                output(actuator.name.clone(), VarType::real(None, Some(0.0)), actuator.description.clone())
+                    .unit(actuator.unit.clone())
+                    .read(move |s| s.action(j).1),
+            ));
+        }
+        outputs.extend([
             (Producer::Every, real_out("J", None, 0.0, "Critic output J(t): the estimated discounted sum of rewards to come (model_lqr: -x'Xx)").read(|s| s.last.j)),
             (Producer::Networks, real_out("e_c", None, 0.0, "Critic error r + gamma J(t) - J(t-1) after the last critic cycle").read(|s| s.last.e_c)),
             (Producer::Networks, real_out("e_a", None, 0.0, "Actor error J(t) - Uc after the last actor cycle").read(|s| s.last.e_a)),
@@ -227,14 +235,18 @@ impl Signals {
             (Producer::Networks, output("settled", VarType::Boolean { start: Some(false) }, "The actor is settled (settle_steps): it trains again after the next failure").read(|s| s.last.settled)),
             (Producer::ModelLqr, int_out("designs", 0, "model_lqr: gains designed from a fitted model").read(move |s| counters(s).designs as i32)),
             (Producer::ModelLqr, int_out("kept_gains", 0, "model_lqr: gain updates refused (singular regressor, model not stabilizable, Riccati failure), the last good gain kept").read(move |s| counters(s).kept_gains as i32)),
-        ];
+        ]);
         vars.extend(outputs.into_iter().filter(|(p, _)| p.of(self.algorithm)).map(|(_, v)| v));
         if Producer::ModelLqr.of(self.algorithm) {
-            for (i, gain) in self.gains.iter().enumerate() {
+            let n = self.states.len();
+            for (k, gain) in self.gains.iter().enumerate() {
+                let (j, i) = (k / n, k % n);
                 vars.push(
                     output(gain.name.clone(), VarType::real(None, Some(0.0)), gain.description.clone())
                         .unit(gain.unit.clone())
-                        .read(move |s| s.learner().and_then(|l| l.gain()).map_or(0.0, |k| k[i])),
+                        .read(move |s| {
+                            s.learner().and_then(|l| l.gain()).and_then(|g| g.get((j, i)).copied()).unwrap_or(0.0)
+                        }),
                 );
             }
         }
@@ -246,6 +258,14 @@ impl Signals {
             } else {
                 parameter
             });
+        }
+        for (i, w) in self.state_weights.iter().enumerate() {
+            // The range adhdp's validation of a plant shape accepts: finite and >= 0.
+            vars.push(
+                Variable::real_parameter(w.name.clone(), 0, self.defaults.lqr_weight(i), None, w.description.clone())
+                    .real_range(Some(0.0), None)
+                    .bind(move |s| s.cfg.lqr_weight(i), move |s, v| s.set_state_weight(i, v)),
+            );
         }
         vars.push(
             Variable::string_parameter(
@@ -327,9 +347,29 @@ pub fn package(interface: &str) -> Result<(String, String, String), String> {
 }
 
 impl ControllerSlave {
+    fn input(&self, i: usize) -> f64 {
+        self.inputs.get(i).copied().unwrap_or(0.0)
+    }
+
     fn set_input(&mut self, i: usize, v: f64) {
-        self.inputs[i] = v;
+        if let Some(slot) = self.inputs.get_mut(i) {
+            *slot = v;
+        }
         self.inputs_changed = true;
+    }
+
+    fn set_state_weight(&mut self, i: usize, v: f64) {
+        if let Some(state) = self.cfg.plant.as_mut().and_then(|p| p.states.get_mut(i)) {
+            state.weight = v;
+        }
+    }
+
+    /// Actuator `j`'s action and value at the last evaluation (0 before the first).
+    fn action(&self, j: usize) -> (f64, f64) {
+        match self.learner().and_then(|l| l.last_actions()) {
+            Some((u, tau)) if j > 0 => (u.get(j).copied().unwrap_or(0.0), tau.get(j).copied().unwrap_or(0.0)),
+            _ => (self.last.u, self.last.tau),
+        }
     }
 
     /// `learning` is tunable: it reaches the learner now, and the learner as it was at this point.
@@ -352,9 +392,9 @@ impl ControllerSlave {
             Some(before) => learner.clone_from(before),
             None => self.at_point = Some(Box::new(learner.clone())),
         }
-        let [x0, x1, x2, x3, r] = self.inputs;
+        let (x, r) = self.inputs.split_at(self.inputs.len().saturating_sub(1));
         let (trial, steps) = (learner.trial(), learner.trial_steps());
-        self.last = learner.step(&[x0, x1, x2, x3], r);
+        self.last = learner.step(x, r.first().copied().unwrap_or(0.0));
         self.inputs_changed = false;
         if self.last.failure {
             log.event(&format!("trial {trial} ended by a failure after {steps} steps"));
@@ -411,10 +451,12 @@ impl Model for ControllerSlave {
     fn instantiate(ctx: &InstantiateContext) -> Result<Self, String> {
         // Every variable at its start value: the learner's defaults, no inputs yet, nothing learned.
         let mut slave = Self { resource_dir: ctx.resource_dir.clone(), ..Self::default() };
+        slave.inputs = vec![0.0; slave.cfg.states() + 1];
         if let Some(path) = ctx.resource_dir.as_ref().map(|d| d.join(INTERFACE_FILE)).filter(|p| p.exists()) {
             let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
             slave.cfg = Packaged::from_toml(&text).map_err(|e| format!("{}: {e}", path.display()))?.config;
             slave.interface = Some(text);
+            slave.inputs = vec![0.0; slave.cfg.states() + 1];
         }
         Ok(slave)
     }
@@ -509,6 +551,14 @@ impl Model for ControllerSlave {
         }
         if !self.inputs.iter().all(|v| v.is_finite()) {
             return Err("the inputs hold non-finite values".into());
+        }
+        let states = self.learner.as_ref().map_or(self.cfg.states(), |l| l.config().states());
+        if self.inputs.len() != self.cfg.states() + 1 || states != self.cfg.states() {
+            return Err(format!(
+                "{} inputs and a learner of {states} states for a controller of {} states",
+                self.inputs.len(),
+                self.cfg.states()
+            ));
         }
         Ok(())
     }

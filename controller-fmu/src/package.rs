@@ -3,7 +3,7 @@
 
 use adhdp::{Algorithm, LearnerConfig, OPTIONS};
 use fmi_layer::{ModelInfo, Unit};
-use plant_interface::{ActuatorKind, FROM_THE_INTERFACE, Failure, PlantInterface};
+use plant_interface::{ActuatorKind, FROM_THE_INTERFACE, Failure, PlantInterface, STATE_WEIGHT_PREFIX};
 
 use crate::signals::{FailureInput, Signal, Signals};
 
@@ -52,30 +52,64 @@ impl Packaged {
             .iter()
             .map(|s| plain(&s.name, s.unit.as_deref(), &s.description, format!("Plant state {}", s.name)))
             .collect();
-        let a = &interface.actuators[0];
-        let acts = match a.kind {
-            ActuatorKind::BangBang => format!("bang-bang: {} if u > 0, else {}; 0 before the first step", a.max, a.min),
-            ActuatorKind::Continuous => format!("within [{}, {}]; 0 before the first step", a.min, a.max),
-        };
-        let what = if a.description.is_empty() { format!("Actuator {}", a.name) } else { a.description.clone() };
-        let actuator = plain(&a.name, a.unit.as_deref(), "", format!("{what} ({acts})"));
-        let per = |s: &Signal| s.unit.as_deref().map_or(String::new(), |u| format!(" per {u}"));
-        let gains = states
+        let several = interface.actuators.len() > 1;
+        let actuators: Vec<Signal> = interface
+            .actuators
             .iter()
-            .map(|s| Signal {
-                name: format!("gain_{}", s.name).into(),
-                unit: None,
-                display_unit: None,
-                description: format!(
-                    "model_lqr: the gain K in use, {} = {} sign(-K x), its {} entry, in {}{} (0 before the first model)",
-                    a.name,
-                    a.max,
-                    s.name,
-                    a.unit.as_deref().unwrap_or("actuator units"),
-                    per(s)
-                ),
+            .map(|a| {
+                let acts = match a.kind {
+                    ActuatorKind::BangBang => {
+                        format!("bang-bang: {} if u > 0, else {}; 0 before the first step", a.max, a.min)
+                    }
+                    ActuatorKind::Continuous => format!("within [{}, {}]; 0 before the first step", a.min, a.max),
+                };
+                let what =
+                    if a.description.is_empty() { format!("Actuator {}", a.name) } else { a.description.clone() };
+                plain(&a.name, a.unit.as_deref(), "", format!("{what} ({acts})"))
             })
             .collect();
+        let actions = interface
+            .actuators
+            .iter()
+            .map(|a| if several { format!("action_{}", a.name).into() } else { "action".into() })
+            .collect();
+        let per = |s: &Signal| s.unit.as_deref().map_or(String::new(), |u| format!(" per {u}"));
+        let mut gains = Vec::new();
+        for a in &interface.actuators {
+            for s in &states {
+                let name = if several { format!("gain_{}_{}", a.name, s.name) } else { format!("gain_{}", s.name) };
+                gains.push(Signal {
+                    name: name.into(),
+                    unit: None,
+                    display_unit: None,
+                    description: format!(
+                        "model_lqr: the gain K in use, {} = -K x within its limits, its {} entry, in {}{} (0 before \
+                         the first model)",
+                        a.name,
+                        s.name,
+                        a.unit.as_deref().unwrap_or("actuator units"),
+                        per(s)
+                    ),
+                });
+            }
+        }
+        let state_weights = if config.plant.is_some() {
+            states
+                .iter()
+                .map(|s| Signal {
+                    name: format!("{STATE_WEIGHT_PREFIX}{}", s.name).into(),
+                    unit: None,
+                    display_unit: None,
+                    description: format!(
+                        "model_lqr: weight of {} in the LQR cost (diagonal of Q), in 1/({})^2",
+                        s.name,
+                        s.unit.as_deref().unwrap_or("its unit")
+                    ),
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         let failure = match &interface.failure {
             Failure::Reward { input } => FailureInput::Reward(input.clone().into()),
             Failure::Failure { input } => FailureInput::Flag(input.clone().into()),
@@ -84,14 +118,15 @@ impl Packaged {
         let options = OPTIONS
             .iter()
             .filter(|o| o.used_by(algorithm) && !FROM_THE_INTERFACE.iter().any(|(n, _)| *n == o.name))
-            .filter(|o| o.state_index().is_none_or(|i| i < states.len()))
+            .filter(|o| o.state_index().is_none_or(|i| config.plant.is_none() && i < states.len()))
             .collect();
         let signals = Signals {
             states,
             failure,
-            actuator,
-            action: "action".into(),
+            actuators,
+            actions,
             gains,
+            state_weights,
             algorithm: Some(algorithm),
             options,
             defaults: config.clone(),
@@ -113,7 +148,7 @@ impl Packaged {
             60.0,
         );
         let mut units: Vec<&str> = interface.states.iter().filter_map(|s| s.unit.as_deref()).collect();
-        units.extend(a.unit.as_deref());
+        units.extend(interface.actuators.iter().filter_map(|a| a.unit.as_deref()));
         for u in units {
             if !info.units.iter().any(|known| known.name == u) {
                 info.units.push(unit_of(u));

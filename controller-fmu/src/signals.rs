@@ -26,13 +26,16 @@ pub struct Signals {
     /// The measured states, in the learner's order.
     pub states: Vec<Signal>,
     pub failure: FailureInput,
-    /// The actuator and the sentence that says how it acts.
-    pub actuator: Signal,
-    /// The name of the learner's continuous action u: `u`, or in a packaged controller `action`
-    /// (plants often call their input u).
-    pub action: Name,
-    /// The gain outputs of model_lqr, one per state.
+    /// The actuators, each with the sentence that says how it acts.
+    pub actuators: Vec<Signal>,
+    /// The names of the learner's continuous actions u, one per actuator: `u`, or in a packaged
+    /// controller `action` (plants often call their input u), `action_<actuator>` for several.
+    pub actions: Vec<Name>,
+    /// The gain outputs of model_lqr, one per actuator and state, actuator by actuator.
     pub gains: Vec<Signal>,
+    /// model_lqr's cost weights as parameters, one per state, in a packaged controller whose
+    /// learner takes the plant's shape (empty: the option table's per-state weights).
+    pub state_weights: Vec<Signal>,
     /// The algorithm a packaged controller fixes; `None`: the `algorithm` parameter chooses.
     pub algorithm: Option<adhdp::Algorithm>,
     /// The options declared as parameters, with their start values.

@@ -1,7 +1,9 @@
-"""Controllers packaged for plants the project did not write: a rotary inverted pendulum built
-with PythonFMU (tests/python/plants/rotary.py: four states, a continuous torque, a Boolean failure
-output, no restart of its own), coupled through fmpy by harness.loop (the plant initialized afresh
-for each trial), with interface files and the packager as docs/own-plant.md shows them."""
+"""Controllers packaged for plants the project did not write, built with PythonFMU: an inverted
+pendulum (tests/python/plants/pendulum.py: two states, one torque), a rotary inverted pendulum
+(rotary.py: four states) and three pendulums coupled by springs (chain.py: six states, two motors),
+each with a Boolean failure output and no restart of its own, coupled through fmpy by harness.loop
+(the plant initialized afresh for each trial), with interface files and the packager as
+docs/own-plant.md shows them; each with continuous and with bang-bang actuators."""
 
 import shutil
 import subprocess
@@ -20,37 +22,47 @@ RUNNER = ROOT / "target/release/adhdp-run"
 PRECISE = {"alpha_max": 0.02, "start_spread": 0.2}
 
 
+# Each case: (plant, interface file); "-bang-bang" cases are the file with every actuator bang-bang.
+CASES = {
+    "pendulum": ("pendulum", "pendulum.toml"),
+    "pendulum-bang-bang": ("pendulum", "pendulum.toml"),
+    "rotary": ("rotary", "rotary.toml"),
+    "rotary-bang-bang": ("rotary", "rotary.toml"),
+    "chain": ("chain", "chain.toml"),
+    "chain-bang-bang": ("chain", "chain.toml"),
+    "precise": ("rotary", "rotary-precise.toml"),
+    "precise-bang-bang": ("rotary", "rotary-precise.toml"),
+}
+
+
 @pytest.fixture(scope="module")
 def built(tmp_path_factory):
-    """Rotary.fmu and the controllers packaged for rotary.toml, rotary-precise.toml and
-    rotary-precise.toml with a bang-bang actuator: {name: (interface, Fmu)}, and the plant."""
-    out = tmp_path_factory.mktemp("rotary")
+    """The plants' FMUs and the controllers packaged for each case: ({case: (interface, Fmu)},
+    {plant: Fmu})."""
+    out = tmp_path_factory.mktemp("foreign")
     pythonfmu = Path(sys.executable).parent / "pythonfmu"
-    subprocess.run([pythonfmu, "build", "-f", PLANTS / "rotary.py", "-d", out], check=True, capture_output=True)
-    bang_bang = out / "rotary-precise-bang-bang.toml"
-    bang_bang.write_text(
-        (PLANTS / "rotary-precise.toml").read_text().replace('kind = "continuous"', 'kind = "bang_bang"')
-    )
+    plants = {}
+    for plant in sorted({p for p, _ in CASES.values()}):
+        subprocess.run([pythonfmu, "build", "-f", PLANTS / f"{plant}.py", "-d", out], check=True, capture_output=True)
+        plants[plant] = Fmu(str(out / f"{plant.capitalize()}.fmu"))
     controllers = {}
-    for name, interface in (
-        ("rotary", PLANTS / "rotary.toml"),
-        ("precise", PLANTS / "rotary-precise.toml"),
-        ("precise-bang-bang", bang_bang),
-    ):
+    for name, (_, file) in CASES.items():
+        interface = out / f"{name}.toml"
+        text = (PLANTS / file).read_text()
+        interface.write_text(text.replace('kind = "continuous"', 'kind = "bang_bang"') if "bang-bang" in name else text)
         to = out / name
         subprocess.run([RUNNER, "package", interface, "--from", DIST, "--out", to], check=True, capture_output=True)
         controllers[name] = (interface, Fmu(next(str(p) for p in to.glob("*Controller.fmu"))))
-    plant = Fmu(str(out / "Rotary.fmu"))
-    yield controllers, plant
-    plant.close()
-    for _, fmu in controllers.values():
+    yield controllers, plants
+    for fmu in [*plants.values(), *(f for _, f in controllers.values())]:
         fmu.close()
     shutil.rmtree(out, ignore_errors=True)
 
 
-def rate(controllers, plant, name, seeds, plant_start=None):
+def rate(built, name, seeds, plant_start=None):
+    (controllers, plants), plant = built, CASES[name][0]
     interface, ctrl = controllers[name]
-    runs = [interface_run(interface, plant, ctrl, s, max_trials=10, plant_start=plant_start) for s in seeds]
+    runs = [interface_run(interface, plants[plant], ctrl, s, max_trials=10, plant_start=plant_start) for s in seeds]
     k = sum(r["success"] for r in runs)
     lo, hi = wilson(k, len(runs))
     trials = [r["trials"] for r in runs if r["success"]]
@@ -58,15 +70,54 @@ def rate(controllers, plant, name, seeds, plant_start=None):
     return k, runs
 
 
-def test_model_lqr_balances_an_unseen_plant_in_95_of_100_runs_within_10_trials(built):
-    controllers, plant = built
-    k, _ = rate(controllers, plant, "rotary", range(100))
+@pytest.mark.parametrize("case", [c for c in CASES if not c.startswith("precise")])
+def test_model_lqr_balances_unseen_plants_of_2_4_and_6_states_in_95_of_100_runs_within_10_trials(built, case):
+    k, _ = rate(built, case, range(100))
     assert k >= 95
 
 
 def test_a_continuous_torque_holds_what_a_bang_bang_one_cannot(built):
-    controllers, plant = built
-    k, _ = rate(controllers, plant, "precise", range(100), PRECISE)
+    k, _ = rate(built, "precise", range(100), PRECISE)
     assert k >= 95
-    k_bang, runs = rate(controllers, plant, "precise-bang-bang", range(10), PRECISE)
+    k_bang, runs = rate(built, "precise-bang-bang", range(10), PRECISE)
     assert k_bang == 0, [r["trial_lengths"] for r in runs]
+
+
+def test_a_six_state_two_motor_controller_declares_its_shape_and_applies_its_saturated_gains(built):
+    """The packaged chain controller: one action, value and gain row per motor, a cost weight per
+    state; at every step after its first model each motor's value is -K x within its limits, with
+    the K it outputs at that step."""
+    (controllers, plants), limit = built, 3.0
+    interface, ctrl_fmu = controllers["chain"]
+    by_name = {v.name: v for v in ctrl_fmu.md.modelVariables}
+    states = ["th1", "w1", "th2", "w2", "th3", "w3"]
+    assert [v.name for v in ctrl_fmu.md.modelVariables if v.causality == "input"] == [*states, "failed", "save_weights"]
+    gains = {m: [f"gain_{m}_{s}" for s in states] for m in ("u1", "u2")}
+    for name in ["u1", "u2", "action_u1", "action_u2", *gains["u1"], *gains["u2"]]:
+        assert by_name[name].causality == "output", name
+    assert {f"lqr_{s}" for s in states} <= {v.name for v in ctrl_fmu.md.modelVariables if v.causality == "parameter"}
+    assert not {"lqr_q1", "scale_q1", "tau_max", "u", "action"} & set(by_name)
+    plant = plants["chain"].instance("plant", seed=7)
+    ctrl = ctrl_fmu.instance("controller", seed=7)
+    checked = 0
+    try:
+        for step in range(600):
+            x = [plant.get(n) for n in states]
+            for n, v in zip(states, x, strict=True):
+                ctrl.set(n, v)
+            ctrl.set("failed", plant.get("failed"))
+            ctrl.step(0.01)
+            assert not plant.get("failed"), step
+            if ctrl.get("designs") > 0:
+                for m in ("u1", "u2"):
+                    k = [ctrl.get(g) for g in gains[m]]
+                    expected = min(max(-sum(a * b for a, b in zip(k, x, strict=True)), -limit), limit)
+                    assert abs(ctrl.get(m) - expected) <= 1e-12 * limit, (step, m)
+                checked += 1
+            for m in ("u1", "u2"):
+                plant.set(m, ctrl.get(m))
+            plant.step(0.01)
+    finally:
+        plant.close()
+        ctrl.close()
+    assert checked > 500

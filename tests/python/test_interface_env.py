@@ -3,7 +3,7 @@ the shipped plants and for a plant the project did not write (an inverted pendul
 states and a continuous torque, built with PythonFMU): Gymnasium's checker finds nothing, the
 episodes are the existing environment's for the shipped pendubot, the actions reach the FMU as
 the file says, an FMU that cannot restart itself is reset and initialized again, and the
-packager refuses the pendulum's shape by name."""
+packager refuses the pendulum's shape for a network learner by name."""
 
 import math
 import shutil
@@ -21,37 +21,7 @@ from harness.envs import PlantEnv
 from harness.interface_env import InterfaceEnv
 
 PLANTS = Path(__file__).resolve().parent / "plants"
-PENDULUM_INTERFACE = """
-[plant]
-name = "Pendulum"
-description = "Inverted pendulum written with PythonFMU"
-sample_period = 0.01
-
-[[states]]
-name = "theta"
-unit = "rad"
-scale = 0.5
-failure_bound = 0.5235987755982988
-
-[[states]]
-name = "omega"
-unit = "rad/s"
-scale = 3.0
-
-[[actuators]]
-name = "torque"
-unit = "N.m"
-min = -2.0
-max = 2.0
-kind = "continuous"
-
-[failure]
-source = "failure"
-input = "failed"
-
-[learner]
-algorithm = "model_lqr"
-"""
+PENDULUM_INTERFACE = (PLANTS / "pendulum.toml").read_text()
 
 
 @pytest.fixture(scope="module")
@@ -151,10 +121,12 @@ def test_a_plant_that_cannot_restart_is_reset_and_replays_against_its_equations(
         env.close()
 
 
-def test_the_packager_refuses_the_pendulums_shape_by_name(pendulum, tmp_path):
+def test_the_packager_refuses_the_pendulums_shape_for_a_network_learner_by_name(pendulum, tmp_path):
     interface, _ = pendulum
+    adhdp = tmp_path / "pendulum-adhdp.toml"
+    adhdp.write_text(interface.read_text().replace('algorithm = "model_lqr"', 'algorithm = "adhdp"'))
     done = subprocess.run(
-        [ROOT / "target/release/adhdp-run", "package", interface, "--out", tmp_path], capture_output=True, text=True
+        [ROOT / "target/release/adhdp-run", "package", adhdp, "--out", tmp_path], capture_output=True, text=True
     )
     assert done.returncode != 0
-    assert "2 states and 1 actuators: the learners of this build (model_lqr) take 4 states" in done.stderr, done.stderr
+    assert "2 states and 1 actuators: adhdp takes 4 states and 1 actuator" in done.stderr, done.stderr

@@ -272,7 +272,10 @@ def test_model_lqr_least_squares_equal_a_batch_fit(learner_step, forgetting):
     # A transition k steps old weighs forgetting^k: the weighted least squares of x(t+1) on phi(t).
     w = np.sqrt(forgetting ** np.arange(len(phi) - 1, -1, -1))
     theta, *_ = np.linalg.lstsq(phi * w[:, None], x[1:] * w[:, None], rcond=None)
-    for ours, batch, what in [(from_nalgebra(design["a"]), theta[:4].T, "A"), (from_nalgebra(design["b"])[:, 0], theta[4], "b")]:
+    for ours, batch, what in [
+        (from_nalgebra(design["a"]), theta[:4].T, "A"),
+        (from_nalgebra(design["b"])[:, 0], theta[4], "b"),
+    ]:
         error = np.abs(ours - batch).max() / np.abs(batch).max()
         assert error < 1e-9, f"{what}: relative error {error:.2e} against the batch fit"
 

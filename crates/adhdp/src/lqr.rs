@@ -124,8 +124,8 @@ fn unstabilizable_mode(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Option<f64> {
     })
 }
 
-/// The discrete LQR of (A, B) (n x n, n x m) with state weight `q` (the diagonal of Q, n entries
-/// >= 0) and input weight R = `r` I, r > 0: the stabilizing Riccati solution, its gain and the
+/// The discrete LQR of (A, B) (n x n, n x m) with state weight `q` (the diagonal of Q, n
+/// entries, none negative) and input weight R = `r` I, r > 0: the stabilizing Riccati solution, its gain and the
 /// closed loop's spectral radius. The stabilizability test runs only when the design fails, to
 /// say why: a converged doubling iteration with a stable closed loop proves the model
 /// stabilizable.
@@ -267,7 +267,10 @@ mod tests {
         // One input cannot reach the second state: that unstable mode is named.
         let one = DMatrix::from_column_slice(2, 1, &[1.0, 0.0]);
         let got = dlqr(&a, &one, &DVector::from_vec(vec![1.0, 1.0]), 1.0);
-        assert!(matches!(got, Err(DesignError::NotStabilizable { modulus }) if (modulus - 3.0).abs() < 1e-9), "{got:?}");
+        assert!(
+            matches!(got, Err(DesignError::NotStabilizable { modulus }) if (modulus - 3.0).abs() < 1e-9),
+            "{got:?}"
+        );
     }
 
     #[test]
@@ -276,10 +279,7 @@ mod tests {
         let q = Vector4::new(1.0, 0.1, 1.0, 0.1);
         // The torque reaches no state: every unstable mode is out of its reach.
         let q = diag(&q);
-        assert!(matches!(
-            dlqr(&dyn4(&a), &col(&Vector4::zeros()), &q, 1.0),
-            Err(DesignError::NotStabilizable { .. })
-        ));
+        assert!(matches!(dlqr(&dyn4(&a), &col(&Vector4::zeros()), &q, 1.0), Err(DesignError::NotStabilizable { .. })));
         // An unstable mode decoupled from the input.
         let mut decoupled = Matrix4::from_diagonal(&Vector4::new(1.2, 0.5, 0.5, 0.5));
         decoupled[(1, 2)] = 0.3;

@@ -133,8 +133,9 @@ impl ModelLqrLearner {
     fn update(&mut self) -> ModelEvent {
         let q = DVector::from_fn(self.cfg.states(), |i, _| self.cfg.lqr_weight(i));
         let r = self.cfg.model_lqr.r;
-        let result =
-            self.fit().and_then(|(a, b)| lqr::dlqr(&a, &b, &q, r).map(|d: Design| (a, b, d)).map_err(KeptReason::Design));
+        let result = self
+            .fit()
+            .and_then(|(a, b)| lqr::dlqr(&a, &b, &q, r).map(|d: Design| (a, b, d)).map_err(KeptReason::Design));
         match result {
             Ok((a, b, d)) => {
                 let radius = d.closed_loop_radius;
@@ -266,13 +267,7 @@ impl Agent for ModelLqrLearner {
             self.next_value(&x, &tau)
         };
         let (j, d_j_d_tau) = with_first(max * u[0]);
-        Probe {
-            u: u[0],
-            j,
-            d_j_d_u: d_j_d_tau * max,
-            j_plus: with_first(max).0,
-            j_minus: with_first(-max).0,
-        }
+        Probe { u: u[0], j, d_j_d_u: d_j_d_tau * max, j_plus: with_first(max).0, j_minus: with_first(-max).0 }
     }
 
     fn config(&self) -> &LearnerConfig {

@@ -59,13 +59,18 @@ fn every_learner_step_gives_the_independent_references_answer() {
             for (key, value) in theirs["design"].as_object().unwrap() {
                 let entries = |v: &Value| v[0].as_array().cloned().unwrap_or_default();
                 let scale = entries(value).iter().map(|v| v.as_f64().unwrap().abs()).fold(0.0, f64::max);
-                let scaled =
-                    |v: &Value| -> Value { entries(v).iter().map(|x| Value::from(x.as_f64().unwrap() / scale)).collect() };
+                let scaled = |v: &Value| -> Value {
+                    entries(v).iter().map(|x| Value::from(x.as_f64().unwrap() / scale)).collect()
+                };
                 let at = format!("design.{key}");
                 close(&scaled(&mine["design"][key]), &scaled(value), 1e-9, &at, &mut errors);
                 let shape = |v: &Value| (v[1].clone(), v[2].clone());
                 if shape(&mine["design"][key]) != shape(value) {
-                    errors.push(format!("{at}: shape {:?} here, {:?} in the reference", shape(&mine["design"][key]), shape(value)));
+                    errors.push(format!(
+                        "{at}: shape {:?} here, {:?} in the reference",
+                        shape(&mine["design"][key]),
+                        shape(value)
+                    ));
                 }
             }
         } else {

@@ -3,12 +3,11 @@
 //! schedule at their thresholds, the choices' codes, the speed scale, the exploration noise in the
 //! applied torque, and the roll-back of a step that diverges in one network only.
 
-use adhdp::{
-    Algorithm, AnyLearner, Choice, CriticAction, Exploration, LearnerConfig, LinearDesign, LqrExplore, Schedule, StopRule,
-    StuckRule,
-    TraceCycles, TraceKind, WeightsFile,
-};
 use adhdp::lqr::dynamic;
+use adhdp::{
+    Algorithm, AnyLearner, Choice, CriticAction, Exploration, LearnerConfig, LinearDesign, LqrExplore, Schedule,
+    StopRule, StuckRule, TraceCycles, TraceKind, WeightsFile,
+};
 use nalgebra::{Matrix4, RowVector4, Vector4};
 
 fn learner(cfg: LearnerConfig) -> AnyLearner {

@@ -261,8 +261,11 @@ impl PlantInterface {
                 }
             }
             let states = self.states.iter().map(|s| StateSpec { scale: s.scale, weight: 1.0 }).collect();
-            let actuators =
-                self.actuators.iter().map(|a| ActuatorSpec { min: a.min, max: a.max, actuation: actuation(a) }).collect();
+            let actuators = self
+                .actuators
+                .iter()
+                .map(|a| ActuatorSpec { min: a.min, max: a.max, actuation: actuation(a) })
+                .collect();
             cfg.plant = Some(PlantShape { states, actuators });
         } else {
             if (n, m) != NETWORK_SHAPE {
@@ -287,7 +290,8 @@ impl PlantInterface {
                 return Err(format!("learner.options.{key}: set by {place}, not as an option"));
             }
             if let Some(plant) = cfg.plant.as_mut() {
-                let state = key.strip_prefix(STATE_WEIGHT_PREFIX).and_then(|s| self.states.iter().position(|x| x.name == s));
+                let state =
+                    key.strip_prefix(STATE_WEIGHT_PREFIX).and_then(|s| self.states.iter().position(|x| x.name == s));
                 if let Some(i) = state {
                     let weight = match value {
                         toml::Value::Float(v) => *v,

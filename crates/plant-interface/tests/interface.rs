@@ -90,7 +90,8 @@ fn the_cartpole_example_takes_the_scales_and_force_of_si_and_wangs_preset() {
     let scales = learner["input_scale"].as_table().unwrap();
     let cfg = interface.learner_config().unwrap();
     let tau_max = learner["tau_max"].as_float().unwrap();
-    let mut expected = LearnerConfig { tau_max, gamma: learner["gamma"].as_float().unwrap(), ..default_model_lqr_as_a_shape() };
+    let mut expected =
+        LearnerConfig { tau_max, gamma: learner["gamma"].as_float().unwrap(), ..default_model_lqr_as_a_shape() };
     let plant = expected.plant.as_mut().unwrap();
     for (i, name) in ["scale_q1", "scale_dq1", "scale_q2", "scale_dq2"].into_iter().enumerate() {
         plant.states[i].scale = scales[name].as_float().unwrap();
