@@ -1,6 +1,8 @@
 //! The interface-file reader on arbitrary text: an error naming what is wrong, or an interface
 //! whose learner configuration is an error or a configuration that validates; and the packaging of
 //! a controller for it: an error, or model descriptions of both standards that carry one GUID;
+//! a learner of that configuration steps through states of the interface's length (and of other
+//! lengths, as a corrupt caller would give) with finite torques within the first actuator's range;
 //! never a panic.
 #![no_main]
 
@@ -17,6 +19,14 @@ fuzz_target!(|data: &[u8]| {
     if let Ok(cfg) = interface.learner_config() {
         assert!(cfg.validate().is_ok());
         assert_eq!(cfg.tau_max, interface.actuators[0].max);
+        let first = cfg.actuator(0);
+        let mut learner = adhdp::AnyLearner::new(cfg.clone()).expect("a validated configuration builds");
+        for k in 0..40usize {
+            let n = if k % 13 == 12 { k % 7 } else { cfg.states() };
+            let x: Vec<f64> = (0..n).map(|i| ((i + k) as f64 * 0.37).sin() * 0.1).collect();
+            let report = learner.step(&x, if k % 17 == 16 { -1.0 } else { 0.0 });
+            assert!(report.tau.is_nan() || (first.min..=first.max).contains(&report.tau), "{report:?}");
+        }
     }
     if let Ok((id, fmi2, fmi3)) = packaged {
         assert_eq!(id, format!("{}Controller", interface.plant.name));
