@@ -58,6 +58,9 @@ pub struct ControllerSlave {
     /// The text of the plant interface in resources/, for a packaged controller: what its
     /// variables are declared from ([`Model::declaration`]).
     interface: Option<String>,
+    /// The failure bound of each state where the controller keeps its own failure box
+    /// (`failure.source = "box"`): the reward is computed from the states.
+    failure_box: Option<Vec<f64>>,
 }
 
 type Variable = fmi_layer::Variable<ControllerSlave>;
@@ -182,7 +185,7 @@ impl Signals {
             );
         }
         let failure = self.states.len();
-        vars.push(match &self.failure {
+        let from_plant = match &self.failure {
             FailureInput::Reward(name) => Variable::real_input(
                 name.clone(),
                 0,
@@ -200,7 +203,18 @@ impl Signals {
                 "Failure signal from the plant: true on the step that ends the trial (the learner's reward -1)",
             )
             .bind(move |s| s.input(failure) < 0.0, move |s, v| s.set_input(failure, if v { -1.0 } else { 0.0 })),
-        });
+            FailureInput::Box(_) => Variable::output(
+                "failed",
+                0,
+                Variability::Discrete,
+                VarType::Boolean { start: Some(false) },
+                "The controller's failure box: true on the step where a state reached its failure_bound (the learner's \
+                 reward -1, the trial ends); the master restarts the plant",
+            )
+            .exact()
+            .read(|s| s.last.failure),
+        };
+        vars.push(from_plant);
         vars.push(
             Variable::boolean_input(
                 "save_weights",
@@ -392,6 +406,9 @@ impl ControllerSlave {
             Some(before) => learner.clone_from(before),
             None => self.at_point = Some(Box::new(learner.clone())),
         }
+        if let (Some(bounds), Some((r, x))) = (&self.failure_box, self.inputs.split_last_mut()) {
+            *r = if x.iter().zip(bounds).any(|(v, bound)| v.abs() >= *bound) { -1.0 } else { 0.0 };
+        }
         let (x, r) = self.inputs.split_at(self.inputs.len().saturating_sub(1));
         let (trial, steps) = (learner.trial(), learner.trial_steps());
         self.last = learner.step(x, r.first().copied().unwrap_or(0.0));
@@ -454,7 +471,11 @@ impl Model for ControllerSlave {
         slave.inputs = vec![0.0; slave.cfg.states() + 1];
         if let Some(path) = ctx.resource_dir.as_ref().map(|d| d.join(INTERFACE_FILE)).filter(|p| p.exists()) {
             let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-            slave.cfg = Packaged::from_toml(&text).map_err(|e| format!("{}: {e}", path.display()))?.config;
+            let packaged = Packaged::from_toml(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+            if let FailureInput::Box(bounds) = &packaged.signals.failure {
+                slave.failure_box = Some(bounds.clone());
+            }
+            slave.cfg = packaged.config;
             slave.interface = Some(text);
             slave.inputs = vec![0.0; slave.cfg.states() + 1];
         }
@@ -551,6 +572,9 @@ impl Model for ControllerSlave {
         }
         if !self.inputs.iter().all(|v| v.is_finite()) {
             return Err("the inputs hold non-finite values".into());
+        }
+        if self.failure_box.as_ref().is_some_and(|b| b.len() != self.cfg.states()) {
+            return Err("the failure box has another number of bounds than the controller has states".into());
         }
         let states = self.learner.as_ref().map_or(self.cfg.states(), |l| l.config().states());
         if self.inputs.len() != self.cfg.states() + 1 || states != self.cfg.states() {

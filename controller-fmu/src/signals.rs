@@ -18,6 +18,10 @@ pub enum FailureInput {
     Reward(Name),
     /// A Boolean, true on the step that failed (the learner's reward -1).
     Flag(Name),
+    /// None: the controller's own box, the failure bound of each state (infinite for a state
+    /// without one); a trial fails when |state| reaches its bound, and the output `failed` tells
+    /// the master.
+    Box(Vec<f64>),
 }
 
 /// What a controller's variable table is made of: the pendubot's signals and every option for

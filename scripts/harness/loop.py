@@ -4,7 +4,9 @@ for each trial (fmi2Reset / fmi3Reset, then initialization, with the seed `trial
 where it has a `seed` parameter), the controller runs on across trials and learns.
 
     at each communication point t:
-        x(t), failure(t)     <- plant outputs (the file's states and failure input)
+        x(t), failure(t)     <- plant outputs (the file's states and failure input; with
+                                failure.source = "box" failure(t) is the controller's
+                                output `failed`, its box on x(t))
         controller inputs    <- x(t), failure(t)
         controller.doStep(t, h)
         if failure(t): the trial ends; the plant is initialized for the next one
@@ -27,8 +29,6 @@ def interface_run(interface, plant_fmu: Fmu, ctrl_fmu: Fmu, seed, max_trials=10,
     states = [s["name"] for s in spec["states"]]
     actuators = [a["name"] for a in spec["actuators"]]
     source, failure_input = failure_signal(spec)
-    if source == "box":
-        raise ValueError('failure.source = "box": this master reads a reward or failure output of the plant')
     h = float(spec["plant"]["sample_period"])
     has_seed = "seed" in plant_fmu.vars
     start = lambda k: {**(plant_start or {}), **({"seed": trial_seed(seed, k)} if has_seed else {})}  # noqa: E731
@@ -38,11 +38,15 @@ def interface_run(interface, plant_fmu: Fmu, ctrl_fmu: Fmu, seed, max_trials=10,
     try:
         while True:
             x = [plant.get(n) for n in states]
-            signal = plant.get(failure_input)
-            failed = signal < 0.0 if source == "reward" else bool(signal)
             for n, v in zip(states, x, strict=True):
                 ctrl.set(n, v)
-            ctrl.set(failure_input, signal)
+            if source == "box":
+                # The controller's own box says whether this state failed.
+                failed = bool(ctrl.get("failed"))
+            else:
+                signal = plant.get(failure_input)
+                failed = signal < 0.0 if source == "reward" else bool(signal)
+                ctrl.set(failure_input, signal)
             ctrl.step(h)
             if failed:
                 lengths.append(steps)

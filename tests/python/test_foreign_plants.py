@@ -12,6 +12,7 @@ from pathlib import Path
 
 import pytest
 from conftest import DIST, ROOT
+from fmpy.validation import validate_fmu
 from harness.fmu import Fmu
 from harness.loop import interface_run
 from harness.report import wilson
@@ -30,6 +31,7 @@ CASES = {
     "rotary-bang-bang": ("rotary", "rotary.toml"),
     "chain": ("chain", "chain.toml"),
     "chain-bang-bang": ("chain", "chain.toml"),
+    "rotary-box": ("rotary", "rotary-box.toml"),
     "precise": ("rotary", "rotary-precise.toml"),
     "precise-bang-bang": ("rotary", "rotary-precise.toml"),
 }
@@ -89,6 +91,8 @@ def test_a_six_state_two_motor_controller_declares_its_shape_and_applies_its_sat
     the K it outputs at that step."""
     (controllers, plants), limit = built, 3.0
     interface, ctrl_fmu = controllers["chain"]
+    assert validate_fmu(ctrl_fmu.path) == []
+    assert validate_fmu(ctrl_fmu.path.replace("Controller.fmu", "Controller-fmi3.fmu")) == []
     by_name = {v.name: v for v in ctrl_fmu.md.modelVariables}
     states = ["th1", "w1", "th2", "w2", "th3", "w3"]
     assert [v.name for v in ctrl_fmu.md.modelVariables if v.causality == "input"] == [*states, "failed", "save_weights"]
@@ -121,3 +125,32 @@ def test_a_six_state_two_motor_controller_declares_its_shape_and_applies_its_sat
         plant.close()
         ctrl.close()
     assert checked > 500
+
+
+def test_the_controllers_failure_box_fails_exactly_where_the_plants_own_output_does(built):
+    """rotary-box.toml gives the controller the plant's own bounds: its output `failed` is the
+    plant's `failed` at every step, through failures and restarts, and it has no failure input."""
+    (controllers, plants), names = built, ["alpha", "dalpha", "theta", "dtheta"]
+    _, ctrl_fmu = controllers["rotary-box"]
+    assert validate_fmu(ctrl_fmu.path) == []
+    assert [v.name for v in ctrl_fmu.md.modelVariables if v.causality == "input"] == [*names, "save_weights"]
+    plant = plants["rotary"].instance("plant", seed=3)
+    ctrl = ctrl_fmu.instance("controller", seed=3)
+    failures = 0
+    try:
+        for step in range(3000):
+            for n in names:
+                ctrl.set(n, plant.get(n))
+            ctrl.step(0.01)
+            assert bool(ctrl.get("failed")) == bool(plant.get("failed")), step
+            if plant.get("failed"):
+                failures += 1
+                plant.initialize({"seed": 3000 + failures})
+                continue
+            # Every 400 steps a push the controller cannot hold: a failure to compare.
+            plant.set("u", ctrl.get("u") if step % 400 > 50 else 1.0)
+            plant.step(0.01)
+    finally:
+        plant.close()
+        ctrl.close()
+    assert failures >= 3, failures

@@ -231,9 +231,6 @@ impl PlantInterface {
         let (n, m) = (self.states.len(), self.actuators.len());
         let name = &self.learner.algorithm;
         let algorithm = Algorithm::from_name(name).ok_or("learner.algorithm is unknown")?;
-        if self.failure == Failure::Box {
-            return Err("failure.source = \"box\": the learners of this build read failures from a reward input".into());
-        }
         let actuation = |a: &Actuator| match a.kind {
             ActuatorKind::BangBang => Actuation::BangBang,
             ActuatorKind::Continuous => Actuation::Continuous,

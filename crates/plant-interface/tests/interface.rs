@@ -189,7 +189,6 @@ fn shapes_and_actuators_the_learners_cannot_take_are_refused_at_configuration() 
     assert!(error.unwrap_err().contains("adhdp acts within +-tau_max, so min must be -max"));
     for (from, to, message) in [
         ("min = -0.5", "min = 0.1", "model_lqr regulates about zero action, so min <= 0 < max"),
-        ("source = \"reward\"\ninput = \"r\"", "source = \"box\"", "read failures from a reward input"),
         ("seed = 0", "lqr_dq1 = 3.5\nlqr_q7 = 1.0", "learner.options.lqr_q7: no such option"),
         ("name = \"dq2\"", "name = \"every\"", "names this state's cost weight lqr_every, which is another option"),
         ("seed = 0", "lqr_dq1 = \"heavy\"", "learner.options.lqr_dq1: \"heavy\" is not a number"),
