@@ -47,11 +47,30 @@ CASES = {
 }
 
 
-@pytest.mark.parametrize("case", [*CASES, "pendulum"])
-def test_gymnasiums_checker_passes_without_warnings(case, pendulum):
-    interface, fmu, kwargs = CASES[case] if case != "pendulum" else (*pendulum, {})
+@pytest.fixture(scope="module")
+def chain(tmp_path_factory):
+    """(interface file, Chain.fmu) of the PythonFMU plant of six states and two motors."""
+    out = tmp_path_factory.mktemp("chain")
+    pythonfmu = Path(sys.executable).parent / "pythonfmu"
+    subprocess.run([pythonfmu, "build", "-f", PLANTS / "chain.py", "-d", out], check=True, capture_output=True)
+    yield PLANTS / "chain.toml", out / "Chain.fmu"
+    shutil.rmtree(out, ignore_errors=True)
+
+
+@pytest.mark.parametrize("case", [*CASES, "pendulum", "chain", "chain-bang-bang"])
+def test_gymnasiums_checker_passes_without_warnings(case, pendulum, chain):
+    foreign = {
+        "pendulum": (*pendulum, {}),
+        "chain": (*chain, {}),
+        "chain-bang-bang": (*chain, {"actuation": "bang_bang"}),
+    }
+    interface, fmu, kwargs = CASES[case] if case in CASES else foreign[case]
     env = InterfaceEnv(interface, fmu, success_steps=300, **kwargs)
     try:
+        if case.startswith("chain"):
+            # Six observations; two actions: a Box for the motors, or a binary choice for each.
+            assert env.observation_space.shape == (6,)
+            assert env.action_space.shape == (2,)
         with warnings.catch_warnings():
             warnings.simplefilter("error")
             check_env(env, skip_render_check=True)
