@@ -113,9 +113,9 @@ impl Packaged {
         let failure = match &interface.failure {
             Failure::Reward { input } => FailureInput::Reward(input.clone().into()),
             Failure::Failure { input } => FailureInput::Flag(input.clone().into()),
-            Failure::Box => FailureInput::Box(
-                interface.states.iter().map(|s| s.failure_bound.unwrap_or(f64::INFINITY)).collect(),
-            ),
+            Failure::Box => {
+                FailureInput::Box(interface.states.iter().map(|s| s.failure_bound.unwrap_or(f64::INFINITY)).collect())
+            }
         };
         let options = OPTIONS
             .iter()
