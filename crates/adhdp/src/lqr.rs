@@ -8,7 +8,8 @@
 //! one n x n LU and a few products here. nalgebra provides the decompositions (LU, Schur, SVD); the
 //! doubling step is written on them.
 
-use nalgebra::{Complex, DMatrix, DVector, Matrix4, Vector4};
+use nalgebra::allocator::Allocator;
+use nalgebra::{Complex, DMatrix, DVector, DefaultAllocator, Dim, DimMin, Matrix4, OMatrix, OVector, U4, Vector4};
 
 /// A solved design: the Riccati solution X (cost-to-go x'Xx), the gain K (u = -Kx, one row per
 /// input) and the spectral radius of the closed loop A - BK.
@@ -91,8 +92,25 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// The Frobenius norm, column by column as nalgebra sums it, each column by [`dot`].
-pub fn frobenius(m: &DMatrix<f64>) -> f64 {
-    m.column_iter().fold(0.0, |sum, c| sum + dot(c.as_slice(), c.as_slice())).sqrt()
+pub fn frobenius<R: Dim, C: Dim>(m: &OMatrix<f64, R, C>) -> f64
+where
+    DefaultAllocator: Allocator<R, C>,
+{
+    let columns = m.as_slice().chunks(m.nrows().max(1));
+    columns.fold(0.0, |sum, c| sum + dot(c, c)).sqrt()
+}
+
+/// [`mul`] for square matrices of any dimension type, fixed or dynamic.
+fn mul_square<D: Dim>(a: &OMatrix<f64, D, D>, b: &OMatrix<f64, D, D>) -> OMatrix<f64, D, D>
+where
+    DefaultAllocator: Allocator<D, D>,
+{
+    let (rows, cols) = a.shape_generic();
+    let mut out = OMatrix::zeros_generic(rows, cols);
+    for j in 0..b.ncols() {
+        out.column_mut(j).gemv(1.0, a, &b.column(j), 0.0);
+    }
+    out
 }
 
 /// Eigenvalues of a real square matrix, or None when the Schur iteration does not converge.
@@ -137,7 +155,17 @@ pub fn dlqr(a: &DMatrix<f64>, b: &DMatrix<f64>, q: &DVector<f64>, r: f64) -> Res
         Some(modulus) => DesignError::NotStabilizable { modulus },
         None => otherwise,
     };
-    let x = riccati(a, b, q, r).map_err(|iterations| why(DesignError::RiccatiFailed { iterations }))?;
+    let g = mul(b, &b.transpose()) / r;
+    // Four states, the pendubot's, in fixed-size matrices: the compiler unrolls them, and they sum
+    // in the same order as the dynamic ones.
+    let x = if a.nrows() == 4 {
+        let four = |m: &DMatrix<f64>| Matrix4::from_column_slice(m.as_slice());
+        riccati::<U4>(&four(a), &four(&g), &Vector4::from_column_slice(q.as_slice()))
+            .map(|x| DMatrix::from_column_slice(4, 4, x.as_slice()))
+    } else {
+        riccati(a, &g, q)
+    };
+    let x = x.map_err(|iterations| why(DesignError::RiccatiFailed { iterations }))?;
     let bx = mul(&b.transpose(), &x);
     let bxa = mul(&bx, a);
     let k = if b.ncols() == 1 {
@@ -154,21 +182,26 @@ pub fn dlqr(a: &DMatrix<f64>, b: &DMatrix<f64>, q: &DVector<f64>, r: f64) -> Res
     Ok(Design { x, k, closed_loop_radius: radius })
 }
 
-/// The doubling iteration from Q: the Riccati solution, or the steps taken before it met a
-/// singular matrix, a non-finite value or the step limit.
-fn riccati(a: &DMatrix<f64>, b: &DMatrix<f64>, q: &DVector<f64>, r: f64) -> Result<DMatrix<f64>, u32> {
-    let identity = DMatrix::<f64>::identity(a.nrows(), a.nrows());
-    let (mut ak, mut g, mut h) = (a.clone(), mul(b, &b.transpose()) / r, DMatrix::from_diagonal(q));
+/// The doubling iteration from Q, with G = B R^-1 B': the Riccati solution, or the steps taken
+/// before it met a singular matrix, a non-finite value or the step limit.
+fn riccati<D>(a: &OMatrix<f64, D, D>, g: &OMatrix<f64, D, D>, q: &OVector<f64, D>) -> Result<OMatrix<f64, D, D>, u32>
+where
+    D: Dim + DimMin<D, Output = D>,
+    DefaultAllocator: Allocator<D, D> + Allocator<D>,
+{
+    let (rows, cols) = a.shape_generic();
+    let identity = OMatrix::<f64, D, D>::identity_generic(rows, cols);
+    let (mut ak, mut g, mut h) = (a.clone(), g.clone(), OMatrix::from_diagonal(q));
     for iterations in 1..=MAX_DOUBLINGS {
-        let w = (&identity + mul(&g, &h)).lu().try_inverse().ok_or(iterations)?;
-        let aw = mul(&ak, &w);
+        let w = (&identity + mul_square(&g, &h)).lu().try_inverse().ok_or(iterations)?;
+        let aw = mul_square(&ak, &w);
         let akt = ak.transpose();
-        let next_h = &h + mul(&mul(&mul(&akt, &h), &w), &ak);
-        let next_g = &g + mul(&mul(&aw, &g), &akt);
-        ak = mul(&aw, &ak);
+        let next_h = &h + mul_square(&mul_square(&mul_square(&akt, &h), &w), &ak);
+        let next_g = &g + mul_square(&mul_square(&aw, &g), &akt);
+        ak = mul_square(&aw, &ak);
         let change = frobenius(&(&next_h - &h));
-        h = 0.5 * (&next_h + next_h.transpose());
-        g = 0.5 * (&next_g + next_g.transpose());
+        h = (&next_h + next_h.transpose()) * 0.5;
+        g = (&next_g + next_g.transpose()) * 0.5;
         if !h.iter().all(|v| v.is_finite()) {
             return Err(iterations);
         }

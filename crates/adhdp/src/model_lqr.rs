@@ -212,8 +212,11 @@ impl Agent for ModelLqrLearner {
             if learning && x.iter().all(|v| v.is_finite()) {
                 let p = phi(before, tau);
                 let mu = self.cfg.model_lqr.forgetting;
-                self.info = &self.info * mu + &p * p.transpose();
-                self.cross = &self.cross * mu + &p * x.transpose();
+                // In place, as info mu + p p' and cross mu + p x' (the same products and sums).
+                self.info.scale_mut(mu);
+                self.info.ger(1.0, &p, &p, 1.0);
+                self.cross.scale_mut(mu);
+                self.cross.ger(1.0, &p, &x, 1.0);
                 self.transitions += 1;
             }
         }
