@@ -403,3 +403,34 @@ fn plant_shapes_are_checked_and_their_actuators_act_within_their_ranges() {
     scale.plant.as_mut().unwrap().states[1].scale = 0.0;
     refused(scale, "state 1: scale");
 }
+
+/// The ends of the shapes model_lqr takes: one state and one actuator; twelve states and four
+/// actuators (four independent unstable triples, an actuator on each). Each is identified and
+/// brought to rest in its first trial.
+#[test]
+fn model_lqr_takes_one_state_and_twelve_states_with_four_actuators() {
+    use nalgebra::{DMatrix, DVector};
+    for (n, m) in [(1, 1), (12, 4)] {
+        let block = |i: usize| i / 3;
+        let a = DMatrix::from_fn(n, n, |i, k| match (i, k) {
+            _ if i == k => 1.03,
+            _ if block(i) == block(k) && k == i + 1 => 0.05,
+            _ => 0.0,
+        });
+        let b = DMatrix::from_fn(n, m, |i, j| if block(i) == j && (i % 3 == 2 || n == 1) { 0.02 } else { 0.0 });
+        let cfg = shaped(n, m, 1.0);
+        let mut learner = AnyLearner::new(cfg.clone()).unwrap();
+        let mut x = DVector::from_fn(n, |i, _| 0.01 * (i as f64 + 1.0).cos());
+        for _ in 0..2000 {
+            learner.step(x.as_slice(), 0.0);
+            let (_, tau) = learner.last_actions().unwrap();
+            x = &a * &x + &b * DVector::from_column_slice(tau);
+        }
+        let AnyLearner::ModelLqr(l) = &learner else { unreachable!() };
+        let d = l.design().unwrap();
+        assert!((&d.a - &a).norm() < 1e-6 * a.norm(), "{n}x{m}: A = {}", d.a);
+        assert!((&d.b - &b).norm() < 1e-6 * b.norm(), "{n}x{m}: B = {}", d.b);
+        assert!(x.norm() < 1e-6, "{n}x{m}: the state ends at {x}");
+        assert_eq!(learner.counters().steps, 2000);
+    }
+}
