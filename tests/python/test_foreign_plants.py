@@ -19,8 +19,10 @@ from harness.report import wilson
 
 PLANTS = Path(__file__).resolve().parent / "plants"
 RUNNER = ROOT / "target/release/adhdp-run"
-# rotary-precise.toml's plant: held to +-0.02 rad, started within a fifth of the default range.
+# rotary-precise.toml's plant: held to +-0.02 rad, started within a fifth of the default range;
+# pendulum-precise.toml's: held to +-0.01 rad from 0.002 rad.
 PRECISE = {"alpha_max": 0.02, "start_spread": 0.2}
+PRECISE_PENDULUM = {"theta_max": 0.01, "theta0": 0.002}
 
 
 # Each case: (plant, interface file); "-bang-bang" cases are the file with every actuator bang-bang.
@@ -34,6 +36,8 @@ CASES = {
     "rotary-box": ("rotary", "rotary-box.toml"),
     "precise": ("rotary", "rotary-precise.toml"),
     "precise-bang-bang": ("rotary", "rotary-precise.toml"),
+    "pendulum-precise": ("pendulum", "pendulum-precise.toml"),
+    "pendulum-precise-bang-bang": ("pendulum", "pendulum-precise.toml"),
 }
 
 
@@ -72,16 +76,18 @@ def rate(built, name, seeds, plant_start=None):
     return k, runs
 
 
-@pytest.mark.parametrize("case", [c for c in CASES if not c.startswith("precise")])
+@pytest.mark.parametrize("case", [c for c in CASES if "precise" not in c])
 def test_model_lqr_balances_unseen_plants_of_2_4_and_6_states_in_95_of_100_runs_within_10_trials(built, case):
     k, _ = rate(built, case, range(100))
     assert k >= 95
 
 
-def test_a_continuous_torque_holds_what_a_bang_bang_one_cannot(built):
-    k, _ = rate(built, "precise", range(100), PRECISE)
+@pytest.mark.parametrize("plant", ["precise", "pendulum-precise"])
+def test_a_continuous_torque_holds_what_a_bang_bang_one_cannot(built, plant):
+    start = PRECISE if plant == "precise" else PRECISE_PENDULUM
+    k, _ = rate(built, plant, range(100), start)
     assert k >= 95
-    k_bang, runs = rate(built, "precise-bang-bang", range(10), PRECISE)
+    k_bang, runs = rate(built, f"{plant}-bang-bang", range(10), start)
     assert k_bang == 0, [r["trial_lengths"] for r in runs]
 
 

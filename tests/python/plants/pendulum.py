@@ -1,6 +1,7 @@
 """An inverted pendulum on a motor, written with PythonFMU (not one of the project's Rust models):
 two states (angle from upright, angular velocity), a continuous torque, a failure output when the
-angle leaves +-30 deg. Bang-bang torque of its limit cannot hold it still: it chatters."""
+angle leaves +-theta_max (30 deg by default). Bang-bang torque of its limit cannot hold it still:
+it chatters, and held to a narrow theta_max with a strong torque the chatter leaves the range."""
 
 import math
 
@@ -18,11 +19,13 @@ class Pendulum(Fmi2Slave):
         self.omega = 0.0
         self.torque = 0.0
         self.failed = False
+        self.theta_max = math.radians(30)
         self.register_variable(Real("theta", causality=Fmi2Causality.output, variability=Fmi2Variability.continuous))
         self.register_variable(Real("omega", causality=Fmi2Causality.output, variability=Fmi2Variability.continuous))
         self.register_variable(Real("torque", causality=Fmi2Causality.input, variability=Fmi2Variability.continuous))
         self.register_variable(Boolean("failed", causality=Fmi2Causality.output, variability=Fmi2Variability.discrete))
         self.register_variable(Real("theta0", causality=Fmi2Causality.parameter, variability=Fmi2Variability.fixed))
+        self.register_variable(Real("theta_max", causality=Fmi2Causality.parameter, variability=Fmi2Variability.fixed))
 
     def exit_initialization_mode(self):
         self.theta, self.omega, self.failed = self.theta0, 0.0, False
@@ -33,5 +36,5 @@ class Pendulum(Fmi2Slave):
         for _ in range(10):
             alpha = 19.62 * math.sin(self.theta) + 4.0 * self.torque
             self.theta, self.omega = self.theta + h * self.omega, self.omega + h * alpha
-        self.failed = abs(self.theta) >= math.radians(30)
+        self.failed = abs(self.theta) >= self.theta_max
         return True
