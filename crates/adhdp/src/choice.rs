@@ -31,9 +31,20 @@ pub trait Choice: Copy + PartialEq + Sized + 'static {
     }
 }
 
-/// Implements [`Choice`] and serde for an enum from one list of its items.
+/// Declares an enum with its items' names and meanings, and implements [`Choice`] and serde for
+/// it: each variant is written once, with its docs, its name and its meaning.
 macro_rules! choice {
-    ($ty:ident { $($variant:ident = $name:literal : $meaning:literal),+ $(,)? }) => {
+    (
+        $(#[$meta:meta])*
+        $vis:vis enum $ty:ident {
+            $($(#[$vmeta:meta])* $variant:ident = $name:literal : $meaning:literal),+ $(,)?
+        }
+    ) => {
+        $(#[$meta])*
+        $vis enum $ty {
+            $($(#[$vmeta])* $variant),+
+        }
+
         impl $crate::choice::Choice for $ty {
             const ITEMS: &'static [(Self, &'static str, &'static str)] = &[$(($ty::$variant, $name, $meaning)),+];
         }

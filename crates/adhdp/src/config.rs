@@ -6,68 +6,17 @@ use serde::{Deserialize, Serialize};
 use crate::choice::{Choice, choice};
 use crate::net::Activation;
 
-choice!(Algorithm {
-    Adhdp = "adhdp": "ADHDP(lambda): critic J(x, u), actor through dJ/du; lambda = 0 is ADHDP",
-    Hdp = "hdp": "HDP(lambda): critic J(x), a model network, actor through J(model(x, u))",
-    ModelLqr = "model_lqr": "a linear model by recursive least squares and its discrete LQR, re-solved online",
-});
-choice!(ModelAction {
-    Surrogate = "surrogate": "the model's torque input tau_max u, a smooth surrogate of the bang-bang torque",
-    Applied = "applied": "the model at the applied torque, straight through the sign",
-});
-choice!(ModelTarget {
-    Increment = "increment": "the scaled change of the state over the step",
-    NextState = "next_state": "the scaled next state",
-});
-choice!(LqrExplore {
-    RandomSurface = "random_surface": "tau_max sign(w . x) with w drawn at each trial start",
-    RandomSign = "random_sign": "a random torque sign at each step",
-});
-choice!(Actuation {
-    BangBang = "bang_bang": "tau_max sign(u): +tau_max if u > 0, else -tau_max",
-    Continuous = "continuous": "tau_max u, saturated at +-tau_max (model_lqr: the saturated -Kx)",
-});
-choice!(StopRule {
-    HalfSquare = "half_square": "E = e^2/2 < T, Si & Wang",
-    Absolute = "absolute": "|e| < T, the paper",
-});
-choice!(TraceCycles {
-    Refresh = "refresh": "refreshed gradient each cycle",
-    Frozen = "frozen": "the first cycle's trace, unchanged",
-    FirstCycleOnly = "first_cycle_only": "the trace in the first cycle only",
-});
-choice!(CriticRule {
-    ThroughCurrent = "through_current": "through J(t) as eq. 19-20 print it, Si & Wang",
-    TemporalDifference = "temporal_difference": "J(t-1) toward r + gamma J(t)",
-});
-choice!(FailureValue {
-    Critic = "critic": "the critic's output",
-    Zero = "zero": "0, the value of the terminal state",
-});
-choice!(CriticAction {
-    Continuous = "continuous": "the actor's continuous u",
-    Applied = "applied": "the applied action +-1",
-});
-choice!(ActorRule {
-    Gradient = "gradient": "gradient of J - Uc through dJ/du, eq. 3 and 5",
-    Compare = "compare": "toward the better of J(x, +1) and J(x, -1)",
-    RandomSign = "random_sign": "dJ/du with a random sign, a diagnostic control",
-});
-choice!(TraceKind {
-    Accumulating = "accumulating": "eq. 20",
-    Replacing = "replacing": "each weight's trace: the gradient where it is at least the decayed trace in size",
-    Dutch = "dutch": "the decayed trace plus (1 - lc e . grad) grad, van Seijen & Sutton",
-});
-
-/// How the learner's continuous action u becomes the torque it applies.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Actuation {
-    /// The paper's bang-bang torque: tau_max sign(u).
-    #[default]
-    BangBang,
-    /// A continuous torque: tau_max u within [-tau_max, tau_max]. The networks' u lies in (-1, 1);
-    /// model_lqr's u = -Kx / tau_max, so its torque is -Kx saturated.
-    Continuous,
+choice! {
+    /// How the learner's continuous action u becomes the torque it applies.
+    #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+    pub enum Actuation {
+        /// The paper's bang-bang torque: tau_max sign(u).
+        #[default]
+        BangBang = "bang_bang": "tau_max sign(u): +tau_max if u > 0, else -tau_max",
+        /// A continuous torque: tau_max u within [-tau_max, tau_max]. The networks' u lies in (-1, 1);
+        /// model_lqr's u = -Kx / tau_max, so its torque is -Kx saturated.
+        Continuous = "continuous": "tau_max u, saturated at +-tau_max (model_lqr: the saturated -Kx)",
+    }
 }
 
 impl Actuation {
@@ -81,57 +30,65 @@ impl Actuation {
     }
 }
 
-/// Which learner runs. Each keeps its learned state across trials, in its weights file and in FMU
-/// state; a weights file of one is refused by another.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Algorithm {
-    /// Action-dependent HDP after Si & Wang with the paper's trace critic (eq. 19-20): the critic
-    /// J(x, u) sees the action, and the actor follows dJ/du. lambda = 0 is plain ADHDP.
-    #[default]
-    Adhdp,
-    /// HDP(lambda), the paper's section III.B: a critic of the state alone, J(x), trained along the
-    /// same trace; a model network learned online from the observed transitions; the actor trained
-    /// on J(x^(t+1)) back-propagated through the model to u.
-    Hdp,
-    /// Indirect adaptive control, HDP with a linear model network and a quadratic critic J = -x'Xx
-    /// solved to its fixed point: a linear model x(t+1) = A x(t) + b tau(t) fitted by recursive
-    /// least squares to every transition, and the discrete LQR of that model, re-solved after each
-    /// trial and every `lqr_every` steps; tau = tau_max sign(-Kx).
-    ModelLqr,
+choice! {
+    /// Which learner runs. Each keeps its learned state across trials, in its weights file and in FMU
+    /// state; a weights file of one is refused by another.
+    #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+    pub enum Algorithm {
+        /// Action-dependent HDP after Si & Wang with the paper's trace critic (eq. 19-20): the critic
+        /// J(x, u) sees the action, and the actor follows dJ/du. lambda = 0 is plain ADHDP.
+        #[default]
+        Adhdp = "adhdp": "ADHDP(lambda): critic J(x, u), actor through dJ/du; lambda = 0 is ADHDP",
+        /// HDP(lambda), the paper's section III.B: a critic of the state alone, J(x), trained along the
+        /// same trace; a model network learned online from the observed transitions; the actor trained
+        /// on J(x^(t+1)) back-propagated through the model to u.
+        Hdp = "hdp": "HDP(lambda): critic J(x), a model network, actor through J(model(x, u))",
+        /// Indirect adaptive control, HDP with a linear model network and a quadratic critic J = -x'Xx
+        /// solved to its fixed point: a linear model x(t+1) = A x(t) + b tau(t) fitted by recursive
+        /// least squares to every transition, and the discrete LQR of that model, re-solved after each
+        /// trial and every `lqr_every` steps; tau = tau_max sign(-Kx).
+        ModelLqr = "model_lqr": "a linear model by recursive least squares and its discrete LQR, re-solved online",
+    }
 }
 
-/// How HDP's actor gradient reaches u through the bang-bang actuator, which has none.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum ModelAction {
-    /// The model network is evaluated at the torque tau_max u: the actor's continuous output as a
-    /// smooth surrogate of the applied +-tau_max (the model is trained on the applied torque).
-    #[default]
-    Surrogate,
-    /// The model's derivative is taken at the torque actually applied, +-tau_max, and passed
-    /// straight through the sign (d tau / du = tau_max).
-    Applied,
+choice! {
+    /// How HDP's actor gradient reaches u through the bang-bang actuator, which has none.
+    #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+    pub enum ModelAction {
+        /// The model network is evaluated at the torque tau_max u: the actor's continuous output as a
+        /// smooth surrogate of the applied +-tau_max (the model is trained on the applied torque).
+        #[default]
+        Surrogate = "surrogate": "the model's torque input tau_max u, a smooth surrogate of the bang-bang torque",
+        /// The model's derivative is taken at the torque actually applied, +-tau_max, and passed
+        /// straight through the sign (d tau / du = tau_max).
+        Applied = "applied": "the model at the applied torque, straight through the sign",
+    }
 }
 
-/// What HDP's model network predicts from (x(t), tau(t)).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum ModelTarget {
-    /// x(t+1) - x(t), in the networks' input scaling: over one 10 ms step the state moves by about
-    /// a hundredth of itself, and the increment is what the torque changes.
-    #[default]
-    Increment,
-    /// x(t+1) itself, in the networks' input scaling.
-    NextState,
+choice! {
+    /// What HDP's model network predicts from (x(t), tau(t)).
+    #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+    pub enum ModelTarget {
+        /// x(t+1) - x(t), in the networks' input scaling: over one 10 ms step the state moves by about
+        /// a hundredth of itself, and the increment is what the torque changes.
+        #[default]
+        Increment = "increment": "the scaled change of the state over the step",
+        /// x(t+1) itself, in the networks' input scaling.
+        NextState = "next_state": "the scaled next state",
+    }
 }
 
-/// How `model_lqr` chooses its torque before it has its first model.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum LqrExplore {
-    /// tau_max sign(w . x / input_scale), with w uniform in [-1, 1)^4 drawn at each trial start: a
-    /// random switching surface, so that a trial's transitions span both torques and the state.
-    RandomSurface,
-    /// tau_max times a random sign at each step.
-    #[default]
-    RandomSign,
+choice! {
+    /// How `model_lqr` chooses its torque before it has its first model.
+    #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+    pub enum LqrExplore {
+        /// tau_max sign(w . x / input_scale), with w uniform in [-1, 1)^4 drawn at each trial start: a
+        /// random switching surface, so that a trial's transitions span both torques and the state.
+        RandomSurface = "random_surface": "tau_max sign(w . x) with w drawn at each trial start",
+        /// tau_max times a random sign at each step.
+        #[default]
+        RandomSign = "random_sign": "a random torque sign at each step",
+    }
 }
 
 /// HDP's model network: a 5-n-4 network (scaled state and torque over tau_max in, scaled state
@@ -221,13 +178,15 @@ impl Default for ModelLqr {
     }
 }
 
-/// When an inner training loop stops early.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum StopRule {
-    /// Stop once E = e^2 / 2 < T (Si & Wang's program).
-    HalfSquare,
-    /// Stop once |e| < T (the paper's words: |e_c| < 0.05, |e_a| < 0.005).
-    Absolute,
+choice! {
+    /// When an inner training loop stops early.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum StopRule {
+        /// Stop once E = e^2 / 2 < T (Si & Wang's program).
+        HalfSquare = "half_square": "E = e^2/2 < T, Si & Wang",
+        /// Stop once |e| < T (the paper's words: |e_c| < 0.05, |e_a| < 0.005).
+        Absolute = "absolute": "|e| < T, the paper",
+    }
 }
 
 impl StopRule {
@@ -240,80 +199,92 @@ impl StopRule {
     }
 }
 
-/// How the eligibility trace e(t) = gamma lambda e(t-1) + dJ(t)/dWc (eq. 20) meets the up to N_c
-/// critic cycles of one time step. In every mode the trace kept for the next step is
-/// `gamma lambda e(t-1) + dJ(t)/dWc` with the gradient taken when x(t) is first evaluated.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum TraceCycles {
-    /// Each cycle moves along `gamma lambda e(t-1) + dJ(t)/dWc` with the gradient at the current
-    /// weights: eq. 19-20 read literally for every cycle. lambda = 0 is plain ADHDP exactly.
-    Refresh,
-    /// Each cycle moves along the trace of the first cycle, unchanged.
-    Frozen,
-    /// The first cycle moves along the trace; later cycles along the plain gradient, so the
-    /// past is credited once per time step.
-    FirstCycleOnly,
+choice! {
+    /// How the eligibility trace e(t) = gamma lambda e(t-1) + dJ(t)/dWc (eq. 20) meets the up to N_c
+    /// critic cycles of one time step. In every mode the trace kept for the next step is
+    /// `gamma lambda e(t-1) + dJ(t)/dWc` with the gradient taken when x(t) is first evaluated.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum TraceCycles {
+        /// Each cycle moves along `gamma lambda e(t-1) + dJ(t)/dWc` with the gradient at the current
+        /// weights: eq. 19-20 read literally for every cycle. lambda = 0 is plain ADHDP exactly.
+        Refresh = "refresh": "refreshed gradient each cycle",
+        /// Each cycle moves along the trace of the first cycle, unchanged.
+        Frozen = "frozen": "the first cycle's trace, unchanged",
+        /// The first cycle moves along the trace; later cycles along the plain gradient, so the
+        /// past is credited once per time step.
+        FirstCycleOnly = "first_cycle_only": "the trace in the first cycle only",
+    }
 }
 
-/// Which critic output the critic error trains.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum CriticRule {
-    /// The paper's eq. 4 and 19-20 as printed, and Si & Wang's program: the gradient of
-    /// e_c = r + gamma J(t) - J(t-1) is taken through J(t), which is fitted to (J(t-1) - r) / gamma,
-    /// and the trace accumulates dJ(t)/dWc; dWc = -l_c e_c e(t).
-    ThroughCurrent,
-    /// Temporal-difference TD(lambda), the reading under which the paper's forward view (eq. 17-18)
-    /// and its equivalence (eq. 11) hold: the earlier estimate J(t-1) moves toward r + gamma J(t),
-    /// the trace accumulates dJ(t-1)/dWc, and dWc = +l_c e_c e(t-1).
-    TemporalDifference,
+choice! {
+    /// Which critic output the critic error trains.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum CriticRule {
+        /// The paper's eq. 4 and 19-20 as printed, and Si & Wang's program: the gradient of
+        /// e_c = r + gamma J(t) - J(t-1) is taken through J(t), which is fitted to (J(t-1) - r) / gamma,
+        /// and the trace accumulates dJ(t)/dWc; dWc = -l_c e_c e(t).
+        ThroughCurrent = "through_current": "through J(t) as eq. 19-20 print it, Si & Wang",
+        /// Temporal-difference TD(lambda), the reading under which the paper's forward view (eq. 17-18)
+        /// and its equivalence (eq. 11) hold: the earlier estimate J(t-1) moves toward r + gamma J(t),
+        /// the trace accumulates dJ(t-1)/dWc, and dWc = +l_c e_c e(t-1).
+        TemporalDifference = "temporal_difference": "J(t-1) toward r + gamma J(t)",
+    }
 }
 
-/// The critic value J(t) used in e_c at a failure step.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum FailureValue {
-    /// The critic's own output at the failed state (Si & Wang's program); it is also what the
-    /// critic's gradient flows through.
-    Critic,
-    /// 0, a terminal value; with the paper's gradient through J(t) only the trace then carries
-    /// the failure back.
-    Zero,
+choice! {
+    /// The critic value J(t) used in e_c at a failure step.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum FailureValue {
+        /// The critic's own output at the failed state (Si & Wang's program); it is also what the
+        /// critic's gradient flows through.
+        Critic = "critic": "the critic's output",
+        /// 0, a terminal value; with the paper's gradient through J(t) only the trace then carries
+        /// the failure back.
+        Zero = "zero": "0, the value of the terminal state",
+    }
 }
 
-/// Which action the critic sees as its fifth input.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum CriticAction {
-    /// The actor's continuous output u in (-1, 1) (the paper, Si & Wang).
-    Continuous,
-    /// The action the plant received: +1 or -1 (the sign of u, after exploration). The plant only
-    /// sees the sign, so this is the input J(x, a) can be learned from; the actor's gradient rule
-    /// then takes dJ/du at the applied action (straight through the sign).
-    Applied,
+choice! {
+    /// Which action the critic sees as its fifth input.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum CriticAction {
+        /// The actor's continuous output u in (-1, 1) (the paper, Si & Wang).
+        Continuous = "continuous": "the actor's continuous u",
+        /// The action the plant received: +1 or -1 (the sign of u, after exploration). The plant only
+        /// sees the sign, so this is the input J(x, a) can be learned from; the actor's gradient rule
+        /// then takes dJ/du at the applied action (straight through the sign).
+        Applied = "applied": "the applied action +-1",
+    }
 }
 
-/// How the actor is trained.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ActorRule {
-    /// Gradient descent on e_a = J - U_c through dJ/du (eq. 3 and 5).
-    Gradient,
-    /// Toward the better action of the critic's comparison J(x, +1) against J(x, -1): u is moved
-    /// toward that action until it agrees with it by `compare_margin`, at most N_a cycles.
-    Compare,
-    /// A diagnostic control, not a remedy: `gradient` with dJ/du given a random sign at each step
-    /// (same magnitude). If this learns as often as `gradient`, the critic's action dependence plays
-    /// no part in what success there is.
-    RandomSign,
+choice! {
+    /// How the actor is trained.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum ActorRule {
+        /// Gradient descent on e_a = J - U_c through dJ/du (eq. 3 and 5).
+        Gradient = "gradient": "gradient of J - Uc through dJ/du, eq. 3 and 5",
+        /// Toward the better action of the critic's comparison J(x, +1) against J(x, -1): u is moved
+        /// toward that action until it agrees with it by `compare_margin`, at most N_a cycles.
+        Compare = "compare": "toward the better of J(x, +1) and J(x, -1)",
+        /// A diagnostic control, not a remedy: `gradient` with dJ/du given a random sign at each step
+        /// (same magnitude). If this learns as often as `gradient`, the critic's action dependence plays
+        /// no part in what success there is.
+        RandomSign = "random_sign": "dJ/du with a random sign, a diagnostic control",
+    }
 }
 
-/// How the eligibility trace takes in each step's gradient g = dJ/dWc (eq. 20 is `accumulating`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum TraceKind {
-    /// e = gamma lambda e + g (eq. 20).
-    Accumulating,
-    /// Per weight, the larger in magnitude of gamma lambda e and g (Singh & Sutton's replacing trace,
-    /// for real-valued gradients).
-    Replacing,
-    /// e = gamma lambda e + (1 - l_c gamma lambda e.g) g (van Seijen & Sutton's dutch trace).
-    Dutch,
+choice! {
+    /// How the eligibility trace takes in each step's gradient g = dJ/dWc (eq. 20 is `accumulating`).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum TraceKind {
+        /// e = gamma lambda e + g (eq. 20).
+        Accumulating = "accumulating": "eq. 20",
+        /// Per weight, the larger in magnitude of gamma lambda e and g (Singh & Sutton's replacing trace,
+        /// for real-valued gradients).
+        Replacing = "replacing": "each weight's trace: the gradient where it is at least the decayed trace in size",
+        /// e = gamma lambda e + (1 - l_c gamma lambda e.g) g (van Seijen & Sutton's dutch trace).
+        Dutch = "dutch": "the decayed trace plus (1 - lc e . grad) grad, van Seijen & Sutton",
+    }
 }
 
 simkit::named_reals! {

@@ -13,18 +13,15 @@ use serde::{Deserialize, Serialize};
 
 use crate::rng::LearnerRng;
 
-crate::choice::choice!(Activation {
-    BipolarSigmoid = "bipolar_sigmoid": "(1 - e^-z)/(1 + e^-z)",
-    Tanh = "tanh": "tanh(z), the same curve as the bipolar sigmoid of 2z",
-});
-
-/// Hidden-layer (and actor-output) activation.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Activation {
-    /// `(1 - e^-z) / (1 + e^-z)` = tanh(z / 2), as in Si & Wang's program.
-    BipolarSigmoid,
-    /// `tanh(z)`.
-    Tanh,
+crate::choice::choice! {
+    /// Hidden-layer (and actor-output) activation.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum Activation {
+        /// `(1 - e^-z) / (1 + e^-z)` = tanh(z / 2), as in Si & Wang's program.
+        BipolarSigmoid = "bipolar_sigmoid": "(1 - e^-z)/(1 + e^-z)",
+        /// `tanh(z)`.
+        Tanh = "tanh": "tanh(z), the same curve as the bipolar sigmoid of 2z",
+    }
 }
 
 impl Activation {
