@@ -32,7 +32,9 @@ pub trait Choice: Copy + PartialEq + Sized + 'static {
 }
 
 /// Declares an enum with its items' names and meanings, and implements [`Choice`] and serde for
-/// it: each variant is written once, with its docs, its name and its meaning.
+/// it: each variant is written once, with its docs, its name and its meaning. The enum derives
+/// what a choice is (Clone, Copy, Debug, PartialEq, Eq); `#[derive(Default)]` with a `#[default]`
+/// variant gives it a default.
 macro_rules! choice {
     (
         $(#[$meta:meta])*
@@ -41,6 +43,7 @@ macro_rules! choice {
         }
     ) => {
         $(#[$meta])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
         $vis enum $ty {
             $($(#[$vmeta])* $variant),+
         }

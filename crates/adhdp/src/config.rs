@@ -8,7 +8,7 @@ use crate::net::Activation;
 
 choice! {
     /// How the learner's continuous action u becomes the torque it applies.
-    #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+    #[derive(Default)]
     pub enum Actuation {
         /// The paper's bang-bang torque: tau_max sign(u).
         #[default]
@@ -33,7 +33,7 @@ impl Actuation {
 choice! {
     /// Which learner runs. Each keeps its learned state across trials, in its weights file and in FMU
     /// state; a weights file of one is refused by another.
-    #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+    #[derive(Default)]
     pub enum Algorithm {
         /// Action-dependent HDP after Si & Wang with the paper's trace critic (eq. 19-20): the critic
         /// J(x, u) sees the action, and the actor follows dJ/du. lambda = 0 is plain ADHDP.
@@ -53,7 +53,7 @@ choice! {
 
 choice! {
     /// How HDP's actor gradient reaches u through the bang-bang actuator, which has none.
-    #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+    #[derive(Default)]
     pub enum ModelAction {
         /// The model network is evaluated at the torque tau_max u: the actor's continuous output as a
         /// smooth surrogate of the applied +-tau_max (the model is trained on the applied torque).
@@ -67,7 +67,7 @@ choice! {
 
 choice! {
     /// What HDP's model network predicts from (x(t), tau(t)).
-    #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+    #[derive(Default)]
     pub enum ModelTarget {
         /// x(t+1) - x(t), in the networks' input scaling: over one 10 ms step the state moves by about
         /// a hundredth of itself, and the increment is what the torque changes.
@@ -80,7 +80,7 @@ choice! {
 
 choice! {
     /// How `model_lqr` chooses its torque before it has its first model.
-    #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+    #[derive(Default)]
     pub enum LqrExplore {
         /// tau_max sign(w . x / input_scale), with w uniform in [-1, 1)^4 drawn at each trial start: a
         /// random switching surface, so that a trial's transitions span both torques and the state.
@@ -180,7 +180,6 @@ impl Default for ModelLqr {
 
 choice! {
     /// When an inner training loop stops early.
-    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
     pub enum StopRule {
         /// Stop once E = e^2 / 2 < T (Si & Wang's program).
         HalfSquare = "half_square": "E = e^2/2 < T, Si & Wang",
@@ -203,7 +202,6 @@ choice! {
     /// How the eligibility trace e(t) = gamma lambda e(t-1) + dJ(t)/dWc (eq. 20) meets the up to N_c
     /// critic cycles of one time step. In every mode the trace kept for the next step is
     /// `gamma lambda e(t-1) + dJ(t)/dWc` with the gradient taken when x(t) is first evaluated.
-    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
     pub enum TraceCycles {
         /// Each cycle moves along `gamma lambda e(t-1) + dJ(t)/dWc` with the gradient at the current
         /// weights: eq. 19-20 read literally for every cycle. lambda = 0 is plain ADHDP exactly.
@@ -218,7 +216,6 @@ choice! {
 
 choice! {
     /// Which critic output the critic error trains.
-    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
     pub enum CriticRule {
         /// The paper's eq. 4 and 19-20 as printed, and Si & Wang's program: the gradient of
         /// e_c = r + gamma J(t) - J(t-1) is taken through J(t), which is fitted to (J(t-1) - r) / gamma,
@@ -233,7 +230,6 @@ choice! {
 
 choice! {
     /// The critic value J(t) used in e_c at a failure step.
-    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
     pub enum FailureValue {
         /// The critic's own output at the failed state (Si & Wang's program); it is also what the
         /// critic's gradient flows through.
@@ -246,7 +242,6 @@ choice! {
 
 choice! {
     /// Which action the critic sees as its fifth input.
-    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
     pub enum CriticAction {
         /// The actor's continuous output u in (-1, 1) (the paper, Si & Wang).
         Continuous = "continuous": "the actor's continuous u",
@@ -259,7 +254,6 @@ choice! {
 
 choice! {
     /// How the actor is trained.
-    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
     pub enum ActorRule {
         /// Gradient descent on e_a = J - U_c through dJ/du (eq. 3 and 5).
         Gradient = "gradient": "gradient of J - Uc through dJ/du, eq. 3 and 5",
@@ -275,7 +269,6 @@ choice! {
 
 choice! {
     /// How the eligibility trace takes in each step's gradient g = dJ/dWc (eq. 20 is `accumulating`).
-    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
     pub enum TraceKind {
         /// e = gamma lambda e + g (eq. 20).
         Accumulating = "accumulating": "eq. 20",
@@ -562,6 +555,11 @@ impl LearnerConfig {
     /// The LQR cost's weight of state `i` (`i` < [`Self::states`]).
     pub fn lqr_weight(&self, i: usize) -> f64 {
         self.plant.as_ref().map_or_else(|| self.model_lqr.q[i], |p| p.states[i].weight)
+    }
+
+    /// The LQR cost's state weights, the diagonal of Q, one per state.
+    pub fn cost_weights(&self) -> Vec<f64> {
+        (0..self.states()).map(|i| self.lqr_weight(i)).collect()
     }
 
     /// Actuator `j` (`j` < [`Self::actuators`]).

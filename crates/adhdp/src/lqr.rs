@@ -62,12 +62,16 @@ const CONVERGED: f64 = 1e-13;
 /// below this times the norm of [A B].
 const UNCONTROLLABLE: f64 = 1e-9;
 
-/// a b, one column of b at a time. nalgebra hands products of matrices larger than 5 x 5 to
-/// matrixmultiply, whose kernels (chosen at run time for the processor) round differently from
-/// one machine to another; column by column every size is summed in the same order everywhere,
-/// the order nalgebra uses for the small ones.
-pub fn mul(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
-    let mut out = DMatrix::zeros(a.nrows(), b.ncols());
+/// a b, one column of b at a time, for matrices of any dimension types, fixed or dynamic.
+/// nalgebra hands products of matrices larger than 5 x 5 to matrixmultiply, whose kernels (chosen
+/// at run time for the processor) round differently from one machine to another; column by
+/// column every size is summed in the same order everywhere, the order nalgebra uses for the
+/// small ones.
+pub fn mul<R: Dim, C: Dim, K: Dim>(a: &OMatrix<f64, R, C>, b: &OMatrix<f64, C, K>) -> OMatrix<f64, R, K>
+where
+    DefaultAllocator: Allocator<R, C> + Allocator<C, K> + Allocator<R, K>,
+{
+    let mut out = OMatrix::zeros_generic(a.shape_generic().0, b.shape_generic().1);
     for j in 0..b.ncols() {
         out.column_mut(j).gemv(1.0, a, &b.column(j), 0.0);
     }
@@ -98,19 +102,6 @@ where
 {
     let columns = m.as_slice().chunks(m.nrows().max(1));
     columns.fold(0.0, |sum, c| sum + dot(c, c)).sqrt()
-}
-
-/// [`mul`] for square matrices of any dimension type, fixed or dynamic.
-fn mul_square<D: Dim>(a: &OMatrix<f64, D, D>, b: &OMatrix<f64, D, D>) -> OMatrix<f64, D, D>
-where
-    DefaultAllocator: Allocator<D, D>,
-{
-    let (rows, cols) = a.shape_generic();
-    let mut out = OMatrix::zeros_generic(rows, cols);
-    for j in 0..b.ncols() {
-        out.column_mut(j).gemv(1.0, a, &b.column(j), 0.0);
-    }
-    out
 }
 
 /// Eigenvalues of a real square matrix, or None when the Schur iteration does not converge.
@@ -193,12 +184,12 @@ where
     let identity = OMatrix::<f64, D, D>::identity_generic(rows, cols);
     let (mut ak, mut g, mut h) = (a.clone(), g.clone(), OMatrix::from_diagonal(q));
     for iterations in 1..=MAX_DOUBLINGS {
-        let w = (&identity + mul_square(&g, &h)).lu().try_inverse().ok_or(iterations)?;
-        let aw = mul_square(&ak, &w);
+        let w = (&identity + mul(&g, &h)).lu().try_inverse().ok_or(iterations)?;
+        let aw = mul(&ak, &w);
         let akt = ak.transpose();
-        let next_h = &h + mul_square(&mul_square(&mul_square(&akt, &h), &w), &ak);
-        let next_g = &g + mul_square(&mul_square(&aw, &g), &akt);
-        ak = mul_square(&aw, &ak);
+        let next_h = &h + mul(&mul(&mul(&akt, &h), &w), &ak);
+        let next_g = &g + mul(&mul(&aw, &g), &akt);
+        ak = mul(&aw, &ak);
         let change = frobenius(&(&next_h - &h));
         h = (&next_h + next_h.transpose()) * 0.5;
         g = (&next_g + next_g.transpose()) * 0.5;
@@ -227,14 +218,6 @@ pub fn zero_order_hold(a: &Matrix4<f64>, b: &Vector4<f64>, h: f64) -> (Matrix4<f
 mod tests {
     use super::*;
 
-    fn dyn4(m: &Matrix4<f64>) -> DMatrix<f64> {
-        DMatrix::from_column_slice(4, 4, m.as_slice())
-    }
-
-    fn col(v: &Vector4<f64>) -> DMatrix<f64> {
-        DMatrix::from_column_slice(4, 1, v.as_slice())
-    }
-
     fn diag(v: &Vector4<f64>) -> DVector<f64> {
         DVector::from_column_slice(v.as_slice())
     }
@@ -262,9 +245,9 @@ mod tests {
     #[test]
     fn solves_the_riccati_equation_and_stabilizes() {
         let (a, b) = unstable_model();
-        assert!(spectral_radius(&dyn4(&a)) > 1.0);
+        assert!(spectral_radius(&dynamic(&a)) > 1.0);
         let q = Vector4::new(1.0, 0.1, 1.0, 0.1);
-        let d = dlqr(&dyn4(&a), &col(&b), &diag(&q), 1.0).unwrap();
+        let d = dlqr(&dynamic(&a), &dynamic(&b), &diag(&q), 1.0).unwrap();
         assert!(residual(&a, &b, &q, 1.0, &d.x) < 1e-10, "residual {}", residual(&a, &b, &q, 1.0, &d.x));
         assert!(d.closed_loop_radius < 1.0);
         assert!((&d.x - d.x.transpose()).norm() < 1e-12 * d.x.norm());
@@ -276,7 +259,7 @@ mod tests {
         // x' = 2x + u, q = 1, r = 1 in the first state only; the other three are stable and unweighted.
         let a = Matrix4::from_diagonal(&Vector4::new(2.0, 0.5, 0.5, 0.5));
         let b = Vector4::new(1.0, 0.0, 0.0, 0.0);
-        let d = dlqr(&dyn4(&a), &col(&b), &diag(&Vector4::new(1.0, 0.0, 0.0, 0.0)), 1.0).unwrap();
+        let d = dlqr(&dynamic(&a), &dynamic(&b), &diag(&Vector4::new(1.0, 0.0, 0.0, 0.0)), 1.0).unwrap();
         // X = a^2 X - a^2 X^2 / (1 + X) + 1  =>  X^2 - 4X - 1 = 0.
         let x = 2.0 + 5f64.sqrt();
         assert!((d.x[(0, 0)] - x).abs() < 1e-12 * x);
@@ -312,18 +295,21 @@ mod tests {
         let q = Vector4::new(1.0, 0.1, 1.0, 0.1);
         // The torque reaches no state: every unstable mode is out of its reach.
         let q = diag(&q);
-        assert!(matches!(dlqr(&dyn4(&a), &col(&Vector4::zeros()), &q, 1.0), Err(DesignError::NotStabilizable { .. })));
+        assert!(matches!(
+            dlqr(&dynamic(&a), &dynamic(&Vector4::zeros()), &q, 1.0),
+            Err(DesignError::NotStabilizable { .. })
+        ));
         // An unstable mode decoupled from the input.
         let mut decoupled = Matrix4::from_diagonal(&Vector4::new(1.2, 0.5, 0.5, 0.5));
         decoupled[(1, 2)] = 0.3;
-        let got = dlqr(&dyn4(&decoupled), &col(&Vector4::new(0.0, 1.0, 1.0, 1.0)), &q, 1.0);
+        let got = dlqr(&dynamic(&decoupled), &dynamic(&Vector4::new(0.0, 1.0, 1.0, 1.0)), &q, 1.0);
         assert!(
             matches!(got, Err(DesignError::NotStabilizable { modulus }) if (modulus - 1.2).abs() < 1e-9),
             "{got:?}"
         );
         let mut bad = a;
         bad[(2, 1)] = f64::NAN;
-        assert_eq!(dlqr(&dyn4(&bad), &col(&b), &q, 1.0), Err(DesignError::NotFinite));
+        assert_eq!(dlqr(&dynamic(&bad), &dynamic(&b), &q, 1.0), Err(DesignError::NotFinite));
     }
 
     #[test]

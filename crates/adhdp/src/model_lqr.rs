@@ -24,7 +24,7 @@ use crate::config::{LearnerConfig, LqrExplore};
 use crate::lqr::{self, Design, dot};
 use crate::rng::LearnerRng;
 use crate::weights::{
-    DesignRows, LinearModelState, WeightsError, WeightsFile, dynamic_matrix, dynamic_rows, finite, flat_matrix,
+    DesignRows, LinearModelState, WeightsError, WeightsFile, dynamic_matrix, finite, flat_matrix, rows,
 };
 
 /// The regressor counts as singular when, with its diagonal scaled to ones, the reciprocal of
@@ -131,7 +131,7 @@ impl ModelLqrLearner {
 
     /// Fits and designs; on success the new design is in use.
     fn update(&mut self) -> ModelEvent {
-        let q = DVector::from_fn(self.cfg.states(), |i, _| self.cfg.lqr_weight(i));
+        let q = DVector::from_vec(self.cfg.cost_weights());
         let r = self.cfg.model_lqr.r;
         let result = self
             .fit()
@@ -295,10 +295,10 @@ impl Agent for ModelLqrLearner {
     fn weights(&self) -> WeightsFile {
         let state = LinearModelState {
             transitions: self.transitions,
-            info: dynamic_rows(&self.info),
-            cross: dynamic_rows(&self.cross),
+            info: rows(&self.info),
+            cross: rows(&self.cross),
             design: self.design.as_ref().map(Into::into),
-            lqr_weights: (0..self.cfg.states()).map(|i| self.cfg.lqr_weight(i)).collect(),
+            lqr_weights: self.cfg.cost_weights(),
             lqr_r: self.cfg.model_lqr.r,
         };
         WeightsFile::linear_model(self.trial - 1, state)
@@ -327,8 +327,7 @@ impl Agent for ModelLqrLearner {
 /// The weights file's form of model_lqr's learned state: this learner writes and reads it.
 impl From<&LinearDesign> for DesignRows {
     fn from(d: &LinearDesign) -> Self {
-        let flat = |m: &DMatrix<f64>| (0..m.nrows()).flat_map(|i| (0..m.ncols()).map(move |k| m[(i, k)])).collect();
-        Self { a: dynamic_rows(&d.a), b: flat(&d.b), x: dynamic_rows(&d.x), k: flat(&d.k) }
+        Self { a: rows(&d.a), b: rows(&d.b).concat(), x: rows(&d.x), k: rows(&d.k).concat() }
     }
 }
 
@@ -342,7 +341,7 @@ impl WeightsFile {
         self.check(cfg)?;
         let state = self.linear_model.as_ref().ok_or(WeightsError::Mismatch("it holds no linear model".into()))?;
         let (n, m) = (cfg.states(), cfg.actuators());
-        let weights: Vec<f64> = (0..n).map(|i| cfg.lqr_weight(i)).collect();
+        let weights = cfg.cost_weights();
         let r = cfg.model_lqr.r;
         if state.lqr_weights != weights || state.lqr_r != r {
             return Err(WeightsError::Mismatch(format!(
@@ -375,10 +374,10 @@ impl WeightsFile {
         let (n, m) = (cfg.states(), cfg.actuators());
         let state = LinearModelState {
             transitions: 0,
-            info: dynamic_rows(&DMatrix::zeros(n + m, n + m)),
-            cross: dynamic_rows(&DMatrix::zeros(n + m, n)),
+            info: rows(&DMatrix::zeros(n + m, n + m)),
+            cross: rows(&DMatrix::zeros(n + m, n)),
             design: Some((&design).into()),
-            lqr_weights: (0..n).map(|i| cfg.lqr_weight(i)).collect(),
+            lqr_weights: cfg.cost_weights(),
             lqr_r: cfg.model_lqr.r,
         };
         Self::linear_model(0, state)

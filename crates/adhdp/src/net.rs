@@ -15,7 +15,6 @@ use crate::rng::LearnerRng;
 
 crate::choice::choice! {
     /// Hidden-layer (and actor-output) activation.
-    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
     pub enum Activation {
         /// `(1 - e^-z) / (1 + e^-z)` = tanh(z / 2), as in Si & Wang's program.
         BipolarSigmoid = "bipolar_sigmoid": "(1 - e^-z)/(1 + e^-z)",

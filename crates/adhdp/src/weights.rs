@@ -175,17 +175,26 @@ impl From<WeightsFileV1> for WeightsFile {
     }
 }
 
-pub(crate) fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Vec<Vec<f64>> {
-    (0..R).map(|i| (0..C).map(|k| m[(i, k)]).collect()).collect()
+/// A matrix as rows, of any size, fixed or dynamic.
+pub(crate) fn rows<R: nalgebra::Dim, C: nalgebra::Dim, S: nalgebra::RawStorage<f64, R, C>>(
+    m: &nalgebra::Matrix<f64, R, C, S>,
+) -> Vec<Vec<f64>> {
+    (0..m.nrows()).map(|i| (0..m.ncols()).map(|k| m[(i, k)]).collect()).collect()
+}
+
+/// Whether `rows` are `r` rows of `c` entries, or a message naming the matrix.
+fn shaped(name: &str, rows: &[Vec<f64>], r: usize, c: usize) -> Result<(), WeightsError> {
+    if rows.len() != r || rows.iter().any(|row| row.len() != c) {
+        return Err(WeightsError::Mismatch(format!("{name} must be {r} x {c}")));
+    }
+    Ok(())
 }
 
 pub(crate) fn matrix<const R: usize, const C: usize>(
     name: &str,
     rows: &[Vec<f64>],
 ) -> Result<SMatrix<f64, R, C>, WeightsError> {
-    if rows.len() != R || rows.iter().any(|r| r.len() != C) {
-        return Err(WeightsError::Mismatch(format!("{name} must be {R} x {C}")));
-    }
+    shaped(name, rows, R, C)?;
     Ok(SMatrix::from_fn(|i, k| rows[i][k]))
 }
 
@@ -196,11 +205,6 @@ pub(crate) fn vector<const R: usize>(name: &str, v: &[f64]) -> Result<SVector<f6
     Ok(SVector::from_fn(|i, _| v[i]))
 }
 
-/// A matrix as rows, of any size.
-pub(crate) fn dynamic_rows(m: &nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
-    (0..m.nrows()).map(|i| (0..m.ncols()).map(|k| m[(i, k)]).collect()).collect()
-}
-
 /// A matrix of `r` x `c` from its rows, or a message naming it.
 pub(crate) fn dynamic_matrix(
     name: &str,
@@ -208,9 +212,7 @@ pub(crate) fn dynamic_matrix(
     r: usize,
     c: usize,
 ) -> Result<nalgebra::DMatrix<f64>, WeightsError> {
-    if rows.len() != r || rows.iter().any(|row| row.len() != c) {
-        return Err(WeightsError::Mismatch(format!("{name} must be {r} x {c}")));
-    }
+    shaped(name, rows, r, c)?;
     Ok(nalgebra::DMatrix::from_fn(r, c, |i, k| rows[i][k]))
 }
 

@@ -206,15 +206,12 @@ impl Signals {
                 "Failure signal from the plant: true on the step that ends the trial (the learner's reward -1)",
             )
             .bind(move |s| s.input(failure) < 0.0, move |s, v| s.set_input(failure, if v { -1.0 } else { 0.0 })),
-            FailureInput::Box(_) => Variable::output(
+            FailureInput::Box(_) => output(
                 "failed",
-                0,
-                Variability::Discrete,
                 VarType::Boolean { start: Some(false) },
                 "The controller's failure box: true on the step where a state reached its failure_bound (the learner's \
                  reward -1, the trial ends); the master restarts the plant",
             )
-            .exact()
             .read(|s| s.last.failure),
         };
         vars.push(from_plant);
@@ -471,7 +468,6 @@ impl Model for ControllerSlave {
     fn instantiate(ctx: &InstantiateContext) -> Result<Self, String> {
         // Every variable at its start value: the learner's defaults, no inputs yet, nothing learned.
         let mut slave = Self { resource_dir: ctx.resource_dir.clone(), ..Self::default() };
-        slave.inputs = vec![0.0; slave.cfg.states() + 1];
         if let Some(path) = ctx.resource_dir.as_ref().map(|d| d.join(INTERFACE_FILE)).filter(|p| p.exists()) {
             let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
             let packaged = Packaged::from_toml(&text).map_err(|e| format!("{}: {e}", path.display()))?;
@@ -480,8 +476,9 @@ impl Model for ControllerSlave {
             }
             slave.cfg = packaged.config;
             slave.interface = Some(text);
-            slave.inputs = vec![0.0; slave.cfg.states() + 1];
         }
+        // The states the learner takes, then the reward.
+        slave.inputs = vec![0.0; slave.cfg.states() + 1];
         Ok(slave)
     }
 

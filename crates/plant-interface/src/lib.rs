@@ -290,12 +290,7 @@ impl PlantInterface {
                 let state =
                     key.strip_prefix(STATE_WEIGHT_PREFIX).and_then(|s| self.states.iter().position(|x| x.name == s));
                 if let Some(i) = state {
-                    let weight = match value {
-                        toml::Value::Float(v) => *v,
-                        toml::Value::Integer(v) => *v as f64,
-                        other => return Err(format!("learner.options.{key}: {other} is not a number")),
-                    };
-                    plant.states[i].weight = weight;
+                    plant.states[i].weight = real(value).map_err(|e| format!("learner.options.{key}: {e}"))?;
                     continue;
                 }
             }
@@ -317,13 +312,21 @@ impl PlantInterface {
     }
 }
 
+/// A real from a TOML float or integer.
+fn real(value: &toml::Value) -> Result<f64, String> {
+    match value {
+        toml::Value::Float(v) => Ok(*v),
+        toml::Value::Integer(v) => Ok(*v as f64),
+        other => Err(format!("{other} is not a number")),
+    }
+}
+
 /// Sets one option from its TOML value: a real from a float or an integer, an integer, a flag, a
 /// choice by its name or its code.
 fn set(option: &adhdp::LearnerOption, cfg: &mut LearnerConfig, value: &toml::Value) -> Result<(), String> {
     use toml::Value as V;
     match (option.access, value) {
-        (Access::Real(_, set), V::Float(v)) => set(cfg, *v),
-        (Access::Real(_, set), V::Integer(v)) => set(cfg, *v as f64),
+        (Access::Real(_, set), value) => set(cfg, real(value)?),
         (Access::Integer(_, set), V::Integer(v)) => {
             option.check_integer(*v)?;
             set(cfg, *v)
