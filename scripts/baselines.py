@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The learners a reinforcement-learning user would pick instead, through the Gymnasium
-environments of the plant FMUs (harness.envs), under the paper's protocol: one trial is one
+environments of the plant FMUs (pendubot_adhdp.envs), under the paper's protocol: one trial is one
 episode, a run succeeds when an episode lasts 6000 steps (truncated), and fails after
 --max-trials episodes (300). Run k plays seed first_seed + k: the environment is reset with it
 (so the trial starts are the FMU's seeded stream, as for every learner of "Learners side by
@@ -30,8 +30,8 @@ import time
 from pathlib import Path
 
 import numpy as np
-from harness.fmu import ROOT
-from harness.report import summarize
+from pendubot_adhdp.handle import ROOT
+from pendubot_adhdp.report import summarize
 
 OUT = ROOT / "results" / "baselines"
 PLANTS = ("pendubot", "pendubot_lab")
@@ -61,7 +61,7 @@ DQN_ZOO = {
 
 
 def make_env(plant, success_steps):
-    from harness.envs import PlantEnv
+    from pendubot_adhdp.envs import PlantEnv
 
     return PlantEnv(plant, success_steps=success_steps)
 

@@ -4,7 +4,7 @@ measured in one process, in rounds that alternate the loops (the median round is
 
   fmpy doStep        FMU2Slave.doStep alone, the plant restarting its trials itself
   fmpy step loop     setReal(actuator), doStep, getReal(the four states and r): a plant step by hand
-  env.step           PlantEnv.step (harness.envs), resetting after each episode
+  env.step           PlantEnv.step (pendubot_adhdp.envs), resetting after each episode
   env.step, held     the same with each action held for 10 steps (the torque is set only when it changes)
   gym.make step      the same through gymnasium.make's wrappers (order enforcing, passive checker)
 
@@ -18,9 +18,9 @@ import statistics
 import time
 
 import gymnasium as gym
-import harness.envs
-from harness.doc import replace_block
-from harness.fmu import DIST, ROOT, Fmu
+import pendubot_adhdp.envs
+from pendubot_adhdp.doc import replace_block
+from pendubot_adhdp.handle import DIST, ROOT, Fmu
 
 
 def fmpy_loops(spec, n):
@@ -77,10 +77,10 @@ def main():
     ap.add_argument("--doc", action="store_true", help="write the figures into docs/gymnasium.md")
     args = ap.parse_args()
     results = {}
-    for env_id, plant in harness.envs.ENV_IDS.items():
-        spec = harness.envs.SPECS[plant]
+    for env_id, plant in pendubot_adhdp.envs.ENV_IDS.items():
+        spec = pendubot_adhdp.envs.SPECS[plant]
         inst, fmu, do_step, step_loop = fmpy_loops(spec, args.steps)
-        env = harness.envs.PlantEnv(plant)
+        env = pendubot_adhdp.envs.PlantEnv(plant)
         made = gym.make(env_id)
         loops = {
             "fmpy doStep": do_step,

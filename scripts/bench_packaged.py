@@ -17,8 +17,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts"))
-from harness.cosim import coupled_run  # noqa: E402
-from harness.fmu import Fmu, refs  # noqa: E402
+from pendubot_adhdp.cosim import coupled_run  # noqa: E402
+from pendubot_adhdp.handle import Fmu, refs  # noqa: E402
 
 ALGORITHMS = {"adhdp": 0, "hdp": 1, "model_lqr": 2}
 INPUTS = ("q1", "dq1", "q2", "dq2", "r")

@@ -19,7 +19,7 @@ import tempfile
 import zipfile
 from pathlib import Path
 
-from harness.params import native_run
+from pendubot_adhdp.params import native_run
 
 ROOT = Path(__file__).resolve().parents[1]
 SSP = ROOT / "dist" / "PendubotADHDP.ssp"

@@ -28,11 +28,11 @@ from multiprocessing import Pool
 from pathlib import Path
 
 import numpy as np
-from harness.cosim import coupled_run
-from harness.fmu import DIST, ROOT, Fmu
-from harness.lqr import designs, linearize
-from harness.params import choices
-from harness.report import Z95, pyplot, save_figure, wilson
+from pendubot_adhdp.cosim import coupled_run
+from pendubot_adhdp.handle import DIST, ROOT, Fmu
+from pendubot_adhdp.lqr import designs, linearize
+from pendubot_adhdp.params import choices
+from pendubot_adhdp.report import Z95, pyplot, save_figure, wilson
 
 Q = np.diag([10.0, 1.0, 10.0, 1.0])
 # Each learner: its name, the controller start values it trains with, its weights file.

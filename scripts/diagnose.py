@@ -20,10 +20,10 @@ import json
 import subprocess
 
 import numpy as np
-from harness.doc import replace_block
-from harness.fmu import DIST, ROOT, Fmu
-from harness.lqr import designs, linearize
-from harness.report import pyplot, save_figure
+from pendubot_adhdp.doc import replace_block
+from pendubot_adhdp.handle import DIST, ROOT, Fmu
+from pendubot_adhdp.lqr import designs, linearize
+from pendubot_adhdp.report import pyplot, save_figure
 
 Q = np.diag([10.0, 1.0, 10.0, 1.0])
 R = np.array([[1.0]])

@@ -31,10 +31,10 @@ import tempfile
 from multiprocessing import Pool
 from pathlib import Path
 
-from harness.cosim import coupled_run
-from harness.fmu import DIST, ROOT, Fmu
-from harness.params import choices, native_run
-from harness.report import wilson
+from pendubot_adhdp.cosim import coupled_run
+from pendubot_adhdp.handle import DIST, ROOT, Fmu
+from pendubot_adhdp.params import choices, native_run
+from pendubot_adhdp.report import wilson
 
 RUNNER = ROOT / "target" / "release" / "adhdp-run"
 OUT = ROOT / "results" / "pretrain"

@@ -21,8 +21,8 @@ import sys
 import tempfile
 from pathlib import Path
 
-from harness.doc import replace_block
-from harness.report import cell_text, published, pyplot, save_figure
+from pendubot_adhdp.doc import replace_block
+from pendubot_adhdp.report import cell_text, published, pyplot, save_figure
 
 ROOT = Path(__file__).resolve().parents[1]
 

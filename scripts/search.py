@@ -35,9 +35,9 @@ import subprocess
 import sys
 from pathlib import Path
 
-from harness import params
-from harness.doc import replace_block
-from harness.report import cell_text
+from pendubot_adhdp import params
+from pendubot_adhdp.doc import replace_block
+from pendubot_adhdp.report import cell_text
 
 ROOT = Path(__file__).resolve().parents[1]
 

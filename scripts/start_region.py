@@ -2,7 +2,7 @@
 """How far from upright can the pendubot be brought back with |tau| <= 0.5 N.m?
 
 Runs a continuous LQR design (python-control, Q = diag(10, 1, 10, 1), R = 1, on the FMU's
-linearization, harness.lqr) through dist/Pendubot.fmu from random start states, applied saturated
+linearization, pendubot_adhdp.lqr) through dist/Pendubot.fmu from random start states, applied saturated
 (clip(-Kx, +-0.5)) and bang-bang (0.5 sign(-Kx)), and prints the share of starts that stay in the
 failure box for the whole horizon. The FMU draws the starts itself (q_spread, seed = start index),
 so the table describes the plant's own start distribution. Used to choose the default q_spread.
@@ -14,8 +14,8 @@ import argparse
 
 import control
 import numpy as np
-from harness.fmu import Fmu
-from harness.lqr import linearize
+from pendubot_adhdp.handle import Fmu
+from pendubot_adhdp.lqr import linearize
 
 STATE = ("q1", "dq1", "q2", "dq2")
 

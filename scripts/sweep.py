@@ -13,7 +13,7 @@ option names, the same for adhdp-run and the FMUs (`adhdp-run options`, docs/lea
 Each finished task appends one line to <out>/tasks.jsonl, so an interrupted sweep resumes where
 it stopped: tasks already in the file are not run again. Each line carries the sweep's key, a
 hash of the spec, the preset's text and the code that ran (the runner binary, or the FMUs and the
-harness in fmpy mode); lines of another key (a rebuilt runner, a changed preset or --set) are
+package in fmpy mode); lines of another key (a rebuilt runner, a changed preset or --set) are
 ignored, so a resumed sweep never mixes runs of different code or options. The summary (success rate with a 95 %
 Wilson interval, trials to success, divergences) goes to <out>/summary.{csv,json,md}, every run to
 <out>/runs.csv, and plots to <out>/success_vs_<key>.png (and heatmap.png for two keys)."""
@@ -26,8 +26,9 @@ import os
 import tomllib
 from pathlib import Path
 
-from harness import params
-from harness.report import interval_text, pyplot, rate_text, save_figure, summarize, trials_text
+from pendubot_adhdp import params
+from pendubot_adhdp.paths import DIST, PACKAGE
+from pendubot_adhdp.report import interval_text, pyplot, rate_text, save_figure, summarize, trials_text
 
 ROOT = Path(__file__).resolve().parents[1]
 FMU_NAMES = ("Pendubot.fmu", "CartPole.fmu", "ADHDPController.fmu")
@@ -82,7 +83,7 @@ def tasks(spec, grid):
 
 def code(mode, runner):
     """What a task runs besides its options, read once, as the workers receive it: the runner
-    binary, or the FMUs of dist/ and a zip of scripts/harness/ (dated 1980, so that its bytes are
+    binary, or the FMUs of dist/ and a zip of python/pendubot_adhdp/ (dated 1980, so that its bytes are
     those of the modules alone)."""
     import io
     import zipfile
@@ -91,12 +92,12 @@ def code(mode, runner):
         if not runner.is_file():
             raise SystemExit(f"sweep: no runner binary at {runner}: run scripts/build")
         return {"runner": runner.read_bytes()}
-    harness = io.BytesIO()
-    with zipfile.ZipFile(harness, "w") as z:
-        for f in sorted((ROOT / "scripts" / "harness").glob("*.py")):
-            z.writestr(zipfile.ZipInfo(f"harness/{f.name}", date_time=(1980, 1, 1, 0, 0, 0)), f.read_bytes())
-    files = {name: (ROOT / "dist" / name).read_bytes() for name in FMU_NAMES}
-    files["harness.zip"] = harness.getvalue()
+    package = io.BytesIO()
+    with zipfile.ZipFile(package, "w") as z:
+        for f in sorted(PACKAGE.glob("*.py")):
+            z.writestr(zipfile.ZipInfo(f"pendubot_adhdp/{f.name}", date_time=(1980, 1, 1, 0, 0, 0)), f.read_bytes())
+    files = {name: (DIST / name).read_bytes() for name in FMU_NAMES}
+    files["pendubot_adhdp.zip"] = package.getvalue()
     return files
 
 
@@ -182,16 +183,14 @@ def plots(spec, summary, out):
 
 def ship(client, mode, code):
     """Makes the task and its inputs reach the workers through Dask alone. The task module
-    (harness/sweeptask.py) is loaded under a name no other process can import, so its function is
+    (pendubot_adhdp/sweeptask.py) is loaded under a name no other process can import, so its function is
     pickled by value with each task: neither the scheduler, which unpickles the task graph, nor
     the workers need any of this repository. The code (see `code`: the runner binary, or in fmpy
-    mode the FMUs and a zip of the harness) is scattered to every worker once (a worker that joins
+    mode the FMUs and a zip of the package) is scattered to every worker once (a worker that joins
     later fetches it from a peer). Returns the module and the scattered payload."""
     import importlib.util
 
-    spec = importlib.util.spec_from_file_location(
-        "pendubot_adhdp_sweeptask", ROOT / "scripts" / "harness" / "sweeptask.py"
-    )
+    spec = importlib.util.spec_from_file_location("pendubot_adhdp_sweeptask", PACKAGE / "sweeptask.py")
     task = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(task)
     payload = {"runner": None, "files": None}

@@ -36,6 +36,7 @@ use experiment::ExperimentConfig;
 #[derive(Parser)]
 #[command(
     name = "adhdp-run",
+    version,
     about = "ADHDP(λ), HDP(λ) and model_lqr on the pendubot and the cart-pole: Table I, sweeps and benchmarks, in-process"
 )]
 struct Cli {

@@ -62,7 +62,7 @@ fn resolve(tree: &Value, key: &str) -> Result<String, String> {
 
 /// The one value parser of `--set` and `--grid` values: `true`/`false` in any case, then JSON (a
 /// number, a list), else the text as a string (a choice's name). The Python harness parses the
-/// same way (`harness.params.parse_value`).
+/// same way (`pendubot_adhdp.params.parse_value`).
 pub fn parse_value(raw: &str) -> Value {
     let raw = raw.trim();
     if raw.eq_ignore_ascii_case("true") || raw.eq_ignore_ascii_case("false") {

@@ -13,8 +13,8 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Model
 from fmpy.validation import validate_fmu
 from gymnasium.envs.classic_control.cartpole import CartPoleEnv
-from harness.cosim import coupled_run
-from harness.fmu import Fmu
+from pendubot_adhdp.cosim import coupled_run
+from pendubot_adhdp.handle import Fmu
 
 # presets/cartpole-si.toml in FMU parameter names.
 SI_CONTROLLER = {

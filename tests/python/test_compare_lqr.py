@@ -7,8 +7,8 @@ import sys
 
 import numpy as np
 from conftest import ROOT, fmu_file
-from harness.fmu import Fmu
-from harness.lqr import designs, linearize, linearize_by_differences
+from pendubot_adhdp.handle import Fmu
+from pendubot_adhdp.lqr import designs, linearize, linearize_by_differences
 from pendubot_reference import linearization
 
 

@@ -11,9 +11,9 @@ import pytest
 from conftest import ROOT, fmu_file
 from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
-from harness.cosim import coupled_run
-from harness.fmu import Fmu
-from harness.params import choices
+from pendubot_adhdp.cosim import coupled_run
+from pendubot_adhdp.handle import Fmu
+from pendubot_adhdp.params import choices
 
 RUNNER = ROOT / "target" / "release" / "adhdp-run"
 
@@ -299,7 +299,7 @@ def test_weights_file_round_trip_and_corruption(fmus, tmp_path):
 
 RESTORE = r"""
 import sys, json
-from harness.fmu import Fmu
+from pendubot_adhdp.handle import Fmu
 ctrl = Fmu(sys.argv[1])
 inst = ctrl.instance("restored", algorithm=int(sys.argv[4]))
 state = inst.slave.deSerializeFMUstate(open(sys.argv[2], "rb").read())
@@ -375,7 +375,8 @@ def test_table1_script_agrees_with_the_native_runner(tmp_path):
     proc = subprocess.run(
         [
             sys.executable,
-            str(ROOT / "scripts" / "table1.py"),
+            "-m",
+            "pendubot_adhdp.benchmark",
             "--runs",
             "2",
             "--max-trials",

@@ -10,8 +10,8 @@ from conftest import ROOT, fmu_file
 from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
-from harness.cosim import coupled_run
-from harness.fmu import Fmu
+from pendubot_adhdp.cosim import coupled_run
+from pendubot_adhdp.handle import Fmu
 
 MODELS = ["Pendubot", "CartPole", "ADHDPController"]
 

@@ -1,7 +1,7 @@
 """Controllers packaged for plants the project did not write, built with PythonFMU: an inverted
 pendulum (tests/python/plants/pendulum.py: two states, one torque), a rotary inverted pendulum
 (rotary.py: four states) and three pendulums coupled by springs (chain.py: six states, two motors),
-each with a Boolean failure output and no restart of its own, coupled through fmpy by harness.loop
+each with a Boolean failure output and no restart of its own, coupled through fmpy by pendubot_adhdp.loop
 (the plant initialized afresh for each trial), with interface files and the packager as
 docs/own-plant.md shows them; each with continuous and with bang-bang actuators."""
 
@@ -13,9 +13,9 @@ from pathlib import Path
 import pytest
 from conftest import DIST, ROOT
 from fmpy.validation import validate_fmu
-from harness.fmu import Fmu
-from harness.loop import interface_run
-from harness.report import wilson
+from pendubot_adhdp.handle import Fmu
+from pendubot_adhdp.loop import interface_run
+from pendubot_adhdp.report import wilson
 
 PLANTS = Path(__file__).resolve().parent / "plants"
 RUNNER = ROOT / "target/release/adhdp-run"

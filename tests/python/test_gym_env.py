@@ -1,4 +1,4 @@
-"""The plant FMUs as Gymnasium environments (harness.envs): Gymnasium's own checker passes, seeded
+"""The plant FMUs as Gymnasium environments (pendubot_adhdp.envs): Gymnasium's own checker passes, seeded
 resets give the FMU's seeded trials (the same starts and, under the same policy, the same trial
 lengths as the fmpy master), bad actions and refused calls raise errors that name the cause, and
 close() frees the instance."""
@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 from conftest import fmu_file
 from gymnasium.utils.env_checker import check_env
-from harness.cosim import coupled_run
-from harness.envs import ENV_IDS, PlantEnv, PlantFmuError
-from harness.fmu import Fmu
+from pendubot_adhdp.cosim import coupled_run
+from pendubot_adhdp.envs import ENV_IDS, PlantEnv, PlantFmuError
+from pendubot_adhdp.handle import Fmu
 
 PLANT_FMU = {"pendubot": "Pendubot", "pendubot_lab": "Pendubot", "cartpole": "CartPole"}
 
@@ -234,8 +234,8 @@ def test_other_fmpy_instances_log_as_before_after_an_environment_is_gone():
 
     script = f"""
 import gc
-from harness.envs import PlantEnv
-from harness.fmu import Fmu
+from pendubot_adhdp.envs import PlantEnv
+from pendubot_adhdp.handle import Fmu
 env = PlantEnv("pendubot", fmu_path={fmu_file("Pendubot")!r})
 env.reset(seed=1)
 env.close()

@@ -1,4 +1,4 @@
-"""Gymnasium environments from a plant interface file (harness.interface_env.InterfaceEnv), for
+"""Gymnasium environments from a plant interface file (pendubot_adhdp.interface_env.InterfaceEnv), for
 the shipped plants and for a plant the project did not write (an inverted pendulum with two
 states and a continuous torque, built with PythonFMU): Gymnasium's checker finds nothing, the
 episodes are the existing environment's for the shipped pendubot, the actions reach the FMU as
@@ -17,8 +17,8 @@ import numpy as np
 import pytest
 from conftest import DIST, ROOT
 from gymnasium.utils.env_checker import check_env
-from harness.envs import PlantEnv
-from harness.interface_env import InterfaceEnv
+from pendubot_adhdp.envs import PlantEnv
+from pendubot_adhdp.interface_env import InterfaceEnv
 
 PLANTS = Path(__file__).resolve().parent / "plants"
 PENDULUM_INTERFACE = (PLANTS / "pendulum.toml").read_text()

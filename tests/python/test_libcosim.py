@@ -16,9 +16,9 @@ SSPS = sorted(DIST.glob("*.ssp"))
 
 
 def play(ssp, seed, seconds, lqr_delay=1):
-    """harness.libcosim.play in its own process (an engine crash fails the test, not pytest)."""
+    """pendubot_adhdp.libcosim.play in its own process (an engine crash fails the test, not pytest)."""
     done = subprocess.run(
-        [sys.executable, "-m", "harness.libcosim", str(ssp), str(seed), str(seconds), str(lqr_delay)],
+        [sys.executable, "-m", "pendubot_adhdp.libcosim", str(ssp), str(seed), str(seconds), str(lqr_delay)],
         capture_output=True,
         text=True,
         cwd=ROOT / "scripts",

@@ -11,8 +11,8 @@ import zipfile
 import pytest
 from conftest import DIST, ROOT
 from fmpy.validation import validate_fmu
-from harness.cosim import coupled_run
-from harness.fmu import Fmu, FmuError
+from pendubot_adhdp.cosim import coupled_run
+from pendubot_adhdp.handle import Fmu, FmuError
 
 RUNNER = ROOT / "target" / "release" / "adhdp-run"
 INTERFACES = ROOT / "interfaces"

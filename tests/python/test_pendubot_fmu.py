@@ -12,7 +12,7 @@ import pytest
 from conftest import ROOT
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
-from harness.fmu import Fmu
+from pendubot_adhdp.handle import Fmu
 from pendubot_reference import derivative, linearization
 from scipy.integrate import solve_ivp
 
@@ -201,7 +201,7 @@ def test_linearization_through_the_fmu_matches_analytic(pendubot_fmu):
 
 RESTORE_SCRIPT = r"""
 import json, sys
-from harness.fmu import Fmu
+from pendubot_adhdp.handle import Fmu
 path, blob_file, t0 = sys.argv[1], sys.argv[2], float(sys.argv[3])
 plant = Fmu(path)
 inst = plant.instance("restored")

@@ -15,6 +15,8 @@ use crate::net::{Activation, Actor, Critic, ModelNet};
 
 pub const FORMAT: &str = "pendubot-adhdp weights";
 pub const VERSION: u32 = 2;
+/// What a file records as its writer: the project and its one version (the cargo workspace's).
+pub const WRITER: &str = concat!("pendubot-adhdp ", env!("CARGO_PKG_VERSION"));
 
 #[derive(Debug, thiserror::Error)]
 pub enum WeightsError {
@@ -125,6 +127,10 @@ pub struct LinearModelState {
 pub struct WeightsFile {
     pub format: String,
     pub version: u32,
+    /// The program that wrote the file ([`WRITER`]; information only: a file of any writer is
+    /// read, and files written before it was recorded have none).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub writer: String,
     pub algorithm: Algorithm,
     /// Trials completed with these weights (information only).
     pub trials: u32,
@@ -166,6 +172,7 @@ impl From<WeightsFileV1> for WeightsFile {
         Self {
             format: v1.format,
             version: v1.version,
+            writer: String::new(),
             algorithm: Algorithm::Adhdp,
             trials: v1.trials,
             settled: false,
@@ -296,7 +303,16 @@ impl ModelWeights {
 
 impl WeightsFile {
     fn new(algorithm: Algorithm, trials: u32, settled: bool) -> Self {
-        Self { format: FORMAT.into(), version: VERSION, algorithm, trials, settled, networks: None, linear_model: None }
+        Self {
+            format: FORMAT.into(),
+            version: VERSION,
+            writer: WRITER.into(),
+            algorithm,
+            trials,
+            settled,
+            networks: None,
+            linear_model: None,
+        }
     }
 
     /// An adhdp or hdp learner's networks (`model` is hdp's model network).

@@ -54,3 +54,125 @@ pub fn read_archive(path: &Path) -> Result<Vec<Entry>, String> {
     }
     Ok(entries)
 }
+
+/// One FMU from the FMUs of one model built on several platforms: every file but the binaries
+/// must be byte-identical in all of them (the model description, the resources: one source, one
+/// build per platform), and each platform folder of `binaries/` may come from one input only.
+/// The entries come in a fixed order: the model description, the binaries by path, the rest in
+/// the first input's order; the message names the file and the inputs that disagree.
+pub fn merge_platforms(inputs: &[&Path]) -> Result<Vec<Entry>, String> {
+    let Some(first) = inputs.first() else {
+        return Err("merging needs at least one FMU".into());
+    };
+    let is_binary = |e: &Entry| e.name.starts_with("binaries/");
+    let mut shared: Option<Vec<Entry>> = None;
+    // (platform folder, entry, the index of the input it came from)
+    let mut binaries: Vec<(String, Entry, usize)> = Vec::new();
+    for (i, &input) in inputs.iter().enumerate() {
+        let (bins, rest): (Vec<Entry>, Vec<Entry>) = read_archive(input)?.into_iter().partition(is_binary);
+        if bins.is_empty() {
+            return Err(format!("{}: no binaries/", input.display()));
+        }
+        match &shared {
+            None => {
+                if !rest.iter().any(|e| e.name == "modelDescription.xml") {
+                    return Err(format!("{}: no modelDescription.xml", input.display()));
+                }
+                shared = Some(rest);
+            }
+            Some(base) => {
+                let names = |v: &[Entry]| v.iter().map(|e| e.name.clone()).collect::<Vec<_>>();
+                if names(base) != names(&rest) {
+                    return Err(format!(
+                        "{} and {} hold different files besides binaries/: {:?} against {:?}",
+                        first.display(),
+                        input.display(),
+                        names(base),
+                        names(&rest)
+                    ));
+                }
+                if let Some((a, _)) = rest.iter().zip(base).find(|(a, b)| a.bytes != b.bytes) {
+                    return Err(format!("{} differs between {} and {}", a.name, first.display(), input.display()));
+                }
+            }
+        }
+        for bin in bins {
+            let folder = bin.name.split('/').nth(1).unwrap_or_default().to_owned();
+            if let Some((_, _, other)) = binaries.iter().find(|(f, _, from)| *f == folder && *from != i) {
+                let other = inputs[*other].display();
+                return Err(format!("binaries/{folder} is in both {other} and {}", input.display()));
+            }
+            binaries.push((folder, bin, i));
+        }
+    }
+    binaries.sort_by(|a, b| a.1.name.cmp(&b.1.name));
+    let mut rest = shared.expect("one input at least");
+    let description = rest.remove(rest.iter().position(|e| e.name == "modelDescription.xml").expect("checked"));
+    let mut merged = vec![description];
+    merged.extend(binaries.into_iter().map(|(_, e, _)| e));
+    merged.extend(rest);
+    Ok(merged)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MD: &[u8] = b"<fmiModelDescription/>";
+
+    /// An FMU in `dir` with the model description `md`, one library and, with `resource`, one resource.
+    fn fmu(dir: &Path, file: &str, md: &[u8], library: Option<(&str, &[u8])>, resource: bool) -> std::path::PathBuf {
+        let entry =
+            |name: &str, bytes: &[u8], executable| Entry { name: name.into(), bytes: bytes.to_vec(), executable };
+        let mut entries = vec![entry("modelDescription.xml", md, false)];
+        entries.extend(library.map(|(name, bytes)| entry(name, bytes, true)));
+        if resource {
+            entries.push(entry("resources/weights.json", b"{}", false));
+        }
+        let path = dir.join(file);
+        write_archive(&path, &entries).unwrap();
+        path
+    }
+
+    fn names(entries: &[Entry]) -> Vec<&str> {
+        entries.iter().map(|e| e.name.as_str()).collect()
+    }
+
+    #[test]
+    fn merging_keeps_every_platform_and_refuses_what_disagrees() {
+        let dir = std::env::temp_dir().join(format!("fmu-pack-merge-{}", std::process::id()));
+        let linux = fmu(&dir, "l.fmu", MD, Some(("binaries/linux64/M.so", b"elf")), true);
+        let win = fmu(&dir, "w.fmu", MD, Some(("binaries/win64/M.dll", b"pe")), true);
+        let mac = fmu(&dir, "m.fmu", MD, Some(("binaries/darwin64/M.dylib", b"macho")), true);
+        let merged = merge_platforms(&[&win, &linux, &mac]).unwrap();
+        assert_eq!(
+            names(&merged),
+            [
+                "modelDescription.xml",
+                "binaries/darwin64/M.dylib",
+                "binaries/linux64/M.so",
+                "binaries/win64/M.dll",
+                "resources/weights.json"
+            ]
+        );
+        assert_eq!(merged[2].bytes, b"elf");
+        assert!(merged[1].executable && !merged[4].executable);
+        // The order of the inputs does not matter.
+        assert_eq!(names(&merge_platforms(&[&mac, &win, &linux]).unwrap()), names(&merged));
+
+        let other_md = fmu(&dir, "o.fmu", b"<other/>", Some(("binaries/win64/M.dll", b"pe")), true);
+        let e = merge_platforms(&[&linux, &other_md]).err().unwrap();
+        assert!(e.starts_with("modelDescription.xml differs between") && e.contains("o.fmu"), "{e}");
+        let no_resource = fmu(&dir, "n.fmu", MD, Some(("binaries/win64/M.dll", b"pe")), false);
+        assert!(merge_platforms(&[&linux, &no_resource]).err().unwrap().contains("different files besides binaries/"));
+        let twice = fmu(&dir, "t.fmu", MD, Some(("binaries/linux64/M.so", b"elf2")), true);
+        let e = merge_platforms(&[&linux, &twice]).err().unwrap();
+        assert!(e.starts_with("binaries/linux64 is in both") && e.contains("l.fmu") && e.contains("t.fmu"), "{e}");
+        // The same build given twice.
+        assert!(merge_platforms(&[&linux, &linux]).err().unwrap().starts_with("binaries/linux64 is in both"));
+        let bare = fmu(&dir, "b.fmu", MD, None, true);
+        assert!(merge_platforms(&[&bare]).err().unwrap().ends_with("b.fmu: no binaries/"));
+        assert!(merge_platforms(&[]).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

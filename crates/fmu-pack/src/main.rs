@@ -5,6 +5,13 @@
 //! fmu-pack <modelDescription.xml> <shared library> <output.fmu> [--resource <file>]...
 //! ```
 //!
+//! or merges the FMUs of one model built on several platforms into one FMU with every platform's
+//! binaries (`fmu_pack::merge_platforms`: the model description and resources must be identical):
+//!
+//! ```text
+//! fmu-pack merge <output.fmu> <input.fmu>...
+//! ```
+//!
 //! The library is stored as `binaries/<platform>/<modelIdentifier>.<ext>`, with the model
 //! identifier read from the XML and the platform folder of its standard (`linux64`,
 //! `x86_64-linux`), and each `--resource` file as `resources/<file name>`. Entries carry a fixed timestamp so that equal inputs give
@@ -16,7 +23,10 @@ use quick_xml::events::Event;
 
 #[derive(Debug, thiserror::Error)]
 enum PackError {
-    #[error("usage: fmu-pack <modelDescription.xml> <shared library> <output.fmu> [--resource <file>]...")]
+    #[error(
+        "usage: fmu-pack <modelDescription.xml> <shared library> <output.fmu> [--resource <file>]...\n   \
+         or: fmu-pack merge <output.fmu> <input.fmu>..."
+    )]
     Usage,
     #[error("{0}: {1}")]
     Io(PathBuf, std::io::Error),
@@ -30,6 +40,8 @@ enum PackError {
     Version(PathBuf),
     #[error("writing the archive {0}")]
     Write(String),
+    #[error("{0}")]
+    Merge(String),
 }
 
 /// The `fmiVersion` and the `modelIdentifier` of the first interface element.
@@ -81,6 +93,16 @@ fn platform(fmi_version: &str) -> Result<&'static str, PackError> {
 
 fn run() -> Result<PathBuf, PackError> {
     let args: Vec<PathBuf> = std::env::args_os().skip(1).map(PathBuf::from).collect();
+    if args.first().is_some_and(|a| a == Path::new("merge")) {
+        let [_, out_path, inputs @ ..] = args.as_slice() else { return Err(PackError::Usage) };
+        if inputs.is_empty() {
+            return Err(PackError::Usage);
+        }
+        let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+        let entries = fmu_pack::merge_platforms(&inputs).map_err(PackError::Merge)?;
+        fmu_pack::write_archive(out_path, &entries).map_err(PackError::Write)?;
+        return Ok(out_path.clone());
+    }
     let (Some([xml_path, lib_path, out_path]), rest) = (args.get(..3), args.get(3..).unwrap_or_default()) else {
         return Err(PackError::Usage);
     };

@@ -229,6 +229,9 @@ struct Loop<'a> {
     step: String,
 }
 
+/// The SSD's generationTool: the project's tool and its one version (the cargo workspace's).
+const GENERATION_TOOL: &str = concat!("pendubot-adhdp ssp-pack ", env!("CARGO_PKG_VERSION"));
+
 fn ssd(l: &Loop) -> Result<String, SspError> {
     let (plant, plant_path, plant_file, plant_connectors) = &l.plant;
     let (ctrl, ctrl_path, ctrl_file, ctrl_connectors) = &l.ctrl;
@@ -236,7 +239,7 @@ fn ssd(l: &Loop) -> Result<String, SspError> {
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssd:SystemStructureDescription xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\" \
          xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" \
          xmlns:oms=\"https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd\" name=\"{}\" version=\"1.0\" \
-         generationTool=\"pendubot-adhdp ssp-pack\">\n  <ssd:System name=\"root\" description=\"The learning loop: {plant_file}'s state and reward into \
+         generationTool=\"{GENERATION_TOOL}\">\n  <ssd:System name=\"root\" description=\"The learning loop: {plant_file}'s state and reward into \
          {ctrl_file}, its action back; the controller's outputs depend directly on its inputs\">\n    <ssd:Elements>\n",
         l.name
     );

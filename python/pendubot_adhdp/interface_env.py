@@ -1,7 +1,7 @@
 """A Gymnasium environment for any Co-Simulation FMU (FMI 2.0 or 3.0), described by a plant
 interface file (docs/own-plant.md), the same file a controller is packaged from:
 
-    from harness.interface_env import InterfaceEnv
+    from pendubot_adhdp.interface_env import InterfaceEnv
 
     env = InterfaceEnv("interfaces/cartpole.toml", "dist/CartPole.fmu")
     obs, info = env.reset(seed=3)
@@ -31,7 +31,8 @@ import tomllib
 import gymnasium as gym
 import numpy as np
 
-from .fmu import DIST, ROOT, SEED_MAX, Fmu, FmuError, Instance
+from .handle import SEED_MAX, Fmu, FmuError, Instance
+from .registry import INTERFACE_ENV_IDS as ENV_IDS  # noqa: F401 (the ids of these environments)
 
 ACTUATIONS = ("bang_bang", "continuous")
 
@@ -228,22 +229,3 @@ class InterfaceEnv(gym.Env):
         if getattr(self, "fmu", None) is not None:
             self.fmu.close()
         super().close()
-
-
-# The shipped plants by their interface files, with continuous actions (PlantEnv's ids take
-# Discrete(2) actions).
-ENV_IDS = {
-    "pendubot_adhdp/PendubotContinuous-v0": ("pendubot.toml", "Pendubot.fmu"),
-    "pendubot_adhdp/CartPoleContinuous-v0": ("cartpole.toml", "CartPole.fmu"),
-}
-
-
-def register():
-    """Registers the ids of ENV_IDS with Gymnasium (idempotent; importing this module does it)."""
-    for env_id, (interface, fmu) in ENV_IDS.items():
-        if env_id not in gym.registry:
-            kwargs = {"interface": ROOT / "interfaces" / interface, "fmu_path": DIST / fmu, "actuation": "continuous"}
-            gym.register(id=env_id, entry_point="harness.interface_env:InterfaceEnv", kwargs=kwargs)
-
-
-register()

@@ -41,7 +41,7 @@ def summarize(runs):
     }
 
 
-PUBLISHED = Path(__file__).resolve().parents[2] / "crates" / "experiment" / "published.json"
+from .paths import PUBLISHED  # noqa: E402
 
 
 @cache

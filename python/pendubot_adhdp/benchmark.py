@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
 """Table I through fmpy: Pendubot.fmu and ADHDPController.fmu coupled at 10 ms by the Gauss-Seidel
-master of harness.cosim, the controller's algorithm at lambda = 0 and at its lambda (ADHDP and
+master of pendubot_adhdp.cosim, the controller's algorithm at lambda = 0 and at its lambda (ADHDP and
 ADHDP(lambda) by default; HDP and HDP(lambda); model_lqr alone, which has no trace) on the same
 seeds, runs in parallel processes. Prints the table beside the paper's, writes results/ (JSON,
 CSV, Markdown, PNG plots) and a speed report against the native runner on the same seeds.
 
-Run it through scripts/benchmark, which installs and builds what it needs first."""
+In a checkout, run it through scripts/benchmark, which installs and builds what it needs first;
+installed from the wheel, it is the command `pendubot-adhdp-benchmark`."""
 
 import argparse
 import json
@@ -17,10 +18,11 @@ import time
 from multiprocessing import Pool
 from pathlib import Path
 
-from harness import params
-from harness.cosim import MASTERS, coupled_run
-from harness.fmu import DIST, ROOT, Fmu, dist_fmu, reals, refs
-from harness.report import (
+from pendubot_adhdp import params
+from pendubot_adhdp.cosim import MASTERS, coupled_run
+from pendubot_adhdp.handle import DIST, Fmu, dist_fmu, reals, refs
+from pendubot_adhdp.paths import PRESETS, ROOT, RUNNER, results_dir
+from pendubot_adhdp.report import (
     interval_text,
     published,
     published_rows,
@@ -30,8 +32,6 @@ from harness.report import (
     summarize,
     trials_text,
 )
-
-RUNNER = ROOT / "target" / "release" / "adhdp-run"
 
 _fmus = {}
 
@@ -167,7 +167,7 @@ def master_overhead(seeds, lam, rows, plant_start, ctrl_start, sets, max_trials,
     fmpy_s = time.perf_counter() - t
     plant.close()
     ctrl.close()
-    out = ROOT / "results" / "native-overhead"
+    out = results_dir("native-overhead")
     _, native_s = run_native(seeds, lam, sets, max_trials, success_steps, 1, out, setup["config"])
     return {
         "seeds": seeds,
@@ -269,7 +269,7 @@ def parse_args():
         action="store_true",
         help="also run the same seeds through the native runner and check run-by-run agreement",
     )
-    ap.add_argument("--out", type=Path, default=ROOT / "results")
+    ap.add_argument("--out", type=Path, default=results_dir())
     ap.add_argument("--no-plots", action="store_true")
     ap.add_argument(
         "--fmi-version",
@@ -301,7 +301,7 @@ def set_up(args):
     }
     preset = {"system": "pendubot", "plant": {}, "controller": {}, "protocol": {}}
     if args.preset:
-        path = Path(args.preset) if args.preset.endswith(".toml") else ROOT / "presets" / f"{args.preset}.toml"
+        path = Path(args.preset) if args.preset.endswith(".toml") else PRESETS / f"{args.preset}.toml"
         preset = params.load_preset(path)
         setup.update(config=path, preset=path.stem)
         if preset["system"] == "cartpole":
@@ -410,7 +410,7 @@ def run(args, study):
             with tempfile.TemporaryDirectory() as tmp:
                 subprocess.run(
                     [
-                        str(ROOT / "target" / "release" / "adhdp-run"),
+                        str(RUNNER),
                         "bench",
                         "--workload-only",
                         "--workload-runs",
@@ -530,7 +530,7 @@ def tell(args, study, outcome, table, files):
             f"agreement with the native runner: {len(results) - len(bad)}/{len(results)} runs with identical "
             "per-trial lengths" + (f"; differing: {bad}" if bad else "")
         )
-    print("wrote " + ", ".join(str(p.relative_to(ROOT)) if p.is_relative_to(ROOT) else str(p) for p in files))
+    print("wrote " + ", ".join(str(p.relative_to(ROOT)) if ROOT and p.is_relative_to(ROOT) else str(p) for p in files))
     if agreement and agreement["mismatches"]:
         sys.exit(1)
 

@@ -10,9 +10,7 @@ from functools import cache
 
 from fmpy import read_model_description
 
-from harness.fmu import DIST, ROOT
-
-RUNNER = ROOT / "target" / "release" / "adhdp-run"
+from pendubot_adhdp.paths import DIST, RUNNER
 
 # The run protocol's options: the master's, not an FMU's.
 PROTOCOL = ("max_trials", "success_steps", "step_size")

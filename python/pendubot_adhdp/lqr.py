@@ -4,7 +4,7 @@ continuous and discrete LQR gains from python-control."""
 
 import numpy as np
 
-from .fmu import Fmu
+from .handle import Fmu
 
 CENTRE = ("q1_0", "dq1_0", "q2_0", "dq2_0")
 STATE = ("q1", "dq1", "q2", "dq2")

@@ -14,7 +14,7 @@ where it has a `seed` parameter), the controller runs on across trials and learn
 
 A run ends after `max_trials` failed trials, or at a trial of `success_steps` steps (a success)."""
 
-from .fmu import Fmu
+from .handle import Fmu
 from .interface_env import failure_signal, read_interface
 
 

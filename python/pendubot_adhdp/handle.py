@@ -10,7 +10,6 @@ tools all make their instances here."""
 import ctypes
 import itertools
 import shutil
-from pathlib import Path
 
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException, printLogMessage
@@ -18,8 +17,7 @@ from fmpy.fmi2 import FMU2Slave, defaultCallbacks, fmi2CallbackFunctions, fmi2Ca
 from fmpy.fmi3 import FMU3Slave
 from fmpy.logging import addLoggerProxy
 
-ROOT = Path(__file__).resolve().parents[2]
-DIST = ROOT / "dist"
+from .paths import DIST, ROOT  # noqa: F401 (where the FMUs are; the checkout)
 
 _real = ctypes.c_double
 _uint = ctypes.c_uint

@@ -3,7 +3,7 @@
 outputs of the previous communication point (no Gauss-Seidel), so a loop played there carries
 one step of delay from the plant's state to the torque it holds.
 
-`play` runs in this process; `python -m harness.libcosim SSP SEED SECONDS [LQR_DELAY]` prints the
+`play` runs in this process; `python -m pendubot_adhdp.libcosim SSP SEED SECONDS [LQR_DELAY]` prints the
 same result as JSON, for callers that keep a crashing engine out of their own process."""
 
 import json

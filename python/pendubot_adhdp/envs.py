@@ -1,7 +1,7 @@
 """The plant FMUs as Gymnasium environments, through fmpy.
 
     import gymnasium as gym
-    import harness.envs  # registers the ids below
+    import pendubot_adhdp  # registers the ids below
 
     env = gym.make("pendubot_adhdp/Pendubot-v0")
     obs, info = env.reset(seed=7)          # trial 1 of Pendubot.fmu with seed = 7
@@ -30,7 +30,8 @@ from dataclasses import dataclass, field
 import gymnasium as gym
 import numpy as np
 
-from .fmu import DIST, SEED_MAX, Fmu, FmuError, Instance
+from .handle import DIST, SEED_MAX, Fmu, FmuError, Instance
+from .registry import PLANT_ENV_IDS as ENV_IDS  # noqa: F401 (the ids of these environments)
 
 _INTEGERS = (int, np.int64, np.int32, np.intp)
 
@@ -229,23 +230,3 @@ class PlantEnv(gym.Env):
             self.instance = None
         self.fmu.close()
         super().close()
-
-
-ENV_IDS = {
-    "pendubot_adhdp/Pendubot-v0": "pendubot",
-    "pendubot_adhdp/PendubotLab-v0": "pendubot_lab",
-    "pendubot_adhdp/CartPole-v0": "cartpole",
-}
-
-
-def register():
-    """Registers the ids of ENV_IDS with Gymnasium (idempotent; importing this module does it)."""
-    for env_id, plant in ENV_IDS.items():
-        if env_id not in gym.registry:
-            gym.register(id=env_id, entry_point="harness.envs:PlantEnv", kwargs={"plant": plant})
-
-
-register()
-
-# The ids of the environments made from interface files (continuous actions) register with these.
-from . import interface_env  # noqa: E402, F401

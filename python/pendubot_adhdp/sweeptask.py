@@ -2,7 +2,7 @@
 the fmpy master). Self-contained (standard library only at import), so that workers started
 anywhere can run it: scripts/sweep.py loads this file under a name no other process can import,
 so that Dask pickles `run_batch` by value with each task; the runner binary, a preset's text and,
-in fmpy mode, the FMUs and a zip of the harness arrive as bytes through Dask and are cached per
+in fmpy mode, the FMUs and a zip of the package arrive as bytes through Dask and are cached per
 worker under their content hash. A worker needs only Python with `dask[distributed]` (and fmpy and numpy for the
 fmpy mode), the same Python version as the client; nothing of the repository."""
 
@@ -35,7 +35,7 @@ def run_batch(runner, config, sets, seeds, mode="native", files=None):
     """Runs `seeds` of one cell; returns one dict per run (seed, success, trials, trial_lengths,
     steps, divergences). `runner` is the adhdp-run binary's bytes, `config` a preset's TOML text
     or None; in fmpy mode `files` maps "Pendubot.fmu", "CartPole.fmu", "ADHDPController.fmu" and
-    "harness.zip" to their bytes, and the preset's system picks the plant FMU."""
+    "pendubot_adhdp.zip" to their bytes, and the preset's system picks the plant FMU."""
     if mode == "native":
         exe = cached("adhdp-run", runner, executable=True)
         args = [str(exe), "run"] + (["--config", str(cached("preset.toml", config.encode()))] if config else [])
@@ -46,13 +46,13 @@ def run_batch(runner, config, sets, seeds, mode="native", files=None):
             for seed in seeds
         ]
     paths = {name: cached(name, data) for name, data in files.items()}
-    if str(paths["harness.zip"]) not in sys.path:
-        sys.path.insert(0, str(paths["harness.zip"]))
+    if str(paths["pendubot_adhdp.zip"]) not in sys.path:
+        sys.path.insert(0, str(paths["pendubot_adhdp.zip"]))
     import tomllib
 
-    from harness import params
-    from harness.cosim import coupled_run
-    from harness.fmu import Fmu
+    from pendubot_adhdp import params
+    from pendubot_adhdp.cosim import coupled_run
+    from pendubot_adhdp.handle import Fmu
 
     def fmus(cartpole):
         return paths["CartPole.fmu" if cartpole else "Pendubot.fmu"], paths["ADHDPController.fmu"]

@@ -26,7 +26,7 @@ checks the count against the plant's trial_steps at every failure.
 
 import ctypes
 
-from .fmu import Fmu, FmuError, ints, reals, refs
+from .handle import Fmu, FmuError, ints, reals, refs
 
 FMI2_OK = 0
 

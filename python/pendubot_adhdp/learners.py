@@ -37,11 +37,10 @@ import tempfile
 import time
 from pathlib import Path
 
-from harness.doc import replace_block
-from harness.fmu import ROOT
-from harness.report import cell_text, pyplot, save_figure
+from pendubot_adhdp.doc import replace_block
+from pendubot_adhdp.paths import ROOT, RUNNER, results_dir
+from pendubot_adhdp.report import cell_text, pyplot, save_figure
 
-RUNNER = ROOT / "target" / "release" / "adhdp-run"
 PLANTS = (("printed pendubot, θ2 = 0.0306", 0.0306), ("lab pendubot, θ2 = 0.0106", 0.0106))
 EXACT = "exact"  # stands for the exact-lqr weights file of the cell's plant
 LEARNERS = (
@@ -55,12 +54,12 @@ LEARNERS = (
     ("exact bang-bang LQR (the ceiling)", ["algorithm=model_lqr", "learning=false", f"weights_file={EXACT}"]),
 )
 
-BASELINES_DIR = ROOT / "results" / "baselines"
+BASELINES_DIR = results_dir("baselines")
 BASELINES = (
     ("cem", "cross-entropy method (linear switching surfaces)"),
     ("dqn", "DQN (stable-baselines3, RL Zoo's CartPole-v1 settings)"),
 )
-BASELINE_PLANTS = ("pendubot", "pendubot_lab")  # harness.envs names of PLANTS, in order
+BASELINE_PLANTS = ("pendubot", "pendubot_lab")  # pendubot_adhdp.envs names of PLANTS, in order
 
 
 def baseline_cells():
@@ -149,7 +148,7 @@ def parse_args():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--runs", type=int, default=100, help="runs per cell (default 100)")
     ap.add_argument("--first-seed", type=int, default=100, help="run k uses seed first_seed + k (default 100)")
-    ap.add_argument("--out", type=Path, default=ROOT / "results" / "learners")
+    ap.add_argument("--out", type=Path, default=results_dir("learners"))
     ap.add_argument("--doc", action="store_true", help="write the table into docs/REPRODUCTION.md")
     ap.add_argument(
         "--reuse-native",
@@ -288,6 +287,8 @@ def reused(args):
 
 def main():
     args = parse_args()
+    if args.doc and ROOT is None:
+        raise SystemExit("--doc writes docs/REPRODUCTION.md of a checkout; this package is installed")
     cells = reused(args) if args.reuse_native else run(args)
     more, args.budgets = baseline_cells()
     cells += more
