@@ -15,7 +15,7 @@ const LIBRARY_FMU: &str = "ADHDPController";
 /// carry); returns the paths written.
 pub fn run(interface: &Path, from: &Path, out: &Path) -> Result<Vec<PathBuf>, String> {
     let text = std::fs::read_to_string(interface).map_err(|e| format!("cannot read {}: {e}", interface.display()))?;
-    let (id, fmi2, fmi3) = adhdp_controller_fmu::package(&text).map_err(|e| format!("{}: {e}", interface.display()))?;
+    let (id, fmi2, fmi3) = learning_controller::package(&text).map_err(|e| format!("{}: {e}", interface.display()))?;
     let mut written = Vec::new();
     for (suffix, xml) in [("", fmi2), ("-fmi3", fmi3)] {
         let source = from.join(format!("{LIBRARY_FMU}{suffix}.fmu"));
@@ -34,7 +34,7 @@ pub fn run(interface: &Path, from: &Path, out: &Path) -> Result<Vec<PathBuf>, St
             return Err(format!("{}: no binaries/<platform>/{LIBRARY_FMU}.* library", source.display()));
         }
         entries.push(Entry {
-            name: format!("resources/{}", adhdp_controller_fmu::INTERFACE_FILE),
+            name: format!("resources/{}", learning_controller::INTERFACE_FILE),
             bytes: text.clone().into_bytes(),
             executable: false,
         });
