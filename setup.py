@@ -2,9 +2,9 @@
 setuptools-rust for the native runner (`adhdp-run`, a command of the environment), and the FMUs,
 SSPs, interface files and presets as package data (pendubot_adhdp/data/) from scripts/build."""
 
+import importlib.util
 import shutil
 import subprocess
-import tomllib
 from pathlib import Path
 
 from setuptools import setup
@@ -13,8 +13,11 @@ from setuptools.command.build_py import build_py
 from setuptools_rust import RustBin
 
 ROOT = Path(__file__).resolve().parent
-with open(ROOT / "Cargo.toml", "rb") as f:
-    VERSION = tomllib.load(f)["workspace"]["package"]["version"]
+# The package's own reading of the one version (Cargo.toml), without importing the package.
+_spec = importlib.util.spec_from_file_location("paths", ROOT / "python" / "pendubot_adhdp" / "paths.py")
+_paths = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(_paths)
+VERSION = _paths.version()
 
 
 class BuildPyWithFmus(build_py):

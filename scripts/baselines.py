@@ -30,7 +30,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from pendubot_adhdp.handle import ROOT
+from pendubot_adhdp.paths import ROOT
 from pendubot_adhdp.report import summarize
 
 OUT = ROOT / "results" / "baselines"

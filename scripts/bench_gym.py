@@ -20,7 +20,8 @@ import time
 import gymnasium as gym
 import pendubot_adhdp.envs
 from pendubot_adhdp.doc import replace_block
-from pendubot_adhdp.handle import DIST, ROOT, Fmu
+from pendubot_adhdp.handle import Fmu
+from pendubot_adhdp.paths import DIST, ROOT
 
 
 def fmpy_loops(spec, n):

@@ -19,6 +19,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts"))
 from pendubot_adhdp.cosim import coupled_run  # noqa: E402
 from pendubot_adhdp.handle import Fmu, refs  # noqa: E402
+from pendubot_adhdp.paths import RUNNER  # noqa: E402
 
 ALGORITHMS = {"adhdp": 0, "hdp": 1, "model_lqr": 2}
 INPUTS = ("q1", "dq1", "q2", "dq2", "r")
@@ -67,7 +68,7 @@ def main():
     ap.add_argument("--json")
     args = ap.parse_args()
     rows = trajectory(args.steps)
-    runner = ROOT / "target/release/adhdp-run"
+    runner = RUNNER
     base = Fmu(str(ROOT / "dist/ADHDPController.fmu"))
     results = {}
     with tempfile.TemporaryDirectory() as tmp:

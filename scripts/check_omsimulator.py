@@ -20,10 +20,10 @@ import zipfile
 from pathlib import Path
 
 from pendubot_adhdp.params import native_run
+from pendubot_adhdp.paths import RUNNER
 
 ROOT = Path(__file__).resolve().parents[1]
 SSP = ROOT / "dist" / "PendubotADHDP.ssp"
-RUNNER = ROOT / "target" / "release" / "adhdp-run"
 # The learners checked: (algorithm, lambda); the SSP's controller.ssv takes the algorithm's code.
 LEARNERS = {"adhdp": ("adhdp", 0.0), "adhdp_lambda": ("adhdp", 0.85), "model_lqr": ("model_lqr", 0.85)}
 ALGORITHM_CODES = {"adhdp": 0, "hdp": 1, "model_lqr": 2}

@@ -29,9 +29,10 @@ from pathlib import Path
 
 import numpy as np
 from pendubot_adhdp.cosim import coupled_run
-from pendubot_adhdp.handle import DIST, ROOT, Fmu
+from pendubot_adhdp.handle import Fmu
 from pendubot_adhdp.lqr import designs, linearize
 from pendubot_adhdp.params import choices
+from pendubot_adhdp.paths import DIST, ROOT
 from pendubot_adhdp.report import Z95, pyplot, save_figure, wilson
 
 Q = np.diag([10.0, 1.0, 10.0, 1.0])

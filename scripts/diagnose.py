@@ -21,8 +21,9 @@ import subprocess
 
 import numpy as np
 from pendubot_adhdp.doc import replace_block
-from pendubot_adhdp.handle import DIST, ROOT, Fmu
+from pendubot_adhdp.handle import Fmu
 from pendubot_adhdp.lqr import designs, linearize
+from pendubot_adhdp.paths import DIST, ROOT, RUNNER
 from pendubot_adhdp.report import pyplot, save_figure
 
 Q = np.diag([10.0, 1.0, 10.0, 1.0])
@@ -33,7 +34,7 @@ UNITS = ("deg", "deg/s", "deg", "deg/s")
 
 def record(args, out):
     cmd = [
-        str(ROOT / "target/release/adhdp-run"),
+        str(RUNNER),
         "diagnose",
         "--seeds",
         ",".join(map(str, args.seeds)),

@@ -15,9 +15,9 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
+from pendubot_adhdp.paths import RUNNER
 
 ROOT = Path(__file__).resolve().parents[1]
-RUNNER = ROOT / "target" / "release" / "adhdp-run"
 
 
 def held(weights, args, out):

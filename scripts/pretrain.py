@@ -32,11 +32,11 @@ from multiprocessing import Pool
 from pathlib import Path
 
 from pendubot_adhdp.cosim import coupled_run
-from pendubot_adhdp.handle import DIST, ROOT, Fmu
+from pendubot_adhdp.handle import Fmu
 from pendubot_adhdp.params import choices, native_run
+from pendubot_adhdp.paths import DIST, ROOT, RUNNER
 from pendubot_adhdp.report import wilson
 
-RUNNER = ROOT / "target" / "release" / "adhdp-run"
 OUT = ROOT / "results" / "pretrain"
 RESOURCES = ROOT / "controller-fmu" / "resources"
 SELECTION = range(1000, 1100)

@@ -37,6 +37,7 @@ from pathlib import Path
 
 from pendubot_adhdp import params
 from pendubot_adhdp.doc import replace_block
+from pendubot_adhdp.paths import RUNNER
 from pendubot_adhdp.report import cell_text
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -315,7 +316,7 @@ def write_doc(md, args, learner):
 
 def runner_options(sets):
     """Every option of the runner's configuration with `sets` applied, as key -> value text."""
-    cmd = [str(ROOT / "target" / "release" / "adhdp-run"), "options"]
+    cmd = [str(RUNNER), "options"]
     for item in sets:
         cmd += ["--set", item]
     lines = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout.splitlines()

@@ -27,7 +27,7 @@ import tomllib
 from pathlib import Path
 
 from pendubot_adhdp import params
-from pendubot_adhdp.paths import DIST, PACKAGE
+from pendubot_adhdp.paths import DIST, PACKAGE, RUNNER
 from pendubot_adhdp.report import interval_text, pyplot, rate_text, save_figure, summarize, trials_text
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -216,7 +216,7 @@ def parse_args():
     ap.add_argument("--workers", type=int, default=os.cpu_count(), help="LocalCluster workers (default: all cores)")
     ap.add_argument(
         "--runner",
-        default=str(ROOT / "target" / "release" / "adhdp-run"),
+        default=str(RUNNER),
         help="the runner binary to ship to the workers (native mode)",
     )
     ap.add_argument("--out", type=Path)

@@ -7,27 +7,29 @@ from . import paths
 
 __version__ = paths.version()
 
-FMUS = ("Pendubot", "CartPole", "ADHDPController", "PendubotController", "CartPoleController")
-SSPS = ("PendubotADHDP", "PendubotPackaged", "CartPolePackaged")
+# The names of the built FMUs and SSPs, as the build wrote them (scripts/build, or the wheel).
+FMUS = paths.built(".fmu")
+SSPS = paths.built(".ssp")
 
 
 def fmu(name, fmi=2):
     """The path of the built FMU `name` (one of `FMUS`) for FMI 2.0 (`fmi=2`) or FMI 3.0 (`fmi=3`)."""
-    if name not in FMUS:
-        raise ValueError(f"no FMU named {name!r}: the FMUs are {', '.join(FMUS)}")
     if fmi not in (2, 3):
         raise ValueError(f"fmi = {fmi!r}: the FMUs are built for FMI 2 and 3")
-    path = paths.DIST / (f"{name}.fmu" if fmi == 2 else f"{name}-fmi3.fmu")
-    if not path.is_file():
-        raise FileNotFoundError(f"{path} is missing: run scripts/build in the checkout")
-    return path
+    return _built("FMU", name, FMUS, paths.fmu_file(name, fmi))
 
 
 def ssp(name="PendubotADHDP"):
     """The path of the built SSP `name` (one of `SSPS`): a plant and a controller coupled at 10 ms."""
-    if name not in SSPS:
-        raise ValueError(f"no SSP named {name!r}: the SSPs are {', '.join(SSPS)}")
-    path = paths.DIST / f"{name}.ssp"
+    return _built("SSP", name, SSPS, paths.DIST / f"{name}.ssp")
+
+
+def _built(kind, name, names, path):
+    """`path`, where the build wrote `name`; a ValueError for a name it does not write."""
+    if not names:
+        raise FileNotFoundError(f"no {kind} is built in {paths.DIST}: run scripts/build in the checkout")
+    if name not in names:
+        raise ValueError(f"no {kind} named {name!r}: the {kind}s are {', '.join(names)}")
     if not path.is_file():
         raise FileNotFoundError(f"{path} is missing: run scripts/build in the checkout")
     return path

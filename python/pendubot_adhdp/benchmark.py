@@ -20,8 +20,8 @@ from pathlib import Path
 
 from pendubot_adhdp import params
 from pendubot_adhdp.cosim import MASTERS, coupled_run
-from pendubot_adhdp.handle import DIST, Fmu, dist_fmu, reals, refs
-from pendubot_adhdp.paths import PRESETS, ROOT, RUNNER, results_dir
+from pendubot_adhdp.handle import Fmu, reals, refs
+from pendubot_adhdp.paths import DIST, PRESETS, ROOT, RUNNER, fmu_file, results_dir
 from pendubot_adhdp.report import (
     interval_text,
     published,
@@ -292,8 +292,8 @@ def set_up(args):
     """The study's FMUs, start values, protocol and jobs from the options and the preset."""
     fmi = args.fmi_version
     setup = {
-        "plant_fmu": dist_fmu("Pendubot", fmi),
-        "ctrl_fmu": dist_fmu("ADHDPController", fmi),
+        "plant_fmu": fmu_file("Pendubot", fmi),
+        "ctrl_fmu": fmu_file("ADHDPController", fmi),
         "system": "pendubot",
         "h": 0.01,
         "config": None,
@@ -305,7 +305,7 @@ def set_up(args):
         preset = params.load_preset(path)
         setup.update(config=path, preset=path.stem)
         if preset["system"] == "cartpole":
-            setup.update(plant_fmu=dist_fmu("CartPole", fmi), system="cartpole")
+            setup.update(plant_fmu=fmu_file("CartPole", fmi), system="cartpole")
         setup["h"] = preset["protocol"].get("step_size", 0.01)
     if args.gamma is not None:
         args.sets.append(f"gamma={args.gamma}")

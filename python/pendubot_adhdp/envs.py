@@ -30,7 +30,8 @@ from dataclasses import dataclass, field
 import gymnasium as gym
 import numpy as np
 
-from .handle import DIST, SEED_MAX, Fmu, FmuError, Instance
+from .handle import SEED_MAX, Fmu, FmuError, Instance
+from .paths import DIST
 from .registry import PLANT_ENV_IDS as ENV_IDS  # noqa: F401 (the ids of these environments)
 
 _INTEGERS = (int, np.int64, np.int32, np.intp)

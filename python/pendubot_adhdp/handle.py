@@ -17,8 +17,6 @@ from fmpy.fmi2 import FMU2Slave, defaultCallbacks, fmi2CallbackFunctions, fmi2Ca
 from fmpy.fmi3 import FMU3Slave
 from fmpy.logging import addLoggerProxy
 
-from .paths import DIST, ROOT  # noqa: F401 (where the FMUs are; the checkout)
-
 _real = ctypes.c_double
 _uint = ctypes.c_uint
 _int = ctypes.c_int
@@ -60,11 +58,6 @@ SEED_MAX = 2**31 - 1  # the largest seed: the FMUs' seed parameter is an FMI Int
 
 # FMI 3.0's names of the FMI 2.0 functions the masters call.
 _FMI3_NAMES = {"GetReal": "GetFloat64", "SetReal": "SetFloat64", "GetInteger": "GetInt32"}
-
-
-def dist_fmu(model, fmi_version=2):
-    """The built FMU of `model` for FMI 2.0 (dist/<model>.fmu) or FMI 3.0 (dist/<model>-fmi3.fmu)."""
-    return DIST / (f"{model}.fmu" if fmi_version == 2 else f"{model}-fmi3.fmu")
 
 
 class Fmu:

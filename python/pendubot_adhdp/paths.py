@@ -34,6 +34,16 @@ else:
     RUNNER = ROOT / "target" / "release" / "adhdp-run"
 
 
+def fmu_file(name, fmi=2):
+    """Where the build puts the FMU `name` for FMI 2.0 (<name>.fmu) or FMI 3.0 (<name>-fmi3.fmu)."""
+    return DIST / (f"{name}.fmu" if fmi == 2 else f"{name}-fmi3.fmu")
+
+
+def built(suffix):
+    """The names of the built files with `suffix` (FMI 3.0's twins of the FMUs left out)."""
+    return tuple(sorted(p.stem for p in DIST.glob(f"*{suffix}") if not p.stem.endswith("-fmi3")))
+
+
 def version():
     """The project's one version: the wheel's in an installed package, the cargo workspace's in a
     checkout (the wheel's is read from there when it is built); "unknown" for the modules alone,
