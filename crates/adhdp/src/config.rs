@@ -5,6 +5,18 @@ use serde::{Deserialize, Serialize};
 
 use crate::choice::{Choice, choice};
 use crate::net::Activation;
+use crate::options::Bound::{Exclusive, Inclusive, Unbounded};
+use crate::options::option_table;
+
+/// The most training cycles of one kind in one step: with 16 hidden neurons a step of
+/// 10 000 critic, 10 000 actor and 10 000 model cycles takes milliseconds, so no value in range
+/// makes a step run for long.
+pub const MAX_CYCLES: i64 = 10_000;
+/// The most passes of the offline forward-view fit: each pass runs over the recorded trial (at
+/// most its last 20 000 steps), at each failure.
+pub const MAX_FORWARD_VIEW_PASSES: i64 = 10;
+/// The most failed trials the stuck rule compares.
+pub const MAX_STUCK_TRIALS: i64 = 1_000;
 
 choice! {
     /// How the learner's continuous action u becomes the torque it applies.
@@ -91,29 +103,27 @@ choice! {
     }
 }
 
-/// HDP's model network: a 5-n-4 network (scaled state and torque over tau_max in, scaled state
-/// change out, linear output), trained online on every observed transition.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ModelNetwork {
-    #[serde(rename = "model_action")]
-    pub action: ModelAction,
-    #[serde(rename = "model_target")]
-    pub target: ModelTarget,
-    /// Learning rate of the model network (constant).
-    #[serde(rename = "lm")]
-    pub rate: f64,
-    /// At most this many model cycles per transition ...
-    #[serde(rename = "Nm")]
-    pub cycles: u32,
-    /// ... until half the squared prediction error falls below this.
-    #[serde(rename = "Tm")]
-    pub threshold: f64,
-}
-
-impl Default for ModelNetwork {
-    fn default() -> Self {
-        Self { action: ModelAction::Surrogate, target: ModelTarget::Increment, rate: 0.1, cycles: 10, threshold: 1e-6 }
+option_table! {
+    /// HDP's model network: a 5-n-4 network (scaled state and torque over tau_max in, scaled state
+    /// change out, linear output), trained online on every observed transition.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct ModelNetwork {
+        "model_action" => action: ModelAction = ModelAction::Surrogate, choice(Model),
+            "hdp: how the actor's gradient reaches u through the bang-bang torque",
+            "hdp: how ∂J/∂u reaches u through the bang-bang torque: the model at τ_max u (`surrogate`), or at the \
+             applied ±τ_max, straight through the sign (`applied`, 1)";
+        "model_target" => target: ModelTarget = ModelTarget::Increment, choice(Model),
+            "hdp: what the model network predicts",
+            "hdp: the model network predicts the scaled state's change over the step, or `next_state` (1)";
+        "lm" => rate: f64 = 0.1, real(Model, Inclusive(0.0), Unbounded),
+            "hdp: learning rate of the model network",
+            "hdp: the model network's learning rate";
+        "Nm" => cycles: u32 = 10, int(Model, 0, Some(MAX_CYCLES)),
+            "hdp: maximum model training cycles per transition",
+            "hdp: the model network's cycles per transition";
+        "Tm" => threshold: f64 = 1e-6, real(Model, Inclusive(0.0), Unbounded),
+            "hdp: model cycles stop when half the squared prediction error is below this",
+            "hdp: the half squared prediction error at which the model cycles stop";
     }
 }
 
@@ -129,52 +139,50 @@ impl Default for LqrWeights {
     }
 }
 
-/// The options of `model_lqr`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ModelLqr {
-    /// Forgetting factor of the recursive least squares: a transition k steps old weighs
-    /// rls_forgetting^k (1: every transition alike, the plant does not change).
-    #[serde(rename = "rls_forgetting")]
-    pub forgetting: f64,
-    /// Inside a trial the gain is re-solved every this many steps (and always after a failure).
-    #[serde(rename = "lqr_every")]
-    pub every: u32,
-    /// Transitions needed before the first model is fitted (5 parameters per state: at least 5).
-    #[serde(rename = "lqr_min_transitions")]
-    pub min_transitions: u32,
-    /// Diagonal of Q.
-    #[serde(rename = "lqr_weights")]
-    pub q: LqrWeights,
-    /// The torque's weight R (per (N.m)^2).
-    #[serde(rename = "lqr_r")]
-    pub r: f64,
-    /// The torque before the first model.
-    #[serde(rename = "lqr_explore")]
-    pub explore: LqrExplore,
-    /// Steps between the learner's torque and the plant's: 0 where the master passes the torque
-    /// computed from x(t) on at t (Gauss-Seidel, or ordered by the declared dependencies); 1 where
-    /// it steps the FMUs side by side, so the plant holds over [t, t+h] the torque computed from
-    /// x(t-h) (libcosim, fmpy's simulate_ssp). With 1 the model is fitted to the torque the plant
-    /// held, and the gain acts on the state predicted for when the torque arrives.
-    #[serde(rename = "lqr_delay")]
-    pub delay: u32,
-}
-
-impl Default for ModelLqr {
-    /// The values `scripts/search --learner model_lqr` chose on seeds 0-99 of the printed pendubot
-    /// (confirmed on seeds 100-199 of both plants, docs/REPRODUCTION.md); the trials to success
-    /// barely move with the cost and the forgetting factor.
-    fn default() -> Self {
-        Self {
-            forgetting: 1.0,
-            every: 5,
-            min_transitions: 5,
-            q: LqrWeights::default(),
-            r: 1.0,
-            explore: LqrExplore::RandomSign,
-            delay: 0,
-        }
+option_table! {
+    /// The options of `model_lqr`. Their defaults are the values `scripts/search --learner model_lqr`
+    /// chose on seeds 0-99 of the printed pendubot (confirmed on seeds 100-199 of both plants,
+    /// docs/REPRODUCTION.md); the trials to success barely move with the cost and the forgetting
+    /// factor.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct ModelLqr {
+        "rls_forgetting" => forgetting: f64 = 1.0, real(Model, Inclusive(0.0), Inclusive(1.0)),
+            "model_lqr: forgetting factor of the recursive least squares (1: every transition weighs alike)",
+            "model_lqr: a transition k steps old weighs `rls_forgetting`^k (1: all alike; the search found 0.95-1 \
+             equal; 0 keeps one transition, too few for a model, so no gain is designed)";
+        "lqr_every" => every: u32 = 5, int(Model, 1, None),
+            "model_lqr: steps between gain updates inside a trial (and one after every failure)",
+            "model_lqr: steps between gain updates inside a trial (one is always due after a failure)";
+        "lqr_min_transitions" => min_transitions: u32 = 5, int(Model, 5, None),
+            "model_lqr: transitions before the first model",
+            "model_lqr: transitions before the first model (≥ 5: five parameters per state)";
+        "lqr_weights" => q: LqrWeights = LqrWeights::default(), items(Model, [
+            (0, Inclusive(0.0), Unbounded, "1/rad2",
+                "model_lqr: weight of q1 in the LQR cost (diagonal of Q)",
+                "model_lqr: Q, the diagonal state weights of the LQR cost"),
+            (1, Inclusive(0.0), Unbounded, "s2/rad2", "model_lqr: weight of dq1 in the LQR cost (diagonal of Q)",
+                "as `lqr_q1`"),
+            (2, Inclusive(0.0), Unbounded, "1/rad2", "model_lqr: weight of q2 in the LQR cost (diagonal of Q)",
+                "as `lqr_q1`"),
+            (3, Inclusive(0.0), Unbounded, "s2/rad2", "model_lqr: weight of dq2 in the LQR cost (diagonal of Q)",
+                "as `lqr_q1`"),
+        ]),
+            "Diagonal of Q.", "";
+        "lqr_r" => r: f64 = 1.0, real(Model, Exclusive(0.0), Unbounded, "1/(N.m)2"),
+            "model_lqr: weight R of the torque in the LQR cost",
+            "model_lqr: R, the torque's weight";
+        "lqr_explore" => explore: LqrExplore = LqrExplore::RandomSign, choice(Model),
+            "model_lqr: the torque before the first model",
+            "model_lqr: the torque before the first model: a random sign each step, or `random_surface` (0), τ_max \
+             sign(w·x/scale) with w drawn per trial";
+        /// With 1 the model is fitted to the torque the plant held, and the gain acts on the state
+        /// predicted for when the torque arrives.
+        "lqr_delay" => delay: u32 = 0, int(Model, 0, Some(1)),
+            "model_lqr: steps the master delays the torque (0: Gauss-Seidel or dependency order; 1: FMUs stepped side by side, as libcosim and fmpy's simulate_ssp do)",
+            "model_lqr: the master's torque delay in steps: 0 (Gauss-Seidel, or ordered by the declared \
+             dependencies: OMSimulator, the project's master), 1 (side by side: libcosim, fmpy's `simulate_ssp`); \
+             with 1 the model is fitted to the torque the plant held and the gain acts on the state predicted one \
+             step ahead";
     }
 }
 
@@ -292,79 +300,72 @@ impl Default for InputScale {
     }
 }
 
-/// Exploration: temporally correlated noise added to u before the sign, during learning only.
-/// n(t) = rho n(t-1) + sigma_k sqrt(1 - rho^2) w(t), w uniform with unit variance, reset to 0 at
-/// every trial start; sigma_k = sigma decay^(k-1) in trial k.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Exploration {
-    /// Standard deviation of the noise (0 = none, nothing is drawn).
-    #[serde(rename = "explore_sigma")]
-    pub sigma: f64,
-    /// Step-to-step correlation rho in [0, 1).
-    #[serde(rename = "explore_rho")]
-    pub rho: f64,
-    /// Factor on sigma after every failed trial, in (0, 1].
-    #[serde(rename = "explore_decay")]
-    pub decay: f64,
-}
-
-impl Default for Exploration {
-    fn default() -> Self {
-        Self { sigma: 0.0, rho: 0.9, decay: 1.0 }
+option_table! {
+    /// Exploration: temporally correlated noise added to u before the sign, during learning only.
+    /// n(t) = rho n(t-1) + sigma_k sqrt(1 - rho^2) w(t), w uniform with unit variance, reset to 0 at
+    /// every trial start; sigma_k = sigma decay^(k-1) in trial k.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct Exploration {
+        "explore_sigma" => sigma: f64 = 0.0, real(Adhdp, Inclusive(0.0), Unbounded),
+            "Exploration: standard deviation of the correlated noise added to u before the sign (0: none)",
+            "temporally correlated noise n(t) = ρ n(t−1) + σ_k √(1−ρ²) w(t) (w uniform, unit variance, from the \
+             learner's stream) added to u before the sign, during learning only; reset at each trial, σ_k = σ \
+             decay^(k−1); σ = 0 draws nothing";
+        "explore_rho" => rho: f64 = 0.9, real(Adhdp, Inclusive(0.0), Inclusive(1.0)),
+            "Exploration: step-to-step correlation of the noise",
+            "ρ of the noise (1: the noise stays at its start, 0)";
+        "explore_decay" => decay: f64 = 1.0, real(Adhdp, Inclusive(0.0), Inclusive(1.0)),
+            "Exploration: factor on explore_sigma after every failed trial",
+            "the factor on σ after every failed trial";
     }
 }
 
-/// The paper's forward view (eq. 17-18) played offline: at each failure the critic is also fitted,
-/// over the recorded trial, to the lambda-returns G(t) = r(t+1) + gamma ((1 - lambda) J(t+1) +
-/// lambda G(t+1)), with G = r at the failure.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ForwardView {
-    #[serde(rename = "forward_view")]
-    pub enabled: bool,
-    /// Critic learning rate of the offline fit.
-    #[serde(rename = "forward_view_rate")]
-    pub rate: f64,
-    /// Passes over the trial, last step first.
-    #[serde(rename = "forward_view_passes")]
-    pub passes: u32,
-}
-
-impl Default for ForwardView {
-    fn default() -> Self {
-        Self { enabled: false, rate: 0.05, passes: 1 }
+option_table! {
+    /// The paper's forward view (eq. 17-18) played offline: at each failure the critic is also
+    /// fitted, over the recorded trial, to the lambda-returns G(t) = r(t+1) + gamma ((1 - lambda)
+    /// J(t+1) + lambda G(t+1)), with G = r at the failure.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct ForwardView {
+        "forward_view" => enabled: bool = false, flag(Adhdp),
+            "At each failure, also fit the critic to the recorded trial's lambda-returns (eq. 17-18, offline)",
+            "the paper's forward view (eq. 17-18) offline: at each failure the critic is also fitted, last step \
+             first, to the recorded trial's λ-returns G(t) = γ((1 − λ) J(t+1) + λ G(t+1)), G = r at the failure (at \
+             most the last 20 000 steps are recorded)";
+        "forward_view_rate" => rate: f64 = 0.05, real(Adhdp, Inclusive(0.0), Unbounded),
+            "Critic learning rate of the offline forward-view fit",
+            "the offline fit's critic learning rate";
+        "forward_view_passes" => passes: u32 = 1, int(Adhdp, 1, Some(MAX_FORWARD_VIEW_PASSES)),
+            "Passes of the offline forward-view fit over the trial",
+            "passes of the offline fit over the recorded trial";
     }
 }
 
-/// Learning rates l_c(t) and l_a(t).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Schedule {
-    /// Initial critic learning rate.
-    pub lc0: f64,
-    /// Initial actor learning rate.
-    pub la0: f64,
-    /// Subtracted from both every `every` steps ...
-    #[serde(rename = "lr_decrement")]
-    pub decrement: f64,
-    /// ... (0 = constant rates) ...
-    #[serde(rename = "lr_every")]
-    pub every: u32,
-    /// ... and once a rate falls below `threshold` ...
-    #[serde(rename = "lr_threshold")]
-    pub threshold: f64,
-    /// ... it is set to `floor` and stays there.
-    #[serde(rename = "lr_floor")]
-    pub floor: f64,
-    /// Restart the schedule at every trial (Si & Wang's program) rather than once per run.
-    #[serde(rename = "lr_reset_each_trial")]
-    pub reset_each_trial: bool,
-}
-
-impl Default for Schedule {
-    fn default() -> Self {
-        Self { lc0: 0.3, la0: 0.3, decrement: 0.05, every: 5, threshold: 0.01, floor: 0.005, reset_each_trial: true }
+option_table! {
+    /// Learning rates l_c(t) and l_a(t): both drop by `decrement` every `every` steps, and a rate
+    /// that falls below `threshold` is set to `floor` and stays there.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct Schedule {
+        "lc0" => lc0: f64 = 0.3, real(Common, Inclusive(0.0), Unbounded),
+            "Initial critic learning rate",
+            "initial critic learning rate (0: the critic does not learn)";
+        "la0" => la0: f64 = 0.3, real(Common, Inclusive(0.0), Unbounded),
+            "Initial actor learning rate",
+            "initial actor learning rate (0: the actor does not learn)";
+        "lr_decrement" => decrement: f64 = 0.05, real(Common, Inclusive(0.0), Unbounded),
+            "Subtracted from both learning rates every lr_every steps",
+            "both rates drop by this every `lr_every` steps";
+        "lr_every" => every: u32 = 5, int(Common, 0, None),
+            "Steps between learning-rate decrements (0: constant rates)",
+            "steps between the decrements (0: constant rates)";
+        "lr_threshold" => threshold: f64 = 0.01, real(Common, Inclusive(0.0), Unbounded),
+            "A rate that falls below this is set to lr_floor",
+            "a rate below the threshold is set to the floor";
+        "lr_floor" => floor: f64 = 0.005, real(Common, Inclusive(0.0), Unbounded),
+            "Final learning rate",
+            "the rate a schedule ends at";
+        "lr_reset_each_trial" => reset_each_trial: bool = true, flag(Common),
+            "Restart the learning-rate schedule at every trial (else once per run)",
+            "the schedule restarts at every trial (Si & Wang) or runs once over the whole run";
     }
 }
 
@@ -385,107 +386,172 @@ impl Schedule {
     }
 }
 
-/// Re-initialise all weights when the last failed trials have nearly equal lengths (Si & Wang's
-/// "stuck" rule): a learner that keeps failing the same way starts afresh.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct StuckRule {
-    #[serde(rename = "stuck_reinit")]
-    pub enabled: bool,
-    /// How many of the last failed trials are compared.
-    #[serde(rename = "stuck_trials")]
-    pub trials: u32,
-    /// Their lengths (steps) must lie within this many steps of each other.
-    #[serde(rename = "stuck_tolerance")]
-    pub tolerance: u64,
-}
-
-impl Default for StuckRule {
-    /// Off by default: on the pendubot, re-initialising throws away what was learned far more
-    /// often than it rescues a stuck learner (docs/REPRODUCTION.md); presets/cartpole-si.toml
-    /// turns it on, as Si & Wang's program has it.
-    fn default() -> Self {
-        Self { enabled: false, trials: 3, tolerance: 5 }
+option_table! {
+    /// Re-initialise all weights when the last failed trials have nearly equal lengths (Si & Wang's
+    /// "stuck" rule): a learner that keeps failing the same way starts afresh. Off by default: on
+    /// the pendubot, re-initialising throws away what was learned far more often than it rescues a
+    /// stuck learner (docs/REPRODUCTION.md); presets/cartpole-si.toml turns it on, as Si & Wang's
+    /// program has it.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub struct StuckRule {
+        "stuck_reinit" => enabled: bool = false, flag(Common),
+            "Re-initialise all weights when the last failed trials have nearly equal lengths",
+            "re-initialise all weights when the last `stuck_trials` failed trials have lengths within \
+             `stuck_tolerance` steps of each other (Si & Wang's \"stuck\" rule; partly random search, so every \
+             success table needs a no-learning baseline). Off by default: on the pendubot it discards what was \
+             learned (docs/REPRODUCTION.md); `presets/cartpole-si.toml` turns it on";
+        "stuck_trials" => trials: u32 = 3, int(Common, 2, Some(MAX_STUCK_TRIALS)),
+            "Failed trials compared by the stuck rule",
+            "failed trials the stuck rule compares (at least two, to compare lengths)";
+        "stuck_tolerance" => tolerance: u64 = 5, int(Common, 0, None),
+            "Trial lengths within this many steps count as equal",
+            "trial lengths within this many steps of each other count as equal";
     }
 }
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct LearnerConfig {
-    pub algorithm: Algorithm,
-    /// Hidden neurons of every network.
-    pub n_hidden: usize,
-    /// Discount gamma of e_c = r + gamma J(t) - J(t-1).
-    pub gamma: f64,
-    /// Trace decay lambda; 0 is plain ADHDP.
-    pub lambda: f64,
-    pub activation: Activation,
-    /// Biases in the hidden layers and outputs (Si & Wang's program has none).
-    pub biases: bool,
-    /// Initial weights uniform in [-init_range, init_range).
-    pub init_range: f64,
-    /// Network inputs are x_i / input_scale_i: the failure bounds for the angles and 240 deg/s for
-    /// both velocities (rad, rad/s). All ones feeds raw SI values.
-    pub input_scale: InputScale,
-    /// At most this many critic cycles per step ...
-    #[serde(rename = "Nc")]
-    pub nc: u32,
-    /// ... until the critic error passes `tc` under `stop_rule`.
-    #[serde(rename = "Tc")]
-    pub tc: f64,
-    /// At most this many actor cycles per step ...
-    #[serde(rename = "Na")]
-    pub na: u32,
-    /// ... until the actor error passes `ta`.
-    #[serde(rename = "Ta")]
-    pub ta: f64,
-    /// Desired ultimate objective U_c of e_a = J - U_c.
-    #[serde(rename = "Uc")]
-    pub uc: f64,
-    pub stop_rule: StopRule,
-    pub schedule: Schedule,
-    pub trace_cycles: TraceCycles,
-    pub critic_rule: CriticRule,
-    pub failure_value: FailureValue,
-    /// Multiply the critic step by gamma, the derivative of e_c through J(t) (Si & Wang's
-    /// program); the paper's eq. 4 and 19 have no such factor.
-    pub gamma_in_critic_gradient: bool,
-    /// Divide a critic layer by its largest |weight| when that exceeds this (0 = never).
-    pub critic_renorm: f64,
-    /// The same renormalisation for the actor's layers, after each actor cycle (0 = never; Si &
-    /// Wang renormalise only the critic).
-    pub actor_renorm: f64,
-    pub stuck: StuckRule,
-    pub critic_action: CriticAction,
-    pub actor_rule: ActorRule,
-    /// With `actor_rule = compare`: the agreement u * a* the actor is trained to.
-    pub compare_margin: f64,
-    pub trace_kind: TraceKind,
-    pub exploration: Exploration,
-    pub forward_view: ForwardView,
-    /// HDP's model network (`algorithm = hdp`).
-    pub model_network: ModelNetwork,
-    /// The options of `algorithm = model_lqr`.
-    pub model_lqr: ModelLqr,
-    /// Once a trial has lasted this many steps the actor is settled: it trains again only after
-    /// the next failure (the critic and the model keep training); a weights file records it. 0
-    /// never settles (a settled weights file included). On a plant
-    /// where the critic's action signal is unreliable, updates that no failure asked for move a
-    /// working switching surface off its narrow set (docs/REPRODUCTION.md). Runs that end at a
-    /// trial of this length are the same as without the rule.
-    pub settle_steps: u64,
-    /// Train the networks; off freezes them (evaluation, no-learning baselines).
-    pub learning: bool,
-    /// Torque magnitude (N.m): the bang-bang torque +-tau_max, or the limit of a continuous one.
-    pub tau_max: f64,
-    /// Bang-bang or continuous torque.
-    pub actuation: Actuation,
-    /// Seed of the initial weights and of every re-initialisation.
-    pub seed: u64,
-    /// A plant of its own shape (model_lqr only): its states' scales and cost weights and its
-    /// actuators' ranges. None is the pendubot's: four states scaled by `input_scale` and weighed
-    /// by `lqr_weights`, one actuator within +-`tau_max` acting as `actuation` says.
-    pub plant: Option<PlantShape>,
+option_table! {
+    /// Every choice of the learner: the option table. Each entry is one option (or a section of
+    /// them), with its name, default, range, unit, description and notes; validation, the
+    /// controller FMU's parameters (in this order) and docs/learners.md's tables come from it.
+    #[derive(Clone, Debug, PartialEq)]
+    pub struct LearnerConfig {
+        "algorithm" => algorithm: Algorithm = Algorithm::Adhdp, choice(Common),
+            "Learner: ADHDP(lambda) (lambda = 0 is ADHDP), HDP(lambda) with a model network, or a linear model's LQR re-solved online",
+            "the learner: `adhdp` (0), `hdp` (1) or `model_lqr` (2), above";
+        "lambda" => lambda: f64 = 0.85, real(Common, Inclusive(0.0), Inclusive(1.0)),
+            "Eligibility-trace decay lambda (0: plain ADHDP)",
+            "trace decay λ; 0 is ADHDP (HDP with `hdp`)";
+        "gamma" => gamma: f64 = 0.85, real(Common, Inclusive(0.0), Inclusive(1.0)),
+            "Discount factor gamma",
+            "discount γ";
+        "n_hidden" => n_hidden: usize = 6, int(Common, 1, Some(MAX_HIDDEN as i64)),
+            "Hidden neurons of every network (structural)",
+            "hidden neurons of every network";
+        "activation" => activation: Activation = Activation::BipolarSigmoid, choice(Common),
+            "Activation of the hidden layers of the actor and critic",
+            "hidden and actor-output activation: `(1 − e^−z)/(1 + e^−z)` (Si & Wang), or `tanh` (1)";
+        "biases" => biases: bool = false, flag(Common),
+            "Biases in the hidden layers and outputs",
+            "biases in hidden layers and outputs (Si & Wang: none)";
+        "init_range" => init_range: f64 = 1.0, real(Common, Inclusive(0.0), Unbounded),
+            "Initial weights uniform in [-init_range, init_range)",
+            "initial weights uniform in `[−init_range, init_range)` (\"random normalized weights\"; 0: all zero)";
+        "input_scale" => input_scale: InputScale = InputScale::default(), items(Common, [
+            (0, Exclusive(0.0), Unbounded, "rad", "Input scaling of q1: the networks see q1 divided by this",
+                "the failure bound of q1 (as Si & Wang scale by bounds)"),
+            (1, Exclusive(0.0), Unbounded, "rad/s", "Input scaling of dq1: the networks see dq1 divided by this",
+                "240°/s = 4π/3 rad/s for both speeds, the staged search's best reading under the former arithmetic \
+                 (`scripts/search`, docs/REPRODUCTION.md) and 6–8 times better than the former typical speeds (2 and \
+                 4 rad/s, `presets/typical-speeds.toml`: 2 % / 3 % against 17 % / 19 %); the current search goes on \
+                 to `presets/searched.toml`"),
+            (2, Exclusive(0.0), Unbounded, "rad", "Input scaling of q2: the networks see q2 divided by this",
+                "the failure bound of q2; all four scales at 1 feed raw SI values"),
+            (3, Exclusive(0.0), Unbounded, "rad/s", "Input scaling of dq2: the networks see dq2 divided by this",
+                "as `scale_dq1`"),
+        ]),
+            "Network inputs are x_i / input_scale_i (all ones feeds raw SI values).", "";
+        "Nc" => nc: u32 = 50, int(Common, 0, Some(MAX_CYCLES)),
+            "Maximum critic training cycles per step",
+            "critic cycles per step (the most any step may run is the table's maximum)";
+        "Tc" => tc: f64 = 0.05, real(Common, Inclusive(0.0), Unbounded),
+            "Critic stop threshold (see stop_rule)",
+            "the critic cycles stop once the critic error passes it under `stop_rule`";
+        "Na" => na: u32 = 100, int(Common, 0, Some(MAX_CYCLES)),
+            "Maximum actor training cycles per step",
+            "actor cycles per step";
+        "Ta" => ta: f64 = 0.005, real(Common, Inclusive(0.0), Unbounded),
+            "Actor stop threshold (see stop_rule)",
+            "the actor cycles stop once the actor error passes it";
+        "Uc" => uc: f64 = 0.0, real(Common),
+            "Desired ultimate objective of the actor error J - Uc",
+            "desired objective `U_c`";
+        "stop_rule" => stop_rule: StopRule = StopRule::HalfSquare, choice(Common),
+            "Inner-loop stop rule: when a critic or actor cycle loop stops before its Nc or Na cycles",
+            "stop a loop when `½e² < T` (Si & Wang's program) or `absolute` (1): `|e| < T` (the paper's words)";
+        "schedule" => schedule: Schedule = Schedule::default(), section(),
+            "Learning rates l_c(t) and l_a(t).", "";
+        "trace_cycles" => trace_cycles: TraceCycles = TraceCycles::Refresh, choice(Common),
+            "How the eligibility trace is used over the critic cycles of one step",
+            "how the trace meets the internal cycles: each cycle moves along `γλ e(t−1) + ∂J(t)/∂W_c` at the \
+             current weights (`refresh`), along the first cycle's trace unchanged (`frozen`, 1), or along the trace \
+             in the first cycle and the plain gradient after (`first_cycle_only`, 2); the trace kept for the next \
+             step is always `γλ e(t−1)` plus the gradient at the step's first evaluation";
+        "failure_value" => failure_value: FailureValue = FailureValue::Critic, choice(Common),
+            "The critic's target J(t) at a failure",
+            "`J(t)` in `e_c` at a failure: the critic's own output (Si & Wang) or `zero` (1), a terminal value";
+        "gamma_in_critic_gradient" => gamma_in_critic_gradient: bool = false, flag(Common),
+            "Scale the critic step by gamma (Si & Wang's program)",
+            "scale the critic step by γ, the derivative of `e_c` through `J(t)` (Si & Wang's program); eq. 4 and 19 \
+             have no such factor";
+        "critic_renorm" => critic_renorm: f64 = 1.5, real(Common, Inclusive(0.0), Unbounded),
+            "Divide a critic layer by its largest |weight| above this (0: never)",
+            "divide a critic layer by its largest `|w|` when that exceeds this (Si & Wang: 1.5); 0 = never";
+        "actor_renorm" => actor_renorm: f64 = 0.0, real(Common, Inclusive(0.0), Unbounded),
+            "Divide an actor layer by its largest |weight| above this (0: never)",
+            "the same for the actor's layers, after each actor cycle; 0 = never (Si & Wang renormalise only the \
+             critic)";
+        "stuck" => stuck: StuckRule = StuckRule::default(), section(),
+            "Si & Wang's stuck rule.", "";
+        /// On a plant where the critic's action signal is unreliable, updates that no failure asked
+        /// for move a working switching surface off its narrow set (docs/REPRODUCTION.md); a weights
+        /// file records that the actor settled. Runs that end at a trial of this length are the
+        /// same as without the rule.
+        "settle_steps" => settle_steps: u64 = 6000, int(Common, 0, None),
+            "A trial this long settles the actor: it trains again only after the next failure (0: never)",
+            "a trial this long settles the actor: it trains again only after the next failure (0 = never; \
+             \"Settling\" above)";
+        "learning" => learning: bool = true, flag(Common),
+            "Train the networks; false freezes them (evaluation)",
+            "false freezes what was learned: evaluation, or a no-learning baseline (the stuck rule still applies; \
+             model_lqr without a model keeps exploring); tunable in the FMU";
+        "tau_max" => tau_max: f64 = 0.5, real(Common, Exclusive(0.0), Unbounded, "N.m"),
+            "Magnitude of the bang-bang torque",
+            "bang-bang torque";
+        "seed" => seed: u64 = 0, int(Common, 0, None),
+            "Seed of the initial weights and re-initialisations (ChaCha8, stream 1)",
+            "initial weights and re-initialisations (ChaCha8, stream 1; the plant uses stream 0, so both may take \
+             the run's seed)";
+        "critic_rule" => critic_rule: CriticRule = CriticRule::ThroughCurrent, choice(Adhdp),
+            "The critic's error and update rule",
+            "the critic update as eq. 4 and 19-20 print it and Si & Wang's program does it (the gradient through \
+             J(t), J(t) fitted to (J(t−1) − r)/γ, trace of ∂J(t)/∂W_c), or `temporal_difference` (1): TD(λ), J(t−1) \
+             moved toward r + γJ(t) along a trace of ∂J(t−1)/∂W_c — the reading under which the paper's forward view \
+             (eq. 17-18) and its equivalence (eq. 11) hold";
+        "critic_action" => critic_action: CriticAction = CriticAction::Continuous, choice(Adhdp),
+            "The action the critic sees",
+            "the critic's action input: the actor's continuous u (the paper), or `applied` (1): the ±1 the plant \
+             received (after exploration); the gradient actor rule then takes ∂J/∂u at ±1, straight through the sign";
+        "actor_rule" => actor_rule: ActorRule = ActorRule::Gradient, choice(Adhdp),
+            "The actor's update rule",
+            "the actor update: gradient of `J − U_c` through ∂J/∂u (eq. 3, 5); `compare` (1): u moved toward the \
+             better of J(x, +1) and J(x, −1) until `u a* > compare_margin`; `random_sign` (2): a diagnostic control, \
+             not a remedy — ∂J/∂u with a random sign at each step";
+        "compare_margin" => compare_margin: f64 = 0.1, real(Adhdp, Inclusive(0.0), Inclusive(1.0)),
+            "With actor_rule = compare: the agreement u a* the actor is trained to",
+            "agreement `u a*` the `compare` rule trains to (1 is never reached: the rule then runs all `Na` cycles)";
+        "trace_kind" => trace_kind: TraceKind = TraceKind::Accumulating, choice(Adhdp),
+            "Kind of eligibility trace of the critic (eq. 19-20)",
+            "the eligibility trace: eq. 20's `γλe + g`; `replacing` (1): per weight the larger in magnitude of `γλe` \
+             and `g`; `dutch` (2): `γλe + (1 − l_c γλ e·g) g`. With λ = 0 all three are plain ADHDP bit for bit";
+        "exploration" => exploration: Exploration = Exploration::default(), section(),
+            "Exploration noise.", "";
+        "forward_view" => forward_view: ForwardView = ForwardView::default(), section(),
+            "The forward view, offline.", "";
+        "model_network" => model_network: ModelNetwork = ModelNetwork::default(), section(),
+            "HDP's model network (`algorithm = hdp`).", "";
+        "model_lqr" => model_lqr: ModelLqr = ModelLqr::default(), section(),
+            "The options of `algorithm = model_lqr`.", "";
+        "actuation" => actuation: Actuation = Actuation::BangBang, choice(Common),
+            "How the action becomes the torque: bang-bang tau_max sign(u) (the paper), or continuous tau_max u within +-tau_max",
+            "`bang_bang` (0): τ_max sign(u), the paper's; `continuous` (1): τ_max u saturated at ±τ_max (model_lqr: \
+             the saturated −Kx; the networks: the action before the sign)";
+        /// None is the pendubot's: four states scaled by `input_scale` and weighed by
+        /// `lqr_weights`, one actuator within +-`tau_max` acting as `actuation` says.
+        "plant" => plant: Option<PlantShape> = None, plain(),
+            "A plant of its own shape (model_lqr only): its states' scales and cost weights and its actuators' \
+             ranges; no option, it comes from a plant's interface file.",
+            "";
+    }
 }
 
 /// The most measured states a plant shape may have.
@@ -615,49 +681,6 @@ impl LearnerConfig {
 /// this best among scales from 2 to 8 rad/s, and it stayed 3-4 times better than the former
 /// typical speeds (2 and 4 rad/s, `presets/typical-speeds.toml`) on seeds the search did not use.
 const SPEED_SCALE: f64 = 4.0 * std::f64::consts::PI / 3.0;
-
-impl Default for LearnerConfig {
-    fn default() -> Self {
-        Self {
-            algorithm: Algorithm::Adhdp,
-            n_hidden: 6,
-            gamma: 0.85,
-            lambda: 0.85,
-            activation: Activation::BipolarSigmoid,
-            biases: false,
-            init_range: 1.0,
-            input_scale: InputScale::default(),
-            nc: 50,
-            tc: 0.05,
-            na: 100,
-            ta: 0.005,
-            uc: 0.0,
-            stop_rule: StopRule::HalfSquare,
-            schedule: Schedule::default(),
-            trace_cycles: TraceCycles::Refresh,
-            critic_rule: CriticRule::ThroughCurrent,
-            failure_value: FailureValue::Critic,
-            gamma_in_critic_gradient: false,
-            critic_renorm: 1.5,
-            actor_renorm: 0.0,
-            stuck: StuckRule::default(),
-            critic_action: CriticAction::Continuous,
-            actor_rule: ActorRule::Gradient,
-            compare_margin: 0.1,
-            trace_kind: TraceKind::Accumulating,
-            exploration: Exploration::default(),
-            forward_view: ForwardView::default(),
-            model_network: ModelNetwork::default(),
-            model_lqr: ModelLqr::default(),
-            settle_steps: 6000,
-            learning: true,
-            tau_max: 0.5,
-            actuation: Actuation::BangBang,
-            seed: 0,
-            plant: None,
-        }
-    }
-}
 
 /// The largest hidden layer the learner is compiled for.
 pub const MAX_HIDDEN: usize = 16;

@@ -1,13 +1,15 @@
 //! The option table: every option of [`LearnerConfig`] once, with its name, the field it sets, its
-//! range, unit and description. [`LearnerConfig::validate`] checks the table's ranges, the
-//! controller FMU declares one parameter per row (the range it declares is the range validation
-//! accepts), and docs/learners.md's option tables are generated from it ([`markdown`]).
-//!
-//! Defaults are the `Default` impls of the configuration's types; a row reads its default from
-//! `LearnerConfig::default()`.
+//! default, range, unit and description. The table is the configuration's declaration
+//! (`crates/adhdp/src/config.rs`, through [`option_table!`]): each entry gives the struct its
+//! field, its serde name and its default, and [`OPTIONS`] its row. [`LearnerConfig::validate`]
+//! checks the rows' ranges, the controller FMU declares one parameter per row (the range it
+//! declares is the range validation accepts), and docs/learners.md's option tables are generated
+//! from the rows ([`markdown`]).
+
+use std::sync::LazyLock;
 
 use crate::choice::Choice;
-use crate::config::{InputScale, LearnerConfig, LqrWeights};
+use crate::config::LearnerConfig;
 
 /// One end of a real option's range.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -69,8 +71,10 @@ impl Group {
 pub struct LearnerOption {
     /// The one name: FMU parameter, `adhdp-run --set` key, preset key, sweep grid key.
     pub name: &'static str,
-    /// The field of [`LearnerConfig`] it sets, as a path.
-    pub field: &'static str,
+    /// The section of [`LearnerConfig`] it sits in, with a trailing dot (`schedule.`; "" at the top).
+    pub path: &'static str,
+    /// Its field there (`lc0`, `input_scale[0]`); [`Self::field`] is the whole path.
+    pub member: &'static str,
     pub access: Access,
     /// Reals: the range.
     pub min: Bound,
@@ -88,10 +92,17 @@ pub struct LearnerOption {
 }
 
 impl LearnerOption {
-    const fn new(name: &'static str, field: &'static str, access: Access, group: Group) -> Self {
+    pub(crate) const fn new(
+        name: &'static str,
+        path: &'static str,
+        member: &'static str,
+        access: Access,
+        group: Group,
+    ) -> Self {
         Self {
             name,
-            field,
+            path,
+            member,
             access,
             min: Bound::Unbounded,
             max: Bound::Unbounded,
@@ -104,27 +115,32 @@ impl LearnerOption {
         }
     }
 
-    const fn range(mut self, min: Bound, max: Bound) -> Self {
+    pub(crate) const fn range(mut self, min: Bound, max: Bound) -> Self {
         self.min = min;
         self.max = max;
         self
     }
 
-    const fn ints(mut self, min: i64, max: Option<i64>) -> Self {
+    pub(crate) const fn ints(mut self, min: i64, max: Option<i64>) -> Self {
         self.int_min = min;
         self.int_max = max;
         self
     }
 
-    const fn unit(mut self, unit: &'static str) -> Self {
+    pub(crate) const fn unit(mut self, unit: &'static str) -> Self {
         self.unit = Some(unit);
         self
     }
 
-    const fn doc(mut self, description: &'static str, notes: &'static str) -> Self {
+    pub(crate) const fn doc(mut self, description: &'static str, notes: &'static str) -> Self {
         self.description = description;
         self.notes = notes;
         self
+    }
+
+    /// The field of [`LearnerConfig`] it sets, as a path (`schedule.lc0`, `model_lqr.q[0]`).
+    pub fn field(&self) -> String {
+        format!("{}{}", self.path, self.member)
     }
 
     /// The FMU parameter's description: [`Self::description`], and the range where a bound is
@@ -227,353 +243,190 @@ fn round(v: f64) -> f64 {
     (v * 1e6).round() / 1e6
 }
 
-use Bound::{Exclusive, Inclusive, Unbounded};
-use Group::{Adhdp, Common, Model};
-
 /// The items of a choice for [`Access::Choice`].
-fn items<C: Choice>() -> Vec<(&'static str, &'static str)> {
+pub(crate) fn items<C: Choice>() -> Vec<(&'static str, &'static str)> {
     C::ITEMS.iter().map(|&(_, name, meaning)| (name, meaning)).collect()
 }
 
-macro_rules! real {
-    ($name:literal, $group:expr, $($f:ident).+) => {
-        LearnerOption::new($name, stringify!($($f).+), Access::Real(|c| c.$($f).+, |c, v| c.$($f).+ = v), $group)
+/// A part of the configuration that [`option_table!`] declares: where it sits in
+/// [`LearnerConfig`], so that its rows read and write their fields there.
+pub(crate) trait Section: 'static {
+    /// Its path in the configuration with a trailing dot; "" for the configuration itself.
+    const PATH: &'static str;
+    fn of(cfg: &LearnerConfig) -> &Self;
+    fn of_mut(cfg: &mut LearnerConfig) -> &mut Self;
+}
+
+impl Section for LearnerConfig {
+    const PATH: &'static str = "";
+    fn of(cfg: &LearnerConfig) -> &Self {
+        cfg
+    }
+    fn of_mut(cfg: &mut LearnerConfig) -> &mut Self {
+        cfg
+    }
+}
+
+/// Declares a part of the configuration as option-table entries: each field once, with its
+/// option name (also its serde name), type, default, kind, description and notes. From the
+/// entries come the struct (the description is the field's doc), its `Default`, and its rows of
+/// [`OPTIONS`], in entry order.
+///
+/// An entry reads `"name" => field: Type = default, kind(spec), "description", "notes";` where
+/// kind is one of
+/// - `real(Group)`, `real(Group, min, max)` or `real(Group, min, max, "unit")`, with [`Bound`]s;
+/// - `int(Group, min, max)`, `max` an `Option<i64>`;
+/// - `flag(Group)`; `choice(Group)`, the type a [`Choice`];
+/// - `items(Group, [(i, min, max, "unit", "description", "notes"), ...])`: one real option per
+///   item of a `simkit::named_reals!` array, named by the array's item names;
+/// - `section()`: a struct declared by its own `option_table!`, whose rows come in here (a
+///   section of [`LearnerConfig`] only);
+/// - `plain()`: a field that is no option.
+macro_rules! option_table {
+    (
+        $(#[$meta:meta])*
+        pub struct $section:ident {
+            $(
+                $(#[$fmeta:meta])*
+                $name:literal => $field:ident : $ty:ty = $default:expr, $kind:ident $spec:tt, $description:literal,
+                $notes:literal;
+            )+
+        }
+    ) => {
+        $(#[$meta])*
+        #[derive(serde::Serialize, serde::Deserialize)]
+        #[serde(deny_unknown_fields, default)]
+        pub struct $section {
+            $(
+                #[doc = $description]
+                $(#[$fmeta])*
+                #[serde(rename = $name)]
+                pub $field: $ty,
+            )+
+        }
+
+        impl Default for $section {
+            fn default() -> Self {
+                Self { $($field: $default),+ }
+            }
+        }
+
+        impl $section {
+            /// Appends its rows of the option table, in entry order.
+            pub(crate) fn options_into(out: &mut Vec<$crate::options::LearnerOption>) {
+                $($crate::options::option_rows!(out, $section, $name, $field, $ty, $kind $spec, $description, $notes);)+
+            }
+        }
+
+        $($crate::options::option_section!($field, $ty, $kind);)+
     };
 }
-macro_rules! int {
-    ($name:literal, $group:expr, $($f:ident).+) => {
-        LearnerOption::new(
+pub(crate) use option_table;
+
+/// Where a `section()` entry of [`LearnerConfig`] sits, for its own rows.
+macro_rules! option_section {
+    ($field:ident, $ty:ty, section) => {
+        impl $crate::options::Section for $ty {
+            const PATH: &'static str = concat!(stringify!($field), ".");
+            fn of(cfg: &$crate::config::LearnerConfig) -> &Self {
+                &cfg.$field
+            }
+            fn of_mut(cfg: &mut $crate::config::LearnerConfig) -> &mut Self {
+                &mut cfg.$field
+            }
+        }
+    };
+    ($field:ident, $ty:ty, $kind:ident) => {};
+}
+pub(crate) use option_section;
+
+/// The rows of one [`option_table!`] entry.
+macro_rules! option_rows {
+    (@row $s:ident, $name:expr, $member:expr, $group:ident, $kind:ident($get:expr, $set:expr $(, $items:expr)?)) => {
+        $crate::options::LearnerOption::new(
             $name,
-            stringify!($($f).+),
-            Access::Integer(|c| c.$($f).+ as i64, |c, v| c.$($f).+ = v as _),
-            $group,
+            <$s as $crate::options::Section>::PATH,
+            $member,
+            $crate::options::Access::$kind($get, $set $(, $items)?),
+            $crate::options::Group::$group,
         )
     };
-}
-macro_rules! flag {
-    ($name:literal, $group:expr, $($f:ident).+) => {
-        LearnerOption::new($name, stringify!($($f).+), Access::Flag(|c| c.$($f).+, |c, v| c.$($f).+ = v), $group)
+    (@of $s:ident, $c:ident) => {
+        <$s as $crate::options::Section>::of($c)
     };
-}
-macro_rules! choice {
-    ($name:literal, $group:expr, $ty:ty, $($f:ident).+) => {
-        LearnerOption::new(
-            $name,
-            stringify!($($f).+),
-            Access::Choice(
-                |c| Choice::code(c.$($f).+),
-                |c, v| {
-                    if let Some(v) = <$ty as Choice>::from_code(v) {
-                        c.$($f).+ = v
-                    }
+    (@of_mut $s:ident, $c:ident) => {
+        <$s as $crate::options::Section>::of_mut($c)
+    };
+    ($out:ident, $s:ident, $name:literal, $field:ident, $ty:ty, real($group:ident $(, $min:expr, $max:expr $(, $unit:literal)?)?), $d:literal, $n:literal) => {
+        $out.push(
+            $crate::options::option_rows!(@row $s, $name, stringify!($field), $group, Real(
+                |c| $crate::options::option_rows!(@of $s, c).$field,
+                |c, v| $crate::options::option_rows!(@of_mut $s, c).$field = v
+            ))
+            $(.range($min, $max) $(.unit($unit))?)?
+            .doc($d, $n),
+        )
+    };
+    ($out:ident, $s:ident, $name:literal, $field:ident, $ty:ty, int($group:ident, $min:expr, $max:expr), $d:literal, $n:literal) => {
+        $out.push(
+            $crate::options::option_rows!(@row $s, $name, stringify!($field), $group, Integer(
+                |c| $crate::options::option_rows!(@of $s, c).$field as i64,
+                |c, v| $crate::options::option_rows!(@of_mut $s, c).$field = v as _
+            ))
+            .ints($min, $max)
+            .doc($d, $n),
+        )
+    };
+    ($out:ident, $s:ident, $name:literal, $field:ident, $ty:ty, flag($group:ident), $d:literal, $n:literal) => {
+        $out.push(
+            $crate::options::option_rows!(@row $s, $name, stringify!($field), $group, Flag(
+                |c| $crate::options::option_rows!(@of $s, c).$field,
+                |c, v| $crate::options::option_rows!(@of_mut $s, c).$field = v
+            ))
+            .doc($d, $n),
+        )
+    };
+    ($out:ident, $s:ident, $name:literal, $field:ident, $ty:ty, choice($group:ident), $d:literal, $n:literal) => {
+        $out.push(
+            $crate::options::option_rows!(@row $s, $name, stringify!($field), $group, Choice(
+                |c| $crate::choice::Choice::code($crate::options::option_rows!(@of $s, c).$field),
+                // A code out of range leaves the field as it was: the FMU's Enumeration and the
+                // readers of names and codes refuse it before it gets here.
+                |c, v| if let Some(v) = <$ty as $crate::choice::Choice>::from_code(v) {
+                    $crate::options::option_rows!(@of_mut $s, c).$field = v
                 },
-                items::<$ty>,
-            ),
-            $group,
+                $crate::options::items::<$ty>
+            ))
+            .doc($d, $n),
         )
     };
-}
-/// An item of a named array field (`input_scale[i]`, `model_lqr.q[i]`).
-macro_rules! item {
-    ($names:expr, $i:literal, $group:expr, $field:literal, $($f:ident).+) => {
-        LearnerOption::new(
-            $names[$i],
-            concat!($field, "[", $i, "]"),
-            Access::Real(|c| c.$($f).+[$i], |c, v| c.$($f).+[$i] = v),
-            $group,
-        )
+    ($out:ident, $s:ident, $name:literal, $field:ident, $ty:ty, items($group:ident, [$(($i:literal, $min:expr, $max:expr, $unit:literal, $id:literal, $in:literal)),+ $(,)?]), $d:literal, $n:literal) => {
+        $(
+            $out.push(
+                $crate::options::option_rows!(@row $s, <$ty>::NAMES[$i], concat!(stringify!($field), "[", $i, "]"), $group, Real(
+                    |c| $crate::options::option_rows!(@of $s, c).$field[$i],
+                    |c, v| $crate::options::option_rows!(@of_mut $s, c).$field[$i] = v
+                ))
+                .range($min, $max)
+                .unit($unit)
+                .doc($id, $in),
+            );
+        )+
     };
+    ($out:ident, $s:ident, $name:literal, $field:ident, $ty:ty, section(), $d:literal, $n:literal) => {
+        <$ty>::options_into($out)
+    };
+    ($out:ident, $s:ident, $name:literal, $field:ident, $ty:ty, plain(), $d:literal, $n:literal) => {};
 }
+pub(crate) use option_rows;
 
-/// The most training cycles of one kind in one step: with 16 hidden neurons a step of
-/// 10 000 critic, 10 000 actor and 10 000 model cycles takes milliseconds, so no value in range
-/// makes a step run for long.
-pub const MAX_CYCLES: i64 = 10_000;
-/// The most passes of the offline forward-view fit: each pass runs over the recorded trial (at
-/// most its last 20 000 steps), at each failure.
-pub const MAX_FORWARD_VIEW_PASSES: i64 = 10;
-/// The most failed trials the stuck rule compares.
-pub const MAX_STUCK_TRIALS: i64 = 1_000;
-
-/// Every option of [`LearnerConfig`], in the controller FMU's parameter order.
-pub static OPTIONS: &[LearnerOption] = &[
-    choice!("algorithm", Common, crate::config::Algorithm, algorithm).doc(
-        "Learner: ADHDP(lambda) (lambda = 0 is ADHDP), HDP(lambda) with a model network, or a linear model's LQR re-solved online",
-        "the learner: `adhdp` (0), `hdp` (1) or `model_lqr` (2), above",
-    ),
-    real!("lambda", Common, lambda).range(Inclusive(0.0), Inclusive(1.0)).doc(
-        "Eligibility-trace decay lambda (0: plain ADHDP)",
-        "trace decay λ; 0 is ADHDP (HDP with `hdp`)",
-    ),
-    real!("gamma", Common, gamma).range(Inclusive(0.0), Inclusive(1.0)).doc("Discount factor gamma", "discount γ"),
-    int!("n_hidden", Common, n_hidden).ints(1, Some(crate::config::MAX_HIDDEN as i64)).doc(
-        "Hidden neurons of every network (structural)",
-        "hidden neurons of every network",
-    ),
-    choice!("activation", Common, crate::net::Activation, activation).doc(
-        "Activation of the hidden layers of the actor and critic",
-        "hidden and actor-output activation: `(1 − e^−z)/(1 + e^−z)` (Si & Wang), or `tanh` (1)",
-    ),
-    flag!("biases", Common, biases).doc(
-        "Biases in the hidden layers and outputs",
-        "biases in hidden layers and outputs (Si & Wang: none)",
-    ),
-    real!("init_range", Common, init_range).range(Inclusive(0.0), Unbounded).doc(
-        "Initial weights uniform in [-init_range, init_range)",
-        "initial weights uniform in `[−init_range, init_range)` (\"random normalized weights\"; 0: all zero)",
-    ),
-    item!(InputScale::NAMES, 0, Common, "input_scale", input_scale).range(Exclusive(0.0), Unbounded).unit("rad").doc(
-        "Input scaling of q1: the networks see q1 divided by this",
-        "the failure bound of q1 (as Si & Wang scale by bounds)",
-    ),
-    item!(InputScale::NAMES, 1, Common, "input_scale", input_scale).range(Exclusive(0.0), Unbounded).unit("rad/s").doc(
-        "Input scaling of dq1: the networks see dq1 divided by this",
-        "240°/s = 4π/3 rad/s for both speeds, the staged search's best reading under the former arithmetic \
-         (`scripts/search`, docs/REPRODUCTION.md) and 6–8 times better than the former typical speeds (2 and 4 rad/s, \
-         `presets/typical-speeds.toml`: 2 % / 3 % against 17 % / 19 %); the current search goes on to \
-         `presets/searched.toml`",
-    ),
-    item!(InputScale::NAMES, 2, Common, "input_scale", input_scale).range(Exclusive(0.0), Unbounded).unit("rad").doc(
-        "Input scaling of q2: the networks see q2 divided by this",
-        "the failure bound of q2; all four scales at 1 feed raw SI values",
-    ),
-    item!(InputScale::NAMES, 3, Common, "input_scale", input_scale).range(Exclusive(0.0), Unbounded).unit("rad/s").doc(
-        "Input scaling of dq2: the networks see dq2 divided by this",
-        "as `scale_dq1`",
-    ),
-    int!("Nc", Common, nc).ints(0, Some(MAX_CYCLES)).doc(
-        "Maximum critic training cycles per step",
-        "critic cycles per step (the most any step may run is the table's maximum)",
-    ),
-    real!("Tc", Common, tc).range(Inclusive(0.0), Unbounded).doc(
-        "Critic stop threshold (see stop_rule)",
-        "the critic cycles stop once the critic error passes it under `stop_rule`",
-    ),
-    int!("Na", Common, na).ints(0, Some(MAX_CYCLES)).doc(
-        "Maximum actor training cycles per step",
-        "actor cycles per step",
-    ),
-    real!("Ta", Common, ta).range(Inclusive(0.0), Unbounded).doc(
-        "Actor stop threshold (see stop_rule)",
-        "the actor cycles stop once the actor error passes it",
-    ),
-    real!("Uc", Common, uc).doc("Desired ultimate objective of the actor error J - Uc", "desired objective `U_c`"),
-    choice!("stop_rule", Common, crate::config::StopRule, stop_rule).doc(
-        "Inner-loop stop rule: when a critic or actor cycle loop stops before its Nc or Na cycles",
-        "stop a loop when `½e² < T` (Si & Wang's program) or `absolute` (1): `|e| < T` (the paper's words)",
-    ),
-    real!("lc0", Common, schedule.lc0).range(Inclusive(0.0), Unbounded).doc(
-        "Initial critic learning rate",
-        "initial critic learning rate (0: the critic does not learn)",
-    ),
-    real!("la0", Common, schedule.la0).range(Inclusive(0.0), Unbounded).doc(
-        "Initial actor learning rate",
-        "initial actor learning rate (0: the actor does not learn)",
-    ),
-    real!("lr_decrement", Common, schedule.decrement).range(Inclusive(0.0), Unbounded).doc(
-        "Subtracted from both learning rates every lr_every steps",
-        "both rates drop by this every `lr_every` steps",
-    ),
-    int!("lr_every", Common, schedule.every).ints(0, None).doc(
-        "Steps between learning-rate decrements (0: constant rates)",
-        "steps between the decrements (0: constant rates)",
-    ),
-    real!("lr_threshold", Common, schedule.threshold).range(Inclusive(0.0), Unbounded).doc(
-        "A rate that falls below this is set to lr_floor",
-        "a rate below the threshold is set to the floor",
-    ),
-    real!("lr_floor", Common, schedule.floor).range(Inclusive(0.0), Unbounded).doc(
-        "Final learning rate",
-        "the rate a schedule ends at",
-    ),
-    flag!("lr_reset_each_trial", Common, schedule.reset_each_trial).doc(
-        "Restart the learning-rate schedule at every trial (else once per run)",
-        "the schedule restarts at every trial (Si & Wang) or runs once over the whole run",
-    ),
-    choice!("trace_cycles", Common, crate::config::TraceCycles, trace_cycles).doc(
-        "How the eligibility trace is used over the critic cycles of one step",
-        "how the trace meets the internal cycles: each cycle moves along `γλ e(t−1) + ∂J(t)/∂W_c` at the current \
-         weights (`refresh`), along the first cycle's trace unchanged (`frozen`, 1), or along the trace in the first \
-         cycle and the plain gradient after (`first_cycle_only`, 2); the trace kept for the next step is always \
-         `γλ e(t−1)` plus the gradient at the step's first evaluation",
-    ),
-    choice!("failure_value", Common, crate::config::FailureValue, failure_value).doc(
-        "The critic's target J(t) at a failure",
-        "`J(t)` in `e_c` at a failure: the critic's own output (Si & Wang) or `zero` (1), a terminal value",
-    ),
-    flag!("gamma_in_critic_gradient", Common, gamma_in_critic_gradient).doc(
-        "Scale the critic step by gamma (Si & Wang's program)",
-        "scale the critic step by γ, the derivative of `e_c` through `J(t)` (Si & Wang's program); eq. 4 and 19 have \
-         no such factor",
-    ),
-    real!("critic_renorm", Common, critic_renorm).range(Inclusive(0.0), Unbounded).doc(
-        "Divide a critic layer by its largest |weight| above this (0: never)",
-        "divide a critic layer by its largest `|w|` when that exceeds this (Si & Wang: 1.5); 0 = never",
-    ),
-    real!("actor_renorm", Common, actor_renorm).range(Inclusive(0.0), Unbounded).doc(
-        "Divide an actor layer by its largest |weight| above this (0: never)",
-        "the same for the actor's layers, after each actor cycle; 0 = never (Si & Wang renormalise only the critic)",
-    ),
-    flag!("stuck_reinit", Common, stuck.enabled).doc(
-        "Re-initialise all weights when the last failed trials have nearly equal lengths",
-        "re-initialise all weights when the last `stuck_trials` failed trials have lengths within `stuck_tolerance` \
-         steps of each other (Si & Wang's \"stuck\" rule; partly random search, so every success table needs a \
-         no-learning baseline). Off by default: on the pendubot it discards what was learned (docs/REPRODUCTION.md); \
-         `presets/cartpole-si.toml` turns it on",
-    ),
-    int!("stuck_trials", Common, stuck.trials).ints(2, Some(MAX_STUCK_TRIALS)).doc(
-        "Failed trials compared by the stuck rule",
-        "failed trials the stuck rule compares (at least two, to compare lengths)",
-    ),
-    int!("stuck_tolerance", Common, stuck.tolerance).ints(0, None).doc(
-        "Trial lengths within this many steps count as equal",
-        "trial lengths within this many steps of each other count as equal",
-    ),
-    int!("settle_steps", Common, settle_steps).ints(0, None).doc(
-        "A trial this long settles the actor: it trains again only after the next failure (0: never)",
-        "a trial this long settles the actor: it trains again only after the next failure (0 = never; \"Settling\" above)",
-    ),
-    flag!("learning", Common, learning).doc(
-        "Train the networks; false freezes them (evaluation)",
-        "false freezes what was learned: evaluation, or a no-learning baseline (the stuck rule still applies; model_lqr \
-         without a model keeps exploring); tunable in the FMU",
-    ),
-    real!("tau_max", Common, tau_max).range(Exclusive(0.0), Unbounded).unit("N.m").doc(
-        "Magnitude of the bang-bang torque",
-        "bang-bang torque",
-    ),
-    int!("seed", Common, seed).ints(0, None).doc(
-        "Seed of the initial weights and re-initialisations (ChaCha8, stream 1)",
-        "initial weights and re-initialisations (ChaCha8, stream 1; the plant uses stream 0, so both may take the \
-         run's seed)",
-    ),
-    choice!("critic_rule", Adhdp, crate::config::CriticRule, critic_rule).doc(
-        "The critic's error and update rule",
-        "the critic update as eq. 4 and 19-20 print it and Si & Wang's program does it (the gradient through J(t), J(t) \
-         fitted to (J(t−1) − r)/γ, trace of ∂J(t)/∂W_c), or `temporal_difference` (1): TD(λ), J(t−1) moved toward \
-         r + γJ(t) along a trace of ∂J(t−1)/∂W_c — the reading under which the paper's forward view (eq. 17-18) and \
-         its equivalence (eq. 11) hold",
-    ),
-    choice!("critic_action", Adhdp, crate::config::CriticAction, critic_action).doc(
-        "The action the critic sees",
-        "the critic's action input: the actor's continuous u (the paper), or `applied` (1): the ±1 the plant received \
-         (after exploration); the gradient actor rule then takes ∂J/∂u at ±1, straight through the sign",
-    ),
-    choice!("actor_rule", Adhdp, crate::config::ActorRule, actor_rule).doc(
-        "The actor's update rule",
-        "the actor update: gradient of `J − U_c` through ∂J/∂u (eq. 3, 5); `compare` (1): u moved toward the better of \
-         J(x, +1) and J(x, −1) until `u a* > compare_margin`; `random_sign` (2): a diagnostic control, not a remedy — \
-         ∂J/∂u with a random sign at each step",
-    ),
-    real!("compare_margin", Adhdp, compare_margin).range(Inclusive(0.0), Inclusive(1.0)).doc(
-        "With actor_rule = compare: the agreement u a* the actor is trained to",
-        "agreement `u a*` the `compare` rule trains to (1 is never reached: the rule then runs all `Na` cycles)",
-    ),
-    choice!("trace_kind", Adhdp, crate::config::TraceKind, trace_kind).doc(
-        "Kind of eligibility trace of the critic (eq. 19-20)",
-        "the eligibility trace: eq. 20's `γλe + g`; `replacing` (1): per weight the larger in magnitude of `γλe` and \
-         `g`; `dutch` (2): `γλe + (1 − l_c γλ e·g) g`. With λ = 0 all three are plain ADHDP bit for bit",
-    ),
-    real!("explore_sigma", Adhdp, exploration.sigma).range(Inclusive(0.0), Unbounded).doc(
-        "Exploration: standard deviation of the correlated noise added to u before the sign (0: none)",
-        "temporally correlated noise n(t) = ρ n(t−1) + σ_k √(1−ρ²) w(t) (w uniform, unit variance, from the \
-         learner's stream) added to u before the sign, during learning only; reset at each trial, σ_k = σ \
-         decay^(k−1); σ = 0 draws nothing",
-    ),
-    real!("explore_rho", Adhdp, exploration.rho).range(Inclusive(0.0), Inclusive(1.0)).doc(
-        "Exploration: step-to-step correlation of the noise",
-        "ρ of the noise (1: the noise stays at its start, 0)",
-    ),
-    real!("explore_decay", Adhdp, exploration.decay).range(Inclusive(0.0), Inclusive(1.0)).doc(
-        "Exploration: factor on explore_sigma after every failed trial",
-        "the factor on σ after every failed trial",
-    ),
-    flag!("forward_view", Adhdp, forward_view.enabled).doc(
-        "At each failure, also fit the critic to the recorded trial's lambda-returns (eq. 17-18, offline)",
-        "the paper's forward view (eq. 17-18) offline: at each failure the critic is also fitted, last step first, to \
-         the recorded trial's λ-returns G(t) = γ((1 − λ) J(t+1) + λ G(t+1)), G = r at the failure (at most the last \
-         20 000 steps are recorded)",
-    ),
-    real!("forward_view_rate", Adhdp, forward_view.rate).range(Inclusive(0.0), Unbounded).doc(
-        "Critic learning rate of the offline forward-view fit",
-        "the offline fit's critic learning rate",
-    ),
-    int!("forward_view_passes", Adhdp, forward_view.passes).ints(1, Some(MAX_FORWARD_VIEW_PASSES)).doc(
-        "Passes of the offline forward-view fit over the trial",
-        "passes of the offline fit over the recorded trial",
-    ),
-    choice!("model_action", Model, crate::config::ModelAction, model_network.action).doc(
-        "hdp: how the actor's gradient reaches u through the bang-bang torque",
-        "hdp: how ∂J/∂u reaches u through the bang-bang torque: the model at τ_max u (`surrogate`), or at the applied \
-         ±τ_max, straight through the sign (`applied`, 1)",
-    ),
-    choice!("model_target", Model, crate::config::ModelTarget, model_network.target).doc(
-        "hdp: what the model network predicts",
-        "hdp: the model network predicts the scaled state's change over the step, or `next_state` (1)",
-    ),
-    real!("lm", Model, model_network.rate).range(Inclusive(0.0), Unbounded).doc(
-        "hdp: learning rate of the model network",
-        "hdp: the model network's learning rate",
-    ),
-    int!("Nm", Model, model_network.cycles).ints(0, Some(MAX_CYCLES)).doc(
-        "hdp: maximum model training cycles per transition",
-        "hdp: the model network's cycles per transition",
-    ),
-    real!("Tm", Model, model_network.threshold).range(Inclusive(0.0), Unbounded).doc(
-        "hdp: model cycles stop when half the squared prediction error is below this",
-        "hdp: the half squared prediction error at which the model cycles stop",
-    ),
-    real!("rls_forgetting", Model, model_lqr.forgetting).range(Inclusive(0.0), Inclusive(1.0)).doc(
-        "model_lqr: forgetting factor of the recursive least squares (1: every transition weighs alike)",
-        "model_lqr: a transition k steps old weighs `rls_forgetting`^k (1: all alike; the search found 0.95-1 equal; \
-         0 keeps one transition, too few for a model, so no gain is designed)",
-    ),
-    int!("lqr_every", Model, model_lqr.every).ints(1, None).doc(
-        "model_lqr: steps between gain updates inside a trial (and one after every failure)",
-        "model_lqr: steps between gain updates inside a trial (one is always due after a failure)",
-    ),
-    int!("lqr_min_transitions", Model, model_lqr.min_transitions).ints(5, None).doc(
-        "model_lqr: transitions before the first model",
-        "model_lqr: transitions before the first model (≥ 5: five parameters per state)",
-    ),
-    item!(LqrWeights::NAMES, 0, Model, "model_lqr.q", model_lqr.q).range(Inclusive(0.0), Unbounded).unit("1/rad2").doc(
-        "model_lqr: weight of q1 in the LQR cost (diagonal of Q)",
-        "model_lqr: Q, the diagonal state weights of the LQR cost",
-    ),
-    item!(LqrWeights::NAMES, 1, Model, "model_lqr.q", model_lqr.q).range(Inclusive(0.0), Unbounded).unit("s2/rad2").doc(
-        "model_lqr: weight of dq1 in the LQR cost (diagonal of Q)",
-        "as `lqr_q1`",
-    ),
-    item!(LqrWeights::NAMES, 2, Model, "model_lqr.q", model_lqr.q).range(Inclusive(0.0), Unbounded).unit("1/rad2").doc(
-        "model_lqr: weight of q2 in the LQR cost (diagonal of Q)",
-        "as `lqr_q1`",
-    ),
-    item!(LqrWeights::NAMES, 3, Model, "model_lqr.q", model_lqr.q).range(Inclusive(0.0), Unbounded).unit("s2/rad2").doc(
-        "model_lqr: weight of dq2 in the LQR cost (diagonal of Q)",
-        "as `lqr_q1`",
-    ),
-    real!("lqr_r", Model, model_lqr.r).range(Exclusive(0.0), Unbounded).unit("1/(N.m)2").doc(
-        "model_lqr: weight R of the torque in the LQR cost",
-        "model_lqr: R, the torque's weight",
-    ),
-    choice!("lqr_explore", Model, crate::config::LqrExplore, model_lqr.explore).doc(
-        "model_lqr: the torque before the first model",
-        "model_lqr: the torque before the first model: a random sign each step, or `random_surface` (0), τ_max \
-         sign(w·x/scale) with w drawn per trial",
-    ),
-    // Last, so that ADHDPController.fmu's value references of the other options stay as they were.
-    int!("lqr_delay", Model, model_lqr.delay).ints(0, Some(1)).doc(
-        "model_lqr: steps the master delays the torque (0: Gauss-Seidel or dependency order; 1: FMUs stepped side by side, as libcosim and fmpy's simulate_ssp do)",
-        "model_lqr: the master's torque delay in steps: 0 (Gauss-Seidel, or ordered by the declared \
-         dependencies: OMSimulator, the project's master), 1 (side by side: libcosim, fmpy's `simulate_ssp`); with 1 \
-         the model is fitted to the torque the plant held and the gain acts on the state predicted one step ahead",
-    ),
-    choice!("actuation", Common, crate::config::Actuation, actuation).doc(
-        "How the action becomes the torque: bang-bang tau_max sign(u) (the paper), or continuous tau_max u within +-tau_max",
-        "`bang_bang` (0): τ_max sign(u), the paper's; `continuous` (1): τ_max u saturated at ±τ_max (model_lqr: the \
-         saturated −Kx; the networks: the action before the sign)",
-    ),
-];
+/// Every option of [`LearnerConfig`], in the order of its declaration (`crates/adhdp/src/config.rs`),
+/// which is the controller FMU's parameter order.
+pub static OPTIONS: LazyLock<Vec<LearnerOption>> = LazyLock::new(|| {
+    let mut out = Vec::new();
+    LearnerConfig::options_into(&mut out);
+    out
+});
 
 /// The options of the common group that model_lqr reads: it has no networks, no training loops
 /// and no learning-rate schedule; its own options are the model group's `model_lqr` fields.
@@ -590,7 +443,7 @@ impl LearnerOption {
     /// model_lqr's and the others (the model network) hdp's.
     pub fn used_by(&self, algorithm: crate::config::Algorithm) -> bool {
         use crate::config::Algorithm as A;
-        let model_lqr_field = self.field.starts_with("model_lqr.");
+        let model_lqr_field = self.path == "model_lqr.";
         match (self.group, algorithm) {
             (Group::Common, A::ModelLqr) => {
                 self.state_index().is_some() || COMMON_OPTIONS_OF_MODEL_LQR.contains(&self.name)
@@ -607,7 +460,7 @@ impl LearnerOption {
     /// For an option that holds one entry per measured state (an input scale, a weight of
     /// model_lqr's cost), the state's index: its field ends in `[i]`.
     pub fn state_index(&self) -> Option<usize> {
-        let (_, index) = self.field.strip_suffix(']')?.rsplit_once('[')?;
+        let (_, index) = self.member.strip_suffix(']')?.rsplit_once('[')?;
         index.parse().ok()
     }
 }
@@ -629,10 +482,7 @@ pub fn option(name: &str) -> Option<&'static LearnerOption> {
 /// Lines that delimit a generated option table in docs/learners.md.
 pub fn table_markers(group: Group) -> (String, String) {
     (
-        format!(
-            "<!-- options:{}:begin (generated from the option table: crates/adhdp/src/options.rs) -->",
-            group.key()
-        ),
+        format!("<!-- options:{}:begin (generated from the option table: crates/adhdp/src/config.rs) -->", group.key()),
         format!("<!-- options:{}:end -->", group.key()),
     )
 }
@@ -648,7 +498,7 @@ pub fn markdown(group: Group) -> String {
         out.push_str(&format!(
             "| `{}` | `{}` | {} | {} | {unit} | {} |\n",
             o.name,
-            o.field,
+            o.field(),
             o.default_text(),
             o.range_text(),
             meaning.replace('|', "\\|")
@@ -664,7 +514,11 @@ mod tests {
     /// An exclusive bound at either end (no option of the table has one at its top yet).
     #[test]
     fn exclusive_bounds_refuse_the_bound_itself() {
-        let open = real!("lambda", Common, lambda).range(Exclusive(0.0), Exclusive(1.0));
+        let open = LearnerOption {
+            min: Bound::Exclusive(0.0),
+            max: Bound::Exclusive(1.0),
+            ..*option("lambda").expect("lambda is an option")
+        };
         let with = |v| open.check(&LearnerConfig { lambda: v, ..LearnerConfig::default() });
         with(0.5).unwrap();
         with(1f64.next_down()).unwrap();

@@ -59,7 +59,7 @@ fn other(o: &adhdp::LearnerOption, cfg: &mut LearnerConfig) {
 #[test]
 fn each_option_sets_the_field_of_its_name_and_no_other() {
     let default = leaves(&LearnerConfig::default());
-    for o in OPTIONS {
+    for o in OPTIONS.iter() {
         let mut cfg = LearnerConfig::default();
         other(o, &mut cfg);
         let changed: Vec<String> =
@@ -87,7 +87,7 @@ fn ends(o: &adhdp::LearnerOption) -> Vec<(f64, bool)> {
 
 #[test]
 fn validation_accepts_each_bound_and_refuses_just_beyond_it_by_name() {
-    for o in OPTIONS {
+    for o in OPTIONS.iter() {
         let mut cases: Vec<(LearnerConfig, String, bool)> = vec![];
         match o.access {
             Access::Real(_, set) => {
@@ -130,7 +130,7 @@ fn validation_accepts_each_bound_and_refuses_just_beyond_it_by_name() {
 #[test]
 fn every_learner_runs_at_every_bound() {
     let mut configs = vec![];
-    for o in OPTIONS {
+    for o in OPTIONS.iter() {
         match o.access {
             Access::Real(_, set) => {
                 for (v, ok) in ends(o) {

@@ -5,7 +5,7 @@
 //! | bytes        | field                                                   |
 //! |--------------|---------------------------------------------------------|
 //! | 8            | magic `FMI2CSst`                                        |
-//! | 4            | format version (u32), currently 1                       |
+//! | 4            | format version (u32), currently 2                       |
 //! | 4            | GUID length g (u32)                                     |
 //! | g            | GUID of the FMU that wrote the blob (UTF-8)             |
 //! | 8            | payload length p (u64)                                  |
@@ -20,7 +20,8 @@ use serde::{Deserialize, Serialize};
 use crate::model::{Experiment, Interface, Model};
 
 const MAGIC: &[u8; 8] = b"FMI2CSst";
-pub const FORMAT_VERSION: u32 = 1;
+/// 2: the controller's configuration is laid out in its option table's order.
+pub const FORMAT_VERSION: u32 = 2;
 
 /// The FMI state of an instance as a snapshot holds it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
