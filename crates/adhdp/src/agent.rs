@@ -37,6 +37,14 @@ pub struct StepReport {
     pub model_event: ModelEvent,
 }
 
+impl StepReport {
+    /// The report of a step that received reward `r`, before the step: a negative reward is a
+    /// failure.
+    pub(crate) fn of_reward(r: f64) -> Self {
+        Self { failure: r < 0.0, ..Self::default() }
+    }
+}
+
 /// A gain update of `model_lqr`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub enum ModelEvent {
@@ -132,10 +140,4 @@ pub trait Agent {
     fn last_actions(&self) -> Option<(&[f64], &[f64])> {
         None
     }
-}
-
-/// The pendubot's four states from a state of any length: the first four, missing ones NaN
-/// (a learner of the pendubot's shape is only ever given four).
-pub(crate) fn four(x: &[f64]) -> [f64; 4] {
-    std::array::from_fn(|i| x.get(i).copied().unwrap_or(f64::NAN))
 }

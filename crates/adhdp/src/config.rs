@@ -603,6 +603,17 @@ pub struct PlantShape {
 }
 
 impl LearnerConfig {
+    /// The pendubot's state as the networks see it: each entry over its input scale. A learner
+    /// of the pendubot's shape is only ever given four states; a missing one is NaN.
+    pub fn scaled_state(&self, x: &[f64]) -> nalgebra::Vector4<f64> {
+        nalgebra::Vector4::from_fn(|i, _| x.get(i).copied().unwrap_or(f64::NAN) / self.input_scale[i])
+    }
+
+    /// The torque of action `u`: `actuation` at magnitude `tau_max`.
+    pub fn torque(&self, u: f64) -> f64 {
+        self.actuation.torque(u, self.tau_max)
+    }
+
     /// Measured states the learner takes.
     pub fn states(&self) -> usize {
         self.plant.as_ref().map_or(4, |p| p.states.len())

@@ -22,7 +22,7 @@ use crate::agent::{Agent, Counters, Probe, StepReport};
 use crate::config::{LearnerConfig, ModelAction, ModelTarget};
 use crate::net::{Actor, ActorPass, Critic, CriticPass, ModelNet};
 use crate::rng::LearnerRng;
-use crate::training::{Progress, TracedCritic, progress_accessors, train_until};
+use crate::training::{Progress, TracedCritic, fresh_networks, progress_accessors, random_networks, train_until};
 use crate::weights::{WeightsError, WeightsFile};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -40,10 +40,7 @@ pub struct HdpLearner<const N: usize> {
 impl<const N: usize> HdpLearner<N> {
     /// A learner with fresh random weights. `cfg` must be valid and have `n_hidden == N`.
     pub fn new(cfg: LearnerConfig) -> Self {
-        debug_assert_eq!(cfg.n_hidden, N);
-        let mut rng = LearnerRng::from_seed(cfg.seed);
-        let actor = Actor::random(&mut rng, cfg.init_range, cfg.biases);
-        let critic = TracedCritic::new(Critic::random(&mut rng, cfg.init_range, cfg.biases));
+        let (mut rng, actor, critic) = fresh_networks(&cfg);
         let model = ModelNet::random(&mut rng, cfg.init_range, cfg.biases);
         Self { actor, critic, model, previous: None, progress: Progress::new(&cfg), rng, cfg }
     }
@@ -56,15 +53,6 @@ impl<const N: usize> HdpLearner<N> {
     }
     pub fn model(&self) -> &ModelNet<N> {
         &self.model
-    }
-
-    fn scaled(&self, x: &[f64; 4]) -> Vector4<f64> {
-        let s = &self.cfg.input_scale;
-        Vector4::new(x[0] / s[0], x[1] / s[1], x[2] / s[2], x[3] / s[3])
-    }
-
-    fn torque(&self, u: f64) -> f64 {
-        self.cfg.actuation.torque(u, self.cfg.tau_max)
     }
 
     /// What the model network is trained to output for the transition `before` -> `after`.
@@ -124,12 +112,11 @@ impl<const N: usize> HdpLearner<N> {
 
 impl<const N: usize> Agent for HdpLearner<N> {
     fn step(&mut self, x: &[f64], r: f64) -> StepReport {
-        let x = &crate::agent::four(x);
-        let xs = self.scaled(x);
-        let failure = r < 0.0;
+        let xs = self.cfg.scaled_state(x);
+        let mut rep = StepReport::of_reward(r);
+        let failure = rep.failure;
         let learning = self.cfg.learning;
         let backup = learning.then(|| (self.actor.clone(), self.critic.net.clone(), self.model.clone()));
-        let mut rep = StepReport { failure, ..StepReport::default() };
         let act = self.cfg.activation;
         if let Some((before, v)) = self.previous {
             rep.e_m = self.train_model(&before, v, &xs);
@@ -168,11 +155,10 @@ impl<const N: usize> Agent for HdpLearner<N> {
             self.progress.counters.divergences += 1;
         }
         self.progress.counters.steps += 1;
-        rep.tau = self.torque(rep.u + noise);
+        rep.tau = self.cfg.torque(rep.u + noise);
         if failure {
             if self.progress.end_trial(&self.cfg, &mut rep) {
-                self.actor = Actor::random(&mut self.rng, self.cfg.init_range, self.cfg.biases);
-                self.critic.net = Critic::random(&mut self.rng, self.cfg.init_range, self.cfg.biases);
+                (self.actor, self.critic.net) = random_networks(&mut self.rng, &self.cfg);
             }
             self.critic.clear();
             self.previous = None;
@@ -185,14 +171,12 @@ impl<const N: usize> Agent for HdpLearner<N> {
     }
 
     fn act(&self, x: &[f64]) -> (f64, f64) {
-        let x = &crate::agent::four(x);
-        let u = self.actor.forward(self.cfg.activation, &self.scaled(x)).u;
-        (u, self.torque(u))
+        let u = self.actor.forward(self.cfg.activation, &self.cfg.scaled_state(x)).u;
+        (u, self.cfg.torque(u))
     }
 
     fn probe(&self, x: &[f64]) -> Probe {
-        let x = &crate::agent::four(x);
-        let xs = self.scaled(x);
+        let xs = self.cfg.scaled_state(x);
         let u = self.actor.forward(self.cfg.activation, &xs).u;
         let value = |v| value_through_model(&self.cfg, &self.critic.net, &self.model, &xs, v);
         let (pc, d_j_d_u) = value(torque_input(&self.cfg, u, 0.0));

@@ -23,7 +23,7 @@ use crate::agent::{Agent, Counters, Probe, StepReport};
 use crate::config::{ActorRule, CriticAction, LearnerConfig};
 use crate::net::{Actor, ActorPass, Critic, CriticPass};
 use crate::rng::LearnerRng;
-use crate::training::{Progress, TracedCritic, progress_accessors, train_until};
+use crate::training::{Progress, TracedCritic, fresh_networks, progress_accessors, random_networks, train_until};
 use crate::weights::{WeightsError, WeightsFile};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -38,10 +38,7 @@ pub struct Learner<const N: usize> {
 impl<const N: usize> Learner<N> {
     /// A learner with fresh random weights. `cfg` must be valid and have `n_hidden == N`.
     pub fn new(cfg: LearnerConfig) -> Self {
-        debug_assert_eq!(cfg.n_hidden, N);
-        let mut rng = LearnerRng::from_seed(cfg.seed);
-        let actor = Actor::random(&mut rng, cfg.init_range, cfg.biases);
-        let critic = TracedCritic::new(Critic::random(&mut rng, cfg.init_range, cfg.biases));
+        let (rng, actor, critic) = fresh_networks(&cfg);
         Self { actor, critic, progress: Progress::new(&cfg), rng, cfg }
     }
 
@@ -50,15 +47,6 @@ impl<const N: usize> Learner<N> {
     }
     pub fn critic(&self) -> &Critic<N> {
         &self.critic.net
-    }
-
-    fn scaled(&self, x: &[f64; 4]) -> Vector4<f64> {
-        let s = &self.cfg.input_scale;
-        Vector4::new(x[0] / s[0], x[1] / s[1], x[2] / s[2], x[3] / s[3])
-    }
-
-    fn torque(&self, u: f64) -> f64 {
-        self.cfg.actuation.torque(u, self.cfg.tau_max)
     }
 
     /// The critic's action input for actor output `u` with exploration noise `noise`.
@@ -132,12 +120,11 @@ impl<const N: usize> Learner<N> {
 
 impl<const N: usize> Agent for Learner<N> {
     fn step(&mut self, x: &[f64], r: f64) -> StepReport {
-        let x = &crate::agent::four(x);
-        let xs = self.scaled(x);
-        let failure = r < 0.0;
+        let xs = self.cfg.scaled_state(x);
+        let mut rep = StepReport::of_reward(r);
+        let failure = rep.failure;
         let learning = self.cfg.learning;
         let backup = learning.then(|| (self.actor.clone(), self.critic.net.clone()));
-        let mut rep = StepReport { failure, ..StepReport::default() };
         let act = self.cfg.activation;
         let noise = if failure { 0.0 } else { self.progress.draw_noise(&self.cfg, &mut self.rng) };
         rep.settled = self.progress.settle(&self.cfg);
@@ -177,8 +164,7 @@ impl<const N: usize> Agent for Learner<N> {
         self.progress.counters.steps += 1;
         if failure {
             if self.progress.end_trial(&self.cfg, &mut rep) {
-                self.actor = Actor::random(&mut self.rng, self.cfg.init_range, self.cfg.biases);
-                self.critic.net = Critic::random(&mut self.rng, self.cfg.init_range, self.cfg.biases);
+                (self.actor, self.critic.net) = random_networks(&mut self.rng, &self.cfg);
             }
             self.critic.clear();
         } else {
@@ -186,20 +172,18 @@ impl<const N: usize> Agent for Learner<N> {
             self.critic.remember(&self.cfg, rep.j, input, rep.diverged);
             self.progress.stepped(&self.cfg);
         }
-        rep.tau = self.torque(rep.u + noise);
+        rep.tau = self.cfg.torque(rep.u + noise);
         rep
     }
 
     fn act(&self, x: &[f64]) -> (f64, f64) {
-        let x = &crate::agent::four(x);
-        let u = self.actor.forward(self.cfg.activation, &self.scaled(x)).u;
-        (u, self.torque(u))
+        let u = self.actor.forward(self.cfg.activation, &self.cfg.scaled_state(x)).u;
+        (u, self.cfg.torque(u))
     }
 
     fn probe(&self, x: &[f64]) -> Probe {
-        let x = &crate::agent::four(x);
         let act = self.cfg.activation;
-        let xs = self.scaled(x);
+        let xs = self.cfg.scaled_state(x);
         let u = self.actor.forward(act, &xs).u;
         let critic = &self.critic.net;
         let pass = critic.forward(act, &xs, self.critic_u(u, 0.0));

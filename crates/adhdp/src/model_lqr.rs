@@ -204,9 +204,9 @@ impl ModelLqrLearner {
 impl Agent for ModelLqrLearner {
     fn step(&mut self, x: &[f64], r: f64) -> StepReport {
         let x = self.state(x);
-        let failure = r < 0.0;
+        let mut rep = StepReport::of_reward(r);
+        let failure = rep.failure;
         let learning = self.cfg.learning;
-        let mut rep = StepReport { failure, ..StepReport::default() };
         if let Some((before, tau)) = &self.previous {
             rep.e_m = self.prediction_error(before, tau, &x);
             if learning && x.iter().all(|v| v.is_finite()) {

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::agent::{Counters, StepReport};
 use crate::config::{CriticRule, FailureValue, LearnerConfig, StopRule, TraceCycles, TraceKind};
-use crate::net::{Critic, CriticPass};
+use crate::net::{Actor, Critic, CriticPass};
 use crate::rng::LearnerRng;
 
 /// The offline forward view keeps at most this many of a trial's last steps: older ones carry
@@ -207,6 +207,27 @@ pub struct Progress {
     explore_sigma: f64,
     /// The actor is settled (`settle_steps`) until the next failure.
     pub settled: bool,
+}
+
+/// What ADHDP(λ) and HDP(λ) start from: the learner's stream seeded with `cfg.seed`, and the
+/// actor and the critic drawn from it in that order (HDP(λ) then draws its model network).
+pub fn fresh_networks<const N: usize, const I: usize>(
+    cfg: &LearnerConfig,
+) -> (LearnerRng, Actor<N>, TracedCritic<N, I>) {
+    debug_assert_eq!(cfg.n_hidden, N);
+    let mut rng = LearnerRng::from_seed(cfg.seed);
+    let (actor, critic) = random_networks(&mut rng, cfg);
+    (rng, actor, TracedCritic::new(critic))
+}
+
+/// An actor and a critic with random weights, drawn in that order: at the start and at each
+/// re-initialisation of the stuck rule.
+pub fn random_networks<const N: usize, const I: usize>(
+    rng: &mut LearnerRng,
+    cfg: &LearnerConfig,
+) -> (Actor<N>, Critic<N, I>) {
+    let actor = Actor::random(rng, cfg.init_range, cfg.biases);
+    (actor, Critic::random(rng, cfg.init_range, cfg.biases))
 }
 
 impl Progress {

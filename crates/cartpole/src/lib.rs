@@ -235,21 +235,7 @@ impl TrialPlant for CartPole {
         c.progress.state = c.start_state();
         c
     }
-    fn validate(config: &CartPoleConfig) -> Result<(), String> {
-        config.validate()
-    }
-    fn max_step(config: &CartPoleConfig) -> f64 {
-        config.max_step
-    }
-    fn progress(&self) -> &Progress {
-        &self.progress
-    }
-    fn progress_mut(&mut self) -> &mut Progress {
-        &mut self.progress
-    }
-    fn config(&self) -> &CartPoleConfig {
-        &self.config
-    }
+    simkit::trial_plant_accessors!();
     /// Whether the true state is outside the bounds.
     fn outside(&self) -> bool {
         self.progress.state[0].abs() > self.config.theta_max || self.progress.state[2].abs() > self.config.x_max

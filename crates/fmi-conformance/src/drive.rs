@@ -146,6 +146,19 @@ struct Call<'d> {
     empty: bool,
 }
 
+/// What a call may pass: the numbers of states and event indicators, the call's variable (`vrs`,
+/// `n` of them) with a valid value, the states now, and a pair of partials (unknown, known).
+struct Arguments {
+    nx: usize,
+    nz: usize,
+    vrs: Vec<u32>,
+    n: usize,
+    value: Option<Value>,
+    x: Vec<f64>,
+    unknown: u32,
+    known: u32,
+}
+
 const PARTIALS: &[&str] = &["fmi2GetDirectionalDerivative", "fmi3GetDirectionalDerivative", "fmi3GetAdjointDerivative"];
 
 /// The getters and setters of each type, per standard: (type, getter, setter).
@@ -652,17 +665,28 @@ impl Fmu<'_> {
         x
     }
 
-    fn invoke2(&self, c: C, _interface: Interface, call: Call) -> Result<c_int, String> {
-        let f = call.function;
-        let nx = self.description.state_count();
-        let nz = self.description.event_indicators;
+    /// The valid arguments of `call`, in either standard.
+    fn arguments(&self, c: C, call: &Call) -> Arguments {
         let (vrs, n) = match call.variable {
             Some(v) => (vec![v.vr], 1),
             None => (vec![], 0),
         };
-        let value = call.variable.map(|v| self.value(c, v));
-        let x = self.states_now(c);
         let (unknown, known) = self.partial_pair();
+        Arguments {
+            nx: self.description.state_count(),
+            nz: self.description.event_indicators,
+            vrs,
+            n,
+            value: call.variable.map(|v| self.value(c, v)),
+            x: self.states_now(c),
+            unknown,
+            known,
+        }
+    }
+
+    fn invoke2(&self, c: C, _interface: Interface, call: Call) -> Result<c_int, String> {
+        let f = call.function;
+        let Arguments { nx, nz, vrs, n, value, x, unknown, known } = self.arguments(c, &call);
         // SAFETY: each function with its FMI 2.0 signature and arrays of the sizes passed.
         unsafe {
             Ok(match f {
@@ -883,15 +907,7 @@ impl Fmu<'_> {
 
     fn invoke3(&self, c: C, call: Call) -> Result<c_int, String> {
         let f = call.function;
-        let nx = self.description.state_count();
-        let nz = self.description.event_indicators;
-        let (vrs, n) = match call.variable {
-            Some(v) => (vec![v.vr], 1),
-            None => (vec![], 0),
-        };
-        let value = call.variable.map(|v| self.value(c, v));
-        let x = self.states_now(c);
-        let (unknown, known) = self.partial_pair();
+        let Arguments { nx, nz, vrs, n, value, x, unknown, known } = self.arguments(c, &call);
         let vp = vrs.as_ptr();
         // SAFETY: each function with its FMI 3.0 signature and arrays of the sizes passed.
         unsafe {

@@ -165,43 +165,7 @@ pub const FMI2_CS: Table = Table {
         Fatal,
     ],
     legend: FMI2_LEGEND_CS,
-    rows: "
-        // function                  start inst init stepComplete stepInProgress stepFailed stepCanceled terminated error fatal
-        fmi2GetTypesPlatform         x x x x x x x x x .
-        fmi2GetVersion               x x x x x x x x x .
-        fmi2SetDebugLogging          . x x x x x x x x .
-        fmi2Instantiate              x . . . . . . . . .
-        fmi2FreeInstance             . x x x . x x x x .
-        fmi2SetupExperiment          . x . . . . . . . .
-        fmi2EnterInitializationMode  . x . . . . . . . .
-        fmi2ExitInitializationMode   . . x . . . . . . .
-        fmi2Terminate                . . . x . x . . . .
-        fmi2Reset                    . x x x . x x x x .
-        fmi2GetReal                  . . 2 x . 8 7 x 7 .
-        fmi2GetInteger               . . 2 x . 8 7 x 7 .
-        fmi2GetBoolean               . . 2 x . 8 7 x 7 .
-        fmi2GetString                . . 2 x . 8 7 x 7 .
-        fmi2SetReal                  . 1 3 6 . . . . . .
-        fmi2SetInteger               . 1 3 6 . . . . . .
-        fmi2SetBoolean               . 1 3 6 . . . . . .
-        fmi2SetString                . 1 3 6 . . . . . .
-        fmi2GetFMUstate              . x x x . 8 7 x 7 .
-        fmi2SetFMUstate              . x x x . x x x x .
-        fmi2FreeFMUstate             . x x x . x x x x .
-        fmi2SerializedFMUstateSize   . x x x . x x x x .
-        fmi2SerializeFMUstate        . x x x . x x x x .
-        fmi2DeSerializeFMUstate      . x x x . x x x x .
-        fmi2GetDirectionalDerivative . . x x . 8 7 x 7 .
-        fmi2SetRealInputDerivatives  . x x x . . . . . .
-        fmi2GetRealOutputDerivatives . . . x . 8 x x 7 .
-        fmi2DoStep                   . . . x . . . . . .
-        fmi2CancelStep               . . . . x . . . . .
-        fmi2GetStatus                . . . x x x . x . .
-        fmi2GetRealStatus            . . . x x x . x . .
-        fmi2GetIntegerStatus         . . . x x x . x . .
-        fmi2GetBooleanStatus         . . . x x x . x . .
-        fmi2GetStringStatus          . . . x x x . x . .
-    ",
+    rows: include_str!("../tables/fmi2-co-simulation.txt"),
 };
 
 const FMI2_LEGEND_ME: &[(char, &str)] = &[
@@ -225,44 +189,7 @@ pub const FMI2_ME: Table = Table {
     source: "FMI 2.0.5, section 3.2.3, table of the allowed function calls (Model Exchange)",
     columns: &[StartEnd, Instantiated, InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error, Fatal],
     legend: FMI2_LEGEND_ME,
-    rows: "
-        // function                       start inst init event continuousTime terminated error fatal
-        fmi2GetTypesPlatform              x x x x x x x .
-        fmi2GetVersion                    x x x x x x x .
-        fmi2SetDebugLogging               . x x x x x x .
-        fmi2Instantiate                   x . . . . . . .
-        fmi2FreeInstance                  . x x x x x x .
-        fmi2SetupExperiment               . x . . . . . .
-        fmi2EnterInitializationMode       . x . . . . . .
-        fmi2ExitInitializationMode        . . x . . . . .
-        fmi2Terminate                     . . . x x . . .
-        fmi2Reset                         . x x x x x x .
-        fmi2GetReal                       . . 2 x x x 7 .
-        fmi2GetInteger                    . . 2 x x x 7 .
-        fmi2GetBoolean                    . . 2 x x x 7 .
-        fmi2GetString                     . . 2 x x x 7 .
-        fmi2SetReal                       . 1 3 4 5 . . .
-        fmi2SetInteger                    . 1 3 4 . . . .
-        fmi2SetBoolean                    . 1 3 4 . . . .
-        fmi2SetString                     . 1 3 4 . . . .
-        fmi2GetFMUstate                   . x x x x x 7 .
-        fmi2SetFMUstate                   . x x x x x x .
-        fmi2FreeFMUstate                  . x x x x x x .
-        fmi2SerializedFMUstateSize        . x x x x x x .
-        fmi2SerializeFMUstate             . x x x x x x .
-        fmi2DeSerializeFMUstate           . x x x x x x .
-        fmi2GetDirectionalDerivative      . . x x x x 7 .
-        fmi2EnterEventMode                . . . x x . . .
-        fmi2NewDiscreteStates             . . . x . . . .
-        fmi2EnterContinuousTimeMode       . . . x . . . .
-        fmi2CompletedIntegratorStep       . . . . x . . .
-        fmi2SetTime                       . . . 8 x . . .
-        fmi2SetContinuousStates           . . . . x . . .
-        fmi2GetEventIndicators            . . x x x x 7 .
-        fmi2GetContinuousStates           . . x x x x 7 .
-        fmi2GetDerivatives                . . x x x x 7 .
-        fmi2GetNominalsOfContinuousStates . x x x x x 7 .
-    ",
+    rows: include_str!("../tables/fmi2-model-exchange.txt"),
 };
 
 const FMI3_LEGEND: &[(char, &str)] = &[
@@ -304,75 +231,7 @@ pub const FMI3_ME: Table = Table {
     source: "FMI 3.0.2, sections 2.3.1-2.3.5, 2.3.8 and 3.2.1, the allowed function calls of each state (Model Exchange)",
     columns: &[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, Terminated],
     legend: FMI3_LEGEND,
-    rows: "
-        // function                         inst init event continuousTime terminated
-        fmi3SetDebugLogging                 x x x x x
-        fmi3Reset                           x x x x x
-        fmi3GetFMUState                     x x x x x
-        fmi3SetFMUState                     x x x x x
-        fmi3FreeFMUState                    x x x x x
-        fmi3SerializedFMUStateSize          x x x x x
-        fmi3SerializeFMUState               x x x x x
-        fmi3DeserializeFMUState             x x x x x
-        fmi3EnterInitializationMode         x . . . .
-        fmi3ExitInitializationMode          . x . . .
-        fmi3EnterEventMode                  . . . x .
-        fmi3Terminate                       . . x x .
-        fmi3GetFloat32                      x x x x x
-        fmi3GetFloat64                      x x x x x
-        fmi3GetInt8                         x x x x x
-        fmi3GetUInt8                        x x x x x
-        fmi3GetInt16                        x x x x x
-        fmi3GetUInt16                       x x x x x
-        fmi3GetInt32                        x x x x x
-        fmi3GetUInt32                       x x x x x
-        fmi3GetInt64                        x x x x x
-        fmi3GetUInt64                       x x x x x
-        fmi3GetBoolean                      x x x x x
-        fmi3GetString                       x x x x x
-        fmi3GetBinary                       x x x x x
-        fmi3SetFloat32                      s e v c .
-        fmi3SetFloat64                      s e v c .
-        fmi3SetInt8                         s e v c .
-        fmi3SetUInt8                        s e v c .
-        fmi3SetInt16                        s e v c .
-        fmi3SetUInt16                       s e v c .
-        fmi3SetInt32                        s e v c .
-        fmi3SetUInt32                       s e v c .
-        fmi3SetInt64                        s e v c .
-        fmi3SetUInt64                       s e v c .
-        fmi3SetBoolean                      s e v c .
-        fmi3SetString                       s e v c .
-        fmi3SetBinary                       s e v c .
-        fmi3GetClock                        . . x . .
-        fmi3SetClock                        . . x . .
-        fmi3GetIntervalDecimal              . x x . .
-        fmi3GetIntervalFraction             . x x . .
-        fmi3GetShiftDecimal                 . x . . .
-        fmi3GetShiftFraction                . x . . .
-        fmi3SetIntervalDecimal              . x . . .
-        fmi3SetIntervalFraction             . x . . .
-        fmi3SetShiftDecimal                 . x . . .
-        fmi3SetShiftFraction                . x . . .
-        fmi3GetNumberOfVariableDependencies x x x x x
-        fmi3GetVariableDependencies         x x x x x
-        fmi3GetDirectionalDerivative        . x x x x
-        fmi3GetAdjointDerivative            . x x x x
-        fmi3EnterConfigurationMode          x . x . .
-        fmi3ExitConfigurationMode           . . . . .
-        fmi3EvaluateDiscreteStates          . . x . .
-        fmi3UpdateDiscreteStates            . . x . .
-        fmi3EnterContinuousTimeMode         . . x . .
-        fmi3CompletedIntegratorStep         . . . x .
-        fmi3SetTime                         . . . x .
-        fmi3SetContinuousStates             . . . x .
-        fmi3GetContinuousStateDerivatives   . x x x x
-        fmi3GetEventIndicators              . x x x x
-        fmi3GetContinuousStates             . x x x x
-        fmi3GetNominalsOfContinuousStates   . x x x x
-        fmi3GetNumberOfEventIndicators      x . x . .
-        fmi3GetNumberOfContinuousStates     x . x . .
-    ",
+    rows: include_str!("../tables/fmi3-model-exchange.txt"),
 };
 
 /// FMI 3.0.2, the "Allowed Function Calls" of sections 2.3.1-2.3.5 and 2.3.8 as for Model
@@ -384,68 +243,7 @@ pub const FMI3_CS: Table = Table {
     source: "FMI 3.0.2, sections 2.3.1-2.3.5, 2.3.8 and 4.2.1, the allowed function calls of each state (Co-Simulation)",
     columns: &[Instantiated, InitializationMode, EventMode, StepComplete, Terminated],
     legend: FMI3_LEGEND,
-    rows: "
-        // function                         inst init event step terminated
-        fmi3SetDebugLogging                 x x x x x
-        fmi3Reset                           x x x x x
-        fmi3GetFMUState                     x x x x x
-        fmi3SetFMUState                     x x x x x
-        fmi3FreeFMUState                    x x x x x
-        fmi3SerializedFMUStateSize          x x x x x
-        fmi3SerializeFMUState               x x x x x
-        fmi3DeserializeFMUState             x x x x x
-        fmi3EnterInitializationMode         x . . . .
-        fmi3ExitInitializationMode          . x . . .
-        fmi3EnterEventMode                  . . . x .
-        fmi3Terminate                       . . x x .
-        fmi3GetFloat32                      x x x x x
-        fmi3GetFloat64                      x x x x x
-        fmi3GetInt8                         x x x x x
-        fmi3GetUInt8                        x x x x x
-        fmi3GetInt16                        x x x x x
-        fmi3GetUInt16                       x x x x x
-        fmi3GetInt32                        x x x x x
-        fmi3GetUInt32                       x x x x x
-        fmi3GetInt64                        x x x x x
-        fmi3GetUInt64                       x x x x x
-        fmi3GetBoolean                      x x x x x
-        fmi3GetString                       x x x x x
-        fmi3GetBinary                       x x x x x
-        fmi3SetFloat32                      s e v t .
-        fmi3SetFloat64                      s e v t .
-        fmi3SetInt8                         s e v t .
-        fmi3SetUInt8                        s e v t .
-        fmi3SetInt16                        s e v t .
-        fmi3SetUInt16                       s e v t .
-        fmi3SetInt32                        s e v t .
-        fmi3SetUInt32                       s e v t .
-        fmi3SetInt64                        s e v t .
-        fmi3SetUInt64                       s e v t .
-        fmi3SetBoolean                      s e v t .
-        fmi3SetString                       s e v t .
-        fmi3SetBinary                       s e v t .
-        fmi3GetClock                        . . x . .
-        fmi3SetClock                        . . x . .
-        fmi3GetIntervalDecimal              . x x . .
-        fmi3GetIntervalFraction             . x x . .
-        fmi3GetShiftDecimal                 . x . . .
-        fmi3GetShiftFraction                . x . . .
-        fmi3SetIntervalDecimal              . x . . .
-        fmi3SetIntervalFraction             . x . . .
-        fmi3SetShiftDecimal                 . x . . .
-        fmi3SetShiftFraction                . x . . .
-        fmi3GetNumberOfVariableDependencies x x x x x
-        fmi3GetVariableDependencies         x x x x x
-        fmi3GetDirectionalDerivative        . x x x x
-        fmi3GetAdjointDerivative            . x x x x
-        fmi3EnterConfigurationMode          x . x x .
-        fmi3ExitConfigurationMode           . . . . .
-        fmi3EvaluateDiscreteStates          . . x . .
-        fmi3UpdateDiscreteStates            . . x . .
-        fmi3EnterStepMode                   . . x . .
-        fmi3GetOutputDerivatives            . . . x x
-        fmi3DoStep                          . . . x .
-    ",
+    rows: include_str!("../tables/fmi3-co-simulation.txt"),
 };
 
 /// The table of an interface of a standard.

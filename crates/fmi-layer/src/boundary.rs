@@ -10,6 +10,7 @@ use std::ffi::{CStr, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 
+pub use crate::instance::Product;
 use crate::instance::{CallResult, Core, Dialect, Instance, LIVE};
 use crate::log::{Log, LogSink, Logger};
 use crate::model::{InstantiateContext, Interface, Model, Token};
@@ -326,15 +327,6 @@ pub struct Partials {
     pub n_out: usize,
 }
 
-/// Which product of the Jacobian a [`Partials`] request asks for.
-#[derive(Clone, Copy, PartialEq, Eq)]
-pub enum Product {
-    /// `J seed` (fmi2GetDirectionalDerivative, fmi3GetDirectionalDerivative).
-    Directional,
-    /// `seed^T J` (fmi3GetAdjointDerivative).
-    Adjoint,
-}
-
 /// # Safety
 /// Pointers as in the FMI standards.
 pub unsafe fn get_partial_derivatives<M: Model>(
@@ -359,10 +351,7 @@ pub unsafe fn get_partial_derivatives<M: Model>(
             }
             let seed = slice(log, p.seed, seed_len, "the seed array")?;
             let out = slice_mut(log, p.out, out_len, "the result array")?;
-            match product {
-                Product::Directional => core.directional_derivative(log, unknowns, knowns, seed, out),
-                Product::Adjoint => core.adjoint_derivative(log, unknowns, knowns, seed, out),
-            }
+            core.partial_derivatives(log, product, unknowns, knowns, seed, out)
         })
     }
 }

@@ -136,6 +136,15 @@ impl Requested {
     }
 }
 
+/// Which product of the Jacobian a derivative request asks for.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum Product {
+    /// `J seed` (fmi2GetDirectionalDerivative, fmi3GetDirectionalDerivative).
+    Directional,
+    /// `seed^T J` (fmi3GetAdjointDerivative).
+    Adjoint,
+}
+
 pub struct Core<M: Model> {
     pub guid: String,
     pub interface: Interface,
@@ -415,29 +424,23 @@ pub enum Outgoing<'a> {
     String(&'a mut [*const std::ffi::c_char]),
 }
 
-impl Incoming<'_> {
-    fn requested(&self) -> Requested {
-        Requested::Values(match self {
-            Self::Real(_) => Values::Real,
-            Self::Integer(_) => Values::Integer,
-            Self::Int64(_) => Values::Int64,
-            Self::Boolean(_) => Values::Boolean,
-            Self::String(_) => Values::String,
-        })
-    }
+/// The values an [`Incoming`] or an [`Outgoing`] carries: both name their variants after [`Values`]'.
+macro_rules! requested {
+    ($($buffer:ident),+) => {
+        $(impl $buffer<'_> {
+            fn requested(&self) -> Requested {
+                Requested::Values(match self {
+                    Self::Real(_) => Values::Real,
+                    Self::Integer(_) => Values::Integer,
+                    Self::Int64(_) => Values::Int64,
+                    Self::Boolean(_) => Values::Boolean,
+                    Self::String(_) => Values::String,
+                })
+            }
+        })+
+    };
 }
-
-impl Outgoing<'_> {
-    fn requested(&self) -> Requested {
-        Requested::Values(match self {
-            Self::Real(_) => Values::Real,
-            Self::Integer(_) => Values::Integer,
-            Self::Int64(_) => Values::Int64,
-            Self::Boolean(_) => Values::Boolean,
-            Self::String(_) => Values::String,
-        })
-    }
-}
+requested!(Incoming, Outgoing);
 
 impl<M: Model> Core<M> {
     /// Whether `vr` is the standard's independent variable, which the layer keeps itself.
@@ -688,11 +691,13 @@ impl<M: Model> Core<M> {
         Ok(())
     }
 
-    /// fmi2GetDirectionalDerivative: `out = J seed` for the declared unknowns (state derivatives,
-    /// Real outputs) and knowns (continuous states, Real inputs); anything else is refused by name.
-    pub fn directional_derivative(
+    /// A product of the Jacobian (`product`) for the declared unknowns (state derivatives, Real
+    /// outputs) and knowns (continuous states, Real inputs); `seed` and `out` have the lengths the
+    /// product needs (the boundary checks them).
+    pub fn partial_derivatives(
         &self,
         log: &Log,
+        product: Product,
         unknowns: &[u32],
         knowns: &[u32],
         seed: &[f64],
@@ -700,8 +705,20 @@ impl<M: Model> Core<M> {
     ) -> CallResult {
         self.require(log, Call::DirectionalDerivative)?;
         if !M::provides_directional_derivative() {
-            return Err(log.error(&format!("not supported: {}", DIRECTIONAL_DERIVATIVES.refusal(self.dialect))));
+            let capability = match product {
+                Product::Directional => DIRECTIONAL_DERIVATIVES,
+                Product::Adjoint => ADJOINT_DERIVATIVES,
+            };
+            return Err(log.error(&format!("not supported: {}", capability.refusal(self.dialect))));
         }
+        match product {
+            Product::Directional => self.directional(log, unknowns, knowns, seed, out),
+            Product::Adjoint => self.adjoint(log, unknowns, knowns, seed, out),
+        }
+    }
+
+    /// `out = J seed`; an unknown or known of another kind is refused by name.
+    fn directional(&self, log: &Log, unknowns: &[u32], knowns: &[u32], seed: &[f64], out: &mut [f64]) -> CallResult {
         for &vr in unknowns {
             let (_, v) = self.table.lookup_as(log, vr, Requested::Values(Values::Real), self.dialect)?;
             if v.derivative_of.is_none() && v.causality != Causality::Output {
@@ -832,27 +849,14 @@ impl<M: Model> Core<M> {
 
     /// `out = seed^T J` (the adjoint derivative, FMI 3.0), one directional derivative per known:
     /// the models of this layer give J column by column, and their knowns are few.
-    pub fn adjoint_derivative(
-        &self,
-        log: &Log,
-        unknowns: &[u32],
-        knowns: &[u32],
-        seed: &[f64],
-        out: &mut [f64],
-    ) -> CallResult {
-        // Checked here too: with no knowns no directional derivative below checks the state or
-        // the capability.
-        self.require(log, Call::DirectionalDerivative)?;
-        if !M::provides_directional_derivative() {
-            return Err(log.error(&format!("not supported: {}", ADJOINT_DERIVATIVES.refusal(self.dialect))));
-        }
+    fn adjoint(&self, log: &Log, unknowns: &[u32], knowns: &[u32], seed: &[f64], out: &mut [f64]) -> CallResult {
         if let Some(i) = seed.iter().position(|v| !v.is_finite()) {
             return Err(log.error(&format!("seed[{i}] = {} is not finite", seed[i])));
         }
         let mut column = vec![0.0; unknowns.len()];
         let mut result = vec![0.0; knowns.len()];
         for (r, known) in result.iter_mut().zip(knowns) {
-            self.directional_derivative(log, unknowns, std::slice::from_ref(known), &[1.0], &mut column)?;
+            self.directional(log, unknowns, std::slice::from_ref(known), &[1.0], &mut column)?;
             *r = column.iter().zip(seed).map(|(j, s)| j * s).sum();
         }
         out.copy_from_slice(&result);

@@ -14,6 +14,17 @@ pub struct Entry {
     pub executable: bool,
 }
 
+/// How a packer ends: "wrote PATH" on stdout, or `tool: error` on stderr and exit status 1.
+pub fn exit_with(tool: &str, result: Result<std::path::PathBuf, impl std::fmt::Display>) {
+    match result {
+        Ok(path) => println!("wrote {}", path.display()),
+        Err(e) => {
+            eprintln!("{tool}: {e}");
+            std::process::exit(1);
+        }
+    }
+}
+
 /// Writes `entries` in their order to the archive `out`.
 pub fn write_archive(out: &Path, entries: &[Entry]) -> Result<(), String> {
     let at = |e: &dyn std::fmt::Display| format!("{}: {e}", out.display());

@@ -132,11 +132,5 @@ fn run() -> Result<PathBuf, PackError> {
 }
 
 fn main() {
-    match run() {
-        Ok(path) => println!("wrote {}", path.display()),
-        Err(e) => {
-            eprintln!("fmu-pack: {e}");
-            std::process::exit(1);
-        }
-    }
+    fmu_pack::exit_with("fmu-pack", run())
 }

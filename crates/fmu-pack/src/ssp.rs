@@ -326,11 +326,5 @@ fn run() -> Result<PathBuf, SspError> {
 }
 
 fn main() {
-    match run() {
-        Ok(path) => println!("wrote {}", path.display()),
-        Err(e) => {
-            eprintln!("ssp-pack: {e}");
-            std::process::exit(1);
-        }
-    }
+    fmu_pack::exit_with("ssp-pack", run())
 }

@@ -159,21 +159,7 @@ impl TrialPlant for Plant {
         let trials = Trials::first(!config.failure.contains(&state));
         Self { config, rng, progress: Progress { state, trials } }
     }
-    fn validate(config: &PlantConfig) -> Result<(), String> {
-        config.validate()
-    }
-    fn max_step(config: &PlantConfig) -> f64 {
-        config.max_step
-    }
-    fn progress(&self) -> &Progress {
-        &self.progress
-    }
-    fn progress_mut(&mut self) -> &mut Progress {
-        &mut self.progress
-    }
-    fn config(&self) -> &PlantConfig {
-        &self.config
-    }
+    simkit::trial_plant_accessors!();
     fn outside(&self) -> bool {
         !self.config.failure.contains(&self.progress.state)
     }

@@ -24,6 +24,30 @@ pub enum StepOutcome {
     Restarted,
 }
 
+/// The parts of [`TrialPlant`] every plant of this workspace implements alike, inside its `impl
+/// TrialPlant` block: a plant with the fields `config` and `progress`, whose config has a
+/// `validate()` method and a `max_step` field.
+#[macro_export]
+macro_rules! trial_plant_accessors {
+    () => {
+        fn validate(config: &Self::Config) -> Result<(), String> {
+            config.validate()
+        }
+        fn max_step(config: &Self::Config) -> f64 {
+            config.max_step
+        }
+        fn config(&self) -> &Self::Config {
+            &self.config
+        }
+        fn progress(&self) -> &$crate::Progress {
+            &self.progress
+        }
+        fn progress_mut(&mut self) -> &mut $crate::Progress {
+            &mut self.progress
+        }
+    };
+}
+
 /// A four-state plant that plays trials: stepped one communication step at a time (the native
 /// runner, Co-Simulation) or integrated by a host's solver (Model Exchange); a trial fails when the
 /// state leaves the failure bounds, and the next one starts from a seeded start stream.
