@@ -5,8 +5,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::choice::{Choice, choice};
 use crate::net::Activation;
-use crate::options::Bound::{Exclusive, Inclusive, Unbounded};
-use crate::options::option_table;
+use crate::table::Bound::{Exclusive, Inclusive, Unbounded};
+use crate::table::option_table;
 
 /// The most training cycles of one kind in one step: with 16 hidden neurons a step of
 /// 10 000 critic, 10 000 actor and 10 000 model cycles takes milliseconds, so no value in range
@@ -410,6 +410,7 @@ option_table! {
 }
 
 option_table! {
+    root
     /// Every choice of the learner: the option table. Each entry is one option (or a section of
     /// them), with its name, default, range, unit, description and notes; validation, the
     /// controller FMU's parameters (in this order) and docs/learners.md's tables come from it.

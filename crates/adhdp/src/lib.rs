@@ -22,6 +22,7 @@ mod model_lqr;
 pub mod net;
 pub mod options;
 mod rng;
+pub mod table;
 mod training;
 pub mod weights;
 
