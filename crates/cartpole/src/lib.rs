@@ -217,9 +217,7 @@ impl CartPole {
         if !x.iter().all(|v| v.is_finite()) {
             return Err(CartPoleError::NonFinite { force });
         }
-        self.progress.state = x;
-        self.progress.trials.stepped(self.outside());
-        Ok(if self.failed() { StepOutcome::Failed } else { StepOutcome::Inside })
+        Ok(self.advance_to(x))
     }
 }
 

@@ -107,6 +107,28 @@ fn attributes(e: &BytesStart) -> HashMap<String, String> {
         .collect()
 }
 
+/// A variable from the attributes of its element (`variable`: FMI 2.0's ScalarVariable, FMI 3.0's
+/// typed element) and of its type (`typed`: FMI 2.0's type element, FMI 3.0's same element);
+/// `default` is the variability it has when it declares none. Its derivative is resolved later.
+fn variable(
+    variable: &HashMap<String, String>,
+    typed: &HashMap<String, String>,
+    ty: Type,
+    default: Variability,
+) -> Result<Variable, String> {
+    Ok(Variable {
+        name: variable.get("name").cloned().unwrap_or_default(),
+        vr: variable.get("valueReference").and_then(|v| v.parse().ok()).ok_or("a variable without vr")?,
+        ty,
+        causality: causality(variable.get("causality"))?,
+        variability: variability(variable.get("variability"), default)?,
+        declared_initial: initial(variable.get("initial"))?,
+        start: typed.get("start").cloned(),
+        derivative_of: None,
+        reinit: typed.get("reinit").is_some_and(|v| v == "true"),
+    })
+}
+
 fn causality(s: Option<&String>) -> Result<Causality, String> {
     Ok(match s.map(String::as_str).unwrap_or("local") {
         "structuralParameter" => Causality::StructuralParameter,
@@ -222,17 +244,7 @@ impl Description {
                     if let Some(d) = a.get("derivative").and_then(|d| d.parse().ok()) {
                         derivative_index.push((variables.len(), d));
                     }
-                    variables.push(Variable {
-                        name: s.get("name").cloned().unwrap_or_default(),
-                        vr: s.get("valueReference").and_then(|v| v.parse().ok()).ok_or("a variable without vr")?,
-                        ty,
-                        causality: causality(s.get("causality"))?,
-                        variability: variability(s.get("variability"), default)?,
-                        declared_initial: initial(s.get("initial"))?,
-                        start: a.get("start").cloned(),
-                        derivative_of: None,
-                        reinit: a.get("reinit").is_some_and(|v| v == "true"),
-                    });
+                    variables.push(variable(s, &a, ty, default)?);
                 }
                 "Unknown" if section == "InitialUnknowns" => {
                     let index: usize = a.get("index").and_then(|i| i.parse().ok()).ok_or("Unknown without index")?;
@@ -253,17 +265,7 @@ impl Description {
                     if let Some(d) = a.get("derivative").and_then(|d| d.parse().ok()) {
                         fmi3_derivatives.push((variables.len(), d));
                     }
-                    variables.push(Variable {
-                        name: a.get("name").cloned().unwrap_or_default(),
-                        vr: a.get("valueReference").and_then(|v| v.parse().ok()).ok_or("a variable without vr")?,
-                        ty,
-                        causality: causality(a.get("causality"))?,
-                        variability: variability(a.get("variability"), default)?,
-                        declared_initial: initial(a.get("initial"))?,
-                        start: a.get("start").cloned(),
-                        derivative_of: None,
-                        reinit: a.get("reinit").is_some_and(|v| v == "true"),
-                    });
+                    variables.push(variable(&a, &a, ty, default)?);
                     if !empty {
                         // Skip the variable's children (Dimension, Item, ...).
                         reader.read_to_end(e.name()).map_err(|e| e.to_string())?;

@@ -760,12 +760,7 @@ impl Fmu<'_> {
                         v.as_ptr(),
                     )
                 }
-                "fmi2GetFMUstate" => {
-                    let mut s: C = null_mut();
-                    let status = self.sym::<unsafe extern "C" fn(C, *mut C) -> c_int>(f)?(c, &mut s);
-                    self.release(c, s);
-                    status
-                }
+                "fmi2GetFMUstate" => self.get_state(c, f)?,
                 "fmi2SetFMUstate" | "fmi2FreeFMUstate" | "fmi2SerializedFMUstateSize" | "fmi2SerializeFMUstate" => {
                     self.with_state(c, f)?
                 }
@@ -844,6 +839,15 @@ impl Fmu<'_> {
             // SAFETY: `s` is a state of this instance.
             unsafe { free(c, &mut s) };
         }
+    }
+
+    /// fmi2GetFMUstate (fmi3GetFMUState): a state taken and freed again.
+    fn get_state(&self, c: C, f: &str) -> Result<c_int, String> {
+        let mut s: C = null_mut();
+        // SAFETY: the standard's signature.
+        let status = unsafe { self.sym::<unsafe extern "C" fn(C, *mut C) -> c_int>(f)?(c, &mut s) };
+        self.release(c, s);
+        Ok(status)
     }
 
     /// fmi2SetFMUstate, fmi2FreeFMUstate, fmi2SerializedFMUstateSize or fmi2SerializeFMUstate
@@ -1077,12 +1081,7 @@ impl Fmu<'_> {
                         f,
                     )?(c, unknown, a.as_mut_ptr(), b.as_mut_ptr(), e.as_mut_ptr(), k.as_mut_ptr(), 0)
                 }
-                "fmi3GetFMUState" => {
-                    let mut s: C = null_mut();
-                    let status = self.sym::<unsafe extern "C" fn(C, *mut C) -> c_int>(f)?(c, &mut s);
-                    self.release(c, s);
-                    status
-                }
+                "fmi3GetFMUState" => self.get_state(c, f)?,
                 "fmi3SetFMUState" | "fmi3FreeFMUState" | "fmi3SerializedFMUStateSize" | "fmi3SerializeFMUState" => {
                     self.with_state(c, f)?
                 }

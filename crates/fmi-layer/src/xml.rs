@@ -293,7 +293,6 @@ pub(crate) fn default_experiment(info: &ModelInfo) -> DefaultExperiment {
     DefaultExperiment { start_time: 0.0, stop_time: info.default_stop_time, step_size: info.default_step_size }
 }
 
-/// A model description as text, with the XML declaration.
 /// The attributes every variable element has, in both standards.
 #[derive(Serialize)]
 pub(crate) struct Common<'a> {
@@ -410,6 +409,7 @@ impl<'a, I, T, V, S> Document<'a, I, T, V, S> {
     }
 }
 
+/// A model description as text, with the XML declaration.
 pub(crate) fn to_text(md: impl Serialize) -> String {
     let mut body = String::new();
     let mut ser = quick_xml::se::Serializer::new(&mut body);

@@ -144,9 +144,7 @@ impl Plant {
         if !next.iter().all(|v| v.is_finite()) {
             return Err(PlantError::NonFinite { tau, h });
         }
-        self.progress.state = next;
-        self.progress.trials.stepped(self.outside());
-        Ok(if self.failed() { StepOutcome::Failed } else { StepOutcome::Inside })
+        Ok(self.advance_to(next))
     }
 }
 

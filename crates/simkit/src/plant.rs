@@ -100,6 +100,14 @@ pub trait TrialPlant: Clone {
     fn set_state(&mut self, state: State) {
         self.progress_mut().state = state;
     }
+    /// Ends a communication step at the integrated state `next` (finite): the trial bookkeeping
+    /// counts the step and fails the trial if `next` is outside the bounds.
+    fn advance_to(&mut self, next: State) -> StepOutcome {
+        self.progress_mut().state = next;
+        let outside = self.outside();
+        self.progress_mut().trials.stepped(outside);
+        if self.failed() { StepOutcome::Failed } else { StepOutcome::Inside }
+    }
     /// Marks the trial failed (or, without restarts, back inside the bounds) at an event.
     fn set_failed(&mut self, failed: bool) {
         self.progress_mut().trials.set_failed(failed);
