@@ -474,3 +474,93 @@ macro_rules! option_rows {
     ($c:ident, $out:ident, $s:ident, $name:literal, $field:ident, $ty:ty, plain(), $d:literal, $n:literal) => {};
 }
 pub(crate) use option_rows;
+
+#[cfg(test)]
+mod tests {
+    use super::Bound::{Exclusive, Inclusive, Unbounded};
+    use super::*;
+    use crate::config::InputScale;
+    use crate::net::Activation;
+
+    option_table! {
+        #[derive(Clone, Debug, PartialEq)]
+        pub struct Inner {
+            "inner_rate" => rate: f64 = 0.5, real(Common, Inclusive(0.0), Unbounded, "1/s"), "A rate", "its notes";
+            "inner_count" => count: u32 = 3, int(Model, 1, Some(9)), "A count", "";
+        }
+    }
+
+    option_table! {
+        root
+        #[derive(Clone, Debug, PartialEq)]
+        pub struct Outer {
+            "flag" => flag: bool = true, flag(Adhdp), "A flag", "";
+            "inner" => inner: Inner = Inner::default(), section(), "The inner part", "";
+            "activation" => activation: Activation = Activation::Tanh, choice(Common), "A choice", "";
+            "scales" => scales: InputScale = InputScale([1.0, 2.0, 3.0, 4.0]), items(Common, [
+                (1, Exclusive(0.0), Unbounded, "rad/s", "The second scale", ""),
+            ]), "Scales", "";
+            "extra" => extra: String = String::from("x"), plain(), "No option", "";
+        }
+    }
+
+    fn rows() -> Vec<Row<Outer>> {
+        let mut out = Vec::new();
+        Outer::options_into(&mut out);
+        out
+    }
+
+    /// A configuration of a root, a section, a choice, an array item and a plain field, against
+    /// what was declared: the rows in entry order, their paths, defaults, ranges and access, and
+    /// the serde form under the option names.
+    #[test]
+    fn a_declared_table_gives_its_struct_its_defaults_and_its_rows() {
+        let rows = rows();
+        let names: Vec<&str> = rows.iter().map(|r| r.name).collect();
+        assert_eq!(names, ["flag", "inner_rate", "inner_count", "activation", "scale_dq1"]);
+        let fields: Vec<String> = rows.iter().map(Row::field).collect();
+        assert_eq!(fields, ["flag", "inner.rate", "inner.count", "activation", "scales[1]"]);
+        let defaults: Vec<String> = rows.iter().map(Row::default_text).collect();
+        assert_eq!(defaults, ["true", "0.5", "3", "`tanh` (1)", "2.0000 (114.591559°/s)"]);
+        assert_eq!(rows[1].range_text(), "≥ 0");
+        assert_eq!(rows[2].range_text(), "1 … 9");
+        assert_eq!(rows[4].range_text(), "> 0");
+        assert_eq!((rows[1].unit, rows[1].notes, rows[1].group), (Some("1/s"), "its notes", Group::Common));
+        assert_eq!(rows[4].state_index(), Some(1));
+
+        let mut cfg = Outer::default();
+        assert_eq!(cfg.extra, "x");
+        match (rows[1].access, rows[2].access, rows[3].access, rows[4].access) {
+            (Access::Real(_, rate), Access::Integer(_, count), Access::Choice(get, set, _), Access::Real(_, scale)) => {
+                rate(&mut cfg, 0.25);
+                count(&mut cfg, 7);
+                set(&mut cfg, 0);
+                scale(&mut cfg, 9.0);
+                assert_eq!(get(&cfg), 0);
+            }
+            _ => panic!("the rows' kinds are the entries'"),
+        }
+        assert_eq!((cfg.inner.rate, cfg.inner.count, cfg.activation), (0.25, 7, Activation::BipolarSigmoid));
+        assert_eq!(cfg.scales.0, [1.0, 9.0, 3.0, 4.0]);
+        assert_eq!(
+            rows[1].check(&Outer { inner: Inner { rate: -1.0, ..Inner::default() }, ..Outer::default() }).unwrap_err(),
+            "inner_rate = -1 must be finite and ≥ 0"
+        );
+        assert_eq!(rows[2].check_integer(10).unwrap_err(), "inner_count = 10 must be 1 … 9");
+
+        let json = serde_json::to_value(Outer::default()).unwrap();
+        assert_eq!(
+            json,
+            serde_json::json!({
+                "flag": true,
+                "inner": { "inner_rate": 0.5, "inner_count": 3 },
+                "activation": "tanh",
+                "scales": { "scale_q1": 1.0, "scale_dq1": 2.0, "scale_q2": 3.0, "scale_dq2": 4.0 },
+                "extra": "x"
+            })
+        );
+        let partial: Outer = serde_json::from_str(r#"{"inner": {"inner_count": 5}}"#).unwrap();
+        assert_eq!(partial, Outer { inner: Inner { count: 5, ..Inner::default() }, ..Outer::default() });
+        assert!(serde_json::from_str::<Outer>(r#"{"rate": 1.0}"#).is_err(), "a field's own name is no key");
+    }
+}
