@@ -8,7 +8,8 @@
 
 use std::sync::LazyLock;
 
-use crate::config::{Algorithm, LearnerConfig};
+use crate::config::{Algorithm, LearnerConfig, ModelLqr};
+use crate::table::Section;
 pub use crate::table::{Bound, Group};
 
 /// One option of the learner's configuration.
@@ -31,7 +32,7 @@ const COMMON_OPTIONS_OF_MODEL_LQR: [&str; 5] = ["algorithm", "learning", "tau_ma
 /// input and the actor's rule); HDP(λ) reads the others (the trace, exploration, forward view).
 const ACTION_DEPENDENT_OPTIONS: [&str; 3] = ["critic_action", "actor_rule", "compare_margin"];
 
-impl crate::table::Row<LearnerConfig> {
+impl LearnerOption {
     /// Whether the learner `algorithm` reads this option (a packaged controller declares only
     /// those): the common group's options are every learner's, except that model_lqr reads only
     /// the input scaling and [`COMMON_OPTIONS_OF_MODEL_LQR`]; the ADHDP group's are adhdp's and,
@@ -39,7 +40,7 @@ impl crate::table::Row<LearnerConfig> {
     /// model_lqr's and the others (the model network) hdp's.
     pub fn used_by(&self, algorithm: Algorithm) -> bool {
         use Algorithm as A;
-        let model_lqr_field = self.path == "model_lqr.";
+        let model_lqr_field = self.path == <ModelLqr as Section<LearnerConfig>>::PATH;
         match (self.group, algorithm) {
             (Group::Common, A::ModelLqr) => {
                 self.state_index().is_some() || COMMON_OPTIONS_OF_MODEL_LQR.contains(&self.name)

@@ -103,7 +103,7 @@ pub trait TrialPlant: Clone {
     /// Ends a communication step at the integrated state `next` (finite): the trial bookkeeping
     /// counts the step and fails the trial if `next` is outside the bounds.
     fn advance_to(&mut self, next: State) -> StepOutcome {
-        self.progress_mut().state = next;
+        self.set_state(next);
         let outside = self.outside();
         self.progress_mut().trials.stepped(outside);
         if self.failed() { StepOutcome::Failed } else { StepOutcome::Inside }
