@@ -7,32 +7,41 @@ use serde::{Serialize, de::DeserializeOwned};
 
 use crate::log::Log;
 
-/// FMI 2.0 causality of a variable.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Causality {
-    Parameter,
-    CalculatedParameter,
-    Input,
-    Output,
-    Local,
+/// An enumeration of the standard's vocabulary, each variant declared with the word the
+/// modelDescription writes for it, so that the writer and the variable pages read one list.
+macro_rules! vocabulary {
+    ($(#[$meta:meta])* pub enum $name:ident { $($variant:ident = $word:literal),+ $(,)? }) => {
+        $(#[$meta])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum $name { $($variant),+ }
+
+        impl $name {
+            /// The attribute value (or element name) of the modelDescription.
+            pub fn name(self) -> &'static str {
+                match self { $(Self::$variant => $word),+ }
+            }
+        }
+    };
 }
 
-/// FMI 2.0 variability of a variable.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Variability {
-    Constant,
-    Fixed,
-    Tunable,
-    Discrete,
-    Continuous,
+vocabulary! {
+    /// Causality of a variable (the values both standards share).
+    pub enum Causality {
+        Parameter = "parameter", CalculatedParameter = "calculatedParameter", Input = "input", Output = "output",
+        Local = "local",
+    }
 }
 
-/// FMI 2.0 `initial` attribute.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Initial {
-    Exact,
-    Approx,
-    Calculated,
+vocabulary! {
+    /// Variability of a variable.
+    pub enum Variability {
+        Constant = "constant", Fixed = "fixed", Tunable = "tunable", Discrete = "discrete", Continuous = "continuous",
+    }
+}
+
+vocabulary! {
+    /// The `initial` attribute.
+    pub enum Initial { Exact = "exact", Approx = "approx", Calculated = "calculated" }
 }
 
 /// The type of a variable with its type-specific attributes.
@@ -91,24 +100,9 @@ pub fn is_initial_unknown<M>(vars: &[Variable<M>], v: &Variable<M>) -> bool {
         || v.causality == Causality::CalculatedParameter
 }
 
-/// The four FMI base types, for value-reference look-ups.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum BaseType {
-    Real,
-    Integer,
-    Boolean,
-    String,
-}
-
-impl BaseType {
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Real => "Real",
-            Self::Integer => "Integer",
-            Self::Boolean => "Boolean",
-            Self::String => "String",
-        }
-    }
+vocabulary! {
+    /// The four FMI 2.0 base types, as their elements are named, for value-reference look-ups.
+    pub enum BaseType { Real = "Real", Integer = "Integer", Boolean = "Boolean", String = "String" }
 }
 
 impl VarType {

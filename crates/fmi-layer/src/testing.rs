@@ -1,6 +1,6 @@
 //! What each FMU crate's tests check of its model (feature `testing`, for dev-dependencies only).
 
-use crate::model::{Causality, Model, VarType, Variability};
+use crate::model::{Causality, Model, VarType};
 
 /// Checks the variable table (every variable bound, every settable one with a setter, the rules
 /// of [`crate::xml::check_variable_table`]) and compares the checked-in modelDescription.xml at
@@ -66,13 +66,7 @@ pub fn variable_table<M: Model>() -> String {
             Causality::Local if v.event_indicator => "local (event indicator)",
             Causality::Local => "local",
         };
-        let variability = match v.variability {
-            Variability::Constant => "constant",
-            Variability::Fixed => "fixed",
-            Variability::Tunable => "tunable",
-            Variability::Discrete => "discrete",
-            Variability::Continuous => "continuous",
-        };
+        let variability = v.variability.name();
         let range = |lo: Option<String>, hi: Option<String>| match (lo, hi) {
             (None, None) => String::new(),
             (lo, hi) => format!(", {} … {}", lo.unwrap_or_else(|| "−∞".into()), hi.unwrap_or_else(|| "∞".into())),

@@ -115,34 +115,6 @@ pub(crate) struct DefaultExperiment {
     step_size: f64,
 }
 
-fn causality(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-    }
-}
-
-fn variability(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
-}
-
-fn initial(i: Initial) -> &'static str {
-    match i {
-        Initial::Exact => "exact",
-        Initial::Approx => "approx",
-        Initial::Calculated => "calculated",
-    }
-}
-
 /// Checks the table for what the XML schema and FMI 2.0 forbid, so that a mistake in a model's
 /// table fails its tests rather than an importer.
 pub fn check_variable_table<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Result<(), String> {
@@ -293,6 +265,60 @@ pub(crate) fn default_experiment(info: &ModelInfo) -> DefaultExperiment {
     DefaultExperiment { start_time: 0.0, stop_time: info.default_stop_time, step_size: info.default_step_size }
 }
 
+/// The bounds and start value of a number, which FMI 2.0's Real and Integer elements and FMI 3.0's
+/// Float64 and Int32 variables write alike.
+#[derive(Serialize)]
+pub(crate) struct Bounds<T> {
+    #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+    pub(crate) min: Option<T>,
+    #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+    pub(crate) max: Option<T>,
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    pub(crate) start: Option<T>,
+}
+
+impl<T: Copy> Bounds<T> {
+    pub(crate) fn of(min: &Option<T>, max: &Option<T>, start: &Option<T>) -> Self {
+        Self { min: *min, max: *max, start: *start }
+    }
+}
+
+/// What a continuous state and a state derivative add to a real variable: the derivative's state
+/// (`S`: FMI 2.0 names it by its 1-based index, FMI 3.0 by its value reference) and a state's
+/// `reinit` (Model Exchange: the FMU may reinitialize it at an event).
+#[derive(Serialize)]
+pub(crate) struct StateRole<S> {
+    #[serde(rename = "@derivative", skip_serializing_if = "Option::is_none")]
+    pub(crate) derivative: Option<S>,
+    #[serde(rename = "@reinit", skip_serializing_if = "Option::is_none")]
+    pub(crate) reinit: Option<bool>,
+}
+
+impl<S> StateRole<S> {
+    /// The role of `v` in `vars`, with `state_id` naming a derivative's state.
+    pub(crate) fn of<M>(
+        vars: &[Variable<M>],
+        v: &Variable<M>,
+        model_exchange: bool,
+        state_id: impl Fn(&Variable<M>) -> S,
+    ) -> Self {
+        let state = |of: &crate::model::Name| state_id(vars.iter().find(|s| &s.name == of).expect("checked"));
+        Self {
+            derivative: v.derivative_of.as_ref().map(state),
+            reinit: (model_exchange && is_state(vars, &v.name)).then_some(true),
+        }
+    }
+}
+
+/// An enumeration variable's type and start value, in both standards.
+#[derive(Serialize)]
+pub(crate) struct Enumerated<'a> {
+    #[serde(rename = "@declaredType")]
+    pub(crate) declared_type: &'a str,
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    pub(crate) start: Option<i32>,
+}
+
 /// The attributes every variable element has, in both standards.
 #[derive(Serialize)]
 pub(crate) struct Common<'a> {
@@ -316,9 +342,9 @@ impl<'a> Common<'a> {
             name: &v.name,
             vr: v.vr,
             description: &v.description,
-            causality: causality(v.causality),
-            variability: variability(v.variability),
-            initial: v.initial.map(initial),
+            causality: v.causality.name(),
+            variability: v.variability.name(),
+            initial: v.initial.map(Initial::name),
         }
     }
 }

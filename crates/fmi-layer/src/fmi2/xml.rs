@@ -4,8 +4,8 @@
 use serde::Serialize;
 
 use crate::capabilities::{self as caps, Capabilities};
-use crate::model::{Causality, ModelInfo, Name, VarType, Variable, is_initial_unknown, is_state};
-use crate::xml::{Common, Document, GENERATION_TOOL, ItemXml, to_text};
+use crate::model::{Causality, ModelInfo, Name, VarType, Variable, is_initial_unknown};
+use crate::xml::{Bounds, Common, Document, Enumerated, GENERATION_TOOL, ItemXml, StateRole, to_text};
 
 /// `<ModelExchange>` or `<CoSimulation>`: the attributes both have, in the schema's order around
 /// each interface's own (`None` where the interface has no such attribute).
@@ -78,26 +78,15 @@ enum TypeXml<'a> {
         unit: Option<&'a str>,
         #[serde(rename = "@displayUnit", skip_serializing_if = "Option::is_none")]
         display_unit: Option<&'static str>,
-        #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
-        min: Option<f64>,
-        #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
-        max: Option<f64>,
-        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
-        start: Option<f64>,
-        /// For a state derivative: the 1-based index of its state.
-        #[serde(rename = "@derivative", skip_serializing_if = "Option::is_none")]
-        derivative: Option<usize>,
-        /// Model Exchange: a continuous state the FMU may reinitialize at an event.
-        #[serde(rename = "@reinit", skip_serializing_if = "Option::is_none")]
-        reinit: Option<bool>,
+        #[serde(flatten)]
+        bounds: Bounds<f64>,
+        /// A derivative names its state by the state's 1-based index.
+        #[serde(flatten)]
+        role: StateRole<usize>,
     },
     Integer {
-        #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
-        min: Option<i32>,
-        #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
-        max: Option<i32>,
-        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
-        start: Option<i32>,
+        #[serde(flatten)]
+        bounds: Bounds<i32>,
     },
     Boolean {
         #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
@@ -108,10 +97,8 @@ enum TypeXml<'a> {
         start: Option<String>,
     },
     Enumeration {
-        #[serde(rename = "@declaredType")]
-        declared_type: &'a str,
-        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
-        start: Option<i32>,
+        #[serde(flatten)]
+        enumerated: Enumerated<'a>,
     },
 }
 
@@ -196,6 +183,7 @@ pub(crate) fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, ca
         serialize_state: caps::SERIALIZE_STATE.value,
         directional_derivative: capabilities.directional_derivative,
     };
+    let model_exchange = capabilities.model_exchange.is_some();
     let variables = ModelVariables {
         variables: vars
             .iter()
@@ -205,17 +193,14 @@ pub(crate) fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, ca
                     VarType::Real { unit, display_unit, min, max, start } => TypeXml::Real {
                         unit: unit.as_deref(),
                         display_unit: *display_unit,
-                        min: *min,
-                        max: *max,
-                        start: *start,
-                        derivative: v.derivative_of.as_deref().map(|of| position(vars, of)),
-                        reinit: (capabilities.model_exchange.is_some() && is_state(vars, &v.name)).then_some(true),
+                        bounds: Bounds::of(min, max, start),
+                        role: StateRole::of(vars, v, model_exchange, |s| position(vars, &s.name)),
                     },
-                    VarType::Integer { min, max, start } => TypeXml::Integer { min: *min, max: *max, start: *start },
+                    VarType::Integer { min, max, start } => TypeXml::Integer { bounds: Bounds::of(min, max, start) },
                     VarType::Boolean { start } => TypeXml::Boolean { start: *start },
                     VarType::String { start } => TypeXml::String { start: start.clone() },
                     VarType::Enumeration { type_name, start, .. } => {
-                        TypeXml::Enumeration { declared_type: type_name, start: *start }
+                        TypeXml::Enumeration { enumerated: Enumerated { declared_type: type_name, start: *start } }
                     }
                 },
             })
@@ -226,7 +211,6 @@ pub(crate) fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, ca
         derivatives: (!derivatives.is_empty()).then_some(Unknowns { unknowns: derivatives }),
         initial_unknowns: (!initial_unknowns.is_empty()).then_some(Unknowns { unknowns: initial_unknowns }),
     };
-    let model_exchange = capabilities.model_exchange.is_some();
     let types = (!simple_types.is_empty()).then_some(TypeDefinitions { types: simple_types });
     let mut md =
         Document::new("2.0", info, vars, GENERATION_TOOL, interface, model_exchange, types, variables, structure);

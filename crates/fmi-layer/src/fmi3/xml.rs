@@ -7,8 +7,8 @@ use serde::Serialize;
 
 use crate::capabilities::{self as caps, Capabilities};
 use crate::model::TIME_VR;
-use crate::model::{Causality, ModelInfo, Name, VarType, Variable, is_initial_unknown, is_state};
-use crate::xml::{Common, Document, ItemXml, to_text};
+use crate::model::{Causality, ModelInfo, Name, VarType, Variable, is_initial_unknown};
+use crate::xml::{Bounds, Common, Document, Enumerated, ItemXml, StateRole, to_text};
 
 /// `<ModelExchange>` or `<CoSimulation>`: the attributes both have, and Co-Simulation's own.
 #[derive(Serialize)]
@@ -92,27 +92,17 @@ enum VariableXml<'a> {
         /// The Float64Type of its unit ([`unit_type`]).
         #[serde(rename = "@declaredType", skip_serializing_if = "Option::is_none")]
         declared_type: Option<String>,
-        #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
-        min: Option<f64>,
-        #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
-        max: Option<f64>,
-        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
-        start: Option<f64>,
-        /// For a state derivative: the value reference of its state.
-        #[serde(rename = "@derivative", skip_serializing_if = "Option::is_none")]
-        derivative: Option<u32>,
-        #[serde(rename = "@reinit", skip_serializing_if = "Option::is_none")]
-        reinit: Option<bool>,
+        #[serde(flatten)]
+        bounds: Bounds<f64>,
+        /// A derivative names its state by the state's value reference.
+        #[serde(flatten)]
+        role: StateRole<u32>,
     },
     Int32 {
         #[serde(flatten)]
         common: Common<'a>,
-        #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
-        min: Option<i32>,
-        #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
-        max: Option<i32>,
-        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
-        start: Option<i32>,
+        #[serde(flatten)]
+        bounds: Bounds<i32>,
     },
     Boolean {
         #[serde(flatten)]
@@ -129,10 +119,8 @@ enum VariableXml<'a> {
     Enumeration {
         #[serde(flatten)]
         common: Common<'a>,
-        #[serde(rename = "@declaredType")]
-        declared_type: &'a str,
-        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
-        start: Option<i32>,
+        #[serde(flatten)]
+        enumerated: Enumerated<'a>,
     },
 }
 
@@ -175,19 +163,16 @@ fn variable<'a, M>(vars: &'a [Variable<M>], v: &'a Variable<M>, model_exchange: 
         VarType::Real { unit, display_unit, min, max, start } => VariableXml::Float64 {
             common,
             declared_type: unit.as_deref().map(|u| unit_type(u, *display_unit)),
-            min: *min,
-            max: *max,
-            start: *start,
-            derivative: v.derivative_of.as_ref().map(|of| vars.iter().find(|s| &s.name == of).expect("checked").vr),
-            reinit: (model_exchange && is_state(vars, &v.name)).then_some(true),
+            bounds: Bounds::of(min, max, start),
+            role: StateRole::of(vars, v, model_exchange, |s| s.vr),
         },
-        VarType::Integer { min, max, start } => VariableXml::Int32 { common, min: *min, max: *max, start: *start },
+        VarType::Integer { min, max, start } => VariableXml::Int32 { common, bounds: Bounds::of(min, max, start) },
         VarType::Boolean { start } => VariableXml::Boolean { common, start: *start },
         VarType::String { start } => {
             VariableXml::String { common, start: start.clone().map(|value| StartXml { value }) }
         }
         VarType::Enumeration { type_name, start, .. } => {
-            VariableXml::Enumeration { common, declared_type: type_name, start: *start }
+            VariableXml::Enumeration { common, enumerated: Enumerated { declared_type: type_name, start: *start } }
         }
     }
 }
@@ -241,11 +226,8 @@ pub(crate) fn render<M>(
             initial: None,
         },
         declared_type: None,
-        min: None,
-        max: None,
-        start: None,
-        derivative: None,
-        reinit: None,
+        bounds: Bounds { min: None, max: None, start: None },
+        role: StateRole { derivative: None, reinit: None },
     };
     let unknown = |v: &Variable<M>, dependencies: &Option<Vec<Name>>| Unknown {
         vr: v.vr,
