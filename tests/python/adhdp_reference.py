@@ -61,26 +61,20 @@ class Net:
                 setattr(self, b, getattr(self, b) / largest)
 
 
-def load_net(d, keys, n, n_in, n_out):
-    w1, b1, w2, b2 = keys
-    w2_value = mat(d[w2], n_out, n) if n_out > 1 else np.array(d[w2], dtype=float)
-    b2_value = np.array(d[b2], dtype=float) if n_out > 1 else float(d[b2])
-    return Net(mat(d[w1], n, n_in), d[b1], w2_value, b2_value)
+def load_net(d, n, n_in, n_out):
+    w2 = mat(d["w2"], n_out, n) if n_out > 1 else np.array(d["w2"], dtype=float)
+    b2 = np.array(d["b2"], dtype=float) if n_out > 1 else float(d["b2"])
+    return Net(mat(d["w1"], n, n_in), d["b1"], w2, b2)
 
 
-def store_net(net, keys, n_out):
-    w1, b1, w2, b2 = keys
+def store_net(net, n_out):
     return {
-        w1: flat(net.w1),
-        b1: list(net.b1),
-        w2: flat(net.w2) if n_out > 1 else list(net.w2),
-        b2: list(net.b2) if n_out > 1 else float(net.b2),
+        "w1": flat(net.w1),
+        "b1": list(net.b1),
+        "w2": flat(net.w2) if n_out > 1 else list(net.w2),
+        "b2": list(net.b2) if n_out > 1 else float(net.b2),
     }
 
-
-ACTOR = ("w1", "b1", "w2", "b2")
-CRITIC = ("v1", "c1", "v2", "c2")
-MODEL = ("w1", "b1", "w2", "b2")
 
 # --- networks -------------------------------------------------------------------------------------
 
@@ -303,7 +297,7 @@ def adhdp_step(s, n, x, r):
     scale = cfg["input_scale"]
     xs = np.array(x) / np.array([scale["scale_q1"], scale["scale_dq1"], scale["scale_q2"], scale["scale_dq2"]])
     failure = r < 0
-    actor = load_net(s["actor"], ACTOR, n, 4, 1)
+    actor = load_net(s["actor"], n, 4, 1)
     c = critic_state(s["critic"], n, 5)
     progress = s["progress"]
     rep = {"e_c": 0.0, "e_a": 0.0, "critic_cycles": 0, "actor_cycles": 0}
@@ -362,7 +356,7 @@ def adhdp_step(s, n, x, r):
     rep["u"], rep["j"], rep["tau"] = u, j, cfg["tau_max"] if u > 0 else -cfg["tau_max"]
     finish(c, cfg, progress, failure, j, np.append(xs, critic_u(u)))
     out = copy.deepcopy(s)
-    out["actor"] = store_net(actor, ACTOR, 1)
+    out["actor"] = store_net(actor, 1)
     out["critic"] = critic_store(c)
     out["progress"] = progress
     return out, rep
@@ -376,8 +370,8 @@ def hdp_step(s, n, x, r):
     scale = cfg["input_scale"]
     xs = np.array(x) / np.array([scale["scale_q1"], scale["scale_dq1"], scale["scale_q2"], scale["scale_dq2"]])
     failure = r < 0
-    actor = load_net(s["actor"], ACTOR, n, 4, 1)
-    model = load_net(s["model"], MODEL, n, 5, 4)
+    actor = load_net(s["actor"], n, 4, 1)
+    model = load_net(s["model"], n, 5, 4)
     c = critic_state(s["critic"], n, 4)
     progress = s["progress"]
     rep = {"e_c": 0.0, "e_a": 0.0, "critic_cycles": 0, "actor_cycles": 0, "e_m": 0.0}
@@ -431,8 +425,8 @@ def hdp_step(s, n, x, r):
     rep["u"], rep["j"], rep["tau"] = u, j, tau
     finish(c, cfg, progress, failure, j, xs)
     out = copy.deepcopy(s)
-    out["actor"] = store_net(actor, ACTOR, 1)
-    out["model"] = store_net(model, MODEL, 4)
+    out["actor"] = store_net(actor, 1)
+    out["model"] = store_net(model, 4)
     out["critic"] = critic_store(c)
     out["previous"] = None if failure else [list(xs), tau / cfg["tau_max"]]
     out["progress"] = progress
@@ -441,8 +435,8 @@ def hdp_step(s, n, x, r):
 
 def critic_state(d, n, n_in):
     return {
-        "net": load_net(d["net"], CRITIC, n, n_in, 1),
-        "trace": load_net(d["trace"], CRITIC, n, n_in, 1),
+        "net": load_net(d["net"], n, n_in, 1),
+        "trace": load_net(d["trace"], n, n_in, 1),
         "j_prev": d["j_prev"],
         "prev_input": None if d["prev_input"] is None else np.array(d["prev_input"], dtype=float),
         "record": [np.array(v, dtype=float) for v in d["record"]],
@@ -451,8 +445,8 @@ def critic_state(d, n, n_in):
 
 def critic_store(c):
     return {
-        "net": store_net(c["net"], CRITIC, 1),
-        "trace": store_net(c["trace"], CRITIC, 1),
+        "net": store_net(c["net"], 1),
+        "trace": store_net(c["trace"], 1),
         "j_prev": c["j_prev"],
         "prev_input": None if c["prev_input"] is None else list(c["prev_input"]),
         "record": [list(v) for v in c["record"]],

@@ -8,6 +8,8 @@
 //! `phi` is the hidden activation ([`Activation`]). Weights are nalgebra static matrices, so the
 //! hidden size is a const generic; [`crate::AnyLearner`] picks it at run time.
 
+use std::marker::PhantomData;
+
 use nalgebra::{SMatrix, SVector, Vector4, Vector5};
 use serde::{Deserialize, Serialize};
 
@@ -125,25 +127,35 @@ fn activate<const N: usize>(act: Activation, z: &SVector<f64, N>) -> (SVector<f6
     (SVector::from(y), SVector::from(dy))
 }
 
-/// The action network's weights (or a gradient of the same shape).
+/// The output unit of a network that squashes it through the activation: the action network's,
+/// u in (-1, 1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Squashed;
+
+/// The output unit of a network that passes it on: the critic's linear output.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Linear;
+
+/// A network of one hidden layer of `N` units over `I` inputs and one output of kind `O` ([`Squashed`]
+/// or [`Linear`]), or a gradient or trace of the same shape. `w1` and `b1` are the hidden layer's
+/// weights and biases, `w2` and `b2` the output's (Si & Wang write the critic's as V1, c1, v2, c2).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Actor<const N: usize> {
-    pub w1: SMatrix<f64, N, 4>,
+#[serde(bound = "")]
+pub struct Net<const N: usize, const I: usize, O> {
+    pub w1: SMatrix<f64, N, I>,
     pub b1: SVector<f64, N>,
     pub w2: SVector<f64, N>,
     pub b2: f64,
+    #[serde(skip)]
+    output: PhantomData<O>,
 }
 
-/// The critic network's weights (or a gradient or trace of the same shape), over `I` inputs:
-/// the scaled state and the action (5, adhdp's action-dependent critic J(x, u)) or the scaled state
-/// alone (4, hdp's critic J(x)).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Critic<const N: usize, const I: usize = 5> {
-    pub v1: SMatrix<f64, N, I>,
-    pub c1: SVector<f64, N>,
-    pub v2: SVector<f64, N>,
-    pub c2: f64,
-}
+/// The action network 4-N-1.
+pub type Actor<const N: usize> = Net<N, 4, Squashed>;
+
+/// The critic network N-hidden over `I` inputs: the scaled state and the action (5, adhdp's
+/// action-dependent critic J(x, u)) or the scaled state alone (4, hdp's critic J(x)).
+pub type Critic<const N: usize, const I: usize = 5> = Net<N, I, Linear>;
 
 /// hdp's model network (or a gradient of the same shape): the scaled state and tau / tau_max in,
 /// the predicted scaled state change (or next state) out, through one hidden layer and a linear
@@ -180,9 +192,13 @@ pub struct ModelPass<const N: usize> {
     dh: SVector<f64, N>,
 }
 
-impl<const N: usize> Actor<N> {
+impl<const N: usize, const I: usize, O> Net<N, I, O> {
+    pub fn new(w1: SMatrix<f64, N, I>, b1: SVector<f64, N>, w2: SVector<f64, N>, b2: f64) -> Self {
+        Self { w1, b1, w2, b2, output: PhantomData }
+    }
+
     pub fn zeros() -> Self {
-        Self { w1: SMatrix::zeros(), b1: SVector::zeros(), w2: SVector::zeros(), b2: 0.0 }
+        Self::new(SMatrix::zeros(), SVector::zeros(), SVector::zeros(), 0.0)
     }
 
     /// Uniform weights in [-range, range); biases drawn too (so the weights do not depend on
@@ -200,23 +216,9 @@ impl<const N: usize> Actor<N> {
         a
     }
 
-    pub fn forward(&self, act: Activation, x: &Vector4<f64>) -> ActorPass<N> {
-        let (h, dh) = activate(act, &(self.w1 * x + self.b1));
-        let (u, du_dz) = act.eval(self.w2.dot(&h) + self.b2);
-        ActorPass { u, h, dh, du_dz }
-    }
-
-    /// Si & Wang's renormalisation, as for the critic: each layer is divided by its largest
-    /// |weight| when that exceeds `threshold`.
-    pub fn renormalize(&mut self, threshold: f64) {
-        renormalize_layer(threshold, self.w1.as_mut_slice(), self.b1.as_mut_slice());
-        renormalize_layer(threshold, self.w2.as_mut_slice(), std::slice::from_mut(&mut self.b2));
-    }
-
-    /// du/dW for the pass at input `x`.
-    pub fn gradient(&self, pass: &ActorPass<N>, x: &Vector4<f64>) -> Self {
-        let dz1 = (self.w2 * pass.du_dz).component_mul(&pass.dh);
-        Self { w1: dz1 * x.transpose(), b1: dz1, w2: pass.h * pass.du_dz, b2: pass.du_dz }
+    /// The hidden layer's activations and their derivatives at an input.
+    fn hidden(&self, act: Activation, input: &SVector<f64, I>) -> (SVector<f64, N>, SVector<f64, N>) {
+        activate(act, &(self.w1 * input + self.b1))
     }
 
     /// `self += k * d`, biases only when `biases`.
@@ -230,72 +232,20 @@ impl<const N: usize> Actor<N> {
         }
     }
 
-    pub fn is_finite(&self) -> bool {
-        self.w1.iter().chain(self.b1.iter()).chain(self.w2.iter()).all(|v| v.is_finite()) && self.b2.is_finite()
-    }
-}
-
-impl<const N: usize, const I: usize> Critic<N, I> {
-    pub fn zeros() -> Self {
-        Self { v1: SMatrix::zeros(), c1: SVector::zeros(), v2: SVector::zeros(), c2: 0.0 }
-    }
-
-    /// As [`Actor::random`].
-    pub fn random(rng: &mut LearnerRng, range: f64, biases: bool) -> Self {
-        let mut c = Self::zeros();
-        c.v1 = SMatrix::from_fn(|_, _| range * rng.symmetric_unit());
-        c.c1 = SVector::from_fn(|_, _| range * rng.symmetric_unit());
-        c.v2 = SVector::from_fn(|_, _| range * rng.symmetric_unit());
-        c.c2 = range * rng.symmetric_unit();
-        if !biases {
-            c.c1.fill(0.0);
-            c.c2 = 0.0;
-        }
-        c
-    }
-
-    /// J at an input vector.
-    pub fn evaluate(&self, act: Activation, input: SVector<f64, I>) -> CriticPass<N, I> {
-        let (g, dg) = activate(act, &(self.v1 * input + self.c1));
-        CriticPass { j: self.v2.dot(&g) + self.c2, input, g, dg }
-    }
-
-    /// dJ/dW for the pass.
-    pub fn gradient(&self, pass: &CriticPass<N, I>) -> Self {
-        let dz = self.v2.component_mul(&pass.dg);
-        Self { v1: dz * pass.input.transpose(), c1: dz, v2: pass.g, c2: 1.0 }
-    }
-
-    /// dJ/d(input) for the pass: the path from every input through the hidden layer.
-    pub fn d_j_d_input(&self, pass: &CriticPass<N, I>) -> SVector<f64, I> {
-        self.v1.tr_mul(&self.v2.component_mul(&pass.dg))
-    }
-
-    /// `self += k * d`, biases only when `biases`.
-    #[inline]
-    pub fn add_scaled(&mut self, k: f64, d: &Self, biases: bool) {
-        self.v1.zip_apply(&d.v1, |a, b| *a += k * b);
-        self.v2.zip_apply(&d.v2, |a, b| *a += k * b);
-        if biases {
-            self.c1.zip_apply(&d.c1, |a, b| *a += k * b);
-            self.c2 += k * d.c2;
-        }
-    }
-
     /// `self += k * (a + b)` in one pass, biases only when `biases`.
     #[inline]
     pub fn add_scaled_sum(&mut self, k: f64, a: &Self, b: &Self, biases: bool) {
-        self.v1.zip_zip_apply(&a.v1, &b.v1, |w, x, y| *w += k * (x + y));
-        self.v2.zip_zip_apply(&a.v2, &b.v2, |w, x, y| *w += k * (x + y));
+        self.w1.zip_zip_apply(&a.w1, &b.w1, |w, x, y| *w += k * (x + y));
+        self.w2.zip_zip_apply(&a.w2, &b.w2, |w, x, y| *w += k * (x + y));
         if biases {
-            self.c1.zip_zip_apply(&a.c1, &b.c1, |w, x, y| *w += k * (x + y));
-            self.c2 += k * (a.c2 + b.c2);
+            self.b1.zip_zip_apply(&a.b1, &b.b1, |w, x, y| *w += k * (x + y));
+            self.b2 += k * (a.b2 + b.b2);
         }
     }
 
     /// Sum of the products of corresponding weights (biases included).
     pub fn dot(&self, other: &Self) -> f64 {
-        self.v1.dot(&other.v1) + self.c1.dot(&other.c1) + self.v2.dot(&other.v2) + self.c2 * other.c2
+        self.w1.dot(&other.w1) + self.b1.dot(&other.b1) + self.w2.dot(&other.w2) + self.b2 * other.b2
     }
 
     /// Per weight, `g` where |g| >= |self|, else `self` unchanged (a replacing trace).
@@ -305,30 +255,63 @@ impl<const N: usize, const I: usize> Critic<N, I> {
                 *a = *b
             }
         };
-        self.v1.zip_apply(&g.v1, |a, b| pick(a, &b));
-        self.c1.zip_apply(&g.c1, |a, b| pick(a, &b));
-        self.v2.zip_apply(&g.v2, |a, b| pick(a, &b));
-        pick(&mut self.c2, &g.c2);
+        self.w1.zip_apply(&g.w1, |a, b| pick(a, &b));
+        self.b1.zip_apply(&g.b1, |a, b| pick(a, &b));
+        self.w2.zip_apply(&g.w2, |a, b| pick(a, &b));
+        pick(&mut self.b2, &g.b2);
     }
 
     /// `self = k * self` (trace decay).
     #[inline]
     pub fn scale(&mut self, k: f64) {
-        self.v1 *= k;
-        self.c1 *= k;
-        self.v2 *= k;
-        self.c2 *= k;
+        self.w1 *= k;
+        self.b1 *= k;
+        self.w2 *= k;
+        self.b2 *= k;
     }
 
     /// Si & Wang's renormalisation: each layer is divided by its largest |weight| when that exceeds
     /// `threshold`.
     pub fn renormalize(&mut self, threshold: f64) {
-        renormalize_layer(threshold, self.v1.as_mut_slice(), self.c1.as_mut_slice());
-        renormalize_layer(threshold, self.v2.as_mut_slice(), std::slice::from_mut(&mut self.c2));
+        renormalize_layer(threshold, self.w1.as_mut_slice(), self.b1.as_mut_slice());
+        renormalize_layer(threshold, self.w2.as_mut_slice(), std::slice::from_mut(&mut self.b2));
     }
 
     pub fn is_finite(&self) -> bool {
-        self.v1.iter().chain(self.c1.iter()).chain(self.v2.iter()).all(|v| v.is_finite()) && self.c2.is_finite()
+        self.w1.iter().chain(self.b1.iter()).chain(self.w2.iter()).all(|v| v.is_finite()) && self.b2.is_finite()
+    }
+}
+
+impl<const N: usize> Actor<N> {
+    pub fn forward(&self, act: Activation, x: &Vector4<f64>) -> ActorPass<N> {
+        let (h, dh) = self.hidden(act, x);
+        let (u, du_dz) = act.eval(self.w2.dot(&h) + self.b2);
+        ActorPass { u, h, dh, du_dz }
+    }
+
+    /// du/dW for the pass at input `x`.
+    pub fn gradient(&self, pass: &ActorPass<N>, x: &Vector4<f64>) -> Self {
+        let dz1 = (self.w2 * pass.du_dz).component_mul(&pass.dh);
+        Self::new(dz1 * x.transpose(), dz1, pass.h * pass.du_dz, pass.du_dz)
+    }
+}
+
+impl<const N: usize, const I: usize> Critic<N, I> {
+    /// J at an input vector.
+    pub fn evaluate(&self, act: Activation, input: SVector<f64, I>) -> CriticPass<N, I> {
+        let (g, dg) = self.hidden(act, &input);
+        CriticPass { j: self.w2.dot(&g) + self.b2, input, g, dg }
+    }
+
+    /// dJ/dW for the pass.
+    pub fn gradient(&self, pass: &CriticPass<N, I>) -> Self {
+        let dz = self.w2.component_mul(&pass.dg);
+        Self::new(dz * pass.input.transpose(), dz, pass.g, 1.0)
+    }
+
+    /// dJ/d(input) for the pass: the path from every input through the hidden layer.
+    pub fn d_j_d_input(&self, pass: &CriticPass<N, I>) -> SVector<f64, I> {
+        self.w1.tr_mul(&self.w2.component_mul(&pass.dg))
     }
 }
 
@@ -340,7 +323,7 @@ impl<const N: usize> Critic<N> {
 
     /// dJ/du for the pass: the path from the action input through the hidden layer.
     pub fn d_j_d_u(&self, pass: &CriticPass<N>) -> f64 {
-        self.v2.component_mul(&pass.dg).dot(&self.v1.column(4))
+        self.w2.component_mul(&pass.dg).dot(&self.w1.column(4))
     }
 }
 
@@ -349,7 +332,7 @@ impl<const N: usize> ModelNet<N> {
         Self { w1: SMatrix::zeros(), b1: SVector::zeros(), w2: SMatrix::zeros(), b2: Vector4::zeros() }
     }
 
-    /// As [`Actor::random`].
+    /// As [`Net::random`].
     pub fn random(rng: &mut LearnerRng, range: f64, biases: bool) -> Self {
         let mut m = Self::zeros();
         m.w1 = SMatrix::from_fn(|_, _| range * rng.symmetric_unit());
@@ -407,14 +390,14 @@ mod tests {
     #[test]
     fn renormalisation_starts_above_its_threshold() {
         let mut c = Critic::<6, 5>::random(&mut rng(), 0.5, false);
-        c.v2[0] = 1.5;
+        c.w2[0] = 1.5;
         let before = c.clone();
         c.renormalize(1.5);
         assert_eq!(c, before, "a largest weight on the threshold is kept");
-        c.v2[0] = 1.5f64.next_up();
+        c.w2[0] = 1.5f64.next_up();
         c.renormalize(1.5);
-        assert_eq!(c.v2[0], 1.0);
-        assert_eq!(c.v2[1], before.v2[1] / 1.5f64.next_up());
+        assert_eq!(c.w2[0], 1.0);
+        assert_eq!(c.w2[1], before.w2[1] / 1.5f64.next_up());
     }
 
     #[test]
@@ -424,10 +407,10 @@ mod tests {
         for i in 0..4 {
             let mut bad = c.clone();
             match i {
-                0 => bad.v1[(2, 3)] = f64::NAN,
-                1 => bad.c1[1] = f64::INFINITY,
-                2 => bad.v2[5] = f64::NEG_INFINITY,
-                _ => bad.c2 = f64::NAN,
+                0 => bad.w1[(2, 3)] = f64::NAN,
+                1 => bad.b1[1] = f64::INFINITY,
+                2 => bad.w2[5] = f64::NEG_INFINITY,
+                _ => bad.b2 = f64::NAN,
             }
             assert!(!bad.is_finite(), "{i}");
         }
@@ -444,64 +427,54 @@ mod tests {
         );
     }
 
+    /// Every weight of a network, in one order, for finite differences.
+    trait EachWeight: Clone {
+        fn each_weight(&mut self) -> Vec<&mut f64>;
+    }
+
+    impl<const N: usize, const I: usize, O: Clone> EachWeight for Net<N, I, O> {
+        fn each_weight(&mut self) -> Vec<&mut f64> {
+            let output = std::iter::once(&mut self.b2);
+            self.w1.iter_mut().chain(self.b1.iter_mut()).chain(self.w2.iter_mut()).chain(output).collect()
+        }
+    }
+
+    impl<const N: usize> EachWeight for ModelNet<N> {
+        fn each_weight(&mut self) -> Vec<&mut f64> {
+            self.w1.iter_mut().chain(self.b1.iter_mut()).chain(self.w2.iter_mut()).chain(self.b2.iter_mut()).collect()
+        }
+    }
+
+    /// Each weight of `gradient` against the central difference of `f` at `net` in that weight.
+    fn check_gradient<W: EachWeight>(net: &W, gradient: &W, f: impl Fn(&W) -> f64, what: &str) {
+        let analytic: Vec<f64> = gradient.clone().each_weight().into_iter().map(|g| *g).collect();
+        assert_eq!(analytic.len(), net.clone().each_weight().len());
+        for (k, g) in analytic.into_iter().enumerate() {
+            let (mut p, mut m) = (net.clone(), net.clone());
+            *p.each_weight()[k] += EPS;
+            *m.each_weight()[k] -= EPS;
+            check(g, (f(&p) - f(&m)) / (2.0 * EPS), &format!("{what}, weight {k}"));
+        }
+    }
+
     #[test]
     fn actor_gradient_matches_finite_differences() {
         for act in [Activation::BipolarSigmoid, Activation::Tanh] {
-            let mut r = rng();
-            let a = Actor::<6>::random(&mut r, 1.0, true);
+            let a = Actor::<6>::random(&mut rng(), 1.0, true);
             let x = Vector4::new(0.3, -0.7, 0.2, 0.9);
             let g = a.gradient(&a.forward(act, &x), &x);
-            let u = |a: &Actor<6>| a.forward(act, &x).u;
-            for i in 0..6 {
-                for k in 0..4 {
-                    let (mut p, mut m) = (a.clone(), a.clone());
-                    p.w1[(i, k)] += EPS;
-                    m.w1[(i, k)] -= EPS;
-                    check(g.w1[(i, k)], (u(&p) - u(&m)) / (2.0 * EPS), "dw1");
-                }
-                let (mut p, mut m) = (a.clone(), a.clone());
-                p.b1[i] += EPS;
-                m.b1[i] -= EPS;
-                check(g.b1[i], (u(&p) - u(&m)) / (2.0 * EPS), "db1");
-                let (mut p, mut m) = (a.clone(), a.clone());
-                p.w2[i] += EPS;
-                m.w2[i] -= EPS;
-                check(g.w2[i], (u(&p) - u(&m)) / (2.0 * EPS), "dw2");
-            }
-            let (mut p, mut m) = (a.clone(), a.clone());
-            p.b2 += EPS;
-            m.b2 -= EPS;
-            check(g.b2, (u(&p) - u(&m)) / (2.0 * EPS), "db2");
+            check_gradient(&a, &g, |a| a.forward(act, &x).u, "du/dW");
         }
     }
 
     #[test]
     fn critic_gradients_match_finite_differences() {
         for act in [Activation::BipolarSigmoid, Activation::Tanh] {
-            let mut r = rng();
-            let c = Critic::<6>::random(&mut r, 1.0, true);
+            let c = Critic::<6>::random(&mut rng(), 1.0, true);
             let x = Vector4::new(-0.4, 0.1, 0.8, -0.3);
             let u0 = 0.37;
             let pass = c.forward(act, &x, u0);
-            let g = c.gradient(&pass);
-            let j = |c: &Critic<6>| c.forward(act, &x, u0).j;
-            for i in 0..6 {
-                for k in 0..5 {
-                    let (mut p, mut m) = (c.clone(), c.clone());
-                    p.v1[(i, k)] += EPS;
-                    m.v1[(i, k)] -= EPS;
-                    check(g.v1[(i, k)], (j(&p) - j(&m)) / (2.0 * EPS), "dv1");
-                }
-                let (mut p, mut m) = (c.clone(), c.clone());
-                p.c1[i] += EPS;
-                m.c1[i] -= EPS;
-                check(g.c1[i], (j(&p) - j(&m)) / (2.0 * EPS), "dc1");
-                let (mut p, mut m) = (c.clone(), c.clone());
-                p.v2[i] += EPS;
-                m.v2[i] -= EPS;
-                check(g.v2[i], (j(&p) - j(&m)) / (2.0 * EPS), "dv2");
-            }
-            check(g.c2, 1.0, "dc2");
+            check_gradient(&c, &c.gradient(&pass), |c| c.forward(act, &x, u0).j, "dJ/dW");
             let dju = (c.forward(act, &x, u0 + EPS).j - c.forward(act, &x, u0 - EPS).j) / (2.0 * EPS);
             check(c.d_j_d_u(&pass), dju, "dJ/du");
         }
@@ -514,17 +487,9 @@ mod tests {
             let c = Critic::<5, 4>::random(&mut r, 1.0, true);
             let x = Vector4::new(-0.4, 0.1, 0.8, -0.3);
             let pass = c.evaluate(act, x);
-            let g = c.gradient(&pass);
-            let dx = c.d_j_d_input(&pass);
             let j = |c: &Critic<5, 4>, x: Vector4<f64>| c.evaluate(act, x).j;
-            for i in 0..5 {
-                for k in 0..4 {
-                    let (mut p, mut m) = (c.clone(), c.clone());
-                    p.v1[(i, k)] += EPS;
-                    m.v1[(i, k)] -= EPS;
-                    check(g.v1[(i, k)], (j(&p, x) - j(&m, x)) / (2.0 * EPS), "dv1");
-                }
-            }
+            check_gradient(&c, &c.gradient(&pass), |c| j(c, x), "state critic dJ/dW");
+            let dx = c.d_j_d_input(&pass);
             for k in 0..4 {
                 let mut e = Vector4::zeros();
                 e[k] = EPS;
@@ -536,31 +501,7 @@ mod tests {
             let target = Vector4::new(0.1, -0.2, 0.05, 0.4);
             let loss = |m: &ModelNet<5>| 0.5 * (m.forward(act, &x, v).out - target).norm_squared();
             let pass = m.forward(act, &x, v);
-            let g = m.error_gradient(&pass, &(pass.out - target));
-            for i in 0..5 {
-                for k in 0..5 {
-                    let (mut p, mut q) = (m.clone(), m.clone());
-                    p.w1[(i, k)] += EPS;
-                    q.w1[(i, k)] -= EPS;
-                    check(g.w1[(i, k)], (loss(&p) - loss(&q)) / (2.0 * EPS), "model dw1");
-                }
-                let (mut p, mut q) = (m.clone(), m.clone());
-                p.b1[i] += EPS;
-                q.b1[i] -= EPS;
-                check(g.b1[i], (loss(&p) - loss(&q)) / (2.0 * EPS), "model db1");
-                for o in 0..4 {
-                    let (mut p, mut q) = (m.clone(), m.clone());
-                    p.w2[(o, i)] += EPS;
-                    q.w2[(o, i)] -= EPS;
-                    check(g.w2[(o, i)], (loss(&p) - loss(&q)) / (2.0 * EPS), "model dw2");
-                }
-            }
-            for o in 0..4 {
-                let (mut p, mut q) = (m.clone(), m.clone());
-                p.b2[o] += EPS;
-                q.b2[o] -= EPS;
-                check(g.b2[o], (loss(&p) - loss(&q)) / (2.0 * EPS), "model db2");
-            }
+            check_gradient(&m, &m.error_gradient(&pass, &(pass.out - target)), loss, "model loss gradient");
             let dv = m.d_out_d_torque(&pass);
             let numeric = (m.forward(act, &x, v + EPS).out - m.forward(act, &x, v - EPS).out) / (2.0 * EPS);
             for o in 0..4 {
@@ -628,12 +569,12 @@ mod tests {
     #[test]
     fn renormalization_bounds_each_layer() {
         let mut c = Critic::<3>::zeros();
-        c.v1[(0, 0)] = 3.0;
-        c.v1[(1, 2)] = -1.5;
-        c.v2[1] = 1.2;
+        c.w1[(0, 0)] = 3.0;
+        c.w1[(1, 2)] = -1.5;
+        c.w2[1] = 1.2;
         c.renormalize(1.5);
-        assert_eq!(c.v1[(0, 0)], 1.0);
-        assert_eq!(c.v1[(1, 2)], -0.5);
-        assert_eq!(c.v2[1], 1.2, "the output layer is within the threshold");
+        assert_eq!(c.w1[(0, 0)], 1.0);
+        assert_eq!(c.w1[(1, 2)], -0.5);
+        assert_eq!(c.w2[1], 1.2, "the output layer is within the threshold");
     }
 }

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::choice::Choice;
 use crate::config::{Algorithm, LearnerConfig};
-use crate::net::{Activation, Actor, Critic, ModelNet};
+use crate::net::{Activation, Actor, Critic, ModelNet, Net};
 
 pub const FORMAT: &str = "pendubot-adhdp weights";
 pub const VERSION: u32 = 2;
@@ -39,25 +39,55 @@ pub enum WeightsError {
     Mismatch(String),
 }
 
-/// One network layer as nested lists (rows), readable and independent of the hidden size.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ActorWeights {
-    /// n_hidden rows of 4 input weights.
-    pub w1: Vec<Vec<f64>>,
-    pub b1: Vec<f64>,
-    pub w2: Vec<f64>,
-    pub b2: f64,
+/// The file form of a network of one hidden layer and one output ([`Net`]), under the names its
+/// file has for the hidden layer's weights and biases and the output's: nested lists (rows),
+/// readable and independent of the hidden size.
+macro_rules! net_weights {
+    ($(#[$doc:meta])* $name:ident, $net:literal: $w1:ident, $b1:ident, $w2:ident, $b2:ident) => {
+        $(#[$doc])*
+        #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct $name {
+            /// n_hidden rows of input weights.
+            pub $w1: Vec<Vec<f64>>,
+            pub $b1: Vec<f64>,
+            pub $w2: Vec<f64>,
+            pub $b2: f64,
+        }
+
+        impl $name {
+            fn of<const N: usize, const I: usize, O>(net: &Net<N, I, O>) -> Self {
+                Self {
+                    $w1: rows(&net.w1),
+                    $b1: net.b1.iter().copied().collect(),
+                    $w2: net.w2.iter().copied().collect(),
+                    $b2: net.b2,
+                }
+            }
+
+            fn to_net<const N: usize, const I: usize, O>(&self) -> Result<Net<N, I, O>, WeightsError> {
+                let name = |field: &str| format!("{}.{field}", $net);
+                let net = Net::new(
+                    matrix(&name(stringify!($w1)), &self.$w1)?,
+                    vector(&name(stringify!($b1)), &self.$b1)?,
+                    vector(&name(stringify!($w2)), &self.$w2)?,
+                    self.$b2,
+                );
+                finite(net.is_finite())?;
+                Ok(net)
+            }
+        }
+    };
 }
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CriticWeights {
-    /// n_hidden rows of input weights: 5 for adhdp's critic (x, then u), 4 for hdp's (x).
-    pub v1: Vec<Vec<f64>>,
-    pub c1: Vec<f64>,
-    pub v2: Vec<f64>,
-    pub c2: f64,
+net_weights! {
+    /// The action network: rows of 4 input weights.
+    ActorWeights, "actor": w1, b1, w2, b2
+}
+
+net_weights! {
+    /// The critic network: rows of 5 input weights for adhdp's critic (x, then u), 4 for hdp's (x).
+    CriticWeights, "critic": v1, c1, v2, c2
 }
 
 /// HDP's model network.
@@ -235,50 +265,6 @@ pub(crate) fn finite(all_finite: bool) -> Result<(), WeightsError> {
     if all_finite { Ok(()) } else { Err(WeightsError::Mismatch("it holds non-finite weights".into())) }
 }
 
-impl ActorWeights {
-    fn of<const N: usize>(actor: &Actor<N>) -> Self {
-        Self {
-            w1: rows(&actor.w1),
-            b1: actor.b1.iter().copied().collect(),
-            w2: actor.w2.iter().copied().collect(),
-            b2: actor.b2,
-        }
-    }
-
-    fn to_actor<const N: usize>(&self) -> Result<Actor<N>, WeightsError> {
-        let actor = Actor {
-            w1: matrix("actor.w1", &self.w1)?,
-            b1: vector("actor.b1", &self.b1)?,
-            w2: vector("actor.w2", &self.w2)?,
-            b2: self.b2,
-        };
-        finite(actor.is_finite())?;
-        Ok(actor)
-    }
-}
-
-impl CriticWeights {
-    fn of<const N: usize, const I: usize>(critic: &Critic<N, I>) -> Self {
-        Self {
-            v1: rows(&critic.v1),
-            c1: critic.c1.iter().copied().collect(),
-            v2: critic.v2.iter().copied().collect(),
-            c2: critic.c2,
-        }
-    }
-
-    fn to_critic<const N: usize, const I: usize>(&self) -> Result<Critic<N, I>, WeightsError> {
-        let critic = Critic {
-            v1: matrix("critic.v1", &self.v1)?,
-            c1: vector("critic.c1", &self.c1)?,
-            v2: vector("critic.v2", &self.v2)?,
-            c2: self.c2,
-        };
-        finite(critic.is_finite())?;
-        Ok(critic)
-    }
-}
-
 impl ModelWeights {
     fn of<const N: usize>(model: &ModelNet<N>) -> Self {
         Self {
@@ -374,7 +360,7 @@ impl WeightsFile {
     /// An adhdp learner's networks, if the file fits a learner with this config.
     pub fn to_nets<const N: usize>(&self, cfg: &LearnerConfig) -> Result<(Actor<N>, Critic<N>), WeightsError> {
         let nets = self.networks_for::<N>(cfg)?;
-        Ok((nets.actor.to_actor()?, nets.critic.to_critic()?))
+        Ok((nets.actor.to_net()?, nets.critic.to_net()?))
     }
 
     /// An hdp learner's networks: actor, state critic and model network.
@@ -384,7 +370,7 @@ impl WeightsFile {
     ) -> Result<(Actor<N>, Critic<N, 4>, ModelNet<N>), WeightsError> {
         let nets = self.networks_for::<N>(cfg)?;
         let model = nets.model.as_ref().ok_or(WeightsError::Mismatch("it holds no model network".into()))?;
-        Ok((nets.actor.to_actor()?, nets.critic.to_critic()?, model.to_model()?))
+        Ok((nets.actor.to_net()?, nets.critic.to_net()?, model.to_model()?))
     }
 
     pub fn parse(path: &str, text: &str) -> Result<Self, WeightsError> {

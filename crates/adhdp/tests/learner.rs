@@ -291,7 +291,7 @@ fn renormalization_keeps_critic_layers_bounded() {
         let x = *plant.state();
         let rep = l.step(&[x[0], x[1], x[2], x[3]], plant.reward());
         let c = l.critic();
-        assert!(c.v1.amax() <= 1.5 && c.v2.amax() <= 1.5);
+        assert!(c.w1.amax() <= 1.5 && c.w2.amax() <= 1.5);
         plant.step(rep.tau, 0.01).unwrap();
     }
 }
