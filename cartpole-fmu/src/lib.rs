@@ -20,13 +20,13 @@ type Variable = PlantVariable<CartPole>;
 
 /// A Real parameter with minimum 0.
 fn param(name: &'static str, start: f64, unit: Option<&'static str>, doc: &str) -> Variable {
-    Variable::real_parameter(name, 0, start, unit, doc).real_range(Some(0.0), None)
+    Variable::real_parameter(name, 0, start, doc).unit(unit).real_range(Some(0.0), None)
 }
 
 /// A Real parameter that must be > 0: FMI declares inclusive bounds only, so no bound is declared
 /// and the description says it.
 fn positive(name: &'static str, start: f64, unit: Option<&'static str>, doc: &str) -> Variable {
-    Variable::real_parameter(name, 0, start, unit, format!("{doc}; > 0"))
+    Variable::real_parameter(name, 0, start, format!("{doc}; > 0")).unit(unit)
 }
 
 const ACCELERATION: &[&str] = &["theta", "dtheta", "dx", "F"];

@@ -62,42 +62,45 @@ impl PlantDeclaration for Pendubot {
         let mut vars = Vec::new();
         for (i, (doc, unit)) in THETA_DOC.into_iter().enumerate() {
             vars.push(
-                Variable::real_parameter(Theta::NAMES[i], 0, start.params.theta[i], Some(unit), doc)
+                Variable::real_parameter(Theta::NAMES[i], 0, start.params.theta[i], doc)
+                    .unit(Some(unit))
                     // theta1 and theta2 are > 0: FMI declares inclusive bounds only, the description says it.
                     .real_range((i >= 2).then_some(0.0), None)
                     .bind(move |s| s.config.params.theta[i], move |s, v| s.config.params.theta[i] = v),
             );
         }
         vars.push(
-            Variable::real_parameter("g", 0, start.params.g, Some("m/s2"), "Gravitational acceleration")
+            Variable::real_parameter("g", 0, start.params.g, "Gravitational acceleration")
+                .unit(Some("m/s2"))
                 .real_range(Some(0.0), None)
                 .bind(|s| s.config.params.g, |s, v| s.config.params.g = v),
         );
         for (i, x) in Self::STATES.into_iter().enumerate() {
             let doc = format!("Centre of {} at each trial start", x.name);
             vars.push(
-                Variable::real_parameter(Centre::NAMES[i], 0, c.centre[i], Some(x.unit), doc)
+                Variable::real_parameter(Centre::NAMES[i], 0, c.centre[i], doc)
+                    .unit(Some(x.unit))
                     .display_unit(x.display_unit)
                     .bind(move |s| s.config.start.centre[i], move |s, v| s.config.start.centre[i] = v),
             );
         }
         #[rustfmt::skip]
         vars.extend([
-            Variable::real_parameter("q_spread", 0, c.q_spread, Some("rad"), "Half-width of the uniform random offset added to q1 and q2 at each trial start")
+            Variable::real_parameter("q_spread", 0, c.q_spread, "Half-width of the uniform random offset added to q1 and q2 at each trial start").unit(Some("rad"))
                 .display_unit("deg")
                 .real_range(Some(0.0), None)
                 .bind(|s| s.config.start.q_spread, |s, v| s.config.start.q_spread = v),
-            Variable::real_parameter("dq_spread", 0, c.dq_spread, Some("rad/s"), "Half-width of the uniform random offset added to dq1 and dq2 at each trial start")
+            Variable::real_parameter("dq_spread", 0, c.dq_spread, "Half-width of the uniform random offset added to dq1 and dq2 at each trial start").unit(Some("rad/s"))
                 .display_unit("deg/s")
                 .real_range(Some(0.0), None)
                 .bind(|s| s.config.start.dq_spread, |s, v| s.config.start.dq_spread = v),
-            Variable::real_parameter("q1_max", 0, start.failure.q1_max, Some("rad"), "Failure bound: a trial fails when |q1| >= q1_max; > 0")
+            Variable::real_parameter("q1_max", 0, start.failure.q1_max, "Failure bound: a trial fails when |q1| >= q1_max; > 0").unit(Some("rad"))
                 .display_unit("deg")
                 .bind(|s| s.config.failure.q1_max, |s, v| s.config.failure.q1_max = v),
-            Variable::real_parameter("q2_max", 0, start.failure.q2_max, Some("rad"), "Failure bound: a trial fails when |q2| >= q2_max; > 0")
+            Variable::real_parameter("q2_max", 0, start.failure.q2_max, "Failure bound: a trial fails when |q2| >= q2_max; > 0").unit(Some("rad"))
                 .display_unit("deg")
                 .bind(|s| s.config.failure.q2_max, |s, v| s.config.failure.q2_max = v),
-            Variable::real_parameter("max_step", 0, start.max_step, Some("s"), format!("Longest RK4 substep inside one communication step; > 0 ({})", work::SUBSTEP_RULE))
+            Variable::real_parameter("max_step", 0, start.max_step, format!("Longest RK4 substep inside one communication step; > 0 ({})", work::SUBSTEP_RULE)).unit(Some("s"))
                 .display_unit("ms")
                 .bind(|s| s.config.max_step, |s, v| s.config.max_step = v),
             Variable::boolean_parameter("reset_on_failure", 0, start.reset_on_failure, "After a failed step, the next step starts a new trial from a fresh random state instead of integrating")

@@ -112,17 +112,12 @@ impl<const N: usize> HdpLearner<N> {
 
 impl<const N: usize> Agent for HdpLearner<N> {
     fn step(&mut self, x: &[f64], r: f64) -> StepReport {
-        let xs = self.cfg.scaled_state(x);
-        let mut rep = StepReport::of_reward(r);
-        let failure = rep.failure;
-        let learning = self.cfg.learning;
+        let (xs, mut rep, noise) = self.progress.begin_step(&self.cfg, &mut self.rng, x, r);
+        let (failure, learning, act) = (rep.failure, self.cfg.learning, self.cfg.activation);
         let backup = learning.then(|| (self.actor.clone(), self.critic.net.clone(), self.model.clone()));
-        let act = self.cfg.activation;
         if let Some((before, v)) = self.previous {
             rep.e_m = self.train_model(&before, v, &xs);
         }
-        let noise = if failure { 0.0 } else { self.progress.draw_noise(&self.cfg, &mut self.rng) };
-        rep.settled = self.progress.settle(&self.cfg);
         let actor_pass = self.actor.forward(act, &xs);
         let mut u = actor_pass.u;
         if learning {

@@ -120,14 +120,9 @@ impl<const N: usize> Learner<N> {
 
 impl<const N: usize> Agent for Learner<N> {
     fn step(&mut self, x: &[f64], r: f64) -> StepReport {
-        let xs = self.cfg.scaled_state(x);
-        let mut rep = StepReport::of_reward(r);
-        let failure = rep.failure;
-        let learning = self.cfg.learning;
+        let (xs, mut rep, noise) = self.progress.begin_step(&self.cfg, &mut self.rng, x, r);
+        let (failure, learning, act) = (rep.failure, self.cfg.learning, self.cfg.activation);
         let backup = learning.then(|| (self.actor.clone(), self.critic.net.clone()));
-        let act = self.cfg.activation;
-        let noise = if failure { 0.0 } else { self.progress.draw_noise(&self.cfg, &mut self.rng) };
-        rep.settled = self.progress.settle(&self.cfg);
         // Passes are pure functions of the weights and the input, so each one computed at the
         // weights as they are is reused rather than recomputed (the same bits, fewer passes).
         let actor_pass = self.actor.forward(act, &xs);

@@ -6,7 +6,7 @@
 
 use std::collections::VecDeque;
 
-use nalgebra::SVector;
+use nalgebra::{SVector, Vector4};
 use serde::{Deserialize, Serialize};
 
 use crate::agent::{Counters, StepReport};
@@ -247,6 +247,21 @@ impl Progress {
     }
 
     /// Draws this step's exploration noise (nothing is drawn when sigma is 0 or learning is off).
+    /// The start of a network learner's step: the scaled state, the report of the reward with
+    /// whether the actor is settled, and this step's exploration noise (none at a failure).
+    pub fn begin_step(
+        &mut self,
+        cfg: &LearnerConfig,
+        rng: &mut LearnerRng,
+        x: &[f64],
+        r: f64,
+    ) -> (Vector4<f64>, StepReport, f64) {
+        let mut rep = StepReport::of_reward(r);
+        let noise = if rep.failure { 0.0 } else { self.draw_noise(cfg, rng) };
+        rep.settled = self.settle(cfg);
+        (cfg.scaled_state(x), rep, noise)
+    }
+
     pub fn draw_noise(&mut self, cfg: &LearnerConfig, rng: &mut LearnerRng) -> f64 {
         let e = cfg.exploration;
         if !cfg.learning || self.explore_sigma == 0.0 {

@@ -279,15 +279,9 @@ impl<M> Variable<M> {
         }
     }
 
-    /// A fixed Real parameter with a start value; see [`Self::tunable`].
-    pub fn real_parameter(
-        name: impl Into<Name>,
-        vr: u32,
-        start: f64,
-        unit: Option<&'static str>,
-        description: impl Into<String>,
-    ) -> Self {
-        Self::parameter(name, vr, VarType::real(unit, Some(start)), description)
+    /// A fixed Real parameter with a start value; see [`Self::tunable`] and [`Self::unit`].
+    pub fn real_parameter(name: impl Into<Name>, vr: u32, start: f64, description: impl Into<String>) -> Self {
+        Self::parameter(name, vr, VarType::real(None, Some(start)), description)
     }
 
     pub fn integer_parameter(name: impl Into<Name>, vr: u32, start: i32, description: impl Into<String>) -> Self {
@@ -322,14 +316,8 @@ impl<M> Variable<M> {
     }
 
     /// A continuous Real input with a start value.
-    pub fn real_input(
-        name: impl Into<Name>,
-        vr: u32,
-        start: f64,
-        unit: Option<&'static str>,
-        description: impl Into<String>,
-    ) -> Self {
-        Self::new(name, vr, Causality::Input, Variability::Continuous, VarType::real(unit, Some(start)), description)
+    pub fn real_input(name: impl Into<Name>, vr: u32, start: f64, description: impl Into<String>) -> Self {
+        Self::new(name, vr, Causality::Input, Variability::Continuous, VarType::real(None, Some(start)), description)
     }
 
     /// A Boolean input with a start value (discrete).
@@ -352,29 +340,23 @@ impl<M> Variable<M> {
         name: impl Into<Name>,
         vr: u32,
         of: impl Into<Name>,
-        unit: Option<&'static str>,
         description: impl Into<String>,
     ) -> Self {
-        Self {
-            initial: Some(Initial::Calculated),
-            derivative_of: Some(of.into()),
-            ..Self::new(name, vr, Causality::Local, Variability::Continuous, VarType::real(unit, None), description)
-        }
+        Self { derivative_of: Some(of.into()), ..Self::calculated_local(name, vr, description) }
     }
 
     /// An event indicator (a local, continuous Real computed from the states and inputs): under
     /// Model Exchange a state event is where it changes sign. Declare its direct dependencies with
     /// `depends_on_inputs`, naming states and inputs.
-    pub fn event_indicator(
-        name: impl Into<Name>,
-        vr: u32,
-        unit: Option<&'static str>,
-        description: impl Into<String>,
-    ) -> Self {
+    pub fn event_indicator(name: impl Into<Name>, vr: u32, description: impl Into<String>) -> Self {
+        Self { event_indicator: true, ..Self::calculated_local(name, vr, description) }
+    }
+
+    /// A local, continuous Real calculated from the states and inputs.
+    fn calculated_local(name: impl Into<Name>, vr: u32, description: impl Into<String>) -> Self {
         Self {
             initial: Some(Initial::Calculated),
-            event_indicator: true,
-            ..Self::new(name, vr, Causality::Local, Variability::Continuous, VarType::real(unit, None), description)
+            ..Self::new(name, vr, Causality::Local, Variability::Continuous, VarType::real(None, None), description)
         }
     }
 
@@ -396,10 +378,9 @@ impl<M> Variable<M> {
         name: impl Into<Name>,
         vr: u32,
         variability: Variability,
-        unit: Option<&'static str>,
         description: impl Into<String>,
     ) -> Self {
-        Self::output(name, vr, variability, VarType::real(unit, None), description)
+        Self::output(name, vr, variability, VarType::real(None, None), description)
     }
 
     /// Reads and writes the variable through `get` and `set`, closures over the model.
@@ -436,10 +417,11 @@ impl<M> Variable<M> {
         self
     }
 
-    /// The unit of a Real variable, by a name the model may have made (a plant interface's).
-    pub fn unit(mut self, name: Option<Name>) -> Self {
+    /// The unit of a Real variable (none unless given here), by name: a unit of the layer's table or
+    /// one the model declares (a plant interface's).
+    pub fn unit(mut self, name: Option<impl Into<Name>>) -> Self {
         if let VarType::Real { unit, .. } = &mut self.ty {
-            *unit = name;
+            *unit = name.map(Into::into);
         }
         self
     }

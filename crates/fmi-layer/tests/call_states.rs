@@ -61,7 +61,7 @@ impl Model for Probe {
     }
 
     fn variables() -> Vec<Variable<Self>> {
-        let mut energy = Variable::real_output("energy", 14, Variability::Fixed, None, "k, calculated");
+        let mut energy = Variable::real_output("energy", 14, Variability::Fixed, "k, calculated");
         energy.causality = Causality::CalculatedParameter;
         vec![
             Variable::output("x", 0, Variability::Continuous, VarType::real(None, Some(1.0)), "a state, initial exact")
@@ -72,17 +72,17 @@ impl Model for Probe {
                 .initially_from(&[])
                 .depends_on_inputs(&[])
                 .read(|s: &Probe| s.v),
-            Variable::state_derivative("der(x)", 2, "x", None, "dx/dt").depends_on_inputs(&["v"]).read(|s: &Probe| s.v),
-            Variable::state_derivative("der(v)", 3, "v", None, "dv/dt")
+            Variable::state_derivative("der(x)", 2, "x", "dx/dt").depends_on_inputs(&["v"]).read(|s: &Probe| s.v),
+            Variable::state_derivative("der(v)", 3, "v", "dv/dt")
                 .depends_on_inputs(&["x", "u"])
                 .read(|s: &Probe| s.derivatives()[1]),
-            Variable::event_indicator("z", 4, None, "x").depends_on_inputs(&["x"]).read(|s: &Probe| s.x),
-            Variable::real_input("u", 5, 0.0, None, "a continuous input").bind(|s: &Probe| s.u, |s, v| s.u = v),
+            Variable::event_indicator("z", 4, "x").depends_on_inputs(&["x"]).read(|s: &Probe| s.x),
+            Variable::real_input("u", 5, 0.0, "a continuous input").bind(|s: &Probe| s.u, |s, v| s.u = v),
             Variable::boolean_input("flag", 6, false, "a discrete input").bind(|s: &Probe| s.flag, |s, v| s.flag = v),
-            Variable::real_parameter("k", 7, 1.0, None, "a fixed parameter")
+            Variable::real_parameter("k", 7, 1.0, "a fixed parameter")
                 .real_range(Some(0.0), Some(10.0))
                 .bind(|s: &Probe| s.k, |s, v| s.k = v),
-            Variable::real_parameter("gain", 8, 2.0, None, "a tunable parameter")
+            Variable::real_parameter("gain", 8, 2.0, "a tunable parameter")
                 .tunable()
                 .bind(|s: &Probe| s.gain, |s, v| s.gain = v),
             Variable::enumeration_parameter(
@@ -96,7 +96,7 @@ impl Model for Probe {
             .bind(|s: &Probe| s.misbehaviour, |s, v| s.misbehaviour = v),
             Variable::string_parameter("label", 10, "probe", "a fixed String")
                 .bind(|s: &Probe| s.label.clone(), |s, v| s.label = v),
-            Variable::real_output("y", 11, Variability::Continuous, None, "gain x")
+            Variable::real_output("y", 11, Variability::Continuous, "gain x")
                 .initially_from(&["x", "gain"])
                 .depends_on_inputs(&[])
                 .read(|s: &Probe| s.gain * s.x),
@@ -120,7 +120,7 @@ impl Model for Probe {
                 .depends_on_inputs(&[])
                 .read(|_: &Probe| 3.5),
             {
-                let mut w = Variable::real_output("w", 16, Variability::Discrete, None, "a local");
+                let mut w = Variable::real_output("w", 16, Variability::Discrete, "a local");
                 w.causality = Causality::Local;
                 w.read(|s: &Probe| 2.0 * s.x)
             },

@@ -77,7 +77,7 @@ impl Model for Tally {
             )
             .tunable()
             .bind(|s: &Tally| s.misbehaviour, |s, v| s.misbehaviour = v),
-            Variable::real_input("u", 3, 0.0, None, "a continuous input").bind(|s: &Tally| s.u, |s, v| s.u = v),
+            Variable::real_input("u", 3, 0.0, "a continuous input").bind(|s: &Tally| s.u, |s, v| s.u = v),
         ]
     }
 

@@ -24,7 +24,7 @@ const FILE: &str = "gains.txt";
 
 fn table(names: &[String]) -> Vec<Variable<Gains>> {
     let parameter = |(i, name): (usize, &String)| {
-        Variable::real_parameter(name.clone(), i as u32, 1.0 + i as f64, None, format!("gain {i}"))
+        Variable::real_parameter(name.clone(), i as u32, 1.0 + i as f64, format!("gain {i}"))
             .bind(move |s: &Gains| s.values[i], move |s, v| s.values[i] = v)
     };
     names.iter().enumerate().map(parameter).collect()

@@ -48,11 +48,11 @@ impl Model for Ramp {
     }
     fn variables() -> Vec<Variable<Self>> {
         vec![
-            Variable::real_output("x", X, Variability::Continuous, None, "integral of k")
+            Variable::real_output("x", X, Variability::Continuous, "integral of k")
                 .initially_from(&[])
                 .depends_on_inputs(&[])
                 .read(|s: &Ramp| s.x),
-            Variable::real_parameter("k", K, 1.0, None, "gain").tunable().bind(|s: &Ramp| s.k, |s, v| s.k = v),
+            Variable::real_parameter("k", K, 1.0, "gain").tunable().bind(|s: &Ramp| s.k, |s, v| s.k = v),
             Variable::integer_parameter("mode", MODE, 0, "misbehaviour")
                 .tunable()
                 .bind(|s: &Ramp| s.mode, |s, v| s.mode = v),
@@ -405,19 +405,23 @@ impl Model for Gauge {
     }
     fn variables() -> Vec<Variable<Self>> {
         vec![
-            Variable::real_parameter("angle", 0, 0.0, Some("rad"), "an angle shown in degrees")
+            Variable::real_parameter("angle", 0, 0.0, "an angle shown in degrees")
+                .unit(Some("rad"))
                 .display_unit("deg")
                 .bind(|s: &Gauge| s.angle, |s, v| s.angle = v),
-            Variable::real_parameter("angle_raw", 1, 0.0, Some("rad"), "an angle in radians")
+            Variable::real_parameter("angle_raw", 1, 0.0, "an angle in radians")
+                .unit(Some("rad"))
                 .bind(|s: &Gauge| s.angle, |s, v| s.angle = v),
-            Variable::real_parameter("other_angle", 2, 0.0, Some("rad"), "another angle shown in degrees")
+            Variable::real_parameter("other_angle", 2, 0.0, "another angle shown in degrees")
+                .unit(Some("rad"))
                 .display_unit("deg")
                 .bind(|s: &Gauge| s.angle, |s, v| s.angle = v),
-            Variable::real_parameter("temperature", 3, 300.0, Some("K"), "shown in degrees Celsius")
+            Variable::real_parameter("temperature", 3, 300.0, "shown in degrees Celsius")
+                .unit(Some("K"))
                 .display_unit("degC")
                 .bind(|s: &Gauge| s.temperature, |s, v| s.temperature = v),
-            Variable::real_input("u", 4, 0.0, None, "an input").bind(|s: &Gauge| s.u, |s, v| s.u = v),
-            Variable::event_indicator("crossing", 5, None, "changes sign where u does")
+            Variable::real_input("u", 4, 0.0, "an input").bind(|s: &Gauge| s.u, |s, v| s.u = v),
+            Variable::event_indicator("crossing", 5, "changes sign where u does")
                 .depends_on_inputs(&["u"])
                 .read(|s: &Gauge| s.u),
         ]

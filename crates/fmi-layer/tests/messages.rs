@@ -43,14 +43,14 @@ impl Model for Chatty {
         }
     }
     fn variables() -> Vec<Variable<Self>> {
-        let mut twice_k = Variable::real_output("twice_k", TWICE_K, Variability::Fixed, None, "2 k");
+        let mut twice_k = Variable::real_output("twice_k", TWICE_K, Variability::Fixed, "2 k");
         twice_k.causality = Causality::CalculatedParameter;
         vec![
-            Variable::real_output("x", X, Variability::Continuous, None, "integral of k")
+            Variable::real_output("x", X, Variability::Continuous, "integral of k")
                 .initially_from(&[])
                 .depends_on_inputs(&[])
                 .read(|s: &Chatty| s.x),
-            Variable::real_parameter("k", K, 1.0, None, "gain").bind(|s: &Chatty| s.k, |s, v| s.k = v),
+            Variable::real_parameter("k", K, 1.0, "gain").bind(|s: &Chatty| s.k, |s, v| s.k = v),
             Variable::integer_parameter("mode", MODE, 0, "what the next step does")
                 .tunable()
                 .bind(|s: &Chatty| s.mode, |s, v| s.mode = v),

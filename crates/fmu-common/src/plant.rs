@@ -148,12 +148,14 @@ impl<D: PlantDeclaration> Model for PlantSlave<D> {
     fn variables() -> Vec<PlantVariable<D>> {
         let (input, input_unit, input_doc) = D::INPUT;
         let mut vars = vec![
-            PlantVariable::<D>::real_input(input, 0, 0.0, Some(input_unit), input_doc)
+            PlantVariable::<D>::real_input(input, 0, 0.0, input_doc)
+                .unit(Some(input_unit))
                 .bind(|s| s.input, |s, v| s.input = v),
         ];
         for (i, x) in D::STATES.into_iter().enumerate() {
             vars.push(
-                PlantVariable::<D>::real_output(x.name, 0, Variability::Continuous, Some(x.unit), x.description)
+                PlantVariable::<D>::real_output(x.name, 0, Variability::Continuous, x.description)
+                    .unit(Some(x.unit))
                     .display_unit(x.display_unit)
                     .initially_from(x.start_from)
                     .read(move |s| s.observed[i]),
@@ -166,7 +168,8 @@ impl<D: PlantDeclaration> Model for PlantSlave<D> {
         for (i, x) in D::STATES.into_iter().enumerate() {
             let doc = format!("Time derivative of {}: {}", x.name, x.quantity);
             vars.push(
-                PlantVariable::<D>::state_derivative(x.derivative, 0, x.name, Some(x.derivative_unit), doc)
+                PlantVariable::<D>::state_derivative(x.derivative, 0, x.name, doc)
+                    .unit(Some(x.derivative_unit))
                     .depends_on_inputs(x.derivative_depends)
                     .read(move |s| s.plant.derivative(s.input)[i]),
             );
@@ -175,7 +178,8 @@ impl<D: PlantDeclaration> Model for PlantSlave<D> {
         for m in D::MARGINS {
             let value = m.value;
             vars.push(
-                PlantVariable::<D>::event_indicator(m.name, 0, Some(m.unit), m.description)
+                PlantVariable::<D>::event_indicator(m.name, 0, m.description)
+                    .unit(Some(m.unit))
                     .display_unit(m.display_unit)
                     .depends_on_inputs(&[m.depends])
                     .read(move |s| value(&s.config, s.plant.state())),
@@ -341,7 +345,7 @@ impl<D: PlantDeclaration> Model for PlantSlave<D> {
 fn trial_outputs<M: 'static>(docs: [&str; 2], from: &[&'static str], trials: fn(&M) -> &Trials) -> Vec<Variable<M>> {
     let int = |lo| VarType::Integer { min: Some(lo), max: None, start: None };
     vec![
-        Variable::real_output("r", 0, Variability::Discrete, None, docs[0])
+        Variable::real_output("r", 0, Variability::Discrete, docs[0])
             .real_range(Some(-1.0), Some(0.0))
             .initially_from(from)
             .read(move |s| if trials(s).failed() { -1.0 } else { 0.0 }),
@@ -435,10 +439,10 @@ fn restart_delay_parameter<M: 'static>(get: fn(&M) -> f64, set: fn(&mut M, f64))
         "restart_delay",
         0,
         DEFAULT_RESTART_DELAY,
-        Some("s"),
         "Model Exchange: time from the state event at which a trial fails to the time event at which the next \
          trial starts (0: at the failure event itself); Co-Simulation restarts on the step after the failing one",
     )
+    .unit(Some("s"))
     .display_unit("ms")
     .real_range(Some(0.0), None)
     .bind(get, set)

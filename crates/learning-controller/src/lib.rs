@@ -156,7 +156,8 @@ impl Signals {
             }
         }
         match o.access {
-            Access::Real(get, set) => Variable::real_parameter(o.name, 0, get(d), unit, description)
+            Access::Real(get, set) => Variable::real_parameter(o.name, 0, get(d), description)
+                .unit(unit)
                 .real_range(o.min.declared(), o.max.declared())
                 .bind(move |s| get(&s.cfg), move |s, v| set(&mut s.cfg, v)),
             Access::Integer(get, set) => Variable::integer_parameter(o.name, 0, get(d) as i32, description)
@@ -181,7 +182,7 @@ impl Signals {
         let mut vars = Vec::new();
         for (i, state) in self.states.iter().enumerate() {
             vars.push(
-                Variable::real_input(state.name.clone(), 0, 0.0, None, state.description.clone())
+                Variable::real_input(state.name.clone(), 0, 0.0, state.description.clone())
                     .unit(state.unit.clone())
                     .display_unit(state.display_unit)
                     .bind(move |s| s.input(i), move |s, v| s.set_input(i, v)),
@@ -193,7 +194,6 @@ impl Signals {
                 name.clone(),
                 0,
                 0.0,
-                None,
                 "Reward from the plant: 0, or -1 at a failure (ends the trial)",
             )
             .discrete()
@@ -276,7 +276,7 @@ impl Signals {
         for (i, w) in self.state_weights.iter().enumerate() {
             // The range adhdp's validation of a plant shape accepts: finite and >= 0.
             vars.push(
-                Variable::real_parameter(w.name.clone(), 0, self.defaults.lqr_weight(i), None, w.description.clone())
+                Variable::real_parameter(w.name.clone(), 0, self.defaults.lqr_weight(i), w.description.clone())
                     .real_range(Some(0.0), None)
                     .bind(move |s| s.cfg.lqr_weight(i), move |s, v| s.set_state_weight(i, v)),
             );
