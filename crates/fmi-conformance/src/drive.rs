@@ -290,7 +290,7 @@ impl Fmu<'_> {
                 report.checked.push((interface, state, n));
                 reached.push(state);
             }
-            for &state in table(s, interface).columns {
+            for state in table(s, interface).columns() {
                 if state != State::StartEnd && !reached.contains(&state) {
                     report.unreachable.push((interface, state, unreachable_reason(s, interface, state)));
                 }

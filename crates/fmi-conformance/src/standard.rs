@@ -88,15 +88,37 @@ pub struct Table {
     pub interface: Interface,
     /// The sections of the standard the table comes from.
     pub source: &'static str,
-    pub columns: &'static [State],
     /// (mark, its meaning in the standard's words) for each condition mark of the table.
     pub legend: &'static [(char, &'static str)],
     rows: &'static str,
 }
 
 impl Table {
+    /// The states of the columns, from the file's header line (`// function` and a word per
+    /// column: `start` for start and end, `step` for FMI 3.0's Step Mode).
+    pub fn columns(&self) -> Vec<State> {
+        let header = self.rows.lines().next().and_then(|l| l.strip_prefix("// function")).expect("a header line");
+        let column = |word: &str| match word {
+            "start" => StartEnd,
+            "inst" => Instantiated,
+            "init" => InitializationMode,
+            "stepComplete" | "step" => StepComplete,
+            "stepInProgress" => StepInProgress,
+            "stepFailed" => StepFailed,
+            "stepCanceled" => StepCanceled,
+            "event" => EventMode,
+            "continuousTime" => ContinuousTimeMode,
+            "terminated" => Terminated,
+            "error" => Error,
+            "fatal" => Fatal,
+            other => panic!("{}: unknown column {other}", self.source),
+        };
+        header.split_whitespace().map(column).collect()
+    }
+
     /// The rows: (function, a cell per column).
     pub fn rows(&self) -> Vec<(&'static str, Vec<Cell>)> {
+        let columns = self.columns().len();
         self.rows
             .lines()
             .map(str::trim)
@@ -112,7 +134,7 @@ impl Table {
                         m => panic!("{function}: unreadable mark {m}"),
                     })
                     .collect();
-                assert_eq!(cells.len(), self.columns.len(), "{function}: one mark per column");
+                assert_eq!(cells.len(), columns, "{function}: one mark per column");
                 (function, cells)
             })
             .collect()
@@ -121,7 +143,7 @@ impl Table {
     /// The cell of `function` in `state`, or None when the table has no row for it (a function
     /// of another interface) or no column for the state.
     pub fn cell(&self, function: &str, state: State) -> Option<Cell> {
-        let column = self.columns.iter().position(|c| *c == state)?;
+        let column = self.columns().iter().position(|c| *c == state)?;
         self.rows().into_iter().find(|(f, _)| *f == function).map(|(_, cells)| cells[column])
     }
 
@@ -152,18 +174,6 @@ pub const FMI2_CS: Table = Table {
     standard: Standard::Fmi2,
     interface: Interface::CoSimulation,
     source: "FMI 2.0.5, section 4.2.4, table of the allowed function calls (Co-Simulation)",
-    columns: &[
-        StartEnd,
-        Instantiated,
-        InitializationMode,
-        StepComplete,
-        StepInProgress,
-        StepFailed,
-        StepCanceled,
-        Terminated,
-        Error,
-        Fatal,
-    ],
     legend: FMI2_LEGEND_CS,
     rows: include_str!("../tables/fmi2-co-simulation.txt"),
 };
@@ -187,7 +197,6 @@ pub const FMI2_ME: Table = Table {
     standard: Standard::Fmi2,
     interface: Interface::ModelExchange,
     source: "FMI 2.0.5, section 3.2.3, table of the allowed function calls (Model Exchange)",
-    columns: &[StartEnd, Instantiated, InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error, Fatal],
     legend: FMI2_LEGEND_ME,
     rows: include_str!("../tables/fmi2-model-exchange.txt"),
 };
@@ -229,7 +238,6 @@ pub const FMI3_ME: Table = Table {
     standard: Standard::Fmi3,
     interface: Interface::ModelExchange,
     source: "FMI 3.0.2, sections 2.3.1-2.3.5, 2.3.8 and 3.2.1, the allowed function calls of each state (Model Exchange)",
-    columns: &[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, Terminated],
     legend: FMI3_LEGEND,
     rows: include_str!("../tables/fmi3-model-exchange.txt"),
 };
@@ -241,7 +249,6 @@ pub const FMI3_CS: Table = Table {
     standard: Standard::Fmi3,
     interface: Interface::CoSimulation,
     source: "FMI 3.0.2, sections 2.3.1-2.3.5, 2.3.8 and 4.2.1, the allowed function calls of each state (Co-Simulation)",
-    columns: &[Instantiated, InitializationMode, EventMode, StepComplete, Terminated],
     legend: FMI3_LEGEND,
     rows: include_str!("../tables/fmi3-co-simulation.txt"),
 };

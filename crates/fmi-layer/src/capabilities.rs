@@ -70,12 +70,18 @@ pub const RUN_ASYNCHRONOUSLY: Attribute<bool> = Attribute {
     consequence: "fmi2DoStep always completes before it returns",
 };
 /// Model Exchange: the integrator need not call CompletedIntegratorStep (FMI 3.0 states it the
-/// other way round, `needsCompletedIntegratorStep = false`).
+/// other way round, [`NEEDS_COMPLETED_INTEGRATOR_STEP`]).
 pub const COMPLETED_INTEGRATOR_STEP_NOT_NEEDED: Attribute<bool> = Attribute {
     fmi2: Some("completedIntegratorStepNotNeeded"),
     fmi3: None,
     value: true,
     consequence: "completed integrator steps need not be reported",
+};
+pub const NEEDS_COMPLETED_INTEGRATOR_STEP: Attribute<bool> = Attribute {
+    fmi2: None,
+    fmi3: Some("needsCompletedIntegratorStep"),
+    value: !COMPLETED_INTEGRATOR_STEP_NOT_NEEDED.value,
+    consequence: COMPLETED_INTEGRATOR_STEP_NOT_NEEDED.consequence,
 };
 pub const INTERMEDIATE_UPDATE: Attribute<bool> = Attribute {
     fmi2: None,
@@ -117,6 +123,43 @@ pub const ADJOINT_DERIVATIVES: Attribute<bool> = Attribute {
     value: false,
     consequence: "the model has no Jacobian",
 };
+
+/// The capability attributes of one `<CoSimulation>` or `<ModelExchange>` element under the names
+/// of the writer's standard, in the order the writer adds them (its schema's).
+pub(crate) struct Attributes {
+    dialect: &'static Dialect,
+    written: Vec<(String, String)>,
+}
+
+impl Attributes {
+    pub(crate) fn new(dialect: &'static Dialect) -> Self {
+        Self { dialect, written: Vec::new() }
+    }
+
+    /// Adds `attribute` with its value for every FMU of the layer, where `present` (an attribute
+    /// of the other interface is left out).
+    pub(crate) fn with<T: std::fmt::Display + Copy>(self, present: bool, attribute: &Attribute<T>) -> Self {
+        if present { self.with_value(attribute, attribute.value) } else { self }
+    }
+
+    /// Adds `attribute` with the value the model gives it.
+    pub(crate) fn with_value<T: std::fmt::Display>(mut self, attribute: &Attribute<T>, value: T) -> Self {
+        let name = (self.dialect.attribute_name)(attribute.fmi2, attribute.fmi3).expect("an attribute of the standard");
+        self.written.push((format!("@{name}"), value.to_string()));
+        self
+    }
+}
+
+impl serde::Serialize for Attributes {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(self.written.len()))?;
+        for (name, value) in &self.written {
+            map.serialize_entry(name, value)?;
+        }
+        map.end()
+    }
+}
 
 /// What the model provides beyond Co-Simulation, as the XML declares it.
 pub(crate) struct Capabilities {

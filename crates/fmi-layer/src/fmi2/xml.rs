@@ -3,38 +3,18 @@
 
 use serde::Serialize;
 
-use crate::capabilities::{self as caps, Capabilities};
+use super::entry::DIALECT;
+use crate::capabilities::{self as caps, Attributes, Capabilities};
 use crate::model::{Causality, ModelInfo, Name, VarType, Variable, is_initial_unknown};
 use crate::xml::{Bounds, Common, Document, Enumerated, GENERATION_TOOL, ItemXml, StateRole, to_text};
 
-/// `<ModelExchange>` or `<CoSimulation>`: the attributes both have, in the schema's order around
-/// each interface's own (`None` where the interface has no such attribute).
+/// `<ModelExchange>` or `<CoSimulation>`.
 #[derive(Serialize)]
 struct Interface<'a> {
     #[serde(rename = "@modelIdentifier")]
     model_identifier: &'a str,
-    #[serde(rename = "@needsExecutionTool")]
-    needs_execution_tool: bool,
-    #[serde(rename = "@completedIntegratorStepNotNeeded", skip_serializing_if = "Option::is_none")]
-    completed_integrator_step_not_needed: Option<bool>,
-    #[serde(rename = "@canHandleVariableCommunicationStepSize", skip_serializing_if = "Option::is_none")]
-    variable_step: Option<bool>,
-    #[serde(rename = "@canInterpolateInputs", skip_serializing_if = "Option::is_none")]
-    interpolate_inputs: Option<bool>,
-    #[serde(rename = "@maxOutputDerivativeOrder", skip_serializing_if = "Option::is_none")]
-    max_output_derivative_order: Option<u32>,
-    #[serde(rename = "@canRunAsynchronuously", skip_serializing_if = "Option::is_none")]
-    asynchronous: Option<bool>,
-    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
-    once_per_process: bool,
-    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
-    no_memory_functions: bool,
-    #[serde(rename = "@canGetAndSetFMUstate")]
-    get_set_state: bool,
-    #[serde(rename = "@canSerializeFMUstate")]
-    serialize_state: bool,
-    #[serde(rename = "@providesDirectionalDerivative")]
-    directional_derivative: bool,
+    #[serde(flatten)]
+    capabilities: Attributes,
 }
 
 #[derive(Serialize)]
@@ -168,20 +148,21 @@ pub(crate) fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, ca
         .filter(|(_, v)| is_initial_unknown(vars, v))
         .map(|(i, v)| Unknown { index: i + 1, dependencies: indices(vars, &v.initial_dependencies) })
         .collect();
+    // The attributes both interfaces have, in the schema's order around each interface's own.
     let interface = |co_simulation: bool| Interface {
         model_identifier: &info.model_identifier,
-        needs_execution_tool: caps::NEEDS_EXECUTION_TOOL.value,
-        completed_integrator_step_not_needed: (!co_simulation)
-            .then_some(caps::COMPLETED_INTEGRATOR_STEP_NOT_NEEDED.value),
-        variable_step: co_simulation.then_some(caps::VARIABLE_STEP.value),
-        interpolate_inputs: co_simulation.then_some(caps::INTERPOLATE_INPUTS.value),
-        max_output_derivative_order: co_simulation.then_some(caps::MAX_OUTPUT_DERIVATIVE_ORDER.value),
-        asynchronous: co_simulation.then_some(caps::RUN_ASYNCHRONOUSLY.value),
-        once_per_process: caps::ONLY_ONCE_PER_PROCESS.value,
-        no_memory_functions: caps::NO_MEMORY_MANAGEMENT.value,
-        get_set_state: caps::GET_AND_SET_STATE.value,
-        serialize_state: caps::SERIALIZE_STATE.value,
-        directional_derivative: capabilities.directional_derivative,
+        capabilities: Attributes::new(&DIALECT)
+            .with(true, &caps::NEEDS_EXECUTION_TOOL)
+            .with(!co_simulation, &caps::COMPLETED_INTEGRATOR_STEP_NOT_NEEDED)
+            .with(co_simulation, &caps::VARIABLE_STEP)
+            .with(co_simulation, &caps::INTERPOLATE_INPUTS)
+            .with(co_simulation, &caps::MAX_OUTPUT_DERIVATIVE_ORDER)
+            .with(co_simulation, &caps::RUN_ASYNCHRONOUSLY)
+            .with(true, &caps::ONLY_ONCE_PER_PROCESS)
+            .with(true, &caps::NO_MEMORY_MANAGEMENT)
+            .with(true, &caps::GET_AND_SET_STATE)
+            .with(true, &caps::SERIALIZE_STATE)
+            .with_value(&caps::DIRECTIONAL_DERIVATIVES, capabilities.directional_derivative),
     };
     let model_exchange = capabilities.model_exchange.is_some();
     let variables = ModelVariables {

@@ -5,40 +5,19 @@
 
 use serde::Serialize;
 
-use crate::capabilities::{self as caps, Capabilities};
+use super::entry::DIALECT;
+use crate::capabilities::{self as caps, Attributes, Capabilities};
 use crate::model::TIME_VR;
 use crate::model::{Causality, ModelInfo, Name, VarType, Variable, is_initial_unknown};
 use crate::xml::{Bounds, Common, Document, Enumerated, ItemXml, StateRole, to_text};
 
-/// `<ModelExchange>` or `<CoSimulation>`: the attributes both have, and Co-Simulation's own.
+/// `<ModelExchange>` or `<CoSimulation>`.
 #[derive(Serialize)]
 struct Interface<'a> {
     #[serde(rename = "@modelIdentifier")]
     model_identifier: &'a str,
-    #[serde(rename = "@needsExecutionTool")]
-    needs_execution_tool: bool,
-    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
-    once_per_process: bool,
-    #[serde(rename = "@canGetAndSetFMUState")]
-    get_set_state: bool,
-    #[serde(rename = "@canSerializeFMUState")]
-    serialize_state: bool,
-    #[serde(rename = "@providesDirectionalDerivatives")]
-    directional: bool,
-    #[serde(rename = "@providesAdjointDerivatives")]
-    adjoint: bool,
-    #[serde(rename = "@needsCompletedIntegratorStep", skip_serializing_if = "Option::is_none")]
-    needs_completed_integrator_step: Option<bool>,
-    #[serde(rename = "@canHandleVariableCommunicationStepSize", skip_serializing_if = "Option::is_none")]
-    variable_step: Option<bool>,
-    #[serde(rename = "@maxOutputDerivativeOrder", skip_serializing_if = "Option::is_none")]
-    max_output_derivative_order: Option<u32>,
-    #[serde(rename = "@providesIntermediateUpdate", skip_serializing_if = "Option::is_none")]
-    intermediate_update: Option<bool>,
-    #[serde(rename = "@mightReturnEarlyFromDoStep", skip_serializing_if = "Option::is_none")]
-    early_return: Option<bool>,
-    #[serde(rename = "@hasEventMode", skip_serializing_if = "Option::is_none")]
-    has_event_mode: Option<bool>,
+    #[serde(flatten)]
+    capabilities: Attributes,
 }
 
 #[derive(Serialize)]
@@ -186,20 +165,22 @@ pub(crate) fn render<M>(
 ) -> String {
     let model_exchange = capabilities.model_exchange.is_some();
     let directional = capabilities.directional_derivative;
+    // The attributes both interfaces have, then Co-Simulation's own, in the schema's order.
     let interface = |co_simulation: bool| Interface {
         model_identifier: &info.model_identifier,
-        needs_execution_tool: caps::NEEDS_EXECUTION_TOOL.value,
-        once_per_process: caps::ONLY_ONCE_PER_PROCESS.value,
-        get_set_state: caps::GET_AND_SET_STATE.value,
-        serialize_state: caps::SERIALIZE_STATE.value,
-        directional,
-        adjoint: directional,
-        needs_completed_integrator_step: (!co_simulation).then_some(!caps::COMPLETED_INTEGRATOR_STEP_NOT_NEEDED.value),
-        variable_step: co_simulation.then_some(caps::VARIABLE_STEP.value),
-        max_output_derivative_order: co_simulation.then_some(caps::MAX_OUTPUT_DERIVATIVE_ORDER.value),
-        intermediate_update: co_simulation.then_some(caps::INTERMEDIATE_UPDATE.value),
-        early_return: co_simulation.then_some(caps::EARLY_RETURN.value),
-        has_event_mode: co_simulation.then_some(caps::HAS_EVENT_MODE.value),
+        capabilities: Attributes::new(&DIALECT)
+            .with(true, &caps::NEEDS_EXECUTION_TOOL)
+            .with(true, &caps::ONLY_ONCE_PER_PROCESS)
+            .with(true, &caps::GET_AND_SET_STATE)
+            .with(true, &caps::SERIALIZE_STATE)
+            .with_value(&caps::DIRECTIONAL_DERIVATIVES, directional)
+            .with_value(&caps::ADJOINT_DERIVATIVES, directional)
+            .with(!co_simulation, &caps::NEEDS_COMPLETED_INTEGRATOR_STEP)
+            .with(co_simulation, &caps::VARIABLE_STEP)
+            .with(co_simulation, &caps::MAX_OUTPUT_DERIVATIVE_ORDER)
+            .with(co_simulation, &caps::INTERMEDIATE_UPDATE)
+            .with(co_simulation, &caps::EARLY_RETURN)
+            .with(co_simulation, &caps::HAS_EVENT_MODE),
     };
     let mut types: Vec<TypeXml> = vec![];
     for v in vars {
