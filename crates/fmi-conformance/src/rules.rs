@@ -204,12 +204,12 @@ pub fn standard(
         return refused("Fatal: no function may be called any more");
     }
     let Some(cell) = t.cell(function, state) else {
-        return refused(format!("{function} is not a function of {} ({})", interface.name(), t.source));
+        return refused(format!("{function} is not a function of {} ({})", interface.name(), t.source()));
     };
     if let Some(why) = not_offered(d, interface, function) {
         return refused(format!("{function} is not offered: {why}"));
     }
-    let here = format!("{function} in {} ({})", state.name(d.standard), t.source);
+    let here = format!("{function} in {} ({})", state.name(d.standard), t.source());
     match (cell, v) {
         (Cell::No, _) => refused(format!("{here}: not allowed")),
         (Cell::Yes, _) => allowed(format!("{here}: allowed")),

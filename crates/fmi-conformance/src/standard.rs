@@ -82,22 +82,25 @@ pub enum Cell {
     If(char),
 }
 
-/// One call-state table: an interface of a standard.
+/// One call-state table: an interface of a standard, transcribed in a file of `tables/`: a line
+/// naming the sections of the standard it comes from, a header line naming the columns, then a
+/// row per function.
 pub struct Table {
-    pub standard: Standard,
-    pub interface: Interface,
-    /// The sections of the standard the table comes from.
-    pub source: &'static str,
     /// (mark, its meaning in the standard's words) for each condition mark of the table.
     pub legend: &'static [(char, &'static str)],
-    rows: &'static str,
+    text: &'static str,
 }
 
 impl Table {
+    /// The sections of the standard the table comes from: the file's first line.
+    pub fn source(&self) -> &'static str {
+        self.text.lines().next().and_then(|l| l.strip_prefix("// ")).expect("a source line")
+    }
+
     /// The states of the columns, from the file's header line (`// function` and a word per
     /// column: `start` for start and end, `step` for FMI 3.0's Step Mode).
     pub fn columns(&self) -> Vec<State> {
-        let header = self.rows.lines().next().and_then(|l| l.strip_prefix("// function")).expect("a header line");
+        let header = self.text.lines().find_map(|l| l.strip_prefix("// function")).expect("a header line");
         let column = |word: &str| match word {
             "start" => StartEnd,
             "inst" => Instantiated,
@@ -111,7 +114,7 @@ impl Table {
             "terminated" => Terminated,
             "error" => Error,
             "fatal" => Fatal,
-            other => panic!("{}: unknown column {other}", self.source),
+            other => panic!("{}: unknown column {other}", self.source()),
         };
         header.split_whitespace().map(column).collect()
     }
@@ -119,7 +122,7 @@ impl Table {
     /// The rows: (function, a cell per column).
     pub fn rows(&self) -> Vec<(&'static str, Vec<Cell>)> {
         let columns = self.columns().len();
-        self.rows
+        self.text
             .lines()
             .map(str::trim)
             .filter(|l| !l.is_empty() && !l.starts_with("//"))
@@ -170,13 +173,7 @@ const FMI2_LEGEND_CS: &[(char, &str)] = &[
 
 /// FMI 2.0.5, section 4.2.4 (State Machine of Calling Sequence from Master to Slave), the table of
 /// allowed function calls of Co-Simulation.
-pub const FMI2_CS: Table = Table {
-    standard: Standard::Fmi2,
-    interface: Interface::CoSimulation,
-    source: "FMI 2.0.5, section 4.2.4, table of the allowed function calls (Co-Simulation)",
-    legend: FMI2_LEGEND_CS,
-    rows: include_str!("../tables/fmi2-co-simulation.txt"),
-};
+pub const FMI2_CS: Table = Table { legend: FMI2_LEGEND_CS, text: include_str!("../tables/fmi2-co-simulation.txt") };
 
 const FMI2_LEGEND_ME: &[(char, &str)] = &[
     ('1', "for a variable with variability ≠ constant that has initial = exact or approx"),
@@ -193,13 +190,7 @@ const FMI2_LEGEND_ME: &[(char, &str)] = &[
 
 /// FMI 2.0.5, section 3.2.3 (State Machine of Calling Sequence), the table of allowed function
 /// calls of Model Exchange.
-pub const FMI2_ME: Table = Table {
-    standard: Standard::Fmi2,
-    interface: Interface::ModelExchange,
-    source: "FMI 2.0.5, section 3.2.3, table of the allowed function calls (Model Exchange)",
-    legend: FMI2_LEGEND_ME,
-    rows: include_str!("../tables/fmi2-model-exchange.txt"),
-};
+pub const FMI2_ME: Table = Table { legend: FMI2_LEGEND_ME, text: include_str!("../tables/fmi2-model-exchange.txt") };
 
 const FMI3_LEGEND: &[(char, &str)] = &[
     (
@@ -234,24 +225,12 @@ const FMI3_LEGEND: &[(char, &str)] = &[
 /// 2.3.3 (Initialization Mode), 2.3.4 (super state Initialized: fmi3GetNominalsOfContinuousStates
 /// and fmi3Terminate), 2.3.5 (Event Mode), 2.3.8 (Terminated) and 3.2.1 (Continuous-Time Mode);
 /// functions "not allowed in Co-Simulation" belong to this table only.
-pub const FMI3_ME: Table = Table {
-    standard: Standard::Fmi3,
-    interface: Interface::ModelExchange,
-    source: "FMI 3.0.2, sections 2.3.1-2.3.5, 2.3.8 and 3.2.1, the allowed function calls of each state (Model Exchange)",
-    legend: FMI3_LEGEND,
-    rows: include_str!("../tables/fmi3-model-exchange.txt"),
-};
+pub const FMI3_ME: Table = Table { legend: FMI3_LEGEND, text: include_str!("../tables/fmi3-model-exchange.txt") };
 
 /// FMI 3.0.2, the "Allowed Function Calls" of sections 2.3.1-2.3.5 and 2.3.8 as for Model
 /// Exchange, and 4.2.1 (Step Mode; fmi3EnterEventMode there only with eventModeUsed, see
 /// [`crate::rules`]); the Model Exchange functions are "not allowed in Co-Simulation".
-pub const FMI3_CS: Table = Table {
-    standard: Standard::Fmi3,
-    interface: Interface::CoSimulation,
-    source: "FMI 3.0.2, sections 2.3.1-2.3.5, 2.3.8 and 4.2.1, the allowed function calls of each state (Co-Simulation)",
-    legend: FMI3_LEGEND,
-    rows: include_str!("../tables/fmi3-co-simulation.txt"),
-};
+pub const FMI3_CS: Table = Table { legend: FMI3_LEGEND, text: include_str!("../tables/fmi3-co-simulation.txt") };
 
 /// The table of an interface of a standard.
 pub fn table(standard: Standard, interface: Interface) -> &'static Table {
@@ -273,7 +252,7 @@ mod tests {
             for (function, cells) in t.rows() {
                 for c in cells {
                     if let Cell::If(m) = c {
-                        assert_ne!(t.meaning(m), "?", "{}: {function}: mark {m}", t.source);
+                        assert_ne!(t.meaning(m), "?", "{}: {function}: mark {m}", t.source());
                     }
                 }
             }

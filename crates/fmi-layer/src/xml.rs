@@ -319,6 +319,15 @@ pub(crate) struct Enumerated<'a> {
     pub(crate) start: Option<i32>,
 }
 
+/// `<ModelExchange>` or `<CoSimulation>`: the model identifier and the capability attributes.
+#[derive(Serialize)]
+pub(crate) struct Interface<'a> {
+    #[serde(rename = "@modelIdentifier")]
+    pub(crate) model_identifier: &'a str,
+    #[serde(flatten)]
+    pub(crate) capabilities: crate::capabilities::Attributes,
+}
+
 /// The attributes every variable element has, in both standards.
 #[derive(Serialize)]
 pub(crate) struct Common<'a> {

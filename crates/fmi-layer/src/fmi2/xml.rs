@@ -6,16 +6,7 @@ use serde::Serialize;
 use super::entry::DIALECT;
 use crate::capabilities::{self as caps, Attributes, Capabilities};
 use crate::model::{Causality, ModelInfo, Name, VarType, Variable, is_initial_unknown};
-use crate::xml::{Bounds, Common, Document, Enumerated, GENERATION_TOOL, ItemXml, StateRole, to_text};
-
-/// `<ModelExchange>` or `<CoSimulation>`.
-#[derive(Serialize)]
-struct Interface<'a> {
-    #[serde(rename = "@modelIdentifier")]
-    model_identifier: &'a str,
-    #[serde(flatten)]
-    capabilities: Attributes,
-}
+use crate::xml::{Bounds, Common, Document, Enumerated, GENERATION_TOOL, Interface, ItemXml, StateRole, to_text};
 
 #[derive(Serialize)]
 struct TypeDefinitions<'a> {

@@ -9,16 +9,7 @@ use super::entry::DIALECT;
 use crate::capabilities::{self as caps, Attributes, Capabilities};
 use crate::model::TIME_VR;
 use crate::model::{Causality, ModelInfo, Name, VarType, Variable, is_initial_unknown};
-use crate::xml::{Bounds, Common, Document, Enumerated, ItemXml, StateRole, to_text};
-
-/// `<ModelExchange>` or `<CoSimulation>`.
-#[derive(Serialize)]
-struct Interface<'a> {
-    #[serde(rename = "@modelIdentifier")]
-    model_identifier: &'a str,
-    #[serde(flatten)]
-    capabilities: Attributes,
-}
+use crate::xml::{Bounds, Common, Document, Enumerated, Interface, ItemXml, StateRole, to_text};
 
 #[derive(Serialize)]
 struct TypeDefinitions<'a> {
