@@ -16,6 +16,22 @@ use crate::log::{Log, LogSink, Logger};
 use crate::model::{InstantiateContext, Interface, Model, Token};
 use crate::status::Status;
 
+/// Exported functions that forward to a body, inside `export_fmi2!` and `export_fmi3!` (where `M`
+/// is the model): each is written as its C signature, instance first, and the body's arguments
+/// after the instance and the function's name. The name is the symbol's, so that what a message
+/// names is what the host called.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! forward {
+    ($status:ty; $($name:ident($c:ident: $instance:ty $(, $arg:ident: $ty:ty)* $(,)?)
+        => $($body:ident)::+($($call:expr),* $(,)?);)*) => {$(
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $name($c: $instance $(, $arg: $ty)*) -> $status {
+            unsafe { $($body)::+::<M>($c, stringify!($name) $(, $call)*) }
+        }
+    )*};
+}
+
 /// An instance pointer as both standards pass it (fmi2Component, fmi3Instance).
 pub type Handle = *mut c_void;
 
@@ -470,18 +486,18 @@ simple!(enter_continuous_time_mode, enter_continuous_time_mode);
 
 /// # Safety
 /// Pointers as in the FMI standards.
-pub unsafe fn completed_integrator_step<M: Model, B: From<bool>>(
+pub unsafe fn completed_integrator_step<M: Model>(
     c: Handle,
     function: &'static str,
-    enter_event_mode: *mut B,
-    terminate_simulation: *mut B,
+    enter_event_mode: *mut impl From<bool>,
+    terminate_simulation: *mut impl From<bool>,
 ) -> Status {
     unsafe {
         call::<M>(c, function, |core, log| {
             let enter = out(log, enter_event_mode, "enterEventMode")?;
             let terminate = out(log, terminate_simulation, "terminateSimulation")?;
             core.completed_integrator_step(log)?;
-            (*enter, *terminate) = (B::from(false), B::from(false));
+            (*enter, *terminate) = (false.into(), false.into());
             Ok(())
         })
     }

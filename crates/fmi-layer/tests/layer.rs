@@ -146,10 +146,10 @@ fn a_discarded_step_leaves_step_failed_and_allows_terminate() {
     assert_eq!(unsafe { b::do_step::<Ramp>(c, "fmi2DoStep", 0.1, 0.1) }, Fmi2Status::Discard);
     assert!((x(c).unwrap() - 0.1).abs() < 1e-15, "the model is unchanged");
     let mut status = -1;
-    assert_eq!(unsafe { e::get_status::<Ramp>(c, 0, &mut status) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { e::get_status::<Ramp>(c, "fmi2GetStatus", 0, &mut status) }, Fmi2Status::Ok);
     assert_eq!(status, Fmi2Status::Discard as i32);
     let mut t = 0.0;
-    assert_eq!(unsafe { e::get_real_status::<Ramp>(c, 2, &mut t) }, Fmi2Status::Ok);
+    assert_eq!(unsafe { e::get_real_status::<Ramp>(c, "fmi2GetRealStatus", 2, &mut t) }, Fmi2Status::Ok);
     assert!((t - 0.1).abs() < 1e-15, "last successful time");
     assert_eq!(
         unsafe { b::do_step::<Ramp>(c, "fmi2DoStep", 0.1, 0.1) },

@@ -121,21 +121,32 @@ pub unsafe fn instantiate<M: Model>(
     }
 }
 
+/// A status function of the one kind that has a value of its type: `answer` gives it; any
+/// other kind is refused with Discard and a message naming the kind that has one.
+///
 /// # Safety
 /// Pointers as in the FMI 2.0 standard.
-pub unsafe fn get_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut c_int) -> Fmi2Status {
+#[allow(clippy::too_many_arguments)]
+unsafe fn one_kind<M: Model, T>(
+    c: Fmi2Component,
+    function: &'static str,
+    kind: c_int,
+    value: *mut T,
+    (answered, answered_name): (c_int, &str),
+    type_name: &str,
+    answer: impl FnOnce(&mut Core<M>, &Log) -> Result<T, Fmi2Status>,
+) -> Fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2GetStatus", |core, log| {
+        call::<M>(c, function, |core, log| {
             let value = out(log, value, "value")?;
-            if kind != FMI2_DO_STEP_STATUS {
-                core.require_status_phase(log)?;
-                log.report(
-                    Fmi2Status::Discard,
-                    &format!("status kind {kind} has no fmi2Status value; only fmi2DoStepStatus (0) does"),
-                );
+            core.require_status_phase(log)?;
+            if kind != answered {
+                let message =
+                    format!("status kind {kind} has no {type_name} value; only {answered_name} ({answered}) does");
+                log.report(Fmi2Status::Discard, &message);
                 return Err(Fmi2Status::Discard);
             }
-            *value = core.last_step_status(log)? as c_int;
+            *value = answer(core, log)?;
             Ok(())
         })
     }
@@ -143,29 +154,52 @@ pub unsafe fn get_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut c_
 
 /// # Safety
 /// Pointers as in the FMI 2.0 standard.
-pub unsafe fn get_real_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut f64) -> Fmi2Status {
+pub unsafe fn get_status<M: Model>(c: Fmi2Component, f: &'static str, kind: c_int, value: *mut c_int) -> Fmi2Status {
+    let answered = (FMI2_DO_STEP_STATUS, "fmi2DoStepStatus");
     unsafe {
-        call::<M>(c, "fmi2GetRealStatus", |core, log| {
-            let value = out(log, value, "value")?;
-            if kind != FMI2_LAST_SUCCESSFUL_TIME {
-                core.require_status_phase(log)?;
-                log.report(
-                    Fmi2Status::Discard,
-                    &format!("status kind {kind} has no Real value; only fmi2LastSuccessfulTime (2) does"),
-                );
-                return Err(Fmi2Status::Discard);
-            }
-            *value = core.last_successful_time(log)?;
-            Ok(())
-        })
+        one_kind::<M, _>(
+            c,
+            f,
+            kind,
+            value,
+            answered,
+            "fmi2Status",
+            |core, log| Ok(core.last_step_status(log)? as c_int),
+        )
     }
 }
 
 /// # Safety
 /// Pointers as in the FMI 2.0 standard.
-pub unsafe fn get_integer_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut c_int) -> Fmi2Status {
+pub unsafe fn get_real_status<M: Model>(c: Fmi2Component, f: &'static str, kind: c_int, value: *mut f64) -> Fmi2Status {
+    let answered = (FMI2_LAST_SUCCESSFUL_TIME, "fmi2LastSuccessfulTime");
+    unsafe { one_kind::<M, _>(c, f, kind, value, answered, "Real", |core, log| core.last_successful_time(log)) }
+}
+
+/// # Safety
+/// Pointers as in the FMI 2.0 standard.
+pub unsafe fn get_boolean_status<M: Model>(
+    c: Fmi2Component,
+    f: &'static str,
+    kind: c_int,
+    value: *mut Fmi2Boolean,
+) -> Fmi2Status {
+    // The models of this layer never ask the master to end the simulation.
     unsafe {
-        call::<M>(c, "fmi2GetIntegerStatus", |core, log| {
+        one_kind::<M, _>(c, f, kind, value, (FMI2_TERMINATED, "fmi2Terminated"), "Boolean", |_, _| Ok(FMI2_FALSE))
+    }
+}
+
+/// # Safety
+/// Pointers as in the FMI 2.0 standard.
+pub unsafe fn get_integer_status<M: Model>(
+    c: Fmi2Component,
+    function: &'static str,
+    kind: c_int,
+    value: *mut c_int,
+) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, function, |core, log| {
             out(log, value, "value")?;
             core.require_status_phase(log)?;
             log.report(Fmi2Status::Discard, &format!("status kind {kind} has no Integer value in FMI 2.0"));
@@ -176,30 +210,14 @@ pub unsafe fn get_integer_status<M: Model>(c: Fmi2Component, kind: c_int, value:
 
 /// # Safety
 /// Pointers as in the FMI 2.0 standard.
-pub unsafe fn get_boolean_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
+pub unsafe fn get_string_status<M: Model>(
+    c: Fmi2Component,
+    function: &'static str,
+    kind: c_int,
+    value: *mut Fmi2String,
+) -> Fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2GetBooleanStatus", |core, log| {
-            let value = out(log, value, "value")?;
-            core.require_status_phase(log)?;
-            if kind != FMI2_TERMINATED {
-                log.report(
-                    Fmi2Status::Discard,
-                    &format!("status kind {kind} has no Boolean value; only fmi2Terminated (3) does"),
-                );
-                return Err(Fmi2Status::Discard);
-            }
-            // The models of this layer never ask the master to end the simulation.
-            *value = FMI2_FALSE;
-            Ok(())
-        })
-    }
-}
-
-/// # Safety
-/// Pointers as in the FMI 2.0 standard.
-pub unsafe fn get_string_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut Fmi2String) -> Fmi2Status {
-    unsafe {
-        call::<M>(c, "fmi2GetStringStatus", |core, log| {
+        call::<M>(c, function, |core, log| {
             out(log, value, "value")?;
             core.require_status_phase(log)?;
             let why = if kind == FMI2_PENDING_STATUS {
@@ -215,9 +233,13 @@ pub unsafe fn get_string_status<M: Model>(c: Fmi2Component, kind: c_int, value: 
 
 /// # Safety
 /// Pointers as in the FMI 2.0 standard.
-pub unsafe fn new_discrete_states<M: Model>(c: Fmi2Component, info: *mut Fmi2EventInfo) -> Fmi2Status {
+pub unsafe fn new_discrete_states<M: Model>(
+    c: Fmi2Component,
+    function: &'static str,
+    info: *mut Fmi2EventInfo,
+) -> Fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2NewDiscreteStates", |core, log| {
+        call::<M>(c, function, |core, log| {
             let info = out(log, info, "fmi2EventInfo")?;
             let update = core.new_discrete_states(log)?;
             *info = Fmi2EventInfo {

@@ -131,71 +131,113 @@ fn scalars(nvr: usize, n_values: usize) -> impl FnOnce(&Log) -> CallResult {
 /// A get and a set of scalars of one type: [`boundary::get`] and [`boundary::set`] with `nValues`
 /// checked.
 macro_rules! scalars {
-    ($get:ident, $get_name:literal, $set:ident, $set_name:literal, $t:ty, $variant:ident) => {
+    ($get:ident, $set:ident, $t:ty, $variant:ident) => {
         /// # Safety
         /// Pointers as in the FMI 3.0 standard.
-        pub unsafe fn $get<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *mut $t, nv: usize) -> Status {
+        pub unsafe fn $get<M: Model>(
+            c: Handle,
+            function: &'static str,
+            vr: *const u32,
+            nvr: usize,
+            v: *mut $t,
+            nv: usize,
+        ) -> Status {
             let read = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &mut [$t]| {
                 core.get_values(log, vrs, Outgoing::$variant(v))
             };
-            unsafe { boundary::get(c, $get_name, ARRAYS, vr, nvr, v, scalars(nvr, nv), read) }
+            unsafe { boundary::get(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), read) }
         }
 
         /// # Safety
         /// Pointers as in the FMI 3.0 standard.
-        pub unsafe fn $set<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *const $t, nv: usize) -> Status {
+        pub unsafe fn $set<M: Model>(
+            c: Handle,
+            function: &'static str,
+            vr: *const u32,
+            nvr: usize,
+            v: *const $t,
+            nv: usize,
+        ) -> Status {
             let write =
                 |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &[$t]| core.set_values(log, vrs, Incoming::$variant(v));
-            unsafe { boundary::set(c, $set_name, ARRAYS, vr, nvr, v, scalars(nvr, nv), write) }
+            unsafe { boundary::set(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), write) }
         }
     };
 }
 
-scalars!(get_float64, "fmi3GetFloat64", set_float64, "fmi3SetFloat64", f64, Real);
-scalars!(get_int32, "fmi3GetInt32", set_int32, "fmi3SetInt32", i32, Integer);
+scalars!(get_float64, set_float64, f64, Real);
+scalars!(get_int32, set_int32, i32, Integer);
 // fmi3Get/SetInt64: the Enumerations.
-scalars!(get_int64, "fmi3GetInt64", set_int64, "fmi3SetInt64", i64, Int64);
+scalars!(get_int64, set_int64, i64, Int64);
 
 /// fmi3Boolean is one byte: read as FMI 2.0's 0 or 1, then narrowed.
 ///
 /// # Safety
 /// Pointers as in the FMI 3.0 standard.
-pub unsafe fn get_boolean<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *mut Fmi3Boolean, nv: usize) -> Status {
+pub unsafe fn get_boolean<M: Model>(
+    c: Handle,
+    function: &'static str,
+    vr: *const u32,
+    nvr: usize,
+    v: *mut Fmi3Boolean,
+    nv: usize,
+) -> Status {
     let read = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &mut [Fmi3Boolean]| {
         let mut read = vec![0; vrs.len()];
         core.get_values(log, vrs, Outgoing::Boolean(&mut read))?;
         v.iter_mut().zip(read).for_each(|(v, r)| *v = u8::from(r == 1));
         Ok(())
     };
-    unsafe { boundary::get(c, "fmi3GetBoolean", ARRAYS, vr, nvr, v, scalars(nvr, nv), read) }
+    unsafe { boundary::get(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), read) }
 }
 
 /// # Safety
 /// Pointers as in the FMI 3.0 standard.
-pub unsafe fn set_boolean<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *const Fmi3Boolean, nv: usize) -> Status {
+pub unsafe fn set_boolean<M: Model>(
+    c: Handle,
+    function: &'static str,
+    vr: *const u32,
+    nvr: usize,
+    v: *const Fmi3Boolean,
+    nv: usize,
+) -> Status {
     let write = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &[Fmi3Boolean]| {
         let bytes: Vec<i32> = v.iter().map(|&b| i32::from(b)).collect();
         core.set_values(log, vrs, Incoming::Boolean(&bytes))
     };
-    unsafe { boundary::set(c, "fmi3SetBoolean", ARRAYS, vr, nvr, v, scalars(nvr, nv), write) }
+    unsafe { boundary::set(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), write) }
 }
 
 /// # Safety
 /// Pointers as in the FMI 3.0 standard.
-pub unsafe fn get_string<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *mut Fmi3String, nv: usize) -> Status {
+pub unsafe fn get_string<M: Model>(
+    c: Handle,
+    function: &'static str,
+    vr: *const u32,
+    nvr: usize,
+    v: *mut Fmi3String,
+    nv: usize,
+) -> Status {
     let read = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &mut [Fmi3String]| {
         core.get_values(log, vrs, Outgoing::String(v))
     };
-    unsafe { boundary::get(c, "fmi3GetString", ARRAYS, vr, nvr, v, scalars(nvr, nv), read) }
+    unsafe { boundary::get(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), read) }
 }
 
 /// # Safety
 /// Pointers as in the FMI 3.0 standard.
-pub unsafe fn set_string<M: Model>(c: Handle, vr: *const u32, nvr: usize, v: *const Fmi3String, nv: usize) -> Status {
+pub unsafe fn set_string<M: Model>(
+    c: Handle,
+    function: &'static str,
+    vr: *const u32,
+    nvr: usize,
+    v: *const Fmi3String,
+    nv: usize,
+) -> Status {
     let write = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &[Fmi3String]| {
         core.set_values(log, vrs, Incoming::String(&strings(log, v)?))
     };
-    unsafe { boundary::set(c, "fmi3SetString", ARRAYS, vr, nvr, v, scalars(nvr, nv), write) }
+    unsafe { boundary::set(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), write) }
 }
 
 /// A get or set of a type no variable of this FMU has (Float32, Int8 … UInt64, Binary, Clock).
@@ -225,6 +267,7 @@ pub unsafe fn other_type<M: Model>(
 /// `c` as in the FMI 3.0 standard.
 pub unsafe fn enter_initialization_mode<M: Model>(
     c: Handle,
+    function: &'static str,
     tolerance_defined: Fmi3Boolean,
     tolerance: f64,
     start: f64,
@@ -232,7 +275,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(
     stop: f64,
 ) -> Status {
     unsafe {
-        call::<M>(c, "fmi3EnterInitializationMode", |core, log| {
+        call::<M>(c, function, |core, log| {
             let tolerance = (tolerance_defined != FMI3_FALSE).then_some(tolerance);
             core.setup_experiment(log, tolerance, start, (stop_defined != FMI3_FALSE).then_some(stop))?;
             core.enter_initialization_mode(log)
@@ -247,6 +290,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn do_step<M: Model>(
     c: Handle,
+    function: &'static str,
     t: f64,
     h: f64,
     event_handling_needed: *mut Fmi3Boolean,
@@ -255,7 +299,7 @@ pub unsafe fn do_step<M: Model>(
     last_successful_time: *mut f64,
 ) -> Status {
     unsafe {
-        call::<M>(c, "fmi3DoStep", |core, log| {
+        call::<M>(c, function, |core, log| {
             let event = out(log, event_handling_needed, "eventHandlingNeeded")?;
             let terminate = out(log, terminate_simulation, "terminateSimulation")?;
             let early = out(log, early_return, "earlyReturn")?;
@@ -269,8 +313,10 @@ pub unsafe fn do_step<M: Model>(
 
 /// # Safety
 /// Pointers as in the FMI 3.0 standard.
+#[allow(clippy::too_many_arguments)]
 pub unsafe fn update_discrete_states<M: Model>(
     c: Handle,
+    function: &'static str,
     needs_update: *mut Fmi3Boolean,
     terminate_simulation: *mut Fmi3Boolean,
     nominals_changed: *mut Fmi3Boolean,
@@ -279,7 +325,7 @@ pub unsafe fn update_discrete_states<M: Model>(
     next_event_time: *mut f64,
 ) -> Status {
     unsafe {
-        call::<M>(c, "fmi3UpdateDiscreteStates", |core, log| {
+        call::<M>(c, function, |core, log| {
             let outs = (
                 out(log, needs_update, "discreteStatesNeedUpdate")?,
                 out(log, terminate_simulation, "terminateSimulation")?,

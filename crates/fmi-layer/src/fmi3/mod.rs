@@ -24,6 +24,7 @@ macro_rules! export_fmi3 {
             type M = $model;
             type I = Fmi3Instance;
             type Vr = *const Fmi3ValueReference;
+            const DEPENDENCIES: &str = "variable dependencies are declared in modelDescription.xml's ModelStructure";
 
             $crate::fmi3_other_types! {
                 fmi3GetFloat32, fmi3SetFloat32, "Float32";
@@ -37,8 +38,8 @@ macro_rules! export_fmi3 {
             }
 
             $crate::fmi3_unsupported! {
-                fmi3GetNumberOfVariableDependencies: "variable dependencies are declared in modelDescription.xml's ModelStructure";
-                fmi3GetVariableDependencies: "variable dependencies are declared in modelDescription.xml's ModelStructure";
+                fmi3GetNumberOfVariableDependencies: DEPENDENCIES;
+                fmi3GetVariableDependencies: DEPENDENCIES;
                 fmi3EnterConfigurationMode: "this FMU has no structural parameters";
                 fmi3ExitConfigurationMode: "this FMU has no structural parameters";
                 fmi3GetClock: "this FMU has no clocks";
@@ -62,15 +63,6 @@ macro_rules! export_fmi3 {
                 FMI_VERSION.as_ptr()
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetDebugLogging(
-                c: I,
-                on: Fmi3Boolean,
-                n: usize,
-                cats: *const Fmi3String,
-            ) -> Fmi3Status {
-                unsafe { b::set_debug_logging::<M>(c, "fmi3SetDebugLogging", on != FMI3_FALSE, n, cats) }
-            }
-            #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3InstantiateModelExchange(
                 name: Fmi3String,
                 token: Fmi3String,
@@ -81,7 +73,9 @@ macro_rules! export_fmi3 {
                 log: Option<Fmi3LogMessage>,
             ) -> I {
                 let f = "fmi3InstantiateModelExchange";
-                unsafe { e::instantiate::<M>($crate::description::token::<M>, f, Interface::ModelExchange, name, token, resources, logging_on, false, env, log) }
+                let (expect, interface) = ($crate::description::token::<M>, Interface::ModelExchange);
+                let (logging, events) = (logging_on, false);
+                unsafe { e::instantiate::<M>(expect, f, interface, name, token, resources, logging, events, env, log) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
@@ -99,7 +93,9 @@ macro_rules! export_fmi3 {
                 _intermediate_update: Option<Fmi3IntermediateUpdate>,
             ) -> I {
                 let (f, events) = ("fmi3InstantiateCoSimulation", event_mode_used != FMI3_FALSE);
-                unsafe { e::instantiate::<M>($crate::description::token::<M>, f, Interface::CoSimulation, name, token, resources, logging_on, events, env, log) }
+                let (expect, interface) = ($crate::description::token::<M>, Interface::CoSimulation);
+                let (logging, events) = (logging_on, events);
+                unsafe { e::instantiate::<M>(expect, f, interface, name, token, resources, logging, events, env, log) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
@@ -121,200 +117,79 @@ macro_rules! export_fmi3 {
             pub unsafe extern "C" fn fmi3FreeInstance(c: I) {
                 unsafe { b::free_instance::<M>(c) }
             }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3EnterInitializationMode(
-                c: I,
-                tol_defined: Fmi3Boolean,
-                tol: f64,
-                start: f64,
-                stop_defined: Fmi3Boolean,
-                stop: f64,
-            ) -> Fmi3Status {
-                unsafe { e::enter_initialization_mode::<M>(c, tol_defined, tol, start, stop_defined, stop) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3ExitInitializationMode(c: I) -> Fmi3Status {
-                unsafe { b::exit_initialization_mode::<M>(c, "fmi3ExitInitializationMode") }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3EnterEventMode(c: I) -> Fmi3Status {
-                unsafe { b::enter_event_mode::<M>(c, "fmi3EnterEventMode") }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3Terminate(c: I) -> Fmi3Status {
-                unsafe { b::terminate::<M>(c, "fmi3Terminate") }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3Reset(c: I) -> Fmi3Status {
-                unsafe { b::reset::<M>(c, "fmi3Reset") }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetFloat64(c: I, vr: Vr, nvr: usize, v: *mut f64, nv: usize) -> Fmi3Status {
-                unsafe { e::get_float64::<M>(c, vr, nvr, v, nv) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetFloat64(c: I, vr: Vr, nvr: usize, v: *const f64, nv: usize) -> Fmi3Status {
-                unsafe { e::set_float64::<M>(c, vr, nvr, v, nv) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetInt32(c: I, vr: Vr, nvr: usize, v: *mut i32, nv: usize) -> Fmi3Status {
-                unsafe { e::get_int32::<M>(c, vr, nvr, v, nv) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetInt32(c: I, vr: Vr, nvr: usize, v: *const i32, nv: usize) -> Fmi3Status {
-                unsafe { e::set_int32::<M>(c, vr, nvr, v, nv) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetInt64(c: I, vr: Vr, nvr: usize, v: *mut i64, nv: usize) -> Fmi3Status {
-                unsafe { e::get_int64::<M>(c, vr, nvr, v, nv) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetInt64(c: I, vr: Vr, nvr: usize, v: *const i64, nv: usize) -> Fmi3Status {
-                unsafe { e::set_int64::<M>(c, vr, nvr, v, nv) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetBoolean(
-                c: I,
-                vr: Vr,
-                nvr: usize,
-                v: *mut Fmi3Boolean,
-                nv: usize,
-            ) -> Fmi3Status {
-                unsafe { e::get_boolean::<M>(c, vr, nvr, v, nv) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetBoolean(
-                c: I,
-                vr: Vr,
-                nvr: usize,
-                v: *const Fmi3Boolean,
-                nv: usize,
-            ) -> Fmi3Status {
-                unsafe { e::set_boolean::<M>(c, vr, nvr, v, nv) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetString(c: I, vr: Vr, nvr: usize, v: *mut Fmi3String, nv: usize) -> Fmi3Status {
-                unsafe { e::get_string::<M>(c, vr, nvr, v, nv) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetString(
-                c: I,
-                vr: Vr,
-                nvr: usize,
-                v: *const Fmi3String,
-                nv: usize,
-            ) -> Fmi3Status {
-                unsafe { e::set_string::<M>(c, vr, nvr, v, nv) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetFMUState(c: I, s: *mut Fmi3FmuState) -> Fmi3Status {
-                unsafe { b::get_fmu_state::<M>(c, "fmi3GetFMUState", s) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetFMUState(c: I, s: Fmi3FmuState) -> Fmi3Status {
-                unsafe { b::set_fmu_state::<M>(c, "fmi3SetFMUState", s) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3FreeFMUState(c: I, s: *mut Fmi3FmuState) -> Fmi3Status {
-                unsafe { b::free_fmu_state::<M>(c, "fmi3FreeFMUState", s) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SerializedFMUStateSize(c: I, s: Fmi3FmuState, size: *mut usize) -> Fmi3Status {
-                unsafe { b::serialized_fmu_state_size::<M>(c, "fmi3SerializedFMUStateSize", s, size) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SerializeFMUState(
-                c: I,
-                s: Fmi3FmuState,
-                bytes: *mut Fmi3Byte,
-                size: usize,
-            ) -> Fmi3Status {
-                unsafe { b::serialize_fmu_state::<M>(c, "fmi3SerializeFMUState", s, bytes, size) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3DeserializeFMUState(
-                c: I,
-                bytes: *const Fmi3Byte,
-                size: usize,
-                s: *mut Fmi3FmuState,
-            ) -> Fmi3Status {
-                unsafe { b::deserialize_fmu_state::<M>(c, "fmi3DeserializeFMUState", bytes, size, s) }
-            }
+
             $crate::fmi3_partials! {
                 fmi3GetDirectionalDerivative: Directional;
                 fmi3GetAdjointDerivative: Adjoint;
             }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
-                c: I,
-                needs_update: *mut Fmi3Boolean,
-                terminate: *mut Fmi3Boolean,
-                nominals_changed: *mut Fmi3Boolean,
-                values_changed: *mut Fmi3Boolean,
-                next_defined: *mut Fmi3Boolean,
-                next: *mut f64,
-            ) -> Fmi3Status {
-                unsafe {
-                    e::update_discrete_states::<M>(c, needs_update, terminate, nominals_changed, values_changed, next_defined, next)
-                }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(c: I) -> Fmi3Status {
-                unsafe { b::enter_continuous_time_mode::<M>(c, "fmi3EnterContinuousTimeMode") }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
-                c: I,
-                _no_set_prior: Fmi3Boolean,
-                enter_event_mode: *mut Fmi3Boolean,
-                terminate: *mut Fmi3Boolean,
-            ) -> Fmi3Status {
-                unsafe { b::completed_integrator_step::<M, Fmi3Boolean>(c, "fmi3CompletedIntegratorStep", enter_event_mode, terminate) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetTime(c: I, time: f64) -> Fmi3Status {
-                unsafe { b::set_time::<M>(c, "fmi3SetTime", time) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetContinuousStates(c: I, x: *const f64, nx: usize) -> Fmi3Status {
-                unsafe { b::set_continuous_states::<M>(c, "fmi3SetContinuousStates", x, nx) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(c: I, dx: *mut f64, nx: usize) -> Fmi3Status {
-                unsafe { b::get_derivatives::<M>(c, "fmi3GetContinuousStateDerivatives", dx, nx) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetEventIndicators(c: I, z: *mut f64, ni: usize) -> Fmi3Status {
-                unsafe { b::get_event_indicators::<M>(c, "fmi3GetEventIndicators", z, ni) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetContinuousStates(c: I, x: *mut f64, nx: usize) -> Fmi3Status {
-                unsafe { b::get_continuous_states::<M>(c, "fmi3GetContinuousStates", x, nx) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(c: I, x: *mut f64, nx: usize) -> Fmi3Status {
-                unsafe { b::get_nominals_of_continuous_states::<M>(c, "fmi3GetNominalsOfContinuousStates", x, nx) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(c: I, n: *mut usize) -> Fmi3Status {
-                unsafe { e::count::<M>(c, "fmi3GetNumberOfEventIndicators", true, n) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(c: I, n: *mut usize) -> Fmi3Status {
-                unsafe { e::count::<M>(c, "fmi3GetNumberOfContinuousStates", false, n) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3DoStep(
-                c: I,
-                t: f64,
-                h: f64,
-                _no_set_prior: Fmi3Boolean,
-                event_handling_needed: *mut Fmi3Boolean,
-                terminate: *mut Fmi3Boolean,
-                early_return: *mut Fmi3Boolean,
-                last_successful_time: *mut f64,
-            ) -> Fmi3Status {
-                unsafe { e::do_step::<M>(c, t, h, event_handling_needed, terminate, early_return, last_successful_time) }
+
+            $crate::forward! { Fmi3Status;
+                fmi3SetDebugLogging(c: I, on: Fmi3Boolean, n: usize, cats: *const Fmi3String)
+                    => b::set_debug_logging(on != FMI3_FALSE, n, cats);
+                fmi3EnterInitializationMode(c: I, tol_on: Fmi3Boolean, tol: f64, t0: f64, end_on: Fmi3Boolean, end: f64)
+                    => e::enter_initialization_mode(tol_on, tol, t0, end_on, end);
+                fmi3ExitInitializationMode(c: I) => b::exit_initialization_mode();
+                fmi3EnterEventMode(c: I) => b::enter_event_mode();
+                fmi3Terminate(c: I) => b::terminate();
+                fmi3Reset(c: I) => b::reset();
+
+                fmi3GetFloat64(c: I, vr: Vr, nvr: usize, v: *mut f64, nv: usize) => e::get_float64(vr, nvr, v, nv);
+                fmi3SetFloat64(c: I, vr: Vr, nvr: usize, v: *const f64, nv: usize) => e::set_float64(vr, nvr, v, nv);
+                fmi3GetInt32(c: I, vr: Vr, nvr: usize, v: *mut i32, nv: usize) => e::get_int32(vr, nvr, v, nv);
+                fmi3SetInt32(c: I, vr: Vr, nvr: usize, v: *const i32, nv: usize) => e::set_int32(vr, nvr, v, nv);
+                fmi3GetInt64(c: I, vr: Vr, nvr: usize, v: *mut i64, nv: usize) => e::get_int64(vr, nvr, v, nv);
+                fmi3SetInt64(c: I, vr: Vr, nvr: usize, v: *const i64, nv: usize) => e::set_int64(vr, nvr, v, nv);
+                fmi3GetBoolean(c: I, vr: Vr, nvr: usize, v: *mut Fmi3Boolean, nv: usize)
+                    => e::get_boolean(vr, nvr, v, nv);
+                fmi3SetBoolean(c: I, vr: Vr, nvr: usize, v: *const Fmi3Boolean, nv: usize)
+                    => e::set_boolean(vr, nvr, v, nv);
+                fmi3GetString(c: I, vr: Vr, nvr: usize, v: *mut Fmi3String, nv: usize)
+                    => e::get_string(vr, nvr, v, nv);
+                fmi3SetString(c: I, vr: Vr, nvr: usize, v: *const Fmi3String, nv: usize)
+                    => e::set_string(vr, nvr, v, nv);
+
+                fmi3GetFMUState(c: I, s: *mut Fmi3FmuState) => b::get_fmu_state(s);
+                fmi3SetFMUState(c: I, s: Fmi3FmuState) => b::set_fmu_state(s);
+                fmi3FreeFMUState(c: I, s: *mut Fmi3FmuState) => b::free_fmu_state(s);
+                fmi3SerializedFMUStateSize(c: I, s: Fmi3FmuState, size: *mut usize)
+                    => b::serialized_fmu_state_size(s, size);
+                fmi3SerializeFMUState(c: I, s: Fmi3FmuState, bytes: *mut Fmi3Byte, size: usize)
+                    => b::serialize_fmu_state(s, bytes, size);
+                fmi3DeserializeFMUState(c: I, bytes: *const Fmi3Byte, size: usize, s: *mut Fmi3FmuState)
+                    => b::deserialize_fmu_state(bytes, size, s);
+
+                fmi3UpdateDiscreteStates(
+                    c: I,
+                    needs_update: *mut Fmi3Boolean,
+                    terminate: *mut Fmi3Boolean,
+                    nominals: *mut Fmi3Boolean,
+                    values: *mut Fmi3Boolean,
+                    next_defined: *mut Fmi3Boolean,
+                    next: *mut f64,
+                ) => e::update_discrete_states(needs_update, terminate, nominals, values, next_defined, next);
+                fmi3EnterContinuousTimeMode(c: I) => b::enter_continuous_time_mode();
+                fmi3CompletedIntegratorStep(c: I, _prior: Fmi3Boolean, enter: *mut Fmi3Boolean, end: *mut Fmi3Boolean)
+                    => b::completed_integrator_step(enter, end);
+                fmi3SetTime(c: I, time: f64) => b::set_time(time);
+                fmi3SetContinuousStates(c: I, x: *const f64, nx: usize) => b::set_continuous_states(x, nx);
+                fmi3GetContinuousStateDerivatives(c: I, dx: *mut f64, nx: usize) => b::get_derivatives(dx, nx);
+                fmi3GetEventIndicators(c: I, z: *mut f64, ni: usize) => b::get_event_indicators(z, ni);
+                fmi3GetContinuousStates(c: I, x: *mut f64, nx: usize) => b::get_continuous_states(x, nx);
+                fmi3GetNominalsOfContinuousStates(c: I, x: *mut f64, nx: usize)
+                    => b::get_nominals_of_continuous_states(x, nx);
+                fmi3GetNumberOfEventIndicators(c: I, n: *mut usize) => e::count(true, n);
+                fmi3GetNumberOfContinuousStates(c: I, n: *mut usize) => e::count(false, n);
+
+                fmi3DoStep(
+                    c: I,
+                    t: f64,
+                    h: f64,
+                    _no_set_prior: Fmi3Boolean,
+                    event_handling_needed: *mut Fmi3Boolean,
+                    terminate: *mut Fmi3Boolean,
+                    early_return: *mut Fmi3Boolean,
+                    last_successful_time: *mut f64,
+                ) => e::do_step(t, h, event_handling_needed, terminate, early_return, last_successful_time);
             }
         }
     };
@@ -367,7 +242,8 @@ macro_rules! fmi3_partials {
             sensitivity: *mut f64,
             n_sensitivity: usize,
         ) -> Fmi3Status {
-            let p = b::Partials { unknowns, n_unknowns, knowns, n_knowns, seed, n_seed, out: sensitivity, n_out: n_sensitivity };
+            let out = (sensitivity, n_sensitivity);
+            let p = b::Partials { unknowns, n_unknowns, knowns, n_knowns, seed, n_seed, out: out.0, n_out: out.1 };
             unsafe { b::get_partial_derivatives::<M>(c, stringify!($name), b::Product::$product, p) }
         }
     )*};
