@@ -150,11 +150,11 @@ pub struct Net<const N: usize, const I: usize, O> {
     output: PhantomData<O>,
 }
 
-/// The action network 4-N-1.
+/// The action network 4-N-1, its output squashed: u in (-1, 1).
 pub type Actor<const N: usize> = Net<N, 4, Squashed>;
 
-/// The critic network N-hidden over `I` inputs: the scaled state and the action (5, adhdp's
-/// action-dependent critic J(x, u)) or the scaled state alone (4, hdp's critic J(x)).
+/// The critic network I-N-1 with a linear output, over the scaled state and the action (5,
+/// adhdp's action-dependent critic J(x, u)) or the scaled state alone (4, hdp's critic J(x)).
 pub type Critic<const N: usize, const I: usize = 5> = Net<N, I, Linear>;
 
 /// hdp's model network (or a gradient of the same shape): the scaled state and tau / tau_max in,
