@@ -190,6 +190,21 @@ pub unsafe fn get_boolean_status<M: Model>(
     }
 }
 
+/// A status function of a type no status kind has a value of: Discard, with `why`.
+///
+/// # Safety
+/// Pointers as in the FMI 2.0 standard.
+unsafe fn no_kind<M: Model, T>(c: Fmi2Component, function: &'static str, value: *mut T, why: String) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, function, |core, log| {
+            out(log, value, "value")?;
+            core.require_status_phase(log)?;
+            log.report(Fmi2Status::Discard, &why);
+            Err(Fmi2Status::Discard)
+        })
+    }
+}
+
 /// # Safety
 /// Pointers as in the FMI 2.0 standard.
 pub unsafe fn get_integer_status<M: Model>(
@@ -198,14 +213,7 @@ pub unsafe fn get_integer_status<M: Model>(
     kind: c_int,
     value: *mut c_int,
 ) -> Fmi2Status {
-    unsafe {
-        call::<M>(c, function, |core, log| {
-            out(log, value, "value")?;
-            core.require_status_phase(log)?;
-            log.report(Fmi2Status::Discard, &format!("status kind {kind} has no Integer value in FMI 2.0"));
-            Err(Fmi2Status::Discard)
-        })
-    }
+    unsafe { no_kind::<M, _>(c, function, value, format!("status kind {kind} has no Integer value in FMI 2.0")) }
 }
 
 /// # Safety
@@ -216,19 +224,12 @@ pub unsafe fn get_string_status<M: Model>(
     kind: c_int,
     value: *mut Fmi2String,
 ) -> Fmi2Status {
-    unsafe {
-        call::<M>(c, function, |core, log| {
-            out(log, value, "value")?;
-            core.require_status_phase(log)?;
-            let why = if kind == FMI2_PENDING_STATUS {
-                "no asynchronous step is ever pending"
-            } else {
-                "this status kind has no String value"
-            };
-            log.report(Fmi2Status::Discard, &format!("status kind {kind}: {why}"));
-            Err(Fmi2Status::Discard)
-        })
-    }
+    let why = if kind == FMI2_PENDING_STATUS {
+        "no asynchronous step is ever pending"
+    } else {
+        "this status kind has no String value"
+    };
+    unsafe { no_kind::<M, _>(c, function, value, format!("status kind {kind}: {why}")) }
 }
 
 /// # Safety
