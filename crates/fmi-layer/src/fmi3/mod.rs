@@ -68,14 +68,13 @@ macro_rules! export_fmi3 {
                 token: Fmi3String,
                 resources: Fmi3String,
                 _visible: Fmi3Boolean,
-                logging_on: Fmi3Boolean,
+                logging: Fmi3Boolean,
                 env: Fmi3InstanceEnvironment,
                 log: Option<Fmi3LogMessage>,
             ) -> I {
-                let f = "fmi3InstantiateModelExchange";
-                let (expect, interface) = ($crate::description::token::<M>, Interface::ModelExchange);
-                let (logging, events) = (logging_on, false);
-                unsafe { e::instantiate::<M>(expect, f, interface, name, token, resources, logging, events, env, log) }
+                let (f, interface) = ("fmi3InstantiateModelExchange", Interface::ModelExchange);
+                let expect = $crate::description::token::<M>;
+                unsafe { e::instantiate::<M>(expect, f, interface, name, token, resources, logging, false, env, log) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
@@ -83,7 +82,7 @@ macro_rules! export_fmi3 {
                 token: Fmi3String,
                 resources: Fmi3String,
                 _visible: Fmi3Boolean,
-                logging_on: Fmi3Boolean,
+                logging: Fmi3Boolean,
                 event_mode_used: Fmi3Boolean,
                 _early_return_allowed: Fmi3Boolean,
                 _required_intermediate: *const Fmi3ValueReference,
@@ -92,9 +91,8 @@ macro_rules! export_fmi3 {
                 log: Option<Fmi3LogMessage>,
                 _intermediate_update: Option<Fmi3IntermediateUpdate>,
             ) -> I {
-                let (f, events) = ("fmi3InstantiateCoSimulation", event_mode_used != FMI3_FALSE);
-                let (expect, interface) = ($crate::description::token::<M>, Interface::CoSimulation);
-                let (logging, events) = (logging_on, events);
+                let (f, interface) = ("fmi3InstantiateCoSimulation", Interface::CoSimulation);
+                let (expect, events) = ($crate::description::token::<M>, event_mode_used != FMI3_FALSE);
                 unsafe { e::instantiate::<M>(expect, f, interface, name, token, resources, logging, events, env, log) }
             }
             #[unsafe(no_mangle)]
