@@ -246,7 +246,6 @@ impl Progress {
         }
     }
 
-    /// Draws this step's exploration noise (nothing is drawn when sigma is 0 or learning is off).
     /// The start of a network learner's step: the scaled state, the report of the reward with
     /// whether the actor is settled, and this step's exploration noise (none at a failure).
     pub fn begin_step(
@@ -262,6 +261,7 @@ impl Progress {
         (cfg.scaled_state(x), rep, noise)
     }
 
+    /// Draws this step's exploration noise (nothing is drawn when sigma is 0 or learning is off).
     pub fn draw_noise(&mut self, cfg: &LearnerConfig, rng: &mut LearnerRng) -> f64 {
         let e = cfg.exploration;
         if !cfg.learning || self.explore_sigma == 0.0 {
