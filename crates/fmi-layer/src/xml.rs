@@ -295,14 +295,18 @@ pub(crate) struct StateRole<S> {
 }
 
 impl<S> StateRole<S> {
-    /// The role of `v` in `vars`, with `state_id` naming a derivative's state.
+    /// The role of `v` in `vars`, with `state_id` naming a derivative's state from its position in
+    /// `vars` and the state itself.
     pub(crate) fn of<M>(
         vars: &[Variable<M>],
         v: &Variable<M>,
         model_exchange: bool,
-        state_id: impl Fn(&Variable<M>) -> S,
+        state_id: impl Fn(usize, &Variable<M>) -> S,
     ) -> Self {
-        let state = |of: &crate::model::Name| state_id(vars.iter().find(|s| &s.name == of).expect("checked"));
+        let state = |of: &crate::model::Name| {
+            let i = vars.iter().position(|s| &s.name == of).expect("checked");
+            state_id(i, &vars[i])
+        };
         Self {
             derivative: v.derivative_of.as_ref().map(state),
             reinit: (model_exchange && is_state(vars, &v.name)).then_some(true),

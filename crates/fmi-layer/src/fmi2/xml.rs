@@ -166,7 +166,7 @@ pub(crate) fn render<M>(info: &ModelInfo, vars: &[Variable<M>], guid: String, ca
                         unit: unit.as_deref(),
                         display_unit: *display_unit,
                         bounds: Bounds::of(min, max, start),
-                        role: StateRole::of(vars, v, model_exchange, |s| position(vars, &s.name)),
+                        role: StateRole::of(vars, v, model_exchange, |i, _| i + 1),
                     },
                     VarType::Integer { min, max, start } => TypeXml::Integer { bounds: Bounds::of(min, max, start) },
                     VarType::Boolean { start } => TypeXml::Boolean { start: *start },

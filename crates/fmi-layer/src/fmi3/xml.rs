@@ -134,7 +134,7 @@ fn variable<'a, M>(vars: &'a [Variable<M>], v: &'a Variable<M>, model_exchange: 
             common,
             declared_type: unit.as_deref().map(|u| unit_type(u, *display_unit)),
             bounds: Bounds::of(min, max, start),
-            role: StateRole::of(vars, v, model_exchange, |s| s.vr),
+            role: StateRole::of(vars, v, model_exchange, |_, s| s.vr),
         },
         VarType::Integer { min, max, start } => VariableXml::Int32 { common, bounds: Bounds::of(min, max, start) },
         VarType::Boolean { start } => VariableXml::Boolean { common, start: *start },
