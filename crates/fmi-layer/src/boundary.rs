@@ -32,6 +32,48 @@ macro_rules! forward {
     )*};
 }
 
+/// The continuous-time calls of Model Exchange, inside `export_fmi2!` and `export_fmi3!`: both
+/// standards give each the same C signature and body under their own names, listed in this
+/// order after the status, instance and Boolean types.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! continuous_time {
+    ($status:ty, $c:ty, $boolean:ty; $enter:ident, $completed:ident, $set_time:ident, $set_states:ident,
+        $get_derivatives:ident, $get_indicators:ident, $get_states:ident, $get_nominals:ident $(,)?) => {
+        $crate::forward! { $status;
+            $enter(c: $c) => $crate::boundary::enter_continuous_time_mode();
+            $completed(c: $c, _prior: $boolean, enter: *mut $boolean, end: *mut $boolean)
+                => $crate::boundary::completed_integrator_step(enter, end);
+            $set_time(c: $c, time: f64) => $crate::boundary::set_time(time);
+            $set_states(c: $c, x: *const f64, nx: usize) => $crate::boundary::set_continuous_states(x, nx);
+            $get_derivatives(c: $c, dx: *mut f64, nx: usize) => $crate::boundary::get_derivatives(dx, nx);
+            $get_indicators(c: $c, z: *mut f64, ni: usize) => $crate::boundary::get_event_indicators(z, ni);
+            $get_states(c: $c, x: *mut f64, nx: usize) => $crate::boundary::get_continuous_states(x, nx);
+            $get_nominals(c: $c, x: *mut f64, nx: usize) => $crate::boundary::get_nominals_of_continuous_states(x, nx);
+        }
+    };
+}
+
+/// The FMU-state calls, as [`continuous_time!`]: the same signatures and bodies in both standards,
+/// listed in this order after the status, instance, state and byte types.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! fmu_state {
+    ($status:ty, $c:ty, $state:ty, $byte:ty; $get:ident, $set:ident, $free:ident, $size:ident, $serialize:ident,
+        $deserialize:ident $(,)?) => {
+        $crate::forward! { $status;
+            $get(c: $c, s: *mut $state) => $crate::boundary::get_fmu_state(s);
+            $set(c: $c, s: $state) => $crate::boundary::set_fmu_state(s);
+            $free(c: $c, s: *mut $state) => $crate::boundary::free_fmu_state(s);
+            $size(c: $c, s: $state, size: *mut usize) => $crate::boundary::serialized_fmu_state_size(s, size);
+            $serialize(c: $c, s: $state, bytes: *mut $byte, size: usize)
+                => $crate::boundary::serialize_fmu_state(s, bytes.cast(), size);
+            $deserialize(c: $c, bytes: *const $byte, size: usize, s: *mut $state)
+                => $crate::boundary::deserialize_fmu_state(bytes.cast(), size, s);
+        }
+    };
+}
+
 /// An instance pointer as both standards pass it (fmi2Component, fmi3Instance).
 pub type Handle = *mut c_void;
 
@@ -240,53 +282,49 @@ pub unsafe fn set_debug_logging<M: Model>(
 /// The names of a get's or set's array arguments in a standard: (value references, values).
 pub type ArrayNames = (&'static str, &'static str);
 
-/// The body of every get of one type: `guard` first (what the standard checks beyond the pointers,
-/// such as FMI 3.0's `nValues`), then the pointers, then `read` of the `n` values into the host's
-/// array (through the core's [`Outgoing`]).
-///
-/// # Safety
-/// Pointers as in the FMI standards: `vr` and `values` null or valid for `n` items.
-#[allow(clippy::too_many_arguments)]
-pub unsafe fn get<M: Model, T>(
-    c: Handle,
-    function: &'static str,
-    names: ArrayNames,
-    vr: *const u32,
-    n: usize,
-    values: *mut T,
-    guard: impl FnOnce(&Log) -> CallResult,
-    read: impl FnOnce(&mut Core<M>, &Log, &[u32], &mut [T]) -> CallResult,
-) -> Status {
-    unsafe {
-        call::<M>(c, function, |core, log| {
-            guard(log)?;
-            let (vrs, values) = (slice(log, vr, n, names.0)?, slice_mut(log, values, n, names.1)?);
-            read(core, log, vrs, values)
-        })
+/// A host's array argument, checked into a slice: a `*const T` the FMU reads, a `*mut T` it writes.
+pub trait HostArray<'a> {
+    type Slice;
+    fn checked(self, log: &Log, n: usize, what: &str) -> Result<Self::Slice, Status>;
+}
+
+impl<'a, T: 'a> HostArray<'a> for *const T {
+    type Slice = &'a [T];
+    fn checked(self, log: &Log, n: usize, what: &str) -> Result<&'a [T], Status> {
+        slice(log, self, n, what)
     }
 }
 
-/// The body of every set of one type, as [`get`]: `write` hands the host's values to the core
-/// (through [`Incoming`]).
+impl<'a, T: 'a> HostArray<'a> for *mut T {
+    type Slice = &'a mut [T];
+    fn checked(self, log: &Log, n: usize, what: &str) -> Result<&'a mut [T], Status> {
+        slice_mut(log, self, n, what)
+    }
+}
+
+/// The body of every get and set of one type: `guard` first (what the standard checks beyond the
+/// pointers, such as FMI 3.0's `nValues`), then the pointers, then `body` with the `n` value
+/// references and values: a get reads into the host's array (through the core's [`Outgoing`]), a
+/// set hands the host's values to the core (through [`Incoming`]).
 ///
 /// # Safety
 /// Pointers as in the FMI standards: `vr` and `values` null or valid for `n` items.
 #[allow(clippy::too_many_arguments)]
-pub unsafe fn set<M: Model, T>(
+pub unsafe fn values<'a, M: Model, A: HostArray<'a>>(
     c: Handle,
     function: &'static str,
     names: ArrayNames,
     vr: *const u32,
     n: usize,
-    values: *const T,
+    values: A,
     guard: impl FnOnce(&Log) -> CallResult,
-    write: impl FnOnce(&mut Core<M>, &Log, &[u32], &[T]) -> CallResult,
+    body: impl FnOnce(&mut Core<M>, &Log, &[u32], A::Slice) -> CallResult,
 ) -> Status {
     unsafe {
         call::<M>(c, function, |core, log| {
             guard(log)?;
-            let (vrs, values) = (slice(log, vr, n, names.0)?, slice(log, values, n, names.1)?);
-            write(core, log, vrs, values)
+            let (vrs, values) = (slice(log, vr, n, names.0)?, values.checked(log, n, names.1)?);
+            body(core, log, vrs, values)
         })
     }
 }

@@ -294,7 +294,7 @@ fn unguarded(_: &Log) -> CallResult {
 
 macro_rules! fmi2_scalars {
     ($get:ident, $set:ident, $t:ty, $variant:ident) => {
-        /// FMI 2.0's get of this type ([`boundary::get`]).
+        /// FMI 2.0's get of this type ([`boundary::values`]).
         ///
         /// # Safety
         /// Pointers as in the FMI 2.0 standard.
@@ -308,10 +308,10 @@ macro_rules! fmi2_scalars {
             let read = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &mut [$t]| {
                 core.get_values(log, vrs, Outgoing::$variant(v))
             };
-            unsafe { boundary::get(c, function, FMI2_ARRAYS, vr, n, v, unguarded, read) }
+            unsafe { boundary::values(c, function, FMI2_ARRAYS, vr, n, v, unguarded, read) }
         }
 
-        /// FMI 2.0's set of this type ([`boundary::set`]).
+        /// FMI 2.0's set of this type ([`boundary::values`]).
         ///
         /// # Safety
         /// Pointers as in the FMI 2.0 standard.
@@ -324,7 +324,7 @@ macro_rules! fmi2_scalars {
         ) -> Status {
             let write =
                 |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &[$t]| core.set_values(log, vrs, Incoming::$variant(v));
-            unsafe { boundary::set(c, function, FMI2_ARRAYS, vr, n, v, unguarded, write) }
+            unsafe { boundary::values(c, function, FMI2_ARRAYS, vr, n, v, unguarded, write) }
         }
     };
 }
@@ -345,7 +345,7 @@ pub unsafe fn get_string<M: Model>(
     let read = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &mut [*const c_char]| {
         core.get_values(log, vrs, Outgoing::String(v))
     };
-    unsafe { boundary::get(c, function, FMI2_ARRAYS, vr, n, v, unguarded, read) }
+    unsafe { boundary::values(c, function, FMI2_ARRAYS, vr, n, v, unguarded, read) }
 }
 
 /// # Safety
@@ -360,5 +360,5 @@ pub unsafe fn set_string<M: Model>(
     let write = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &[*const c_char]| {
         core.set_values(log, vrs, Incoming::String(&strings(log, v)?))
     };
-    unsafe { boundary::set(c, function, FMI2_ARRAYS, vr, n, v, unguarded, write) }
+    unsafe { boundary::values(c, function, FMI2_ARRAYS, vr, n, v, unguarded, write) }
 }

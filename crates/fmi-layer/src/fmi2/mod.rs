@@ -50,6 +50,14 @@ macro_rules! export_fmi2 {
                 unsafe { b::free_instance::<M>(c) }
             }
 
+            $crate::fmu_state! { Fmi2Status, C, Fmi2FmuState, Fmi2Byte;
+                fmi2GetFMUstate, fmi2SetFMUstate, fmi2FreeFMUstate, fmi2SerializedFMUstateSize, fmi2SerializeFMUstate,
+                fmi2DeSerializeFMUstate,
+            }
+            $crate::continuous_time! { Fmi2Status, C, Fmi2Boolean;
+                fmi2EnterContinuousTimeMode, fmi2CompletedIntegratorStep, fmi2SetTime, fmi2SetContinuousStates,
+                fmi2GetDerivatives, fmi2GetEventIndicators, fmi2GetContinuousStates, fmi2GetNominalsOfContinuousStates,
+            }
             $crate::forward! { Fmi2Status;
                 fmi2SetDebugLogging(c: C, on: Fmi2Boolean, n: usize, cats: *const Fmi2String)
                     => b::set_debug_logging(on != FMI2_FALSE, n, cats);
@@ -79,16 +87,6 @@ macro_rules! export_fmi2 {
                 fmi2GetString(c: C, vr: Vr, n: usize, v: *mut Fmi2String) => e::get_string(vr, n, v);
                 fmi2SetString(c: C, vr: Vr, n: usize, v: *const Fmi2String) => e::set_string(vr, n, v);
 
-                fmi2GetFMUstate(c: C, s: *mut Fmi2FmuState) => b::get_fmu_state(s);
-                fmi2SetFMUstate(c: C, s: Fmi2FmuState) => b::set_fmu_state(s);
-                fmi2FreeFMUstate(c: C, s: *mut Fmi2FmuState) => b::free_fmu_state(s);
-                fmi2SerializedFMUstateSize(c: C, s: Fmi2FmuState, size: *mut usize)
-                    => b::serialized_fmu_state_size(s, size);
-                fmi2SerializeFMUstate(c: C, s: Fmi2FmuState, bytes: *mut Fmi2Byte, size: usize)
-                    => b::serialize_fmu_state(s, bytes.cast(), size);
-                fmi2DeSerializeFMUstate(c: C, bytes: *const Fmi2Byte, size: usize, s: *mut Fmi2FmuState)
-                    => b::deserialize_fmu_state(bytes.cast(), size, s);
-
                 fmi2GetDirectionalDerivative(
                     c: C,
                     unknowns: Vr,
@@ -116,16 +114,6 @@ macro_rules! export_fmi2 {
 
                 fmi2EnterEventMode(c: C) => b::enter_event_mode();
                 fmi2NewDiscreteStates(c: C, info: *mut Fmi2EventInfo) => e::new_discrete_states(info);
-                fmi2EnterContinuousTimeMode(c: C) => b::enter_continuous_time_mode();
-                fmi2CompletedIntegratorStep(c: C, _prior: Fmi2Boolean, enter: *mut Fmi2Boolean, end: *mut Fmi2Boolean)
-                    => b::completed_integrator_step(enter, end);
-                fmi2SetTime(c: C, time: Fmi2Real) => b::set_time(time);
-                fmi2SetContinuousStates(c: C, x: *const Fmi2Real, nx: usize) => b::set_continuous_states(x, nx);
-                fmi2GetDerivatives(c: C, dx: *mut Fmi2Real, nx: usize) => b::get_derivatives(dx, nx);
-                fmi2GetEventIndicators(c: C, z: *mut Fmi2Real, ni: usize) => b::get_event_indicators(z, ni);
-                fmi2GetContinuousStates(c: C, x: *mut Fmi2Real, nx: usize) => b::get_continuous_states(x, nx);
-                fmi2GetNominalsOfContinuousStates(c: C, x: *mut Fmi2Real, nx: usize)
-                    => b::get_nominals_of_continuous_states(x, nx);
 
                 fmi2GetStatus(c: C, kind: c_int, v: *mut c_int) => e::get_status(kind, v);
                 fmi2GetRealStatus(c: C, kind: c_int, v: *mut Fmi2Real) => e::get_real_status(kind, v);

@@ -128,7 +128,7 @@ fn scalars(nvr: usize, n_values: usize) -> impl FnOnce(&Log) -> CallResult {
     }
 }
 
-/// A get and a set of scalars of one type: [`boundary::get`] and [`boundary::set`] with `nValues`
+/// A get and a set of scalars of one type: [`boundary::values`] with `nValues`
 /// checked.
 macro_rules! scalars {
     ($get:ident, $set:ident, $t:ty, $variant:ident) => {
@@ -145,7 +145,7 @@ macro_rules! scalars {
             let read = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &mut [$t]| {
                 core.get_values(log, vrs, Outgoing::$variant(v))
             };
-            unsafe { boundary::get(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), read) }
+            unsafe { boundary::values(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), read) }
         }
 
         /// # Safety
@@ -160,7 +160,7 @@ macro_rules! scalars {
         ) -> Status {
             let write =
                 |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &[$t]| core.set_values(log, vrs, Incoming::$variant(v));
-            unsafe { boundary::set(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), write) }
+            unsafe { boundary::values(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), write) }
         }
     };
 }
@@ -188,7 +188,7 @@ pub unsafe fn get_boolean<M: Model>(
         v.iter_mut().zip(read).for_each(|(v, r)| *v = u8::from(r == 1));
         Ok(())
     };
-    unsafe { boundary::get(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), read) }
+    unsafe { boundary::values(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), read) }
 }
 
 /// # Safety
@@ -205,7 +205,7 @@ pub unsafe fn set_boolean<M: Model>(
         let bytes: Vec<i32> = v.iter().map(|&b| i32::from(b)).collect();
         core.set_values(log, vrs, Incoming::Boolean(&bytes))
     };
-    unsafe { boundary::set(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), write) }
+    unsafe { boundary::values(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), write) }
 }
 
 /// # Safety
@@ -221,7 +221,7 @@ pub unsafe fn get_string<M: Model>(
     let read = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &mut [Fmi3String]| {
         core.get_values(log, vrs, Outgoing::String(v))
     };
-    unsafe { boundary::get(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), read) }
+    unsafe { boundary::values(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), read) }
 }
 
 /// # Safety
@@ -237,7 +237,7 @@ pub unsafe fn set_string<M: Model>(
     let write = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &[Fmi3String]| {
         core.set_values(log, vrs, Incoming::String(&strings(log, v)?))
     };
-    unsafe { boundary::set(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), write) }
+    unsafe { boundary::values(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), write) }
 }
 
 /// A get or set of a type no variable of this FMU has (Float32, Int8 … UInt64, Binary, Clock).

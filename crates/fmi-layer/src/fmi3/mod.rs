@@ -121,6 +121,15 @@ macro_rules! export_fmi3 {
                 fmi3GetAdjointDerivative: Adjoint;
             }
 
+            $crate::fmu_state! { Fmi3Status, I, Fmi3FmuState, Fmi3Byte;
+                fmi3GetFMUState, fmi3SetFMUState, fmi3FreeFMUState, fmi3SerializedFMUStateSize, fmi3SerializeFMUState,
+                fmi3DeserializeFMUState,
+            }
+            $crate::continuous_time! { Fmi3Status, I, Fmi3Boolean;
+                fmi3EnterContinuousTimeMode, fmi3CompletedIntegratorStep, fmi3SetTime, fmi3SetContinuousStates,
+                fmi3GetContinuousStateDerivatives, fmi3GetEventIndicators, fmi3GetContinuousStates,
+                fmi3GetNominalsOfContinuousStates,
+            }
             $crate::forward! { Fmi3Status;
                 fmi3SetDebugLogging(c: I, on: Fmi3Boolean, n: usize, cats: *const Fmi3String)
                     => b::set_debug_logging(on != FMI3_FALSE, n, cats);
@@ -146,16 +155,6 @@ macro_rules! export_fmi3 {
                 fmi3SetString(c: I, vr: Vr, nvr: usize, v: *const Fmi3String, nv: usize)
                     => e::set_string(vr, nvr, v, nv);
 
-                fmi3GetFMUState(c: I, s: *mut Fmi3FmuState) => b::get_fmu_state(s);
-                fmi3SetFMUState(c: I, s: Fmi3FmuState) => b::set_fmu_state(s);
-                fmi3FreeFMUState(c: I, s: *mut Fmi3FmuState) => b::free_fmu_state(s);
-                fmi3SerializedFMUStateSize(c: I, s: Fmi3FmuState, size: *mut usize)
-                    => b::serialized_fmu_state_size(s, size);
-                fmi3SerializeFMUState(c: I, s: Fmi3FmuState, bytes: *mut Fmi3Byte, size: usize)
-                    => b::serialize_fmu_state(s, bytes, size);
-                fmi3DeserializeFMUState(c: I, bytes: *const Fmi3Byte, size: usize, s: *mut Fmi3FmuState)
-                    => b::deserialize_fmu_state(bytes, size, s);
-
                 fmi3UpdateDiscreteStates(
                     c: I,
                     needs_update: *mut Fmi3Boolean,
@@ -165,16 +164,6 @@ macro_rules! export_fmi3 {
                     next_defined: *mut Fmi3Boolean,
                     next: *mut f64,
                 ) => e::update_discrete_states(needs_update, terminate, nominals, values, next_defined, next);
-                fmi3EnterContinuousTimeMode(c: I) => b::enter_continuous_time_mode();
-                fmi3CompletedIntegratorStep(c: I, _prior: Fmi3Boolean, enter: *mut Fmi3Boolean, end: *mut Fmi3Boolean)
-                    => b::completed_integrator_step(enter, end);
-                fmi3SetTime(c: I, time: f64) => b::set_time(time);
-                fmi3SetContinuousStates(c: I, x: *const f64, nx: usize) => b::set_continuous_states(x, nx);
-                fmi3GetContinuousStateDerivatives(c: I, dx: *mut f64, nx: usize) => b::get_derivatives(dx, nx);
-                fmi3GetEventIndicators(c: I, z: *mut f64, ni: usize) => b::get_event_indicators(z, ni);
-                fmi3GetContinuousStates(c: I, x: *mut f64, nx: usize) => b::get_continuous_states(x, nx);
-                fmi3GetNominalsOfContinuousStates(c: I, x: *mut f64, nx: usize)
-                    => b::get_nominals_of_continuous_states(x, nx);
                 fmi3GetNumberOfEventIndicators(c: I, n: *mut usize) => e::count(true, n);
                 fmi3GetNumberOfContinuousStates(c: I, n: *mut usize) => e::count(false, n);
 
