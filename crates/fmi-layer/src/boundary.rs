@@ -11,7 +11,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 
 pub use crate::instance::Product;
-use crate::instance::{CallResult, Core, Dialect, Instance, LIVE};
+use crate::instance::{CallResult, Core, Dialect, Incoming, Instance, LIVE, Outgoing};
 use crate::log::{Log, LogSink, Logger};
 use crate::model::{InstantiateContext, Interface, Model, Token};
 use crate::status::Status;
@@ -70,6 +70,31 @@ macro_rules! fmu_state {
                 => $crate::boundary::serialize_fmu_state(s, bytes.cast(), size);
             $deserialize(c: $c, bytes: *const $byte, size: usize, s: *mut $state)
                 => $crate::boundary::deserialize_fmu_state(bytes.cast(), size, s);
+        }
+    };
+}
+
+/// The get and set of each type, inside `export_fmi2!` and `export_fmi3!`: a row per type, with the
+/// host's C type and the [`Get`]'s read and the [`Set`]'s write. The head names the count
+/// parameters (FMI 3.0 adds `nValues`), the standard's names of the arrays and its guard.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! typed_values {
+    ($status:ty, $c:ty; $counts:tt => $names:expr, $guard:expr;
+        $($get:ident, $set:ident: $t:ty => $read:path, $write:path;)*) => {$(
+        $crate::typed_values!(@pair $status, $c, $counts, $names, $guard, $get, $set, $t, $read, $write);
+    )*};
+    (@pair $status:ty, $c:ty, ($vr:ident, $n:ident $(, $extra:ident: $extra_ty:ty)*), $names:expr, $guard:expr,
+        $get:ident, $set:ident, $t:ty, $read:path, $write:path) => {
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $get(c: $c, $vr: *const u32, $n: usize, v: *mut $t $(, $extra: $extra_ty)*) -> $status {
+            let transfer = $crate::boundary::Get(v, $read);
+            unsafe { $crate::boundary::values::<M>(c, stringify!($get), $names, $vr, $n, transfer, $guard) }
+        }
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $set(c: $c, $vr: *const u32, $n: usize, v: *const $t $(, $extra: $extra_ty)*) -> $status {
+            let transfer = $crate::boundary::Set(v, $write);
+            unsafe { $crate::boundary::values::<M>(c, stringify!($set), $names, $vr, $n, transfer, $guard) }
         }
     };
 }
@@ -282,51 +307,86 @@ pub unsafe fn set_debug_logging<M: Model>(
 /// The names of a get's or set's array arguments in a standard: (value references, values).
 pub type ArrayNames = (&'static str, &'static str);
 
-/// A host's array argument, checked into a slice: a `*const T` the FMU reads, a `*mut T` it writes.
-pub trait HostArray<'a> {
-    type Slice;
-    fn checked(self, log: &Log, n: usize, what: &str) -> Result<Self::Slice, Status>;
+/// The values argument of a get or a set and what the core does with it, for [`values`].
+pub trait Transfer<M: Model> {
+    /// Checks the host's array of `n` values (named `what` in messages) and moves the values.
+    fn run(self, core: &mut Core<M>, log: &Log, vrs: &[u32], n: usize, what: &str) -> CallResult;
 }
 
-impl<'a, T: 'a> HostArray<'a> for *const T {
-    type Slice = &'a [T];
-    fn checked(self, log: &Log, n: usize, what: &str) -> Result<&'a [T], Status> {
-        slice(log, self, n, what)
+/// A get: the host's array, which `read` fills from the core.
+pub struct Get<T, F>(pub *mut T, pub F);
+
+/// A set: the host's array, which `write` hands to the core.
+pub struct Set<T, F>(pub *const T, pub F);
+
+impl<M: Model, T, F: FnOnce(&mut Core<M>, &Log, &[u32], &mut [T]) -> CallResult> Transfer<M> for Get<T, F> {
+    fn run(self, core: &mut Core<M>, log: &Log, vrs: &[u32], n: usize, what: &str) -> CallResult {
+        let values = slice_mut(log, self.0, n, what)?;
+        (self.1)(core, log, vrs, values)
     }
 }
 
-impl<'a, T: 'a> HostArray<'a> for *mut T {
-    type Slice = &'a mut [T];
-    fn checked(self, log: &Log, n: usize, what: &str) -> Result<&'a mut [T], Status> {
-        slice_mut(log, self, n, what)
+impl<M: Model, T, F: FnOnce(&mut Core<M>, &Log, &[u32], &[T]) -> CallResult> Transfer<M> for Set<T, F> {
+    fn run(self, core: &mut Core<M>, log: &Log, vrs: &[u32], n: usize, what: &str) -> CallResult {
+        let values = slice(log, self.0, n, what)?;
+        (self.1)(core, log, vrs, values)
     }
 }
 
-/// The body of every get and set of one type: `guard` first (what the standard checks beyond the
-/// pointers, such as FMI 3.0's `nValues`), then the pointers, then `body` with the `n` value
-/// references and values: a get reads into the host's array (through the core's [`Outgoing`]), a
-/// set hands the host's values to the core (through [`Incoming`]).
+/// The body of every get and set of every type: `guard` first (what the standard checks beyond
+/// the pointers, such as FMI 3.0's `nValues`), then the value references, then the `transfer` of
+/// the `n` values: a [`Get`] reads them into the host's array (through the core's [`Outgoing`]), a
+/// [`Set`] hands the host's values to the core (through [`Incoming`]).
 ///
 /// # Safety
-/// Pointers as in the FMI standards: `vr` and `values` null or valid for `n` items.
-#[allow(clippy::too_many_arguments)]
-pub unsafe fn values<'a, M: Model, A: HostArray<'a>>(
+/// Pointers as in the FMI standards: `vr` and the transfer's array null or valid for `n` items.
+pub unsafe fn values<M: Model>(
     c: Handle,
     function: &'static str,
     names: ArrayNames,
     vr: *const u32,
     n: usize,
-    values: A,
+    transfer: impl Transfer<M>,
     guard: impl FnOnce(&Log) -> CallResult,
-    body: impl FnOnce(&mut Core<M>, &Log, &[u32], A::Slice) -> CallResult,
 ) -> Status {
     unsafe {
         call::<M>(c, function, |core, log| {
             guard(log)?;
-            let (vrs, values) = (slice(log, vr, n, names.0)?, values.checked(log, n, names.1)?);
-            body(core, log, vrs, values)
+            let vrs = slice(log, vr, n, names.0)?;
+            transfer.run(core, log, vrs, n, names.1)
         })
     }
+}
+
+/// The reads and writes of the types whose values the core takes as the host's array holds them.
+macro_rules! as_held {
+    ($($read:ident, $write:ident: $variant:ident, $t:ty;)*) => {$(
+        #[doc = concat!("A get's read of `", stringify!($t), "` values (", stringify!($variant), ").")]
+        pub fn $read<M: Model>(core: &mut Core<M>, log: &Log, vrs: &[u32], values: &mut [$t]) -> CallResult {
+            core.get_values(log, vrs, Outgoing::$variant(values))
+        }
+        #[doc = concat!("A set's write of `", stringify!($t), "` values (", stringify!($variant), ").")]
+        pub fn $write<M: Model>(core: &mut Core<M>, log: &Log, vrs: &[u32], values: &[$t]) -> CallResult {
+            core.set_values(log, vrs, Incoming::$variant(values))
+        }
+    )*};
+}
+
+as_held! {
+    read_real, write_real: Real, f64;
+    read_integer, write_integer: Integer, i32;
+    read_int64, write_int64: Int64, i64;
+    read_boolean, write_boolean: Boolean, i32;
+}
+
+/// A get's read of strings: the core's pointers, valid until the next call.
+pub fn read_string<M: Model>(core: &mut Core<M>, log: &Log, vrs: &[u32], values: &mut [*const c_char]) -> CallResult {
+    core.get_values(log, vrs, Outgoing::String(values))
+}
+
+/// A set's write of strings: each converted from C (refused if null or not UTF-8).
+pub fn write_string<M: Model>(core: &mut Core<M>, log: &Log, vrs: &[u32], values: &[*const c_char]) -> CallResult {
+    core.set_values(log, vrs, Incoming::String(&strings(log, values)?))
 }
 
 /// Strings the host passed, as the core takes them.

@@ -117,14 +117,16 @@ fn start(cb: &Fmi2CallbackFunctions) -> Fmi2Component {
 
 fn x(c: Fmi2Component) -> Result<f64, Fmi2Status> {
     let mut v = f64::NAN;
-    match unsafe { e::get_real::<Ramp>(c, "fmi2GetReal", &X, 1, &mut v) } {
+    match unsafe { b::values::<Ramp>(c, "fmi2GetReal", e::ARRAYS, &X, 1, b::Get(&mut v, b::read_real), e::unguarded) } {
         Fmi2Status::Ok => Ok(v),
         s => Err(s),
     }
 }
 
 fn set_mode(c: Fmi2Component, mode: i32) -> Fmi2Status {
-    unsafe { e::set_integer::<Ramp>(c, "fmi2SetInteger", &MODE, 1, &mode) }
+    unsafe {
+        b::values::<Ramp>(c, "fmi2SetInteger", e::ARRAYS, &MODE, 1, b::Set(&mode, b::write_integer), e::unguarded)
+    }
 }
 
 #[test]
@@ -196,20 +198,49 @@ fn tunable_and_string_variables() {
     unsafe {
         let c = instantiated(&cb);
         let label = CString::new("étiquette").unwrap();
-        assert_eq!(e::set_string::<Ramp>(c, "fmi2SetString", &LABEL, 1, &label.as_ptr()), Fmi2Status::Ok);
+        assert_eq!(
+            b::values::<Ramp>(
+                c,
+                "fmi2SetString",
+                e::ARRAYS,
+                &LABEL,
+                1,
+                b::Set(&label.as_ptr(), b::write_string),
+                e::unguarded
+            ),
+            Fmi2Status::Ok
+        );
         let bad = [0xc3u8, 0x28, 0].as_ptr() as *const c_char;
-        assert_eq!(e::set_string::<Ramp>(c, "fmi2SetString", &LABEL, 1, &bad), Fmi2Status::Error);
+        assert_eq!(
+            b::values::<Ramp>(c, "fmi2SetString", e::ARRAYS, &LABEL, 1, b::Set(&bad, b::write_string), e::unguarded),
+            Fmi2Status::Error
+        );
         assert_eq!(b::enter_initialization_mode::<Ramp>(c, "fmi2EnterInitializationMode"), Fmi2Status::Ok);
         assert_eq!(b::exit_initialization_mode::<Ramp>(c, "fmi2ExitInitializationMode"), Fmi2Status::Ok);
         let mut out: *const c_char = std::ptr::null();
-        assert_eq!(e::get_string::<Ramp>(c, "fmi2GetString", &LABEL, 1, &mut out), Fmi2Status::Ok);
+        assert_eq!(
+            b::values::<Ramp>(c, "fmi2GetString", e::ARRAYS, &LABEL, 1, b::Get(&mut out, b::read_string), e::unguarded),
+            Fmi2Status::Ok
+        );
         assert_eq!(std::ffi::CStr::from_ptr(out).to_str().unwrap(), "étiquette");
         assert_eq!(
-            e::set_string::<Ramp>(c, "fmi2SetString", &LABEL, 1, &label.as_ptr()),
+            b::values::<Ramp>(
+                c,
+                "fmi2SetString",
+                e::ARRAYS,
+                &LABEL,
+                1,
+                b::Set(&label.as_ptr(), b::write_string),
+                e::unguarded
+            ),
             Fmi2Status::Error,
             "fixed after init"
         );
-        assert_eq!(e::set_real::<Ramp>(c, "fmi2SetReal", &K, 1, &2.0), Fmi2Status::Ok, "tunable after init");
+        assert_eq!(
+            b::values::<Ramp>(c, "fmi2SetReal", e::ARRAYS, &K, 1, b::Set(&2.0, b::write_real), e::unguarded),
+            Fmi2Status::Ok,
+            "tunable after init"
+        );
         assert_eq!(b::do_step::<Ramp>(c, "fmi2DoStep", 0.0, 0.5), Fmi2Status::Ok);
         assert_eq!(x(c), Ok(1.0));
         b::free_instance::<Ramp>(c);
@@ -257,13 +288,31 @@ fn an_enumeration_is_declared_once_and_takes_only_its_items() {
     unsafe {
         let c = instantiated(&cb);
         assert_eq!(b::enter_initialization_mode::<Ramp>(c, "fmi2EnterInitializationMode"), Fmi2Status::Ok);
-        assert_eq!(e::set_integer::<Ramp>(c, "fmi2SetInteger", &SHAPE, 1, &1), Fmi2Status::Ok);
+        assert_eq!(
+            b::values::<Ramp>(c, "fmi2SetInteger", e::ARRAYS, &SHAPE, 1, b::Set(&1, b::write_integer), e::unguarded),
+            Fmi2Status::Ok
+        );
         for bad in [2, -1, i32::MAX] {
-            assert_eq!(e::set_integer::<Ramp>(c, "fmi2SetInteger", &SHAPE, 1, &bad), Fmi2Status::Error, "{bad}");
+            assert_eq!(
+                b::values::<Ramp>(
+                    c,
+                    "fmi2SetInteger",
+                    e::ARRAYS,
+                    &SHAPE,
+                    1,
+                    b::Set(&bad, b::write_integer),
+                    e::unguarded
+                ),
+                Fmi2Status::Error,
+                "{bad}"
+            );
         }
         assert_eq!(b::exit_initialization_mode::<Ramp>(c, "fmi2ExitInitializationMode"), Fmi2Status::Ok);
         let mut v = -1;
-        assert_eq!(e::get_integer::<Ramp>(c, "fmi2GetInteger", &SHAPE, 1, &mut v), Fmi2Status::Ok);
+        assert_eq!(
+            b::values::<Ramp>(c, "fmi2GetInteger", e::ARRAYS, &SHAPE, 1, b::Get(&mut v, b::read_integer), e::unguarded),
+            Fmi2Status::Ok
+        );
         assert_eq!(v, 1, "a refused value changes nothing");
         b::free_instance::<Ramp>(c);
     }

@@ -1,12 +1,12 @@
 //! The FMI 2.0-only bodies of the exported `fmi2*` functions (the rest are the shared ones of
 //! `boundary`): instantiation, the status functions and fmi2NewDiscreteStates' event info.
 
-use std::ffi::{c_char, c_int};
+use std::ffi::c_int;
 use std::path::PathBuf;
 
-use crate::boundary::{self, ArrayNames, Handle, Request, call, out, strings, text};
+use crate::boundary::{self, ArrayNames, Request, call, out, text};
 use crate::fmi2::types::*;
-use crate::instance::{Call, CallResult, Core, Dialect, Incoming, Outgoing, Values, allowed_in_both};
+use crate::instance::{Call, CallResult, Core, Dialect, Values, allowed_in_both};
 use crate::log::{Log, LogSink};
 use crate::model::VarType;
 use crate::model::{Interface, Model};
@@ -284,81 +284,10 @@ impl LogSink for Fmi2Sink {
     }
 }
 
-/// FMI 2.0's names of them.
-const FMI2_ARRAYS: ArrayNames = ("vr", "value");
+/// FMI 2.0's names of a get's or set's arrays.
+pub const ARRAYS: ArrayNames = ("vr", "value");
 
 /// No check beyond the pointers (FMI 2.0).
-fn unguarded(_: &Log) -> CallResult {
+pub fn unguarded(_: &Log) -> CallResult {
     Ok(())
-}
-
-macro_rules! fmi2_scalars {
-    ($get:ident, $set:ident, $t:ty, $variant:ident) => {
-        /// FMI 2.0's get of this type ([`boundary::values`]).
-        ///
-        /// # Safety
-        /// Pointers as in the FMI 2.0 standard.
-        pub unsafe fn $get<M: Model>(
-            c: Handle,
-            function: &'static str,
-            vr: *const u32,
-            n: usize,
-            v: *mut $t,
-        ) -> Status {
-            let read = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &mut [$t]| {
-                core.get_values(log, vrs, Outgoing::$variant(v))
-            };
-            unsafe { boundary::values(c, function, FMI2_ARRAYS, vr, n, v, unguarded, read) }
-        }
-
-        /// FMI 2.0's set of this type ([`boundary::values`]).
-        ///
-        /// # Safety
-        /// Pointers as in the FMI 2.0 standard.
-        pub unsafe fn $set<M: Model>(
-            c: Handle,
-            function: &'static str,
-            vr: *const u32,
-            n: usize,
-            v: *const $t,
-        ) -> Status {
-            let write =
-                |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &[$t]| core.set_values(log, vrs, Incoming::$variant(v));
-            unsafe { boundary::values(c, function, FMI2_ARRAYS, vr, n, v, unguarded, write) }
-        }
-    };
-}
-
-fmi2_scalars!(get_real, set_real, f64, Real);
-fmi2_scalars!(get_integer, set_integer, i32, Integer);
-fmi2_scalars!(get_boolean, set_boolean, i32, Boolean);
-
-/// # Safety
-/// Pointers as in the FMI 2.0 standard.
-pub unsafe fn get_string<M: Model>(
-    c: Handle,
-    function: &'static str,
-    vr: *const u32,
-    n: usize,
-    v: *mut *const c_char,
-) -> Status {
-    let read = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &mut [*const c_char]| {
-        core.get_values(log, vrs, Outgoing::String(v))
-    };
-    unsafe { boundary::values(c, function, FMI2_ARRAYS, vr, n, v, unguarded, read) }
-}
-
-/// # Safety
-/// Pointers as in the FMI 2.0 standard.
-pub unsafe fn set_string<M: Model>(
-    c: Handle,
-    function: &'static str,
-    vr: *const u32,
-    n: usize,
-    v: *const *const c_char,
-) -> Status {
-    let write = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &[*const c_char]| {
-        core.set_values(log, vrs, Incoming::String(&strings(log, v)?))
-    };
-    unsafe { boundary::values(c, function, FMI2_ARRAYS, vr, n, v, unguarded, write) }
 }

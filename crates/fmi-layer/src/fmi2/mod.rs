@@ -50,6 +50,12 @@ macro_rules! export_fmi2 {
                 unsafe { b::free_instance::<M>(c) }
             }
 
+            $crate::typed_values! { Fmi2Status, C; (vr, n) => e::ARRAYS, e::unguarded;
+                fmi2GetReal, fmi2SetReal: Fmi2Real => b::read_real, b::write_real;
+                fmi2GetInteger, fmi2SetInteger: Fmi2Integer => b::read_integer, b::write_integer;
+                fmi2GetBoolean, fmi2SetBoolean: Fmi2Boolean => b::read_boolean, b::write_boolean;
+                fmi2GetString, fmi2SetString: Fmi2String => b::read_string, b::write_string;
+            }
             $crate::fmu_state! { Fmi2Status, C, Fmi2FmuState, Fmi2Byte;
                 fmi2GetFMUstate, fmi2SetFMUstate, fmi2FreeFMUstate, fmi2SerializedFMUstateSize, fmi2SerializeFMUstate,
                 fmi2DeSerializeFMUstate,
@@ -78,14 +84,6 @@ macro_rules! export_fmi2 {
                 fmi2Terminate(c: C) => b::terminate();
                 fmi2Reset(c: C) => b::reset();
 
-                fmi2GetReal(c: C, vr: Vr, n: usize, v: *mut Fmi2Real) => e::get_real(vr, n, v);
-                fmi2SetReal(c: C, vr: Vr, n: usize, v: *const Fmi2Real) => e::set_real(vr, n, v);
-                fmi2GetInteger(c: C, vr: Vr, n: usize, v: *mut Fmi2Integer) => e::get_integer(vr, n, v);
-                fmi2SetInteger(c: C, vr: Vr, n: usize, v: *const Fmi2Integer) => e::set_integer(vr, n, v);
-                fmi2GetBoolean(c: C, vr: Vr, n: usize, v: *mut Fmi2Boolean) => e::get_boolean(vr, n, v);
-                fmi2SetBoolean(c: C, vr: Vr, n: usize, v: *const Fmi2Boolean) => e::set_boolean(vr, n, v);
-                fmi2GetString(c: C, vr: Vr, n: usize, v: *mut Fmi2String) => e::get_string(vr, n, v);
-                fmi2SetString(c: C, vr: Vr, n: usize, v: *const Fmi2String) => e::set_string(vr, n, v);
 
                 fmi2GetDirectionalDerivative(
                     c: C,

@@ -5,7 +5,7 @@
 
 use std::path::PathBuf;
 
-use crate::boundary::{self, ArrayNames, Handle, Request, call, out, slice, strings};
+use crate::boundary::{self, ArrayNames, Handle, Request, call, out, slice};
 use crate::fmi3::types::*;
 use crate::instance::{Call, CallResult, Core, Dialect, Incoming, Outgoing, Values, allowed_in_both};
 use crate::log::{Log, LogSink};
@@ -113,10 +113,10 @@ pub unsafe fn instantiate<M: Model>(
 }
 
 /// FMI 3.0's names of a get's or set's arrays.
-const ARRAYS: ArrayNames = ("valueReferences", "values");
+pub const ARRAYS: ArrayNames = ("valueReferences", "values");
 
 /// Refuses `nValues` other than `nvr`: every variable of this layer is a scalar.
-fn scalars(nvr: usize, n_values: usize) -> impl FnOnce(&Log) -> CallResult {
+pub fn scalars(nvr: usize, n_values: usize) -> impl FnOnce(&Log) -> CallResult {
     move |log| {
         if n_values == nvr {
             return Ok(());
@@ -128,116 +128,18 @@ fn scalars(nvr: usize, n_values: usize) -> impl FnOnce(&Log) -> CallResult {
     }
 }
 
-/// A get and a set of scalars of one type: [`boundary::values`] with `nValues`
-/// checked.
-macro_rules! scalars {
-    ($get:ident, $set:ident, $t:ty, $variant:ident) => {
-        /// # Safety
-        /// Pointers as in the FMI 3.0 standard.
-        pub unsafe fn $get<M: Model>(
-            c: Handle,
-            function: &'static str,
-            vr: *const u32,
-            nvr: usize,
-            v: *mut $t,
-            nv: usize,
-        ) -> Status {
-            let read = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &mut [$t]| {
-                core.get_values(log, vrs, Outgoing::$variant(v))
-            };
-            unsafe { boundary::values(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), read) }
-        }
-
-        /// # Safety
-        /// Pointers as in the FMI 3.0 standard.
-        pub unsafe fn $set<M: Model>(
-            c: Handle,
-            function: &'static str,
-            vr: *const u32,
-            nvr: usize,
-            v: *const $t,
-            nv: usize,
-        ) -> Status {
-            let write =
-                |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &[$t]| core.set_values(log, vrs, Incoming::$variant(v));
-            unsafe { boundary::values(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), write) }
-        }
-    };
+/// fmi3GetBoolean's read: FMI 2.0's 0 or 1, as the core holds a Boolean, narrowed to a byte.
+pub fn read_boolean<M: Model>(core: &mut Core<M>, log: &Log, vrs: &[u32], values: &mut [Fmi3Boolean]) -> CallResult {
+    let mut read = vec![0; vrs.len()];
+    core.get_values(log, vrs, Outgoing::Boolean(&mut read))?;
+    values.iter_mut().zip(read).for_each(|(v, r)| *v = u8::from(r == 1));
+    Ok(())
 }
 
-scalars!(get_float64, set_float64, f64, Real);
-scalars!(get_int32, set_int32, i32, Integer);
-// fmi3Get/SetInt64: the Enumerations.
-scalars!(get_int64, set_int64, i64, Int64);
-
-/// fmi3Boolean is one byte: read as FMI 2.0's 0 or 1, then narrowed.
-///
-/// # Safety
-/// Pointers as in the FMI 3.0 standard.
-pub unsafe fn get_boolean<M: Model>(
-    c: Handle,
-    function: &'static str,
-    vr: *const u32,
-    nvr: usize,
-    v: *mut Fmi3Boolean,
-    nv: usize,
-) -> Status {
-    let read = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &mut [Fmi3Boolean]| {
-        let mut read = vec![0; vrs.len()];
-        core.get_values(log, vrs, Outgoing::Boolean(&mut read))?;
-        v.iter_mut().zip(read).for_each(|(v, r)| *v = u8::from(r == 1));
-        Ok(())
-    };
-    unsafe { boundary::values(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), read) }
-}
-
-/// # Safety
-/// Pointers as in the FMI 3.0 standard.
-pub unsafe fn set_boolean<M: Model>(
-    c: Handle,
-    function: &'static str,
-    vr: *const u32,
-    nvr: usize,
-    v: *const Fmi3Boolean,
-    nv: usize,
-) -> Status {
-    let write = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &[Fmi3Boolean]| {
-        let bytes: Vec<i32> = v.iter().map(|&b| i32::from(b)).collect();
-        core.set_values(log, vrs, Incoming::Boolean(&bytes))
-    };
-    unsafe { boundary::values(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), write) }
-}
-
-/// # Safety
-/// Pointers as in the FMI 3.0 standard.
-pub unsafe fn get_string<M: Model>(
-    c: Handle,
-    function: &'static str,
-    vr: *const u32,
-    nvr: usize,
-    v: *mut Fmi3String,
-    nv: usize,
-) -> Status {
-    let read = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &mut [Fmi3String]| {
-        core.get_values(log, vrs, Outgoing::String(v))
-    };
-    unsafe { boundary::values(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), read) }
-}
-
-/// # Safety
-/// Pointers as in the FMI 3.0 standard.
-pub unsafe fn set_string<M: Model>(
-    c: Handle,
-    function: &'static str,
-    vr: *const u32,
-    nvr: usize,
-    v: *const Fmi3String,
-    nv: usize,
-) -> Status {
-    let write = |core: &mut Core<M>, log: &Log, vrs: &[u32], v: &[Fmi3String]| {
-        core.set_values(log, vrs, Incoming::String(&strings(log, v)?))
-    };
-    unsafe { boundary::values(c, function, ARRAYS, vr, nvr, v, scalars(nvr, nv), write) }
+/// fmi3SetBoolean's write: each byte widened, so that the core refuses what is neither 0 nor 1.
+pub fn write_boolean<M: Model>(core: &mut Core<M>, log: &Log, vrs: &[u32], values: &[Fmi3Boolean]) -> CallResult {
+    let widened: Vec<i32> = values.iter().map(|&b| i32::from(b)).collect();
+    core.set_values(log, vrs, Incoming::Boolean(&widened))
 }
 
 /// A get or set of a type no variable of this FMU has (Float32, Int8 … UInt64, Binary, Clock).

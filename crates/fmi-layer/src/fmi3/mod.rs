@@ -121,6 +121,13 @@ macro_rules! export_fmi3 {
                 fmi3GetAdjointDerivative: Adjoint;
             }
 
+            $crate::typed_values! { Fmi3Status, I; (vr, nvr, nv: usize) => e::ARRAYS, e::scalars(nvr, nv);
+                fmi3GetFloat64, fmi3SetFloat64: f64 => b::read_real, b::write_real;
+                fmi3GetInt32, fmi3SetInt32: i32 => b::read_integer, b::write_integer;
+                fmi3GetInt64, fmi3SetInt64: i64 => b::read_int64, b::write_int64;
+                fmi3GetBoolean, fmi3SetBoolean: Fmi3Boolean => e::read_boolean, e::write_boolean;
+                fmi3GetString, fmi3SetString: Fmi3String => b::read_string, b::write_string;
+            }
             $crate::fmu_state! { Fmi3Status, I, Fmi3FmuState, Fmi3Byte;
                 fmi3GetFMUState, fmi3SetFMUState, fmi3FreeFMUState, fmi3SerializedFMUStateSize, fmi3SerializeFMUState,
                 fmi3DeserializeFMUState,
@@ -140,20 +147,6 @@ macro_rules! export_fmi3 {
                 fmi3Terminate(c: I) => b::terminate();
                 fmi3Reset(c: I) => b::reset();
 
-                fmi3GetFloat64(c: I, vr: Vr, nvr: usize, v: *mut f64, nv: usize) => e::get_float64(vr, nvr, v, nv);
-                fmi3SetFloat64(c: I, vr: Vr, nvr: usize, v: *const f64, nv: usize) => e::set_float64(vr, nvr, v, nv);
-                fmi3GetInt32(c: I, vr: Vr, nvr: usize, v: *mut i32, nv: usize) => e::get_int32(vr, nvr, v, nv);
-                fmi3SetInt32(c: I, vr: Vr, nvr: usize, v: *const i32, nv: usize) => e::set_int32(vr, nvr, v, nv);
-                fmi3GetInt64(c: I, vr: Vr, nvr: usize, v: *mut i64, nv: usize) => e::get_int64(vr, nvr, v, nv);
-                fmi3SetInt64(c: I, vr: Vr, nvr: usize, v: *const i64, nv: usize) => e::set_int64(vr, nvr, v, nv);
-                fmi3GetBoolean(c: I, vr: Vr, nvr: usize, v: *mut Fmi3Boolean, nv: usize)
-                    => e::get_boolean(vr, nvr, v, nv);
-                fmi3SetBoolean(c: I, vr: Vr, nvr: usize, v: *const Fmi3Boolean, nv: usize)
-                    => e::set_boolean(vr, nvr, v, nv);
-                fmi3GetString(c: I, vr: Vr, nvr: usize, v: *mut Fmi3String, nv: usize)
-                    => e::get_string(vr, nvr, v, nv);
-                fmi3SetString(c: I, vr: Vr, nvr: usize, v: *const Fmi3String, nv: usize)
-                    => e::set_string(vr, nvr, v, nv);
 
                 fmi3UpdateDiscreteStates(
                     c: I,
