@@ -185,26 +185,37 @@ pub unsafe fn enter_initialization_mode<M: Model>(
     }
 }
 
-/// fmi3DoStep: a whole step always (no early return, no events to handle).
+/// The Boolean results a call hands back through the host's pointers, each checked against null
+/// under its name in the standard.
+fn flags<'a, const N: usize>(
+    log: &Log,
+    pointers: [*mut Fmi3Boolean; N],
+    names: [&str; N],
+) -> Result<[&'a mut Fmi3Boolean; N], Status> {
+    for (pointer, name) in pointers.into_iter().zip(names) {
+        out(log, pointer, name)?;
+    }
+    // SAFETY: none is null (checked above), and the host promises each a writable location.
+    Ok(pointers.map(|pointer| unsafe { &mut *pointer }))
+}
+
+/// fmi3DoStep: a whole step always (no early return, no events to handle). `results` are
+/// eventHandlingNeeded, terminateSimulation and earlyReturn.
 ///
 /// # Safety
 /// Pointers as in the FMI 3.0 standard.
-#[allow(clippy::too_many_arguments)]
 pub unsafe fn do_step<M: Model>(
     c: Handle,
     function: &'static str,
     t: f64,
     h: f64,
-    event_handling_needed: *mut Fmi3Boolean,
-    terminate_simulation: *mut Fmi3Boolean,
-    early_return: *mut Fmi3Boolean,
+    results: [*mut Fmi3Boolean; 3],
     last_successful_time: *mut f64,
 ) -> Status {
     unsafe {
         call::<M>(c, function, |core, log| {
-            let event = out(log, event_handling_needed, "eventHandlingNeeded")?;
-            let terminate = out(log, terminate_simulation, "terminateSimulation")?;
-            let early = out(log, early_return, "earlyReturn")?;
+            let names = ["eventHandlingNeeded", "terminateSimulation", "earlyReturn"];
+            let [event, terminate, early] = flags(log, results, names)?;
             let last = out(log, last_successful_time, "lastSuccessfulTime")?;
             let result = core.do_step(log, t, h);
             (*event, *terminate, *early, *last) = (FMI3_FALSE, FMI3_FALSE, FMI3_FALSE, core.time);
@@ -213,36 +224,33 @@ pub unsafe fn do_step<M: Model>(
     }
 }
 
+/// fmi3UpdateDiscreteStates. `results` are discreteStatesNeedUpdate, terminateSimulation,
+/// nominalsOfContinuousStatesChanged, valuesOfContinuousStatesChanged and nextEventTimeDefined.
+///
 /// # Safety
 /// Pointers as in the FMI 3.0 standard.
-#[allow(clippy::too_many_arguments)]
 pub unsafe fn update_discrete_states<M: Model>(
     c: Handle,
     function: &'static str,
-    needs_update: *mut Fmi3Boolean,
-    terminate_simulation: *mut Fmi3Boolean,
-    nominals_changed: *mut Fmi3Boolean,
-    values_changed: *mut Fmi3Boolean,
-    next_event_time_defined: *mut Fmi3Boolean,
+    results: [*mut Fmi3Boolean; 5],
     next_event_time: *mut f64,
 ) -> Status {
     unsafe {
         call::<M>(c, function, |core, log| {
-            let outs = (
-                out(log, needs_update, "discreteStatesNeedUpdate")?,
-                out(log, terminate_simulation, "terminateSimulation")?,
-                out(log, nominals_changed, "nominalsOfContinuousStatesChanged")?,
-                out(log, values_changed, "valuesOfContinuousStatesChanged")?,
-                out(log, next_event_time_defined, "nextEventTimeDefined")?,
-                out(log, next_event_time, "nextEventTime")?,
-            );
+            let names = [
+                "discreteStatesNeedUpdate",
+                "terminateSimulation",
+                "nominalsOfContinuousStatesChanged",
+                "valuesOfContinuousStatesChanged",
+                "nextEventTimeDefined",
+            ];
+            let [needs_update, terminate, nominals, values, next_defined] = flags(log, results, names)?;
+            let next = out(log, next_event_time, "nextEventTime")?;
             let update = core.new_discrete_states(log)?;
-            *outs.0 = FMI3_FALSE;
-            *outs.1 = FMI3_FALSE;
-            *outs.2 = FMI3_FALSE;
-            *outs.3 = u8::from(update.states_changed);
-            *outs.4 = u8::from(update.next_event_time.is_some());
-            *outs.5 = update.next_event_time.unwrap_or(0.0);
+            (*needs_update, *terminate, *nominals) = (FMI3_FALSE, FMI3_FALSE, FMI3_FALSE);
+            *values = u8::from(update.states_changed);
+            *next_defined = u8::from(update.next_event_time.is_some());
+            *next = update.next_event_time.unwrap_or(0.0);
             Ok(())
         })
     }

@@ -156,7 +156,7 @@ macro_rules! export_fmi3 {
                     values: *mut Fmi3Boolean,
                     next_defined: *mut Fmi3Boolean,
                     next: *mut f64,
-                ) => e::update_discrete_states(needs_update, terminate, nominals, values, next_defined, next);
+                ) => e::update_discrete_states([needs_update, terminate, nominals, values, next_defined], next);
                 fmi3GetNumberOfEventIndicators(c: I, n: *mut usize) => e::count(true, n);
                 fmi3GetNumberOfContinuousStates(c: I, n: *mut usize) => e::count(false, n);
 
@@ -169,7 +169,7 @@ macro_rules! export_fmi3 {
                     terminate: *mut Fmi3Boolean,
                     early_return: *mut Fmi3Boolean,
                     last_successful_time: *mut f64,
-                ) => e::do_step(t, h, event_handling_needed, terminate, early_return, last_successful_time);
+                ) => e::do_step(t, h, [event_handling_needed, terminate, early_return], last_successful_time);
             }
         }
     };
