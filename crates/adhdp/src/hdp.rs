@@ -22,7 +22,7 @@ use crate::agent::{Agent, Counters, Probe, StepReport};
 use crate::config::{LearnerConfig, ModelAction, ModelTarget};
 use crate::net::{Actor, ActorPass, Critic, CriticPass, ModelNet};
 use crate::rng::LearnerRng;
-use crate::training::{Progress, TracedCritic, fresh_networks, progress_accessors, random_networks, train_until};
+use crate::training::{self, Progress, TracedCritic, fresh_networks, progress_accessors, random_networks, train_until};
 use crate::weights::{WeightsError, WeightsFile};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -95,12 +95,7 @@ impl<const N: usize> HdpLearner<N> {
         let (e_a, cycles) = train_until(cfg.stop_rule, cfg.na, cfg.ta, pc.j - cfg.uc, |_, e_a| {
             // dv/du = 1 both ways: the surrogate is u itself, the applied torque is passed straight
             // through its sign.
-            let grad = actor.gradient(&pa, xs);
-            actor.add_scaled(-lr_a * e_a * d_j_d_v, &grad, cfg.biases);
-            if cfg.actor_renorm > 0.0 {
-                actor.renormalize(cfg.actor_renorm);
-            }
-            pa = actor.forward(cfg.activation, xs);
+            pa = training::move_actor(cfg, actor, -lr_a * e_a * d_j_d_v, &pa, xs);
             (pc, d_j_d_v) = value(pa.u);
             pc.j - cfg.uc
         });

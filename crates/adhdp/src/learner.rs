@@ -23,7 +23,7 @@ use crate::agent::{Agent, Counters, Probe, StepReport};
 use crate::config::{ActorRule, CriticAction, LearnerConfig};
 use crate::net::{Actor, ActorPass, Critic, CriticPass};
 use crate::rng::LearnerRng;
-use crate::training::{Progress, TracedCritic, fresh_networks, progress_accessors, random_networks, train_until};
+use crate::training::{self, Progress, TracedCritic, fresh_networks, progress_accessors, random_networks, train_until};
 use crate::weights::{WeightsError, WeightsFile};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -77,12 +77,7 @@ impl<const N: usize> Learner<N> {
         let (lr_a, critic, actor) = (self.progress.lr_a, &self.critic.net, &mut self.actor);
         let (e_a, cycles) = train_until(cfg.stop_rule, cfg.na, cfg.ta, pc.j - cfg.uc, |_, e_a| {
             let d_j_d_u = flip * critic.d_j_d_u(&pc);
-            let grad = actor.gradient(&pa, xs);
-            actor.add_scaled(-lr_a * e_a * d_j_d_u, &grad, cfg.biases);
-            if cfg.actor_renorm > 0.0 {
-                actor.renormalize(cfg.actor_renorm);
-            }
-            pa = actor.forward(act, xs);
+            pa = training::move_actor(cfg, actor, -lr_a * e_a * d_j_d_u, &pa, xs);
             pc = critic.forward(act, xs, critic_u(pa.u));
             pc.j - cfg.uc
         });
@@ -101,13 +96,8 @@ impl<const N: usize> Learner<N> {
         let mut pa = pa;
         let mut cycles = 0;
         while cycles < cfg.na && pa.u * better <= cfg.compare_margin {
-            let grad = self.actor.gradient(&pa, xs);
-            self.actor.add_scaled(-self.progress.lr_a * (pa.u - better), &grad, cfg.biases);
-            if cfg.actor_renorm > 0.0 {
-                self.actor.renormalize(cfg.actor_renorm);
-            }
+            pa = training::move_actor(cfg, &mut self.actor, -self.progress.lr_a * (pa.u - better), &pa, xs);
             cycles += 1;
-            pa = self.actor.forward(act, xs);
             if !pa.u.is_finite() {
                 break;
             }

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::agent::{Counters, StepReport};
 use crate::config::{CriticRule, FailureValue, LearnerConfig, StopRule, TraceCycles, TraceKind};
-use crate::net::{Actor, Critic, CriticPass};
+use crate::net::{Actor, ActorPass, Critic, CriticPass};
 use crate::rng::LearnerRng;
 
 /// The offline forward view keeps at most this many of a trial's last steps: older ones carry
@@ -423,6 +423,23 @@ fn move_critic<const N: usize, const I: usize>(
     if cfg.critic_renorm > 0.0 {
         critic.renormalize(cfg.critic_renorm);
     }
+}
+
+/// One move of the actor: `scale` times its gradient at `pass` (the input `xs`) added to its
+/// weights, then the renormalization `actor_renorm` asks for. Returns its pass at `xs` after.
+pub fn move_actor<const N: usize>(
+    cfg: &LearnerConfig,
+    actor: &mut Actor<N>,
+    scale: f64,
+    pass: &ActorPass<N>,
+    xs: &Vector4<f64>,
+) -> ActorPass<N> {
+    let grad = actor.gradient(pass, xs);
+    actor.add_scaled(scale, &grad, cfg.biases);
+    if cfg.actor_renorm > 0.0 {
+        actor.renormalize(cfg.actor_renorm);
+    }
+    actor.forward(cfg.activation, xs)
 }
 
 #[cfg(test)]
