@@ -216,6 +216,26 @@ impl Fmu<'_> {
         Ok(unsafe { std::mem::transmute_copy::<*const c_void, T>(&p) })
     }
 
+    /// A get or a set of one value (or none) of the C type of `value`, in this FMU's standard: a
+    /// set passes `value`, a get the place it writes to. C's `const` does not change how an array
+    /// is passed, so both go through the get's signature.
+    ///
+    /// # Safety
+    /// `f` is a get or set function of `value`'s C type, and `vr` holds `n` value references.
+    unsafe fn values<T: Copy>(&self, f: &str, c: C, vr: *const u32, n: usize, value: T) -> Result<c_int, String> {
+        let mut buffer = [value];
+        let values = buffer.as_mut_ptr();
+        // SAFETY: as the caller promises; the buffer holds the one value a call of n <= 1 reads or writes.
+        Ok(unsafe {
+            match self.standard() {
+                Standard::Fmi2 => {
+                    self.sym::<unsafe extern "C" fn(C, *const u32, usize, *mut T) -> c_int>(f)?(c, vr, n, values)
+                }
+                Standard::Fmi3 => self.sym::<Fmi3Get<T>>(f)?(c, vr, n, values, n),
+            }
+        })
+    }
+
     fn standard(&self) -> Standard {
         self.description.standard
     }
@@ -687,6 +707,7 @@ impl Fmu<'_> {
     fn invoke2(&self, c: C, _interface: Interface, call: Call) -> Result<c_int, String> {
         let f = call.function;
         let Arguments { nx, nz, vrs, n, value, x, unknown, known } = self.arguments(c, &call);
+        let vp = vrs.as_ptr();
         // SAFETY: each function with its FMI 2.0 signature and arrays of the sizes passed.
         unsafe {
             Ok(match f {
@@ -705,61 +726,14 @@ impl Fmu<'_> {
                 | "fmi2CancelStep"
                 | "fmi2EnterEventMode"
                 | "fmi2EnterContinuousTimeMode" => self.sym::<unsafe extern "C" fn(C) -> c_int>(f)?(c),
-                "fmi2GetReal" => {
-                    let mut out = [0.0; 1];
-                    self.sym::<unsafe extern "C" fn(C, *const u32, usize, *mut f64) -> c_int>(f)?(
-                        c,
-                        vrs.as_ptr(),
-                        n,
-                        out.as_mut_ptr(),
-                    )
-                }
-                "fmi2GetInteger" | "fmi2GetBoolean" => {
-                    let mut out = [0 as c_int; 1];
-                    self.sym::<unsafe extern "C" fn(C, *const u32, usize, *mut c_int) -> c_int>(f)?(
-                        c,
-                        vrs.as_ptr(),
-                        n,
-                        out.as_mut_ptr(),
-                    )
-                }
-                "fmi2GetString" => {
-                    let mut out = [null::<c_char>(); 1];
-                    self.sym::<unsafe extern "C" fn(C, *const u32, usize, *mut *const c_char) -> c_int>(f)?(
-                        c,
-                        vrs.as_ptr(),
-                        n,
-                        out.as_mut_ptr(),
-                    )
-                }
-                "fmi2SetReal" => {
-                    let v = [value.as_ref().map_or(0.0, Value::real)];
-                    self.sym::<unsafe extern "C" fn(C, *const u32, usize, *const f64) -> c_int>(f)?(
-                        c,
-                        vrs.as_ptr(),
-                        n,
-                        v.as_ptr(),
-                    )
-                }
+                "fmi2GetReal" => self.values(f, c, vp, n, 0.0f64)?,
+                "fmi2GetInteger" | "fmi2GetBoolean" => self.values(f, c, vp, n, 0 as c_int)?,
+                "fmi2GetString" => self.values(f, c, vp, n, null::<c_char>())?,
+                "fmi2SetReal" => self.values(f, c, vp, n, value.as_ref().map_or(0.0, Value::real))?,
                 "fmi2SetInteger" | "fmi2SetBoolean" => {
-                    let v = [value.as_ref().map_or(0, Value::integer) as c_int];
-                    self.sym::<unsafe extern "C" fn(C, *const u32, usize, *const c_int) -> c_int>(f)?(
-                        c,
-                        vrs.as_ptr(),
-                        n,
-                        v.as_ptr(),
-                    )
+                    self.values(f, c, vp, n, value.as_ref().map_or(0, Value::integer) as c_int)?
                 }
-                "fmi2SetString" => {
-                    let s = value.as_ref().map_or(null(), Value::string);
-                    let v = [s];
-                    self.sym::<unsafe extern "C" fn(C, *const u32, usize, *const *const c_char) -> c_int>(f)?(
-                        c,
-                        vrs.as_ptr(),
-                        n,
-                        v.as_ptr(),
-                    )
-                }
+                "fmi2SetString" => self.values(f, c, vp, n, value.as_ref().map_or(null(), Value::string))?,
                 "fmi2GetFMUstate" => self.get_state(c, f)?,
                 "fmi2SetFMUstate" | "fmi2FreeFMUstate" | "fmi2SerializedFMUstateSize" | "fmi2SerializeFMUstate" => {
                     self.with_state(c, f)?
@@ -931,56 +905,21 @@ impl Fmu<'_> {
                 | "fmi3EvaluateDiscreteStates"
                 | "fmi3EnterContinuousTimeMode"
                 | "fmi3EnterStepMode" => self.sym::<unsafe extern "C" fn(C) -> c_int>(f)?(c),
-                "fmi3GetFloat64" => {
-                    let mut out = [0.0f64; 1];
-                    self.sym::<Fmi3Get<f64>>(f)?(c, vp, n, out.as_mut_ptr(), n)
-                }
-                "fmi3GetInt32" => {
-                    let mut out = [0i32; 1];
-                    self.sym::<Fmi3Get<i32>>(f)?(c, vp, n, out.as_mut_ptr(), n)
-                }
-                "fmi3GetInt64" => {
-                    let mut out = [0i64; 1];
-                    self.sym::<Fmi3Get<i64>>(f)?(c, vp, n, out.as_mut_ptr(), n)
-                }
-                "fmi3GetBoolean" => {
-                    let mut out = [0u8; 1];
-                    self.sym::<Fmi3Get<u8>>(f)?(c, vp, n, out.as_mut_ptr(), n)
-                }
-                "fmi3GetString" => {
-                    let mut out = [null::<c_char>(); 1];
-                    self.sym::<Fmi3Get<*const c_char>>(f)?(c, vp, n, out.as_mut_ptr(), n)
-                }
-                "fmi3SetFloat64" => {
-                    let v = [value.as_ref().map_or(0.0, Value::real)];
-                    self.sym::<Fmi3Set<f64>>(f)?(c, vp, n, v.as_ptr(), n)
-                }
-                "fmi3SetInt32" => {
-                    let v = [value.as_ref().map_or(0, Value::integer) as i32];
-                    self.sym::<Fmi3Set<i32>>(f)?(c, vp, n, v.as_ptr(), n)
-                }
-                "fmi3SetInt64" => {
-                    let v = [value.as_ref().map_or(0, Value::integer)];
-                    self.sym::<Fmi3Set<i64>>(f)?(c, vp, n, v.as_ptr(), n)
-                }
-                "fmi3SetBoolean" => {
-                    let v = [value.as_ref().map_or(0, Value::integer) as u8];
-                    self.sym::<Fmi3Set<u8>>(f)?(c, vp, n, v.as_ptr(), n)
-                }
-                "fmi3SetString" => {
-                    let v = [value.as_ref().map_or(null(), Value::string)];
-                    self.sym::<Fmi3Set<*const c_char>>(f)?(c, vp, n, v.as_ptr(), n)
-                }
+                "fmi3GetFloat64" => self.values(f, c, vp, n, 0.0f64)?,
+                "fmi3GetInt32" => self.values(f, c, vp, n, 0i32)?,
+                "fmi3GetInt64" => self.values(f, c, vp, n, 0i64)?,
+                "fmi3GetBoolean" => self.values(f, c, vp, n, 0u8)?,
+                "fmi3GetString" => self.values(f, c, vp, n, null::<c_char>())?,
+                "fmi3SetFloat64" => self.values(f, c, vp, n, value.as_ref().map_or(0.0, Value::real))?,
+                "fmi3SetInt32" => self.values(f, c, vp, n, value.as_ref().map_or(0, Value::integer) as i32)?,
+                "fmi3SetInt64" => self.values(f, c, vp, n, value.as_ref().map_or(0, Value::integer))?,
+                "fmi3SetBoolean" => self.values(f, c, vp, n, value.as_ref().map_or(0, Value::integer) as u8)?,
+                "fmi3SetString" => self.values(f, c, vp, n, value.as_ref().map_or(null(), Value::string))?,
                 // The types no variable of this check's reading has: empty calls.
                 "fmi3GetFloat32" | "fmi3GetInt8" | "fmi3GetUInt8" | "fmi3GetInt16" | "fmi3GetUInt16"
-                | "fmi3GetUInt32" | "fmi3GetUInt64" => {
-                    let mut out = [0u64; 1];
-                    self.sym::<Fmi3Get<u64>>(f)?(c, null(), 0, out.as_mut_ptr(), 0)
-                }
-                "fmi3SetFloat32" | "fmi3SetInt8" | "fmi3SetUInt8" | "fmi3SetInt16" | "fmi3SetUInt16"
-                | "fmi3SetUInt32" | "fmi3SetUInt64" => {
-                    let v = [0u64; 1];
-                    self.sym::<Fmi3Set<u64>>(f)?(c, null(), 0, v.as_ptr(), 0)
+                | "fmi3GetUInt32" | "fmi3GetUInt64" | "fmi3SetFloat32" | "fmi3SetInt8" | "fmi3SetUInt8"
+                | "fmi3SetInt16" | "fmi3SetUInt16" | "fmi3SetUInt32" | "fmi3SetUInt64" => {
+                    self.values(f, c, null(), 0, 0u64)?
                 }
                 "fmi3GetBinary" => {
                     let (mut sizes, mut values) = ([0usize; 1], [null::<u8>(); 1]);
