@@ -146,10 +146,9 @@ struct Call<'d> {
     empty: bool,
 }
 
-/// What a call may pass: the numbers of states and event indicators, the call's variable (`vrs`,
-/// `n` of them) with a valid value, the states now, and a pair of partials (unknown, known).
+/// What a call may pass: the number of event indicators, the call's variable (`vrs`, `n` of them)
+/// with a valid value, the states now (one per state), and a pair of partials (unknown, known).
 struct Arguments {
-    nx: usize,
     nz: usize,
     vrs: Vec<u32>,
     n: usize,
@@ -232,6 +231,26 @@ impl Fmu<'_> {
                     self.sym::<unsafe extern "C" fn(C, *const u32, usize, *mut T) -> c_int>(f)?(c, vr, n, values)
                 }
                 Standard::Fmi3 => self.sym::<Fmi3Get<T>>(f)?(c, vr, n, values, n),
+            }
+        })
+    }
+
+    /// A continuous-time call of Model Exchange, which both standards give the same signature
+    /// (the name after `fmi2` or `fmi3`): the states `x`, `nz` event indicators.
+    fn continuous_time(&self, f: &str, c: C, x: &[f64], nz: usize) -> Result<c_int, String> {
+        let nx = x.len();
+        // SAFETY: each function with its signature and arrays of the sizes passed.
+        Ok(unsafe {
+            match &f[4..] {
+                "SetTime" => self.sym::<unsafe extern "C" fn(C, f64) -> c_int>(f)?(c, 0.0),
+                "SetContinuousStates" => {
+                    self.sym::<unsafe extern "C" fn(C, *const f64, usize) -> c_int>(f)?(c, x.as_ptr(), nx)
+                }
+                getter => {
+                    let n = if getter == "GetEventIndicators" { nz } else { nx };
+                    let mut out = vec![0.0; n];
+                    self.sym::<unsafe extern "C" fn(C, *mut f64, usize) -> c_int>(f)?(c, out.as_mut_ptr(), n)
+                }
             }
         })
     }
@@ -693,7 +712,6 @@ impl Fmu<'_> {
         };
         let (unknown, known) = self.partial_pair();
         Arguments {
-            nx: self.description.state_count(),
             nz: self.description.event_indicators,
             vrs,
             n,
@@ -706,7 +724,7 @@ impl Fmu<'_> {
 
     fn invoke2(&self, c: C, _interface: Interface, call: Call) -> Result<c_int, String> {
         let f = call.function;
-        let Arguments { nx, nz, vrs, n, value, x, unknown, known } = self.arguments(c, &call);
+        let Arguments { nz, vrs, n, value, x, unknown, known } = self.arguments(c, &call);
         let vp = vrs.as_ptr();
         // SAFETY: each function with its FMI 2.0 signature and arrays of the sizes passed.
         unsafe {
@@ -782,18 +800,12 @@ impl Fmu<'_> {
                         c, 1, &mut enter, &mut stop,
                     )
                 }
-                "fmi2SetTime" => self.sym::<unsafe extern "C" fn(C, f64) -> c_int>(f)?(c, 0.0),
-                "fmi2SetContinuousStates" => {
-                    self.sym::<unsafe extern "C" fn(C, *const f64, usize) -> c_int>(f)?(c, x.as_ptr(), nx)
-                }
-                "fmi2GetEventIndicators" => {
-                    let mut out = vec![0.0; nz];
-                    self.sym::<unsafe extern "C" fn(C, *mut f64, usize) -> c_int>(f)?(c, out.as_mut_ptr(), nz)
-                }
-                "fmi2GetContinuousStates" | "fmi2GetDerivatives" | "fmi2GetNominalsOfContinuousStates" => {
-                    let mut out = vec![0.0; nx];
-                    self.sym::<unsafe extern "C" fn(C, *mut f64, usize) -> c_int>(f)?(c, out.as_mut_ptr(), nx)
-                }
+                "fmi2SetTime"
+                | "fmi2SetContinuousStates"
+                | "fmi2GetEventIndicators"
+                | "fmi2GetContinuousStates"
+                | "fmi2GetDerivatives"
+                | "fmi2GetNominalsOfContinuousStates" => self.continuous_time(f, c, &x, nz)?,
                 other => return Err(format!("the driver cannot call {other}")),
             })
         }
@@ -885,7 +897,7 @@ impl Fmu<'_> {
 
     fn invoke3(&self, c: C, call: Call) -> Result<c_int, String> {
         let f = call.function;
-        let Arguments { nx, nz, vrs, n, value, x, unknown, known } = self.arguments(c, &call);
+        let Arguments { nz, vrs, n, value, x, unknown, known } = self.arguments(c, &call);
         let vp = vrs.as_ptr();
         // SAFETY: each function with its FMI 3.0 signature and arrays of the sizes passed.
         unsafe {
@@ -1045,20 +1057,12 @@ impl Fmu<'_> {
                     let (mut enter, mut stop) = (0u8, 0u8);
                     self.sym::<unsafe extern "C" fn(C, u8, *mut u8, *mut u8) -> c_int>(f)?(c, 1, &mut enter, &mut stop)
                 }
-                "fmi3SetTime" => self.sym::<unsafe extern "C" fn(C, f64) -> c_int>(f)?(c, 0.0),
-                "fmi3SetContinuousStates" => {
-                    self.sym::<unsafe extern "C" fn(C, *const f64, usize) -> c_int>(f)?(c, x.as_ptr(), nx)
-                }
-                "fmi3GetEventIndicators" => {
-                    let mut out = vec![0.0; nz];
-                    self.sym::<unsafe extern "C" fn(C, *mut f64, usize) -> c_int>(f)?(c, out.as_mut_ptr(), nz)
-                }
-                "fmi3GetContinuousStates"
+                "fmi3SetTime"
+                | "fmi3SetContinuousStates"
+                | "fmi3GetEventIndicators"
+                | "fmi3GetContinuousStates"
                 | "fmi3GetContinuousStateDerivatives"
-                | "fmi3GetNominalsOfContinuousStates" => {
-                    let mut out = vec![0.0; nx];
-                    self.sym::<unsafe extern "C" fn(C, *mut f64, usize) -> c_int>(f)?(c, out.as_mut_ptr(), nx)
-                }
+                | "fmi3GetNominalsOfContinuousStates" => self.continuous_time(f, c, &x, nz)?,
                 "fmi3GetNumberOfEventIndicators" | "fmi3GetNumberOfContinuousStates" => {
                     let mut k = 0usize;
                     self.sym::<unsafe extern "C" fn(C, *mut usize) -> c_int>(f)?(c, &mut k)

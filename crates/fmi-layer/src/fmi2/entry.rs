@@ -1,7 +1,7 @@
 //! The FMI 2.0-only bodies of the exported `fmi2*` functions (the rest are the shared ones of
 //! `boundary`): instantiation, the status functions and fmi2NewDiscreteStates' event info.
 
-use std::ffi::c_int;
+use std::ffi::{CStr, c_int};
 use std::path::PathBuf;
 
 use crate::boundary::{self, ArrayNames, Request, call, out, text};
@@ -261,13 +261,7 @@ pub unsafe fn new_discrete_states<M: Model>(
 struct Fmi2Sink(Fmi2CallbackFunctions);
 
 impl LogSink for Fmi2Sink {
-    fn send(
-        &self,
-        status: Status,
-        instance_name: &std::ffi::CStr,
-        category: &std::ffi::CStr,
-        message: &std::ffi::CStr,
-    ) {
+    fn send(&self, status: Status, instance_name: &CStr, category: &CStr, message: &CStr) {
         let Some(logger) = self.0.logger else { return };
         // SAFETY: the host gave this function pointer for exactly this call signature; every
         // string argument is a valid NUL-terminated string that outlives the call.

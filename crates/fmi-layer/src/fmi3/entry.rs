@@ -3,6 +3,7 @@
 //! Int64, the combined fmi3EnterInitializationMode, and the out-arguments of fmi3DoStep,
 //! fmi3UpdateDiscreteStates and the count queries.
 
+use std::ffi::CStr;
 use std::path::PathBuf;
 
 use crate::boundary::{self, ArrayNames, Handle, Request, call, out, slice};
@@ -277,13 +278,7 @@ struct Fmi3Sink {
 }
 
 impl LogSink for Fmi3Sink {
-    fn send(
-        &self,
-        status: Status,
-        _instance_name: &std::ffi::CStr,
-        category: &std::ffi::CStr,
-        message: &std::ffi::CStr,
-    ) {
+    fn send(&self, status: Status, _instance_name: &CStr, category: &CStr, message: &CStr) {
         let Some(log) = self.log_message else { return };
         // SAFETY: the host gave this function pointer for exactly this call signature; every
         // string argument is a valid NUL-terminated string that outlives the call.
