@@ -92,15 +92,13 @@ impl<const N: usize> HdpLearner<N> {
             (&self.cfg, self.progress.lr_a, &self.critic.net, &self.model, &mut self.actor);
         let value = |u| value_through_model(cfg, critic, model, xs, torque_input(cfg, u, noise));
         let (mut pc, mut d_j_d_v) = value(pa.u);
-        let (e_a, cycles) = train_until(cfg.stop_rule, cfg.na, cfg.ta, pc.j - cfg.uc, |_, e_a| {
+        (rep.e_a, rep.actor_cycles) = train_until(cfg.stop_rule, cfg.na, cfg.ta, pc.j - cfg.uc, |_, e_a| {
             // dv/du = 1 both ways: the surrogate is u itself, the applied torque is passed straight
             // through its sign.
             pa = training::move_actor(cfg, actor, -lr_a * e_a * d_j_d_v, &pa, xs);
             (pc, d_j_d_v) = value(pa.u);
             pc.j - cfg.uc
         });
-        rep.e_a = e_a;
-        rep.actor_cycles = cycles;
         pa.u
     }
 }

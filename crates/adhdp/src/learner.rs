@@ -75,14 +75,12 @@ impl<const N: usize> Learner<N> {
         let mut pc = pc.unwrap_or_else(|| self.critic.net.forward(act, xs, critic_u(pa.u)));
         let flip = if cfg.actor_rule == ActorRule::RandomSign && self.rng.symmetric_unit() < 0.0 { -1.0 } else { 1.0 };
         let (lr_a, critic, actor) = (self.progress.lr_a, &self.critic.net, &mut self.actor);
-        let (e_a, cycles) = train_until(cfg.stop_rule, cfg.na, cfg.ta, pc.j - cfg.uc, |_, e_a| {
+        (rep.e_a, rep.actor_cycles) = train_until(cfg.stop_rule, cfg.na, cfg.ta, pc.j - cfg.uc, |_, e_a| {
             let d_j_d_u = flip * critic.d_j_d_u(&pc);
             pa = training::move_actor(cfg, actor, -lr_a * e_a * d_j_d_u, &pa, xs);
             pc = critic.forward(act, xs, critic_u(pa.u));
             pc.j - cfg.uc
         });
-        rep.e_a = e_a;
-        rep.actor_cycles = cycles;
         (pa.u, Some(pc.j))
     }
 
@@ -102,8 +100,7 @@ impl<const N: usize> Learner<N> {
                 break;
             }
         }
-        rep.e_a = pa.u - better;
-        rep.actor_cycles = cycles;
+        (rep.e_a, rep.actor_cycles) = (pa.u - better, cycles);
         pa.u
     }
 }

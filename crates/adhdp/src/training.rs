@@ -97,7 +97,7 @@ impl<const N: usize, const I: usize> TracedCritic<N, I> {
         let (decayed, trace) = advance_trace(&mut self.trace, decay, &grad, cfg.trace_kind, lr_c);
         let e_c = r + gamma * j_of(&pass) - j_prev;
         let critic = &mut self.net;
-        let (e_c, cycles) = train_until(cfg.stop_rule, cfg.nc, cfg.tc, e_c, |cycle, e_c| {
+        (rep.e_c, rep.critic_cycles) = train_until(cfg.stop_rule, cfg.nc, cfg.tc, e_c, |cycle, e_c| {
             if cycle > 0 && cfg.trace_cycles != TraceCycles::Frozen {
                 grad = gradient(critic, &pass);
             }
@@ -106,8 +106,6 @@ impl<const N: usize, const I: usize> TracedCritic<N, I> {
             r + gamma * j_of(&pass) - j_prev
         });
         self.trace = trace;
-        rep.e_c = e_c;
-        rep.critic_cycles = cycles;
         pass
     }
 
@@ -145,8 +143,7 @@ impl<const N: usize, const I: usize> TracedCritic<N, I> {
             target(critic) - pass.j
         });
         self.trace = trace;
-        rep.e_c = delta;
-        rep.critic_cycles = cycles;
+        (rep.e_c, rep.critic_cycles) = (delta, cycles);
     }
 
     /// The forward view offline (eq. 17-18): at a failure with reward `r`, the recorded trial's
