@@ -235,24 +235,32 @@ impl Fmu<'_> {
         })
     }
 
-    /// A continuous-time call of Model Exchange, which both standards give the same signature
-    /// (the name after `fmi2` or `fmi3`): the states `x`, `nz` event indicators.
-    fn continuous_time(&self, f: &str, c: C, x: &[f64], nz: usize) -> Result<c_int, String> {
+    /// A call both standards give the same signature under their own prefix (`fmi2` or `fmi3`),
+    /// with the states `x` and `nz` event indicators; `None` for any other.
+    fn shared(&self, f: &str, c: C, x: &[f64], nz: usize) -> Option<Result<c_int, String>> {
+        type Array = unsafe extern "C" fn(C, *mut f64, usize) -> c_int;
         let nx = x.len();
-        // SAFETY: each function with its signature and arrays of the sizes passed.
-        Ok(unsafe {
-            match &f[4..] {
-                "SetTime" => self.sym::<unsafe extern "C" fn(C, f64) -> c_int>(f)?(c, 0.0),
-                "SetContinuousStates" => {
-                    self.sym::<unsafe extern "C" fn(C, *const f64, usize) -> c_int>(f)?(c, x.as_ptr(), nx)
-                }
-                getter => {
-                    let n = if getter == "GetEventIndicators" { nz } else { nx };
-                    let mut out = vec![0.0; n];
-                    self.sym::<unsafe extern "C" fn(C, *mut f64, usize) -> c_int>(f)?(c, out.as_mut_ptr(), n)
-                }
+        // SAFETY (every call below): the function with its signature, arrays of the sizes passed.
+        let n = match &f[4..] {
+            "ExitInitializationMode" | "EnterEventMode" | "EnterContinuousTimeMode" | "Terminate" | "Reset" => {
+                return Some(self.sym::<unsafe extern "C" fn(C) -> c_int>(f).map(|call| unsafe { call(c) }));
             }
-        })
+            "SetTime" => {
+                return Some(self.sym::<unsafe extern "C" fn(C, f64) -> c_int>(f).map(|call| unsafe { call(c, 0.0) }));
+            }
+            "SetContinuousStates" => {
+                let call = self.sym::<unsafe extern "C" fn(C, *const f64, usize) -> c_int>(f);
+                return Some(call.map(|call| unsafe { call(c, x.as_ptr(), nx) }));
+            }
+            "GetEventIndicators" => nz,
+            "GetContinuousStates"
+            | "GetDerivatives"
+            | "GetContinuousStateDerivatives"
+            | "GetNominalsOfContinuousStates" => nx,
+            _ => return None,
+        };
+        let mut out = vec![0.0; n];
+        Some(self.sym::<Array>(f).map(|call| unsafe { call(c, out.as_mut_ptr(), n) }))
     }
 
     fn standard(&self) -> Standard {
@@ -726,6 +734,9 @@ impl Fmu<'_> {
         let f = call.function;
         let Arguments { nz, vrs, n, value, x, unknown, known } = self.arguments(c, &call);
         let vp = vrs.as_ptr();
+        if let Some(status) = self.shared(f, c, &x, nz) {
+            return status;
+        }
         // SAFETY: each function with its FMI 2.0 signature and arrays of the sizes passed.
         unsafe {
             Ok(match f {
@@ -737,13 +748,7 @@ impl Fmu<'_> {
                     .sym::<unsafe extern "C" fn(C, c_int, f64, f64, c_int, f64) -> c_int>(f)?(
                     c, 0, 0.0, 0.0, 0, 0.0
                 ),
-                "fmi2EnterInitializationMode"
-                | "fmi2ExitInitializationMode"
-                | "fmi2Terminate"
-                | "fmi2Reset"
-                | "fmi2CancelStep"
-                | "fmi2EnterEventMode"
-                | "fmi2EnterContinuousTimeMode" => self.sym::<unsafe extern "C" fn(C) -> c_int>(f)?(c),
+                "fmi2EnterInitializationMode" | "fmi2CancelStep" => self.sym::<unsafe extern "C" fn(C) -> c_int>(f)?(c),
                 "fmi2GetReal" => self.values(f, c, vp, n, 0.0f64)?,
                 "fmi2GetInteger" | "fmi2GetBoolean" => self.values(f, c, vp, n, 0 as c_int)?,
                 "fmi2GetString" => self.values(f, c, vp, n, null::<c_char>())?,
@@ -800,12 +805,6 @@ impl Fmu<'_> {
                         c, 1, &mut enter, &mut stop,
                     )
                 }
-                "fmi2SetTime"
-                | "fmi2SetContinuousStates"
-                | "fmi2GetEventIndicators"
-                | "fmi2GetContinuousStates"
-                | "fmi2GetDerivatives"
-                | "fmi2GetNominalsOfContinuousStates" => self.continuous_time(f, c, &x, nz)?,
                 other => return Err(format!("the driver cannot call {other}")),
             })
         }
@@ -899,6 +898,9 @@ impl Fmu<'_> {
         let f = call.function;
         let Arguments { nz, vrs, n, value, x, unknown, known } = self.arguments(c, &call);
         let vp = vrs.as_ptr();
+        if let Some(status) = self.shared(f, c, &x, nz) {
+            return status;
+        }
         // SAFETY: each function with its FMI 3.0 signature and arrays of the sizes passed.
         unsafe {
             Ok(match f {
@@ -908,14 +910,9 @@ impl Fmu<'_> {
                 "fmi3EnterInitializationMode" => {
                     self.sym::<unsafe extern "C" fn(C, u8, f64, f64, u8, f64) -> c_int>(f)?(c, 0, 0.0, 0.0, 0, 0.0)
                 }
-                "fmi3ExitInitializationMode"
-                | "fmi3EnterEventMode"
-                | "fmi3Terminate"
-                | "fmi3Reset"
-                | "fmi3EnterConfigurationMode"
+                "fmi3EnterConfigurationMode"
                 | "fmi3ExitConfigurationMode"
                 | "fmi3EvaluateDiscreteStates"
-                | "fmi3EnterContinuousTimeMode"
                 | "fmi3EnterStepMode" => self.sym::<unsafe extern "C" fn(C) -> c_int>(f)?(c),
                 "fmi3GetFloat64" => self.values(f, c, vp, n, 0.0f64)?,
                 "fmi3GetInt32" => self.values(f, c, vp, n, 0i32)?,
@@ -1057,12 +1054,6 @@ impl Fmu<'_> {
                     let (mut enter, mut stop) = (0u8, 0u8);
                     self.sym::<unsafe extern "C" fn(C, u8, *mut u8, *mut u8) -> c_int>(f)?(c, 1, &mut enter, &mut stop)
                 }
-                "fmi3SetTime"
-                | "fmi3SetContinuousStates"
-                | "fmi3GetEventIndicators"
-                | "fmi3GetContinuousStates"
-                | "fmi3GetContinuousStateDerivatives"
-                | "fmi3GetNominalsOfContinuousStates" => self.continuous_time(f, c, &x, nz)?,
                 "fmi3GetNumberOfEventIndicators" | "fmi3GetNumberOfContinuousStates" => {
                     let mut k = 0usize;
                     self.sym::<unsafe extern "C" fn(C, *mut usize) -> c_int>(f)?(c, &mut k)
