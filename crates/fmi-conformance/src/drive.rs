@@ -359,7 +359,7 @@ impl Fmu<'_> {
         let c = self.reach(interface, path).map_err(|m| format!("{place}: cannot reach the state: {m}"))?;
         let outcome = (|| {
             let before = if state == State::Fatal { None } else { Some(self.snapshot(c)?) };
-            let status = self.invoke(c, interface, call)?;
+            let status = self.invoke(c, call)?;
             match e.verdict {
                 Verdict::Allowed => {
                     let fine = status == OK
@@ -672,10 +672,14 @@ impl Fmu<'_> {
     }
 
     /// One call with valid arguments; the status as the FMU returned it.
-    fn invoke(&self, c: C, interface: Interface, call: Call) -> Result<c_int, String> {
+    fn invoke(&self, c: C, call: Call) -> Result<c_int, String> {
+        let arguments = self.arguments(c, &call);
+        if let Some(status) = self.shared(call.function, c, &arguments.x, arguments.nz) {
+            return status;
+        }
         match self.standard() {
-            Standard::Fmi2 => self.invoke2(c, interface, call),
-            Standard::Fmi3 => self.invoke3(c, call),
+            Standard::Fmi2 => self.invoke2(c, call, arguments),
+            Standard::Fmi3 => self.invoke3(c, call, arguments),
         }
     }
 
@@ -730,13 +734,9 @@ impl Fmu<'_> {
         }
     }
 
-    fn invoke2(&self, c: C, _interface: Interface, call: Call) -> Result<c_int, String> {
-        let f = call.function;
-        let Arguments { nz, vrs, n, value, x, unknown, known } = self.arguments(c, &call);
+    fn invoke2(&self, c: C, call: Call, arguments: Arguments) -> Result<c_int, String> {
+        let (f, Arguments { vrs, n, value, unknown, known, .. }) = (call.function, arguments);
         let vp = vrs.as_ptr();
-        if let Some(status) = self.shared(f, c, &x, nz) {
-            return status;
-        }
         // SAFETY: each function with its FMI 2.0 signature and arrays of the sizes passed.
         unsafe {
             Ok(match f {
@@ -894,13 +894,9 @@ impl Fmu<'_> {
         Ok(status)
     }
 
-    fn invoke3(&self, c: C, call: Call) -> Result<c_int, String> {
-        let f = call.function;
-        let Arguments { nz, vrs, n, value, x, unknown, known } = self.arguments(c, &call);
+    fn invoke3(&self, c: C, call: Call, arguments: Arguments) -> Result<c_int, String> {
+        let (f, Arguments { vrs, n, value, unknown, known, .. }) = (call.function, arguments);
         let vp = vrs.as_ptr();
-        if let Some(status) = self.shared(f, c, &x, nz) {
-            return status;
-        }
         // SAFETY: each function with its FMI 3.0 signature and arrays of the sizes passed.
         unsafe {
             Ok(match f {
