@@ -32,13 +32,10 @@ choice! {
 }
 
 impl Actuation {
-    /// The torque of action `u` at magnitude `tau_max`.
+    /// The torque of action `u` at magnitude `tau_max`: that of a symmetric actuator,
+    /// [`ActuatorSpec::apply`] over [-tau_max, tau_max].
     pub fn torque(self, u: f64, tau_max: f64) -> f64 {
-        match self {
-            Self::BangBang if u > 0.0 => tau_max,
-            Self::BangBang => -tau_max,
-            Self::Continuous => tau_max * u.clamp(-1.0, 1.0),
-        }
+        ActuatorSpec { min: -tau_max, max: tau_max, actuation: self }.apply(u)
     }
 }
 
@@ -583,7 +580,7 @@ pub struct ActuatorSpec {
 
 impl ActuatorSpec {
     /// The actuator's value for action u (u = 1 is `max`): bang-bang `max` if u > 0, else `min`;
-    /// continuous `max` u within [min, max]. With min = -max this is [`Actuation::torque`].
+    /// continuous `max` u within [min, max].
     pub fn apply(&self, u: f64) -> f64 {
         match self.actuation {
             Actuation::BangBang if u > 0.0 => self.max,
