@@ -10,6 +10,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 DIST = Path(os.environ.get("FMU_DIST", ROOT / "dist"))
+# The native runner as scripts/build leaves it.
+RUNNER = ROOT / "target" / "release" / "adhdp-run"
 
 
 def fmu_file(name: str) -> str:

@@ -8,14 +8,12 @@ import sys
 import zipfile
 
 import pytest
-from conftest import ROOT, fmu_file
+from conftest import ROOT, RUNNER, fmu_file
 from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 from pendubot_adhdp.cosim import coupled_run
 from pendubot_adhdp.handle import Fmu
 from pendubot_adhdp.params import choices
-
-RUNNER = ROOT / "target" / "release" / "adhdp-run"
 
 
 @pytest.fixture(scope="module")

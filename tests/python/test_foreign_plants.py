@@ -11,14 +11,13 @@ import sys
 from pathlib import Path
 
 import pytest
-from conftest import DIST, ROOT
+from conftest import DIST, RUNNER
 from fmpy.validation import validate_fmu
 from pendubot_adhdp.handle import Fmu
 from pendubot_adhdp.loop import interface_run
 from pendubot_adhdp.report import wilson
 
 PLANTS = Path(__file__).resolve().parent / "plants"
-RUNNER = ROOT / "target/release/adhdp-run"
 # rotary-precise.toml's plant: held to +-0.02 rad, started within a fifth of the default range;
 # pendulum-precise.toml's: held to +-0.01 rad from 0.002 rad.
 PRECISE = {"alpha_max": 0.02, "start_spread": 0.2}

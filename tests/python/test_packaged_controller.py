@@ -9,12 +9,11 @@ import subprocess
 import zipfile
 
 import pytest
-from conftest import DIST, ROOT
+from conftest import DIST, ROOT, RUNNER
 from fmpy.validation import validate_fmu
 from pendubot_adhdp.cosim import coupled_run
 from pendubot_adhdp.handle import Fmu, FmuError
 
-RUNNER = ROOT / "target" / "release" / "adhdp-run"
 INTERFACES = ROOT / "interfaces"
 
 

@@ -13,9 +13,8 @@ from pathlib import Path
 
 import pytest
 import sweep
-from conftest import ROOT
+from conftest import ROOT, RUNNER
 
-RUNNER = str(ROOT / "target" / "release" / "adhdp-run")
 GRID = [
     "--grid",
     "lambda=0,0.85",
