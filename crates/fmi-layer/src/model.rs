@@ -106,10 +106,10 @@ vocabulary! {
 }
 
 impl VarType {
-    /// A Real of `unit` with an optional start value and no display unit or bounds (see
-    /// [`Variable::display_unit`] and [`Variable::real_range`]).
-    pub fn real(unit: Option<&'static str>, start: Option<f64>) -> Self {
-        Self::Real { unit: unit.map(Name::from), display_unit: None, min: None, max: None, start }
+    /// A Real with an optional start value and no unit, display unit or bounds (set on the row:
+    /// [`Variable::unit`], [`Variable::display_unit`] and [`Variable::real_range`]).
+    pub fn real(start: Option<f64>) -> Self {
+        Self::Real { unit: None, display_unit: None, min: None, max: None, start }
     }
 
     pub fn base(&self) -> BaseType {
@@ -281,7 +281,7 @@ impl<M> Variable<M> {
 
     /// A fixed Real parameter with a start value; see [`Self::tunable`] and [`Self::unit`].
     pub fn real_parameter(name: impl Into<Name>, vr: u32, start: f64, description: impl Into<String>) -> Self {
-        Self::parameter(name, vr, VarType::real(None, Some(start)), description)
+        Self::parameter(name, vr, VarType::real(Some(start)), description)
     }
 
     pub fn integer_parameter(name: impl Into<Name>, vr: u32, start: i32, description: impl Into<String>) -> Self {
@@ -317,7 +317,7 @@ impl<M> Variable<M> {
 
     /// A continuous Real input with a start value.
     pub fn real_input(name: impl Into<Name>, vr: u32, start: f64, description: impl Into<String>) -> Self {
-        Self::new(name, vr, Causality::Input, Variability::Continuous, VarType::real(None, Some(start)), description)
+        Self::new(name, vr, Causality::Input, Variability::Continuous, VarType::real(Some(start)), description)
     }
 
     /// A Boolean input with a start value (discrete).
@@ -356,7 +356,7 @@ impl<M> Variable<M> {
     fn calculated_local(name: impl Into<Name>, vr: u32, description: impl Into<String>) -> Self {
         Self {
             initial: Some(Initial::Calculated),
-            ..Self::new(name, vr, Causality::Local, Variability::Continuous, VarType::real(None, None), description)
+            ..Self::new(name, vr, Causality::Local, Variability::Continuous, VarType::real(None), description)
         }
     }
 
@@ -380,7 +380,7 @@ impl<M> Variable<M> {
         variability: Variability,
         description: impl Into<String>,
     ) -> Self {
-        Self::output(name, vr, variability, VarType::real(None, None), description)
+        Self::output(name, vr, variability, VarType::real(None), description)
     }
 
     /// Reads and writes the variable through `get` and `set`, closures over the model.

@@ -64,11 +64,11 @@ impl Model for Probe {
         let mut energy = Variable::real_output("energy", 14, Variability::Fixed, "k, calculated");
         energy.causality = Causality::CalculatedParameter;
         vec![
-            Variable::output("x", 0, Variability::Continuous, VarType::real(None, Some(1.0)), "a state, initial exact")
+            Variable::output("x", 0, Variability::Continuous, VarType::real(Some(1.0)), "a state, initial exact")
                 .exact()
                 .depends_on_inputs(&[])
                 .read(|s: &Probe| s.x),
-            Variable::output("v", 1, Variability::Continuous, VarType::real(None, None), "a state, calculated")
+            Variable::output("v", 1, Variability::Continuous, VarType::real(None), "a state, calculated")
                 .initially_from(&[])
                 .depends_on_inputs(&[])
                 .read(|s: &Probe| s.v),
@@ -115,7 +115,7 @@ impl Model for Probe {
                 .depends_on_inputs(&[])
                 .read(|s: &Probe| s.positive),
             energy.initially_from(&["k"]).read(|s: &Probe| s.k),
-            Variable::output("pi", 15, Variability::Constant, VarType::real(None, Some(3.5)), "a constant")
+            Variable::output("pi", 15, Variability::Constant, VarType::real(Some(3.5)), "a constant")
                 .exact()
                 .depends_on_inputs(&[])
                 .read(|_: &Probe| 3.5),

@@ -364,7 +364,7 @@ fn model_description_lists_model_categories_and_checks_the_table() {
     vars[1].vr = X;
     assert!(fmi_layer::xml::check_variable_table(&info, &vars).unwrap_err().contains("used twice"));
     let mut vars = Ramp::variables();
-    vars[0].ty = fmi_layer::VarType::real(Some("furlong"), None);
+    vars[0] = vars[0].clone().unit(Some("furlong"));
     assert!(fmi_layer::xml::check_variable_table(&info, &vars).unwrap_err().contains("furlong"));
     // Every variable is bound, every settable one has a setter, and outputs have none.
     let mut vars = Ramp::variables();

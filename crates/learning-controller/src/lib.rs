@@ -226,10 +226,10 @@ impl Signals {
         );
         let mut outputs: Vec<(Producer, Variable)> = Vec::new();
         for (j, (action, actuator)) in self.actions.iter().zip(&self.actuators).enumerate() {
-            outputs.push((Producer::Every, output(action.clone(), VarType::real(None, Some(0.0)), "Continuous action before the sign: the action network's output in (-1, 1) after this step's training (adhdp, hdp), -Kx/tau_max (model_lqr)").read(move |s| s.action(j).0)));
+            outputs.push((Producer::Every, output(action.clone(), VarType::real(Some(0.0)), "Continuous action before the sign: the action network's output in (-1, 1) after this step's training (adhdp, hdp), -Kx/tau_max (model_lqr)").read(move |s| s.action(j).0)));
             outputs.push((
                 Producer::Every,
-                output(actuator.name.clone(), VarType::real(None, Some(0.0)), actuator.description.clone())
+                output(actuator.name.clone(), VarType::real(Some(0.0)), actuator.description.clone())
                     .unit(actuator.unit.clone())
                     .read(move |s| s.action(j).1),
             ));
@@ -256,7 +256,7 @@ impl Signals {
             for (k, gain) in self.gains.iter().enumerate() {
                 let (j, i) = (k / n, k % n);
                 vars.push(
-                    output(gain.name.clone(), VarType::real(None, Some(0.0)), gain.description.clone())
+                    output(gain.name.clone(), VarType::real(Some(0.0)), gain.description.clone())
                         .unit(gain.unit.clone())
                         .read(move |s| {
                             s.learner().and_then(|l| l.gain()).and_then(|g| g.get((j, i)).copied()).unwrap_or(0.0)
@@ -326,7 +326,7 @@ fn output(name: impl Into<Name>, ty: VarType, description: impl Into<String>) ->
 }
 
 fn real_out(name: &'static str, unit: Option<&'static str>, start: f64, doc: &'static str) -> Variable {
-    output(name, VarType::real(unit, Some(start)), doc)
+    output(name, VarType::real(Some(start)), doc).unit(unit)
 }
 
 fn int_out(name: &'static str, start: i32, doc: &'static str) -> Variable {
