@@ -115,18 +115,24 @@ fn start(cb: &Fmi2CallbackFunctions) -> Fmi2Component {
     }
 }
 
+/// One value of `vr` through the layer's body of every get and set, as FMI 2.0's exports call it.
+///
+/// # Safety
+/// `c` is an instance of `Ramp` and the transfer's pointer is valid for one value.
+unsafe fn one(c: Fmi2Component, function: &'static str, vr: &u32, transfer: impl b::Transfer<Ramp>) -> Fmi2Status {
+    unsafe { b::values::<Ramp>(c, function, e::ARRAYS, vr, 1, transfer, e::unguarded) }
+}
+
 fn x(c: Fmi2Component) -> Result<f64, Fmi2Status> {
     let mut v = f64::NAN;
-    match unsafe { b::values::<Ramp>(c, "fmi2GetReal", e::ARRAYS, &X, 1, b::Get(&mut v, b::read_real), e::unguarded) } {
+    match unsafe { one(c, "fmi2GetReal", &X, b::Get(&mut v, b::read_real)) } {
         Fmi2Status::Ok => Ok(v),
         s => Err(s),
     }
 }
 
 fn set_mode(c: Fmi2Component, mode: i32) -> Fmi2Status {
-    unsafe {
-        b::values::<Ramp>(c, "fmi2SetInteger", e::ARRAYS, &MODE, 1, b::Set(&mode, b::write_integer), e::unguarded)
-    }
+    unsafe { one(c, "fmi2SetInteger", &MODE, b::Set(&mode, b::write_integer)) }
 }
 
 #[test]
@@ -198,49 +204,20 @@ fn tunable_and_string_variables() {
     unsafe {
         let c = instantiated(&cb);
         let label = CString::new("étiquette").unwrap();
-        assert_eq!(
-            b::values::<Ramp>(
-                c,
-                "fmi2SetString",
-                e::ARRAYS,
-                &LABEL,
-                1,
-                b::Set(&label.as_ptr(), b::write_string),
-                e::unguarded
-            ),
-            Fmi2Status::Ok
-        );
+        assert_eq!(one(c, "fmi2SetString", &LABEL, b::Set(&label.as_ptr(), b::write_string)), Fmi2Status::Ok);
         let bad = [0xc3u8, 0x28, 0].as_ptr() as *const c_char;
-        assert_eq!(
-            b::values::<Ramp>(c, "fmi2SetString", e::ARRAYS, &LABEL, 1, b::Set(&bad, b::write_string), e::unguarded),
-            Fmi2Status::Error
-        );
+        assert_eq!(one(c, "fmi2SetString", &LABEL, b::Set(&bad, b::write_string)), Fmi2Status::Error);
         assert_eq!(b::enter_initialization_mode::<Ramp>(c, "fmi2EnterInitializationMode"), Fmi2Status::Ok);
         assert_eq!(b::exit_initialization_mode::<Ramp>(c, "fmi2ExitInitializationMode"), Fmi2Status::Ok);
         let mut out: *const c_char = std::ptr::null();
-        assert_eq!(
-            b::values::<Ramp>(c, "fmi2GetString", e::ARRAYS, &LABEL, 1, b::Get(&mut out, b::read_string), e::unguarded),
-            Fmi2Status::Ok
-        );
+        assert_eq!(one(c, "fmi2GetString", &LABEL, b::Get(&mut out, b::read_string)), Fmi2Status::Ok);
         assert_eq!(std::ffi::CStr::from_ptr(out).to_str().unwrap(), "étiquette");
         assert_eq!(
-            b::values::<Ramp>(
-                c,
-                "fmi2SetString",
-                e::ARRAYS,
-                &LABEL,
-                1,
-                b::Set(&label.as_ptr(), b::write_string),
-                e::unguarded
-            ),
+            one(c, "fmi2SetString", &LABEL, b::Set(&label.as_ptr(), b::write_string)),
             Fmi2Status::Error,
             "fixed after init"
         );
-        assert_eq!(
-            b::values::<Ramp>(c, "fmi2SetReal", e::ARRAYS, &K, 1, b::Set(&2.0, b::write_real), e::unguarded),
-            Fmi2Status::Ok,
-            "tunable after init"
-        );
+        assert_eq!(one(c, "fmi2SetReal", &K, b::Set(&2.0, b::write_real)), Fmi2Status::Ok, "tunable after init");
         assert_eq!(b::do_step::<Ramp>(c, "fmi2DoStep", 0.0, 0.5), Fmi2Status::Ok);
         assert_eq!(x(c), Ok(1.0));
         b::free_instance::<Ramp>(c);
@@ -288,31 +265,13 @@ fn an_enumeration_is_declared_once_and_takes_only_its_items() {
     unsafe {
         let c = instantiated(&cb);
         assert_eq!(b::enter_initialization_mode::<Ramp>(c, "fmi2EnterInitializationMode"), Fmi2Status::Ok);
-        assert_eq!(
-            b::values::<Ramp>(c, "fmi2SetInteger", e::ARRAYS, &SHAPE, 1, b::Set(&1, b::write_integer), e::unguarded),
-            Fmi2Status::Ok
-        );
+        assert_eq!(one(c, "fmi2SetInteger", &SHAPE, b::Set(&1, b::write_integer)), Fmi2Status::Ok);
         for bad in [2, -1, i32::MAX] {
-            assert_eq!(
-                b::values::<Ramp>(
-                    c,
-                    "fmi2SetInteger",
-                    e::ARRAYS,
-                    &SHAPE,
-                    1,
-                    b::Set(&bad, b::write_integer),
-                    e::unguarded
-                ),
-                Fmi2Status::Error,
-                "{bad}"
-            );
+            assert_eq!(one(c, "fmi2SetInteger", &SHAPE, b::Set(&bad, b::write_integer)), Fmi2Status::Error, "{bad}");
         }
         assert_eq!(b::exit_initialization_mode::<Ramp>(c, "fmi2ExitInitializationMode"), Fmi2Status::Ok);
         let mut v = -1;
-        assert_eq!(
-            b::values::<Ramp>(c, "fmi2GetInteger", e::ARRAYS, &SHAPE, 1, b::Get(&mut v, b::read_integer), e::unguarded),
-            Fmi2Status::Ok
-        );
+        assert_eq!(one(c, "fmi2GetInteger", &SHAPE, b::Get(&mut v, b::read_integer)), Fmi2Status::Ok);
         assert_eq!(v, 1, "a refused value changes nothing");
         b::free_instance::<Ramp>(c);
     }
