@@ -389,7 +389,13 @@ fn model_exchange_reports_the_failure_event_through_update_discrete_states() {
         let mut flags = [9u8; 5];
         let mut next = f64::NAN;
         let [a, b, d, e, f] = &mut flags;
-        assert_eq!(p.raw.sym::<Update>("fmi3UpdateDiscreteStates")(c, a, b, d, e, f, &mut next), Status::Ok);
+        let update = p.raw.sym::<Update>("fmi3UpdateDiscreteStates");
+        // A null out-argument is refused by its name before the event is handled.
+        assert_eq!(update(c, a, b, d, null_mut(), f, &mut next), Status::Error);
+        p.expect_error(&["valuesOfContinuousStatesChanged is a null pointer"]);
+        assert_eq!(update(c, a, b, d, e, f, null_mut()), Status::Error);
+        p.expect_error(&["nextEventTime is a null pointer"]);
+        assert_eq!(update(c, a, b, d, e, f, &mut next), Status::Ok);
         assert_eq!(flags, [0, 0, 0, 0, 1], "the next trial is a time event");
         assert!((next - 0.26).abs() < 1e-12);
     }
