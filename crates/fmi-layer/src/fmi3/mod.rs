@@ -122,9 +122,9 @@ macro_rules! export_fmi3 {
             }
 
             $crate::typed_values! { Fmi3Status, I; (vr, nvr, nv: usize) => e::ARRAYS, e::scalars(nvr, nv);
-                fmi3GetFloat64, fmi3SetFloat64: f64 => b::read_real, b::write_real;
-                fmi3GetInt32, fmi3SetInt32: i32 => b::read_integer, b::write_integer;
-                fmi3GetInt64, fmi3SetInt64: i64 => b::read_int64, b::write_int64;
+                fmi3GetFloat64, fmi3SetFloat64: Fmi3Float64 => b::read_real, b::write_real;
+                fmi3GetInt32, fmi3SetInt32: Fmi3Int32 => b::read_integer, b::write_integer;
+                fmi3GetInt64, fmi3SetInt64: Fmi3Int64 => b::read_int64, b::write_int64;
                 fmi3GetBoolean, fmi3SetBoolean: Fmi3Boolean => e::read_boolean, e::write_boolean;
                 fmi3GetString, fmi3SetString: Fmi3String => b::read_string, b::write_string;
             }
