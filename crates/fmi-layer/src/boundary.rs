@@ -32,45 +32,45 @@ macro_rules! forward {
     )*};
 }
 
-/// The continuous-time calls of Model Exchange, inside `export_fmi2!` and `export_fmi3!`: both
-/// standards give each the same C signature and body under their own names, listed in this
-/// order after the status, instance and Boolean types.
+/// The calls FMI 2.0 and FMI 3.0 give the same C signature and body, each under its own name: a
+/// row per call, its FMI 2.0 name, its FMI 3.0 name, its parameters and the body of this module it
+/// forwards to. `export_fmi2!` exports the `fmi2` column and `export_fmi3!` the `fmi3` one, each
+/// with its standard's status, instance, Boolean, FMU-state and byte types.
 #[doc(hidden)]
 #[macro_export]
-macro_rules! continuous_time {
-    ($status:ty, $c:ty, $boolean:ty; $enter:ident, $completed:ident, $set_time:ident, $set_states:ident,
-        $get_derivatives:ident, $get_indicators:ident, $get_states:ident, $get_nominals:ident $(,)?) => {
-        $crate::forward! { $status;
-            $enter(c: $c) => $crate::boundary::enter_continuous_time_mode();
-            $completed(c: $c, _prior: $boolean, enter: *mut $boolean, end: *mut $boolean)
-                => $crate::boundary::completed_integrator_step(enter, end);
-            $set_time(c: $c, time: f64) => $crate::boundary::set_time(time);
-            $set_states(c: $c, x: *const f64, nx: usize) => $crate::boundary::set_continuous_states(x, nx);
-            $get_derivatives(c: $c, dx: *mut f64, nx: usize) => $crate::boundary::get_derivatives(dx, nx);
-            $get_indicators(c: $c, z: *mut f64, ni: usize) => $crate::boundary::get_event_indicators(z, ni);
-            $get_states(c: $c, x: *mut f64, nx: usize) => $crate::boundary::get_continuous_states(x, nx);
-            $get_nominals(c: $c, x: *mut f64, nx: usize) => $crate::boundary::get_nominals_of_continuous_states(x, nx);
+macro_rules! shared_exports {
+    ($column:ident: $status:ty, $c:ty, $boolean:ty, $state:ty, $byte:ty) => {
+        $crate::shared_exports! { @$column $status;
+            fmi2EnterContinuousTimeMode fmi3EnterContinuousTimeMode(c: $c) => enter_continuous_time_mode();
+            fmi2CompletedIntegratorStep fmi3CompletedIntegratorStep(
+                c: $c, _prior: $boolean, enter: *mut $boolean, end: *mut $boolean
+            ) => completed_integrator_step(enter, end);
+            fmi2SetTime fmi3SetTime(c: $c, time: f64) => set_time(time);
+            fmi2SetContinuousStates fmi3SetContinuousStates(c: $c, x: *const f64, nx: usize)
+                => set_continuous_states(x, nx);
+            fmi2GetDerivatives fmi3GetContinuousStateDerivatives(c: $c, dx: *mut f64, nx: usize)
+                => get_derivatives(dx, nx);
+            fmi2GetEventIndicators fmi3GetEventIndicators(c: $c, z: *mut f64, ni: usize) => get_event_indicators(z, ni);
+            fmi2GetContinuousStates fmi3GetContinuousStates(c: $c, x: *mut f64, nx: usize)
+                => get_continuous_states(x, nx);
+            fmi2GetNominalsOfContinuousStates fmi3GetNominalsOfContinuousStates(c: $c, x: *mut f64, nx: usize)
+                => get_nominals_of_continuous_states(x, nx);
+            fmi2GetFMUstate fmi3GetFMUState(c: $c, s: *mut $state) => get_fmu_state(s);
+            fmi2SetFMUstate fmi3SetFMUState(c: $c, s: $state) => set_fmu_state(s);
+            fmi2FreeFMUstate fmi3FreeFMUState(c: $c, s: *mut $state) => free_fmu_state(s);
+            fmi2SerializedFMUstateSize fmi3SerializedFMUStateSize(c: $c, s: $state, size: *mut usize)
+                => serialized_fmu_state_size(s, size);
+            fmi2SerializeFMUstate fmi3SerializeFMUState(c: $c, s: $state, bytes: *mut $byte, size: usize)
+                => serialize_fmu_state(s, bytes.cast(), size);
+            fmi2DeSerializeFMUstate fmi3DeserializeFMUState(c: $c, bytes: *const $byte, size: usize, s: *mut $state)
+                => deserialize_fmu_state(bytes.cast(), size, s);
         }
     };
-}
-
-/// The FMU-state calls, as [`continuous_time!`]: the same signatures and bodies in both standards,
-/// listed in this order after the status, instance, state and byte types.
-#[doc(hidden)]
-#[macro_export]
-macro_rules! fmu_state {
-    ($status:ty, $c:ty, $state:ty, $byte:ty; $get:ident, $set:ident, $free:ident, $size:ident, $serialize:ident,
-        $deserialize:ident $(,)?) => {
-        $crate::forward! { $status;
-            $get(c: $c, s: *mut $state) => $crate::boundary::get_fmu_state(s);
-            $set(c: $c, s: $state) => $crate::boundary::set_fmu_state(s);
-            $free(c: $c, s: *mut $state) => $crate::boundary::free_fmu_state(s);
-            $size(c: $c, s: $state, size: *mut usize) => $crate::boundary::serialized_fmu_state_size(s, size);
-            $serialize(c: $c, s: $state, bytes: *mut $byte, size: usize)
-                => $crate::boundary::serialize_fmu_state(s, bytes.cast(), size);
-            $deserialize(c: $c, bytes: *const $byte, size: usize, s: *mut $state)
-                => $crate::boundary::deserialize_fmu_state(bytes.cast(), size, s);
-        }
+    (@fmi2 $status:ty; $($fmi2:ident $fmi3:ident($($parameters:tt)*) => $body:ident($($call:expr),*);)*) => {
+        $crate::forward! { $status; $($fmi2($($parameters)*) => $crate::boundary::$body($($call),*);)* }
+    };
+    (@fmi3 $status:ty; $($fmi2:ident $fmi3:ident($($parameters:tt)*) => $body:ident($($call:expr),*);)*) => {
+        $crate::forward! { $status; $($fmi3($($parameters)*) => $crate::boundary::$body($($call),*);)* }
     };
 }
 
@@ -84,17 +84,19 @@ macro_rules! typed_values {
         $($get:ident, $set:ident: $t:ty => $read:path, $write:path;)*) => {$(
         $crate::typed_values!(@pair $status, $c, $counts, $names, $guard, $get, $set, $t, $read, $write);
     )*};
-    (@pair $status:ty, $c:ty, ($vr:ident, $n:ident $(, $extra:ident: $extra_ty:ty)*), $names:expr, $guard:expr,
+    (@pair $status:ty, $c:ty, $counts:tt, $names:expr, $guard:expr,
         $get:ident, $set:ident, $t:ty, $read:path, $write:path) => {
+        $crate::typed_values!(@one $status, $c, $counts, $names, $guard, $get(*mut $t) => Get($read));
+        $crate::typed_values!(@one $status, $c, $counts, $names, $guard, $set(*const $t) => Set($write));
+    };
+    (@one $status:ty, $c:ty, ($vr:ident, $n:ident $(, $extra:ident: $extra_ty:ty)*), $names:expr, $guard:expr,
+        $name:ident($array:ty) => $transfer:ident($move:path)) => {
         #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $get(c: $c, $vr: *const u32, $n: usize, v: *mut $t $(, $extra: $extra_ty)*) -> $status {
-            let transfer = $crate::boundary::Get(v, $read);
-            unsafe { $crate::boundary::values::<M>(c, stringify!($get), $names, $vr, $n, transfer, $guard) }
-        }
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $set(c: $c, $vr: *const u32, $n: usize, v: *const $t $(, $extra: $extra_ty)*) -> $status {
-            let transfer = $crate::boundary::Set(v, $write);
-            unsafe { $crate::boundary::values::<M>(c, stringify!($set), $names, $vr, $n, transfer, $guard) }
+        pub unsafe extern "C" fn $name(
+            c: $c, $vr: *const u32, $n: usize, v: $array $(, $extra: $extra_ty)*
+        ) -> $status {
+            let transfer = $crate::boundary::$transfer(v, $move);
+            unsafe { $crate::boundary::values::<M>(c, stringify!($name), $names, $vr, $n, transfer, $guard) }
         }
     };
 }

@@ -56,14 +56,7 @@ macro_rules! export_fmi2 {
                 fmi2GetBoolean, fmi2SetBoolean: Fmi2Boolean => b::read_boolean, b::write_boolean;
                 fmi2GetString, fmi2SetString: Fmi2String => b::read_string, b::write_string;
             }
-            $crate::fmu_state! { Fmi2Status, C, Fmi2FmuState, Fmi2Byte;
-                fmi2GetFMUstate, fmi2SetFMUstate, fmi2FreeFMUstate, fmi2SerializedFMUstateSize, fmi2SerializeFMUstate,
-                fmi2DeSerializeFMUstate,
-            }
-            $crate::continuous_time! { Fmi2Status, C, Fmi2Boolean;
-                fmi2EnterContinuousTimeMode, fmi2CompletedIntegratorStep, fmi2SetTime, fmi2SetContinuousStates,
-                fmi2GetDerivatives, fmi2GetEventIndicators, fmi2GetContinuousStates, fmi2GetNominalsOfContinuousStates,
-            }
+            $crate::shared_exports!(fmi2: Fmi2Status, C, Fmi2Boolean, Fmi2FmuState, Fmi2Byte);
             $crate::forward! { Fmi2Status;
                 fmi2SetDebugLogging(c: C, on: Fmi2Boolean, n: usize, cats: *const Fmi2String)
                     => b::set_debug_logging(on != FMI2_FALSE, n, cats);

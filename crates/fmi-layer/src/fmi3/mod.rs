@@ -128,15 +128,7 @@ macro_rules! export_fmi3 {
                 fmi3GetBoolean, fmi3SetBoolean: Fmi3Boolean => e::read_boolean, e::write_boolean;
                 fmi3GetString, fmi3SetString: Fmi3String => b::read_string, b::write_string;
             }
-            $crate::fmu_state! { Fmi3Status, I, Fmi3FmuState, Fmi3Byte;
-                fmi3GetFMUState, fmi3SetFMUState, fmi3FreeFMUState, fmi3SerializedFMUStateSize, fmi3SerializeFMUState,
-                fmi3DeserializeFMUState,
-            }
-            $crate::continuous_time! { Fmi3Status, I, Fmi3Boolean;
-                fmi3EnterContinuousTimeMode, fmi3CompletedIntegratorStep, fmi3SetTime, fmi3SetContinuousStates,
-                fmi3GetContinuousStateDerivatives, fmi3GetEventIndicators, fmi3GetContinuousStates,
-                fmi3GetNominalsOfContinuousStates,
-            }
+            $crate::shared_exports!(fmi3: Fmi3Status, I, Fmi3Boolean, Fmi3FmuState, Fmi3Byte);
             $crate::forward! { Fmi3Status;
                 fmi3SetDebugLogging(c: I, on: Fmi3Boolean, n: usize, cats: *const Fmi3String)
                     => b::set_debug_logging(on != FMI3_FALSE, n, cats);
