@@ -77,7 +77,6 @@ macro_rules! export_fmi2 {
                 fmi2Terminate(c: C) => b::terminate();
                 fmi2Reset(c: C) => b::reset();
 
-
                 fmi2GetDirectionalDerivative(
                     c: C,
                     unknowns: Vr,

@@ -139,7 +139,6 @@ macro_rules! export_fmi3 {
                 fmi3Terminate(c: I) => b::terminate();
                 fmi3Reset(c: I) => b::reset();
 
-
                 fmi3UpdateDiscreteStates(
                     c: I,
                     needs_update: *mut Fmi3Boolean,
