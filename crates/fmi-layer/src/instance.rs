@@ -12,8 +12,8 @@ use crate::capabilities::{ADJOINT_DERIVATIVES, DIRECTIONAL_DERIVATIVES};
 pub use crate::dialect::{Call, CallTable, Dialect, Values};
 use crate::log::{Log, Logger, c_string};
 use crate::model::{
-    Access, Causality, Declaration, EventUpdate, Experiment, Initial, InstantiateContext, Interface, Model, Named,
-    StepError, Token, VarType, Variability, Variable, is_item_value, is_state,
+    Access, Causality, Declaration, DerivativeRequest, EventUpdate, Experiment, Initial, InstantiateContext, Interface,
+    Model, Named, StepError, Token, VarType, Variability, Variable, is_item_value, is_state,
 };
 use crate::state::{self, Phase, Snapshot};
 use crate::status::Status;
@@ -741,7 +741,8 @@ impl<M: Model> Core<M> {
             return Err(log.error(&format!("dvKnown[{i}] = {} is not finite", seed[i])));
         }
         let mut result = vec![0.0; out.len()];
-        self.model.directional_derivative(unknowns, knowns, seed, &mut result).map_err(|m| log.error(&m))?;
+        let request = DerivativeRequest { unknowns, knowns, seed };
+        self.model.directional_derivative(request, &mut result).map_err(|m| log.error(&m))?;
         if let Some(i) = result.iter().position(|v| !v.is_finite()) {
             return Err(log.error(&format!("the directional derivative of unknown {i} is not finite here")));
         }

@@ -596,6 +596,16 @@ pub struct InstantiateContext {
     pub resource_dir: Option<PathBuf>,
 }
 
+/// What [`Model::directional_derivative`] is asked for, once the layer has checked it: the
+/// unknowns are state derivatives or Real outputs, the knowns continuous states or Real inputs,
+/// and the seed is finite, one entry per known.
+#[derive(Clone, Copy, Debug)]
+pub struct DerivativeRequest<'a> {
+    pub unknowns: &'a [u32],
+    pub knowns: &'a [u32],
+    pub seed: &'a [f64],
+}
+
 /// The experiment set up by fmi2SetupExperiment.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Experiment {
@@ -691,16 +701,9 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
         false
     }
 
-    /// `out = J seed`: the directional derivative of the `unknowns` (state derivatives and Real
-    /// outputs) along `seed` in the `knowns` (continuous states and Real inputs), at the current
-    /// state and inputs. The layer has checked the references and the values.
-    fn directional_derivative(
-        &self,
-        _unknowns: &[u32],
-        _knowns: &[u32],
-        _seed: &[f64],
-        _out: &mut [f64],
-    ) -> Result<(), String> {
+    /// `out = J seed`: the directional derivative of the request's unknowns along its seed, at the
+    /// current state and inputs; `out` has one entry per unknown.
+    fn directional_derivative(&self, _request: DerivativeRequest<'_>, _out: &mut [f64]) -> Result<(), String> {
         Err("this FMU provides no directional derivatives".into())
     }
 

@@ -6,8 +6,8 @@
 
 use fmi_conformance::{Description, Fmu, Interface, Report, State};
 use fmi_layer::{
-    Causality, EventUpdate, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, VarType, Variability,
-    Variable,
+    Causality, DerivativeRequest, EventUpdate, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError,
+    VarType, Variability, Variable,
 };
 use serde::{Deserialize, Serialize};
 
@@ -177,13 +177,8 @@ impl Model for Probe {
         true
     }
 
-    fn directional_derivative(
-        &self,
-        unknowns: &[u32],
-        knowns: &[u32],
-        seed: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), String> {
+    fn directional_derivative(&self, request: DerivativeRequest<'_>, out: &mut [f64]) -> Result<(), String> {
+        let DerivativeRequest { unknowns, knowns, seed } = request;
         // d(der(x), der(v), y)/d(x, v, u).
         let column = |known: u32| -> [f64; 3] {
             match known {

@@ -9,8 +9,8 @@
 
 use fmi_layer::model::work;
 use fmi_layer::{
-    Causality, EventUpdate, Experiment, InstantiateContext, Interface, Log, Model, ModelInfo, Named, StepError,
-    VarType, Variability, Variable,
+    Causality, DerivativeRequest, EventUpdate, Experiment, InstantiateContext, Interface, Log, Model, ModelInfo, Named,
+    StepError, VarType, Variability, Variable,
 };
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
@@ -65,8 +65,7 @@ pub trait PlantDeclaration: Clone + std::fmt::Debug + Send + Sync + 'static {
 
     const MODEL_IDENTIFIER: &'static str;
     const DESCRIPTION: &'static str;
-    const DEFAULT_STEP_SIZE: f64;
-    const DEFAULT_STOP_TIME: f64;
+    const DEFAULT_EXPERIMENT: crate::DefaultExperiment;
     /// The actuator input: name, unit and description.
     const INPUT: (&'static str, &'static str, &'static str);
     const STATES: [StateSignal; 4];
@@ -142,7 +141,7 @@ impl<D: PlantDeclaration> PlantSlave<D> {
 
 impl<D: PlantDeclaration> Model for PlantSlave<D> {
     fn info() -> ModelInfo {
-        crate::info::model_info(D::MODEL_IDENTIFIER, D::DESCRIPTION, D::DEFAULT_STEP_SIZE, D::DEFAULT_STOP_TIME)
+        crate::info::model_info(D::MODEL_IDENTIFIER, D::DESCRIPTION, D::DEFAULT_EXPERIMENT)
     }
 
     fn variables() -> Vec<PlantVariable<D>> {
@@ -268,16 +267,10 @@ impl<D: PlantDeclaration> Model for PlantSlave<D> {
     /// ([`PlantLayout::directional_derivative`]). With sensor noise the state outputs are the
     /// state times a random factor drawn at each step: they have no derivative, and a request for
     /// one is refused (the state derivatives keep theirs).
-    fn directional_derivative(
-        &self,
-        unknowns: &[u32],
-        knowns: &[u32],
-        seed: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), String> {
+    fn directional_derivative(&self, request: DerivativeRequest<'_>, out: &mut [f64]) -> Result<(), String> {
         let layout = self.layout;
         let noise = D::sensor_noise(&self.config);
-        if noise != 0.0 && unknowns.iter().any(|&vr| layout.is_state_output(vr)) {
+        if noise != 0.0 && request.unknowns.iter().any(|&vr| layout.is_state_output(vr)) {
             return Err(format!(
                 "the measured outputs carry sensor noise (sensor_noise = {noise}): they have no derivative; \
                  ask for the state derivatives {} .. {} instead",
@@ -286,7 +279,7 @@ impl<D: PlantDeclaration> Model for PlantSlave<D> {
             ));
         }
         let j = self.plant.jacobian(self.input);
-        layout.directional_derivative(|r, c| j[(r, c)], unknowns, knowns, seed, out);
+        layout.directional_derivative(|r, c| j[(r, c)], request, out);
         Ok(())
     }
 
@@ -401,11 +394,10 @@ impl PlantLayout {
     fn directional_derivative(
         &self,
         partial: impl Fn(usize, usize) -> f64,
-        unknowns: &[u32],
-        knowns: &[u32],
-        seed: &[f64],
+        request: DerivativeRequest,
         out: &mut [f64],
     ) {
+        let DerivativeRequest { unknowns, knowns, seed } = request;
         let in_block = |vr: u32, first: u32| (first..first + 4).contains(&vr).then(|| (vr - first) as usize);
         let column = |vr: u32| if vr == self.input_vr { 4 } else { (vr - self.state_vr) as usize };
         for (o, &unknown) in out.iter_mut().zip(unknowns) {
