@@ -34,40 +34,54 @@ impl Interface {
     }
 }
 
-/// A state of the standards' state machines (FMI 3.0's Step Mode is FMI 2.0's Step Complete).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum State {
-    StartEnd,
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepInProgress,
-    StepFailed,
-    StepCanceled,
-    EventMode,
-    ContinuousTimeMode,
-    Terminated,
-    Error,
-    Fatal,
+/// Declares [`State`] as a row per state: the words that name its column in the tables' header
+/// lines, and its name in the standards' text.
+macro_rules! states {
+    ($($state:ident: $($word:literal)|+ => $name:literal,)*) => {
+        /// A state of the standards' state machines (FMI 3.0's Step Mode is FMI 2.0's Step Complete).
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum State {
+            $($state,)*
+        }
+
+        impl State {
+            /// The state whose column a header word names.
+            fn of_column(word: &str) -> Option<Self> {
+                match word {
+                    $($($word)|+ => Some(Self::$state),)*
+                    _ => None,
+                }
+            }
+
+            /// The state's name in FMI 2.0's text.
+            fn text(self) -> &'static str {
+                match self {
+                    $(Self::$state => $name,)*
+                }
+            }
+        }
+    };
+}
+
+states! {
+    StartEnd: "start" => "start, end",
+    Instantiated: "inst" => "Instantiated",
+    InitializationMode: "init" => "Initialization Mode",
+    StepComplete: "stepComplete" | "step" => "Step Complete",
+    StepInProgress: "stepInProgress" => "Step In Progress",
+    StepFailed: "stepFailed" => "Step Failed",
+    StepCanceled: "stepCanceled" => "Step Canceled",
+    EventMode: "event" => "Event Mode",
+    ContinuousTimeMode: "continuousTime" => "Continuous-Time Mode",
+    Terminated: "terminated" => "Terminated",
+    Error: "error" => "Error",
+    Fatal: "fatal" => "Fatal",
 }
 
 impl State {
+    /// The state's name in `standard`'s text: FMI 3.0 calls Step Complete Step Mode.
     pub fn name(self, standard: Standard) -> &'static str {
-        match (self, standard) {
-            (Self::StepComplete, Standard::Fmi3) => "Step Mode",
-            (Self::StartEnd, _) => "start, end",
-            (Self::Instantiated, _) => "Instantiated",
-            (Self::InitializationMode, _) => "Initialization Mode",
-            (Self::StepComplete, _) => "Step Complete",
-            (Self::StepInProgress, _) => "Step In Progress",
-            (Self::StepFailed, _) => "Step Failed",
-            (Self::StepCanceled, _) => "Step Canceled",
-            (Self::EventMode, _) => "Event Mode",
-            (Self::ContinuousTimeMode, _) => "Continuous-Time Mode",
-            (Self::Terminated, _) => "Terminated",
-            (Self::Error, _) => "Error",
-            (Self::Fatal, _) => "Fatal",
-        }
+        if (self, standard) == (Self::StepComplete, Standard::Fmi3) { "Step Mode" } else { self.text() }
     }
 }
 
@@ -101,21 +115,8 @@ impl Table {
     /// column: `start` for start and end, `step` for FMI 3.0's Step Mode).
     pub fn columns(&self) -> Vec<State> {
         let header = self.text.lines().find_map(|l| l.strip_prefix("// function")).expect("a header line");
-        let column = |word: &str| match word {
-            "start" => StartEnd,
-            "inst" => Instantiated,
-            "init" => InitializationMode,
-            "stepComplete" | "step" => StepComplete,
-            "stepInProgress" => StepInProgress,
-            "stepFailed" => StepFailed,
-            "stepCanceled" => StepCanceled,
-            "event" => EventMode,
-            "continuousTime" => ContinuousTimeMode,
-            "terminated" => Terminated,
-            "error" => Error,
-            "fatal" => Fatal,
-            other => panic!("{}: unknown column {other}", self.source()),
-        };
+        let column =
+            |word: &str| State::of_column(word).unwrap_or_else(|| panic!("{}: unknown column {word}", self.source()));
         header.split_whitespace().map(column).collect()
     }
 
@@ -159,8 +160,6 @@ impl Table {
         self.legend.iter().find(|(c, _)| *c == m).map_or("?", |(_, text)| text)
     }
 }
-
-use State::*;
 
 const FMI2_LEGEND_CS: &[(char, &str)] = &[
     ('1', "for a variable with variability ≠ constant that has initial = exact or approx"),
@@ -244,6 +243,7 @@ pub fn table(standard: Standard, interface: Interface) -> &'static Table {
 
 #[cfg(test)]
 mod tests {
+    use super::State::*;
     use super::*;
 
     #[test]
@@ -271,5 +271,48 @@ mod tests {
         assert_eq!(FMI2_CS.cell("fmi2GetReal", StepFailed), Some(Cell::If('8')));
         assert_eq!(FMI2_ME.cell("fmi2SetReal", ContinuousTimeMode), Some(Cell::If('5')));
         assert_eq!(FMI2_ME.cell("fmi2DoStep", EventMode), None);
+    }
+
+    #[test]
+    fn the_columns_are_the_standards_states_under_their_names() {
+        let names = |t: &Table, standard| t.columns().into_iter().map(|s| s.name(standard)).collect::<Vec<_>>();
+        // FMI 2.0.5's tables head their columns so (sections 3.2.3 and 4.2.4); FMI 3.0.2 names its
+        // states in sections 2.3.1-2.3.5, 3.2.1 and 4.2.1.
+        assert_eq!(
+            names(&FMI2_CS, Standard::Fmi2),
+            [
+                "start, end",
+                "Instantiated",
+                "Initialization Mode",
+                "Step Complete",
+                "Step In Progress",
+                "Step Failed",
+                "Step Canceled",
+                "Terminated",
+                "Error",
+                "Fatal"
+            ]
+        );
+        assert_eq!(
+            names(&FMI2_ME, Standard::Fmi2),
+            [
+                "start, end",
+                "Instantiated",
+                "Initialization Mode",
+                "Event Mode",
+                "Continuous-Time Mode",
+                "Terminated",
+                "Error",
+                "Fatal"
+            ]
+        );
+        assert_eq!(
+            names(&FMI3_CS, Standard::Fmi3),
+            ["Instantiated", "Initialization Mode", "Event Mode", "Step Mode", "Terminated"]
+        );
+        assert_eq!(
+            names(&FMI3_ME, Standard::Fmi3),
+            ["Instantiated", "Initialization Mode", "Event Mode", "Continuous-Time Mode", "Terminated"]
+        );
     }
 }
