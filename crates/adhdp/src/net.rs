@@ -328,6 +328,10 @@ impl<const N: usize> Critic<N> {
 }
 
 impl<const N: usize> ModelNet<N> {
+    pub fn new(w1: SMatrix<f64, N, 5>, b1: SVector<f64, N>, w2: SMatrix<f64, 4, N>, b2: Vector4<f64>) -> Self {
+        Self { w1, b1, w2, b2 }
+    }
+
     pub fn zeros() -> Self {
         Self { w1: SMatrix::zeros(), b1: SVector::zeros(), w2: SMatrix::zeros(), b2: Vector4::zeros() }
     }

@@ -39,11 +39,50 @@ pub enum WeightsError {
     Mismatch(String),
 }
 
-/// The file form of a network of one hidden layer and one output ([`Net`]), under the names its
-/// file has for the hidden layer's weights and biases and the output's: nested lists (rows),
-/// readable and independent of the hidden size.
+/// How an array of a network stands in the weights file: a matrix as its rows, a vector as a list,
+/// a number as itself; read back checked against the network's size, under its name in the file.
+trait FileForm<T>: Sized {
+    fn of(value: &T) -> Self;
+    fn read(&self, name: &str) -> Result<T, WeightsError>;
+}
+
+impl<const R: usize, const C: usize> FileForm<SMatrix<f64, R, C>> for Vec<Vec<f64>> {
+    fn of(m: &SMatrix<f64, R, C>) -> Self {
+        rows(m)
+    }
+
+    fn read(&self, name: &str) -> Result<SMatrix<f64, R, C>, WeightsError> {
+        matrix(name, self)
+    }
+}
+
+impl<const R: usize> FileForm<SVector<f64, R>> for Vec<f64> {
+    fn of(v: &SVector<f64, R>) -> Self {
+        v.iter().copied().collect()
+    }
+
+    fn read(&self, name: &str) -> Result<SVector<f64, R>, WeightsError> {
+        vector(name, self)
+    }
+}
+
+impl FileForm<f64> for f64 {
+    fn of(x: &f64) -> Self {
+        *x
+    }
+
+    fn read(&self, _name: &str) -> Result<f64, WeightsError> {
+        Ok(*self)
+    }
+}
+
+/// The file form of a network of one hidden layer ([`Net`], [`ModelNet`]), under the names its
+/// file has for the hidden layer's weights and biases and the output layer's: nested lists
+/// (rows), readable and independent of the hidden size. The output layer's forms follow the
+/// network's outputs: a list and a number for one, rows and a list for several.
 macro_rules! net_weights {
-    ($(#[$doc:meta])* $name:ident, $net:literal: $w1:ident, $b1:ident, $w2:ident, $b2:ident) => {
+    ($(#[$doc:meta])* $name:ident, $file:literal, [$($generics:tt)*] $net:ty = $make:path:
+        $w1:ident, $b1:ident, $w2:ident: $w2_form:ty, $b2:ident: $b2_form:ty) => {
         $(#[$doc])*
         #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
         #[serde(deny_unknown_fields)]
@@ -51,27 +90,27 @@ macro_rules! net_weights {
             /// n_hidden rows of input weights.
             pub $w1: Vec<Vec<f64>>,
             pub $b1: Vec<f64>,
-            pub $w2: Vec<f64>,
-            pub $b2: f64,
+            pub $w2: $w2_form,
+            pub $b2: $b2_form,
         }
 
         impl $name {
-            fn of<const N: usize, const I: usize, O>(net: &Net<N, I, O>) -> Self {
+            fn of<$($generics)*>(net: &$net) -> Self {
                 Self {
-                    $w1: rows(&net.w1),
-                    $b1: net.b1.iter().copied().collect(),
-                    $w2: net.w2.iter().copied().collect(),
-                    $b2: net.b2,
+                    $w1: FileForm::of(&net.w1),
+                    $b1: FileForm::of(&net.b1),
+                    $w2: FileForm::of(&net.w2),
+                    $b2: FileForm::of(&net.b2),
                 }
             }
 
-            fn to_net<const N: usize, const I: usize, O>(&self) -> Result<Net<N, I, O>, WeightsError> {
-                let name = |field: &str| format!("{}.{field}", $net);
-                let net = Net::new(
-                    matrix(&name(stringify!($w1)), &self.$w1)?,
-                    vector(&name(stringify!($b1)), &self.$b1)?,
-                    vector(&name(stringify!($w2)), &self.$w2)?,
-                    self.$b2,
+            fn to_net<$($generics)*>(&self) -> Result<$net, WeightsError> {
+                let name = |field: &str| format!("{}.{field}", $file);
+                let net = $make(
+                    self.$w1.read(&name(stringify!($w1)))?,
+                    self.$b1.read(&name(stringify!($b1)))?,
+                    self.$w2.read(&name(stringify!($w2)))?,
+                    self.$b2.read(&name(stringify!($b2)))?,
                 );
                 finite(net.is_finite())?;
                 Ok(net)
@@ -82,24 +121,18 @@ macro_rules! net_weights {
 
 net_weights! {
     /// The action network: rows of 4 input weights.
-    ActorWeights, "actor": w1, b1, w2, b2
+    ActorWeights, "actor", [const N: usize, const I: usize, O] Net<N, I, O> = Net::new: w1, b1, w2: Vec<f64>, b2: f64
 }
 
 net_weights! {
     /// The critic network: rows of 5 input weights for adhdp's critic (x, then u), 4 for hdp's (x).
-    CriticWeights, "critic": v1, c1, v2, c2
+    CriticWeights, "critic", [const N: usize, const I: usize, O] Net<N, I, O> = Net::new: v1, c1, v2: Vec<f64>, c2: f64
 }
 
-/// HDP's model network.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ModelWeights {
-    /// n_hidden rows of 5 input weights (x, then tau / tau_max).
-    pub w1: Vec<Vec<f64>>,
-    pub b1: Vec<f64>,
-    /// 4 rows (one per state) of n_hidden weights.
-    pub w2: Vec<Vec<f64>>,
-    pub b2: Vec<f64>,
+net_weights! {
+    /// HDP's model network: n_hidden rows of 5 input weights (x, then tau / tau_max), and 4 rows
+    /// (one per state) of n_hidden output weights.
+    ModelWeights, "model", [const N: usize] ModelNet<N> = ModelNet::new: w1, b1, w2: Vec<Vec<f64>>, b2: Vec<f64>
 }
 
 /// The networks of adhdp and hdp, with what they were trained with.
@@ -265,28 +298,6 @@ pub(crate) fn finite(all_finite: bool) -> Result<(), WeightsError> {
     if all_finite { Ok(()) } else { Err(WeightsError::Mismatch("it holds non-finite weights".into())) }
 }
 
-impl ModelWeights {
-    fn of<const N: usize>(model: &ModelNet<N>) -> Self {
-        Self {
-            w1: rows(&model.w1),
-            b1: model.b1.iter().copied().collect(),
-            w2: rows(&model.w2),
-            b2: model.b2.iter().copied().collect(),
-        }
-    }
-
-    fn to_model<const N: usize>(&self) -> Result<ModelNet<N>, WeightsError> {
-        let model = ModelNet {
-            w1: matrix("model.w1", &self.w1)?,
-            b1: vector("model.b1", &self.b1)?,
-            w2: matrix("model.w2", &self.w2)?,
-            b2: vector("model.b2", &self.b2)?,
-        };
-        finite(model.is_finite())?;
-        Ok(model)
-    }
-}
-
 impl WeightsFile {
     fn new(algorithm: Algorithm, trials: u32, settled: bool) -> Self {
         Self {
@@ -370,7 +381,7 @@ impl WeightsFile {
     ) -> Result<(Actor<N>, Critic<N, 4>, ModelNet<N>), WeightsError> {
         let nets = self.networks_for::<N>(cfg)?;
         let model = nets.model.as_ref().ok_or(WeightsError::Mismatch("it holds no model network".into()))?;
-        Ok((nets.actor.to_net()?, nets.critic.to_net()?, model.to_model()?))
+        Ok((nets.actor.to_net()?, nets.critic.to_net()?, model.to_net()?))
     }
 
     pub fn parse(path: &str, text: &str) -> Result<Self, WeightsError> {
