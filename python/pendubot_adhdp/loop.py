@@ -14,6 +14,10 @@ where it has a `seed` parameter), the controller runs on across trials and learn
 
 A run ends after `max_trials` failed trials, or at a trial of `success_steps` steps (a success)."""
 
+import multiprocessing
+import os
+from functools import partial
+
 from .handle import Fmu
 from .interface_env import failure_signal, read_interface
 
@@ -67,3 +71,30 @@ def interface_run(interface, plant_fmu: Fmu, ctrl_fmu: Fmu, seed, max_trials=10,
         plant.close()
         ctrl.close()
     return {"seed": seed, "success": success, "trials": len(lengths), "trial_lengths": lengths}
+
+
+_worker_fmus = {}
+
+
+def _open_in_worker(plant_fmu, ctrl_fmu):
+    _worker_fmus["plant"], _worker_fmus["ctrl"] = plant_fmu, ctrl_fmu
+
+
+def _run_in_worker(interface, options, seed):
+    return interface_run(interface, _worker_fmus["plant"], _worker_fmus["ctrl"], seed, **options)
+
+
+def interface_runs(interface, plant_fmu: Fmu, ctrl_fmu: Fmu, seeds, jobs=None, **options):
+    """`interface_run` for each of `seeds`, in `jobs` processes (default: every core), in the
+    order of `seeds`; `options` are interface_run's (max_trials, success_steps, plant_start).
+
+    The runs are independent and seeded, so the results are those of the runs one after another,
+    for any `jobs`. The processes use the FMUs as unpacked here. Where the platform starts
+    processes by spawning them (Windows, macOS), call this from under `if __name__ == "__main__":`."""
+    seeds = list(seeds)
+    jobs = min(jobs or os.cpu_count() or 1, len(seeds))
+    if jobs <= 1:
+        return [interface_run(interface, plant_fmu, ctrl_fmu, s, **options) for s in seeds]
+    run = partial(_run_in_worker, str(interface), options)
+    with multiprocessing.Pool(jobs, initializer=_open_in_worker, initargs=(plant_fmu, ctrl_fmu)) as pool:
+        return pool.map(run, seeds, chunksize=1)

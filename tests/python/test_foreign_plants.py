@@ -14,7 +14,7 @@ import pytest
 from conftest import DIST, RUNNER
 from fmpy.validation import validate_fmu
 from pendubot_adhdp.handle import Fmu
-from pendubot_adhdp.loop import interface_run
+from pendubot_adhdp.loop import interface_run, interface_runs
 from pendubot_adhdp.report import wilson
 
 PLANTS = Path(__file__).resolve().parent / "plants"
@@ -67,12 +67,20 @@ def built(tmp_path_factory):
 def rate(built, name, seeds, plant_start=None):
     (controllers, plants), plant = built, CASES[name][0]
     interface, ctrl = controllers[name]
-    runs = [interface_run(interface, plants[plant], ctrl, s, max_trials=10, plant_start=plant_start) for s in seeds]
+    runs = interface_runs(interface, plants[plant], ctrl, seeds, max_trials=10, plant_start=plant_start)
     k = sum(r["success"] for r in runs)
     lo, hi = wilson(k, len(runs))
     trials = [r["trials"] for r in runs if r["success"]]
     print(f"{name}: {k}/{len(runs)} balanced 30 s within 10 trials (95 % CI {lo:.2f}-{hi:.2f}), trials {trials[:20]}")
     return k, runs
+
+
+def test_runs_in_parallel_processes_are_the_runs_one_after_another(built):
+    (controllers, plants), seeds = built, range(6)
+    interface, ctrl = controllers["pendulum"]
+    serial = [interface_run(interface, plants["pendulum"], ctrl, s, max_trials=3) for s in seeds]
+    assert interface_runs(interface, plants["pendulum"], ctrl, seeds, jobs=2, max_trials=3) == serial
+    assert [r["seed"] for r in serial] == list(seeds)
 
 
 @pytest.mark.parametrize("case", [c for c in CASES if "precise" not in c])
