@@ -36,8 +36,8 @@ from pendubot_adhdp.report import (
 _fmus = {}
 
 
-def _init_worker(plant_path, ctrl_path):
-    _fmus["plant"], _fmus["ctrl"] = Fmu(plant_path), Fmu(ctrl_path)
+def _init_worker(plant, ctrl):
+    _fmus["plant"], _fmus["ctrl"] = plant, ctrl
 
 
 def _run_job(job):
@@ -79,16 +79,21 @@ def play(jobs, workers, label, plant_path, ctrl_path, names):
     from tqdm import tqdm
 
     results, successes = [], 0
-    initargs = (str(plant_path), str(ctrl_path))
-    with (
-        Pool(workers, initializer=_init_worker, initargs=initargs) as pool,
-        tqdm(total=len(jobs), desc=label, unit="run", disable=None) as bar,
-    ):
-        for r in pool.imap_unordered(_run_job, jobs):
-            results.append(r)
-            successes += r["success"]
-            bar.set_postfix(successes=successes)
-            bar.update()
+    # Unpacked once here and handed to the workers, so that every unpacked copy is removed.
+    plant, ctrl = Fmu(plant_path), Fmu(ctrl_path)
+    try:
+        with (
+            Pool(workers, initializer=_init_worker, initargs=(plant, ctrl)) as pool,
+            tqdm(total=len(jobs), desc=label, unit="run", disable=None) as bar,
+        ):
+            for r in pool.imap_unordered(_run_job, jobs):
+                results.append(r)
+                successes += r["success"]
+                bar.set_postfix(successes=successes)
+                bar.update()
+    finally:
+        plant.close()
+        ctrl.close()
     return sorted(results, key=lambda r: (names.index(r["algorithm"]), r["seed"]))
 
 
