@@ -20,7 +20,7 @@ from pathlib import Path
 
 from pendubot_adhdp import params
 from pendubot_adhdp.cosim import MASTERS, coupled_run
-from pendubot_adhdp.handle import Fmu, reals, refs
+from pendubot_adhdp.handle import HANDED, Fmu, hand_over, reals, refs
 from pendubot_adhdp.paths import DIST, PRESETS, ROOT, RUNNER, fmu_file, results_dir
 from pendubot_adhdp.report import (
     interval_text,
@@ -33,19 +33,13 @@ from pendubot_adhdp.report import (
     trials_text,
 )
 
-_fmus = {}
-
-
-def _init_worker(plant, ctrl):
-    _fmus["plant"], _fmus["ctrl"] = plant, ctrl
-
 
 def _run_job(job):
     algorithm, seed, plant_start, ctrl_start, max_trials, success_steps, h, master = job
     t = time.perf_counter()
     r = coupled_run(
-        _fmus["plant"],
-        _fmus["ctrl"],
+        HANDED["plant"],
+        HANDED["ctrl"],
         seed,
         plant_start,
         ctrl_start,
@@ -83,7 +77,7 @@ def play(jobs, workers, label, plant_path, ctrl_path, names):
     plant, ctrl = Fmu(plant_path), Fmu(ctrl_path)
     try:
         with (
-            Pool(workers, initializer=_init_worker, initargs=(plant, ctrl)) as pool,
+            Pool(workers, initializer=hand_over, initargs=(plant, ctrl)) as pool,
             tqdm(total=len(jobs), desc=label, unit="run", disable=None) as bar,
         ):
             for r in pool.imap_unordered(_run_job, jobs):

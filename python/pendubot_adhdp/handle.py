@@ -95,6 +95,16 @@ class Fmu:
         shutil.rmtree(self.dir, ignore_errors=True)
 
 
+# The FMUs a worker process of a parallel study was handed by its master (`hand_over`), by role.
+HANDED = {}
+
+
+def hand_over(plant, ctrl):
+    """A process pool's initializer: keeps the master's unpacked plant and controller FMUs in
+    `HANDED` for the worker's runs, so that only the master unpacks (and removes) them."""
+    HANDED["plant"], HANDED["ctrl"] = plant, ctrl
+
+
 class Instance:
     """One instance, in Step Complete (FMI 3.0: Step Mode) after construction (start values set in
     Initialization Mode). `start` maps variable names to values; the type comes from the model

@@ -18,7 +18,7 @@ import multiprocessing
 import os
 from functools import partial
 
-from .handle import Fmu
+from .handle import HANDED, Fmu, hand_over
 from .interface_env import failure_signal, read_interface
 
 
@@ -73,15 +73,8 @@ def interface_run(interface, plant_fmu: Fmu, ctrl_fmu: Fmu, seed, max_trials=10,
     return {"seed": seed, "success": success, "trials": len(lengths), "trial_lengths": lengths}
 
 
-_worker_fmus = {}
-
-
-def _open_in_worker(plant_fmu, ctrl_fmu):
-    _worker_fmus["plant"], _worker_fmus["ctrl"] = plant_fmu, ctrl_fmu
-
-
 def _run_in_worker(interface, options, seed):
-    return interface_run(interface, _worker_fmus["plant"], _worker_fmus["ctrl"], seed, **options)
+    return interface_run(interface, HANDED["plant"], HANDED["ctrl"], seed, **options)
 
 
 def interface_runs(interface, plant_fmu: Fmu, ctrl_fmu: Fmu, seeds, jobs=None, **options):
@@ -96,5 +89,5 @@ def interface_runs(interface, plant_fmu: Fmu, ctrl_fmu: Fmu, seeds, jobs=None, *
     if jobs <= 1:
         return [interface_run(interface, plant_fmu, ctrl_fmu, s, **options) for s in seeds]
     run = partial(_run_in_worker, str(interface), options)
-    with multiprocessing.Pool(jobs, initializer=_open_in_worker, initargs=(plant_fmu, ctrl_fmu)) as pool:
+    with multiprocessing.Pool(jobs, initializer=hand_over, initargs=(plant_fmu, ctrl_fmu)) as pool:
         return pool.map(run, seeds, chunksize=1)
