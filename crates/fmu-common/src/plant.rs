@@ -394,7 +394,7 @@ impl PlantLayout {
     fn directional_derivative(
         &self,
         partial: impl Fn(usize, usize) -> f64,
-        request: DerivativeRequest,
+        request: DerivativeRequest<'_>,
         out: &mut [f64],
     ) {
         let DerivativeRequest { unknowns, knowns, seed } = request;
