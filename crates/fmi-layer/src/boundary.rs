@@ -41,6 +41,8 @@ macro_rules! forward {
 macro_rules! shared_exports {
     ($column:ident: $status:ty, $c:ty, $boolean:ty, $state:ty, $byte:ty) => {
         $crate::shared_exports! { @$column $status;
+            fmi2SetDebugLogging fmi3SetDebugLogging(c: $c, on: $boolean, n: usize, cats: *const *const std::ffi::c_char)
+                => set_debug_logging(on != 0, n, cats);
             fmi2EnterContinuousTimeMode fmi3EnterContinuousTimeMode(c: $c) => enter_continuous_time_mode();
             fmi2CompletedIntegratorStep fmi3CompletedIntegratorStep(
                 c: $c, _prior: $boolean, enter: *mut $boolean, end: *mut $boolean

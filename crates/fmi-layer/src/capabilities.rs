@@ -32,97 +32,61 @@ const fn both<T>(name: &'static str, value: T, consequence: &'static str) -> Att
     Attribute { fmi2: Some(name), fmi3: Some(name), value, consequence }
 }
 
+/// An attribute the two standards spell differently.
+const fn spelt<T>(fmi2: &'static str, fmi3: &'static str, value: T, consequence: &'static str) -> Attribute<T> {
+    Attribute { fmi2: Some(fmi2), fmi3: Some(fmi3), value, consequence }
+}
+
+const fn fmi2_only<T>(name: &'static str, value: T, consequence: &'static str) -> Attribute<T> {
+    Attribute { fmi2: Some(name), fmi3: None, value, consequence }
+}
+
+const fn fmi3_only<T>(name: &'static str, value: T, consequence: &'static str) -> Attribute<T> {
+    Attribute { fmi2: None, fmi3: Some(name), value, consequence }
+}
+
 pub const NEEDS_EXECUTION_TOOL: Attribute<bool> = both("needsExecutionTool", false, "the FMU runs on its own");
 pub const ONLY_ONCE_PER_PROCESS: Attribute<bool> =
     both("canBeInstantiatedOnlyOncePerProcess", false, "instances are independent");
-pub const GET_AND_SET_STATE: Attribute<bool> = Attribute {
-    fmi2: Some("canGetAndSetFMUstate"),
-    fmi3: Some("canGetAndSetFMUState"),
-    value: true,
-    consequence: "FMU states can be saved and restored",
-};
-pub const SERIALIZE_STATE: Attribute<bool> = Attribute {
-    fmi2: Some("canSerializeFMUstate"),
-    fmi3: Some("canSerializeFMUState"),
-    value: true,
-    consequence: "FMU states can be serialized",
-};
-pub const NO_MEMORY_MANAGEMENT: Attribute<bool> = Attribute {
-    fmi2: Some("canNotUseMemoryManagementFunctions"),
-    fmi3: None,
-    value: true,
-    consequence: "the FMU allocates its own memory",
-};
+pub const GET_AND_SET_STATE: Attribute<bool> =
+    spelt("canGetAndSetFMUstate", "canGetAndSetFMUState", true, "FMU states can be saved and restored");
+pub const SERIALIZE_STATE: Attribute<bool> =
+    spelt("canSerializeFMUstate", "canSerializeFMUState", true, "FMU states can be serialized");
+pub const NO_MEMORY_MANAGEMENT: Attribute<bool> =
+    fmi2_only("canNotUseMemoryManagementFunctions", true, "the FMU allocates its own memory");
 pub const VARIABLE_STEP: Attribute<bool> =
     both("canHandleVariableCommunicationStepSize", true, "each step may have its own size");
 pub const MAX_OUTPUT_DERIVATIVE_ORDER: Attribute<u32> =
     both("maxOutputDerivativeOrder", 0, "the FMU provides no output derivatives");
-pub const INTERPOLATE_INPUTS: Attribute<bool> = Attribute {
-    fmi2: Some("canInterpolateInputs"),
-    fmi3: None,
-    value: false,
-    consequence: "inputs are held constant over a step",
-};
-pub const RUN_ASYNCHRONOUSLY: Attribute<bool> = Attribute {
-    fmi2: Some("canRunAsynchronuously"),
-    fmi3: None,
-    value: false,
-    consequence: "fmi2DoStep always completes before it returns",
-};
+pub const INTERPOLATE_INPUTS: Attribute<bool> =
+    fmi2_only("canInterpolateInputs", false, "inputs are held constant over a step");
+pub const RUN_ASYNCHRONOUSLY: Attribute<bool> =
+    fmi2_only("canRunAsynchronuously", false, "fmi2DoStep always completes before it returns");
 /// Model Exchange: the integrator need not call CompletedIntegratorStep (FMI 3.0 states it the
 /// other way round, [`NEEDS_COMPLETED_INTEGRATOR_STEP`]).
-pub const COMPLETED_INTEGRATOR_STEP_NOT_NEEDED: Attribute<bool> = Attribute {
-    fmi2: Some("completedIntegratorStepNotNeeded"),
-    fmi3: None,
-    value: true,
-    consequence: "completed integrator steps need not be reported",
-};
-pub const NEEDS_COMPLETED_INTEGRATOR_STEP: Attribute<bool> = Attribute {
-    fmi2: None,
-    fmi3: Some("needsCompletedIntegratorStep"),
-    value: !COMPLETED_INTEGRATOR_STEP_NOT_NEEDED.value,
-    consequence: COMPLETED_INTEGRATOR_STEP_NOT_NEEDED.consequence,
-};
-pub const INTERMEDIATE_UPDATE: Attribute<bool> = Attribute {
-    fmi2: None,
-    fmi3: Some("providesIntermediateUpdate"),
-    value: false,
-    consequence: "the FMU calls no intermediate update",
-};
-pub const EARLY_RETURN: Attribute<bool> = Attribute {
-    fmi2: None,
-    fmi3: Some("mightReturnEarlyFromDoStep"),
-    value: false,
-    consequence: "fmi3DoStep always completes the step",
-};
-pub const HAS_EVENT_MODE: Attribute<bool> = Attribute {
-    fmi2: None,
-    fmi3: Some("hasEventMode"),
-    value: false,
-    consequence: "Co-Simulation has no Event Mode: fmi3ExitInitializationMode enters Step Mode",
-};
+pub const COMPLETED_INTEGRATOR_STEP_NOT_NEEDED: Attribute<bool> =
+    fmi2_only("completedIntegratorStepNotNeeded", true, "completed integrator steps need not be reported");
+pub const NEEDS_COMPLETED_INTEGRATOR_STEP: Attribute<bool> = fmi3_only(
+    "needsCompletedIntegratorStep",
+    !COMPLETED_INTEGRATOR_STEP_NOT_NEEDED.value,
+    COMPLETED_INTEGRATOR_STEP_NOT_NEEDED.consequence,
+);
+pub const INTERMEDIATE_UPDATE: Attribute<bool> =
+    fmi3_only("providesIntermediateUpdate", false, "the FMU calls no intermediate update");
+pub const EARLY_RETURN: Attribute<bool> =
+    fmi3_only("mightReturnEarlyFromDoStep", false, "fmi3DoStep always completes the step");
+pub const HAS_EVENT_MODE: Attribute<bool> =
+    fmi3_only("hasEventMode", false, "Co-Simulation has no Event Mode: fmi3ExitInitializationMode enters Step Mode");
 /// Not written (its default is false) but refused by its function.
-pub const EVALUATE_DISCRETE_STATES: Attribute<bool> = Attribute {
-    fmi2: None,
-    fmi3: Some("providesEvaluateDiscreteStates"),
-    value: false,
-    consequence: "discrete states change only in Event Mode",
-};
+pub const EVALUATE_DISCRETE_STATES: Attribute<bool> =
+    fmi3_only("providesEvaluateDiscreteStates", false, "discrete states change only in Event Mode");
 
 /// Of a model without directional derivatives (for one with them the value is true): what its
 /// refusal says. FMI 3.0 names the adjoint ones apart ([`ADJOINT_DERIVATIVES`]).
-pub const DIRECTIONAL_DERIVATIVES: Attribute<bool> = Attribute {
-    fmi2: Some("providesDirectionalDerivative"),
-    fmi3: Some("providesDirectionalDerivatives"),
-    value: false,
-    consequence: "the model has no Jacobian",
-};
-pub const ADJOINT_DERIVATIVES: Attribute<bool> = Attribute {
-    fmi2: None,
-    fmi3: Some("providesAdjointDerivatives"),
-    value: false,
-    consequence: "the model has no Jacobian",
-};
+pub const DIRECTIONAL_DERIVATIVES: Attribute<bool> =
+    spelt("providesDirectionalDerivative", "providesDirectionalDerivatives", false, "the model has no Jacobian");
+pub const ADJOINT_DERIVATIVES: Attribute<bool> =
+    fmi3_only("providesAdjointDerivatives", false, "the model has no Jacobian");
 
 /// The capability attributes of one `<CoSimulation>` or `<ModelExchange>` element under the names
 /// of the writer's standard, in the order the writer adds them (its schema's).

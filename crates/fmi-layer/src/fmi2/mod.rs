@@ -50,16 +50,14 @@ macro_rules! export_fmi2 {
                 unsafe { b::free_instance::<M>(c) }
             }
 
+            $crate::shared_exports!(fmi2: Fmi2Status, C, Fmi2Boolean, Fmi2FmuState, Fmi2Byte);
             $crate::typed_values! { Fmi2Status, C; (vr, n) => e::ARRAYS, e::unguarded;
                 fmi2GetReal, fmi2SetReal: Fmi2Real => b::read_real, b::write_real;
                 fmi2GetInteger, fmi2SetInteger: Fmi2Integer => b::read_integer, b::write_integer;
                 fmi2GetBoolean, fmi2SetBoolean: Fmi2Boolean => b::read_boolean, b::write_boolean;
                 fmi2GetString, fmi2SetString: Fmi2String => b::read_string, b::write_string;
             }
-            $crate::shared_exports!(fmi2: Fmi2Status, C, Fmi2Boolean, Fmi2FmuState, Fmi2Byte);
             $crate::forward! { Fmi2Status;
-                fmi2SetDebugLogging(c: C, on: Fmi2Boolean, n: usize, cats: *const Fmi2String)
-                    => b::set_debug_logging(on != FMI2_FALSE, n, cats);
                 fmi2SetupExperiment(
                     c: C,
                     tol_given: Fmi2Boolean,

@@ -121,6 +121,7 @@ macro_rules! export_fmi3 {
                 fmi3GetAdjointDerivative: Adjoint;
             }
 
+            $crate::shared_exports!(fmi3: Fmi3Status, I, Fmi3Boolean, Fmi3FmuState, Fmi3Byte);
             $crate::typed_values! { Fmi3Status, I; (vr, nvr, nv: usize) => e::ARRAYS, e::scalars(nvr, nv);
                 fmi3GetFloat64, fmi3SetFloat64: Fmi3Float64 => b::read_real, b::write_real;
                 fmi3GetInt32, fmi3SetInt32: Fmi3Int32 => b::read_integer, b::write_integer;
@@ -128,10 +129,7 @@ macro_rules! export_fmi3 {
                 fmi3GetBoolean, fmi3SetBoolean: Fmi3Boolean => e::read_boolean, e::write_boolean;
                 fmi3GetString, fmi3SetString: Fmi3String => b::read_string, b::write_string;
             }
-            $crate::shared_exports!(fmi3: Fmi3Status, I, Fmi3Boolean, Fmi3FmuState, Fmi3Byte);
             $crate::forward! { Fmi3Status;
-                fmi3SetDebugLogging(c: I, on: Fmi3Boolean, n: usize, cats: *const Fmi3String)
-                    => b::set_debug_logging(on != FMI3_FALSE, n, cats);
                 fmi3EnterInitializationMode(c: I, tol_on: Fmi3Boolean, tol: f64, t0: f64, end_on: Fmi3Boolean, end: f64)
                     => e::enter_initialization_mode(tol_on, tol, t0, end_on, end);
                 fmi3ExitInitializationMode(c: I) => b::exit_initialization_mode();
