@@ -37,7 +37,7 @@ impl PlantDeclaration for CartPole {
     const DESCRIPTION: &'static str = "Cart-pole of Barto, Sutton & Anderson (1983) with friction, as Si & Wang \
         (2001) used it for ADHDP; trials restart at zero after |theta| > 12 deg or |x| > 2.4 m; optional actuator and \
         sensor noise";
-    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { step_size: 0.02, stop_time: 120.0 };
+    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { step_size: 0.02, stop_time: Some(120.0) };
     const INPUT: (&'static str, &'static str, &'static str) =
         ("F", "N", "Force on the cart, held constant over the step");
     #[rustfmt::skip]

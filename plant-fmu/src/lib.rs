@@ -34,7 +34,7 @@ impl PlantDeclaration for Pendubot {
     const MODEL_IDENTIFIER: &'static str = "Pendubot";
     const DESCRIPTION: &'static str = "Pendubot (two-link arm, torque on joint 1) balanced around upright, eq. 21 of \
         the ADHDP(lambda) paper; trials restart from a seeded random state after leaving the failure box";
-    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { step_size: 0.01, stop_time: 60.0 };
+    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { step_size: 0.01, stop_time: Some(60.0) };
     const INPUT: (&'static str, &'static str, &'static str) =
         ("tau", "N.m", "Torque on joint 1, held constant over the step");
     #[rustfmt::skip]

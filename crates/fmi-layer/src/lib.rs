@@ -48,7 +48,7 @@ pub use fmi2::types::Fmi2Status;
 pub use log::Log;
 pub use model::Named;
 pub use model::{
-    Causality, Declaration, DerivativeRequest, EnumItem, EventUpdate, Experiment, Initial, InstantiateContext,
-    Interface, Model, ModelInfo, Name, StepError, Unit, VarType, Variability, Variable,
+    Causality, Declaration, DefaultExperiment, DerivativeRequest, EnumItem, EventUpdate, Experiment, Initial,
+    InstantiateContext, Interface, Model, ModelInfo, Name, StepError, Unit, VarType, Variability, Variable,
 };
 pub use status::Status;

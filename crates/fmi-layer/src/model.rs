@@ -547,8 +547,15 @@ pub struct ModelInfo {
     pub units: Vec<Unit>,
     /// Model-specific log categories (name, description), in addition to the layer's own.
     pub log_categories: Vec<(&'static str, &'static str)>,
-    pub default_step_size: f64,
-    pub default_stop_time: Option<f64>,
+    pub default_experiment: DefaultExperiment,
+}
+
+/// The model description's `<DefaultExperiment>`, which starts at 0: the communication step a
+/// master should take and, where the model has one, how long a run lasts (s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DefaultExperiment {
+    pub step_size: f64,
+    pub stop_time: Option<f64>,
 }
 
 /// What a model description says of a model: its description and its variable table.

@@ -106,7 +106,7 @@ pub(crate) struct Category<'a> {
 }
 
 #[derive(Serialize)]
-pub(crate) struct DefaultExperiment {
+pub(crate) struct DefaultExperimentXml {
     #[serde(rename = "@startTime")]
     start_time: f64,
     #[serde(rename = "@stopTime", skip_serializing_if = "Option::is_none")]
@@ -261,8 +261,9 @@ pub(crate) fn log_categories(info: &ModelInfo) -> LogCategories<'_> {
     }
 }
 
-pub(crate) fn default_experiment(info: &ModelInfo) -> DefaultExperiment {
-    DefaultExperiment { start_time: 0.0, stop_time: info.default_stop_time, step_size: info.default_step_size }
+pub(crate) fn default_experiment(info: &ModelInfo) -> DefaultExperimentXml {
+    let experiment = info.default_experiment;
+    DefaultExperimentXml { start_time: 0.0, stop_time: experiment.stop_time, step_size: experiment.step_size }
 }
 
 /// The bounds and start value of a number, which FMI 2.0's Real and Integer elements and FMI 3.0's
@@ -402,7 +403,7 @@ pub(crate) struct Document<'a, I, T, V, S> {
     #[serde(rename = "LogCategories")]
     pub(crate) log_categories: LogCategories<'a>,
     #[serde(rename = "DefaultExperiment")]
-    pub(crate) default_experiment: DefaultExperiment,
+    pub(crate) default_experiment: DefaultExperimentXml,
     #[serde(rename = "ModelVariables")]
     pub(crate) model_variables: V,
     #[serde(rename = "ModelStructure")]

@@ -55,8 +55,7 @@ impl Model for Probe {
             license: "MIT",
             units: vec![],
             log_categories: vec![],
-            default_step_size: 0.01,
-            default_stop_time: None,
+            default_experiment: fmi_layer::DefaultExperiment { step_size: 0.01, stop_time: None },
         }
     }
 

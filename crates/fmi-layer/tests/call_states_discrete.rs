@@ -47,8 +47,7 @@ impl Model for Tally {
             license: "MIT",
             units: vec![],
             log_categories: vec![],
-            default_step_size: 1.0,
-            default_stop_time: None,
+            default_experiment: fmi_layer::DefaultExperiment { step_size: 1.0, stop_time: None },
         }
     }
 

@@ -39,8 +39,7 @@ fn info(model_identifier: &str) -> ModelInfo {
         license: "MIT",
         units: vec![],
         log_categories: vec![],
-        default_step_size: 0.1,
-        default_stop_time: None,
+        default_experiment: fmi_layer::DefaultExperiment { step_size: 0.1, stop_time: None },
     }
 }
 

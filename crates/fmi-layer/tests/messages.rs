@@ -38,8 +38,7 @@ impl Model for Chatty {
             license: "MIT",
             units: vec![],
             log_categories: vec![],
-            default_step_size: 0.1,
-            default_stop_time: None,
+            default_experiment: fmi_layer::DefaultExperiment { step_size: 0.1, stop_time: None },
         }
     }
     fn variables() -> Vec<Variable<Self>> {

@@ -31,19 +31,11 @@ pub mod units {
     }
 }
 
-/// An FMU's `<DefaultExperiment>`: the communication step a master should take and how long a
-/// run lasts (s).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct DefaultExperiment {
-    pub step_size: f64,
-    pub stop_time: f64,
-}
-
 /// What every FMU of the project says of itself; the rest of its `ModelInfo`.
 pub fn model_info(
     model_identifier: impl Into<fmi_layer::Name>,
     description: impl Into<fmi_layer::Name>,
-    experiment: DefaultExperiment,
+    default_experiment: fmi_layer::DefaultExperiment,
 ) -> fmi_layer::ModelInfo {
     fmi_layer::ModelInfo {
         model_identifier: model_identifier.into(),
@@ -53,7 +45,6 @@ pub fn model_info(
         license: "MIT OR Apache-2.0",
         units: units::all(),
         log_categories: vec![],
-        default_step_size: experiment.step_size,
-        default_stop_time: Some(experiment.stop_time),
+        default_experiment,
     }
 }

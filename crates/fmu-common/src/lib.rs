@@ -7,5 +7,6 @@ mod info;
 mod plant;
 
 pub use events::{DEFAULT_RESTART_DELAY, TrialEvent, TrialEvents};
-pub use info::{DefaultExperiment, model_info, units};
+pub use fmi_layer::DefaultExperiment;
+pub use info::{model_info, units};
 pub use plant::{ConfigOf, Margin, PlantDeclaration, PlantSlave, PlantVariable, StateSignal};

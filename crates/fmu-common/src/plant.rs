@@ -65,7 +65,7 @@ pub trait PlantDeclaration: Clone + std::fmt::Debug + Send + Sync + 'static {
 
     const MODEL_IDENTIFIER: &'static str;
     const DESCRIPTION: &'static str;
-    const DEFAULT_EXPERIMENT: crate::info::DefaultExperiment;
+    const DEFAULT_EXPERIMENT: fmi_layer::DefaultExperiment;
     /// The actuator input: name, unit and description.
     const INPUT: (&'static str, &'static str, &'static str);
     const STATES: [StateSignal; 4];

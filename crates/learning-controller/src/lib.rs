@@ -456,7 +456,7 @@ impl Model for ControllerSlave {
              ADHDP(lambda) (action-dependent heuristic dynamic programming with an eligibility-trace critic), \
              HDP(lambda) (a model network) or model_lqr (a linear model by recursive least squares and its discrete \
              LQR), chosen by the algorithm parameter",
-            fmu_common::DefaultExperiment { step_size: 0.01, stop_time: 60.0 },
+            fmu_common::DefaultExperiment { step_size: 0.01, stop_time: Some(60.0) },
         )
     }
 

@@ -146,7 +146,7 @@ impl Packaged {
                 },
                 algorithm_text(algorithm)
             ),
-            fmu_common::DefaultExperiment { step_size: interface.plant.sample_period, stop_time: 60.0 },
+            fmu_common::DefaultExperiment { step_size: interface.plant.sample_period, stop_time: Some(60.0) },
         );
         let mut units: Vec<&str> = interface.states.iter().filter_map(|s| s.unit.as_deref()).collect();
         units.extend(interface.actuators.iter().filter_map(|a| a.unit.as_deref()));
