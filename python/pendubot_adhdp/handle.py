@@ -9,7 +9,9 @@ tools all make their instances here."""
 
 import ctypes
 import itertools
+import os
 import shutil
+import weakref
 
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException, printLogMessage
@@ -60,14 +62,45 @@ SEED_MAX = 2**31 - 1  # the largest seed: the FMUs' seed parameter is an FMI Int
 _FMI3_NAMES = {"GetReal": "GetFloat64", "SetReal": "SetFloat64", "GetInteger": "GetInt32"}
 
 
+def _remove_unpacked(directory, owner):
+    """Removes an FMU's extraction directory, in the process that unpacked it only: a forked
+    worker holds its master's `Fmu` objects too, and must not remove what its master still uses."""
+    if os.getpid() == owner:
+        shutil.rmtree(directory, ignore_errors=True)
+
+
+def _keep():
+    pass
+
+
 class Fmu:
-    """An unpacked FMU: model description, variable references and an extraction directory."""
+    """An unpacked FMU: model description, variable references and an extraction directory.
+
+    The directory is removed by `close`, at the end of a `with Fmu(path) as fmu:` block, when the
+    object is collected, or when the interpreter exits, whichever comes first; close it before
+    that where a long-lived process unpacks many FMUs."""
 
     def __init__(self, path):
         self.path = str(path)
         self.md = read_model_description(self.path)
         self.dir = extract(self.path)
+        self._remove = weakref.finalize(self, _remove_unpacked, self.dir, os.getpid())
         self.vars = {v.name: v for v in self.md.modelVariables}
+
+    def __getstate__(self):
+        return {k: v for k, v in self.__dict__.items() if k != "_remove"}
+
+    def __setstate__(self, state):
+        # A copy (a spawned worker's, copy.deepcopy's) uses the directory of the Fmu that unpacked
+        # it, which alone removes it.
+        self.__dict__.update(state)
+        self._remove = _keep
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
 
     def vr(self, name):
         return self.vars[name].valueReference
@@ -92,7 +125,8 @@ class Fmu:
         return Instance(self, name, start, capture_log)
 
     def close(self):
-        shutil.rmtree(self.dir, ignore_errors=True)
+        """Removes the extraction directory (once; its instances must be closed first)."""
+        self._remove()
 
 
 # The FMUs a worker process of a parallel study was handed by its master (`hand_over`), by role.
