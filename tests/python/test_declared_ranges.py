@@ -1,4 +1,5 @@
-"""A declared range is a promise: for every parameter of every FMU, FMI 2.0 and 3.0, a value on
+"""A declared range is a promise: for every parameter of every FMU in dist/ (the plants, the
+controller and the controllers packaged for the shipped plants), FMI 2.0 and 3.0, a value on
 a declared bound initializes (the other parameters at their defaults) and a value just beyond it
 is refused by the set call itself, with the instance left usable."""
 
@@ -12,7 +13,7 @@ from fmpy.fmi3 import FMU3Slave
 
 FMUS = [
     (name + suffix, suffix == "-fmi3")
-    for name in ("Pendubot", "CartPole", "ADHDPController")
+    for name in ("Pendubot", "CartPole", "ADHDPController", "PendubotController", "CartPoleController")
     for suffix in ("", "-fmi3")
 ]
 
