@@ -5,6 +5,7 @@ each with a Boolean failure output and no restart of its own, coupled through fm
 (the plant initialized afresh for each trial), with interface files and the packager as
 docs/own-plant.md shows them; each with continuous and with bang-bang actuators."""
 
+import json
 import shutil
 import subprocess
 import sys
@@ -81,6 +82,31 @@ def test_runs_in_parallel_processes_are_the_runs_one_after_another(built):
     serial = [interface_run(interface, plants["pendulum"], ctrl, s, max_trials=3) for s in seeds]
     assert interface_runs(interface, plants["pendulum"], ctrl, seeds, jobs=2, max_trials=3) == serial
     assert [r["seed"] for r in serial] == list(seeds)
+
+
+SPAWNED_RUNS = """
+import json, multiprocessing, sys
+from pendubot_adhdp.handle import Fmu
+from pendubot_adhdp.loop import interface_runs
+
+if __name__ == "__main__":
+    multiprocessing.set_start_method("spawn")
+    interface, plant, ctrl = sys.argv[1:]
+    with Fmu(plant) as plant, Fmu(ctrl) as ctrl:
+        print(json.dumps(interface_runs(interface, plant, ctrl, range(4), jobs=2, max_trials=3)))
+"""
+
+
+def test_runs_in_spawned_processes_as_on_windows_and_macos_are_the_runs_one_after_another(built, tmp_path):
+    (controllers, plants), seeds = built, range(4)
+    interface, ctrl = controllers["pendulum"]
+    serial = [interface_run(interface, plants["pendulum"], ctrl, s, max_trials=3) for s in seeds]
+    script = tmp_path / "spawned_runs.py"
+    script.write_text(SPAWNED_RUNS)
+    command = [sys.executable, script, interface, plants["pendulum"].path, ctrl.path]
+    run = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    assert json.loads(run.stdout) == serial
 
 
 @pytest.mark.parametrize("case", [c for c in CASES if "precise" not in c])
