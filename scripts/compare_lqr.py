@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 from pendubot_adhdp.cosim import coupled_run
-from pendubot_adhdp.handle import Fmu
+from pendubot_adhdp.handle import HANDED, Fmu, hand_over
 from pendubot_adhdp.lqr import designs, linearize
 from pendubot_adhdp.params import choices
 from pendubot_adhdp.paths import DIST, ROOT
@@ -48,8 +48,6 @@ TAU_MAX = 0.5
 H = 0.01
 STATE = ("q1", "dq1", "q2", "dq2")
 
-_w = {}
-
 
 def mean_ci(values):
     v = np.asarray(values, float)
@@ -58,22 +56,17 @@ def mean_ci(values):
     return float(v.mean()), float(Z95 * v.std(ddof=1) / math.sqrt(len(v)))
 
 
-def _init(ctrl_path):
-    _w["plant"] = Fmu(DIST / "Pendubot.fmu")
-    _w["ctrl"] = Fmu(ctrl_path)
-
-
 def episode(job):
     """One contestant from one start: the plant's first trial, without reset, for `steps` steps.
     A start is either a seed of the start distribution or explicit (q1_0, q2_0)."""
     contestant, start, steps, record = job
     plant_start = {"reset_on_failure": False}
-    codes = choices(_w["ctrl"].vars["algorithm"])
+    codes = choices(HANDED["ctrl"].vars["algorithm"])
     if isinstance(start, int):
         plant_start["seed"] = start
     else:
         plant_start.update(q_spread=0.0, q1_0=start[0], q2_0=start[1])
-    plant = _w["plant"].instance("plant", **plant_start)
+    plant = HANDED["plant"].instance("plant", **plant_start)
     pv = [plant.fmu.vr(n) for n in STATE]
     tau_vr, failed_vr = plant.fmu.vr("tau"), plant.fmu.vr("failed")
     ctrl = None
@@ -82,7 +75,7 @@ def episode(job):
             {"pretrained": True} if contestant["weights"] == "pretrained" else {"weights_file": contestant["weights"]}
         )
         algorithm = codes[contestant["algorithm"]]
-        ctrl = _w["ctrl"].instance("ctrl", learning=False, seed=0, algorithm=algorithm, **source)
+        ctrl = HANDED["ctrl"].instance("ctrl", learning=False, seed=0, algorithm=algorithm, **source)
         cv = [ctrl.fmu.vr(n) for n in ("q1", "dq1", "q2", "dq2", "r")]
         ctau = ctrl.fmu.vr("tau")
     K = np.array(contestant.get("K", [0, 0, 0, 0]))
@@ -264,7 +257,12 @@ def run(args, contestants):
     common = (math.radians(1.0), math.radians(-0.5))
     response_jobs = [(c, common, 500, True) for c in contestants]
     t = time.perf_counter()
-    with Pool(args.jobs, initializer=_init, initargs=(str(DIST / "ADHDPController.fmu"),)) as pool:
+    # The workers use the FMUs unpacked here once, which are removed after the runs.
+    with (
+        Fmu(DIST / "Pendubot.fmu") as plant,
+        Fmu(DIST / "ADHDPController.fmu") as ctrl,
+        Pool(args.jobs, initializer=hand_over, initargs=(plant, ctrl)) as pool,
+    ):
         episodes = list(tqdm(pool.imap(episode, jobs, chunksize=4), total=len(jobs), desc="starts", disable=None))
         grid = list(
             tqdm(pool.imap(episode, grid_jobs, chunksize=8), total=len(grid_jobs), desc="ROA grid", disable=None)
