@@ -58,7 +58,7 @@ def test_coupled_cartpole_matches_the_native_runner(noise):
     ctrl.close()
 
 
-def test_dynamics_equal_gymnasiums_cartpole_without_friction():
+def test_dynamics_equal_gymnasiums_cartpole_without_friction(tmp_path):
     """The state derivatives of CartPole.fmu (Model Exchange) against Gymnasium's CartPole-v1
     equations, an independent implementation of Barto et al.'s model, with the frictions at zero:
     over random states, forces and physical parameters, to 1e-12. Gymnasium integrates by Euler;
@@ -67,7 +67,7 @@ def test_dynamics_equal_gymnasiums_cartpole_without_friction():
     path = fmu_file("CartPole")
     md = read_model_description(path)
     vr = {v.name: v.valueReference for v in md.modelVariables}
-    unzipped = extract(path)
+    unzipped = extract(path, str(tmp_path))
     rng = np.random.default_rng(3)
     worst = 0.0
     for _ in range(20):

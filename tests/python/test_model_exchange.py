@@ -101,13 +101,13 @@ def derivatives_at(fmu, input_vr, point):
 
 @pytest.mark.parametrize("name, u, value, angles, states", PLANTS)
 def test_directional_derivatives_match_differences_of_the_derivatives_under_model_exchange(
-    name, u, value, angles, states
+    name, u, value, angles, states, tmp_path
 ):
     md = read_model_description(fmu_file(name))
     vr = {v.name: v.valueReference for v in md.modelVariables}
     fmu = FMU2Model(
         guid=md.guid,
-        unzipDirectory=extract(fmu_file(name)),
+        unzipDirectory=extract(fmu_file(name), str(tmp_path)),
         modelIdentifier=md.modelExchange.modelIdentifier,
         instanceName="jacobian",
     )
