@@ -32,7 +32,7 @@ from multiprocessing import Pool
 from pathlib import Path
 
 from pendubot_adhdp.cosim import coupled_run
-from pendubot_adhdp.handle import Fmu
+from pendubot_adhdp.handle import HANDED, Fmu, hand_over
 from pendubot_adhdp.params import choices, native_run
 from pendubot_adhdp.paths import DIST, ROOT, RUNNER
 from pendubot_adhdp.report import wilson
@@ -44,12 +44,6 @@ HELD_OUT = range(2000, 2200)
 BALANCE_STEPS = 6000  # 60 s at 10 ms
 ALGORITHMS = {"adhdp": (0.0, 0.85), "hdp": (0.0, 0.85), "model_lqr": (None,)}
 
-_w = {}
-
-
-def _init():
-    _w["plant"], _w["ctrl"] = Fmu(DIST / "Pendubot.fmu"), Fmu(DIST / "ADHDPController.fmu")
-
 
 def held_out_run(job):
     """The packaged weights of `algorithm` from plant seed `start` through the FMUs: frozen for
@@ -57,7 +51,8 @@ def held_out_run(job):
     algorithm, start, learning, extra = job
     ctrl_start = {"algorithm": algorithm, "pretrained": True, "learning": learning, **extra}
     max_trials = 300 if learning else 1
-    r = coupled_run(_w["plant"], _w["ctrl"], start, {}, ctrl_start, max_trials=max_trials, success_steps=BALANCE_STEPS)
+    plant, ctrl = HANDED["plant"], HANDED["ctrl"]
+    r = coupled_run(plant, ctrl, start, {}, ctrl_start, max_trials=max_trials, success_steps=BALANCE_STEPS)
     return {"start": start, "success": r["success"], "trials": r["trials"]}
 
 
@@ -167,8 +162,13 @@ def main():
     ctrl.close()
     # The held-out rates through the FMU as shipped: rebuild so that it packs the new weights.
     subprocess.run([str(ROOT / "scripts" / "build")], check=True, stdout=subprocess.DEVNULL)
-    codes = choices(Fmu(DIST / "ADHDPController.fmu").vars["algorithm"])
-    with Pool(args.jobs, initializer=_init) as pool:
+    # The workers use the FMUs unpacked here once, which are removed after the runs.
+    with (
+        Fmu(DIST / "Pendubot.fmu") as plant,
+        Fmu(DIST / "ADHDPController.fmu") as ctrl,
+        Pool(args.jobs, initializer=hand_over, initargs=(plant, ctrl)) as pool,
+    ):
+        codes = choices(ctrl.vars["algorithm"])
         for algorithm in chosen:
             print(f"{algorithm}: chosen λ = {chosen[algorithm]['lambda']}, seed {chosen[algorithm]['seed']}")
             report["algorithms"][algorithm]["held_out"] = held_out(pool, algorithm, codes[algorithm])
