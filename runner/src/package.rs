@@ -16,6 +16,14 @@ const LIBRARY_FMU: &str = "ADHDPController";
 pub fn run(interface: &Path, from: &Path, out: &Path) -> Result<Vec<PathBuf>, String> {
     let text = std::fs::read_to_string(interface).map_err(|e| format!("cannot read {}: {e}", interface.display()))?;
     let (id, fmi2, fmi3) = learning_controller::package(&text).map_err(|e| format!("{}: {e}", interface.display()))?;
+    let file = plant_interface::PlantInterface::from_toml(&text)?;
+    for key in file.unread_options() {
+        eprintln!(
+            "warning: {}: learner.options.{key} has no effect: {} does not read it (docs/learners.md#options)",
+            interface.display(),
+            file.learner.algorithm
+        );
+    }
     let mut written = Vec::new();
     for (suffix, xml) in [("", fmi2), ("-fmi3", fmi3)] {
         let source = from.join(format!("{LIBRARY_FMU}{suffix}.fmu"));

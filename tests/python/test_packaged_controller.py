@@ -10,6 +10,7 @@ import zipfile
 
 import pytest
 from conftest import DIST, ROOT, RUNNER
+from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 from pendubot_adhdp.cosim import coupled_run
 from pendubot_adhdp.handle import Fmu, FmuError
@@ -131,6 +132,22 @@ def test_a_broken_interface_is_refused_at_packaging_by_name(tmp_path):
     assert done.returncode != 0
     assert "'trial' is taken twice" in done.stderr, done.stderr
     shutil.rmtree(tmp_path, ignore_errors=True)
+
+
+def test_an_option_the_learner_does_not_read_is_packaged_with_a_warning_that_names_it(tmp_path):
+    """model_lqr reads no discount: an interface that sets gamma is packaged, and told so; the
+    packaged controller declares no gamma."""
+    text = (INTERFACES / "pendubot.toml").read_text().replace("[learner.options]\n", "[learner.options]\ngamma = 0.9\n")
+    interface = tmp_path / "pendubot-gamma.toml"
+    interface.write_text(text)
+    done = subprocess.run(
+        [RUNNER, "package", interface, "--from", DIST, "--out", tmp_path], capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+    assert "learner.options.gamma has no effect: model_lqr does not read it" in done.stderr, done.stderr
+    assert "learner.options.seed" not in done.stderr
+    names = {v.name for v in read_model_description(str(tmp_path / "PendubotController.fmu")).modelVariables}
+    assert "gamma" not in names and "lqr_r" in names
 
 
 def test_a_continuous_actuator_applies_the_saturated_gain_and_plays_the_native_runs(tmp_path):

@@ -220,6 +220,17 @@ impl PlantInterface {
         Ok(())
     }
 
+    /// The keys of `[learner.options]` naming options that the file's learner does not read
+    /// ([`adhdp::LearnerOption::used_by`]), in the order of their names: they have no effect, which the
+    /// packager says. Keys that are no option, or that [`Self::learner_config`] refuses, are not
+    /// among them.
+    pub fn unread_options(&self) -> Vec<&str> {
+        let Some(algorithm) = Algorithm::from_name(&self.learner.algorithm) else { return Vec::new() };
+        let unread = |key: &&String| adhdp::options::option(key).is_some_and(|o| !o.used_by(algorithm));
+        let set_here = |key: &&String| FROM_THE_INTERFACE.iter().any(|(name, _)| name == key);
+        self.learner.options.keys().filter(|k| unread(k) && !set_here(k)).map(String::as_str).collect()
+    }
+
     /// The learner's configuration: the defaults, the algorithm, the states' scales and the
     /// actuators' ranges, then `[learner.options]` through the option table, validated. model_lqr
     /// takes the plant's shape ([`adhdp::PlantShape`]; its per-state cost weights are the options

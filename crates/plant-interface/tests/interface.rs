@@ -90,8 +90,7 @@ fn the_cartpole_example_takes_the_scales_and_force_of_si_and_wangs_preset() {
     let scales = learner["input_scale"].as_table().unwrap();
     let cfg = interface.learner_config().unwrap();
     let tau_max = learner["tau_max"].as_float().unwrap();
-    let mut expected =
-        LearnerConfig { tau_max, gamma: learner["gamma"].as_float().unwrap(), ..default_model_lqr_as_a_shape() };
+    let mut expected = LearnerConfig { tau_max, ..default_model_lqr_as_a_shape() };
     let plant = expected.plant.as_mut().unwrap();
     for (i, name) in ["scale_q1", "scale_dq1", "scale_q2", "scale_dq2"].into_iter().enumerate() {
         plant.states[i].scale = scales[name].as_float().unwrap();
@@ -132,6 +131,32 @@ fn options_are_set_by_name_with_their_types_and_ranges() {
         let error = with(options).unwrap_err();
         assert!(error.contains(message), "{options}: {error}");
     }
+}
+
+#[test]
+fn options_the_learner_does_not_read_are_named_and_the_shipped_files_set_none() {
+    for file in ["pendubot", "cartpole"] {
+        assert_eq!(example(file).unread_options(), Vec::<&str>::new(), "{file}");
+    }
+    let base = std::fs::read_to_string(root().join("interfaces/pendubot.toml")).unwrap();
+    let unread = |algorithm: &str, options: &str| {
+        let text = base
+            .replace("algorithm = \"model_lqr\"", &format!("algorithm = \"{algorithm}\""))
+            .replace("[learner.options]\nseed = 0", &format!("[learner.options]\nseed = 0\n{options}"));
+        let interface = PlantInterface::from_toml(&text).unwrap();
+        interface.unread_options().into_iter().map(str::to_owned).collect::<Vec<_>>()
+    };
+    // model_lqr reads no discount, trace, network or schedule; its own lqr_ options it does.
+    let network = "gamma = 0.95\nlambda = 0.5\nNc = 3\nlc0 = 0.1";
+    assert_eq!(
+        unread("model_lqr", &format!("{network}\nlqr_r = 2\nlearning = false")),
+        ["Nc", "gamma", "lambda", "lc0"]
+    );
+    // The network learners read those and not model_lqr's; hdp has no action-dependent critic.
+    assert_eq!(unread("adhdp", &format!("{network}\nlqr_r = 2\ncritic_action = 1")), ["lqr_r"]);
+    assert_eq!(unread("hdp", "gamma = 0.95\ncritic_action = 1"), ["critic_action"]);
+    // What is no option, or is set by the interface's own fields, is refused elsewhere, not named here.
+    assert_eq!(unread("model_lqr", "gravity = 9.81\ntau_max = 1.0"), Vec::<String>::new());
 }
 
 #[test]
@@ -200,10 +225,12 @@ fn shapes_and_actuators_the_learners_cannot_take_are_refused_at_configuration() 
     let cfg = with("seed = 0", "lqr_dq1 = 3.5").unwrap();
     assert_eq!((0..4).map(|i| cfg.lqr_weight(i)).collect::<Vec<_>>(), [1.0, 3.5, 1.0, 1.0]);
     let cartpole = std::fs::read_to_string(root().join("interfaces/cartpole.toml")).unwrap();
-    let error = PlantInterface::from_toml(&cartpole.replacen("gamma = 0.95", "lqr_q1 = 2.0", 1))
-        .unwrap()
-        .learner_config()
-        .unwrap_err();
+    let weighted = cartpole.replacen(
+        "algorithm = \"model_lqr\"",
+        "algorithm = \"model_lqr\"\n\n[learner.options]\nlqr_q1 = 2.0",
+        1,
+    );
+    let error = PlantInterface::from_toml(&weighted).unwrap().learner_config().unwrap_err();
     assert!(error.contains("named by this interface's states: lqr_theta, lqr_dtheta, lqr_x, lqr_dx"), "{error}");
 }
 
