@@ -15,17 +15,13 @@ const LIBRARY_FMU: &str = "ADHDPController";
 /// carry); returns the paths written.
 pub fn run(interface: &Path, from: &Path, out: &Path) -> Result<Vec<PathBuf>, String> {
     let text = std::fs::read_to_string(interface).map_err(|e| format!("cannot read {}: {e}", interface.display()))?;
-    let (id, fmi2, fmi3) = learning_controller::package(&text).map_err(|e| format!("{}: {e}", interface.display()))?;
-    let file = plant_interface::PlantInterface::from_toml(&text)?;
-    for key in file.unread_options() {
-        eprintln!(
-            "warning: {}: learner.options.{key} has no effect: {} does not read it (docs/learners.md#options)",
-            interface.display(),
-            file.learner.algorithm
-        );
+    let package = learning_controller::package(&text).map_err(|e| format!("{}: {e}", interface.display()))?;
+    for warning in &package.warnings {
+        eprintln!("warning: {}: {warning} (docs/learners.md#options)", interface.display());
     }
+    let id = package.model_identifier;
     let mut written = Vec::new();
-    for (suffix, xml) in [("", fmi2), ("-fmi3", fmi3)] {
+    for (suffix, xml) in [("", package.fmi2), ("-fmi3", package.fmi3)] {
         let source = from.join(format!("{LIBRARY_FMU}{suffix}.fmu"));
         let mut entries =
             vec![Entry { name: "modelDescription.xml".into(), bytes: xml.into_bytes(), executable: false }];

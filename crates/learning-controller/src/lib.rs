@@ -349,15 +349,32 @@ fn declare(packaged: Packaged) -> Result<Declaration<ControllerSlave>, String> {
     Ok(Declaration { info: packaged.info, variables: vars })
 }
 
-/// A packaged controller's model identifier and its FMI 2.0 and FMI 3.0 model descriptions, from
-/// the text of an interface file (which the FMU carries as resources/interface.toml).
-pub fn package(interface: &str) -> Result<(String, String, String), String> {
-    let declaration = declare(Packaged::from_toml(interface)?)?;
-    Ok((
-        declaration.info.model_identifier.to_string(),
-        fmi_layer::description::model_description_of(&declaration)?,
-        fmi_layer::description::model_description_fmi3_of(&declaration)?,
-    ))
+/// What packaging an interface file gives: the controller's model identifier, its FMI 2.0 and
+/// FMI 3.0 model descriptions, and what the packager warns of.
+pub struct Package {
+    pub model_identifier: String,
+    pub fmi2: String,
+    pub fmi3: String,
+    /// One message for each option the file sets that its learner does not read
+    /// ([`plant_interface::PlantInterface::unread_options`]): set, but of no effect.
+    pub warnings: Vec<String>,
+}
+
+/// The packaged controller of the text of an interface file (which the FMU carries as
+/// resources/interface.toml).
+pub fn package(interface: &str) -> Result<Package, String> {
+    let file = plant_interface::PlantInterface::from_toml(interface)?;
+    let declaration = declare(Packaged::of(&file)?)?;
+    Ok(Package {
+        model_identifier: declaration.info.model_identifier.to_string(),
+        fmi2: fmi_layer::description::model_description_of(&declaration)?,
+        fmi3: fmi_layer::description::model_description_fmi3_of(&declaration)?,
+        warnings: file
+            .unread_options()
+            .into_iter()
+            .map(|key| format!("learner.options.{key} has no effect: {} does not read it", file.learner.algorithm))
+            .collect(),
+    })
 }
 
 impl ControllerSlave {

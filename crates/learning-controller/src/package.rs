@@ -36,7 +36,11 @@ fn plain(name: &str, unit: Option<&str>, description: &str, fallback: String) ->
 impl Packaged {
     /// Reads an interface file's text; a message names what is wrong.
     pub fn from_toml(text: &str) -> Result<Self, String> {
-        let interface = PlantInterface::from_toml(text)?;
+        Self::of(&PlantInterface::from_toml(text)?)
+    }
+
+    /// The controller for an interface file already read; a message names what is wrong.
+    pub fn of(interface: &PlantInterface) -> Result<Self, String> {
         let config = interface.learner_config()?;
         let name = &interface.plant.name;
         let model_identifier = format!("{name}Controller");
