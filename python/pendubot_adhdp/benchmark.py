@@ -73,21 +73,18 @@ def play(jobs, workers, label, plant_path, ctrl_path, names):
     from tqdm import tqdm
 
     results, successes = [], 0
-    # Unpacked once here and handed to the workers, so that every unpacked copy is removed.
-    plant, ctrl = Fmu(plant_path), Fmu(ctrl_path)
-    try:
-        with (
-            Pool(workers, initializer=hand_over, initargs=(plant, ctrl)) as pool,
-            tqdm(total=len(jobs), desc=label, unit="run", disable=None) as bar,
-        ):
-            for r in pool.imap_unordered(_run_job, jobs):
-                results.append(r)
-                successes += r["success"]
-                bar.set_postfix(successes=successes)
-                bar.update()
-    finally:
-        plant.close()
-        ctrl.close()
+    # The workers use the FMUs unpacked here once, which are removed after the runs.
+    with (
+        Fmu(plant_path) as plant,
+        Fmu(ctrl_path) as ctrl,
+        Pool(workers, initializer=hand_over, initargs=(plant, ctrl)) as pool,
+        tqdm(total=len(jobs), desc=label, unit="run", disable=None) as bar,
+    ):
+        for r in pool.imap_unordered(_run_job, jobs):
+            results.append(r)
+            successes += r["success"]
+            bar.set_postfix(successes=successes)
+            bar.update()
     return sorted(results, key=lambda r: (names.index(r["algorithm"]), r["seed"]))
 
 
