@@ -28,9 +28,10 @@ fuzz_target!(|data: &[u8]| {
             assert!(report.tau.is_nan() || (first.min..=first.max).contains(&report.tau), "{report:?}");
         }
     }
-    if let Ok((id, fmi2, fmi3)) = packaged {
-        assert_eq!(id, format!("{}Controller", interface.plant.name));
-        let guid = fmi2.split("guid=\"").nth(1).and_then(|s| s.split('"').next()).expect("a guid");
-        assert!(fmi3.contains(&format!("instantiationToken=\"{guid}\"")));
+    if let Ok(package) = packaged {
+        assert_eq!(package.model_identifier, format!("{}Controller", interface.plant.name));
+        let guid = package.fmi2.split("guid=\"").nth(1).and_then(|s| s.split('"').next()).expect("a guid");
+        assert!(package.fmi3.contains(&format!("instantiationToken=\"{guid}\"")));
+        assert_eq!(package.warnings.len(), interface.unread_options().len());
     }
 });
