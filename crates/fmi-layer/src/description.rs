@@ -2,7 +2,7 @@
 //! renderers it calls, and above the core, which knows neither standard's XML.
 
 use crate::capabilities::Capabilities;
-use crate::model::{Declaration, Model, ModelInfo, Variable};
+use crate::model::{Declaration, Model};
 use crate::xml::{GENERATION_TOOL, GUID_NAMESPACE, check_variable_table};
 use crate::{fmi2, fmi3};
 
@@ -10,21 +10,27 @@ use crate::{fmi2, fmi3};
 /// rendered with an empty GUID, which FMI 2.0 calls `guid` and FMI 3.0 `instantiationToken`; one
 /// binary serves both.
 pub fn guid<M: Model>() -> String {
-    guid_of(&M::info(), &M::variables())
+    guid_of(&Declaration::<M>::of_build())
 }
 
-/// The GUID of a description and variable table (see [`guid`]).
-pub fn guid_of<M: Model>(info: &ModelInfo, vars: &[Variable<M>]) -> String {
-    let capabilities = Capabilities::of(vars);
-    let unsigned = fmi2::xml::render(info, vars, String::new(), &capabilities)
-        + &fmi3::xml::render(info, vars, "", &capabilities, GENERATION_TOOL);
+/// The GUID of a declaration (see [`guid`]): of its descriptions and, where it has one, its
+/// source ([`Declaration::source`]).
+pub fn guid_of<M: Model>(d: &Declaration<M>) -> String {
+    let capabilities = Capabilities::of(&d.variables);
+    let mut unsigned = fmi2::xml::render(&d.info, &d.variables, String::new(), &capabilities)
+        + &fmi3::xml::render(&d.info, &d.variables, "", &capabilities, GENERATION_TOOL);
+    if let Some(source) = &d.source {
+        // A separator no description holds, so that no description and source add up to another's.
+        unsigned.push('\0');
+        unsigned.push_str(source);
+    }
     format!("{{{}}}", uuid::Uuid::new_v5(&GUID_NAMESPACE, unsigned.as_bytes()))
 }
 
 /// The GUID an instance must be instantiated with: its own declaration's, or the build's. The
 /// export macros hand this to the front ends.
 pub fn token<M: Model>(declared: Option<&Declaration<M>>) -> String {
-    declared.map_or_else(guid::<M>, |d| guid_of(&d.info, &d.variables))
+    declared.map_or_else(guid::<M>, guid_of)
 }
 
 /// The complete FMI 2.0 modelDescription.xml of a model.
@@ -40,13 +46,13 @@ pub fn model_description_fmi3<M: Model>() -> Result<String, String> {
 /// The FMI 2.0 modelDescription.xml of a declaration (a packaged FMU's, see [`Model::declaration`]).
 pub fn model_description_of<M: Model>(d: &Declaration<M>) -> Result<String, String> {
     check_variable_table(&d.info, &d.variables)?;
-    let guid = guid_of(&d.info, &d.variables);
+    let guid = guid_of(d);
     Ok(fmi2::xml::render(&d.info, &d.variables, guid, &Capabilities::of(&d.variables)))
 }
 
 /// The FMI 3.0 modelDescription.xml of a declaration.
 pub fn model_description_fmi3_of<M: Model>(d: &Declaration<M>) -> Result<String, String> {
     check_variable_table(&d.info, &d.variables)?;
-    let guid = guid_of(&d.info, &d.variables);
+    let guid = guid_of(d);
     Ok(fmi3::xml::render(&d.info, &d.variables, &guid, &Capabilities::of(&d.variables), GENERATION_TOOL))
 }

@@ -49,6 +49,6 @@ pub use log::Log;
 pub use model::Named;
 pub use model::{
     Causality, Declaration, DefaultExperiment, DerivativeRequest, EnumItem, EventUpdate, Experiment, Initial,
-    InstantiateContext, Interface, Model, ModelInfo, Name, StepError, Unit, VarType, Variability, Variable,
+    InstantiateContext, Interface, Model, ModelInfo, Name, StepError, TIME_NAME, Unit, VarType, Variability, Variable,
 };
 pub use status::Status;

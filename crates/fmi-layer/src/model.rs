@@ -486,6 +486,10 @@ impl<M> Variable<M> {
 /// model description (a model's own references stay below it).
 pub const TIME_VR: u32 = 65_535;
 
+/// The name of FMI 3.0's independent variable, which the layer declares in every FMI 3.0 model
+/// description: no variable of a model may take it, or the description declares it twice.
+pub const TIME_NAME: &str = "time";
+
 /// The variables one get or set call names, already checked against the table: a view, so that
 /// the model's hooks see them without an allocation on the per-step path.
 pub struct Named<'a, M> {
@@ -558,10 +562,16 @@ pub struct DefaultExperiment {
     pub stop_time: Option<f64>,
 }
 
-/// What a model description says of a model: its description and its variable table.
+/// What a model description says of a model: its description and its variable table, and what
+/// else the declaration was made from.
 pub struct Declaration<M> {
     pub info: ModelInfo,
     pub variables: Vec<Variable<M>>,
+    /// The source an instance declares itself from, in a canonical form (a packaged FMU's interface
+    /// file without its comments and layout), where it has one. It enters the GUID beside the
+    /// descriptions ([`crate::description::guid_of`]), so that an edit of the source that the
+    /// descriptions do not show (a scale, a failure bound) is refused at instantiation as well.
+    pub source: Option<String>,
 }
 
 /// The GUID an instance must be instantiated with, from its declaration (`description::token`,
@@ -571,7 +581,7 @@ pub type Token<M> = fn(Option<&Declaration<M>>) -> String;
 impl<M: Model> Declaration<M> {
     /// The build's own: [`Model::info`] and [`Model::variables`].
     pub fn of_build() -> Self {
-        Self { info: M::info(), variables: M::variables() }
+        Self { info: M::info(), variables: M::variables(), source: None }
     }
 }
 
@@ -666,6 +676,13 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// are refused at instantiation.
     fn declaration(&self) -> Result<Option<Declaration<Self>>, String> {
         Ok(None)
+    }
+
+    /// The file this instance declares itself from, or would if it were there: a packaged FMU's
+    /// source in its resources/ ([`Model::declaration`]). The message refusing a GUID names it
+    /// where it is missing, since an instance without it declares the build's variables.
+    fn declaration_source(&self) -> Option<PathBuf> {
+        None
     }
 
     /// Whether a state restored from a blob was saved by an instance of the same declaration:

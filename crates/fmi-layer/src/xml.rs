@@ -115,13 +115,71 @@ pub(crate) struct DefaultExperimentXml {
     step_size: f64,
 }
 
+/// Why `text` cannot stand in a model description as it is, if it cannot. XML 1.0 holds no
+/// control character but tab, line feed and carriage return, and neither U+FFFE nor U+FFFF; and a
+/// parser hands an attribute's tab, line feed and carriage return to the importer as spaces
+/// (attribute-value normalization), so those are refused too: what an importer reads is what the
+/// model declared, character for character.
+pub fn text_problem(text: &str) -> Option<String> {
+    let (at, c) = text.char_indices().find(|&(_, c)| c.is_control() || c == '\u{FFFE}' || c == '\u{FFFF}')?;
+    let position = text[..at].chars().count() + 1;
+    Some(format!(
+        "holds U+{:04X} at character {position}, which a model description cannot carry: control characters \
+         (tabs and line breaks among them), U+FFFE and U+FFFF are not text of an XML attribute",
+        c as u32
+    ))
+}
+
 /// Checks the table for what the XML schema and FMI 2.0 forbid, so that a mistake in a model's
 /// table fails its tests rather than an importer.
 pub fn check_variable_table<M>(info: &ModelInfo, vars: &[Variable<M>]) -> Result<(), String> {
+    // Borrowed, not copied: the check runs at every instantiation.
+    fn texts<M>(v: &Variable<M>) -> Vec<(&'static str, &str)> {
+        let mut texts = vec![("name", v.name.as_ref()), ("description", v.description.as_str())];
+        match &v.ty {
+            VarType::Real { unit, display_unit, .. } => {
+                texts.extend(unit.as_deref().map(|u| ("unit", u)));
+                texts.extend(display_unit.map(|d| ("display unit", d)));
+            }
+            VarType::String { start: Some(start) } => texts.push(("start", start)),
+            VarType::Enumeration { type_name, items, .. } => {
+                texts.push(("enumeration type", type_name));
+                for item in items {
+                    texts.push(("item", &item.name));
+                    texts.push(("item description", &item.description));
+                }
+            }
+            _ => {}
+        }
+        texts
+    }
+    let model_texts = [("modelIdentifier", info.model_identifier.as_ref()), ("description", info.description.as_ref())]
+        .into_iter()
+        .chain(info.units.iter().map(|u| ("unit", u.name.as_ref())))
+        .chain(info.units.iter().flat_map(|u| u.display_units.iter().map(|d| ("display unit", d.0))));
+    for (what, text) in model_texts {
+        if let Some(problem) = text_problem(text) {
+            return Err(format!("the model's {what} {text:?} {problem}"));
+        }
+    }
     let mut names = std::collections::HashSet::new();
     let mut vrs = std::collections::HashSet::new();
     let mut type_names = std::collections::HashSet::new();
     for v in vars {
+        for (what, text) in texts(v) {
+            if let Some(problem) = text_problem(text) {
+                return Err(format!("'{}': its {what} {text:?} {problem}", v.name));
+            }
+        }
+        if v.name.is_empty() {
+            return Err("a variable has an empty name".into());
+        }
+        if v.name.as_ref() == crate::model::TIME_NAME {
+            return Err(format!(
+                "variable name '{}' is FMI 3.0's independent variable, which the layer declares itself",
+                v.name
+            ));
+        }
         if !names.insert(&v.name) {
             return Err(format!("variable name '{}' is used twice", v.name));
         }

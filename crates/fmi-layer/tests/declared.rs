@@ -1,6 +1,7 @@
 //! A model that declares its own variable table from a file in its resources/ (as a packaged
 //! controller does), through the exported FMI 3.0 functions: the GUID of that declaration is the
-//! one accepted, the build's is refused, the variables are the file's, and a state blob of another
+//! one accepted, the build's is refused, the variables are the file's, an edit of the file that
+//! the table does not show changes the GUID, a missing file is named, and a state blob of another
 //! declaration is refused even under the instance's GUID.
 
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
@@ -13,11 +14,14 @@ use fmi_layer::state::{self, Phase, Snapshot};
 use fmi_layer::{Declaration, Experiment, InstantiateContext, Log, Model, ModelInfo, StepError, Variable};
 use serde::{Deserialize, Serialize};
 
-/// One Real parameter per line of `resources/gains.txt`; without the file, one named `k`.
+/// One Real parameter per line of `resources/gains.txt` (lines after a `#` are notes the table
+/// does not show, but the declaration's source holds); without the file, one named `k`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 struct Gains {
     names: Vec<String>,
     values: Vec<f64>,
+    source: Option<String>,
+    resources: Option<std::path::PathBuf>,
 }
 
 const FILE: &str = "gains.txt";
@@ -51,17 +55,19 @@ impl Model for Gains {
         table(&["k".into()])
     }
     fn instantiate(ctx: &InstantiateContext) -> Result<Self, String> {
-        let names = match ctx.resource_dir.as_ref().map(|d| d.join(FILE)).filter(|p| p.exists()) {
-            Some(path) => {
-                std::fs::read_to_string(&path).map_err(|e| e.to_string())?.lines().map(str::to_owned).collect()
-            }
-            None => vec!["k".into()],
+        let source = match ctx.resource_dir.as_ref().map(|d| d.join(FILE)).filter(|p| p.exists()) {
+            Some(path) => Some(std::fs::read_to_string(&path).map_err(|e| e.to_string())?),
+            None => None,
         };
+        let names = source.as_deref().map_or(vec!["k".into()], names_of);
         let values = (0..names.len()).map(|i| 1.0 + i as f64).collect();
-        Ok(Self { names, values })
+        Ok(Self { names, values, source, resources: ctx.resource_dir.clone() })
     }
     fn declaration(&self) -> Result<Option<Declaration<Self>>, String> {
-        Ok((self.names != ["k"]).then(|| Declaration { info: info("GainsPackaged"), variables: table(&self.names) }))
+        Ok(self.source.as_deref().map(declared_by))
+    }
+    fn declaration_source(&self) -> Option<std::path::PathBuf> {
+        self.resources.as_ref().map(|d| d.join(FILE))
     }
     fn same_declaration(&self, restored: &Self) -> bool {
         self.names == restored.names
@@ -134,16 +140,23 @@ mod tempdir {
     }
 }
 
+fn names_of(source: &str) -> Vec<String> {
+    source.lines().take_while(|l| !l.starts_with('#')).map(str::to_owned).collect()
+}
+
+fn declared_by(source: &str) -> Declaration<Gains> {
+    Declaration { info: info("GainsPackaged"), variables: table(&names_of(source)), source: Some(source.to_owned()) }
+}
+
 fn declared(names: &[&str]) -> Declaration<Gains> {
-    let names: Vec<String> = names.iter().map(|&n| n.to_owned()).collect();
-    Declaration { info: info("GainsPackaged"), variables: table(&names) }
+    declared_by(&names.join("\n"))
 }
 
 #[test]
 fn the_declaration_in_the_resources_is_the_model_description_the_host_must_hold() {
     let dir = resources(&["alpha", "beta"]);
     let d = declared(&["alpha", "beta"]);
-    let own = guid_of(&d.info, &d.variables);
+    let own = guid_of(&d);
     assert_eq!(own, token(Some(&d)));
     assert_ne!(own, guid::<Gains>(), "another table, another GUID");
     let xml = model_description_of(&d).unwrap();
@@ -159,7 +172,7 @@ fn the_declaration_in_the_resources_is_the_model_description_the_host_must_hold(
     let refused = instantiate(&messages, &guid::<Gains>(), dir.path());
     assert!(refused.is_null(), "the build's GUID names another table than the resources declare");
     let said = messages.lock().unwrap().join("\n");
-    assert!(said.contains(&own) && said.contains("different packagings"), "{said}");
+    assert!(said.contains(&own) && said.contains("edited after packaging"), "{said}");
 
     let c = instantiate(&messages, &own, dir.path());
     assert!(!c.is_null());
@@ -169,6 +182,32 @@ fn the_declaration_in_the_resources_is_the_model_description_the_host_must_hold(
     let unknown = 2;
     assert_ne!(unsafe { f3::fmi3GetFloat64(c, &unknown, 1, v.as_mut_ptr(), 1) } as i32, 0, "only the file's variables");
     unsafe { f3::fmi3FreeInstance(c) };
+}
+
+#[test]
+fn an_edit_of_the_source_the_table_does_not_show_changes_the_guid_and_is_refused() {
+    let noted = declared_by("alpha\nbeta\n# measured on the bench");
+    assert_eq!(model_description_of(&noted).unwrap().matches("ScalarVariable name=").count(), 2);
+    let plain = declared(&["alpha", "beta"]);
+    assert_ne!(guid_of(&noted), guid_of(&plain), "the same table from another source");
+    let dir = resources(&["alpha", "beta", "# measured on the bench"]);
+    let messages = Messages::default();
+    assert!(instantiate(&messages, &guid_of(&plain), dir.path()).is_null());
+    let said = messages.lock().unwrap().join("\n");
+    assert!(said.contains("edited after packaging") && said.contains(FILE), "{said}");
+    let c = instantiate(&messages, &guid_of(&noted), dir.path());
+    assert!(!c.is_null());
+    unsafe { f3::fmi3FreeInstance(c) };
+}
+
+#[test]
+fn a_packaged_guid_without_its_source_names_the_missing_file() {
+    let own = guid_of(&declared(&["alpha", "beta"]));
+    let dir = tempdir::Dir::new();
+    let messages = Messages::default();
+    assert!(instantiate(&messages, &own, dir.path()).is_null());
+    let said = messages.lock().unwrap().join("\n");
+    assert!(said.contains(&format!("{} is missing", dir.path().join(FILE).display())), "{said}");
 }
 
 #[test]
@@ -187,7 +226,12 @@ fn a_blob_of_another_declaration_is_refused_even_under_this_instances_guid() {
     let messages = Messages::default();
     let c = instantiate(&messages, &own, dir.path());
     assert!(!c.is_null());
-    let other = Gains { names: vec!["gamma".into(), "delta".into()], values: vec![1.0, 2.0] };
+    let other = Gains {
+        names: vec!["gamma".into(), "delta".into()],
+        values: vec![1.0, 2.0],
+        source: Some("gamma\ndelta".into()),
+        resources: None,
+    };
     let experiment = Experiment { start_time: 0.0, stop_time: None, tolerance: None };
     let snapshot = Snapshot { phase: Phase::Instantiated, time: 0.0, experiment, model: other };
     let blob = state::serialize(&snapshot, &own);

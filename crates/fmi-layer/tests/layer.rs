@@ -542,3 +542,42 @@ fn each_fixed_capability_is_declared_as_its_data_says_in_both_standards() {
         "providesDirectionalDerivatives is false; the model has no Jacobian"
     );
 }
+
+/// XML 1.0's `Char` production (§2.2), written out from the standard.
+fn xml_char(c: u32) -> bool {
+    matches!(c, 0x9 | 0xA | 0xD | 0x20..=0xD7FF | 0xE000..=0xFFFD | 0x10000..=0x10FFFF)
+}
+
+#[test]
+fn texts_outside_xml_and_the_name_time_are_refused_before_any_description_is_written() {
+    // Refused: what XML 1.0 cannot hold, and the control characters it holds but an attribute does
+    // not keep (tab, line feed, carriage return become spaces) or that no reader wants (DEL, C1).
+    for c in (0..0x11_0000u32).filter(|c| !(0xD800..0xE000).contains(c)) {
+        let text = format!("a{}b", char::from_u32(c).unwrap());
+        let control = c < 0x20 || (0x7F..=0x9F).contains(&c);
+        assert_eq!(fmi_layer::xml::text_problem(&text).is_some(), !xml_char(c) || control, "U+{c:04X}");
+    }
+    let problem = fmi_layer::xml::text_problem("ok\u{0}").unwrap();
+    assert!(problem.starts_with("holds U+0000 at character 3"), "{problem}");
+    let info = Ramp::info();
+    let mut vars = Ramp::variables();
+    vars[1].description = "gain\u{FFFE}".into();
+    let e = fmi_layer::xml::check_variable_table(&info, &vars).unwrap_err();
+    assert!(e.starts_with("'k': its description \"gain\\u{fffe}\" holds U+FFFE at character 5"), "{e}");
+    let mut vars = Ramp::variables();
+    vars[1].name = fmi_layer::TIME_NAME.into();
+    let e = fmi_layer::xml::check_variable_table(&info, &vars).unwrap_err();
+    assert!(e.contains("'time' is FMI 3.0's independent variable"), "{e}");
+    assert!(
+        fmi_layer::description::model_description_fmi3_of(&fmi_layer::Declaration {
+            info: info.clone(),
+            variables: vars,
+            source: None
+        })
+        .is_err()
+    );
+    let mut bad = info.clone();
+    bad.description = "line one\nline two".into();
+    let e = fmi_layer::xml::check_variable_table(&bad, &Ramp::variables()).unwrap_err();
+    assert!(e.starts_with("the model's description") && e.contains("U+000A"), "{e}");
+}

@@ -7,8 +7,8 @@ use serde::Serialize;
 
 use super::entry::DIALECT;
 use crate::capabilities::{self as caps, Attributes, Capabilities};
-use crate::model::TIME_VR;
 use crate::model::{Causality, ModelInfo, Name, VarType, Variable, is_initial_unknown};
+use crate::model::{TIME_NAME, TIME_VR};
 use crate::xml::{Bounds, Common, Document, Enumerated, Interface, ItemXml, StateRole, to_text};
 
 #[derive(Serialize)]
@@ -190,7 +190,7 @@ pub(crate) fn render<M>(
     }));
     let time = VariableXml::Float64 {
         common: Common {
-            name: "time",
+            name: TIME_NAME,
             vr: TIME_VR,
             description: "Simulation time",
             causality: "independent",
