@@ -4,7 +4,7 @@
 
     .venv/bin/python scripts/bench_numpy.py [--cycles 20000] [--json out.json]
 
-The algorithm is the same as crates/adhdp's: forward pass, analytic gradient, weight update
+The algorithm is the same as crates/learners's: forward pass, analytic gradient, weight update
 (critic with per-layer renormalisation; actor through dJ/du)."""
 
 import argparse

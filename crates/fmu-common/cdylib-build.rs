@@ -1,4 +1,4 @@
-//! The build script of every FMU library (plant-fmu, cartpole-fmu, controller-fmu name it in their
+//! The build script of every FMU library (pendubot-fmu, cartpole-fmu, controller-fmu name it in their
 //! Cargo.toml), kept once here.
 
 fn main() {

@@ -1,6 +1,8 @@
 //! The interface-file reader on arbitrary text: an error naming what is wrong, or an interface
 //! whose learner configuration is an error or a configuration that validates; and the packaging of
-//! a controller for it: an error, or model descriptions of both standards that carry one GUID;
+//! a controller for it: an error, or model descriptions of both standards that carry one GUID, that
+//! a strict XML 1.0 parser reads, and whose GUID changes with every field of the file that is
+//! changed alone (and still packages);
 //! a learner of that configuration steps through states of the interface's length (and of other
 //! lengths, as a corrupt caller would give) with finite torques within the first actuator's range;
 //! never a panic.
@@ -20,7 +22,7 @@ fuzz_target!(|data: &[u8]| {
         assert!(cfg.validate().is_ok());
         assert_eq!(cfg.tau_max, interface.actuators[0].max);
         let first = cfg.actuator(0);
-        let mut learner = adhdp::AnyLearner::new(cfg.clone()).expect("a validated configuration builds");
+        let mut learner = learners::AnyLearner::new(cfg.clone()).expect("a validated configuration builds");
         for k in 0..40usize {
             let n = if k % 13 == 12 { k % 7 } else { cfg.states() };
             let x: Vec<f64> = (0..n).map(|i| ((i + k) as f64 * 0.37).sin() * 0.1).collect();
@@ -33,5 +35,15 @@ fuzz_target!(|data: &[u8]| {
         let guid = package.fmi2.split("guid=\"").nth(1).and_then(|s| s.split('"').next()).expect("a guid");
         assert!(package.fmi3.contains(&format!("instantiationToken=\"{guid}\"")));
         assert_eq!(package.warnings.len(), interface.unread_options().len());
+        for xml in [&package.fmi2, &package.fmi3] {
+            if let Err(e) = roxmltree::Document::parse(xml) {
+                panic!("a packaged model description is not XML: {e}");
+            }
+        }
+        for (field, edited) in plant_interface::field_edits(text).expect("the file is TOML") {
+            if let Ok(other) = adhdp_controller_fmu::package(&edited) {
+                assert!(!other.fmi2.contains(&format!("guid=\"{guid}\"")), "{field} changed and the GUID did not");
+            }
+        }
     }
 });

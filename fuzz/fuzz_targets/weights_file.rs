@@ -3,7 +3,7 @@
 //! learner unchanged.
 #![no_main]
 
-use adhdp::{Algorithm, AnyLearner, LearnerConfig, WeightsFile};
+use learners::{Algorithm, AnyLearner, LearnerConfig, WeightsFile};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

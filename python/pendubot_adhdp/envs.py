@@ -24,6 +24,7 @@ instance. The FMI 2.0 and FMI 3.0 FMUs (`fmu_path` to a `-fmi3.fmu`) give the sa
 """
 
 import ctypes
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -31,7 +32,8 @@ import gymnasium as gym
 import numpy as np
 
 from .handle import SEED_MAX, Fmu, FmuError, Instance
-from .paths import DIST
+from .interface_env import read_interface
+from .paths import DIST, INTERFACES
 from .registry import PLANT_ENV_IDS as ENV_IDS  # noqa: F401 (the ids of these environments)
 
 _INTEGERS = (int, np.int64, np.int32, np.intp)
@@ -39,22 +41,45 @@ _INTEGERS = (int, np.int64, np.int32, np.intp)
 PlantFmuError = FmuError  # a plant FMU refused a call; the message names the call and what the FMU logged
 
 
+@functools.cache
+def _actuation(interface):
+    """(bang-bang amplitude, its unit, step in s) of a shipped plant, from its interface file."""
+    spec = read_interface(INTERFACES / interface)
+    (actuator,) = spec["actuators"]
+    if actuator["min"] != -actuator["max"]:
+        raise ValueError(f"{interface}: the environment's bang-bang action takes limits -max … max")
+    return float(actuator["max"]), actuator["unit"], float(spec["plant"]["sample_period"])
+
+
 @dataclass(frozen=True)
 class PlantSpec:
-    """What an environment needs to know of a plant FMU."""
+    """What an environment needs to know of a plant FMU; its actuator's amplitude and unit and its
+    step are its interface file's."""
 
     fmu: str  # file name in dist/; its state outputs and actuator come from its model description
-    magnitude: float  # the bang-bang amplitude, in the actuator's unit
-    unit: str
-    step_size: float  # s
+    interface: str  # file name in interfaces/
     bounds: tuple  # per state output: the parameter bounding it in the failure box, or None
     parameters: dict = field(default_factory=dict)  # start values of the FMU's parameters
 
+    @property
+    def magnitude(self):
+        """The bang-bang amplitude, in the actuator's unit."""
+        return _actuation(self.interface)[0]
 
-_PENDUBOT = ("Pendubot.fmu", 0.5, "N.m", 0.01, ("q1_max", None, "q2_max", None))
+    @property
+    def unit(self):
+        return _actuation(self.interface)[1]
+
+    @property
+    def step_size(self):
+        """s"""
+        return _actuation(self.interface)[2]
+
+
+_PENDUBOT = ("Pendubot.fmu", "pendubot.toml", ("q1_max", None, "q2_max", None))
 PENDUBOT = PlantSpec(*_PENDUBOT)
 PENDUBOT_LAB = PlantSpec(*_PENDUBOT, {"theta2": 0.0106})
-CARTPOLE = PlantSpec("CartPole.fmu", 10.0, "N", 0.02, ("theta_max", None, "x_max", None))
+CARTPOLE = PlantSpec("CartPole.fmu", "cartpole.toml", ("theta_max", None, "x_max", None))
 SPECS = {"pendubot": PENDUBOT, "pendubot_lab": PENDUBOT_LAB, "cartpole": CARTPOLE}
 
 

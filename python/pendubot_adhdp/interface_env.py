@@ -26,39 +26,35 @@ follow the FMU's own seeded stream; elsewhere `reset()` resets the instance (fmi
 and initializes it again with the same parameters. `reset(seed=s)` sets the FMU's `seed`
 parameter to s where it has one (and resets); an FMU without one replays the same episode."""
 
-import tomllib
+import json
+import subprocess
 
 import gymnasium as gym
 import numpy as np
 
 from .handle import SEED_MAX, Fmu, FmuError, Instance
+from .paths import RUNNER
 from .registry import INTERFACE_ENV_IDS as ENV_IDS  # noqa: F401 (the ids of these environments)
 
 ACTUATIONS = ("bang_bang", "continuous")
 
 
 def read_interface(path):
-    """The interface file as a dict (the Rust reader, crates/plant-interface, checks it in full
-    when a controller is packaged; this takes the fields an environment needs)."""
-    with open(path, "rb") as f:
-        interface = tomllib.load(f)
-    for key in ("plant", "states", "actuators", "failure"):
-        if key not in interface:
-            raise ValueError(f"{path}: no [{key}] in the interface file")
-    return interface
-
-
-# The failure input of each failure.source when the file names none (crates/plant-interface).
-DEFAULT_FAILURE_INPUTS = {"reward": "r", "failure": "failed"}
+    """The interface file as a dict, read and checked by the project's one reader
+    (crates/plant-interface, through `adhdp-run interface`): every field with its value, defaults
+    filled in; a file it refuses raises ValueError with its message, which names the field."""
+    if not RUNNER.is_file():
+        raise FileNotFoundError(f"no native runner at {RUNNER} to read {path}: build the project (scripts/build)")
+    done = subprocess.run([str(RUNNER), "interface", str(path)], capture_output=True, text=True)
+    if done.returncode != 0:
+        raise ValueError(done.stderr.strip().removeprefix("adhdp-run: "))
+    return json.loads(done.stdout)
 
 
 def failure_signal(interface):
     """(failure.source, the plant's output it reads, or None for the box) of an interface."""
     failure = interface["failure"]
-    source = failure.get("source")
-    if source not in (*DEFAULT_FAILURE_INPUTS, "box"):
-        raise ValueError(f"failure.source {source!r}: reward, failure or box")
-    return source, failure.get("input", DEFAULT_FAILURE_INPUTS.get(source))
+    return failure["source"], failure.get("input")
 
 
 class InterfaceEnv(gym.Env):
@@ -133,8 +129,6 @@ class InterfaceEnv(gym.Env):
             self._variable(self.failure_input, ("output",), real, "failure.input")
         elif self.source == "failure":
             self._variable(self.failure_input, ("output",), ("Boolean",), "failure.input")
-        elif all(b is None for b in self.bounds):
-            raise ValueError('failure.source = "box" needs a failure_bound on at least one state')
         self.step_size = float(self.interface["plant"]["sample_period"])
         self.restarts_itself = "restart" in self.fmu.vars and self.fmu.vars["restart"].causality == "input"
         self.has_seed = "seed" in self.fmu.vars and self.fmu.vars["seed"].causality == "parameter"

@@ -4,9 +4,9 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use adhdp::net::{Activation, Actor, Critic};
-use adhdp::{Algorithm, AnyLearner, LearnerConfig, LearnerRng};
 use experiment::ExperimentConfig;
+use learners::net::{Activation, Actor, Critic};
+use learners::{Algorithm, AnyLearner, LearnerConfig, LearnerRng};
 use nalgebra::Vector4;
 use pendubot::{Plant, PlantConfig, TrialPlant};
 use serde::Serialize;

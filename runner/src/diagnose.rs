@@ -3,8 +3,8 @@
 //! the state space at the end of the run. The run is exactly `experiment::run`'s (same seeds, same
 //! coupling), on either system.
 
-use adhdp::AnyLearner;
 use experiment::{Environment, ExperimentConfig};
+use learners::AnyLearner;
 use serde::Serialize;
 
 /// Every step of a run, column by column.

@@ -180,6 +180,16 @@ enum Command {
         /// Where the packaged FMUs go.
         #[arg(long, default_value = "dist")]
         out: PathBuf,
+        /// Write over files in --out that are not controllers this packager wrote.
+        #[arg(long)]
+        force: bool,
+    },
+    /// A plant interface file as the packager reads it, checked, as JSON: every field with its
+    /// value, defaults filled in (the failure input's name among them). The Python harness reads
+    /// interface files through it.
+    Interface {
+        /// The plant interface file (TOML).
+        interface: PathBuf,
     },
 }
 
@@ -236,18 +246,18 @@ fn table_base(
 }
 
 /// The model_lqr weights file of the configured pendubot's exact linearization and its LQR.
-fn exact_lqr(cfg: &ExperimentConfig) -> Result<adhdp::WeightsFile, String> {
+fn exact_lqr(cfg: &ExperimentConfig) -> Result<learners::WeightsFile, String> {
     if cfg.system != experiment::System::Pendubot {
         return Err("exact-lqr linearizes the pendubot; the configured system is another".into());
     }
     let (a, b) = cfg.plant.params.linearize_upright();
-    let (ad, bd) = adhdp::lqr::zero_order_hold(&a, &b, cfg.protocol.step_size);
+    let (ad, bd) = learners::lqr::zero_order_hold(&a, &b, cfg.protocol.step_size);
     let l = &cfg.learner.model_lqr;
-    let (ad, bd) = (adhdp::lqr::dynamic(&ad), adhdp::lqr::dynamic(&bd));
+    let (ad, bd) = (learners::lqr::dynamic(&ad), learners::lqr::dynamic(&bd));
     let q = nalgebra::DVector::from_column_slice(&l.q.0);
-    let d = adhdp::lqr::dlqr(&ad, &bd, &q, l.r).map_err(|e| e.to_string())?;
-    let learner = adhdp::LearnerConfig { algorithm: adhdp::Algorithm::ModelLqr, ..cfg.learner.clone() };
-    Ok(adhdp::WeightsFile::from_design(&learner, adhdp::LinearDesign { a: ad, b: bd, x: d.x, k: d.k }))
+    let d = learners::lqr::dlqr(&ad, &bd, &q, l.r).map_err(|e| e.to_string())?;
+    let learner = learners::LearnerConfig { algorithm: learners::Algorithm::ModelLqr, ..cfg.learner.clone() };
+    Ok(learners::WeightsFile::from_design(&learner, learners::LinearDesign { a: ad, b: bd, x: d.x, k: d.k }))
 }
 
 fn main_result() -> Result<(), String> {
@@ -333,10 +343,15 @@ fn main_result() -> Result<(), String> {
             }
             Ok(())
         }
-        Command::Package { interface, from, out } => {
-            for path in package::run(&interface, &from, &out)? {
+        Command::Package { interface, from, out, force } => {
+            for path in package::run(&interface, &from, &out, force)? {
                 outln!("wrote {}", path.display());
             }
+            Ok(())
+        }
+        Command::Interface { interface } => {
+            let read = plant_interface::PlantInterface::read(&interface)?;
+            outln!("{}", serde_json::to_string_pretty(&read).expect("an interface writes as JSON"));
             Ok(())
         }
         Command::Bench { steps, runs, workload_runs, workload_only, out } => {

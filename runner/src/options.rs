@@ -137,7 +137,7 @@ mod tests {
     fn presets_load_and_validate() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../presets");
         let literal = load(Some(&dir.join("literal.toml")), &[]).unwrap();
-        assert_eq!(literal.learner.stop_rule, adhdp::StopRule::Absolute);
+        assert_eq!(literal.learner.stop_rule, learners::StopRule::Absolute);
         assert!(!literal.learner.stuck.enabled);
         let cartpole = load(Some(&dir.join("cartpole-si.toml")), &[]).unwrap();
         assert_eq!(cartpole.system, experiment::System::Cartpole);
@@ -150,14 +150,14 @@ mod tests {
         let more = ["stuck_reinit=false", "scale_dq1=3", "lr_decrement=0.04", "trace_kind=2", "g=9.8"];
         let cfg = load(None, &sets.iter().chain(&more).map(|s| s.to_string()).collect::<Vec<_>>()).unwrap();
         assert_eq!(cfg.learner.schedule.decrement, 0.04);
-        assert_eq!(cfg.learner.trace_kind, adhdp::TraceKind::Dutch);
+        assert_eq!(cfg.learner.trace_kind, learners::TraceKind::Dutch);
         assert_eq!(cfg.plant.params.g, 9.8);
         assert_eq!(cfg.learner.input_scale[1], 3.0);
         assert!(!cfg.learner.stuck.enabled);
         assert_eq!(cfg.learner.lambda, 0.5);
         assert_eq!(cfg.plant.params.theta[1], 0.0106);
         assert_eq!(cfg.learner.schedule.lc0, 0.1);
-        assert_eq!(cfg.learner.stop_rule, adhdp::StopRule::Absolute);
+        assert_eq!(cfg.learner.stop_rule, learners::StopRule::Absolute);
         assert_eq!(cfg.protocol.max_trials, 10);
         let diff = differences(&cfg);
         assert!(diff.contains(&"learner.lambda=0.5".to_string()), "{diff:?}");

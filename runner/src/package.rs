@@ -2,6 +2,11 @@
 //! FMI 3.0, made from the built ADHDPController FMUs without a Rust toolchain: the same library
 //! under the packaged model identifier, the model descriptions of the interface, and the file
 //! itself in resources/, which the library reads when instantiated.
+//!
+//! All or nothing: both FMUs are written into a folder of their own inside `--out` and moved into
+//! place only once both are complete; a failure leaves `--out` as it was. The packager never
+//! writes over the library FMUs it reads, and over a file that is not a controller it packaged
+//! only when told `--force`.
 
 use std::path::{Path, PathBuf};
 
@@ -12,19 +17,24 @@ const LIBRARY_FMU: &str = "ADHDPController";
 
 /// Writes `<out>/<Id>.fmu` and `<out>/<Id>-fmi3.fmu` for `interface`, taking the library of
 /// `<from>/ADHDPController.fmu` and `<from>/ADHDPController-fmi3.fmu` (every platform they
-/// carry); returns the paths written.
-pub fn run(interface: &Path, from: &Path, out: &Path) -> Result<Vec<PathBuf>, String> {
-    let text = std::fs::read_to_string(interface).map_err(|e| format!("cannot read {}: {e}", interface.display()))?;
+/// carry); returns the paths written. `force` lets it write over files it did not package.
+pub fn run(interface: &Path, from: &Path, out: &Path, force: bool) -> Result<Vec<PathBuf>, String> {
+    let text = learning_controller::read_interface(interface)?;
     let package = learning_controller::package(&text).map_err(|e| format!("{}: {e}", interface.display()))?;
     for warning in &package.warnings {
         eprintln!("warning: {}: {warning} (docs/learners.md#options)", interface.display());
     }
-    let id = package.model_identifier;
-    let mut written = Vec::new();
-    for (suffix, xml) in [("", package.fmi2), ("-fmi3", package.fmi3)] {
+    if out.exists() && !out.is_dir() {
+        return Err(format!("--out {} is a file, not a directory: name the directory the FMUs go to", out.display()));
+    }
+    let id = &package.model_identifier;
+    let mut archives = Vec::new();
+    for (suffix, xml) in [("", &package.fmi2), ("-fmi3", &package.fmi3)] {
         let source = from.join(format!("{LIBRARY_FMU}{suffix}.fmu"));
+        let target = out.join(format!("{id}{suffix}.fmu"));
+        check_target(&target, &[&source, interface], force)?;
         let mut entries =
-            vec![Entry { name: "modelDescription.xml".into(), bytes: xml.into_bytes(), executable: false }];
+            vec![Entry { name: "modelDescription.xml".into(), bytes: xml.clone().into_bytes(), executable: false }];
         let mut libraries = 0;
         for e in fmu_pack::read_archive(&source).map_err(|e| format!("{e} (scripts/build writes it)"))? {
             let Some((platform, file)) = e.name.strip_prefix("binaries/").and_then(|p| p.split_once('/')) else {
@@ -42,9 +52,38 @@ pub fn run(interface: &Path, from: &Path, out: &Path) -> Result<Vec<PathBuf>, St
             bytes: text.clone().into_bytes(),
             executable: false,
         });
-        let path = out.join(format!("{id}{suffix}.fmu"));
-        fmu_pack::write_archive(&path, &entries)?;
-        written.push(path);
+        archives.push((target, entries));
     }
-    Ok(written)
+    fmu_pack::write_all(out, &archives)?;
+    Ok(archives.into_iter().map(|(target, _)| target).collect())
+}
+
+/// Whether the packager may write `target`: not a directory, none of `inputs`, and, unless
+/// `force`, absent or a controller it packaged (an FMU with a resources/ interface file).
+fn check_target(target: &Path, inputs: &[&Path], force: bool) -> Result<(), String> {
+    if target.is_dir() {
+        return Err(format!("{} is a directory: remove it, or give another --out", target.display()));
+    }
+    if !target.exists() {
+        return Ok(());
+    }
+    let same = |a: &Path, b: &Path| a.canonicalize().ok().is_some_and(|a| b.canonicalize().is_ok_and(|b| a == b));
+    if let Some(input) = inputs.iter().find(|input| same(target, input)) {
+        return Err(format!(
+            "{} would be written over {}, which this packaging reads: give another --out (or plant.name)",
+            target.display(),
+            input.display()
+        ));
+    }
+    let packaged = fmu_pack::read_archive(target).is_ok_and(|entries| {
+        let resource = format!("resources/{}", learning_controller::INTERFACE_FILE);
+        entries.iter().any(|e| e.name == resource) && entries.iter().any(|e| e.name == "modelDescription.xml")
+    });
+    if !packaged && !force {
+        return Err(format!(
+            "{} exists and is not a controller this packager wrote: --force writes over it",
+            target.display()
+        ));
+    }
+    Ok(())
 }

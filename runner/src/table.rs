@@ -4,10 +4,10 @@ use std::io::Write;
 use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use adhdp::Algorithm;
 use experiment::stats::{Summary, summarize};
 use experiment::{ExperimentConfig, RunResult};
 use indicatif::{ProgressBar, ProgressStyle};
+use learners::Algorithm;
 use rayon::prelude::*;
 use serde::Serialize;
 

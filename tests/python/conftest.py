@@ -66,3 +66,41 @@ def pytest_terminal_summary(terminalreporter):
 
     counts = test_docs.tally()
     terminalreporter.write_line("docs blocks: " + ", ".join(f"{n} {what}" for what, n in counts.items()))
+
+
+def packaged_fmu_problems(path):
+    """What fmpy's validation and libxml2 (lxml, its limits in force) find wrong with the model
+    description of the FMU `path`: a list of messages, empty when it loads in both."""
+    import zipfile
+
+    from fmpy.validation import validate_fmu
+    from lxml import etree
+
+    problems = [str(p) for p in validate_fmu(str(path))]
+    with zipfile.ZipFile(path) as z:
+        try:
+            etree.fromstring(z.read("modelDescription.xml"), etree.XMLParser(huge_tree=False))
+        except etree.XMLSyntaxError as e:
+            problems.append(f"libxml2: {e}")
+    return problems
+
+
+@pytest.fixture(scope="session", autouse=True)
+def every_packaged_fmu_loads(tmp_path_factory):
+    """After the session: every controller the tests packaged (an FMU under pytest's temporary
+    directories carrying resources/interface.toml) passes fmpy's validation and libxml2, both
+    standards; a failure shows as an error at the session's teardown, naming the FMU."""
+    yield
+    import zipfile
+
+    bad = {}
+    for path in sorted(tmp_path_factory.getbasetemp().rglob("*.fmu")):
+        try:
+            with zipfile.ZipFile(path) as z:
+                if "resources/interface.toml" not in z.namelist():
+                    continue
+        except zipfile.BadZipFile:
+            continue
+        if problems := packaged_fmu_problems(path):
+            bad[str(path)] = problems
+    assert not bad, bad

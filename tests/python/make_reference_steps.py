@@ -1,7 +1,7 @@
-"""Writes crates/adhdp/tests/data/reference_steps.json: learner steps with their answers computed
+"""Writes crates/learners/tests/data/reference_steps.json: learner steps with their answers computed
 independently — ADHDP(lambda) and HDP(lambda) by the NumPy implementation (adhdp_reference.py),
 model_lqr's least squares by NumPy and its design by scipy's solve_discrete_are — so that the
-learner crate's own tests (`cargo test -p adhdp`, and its mutants) check its arithmetic against them.
+learner crate's own tests (`cargo test -p learners`, and its mutants) check its arithmetic against them.
 Each case is a learner state before a step (as learner_step lays it bare), the step, and the
 reference's state and report after it. test_learner_reference.py checks that the file is what the
 references compute from its states.
@@ -21,7 +21,7 @@ import conftest  # noqa: E402
 import test_learner_reference as t  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
-FIXTURE = ROOT / "crates" / "adhdp" / "tests" / "data" / "reference_steps.json"
+FIXTURE = ROOT / "crates" / "learners" / "tests" / "data" / "reference_steps.json"
 # Hidden layers of at most this many neurons keep the file small; every size is in the
 # reference tests of test_learner_reference.py.
 SMALLEST = 5

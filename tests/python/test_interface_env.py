@@ -149,3 +149,24 @@ def test_the_packager_refuses_the_pendulums_shape_for_a_network_learner_by_name(
     )
     assert done.returncode != 0
     assert "2 states and 1 actuators: adhdp takes 4 states and 1 actuator" in done.stderr, done.stderr
+
+
+def test_the_environment_reads_the_file_through_the_packagers_reader(tmp_path):
+    """What the packager refuses, the environment refuses with the same message; what the file
+    leaves out comes with the reader's defaults (the failure input `r`)."""
+    from pendubot_adhdp.interface_env import read_interface
+
+    text = (ROOT / "interfaces/pendubot.toml").read_text()
+    bare = tmp_path / "bare.toml"
+    bare.write_text(text.replace('input = "r"\n', ""))
+    spec = read_interface(bare)
+    assert spec["failure"] == {"source": "reward", "input": "r"}
+    assert [s["scale"] for s in spec["states"]][0] == 0.6981317007977318
+    tiny = tmp_path / "tiny.toml"
+    tiny.write_text(text.replace("scale = 0.6981317007977318", "scale = 5e-324", 1))
+    with pytest.raises(ValueError, match=r"tiny.toml: states\[0\] \(q1\).scale = 5e-324 is outside 1e-6 … 1e6"):
+        InterfaceEnv(tiny, DIST / "Pendubot.fmu")
+    boxed = tmp_path / "boxed.toml"
+    boxed.write_text(text.replace('source = "reward"\ninput = "r"', 'source = "box"\ninput = "r"'))
+    with pytest.raises(ValueError, match="unknown field `input`"):
+        InterfaceEnv(boxed, DIST / "Pendubot.fmu")

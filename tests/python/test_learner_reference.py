@@ -9,6 +9,7 @@ after its last step, in its serde form."""
 
 import itertools
 import json
+import math
 
 import adhdp_reference
 import control
@@ -312,10 +313,33 @@ def test_model_lqr_design_equals_scipy_and_python_control(learner_step, q, r):
         assert error < 1e-9, f"{what}: relative error {error:.2e}"
 
 
+def agree_to_rounding(ours, theirs, path="case"):
+    """The same structure, the same integers, flags and strings, and reals equal to 1e-12 (relative
+    above 1, absolute below): the references multiply through NumPy's BLAS, whose kernel (chosen
+    per processor, and changed between OpenBLAS builds) sums in its own order, so that their
+    answers agree with the learner's to rounding (Haswell's kernel of OpenBLAS 0.3.31: within 128
+    ulps), not bit for bit on every machine."""
+    if isinstance(ours, dict):
+        assert isinstance(theirs, dict) and ours.keys() == theirs.keys(), f"{path}: {sorted(ours)} != {theirs}"
+        for key in ours:
+            agree_to_rounding(ours[key], theirs[key], f"{path}.{key}")
+    elif isinstance(ours, list):
+        assert isinstance(theirs, list) and len(ours) == len(theirs), f"{path}: lengths differ"
+        for i, (a, b) in enumerate(zip(ours, theirs, strict=True)):
+            agree_to_rounding(a, b, f"{path}[{i}]")
+    elif isinstance(ours, float) or isinstance(theirs, float):
+        assert type(ours) is type(theirs) and math.isclose(ours, theirs, rel_tol=1e-12, abs_tol=1e-12), (
+            f"{path}: {ours!r} != {theirs!r}"
+        )
+    else:
+        assert ours == theirs, f"{path}: {ours!r} != {theirs!r}"
+
+
 def test_the_learner_crates_reference_steps_are_the_references_answers():
-    """crates/adhdp/tests/data/reference_steps.json, which `cargo test -p adhdp` checks the learners
-    against, holds what the independent references compute from its states (regenerate it with
-    tests/python/make_reference_steps.py after a change of arithmetic)."""
+    """crates/learners/tests/data/reference_steps.json, which `cargo test -p learners` checks the
+    learners against bit for bit, holds what the independent references compute from its states,
+    to rounding (regenerate it with tests/python/make_reference_steps.py after a change of
+    arithmetic)."""
     import make_reference_steps
 
     cases = json.loads(make_reference_steps.FIXTURE.read_text())["cases"]
@@ -327,4 +351,4 @@ def test_the_learner_crates_reference_steps_are_the_references_answers():
             recomputed["report"] = report
         else:
             recomputed = make_reference_steps.network_case(case["before"], case["step"])
-        assert json.loads(json.dumps(recomputed)) == case, f"case {k} is not the reference's answer"
+        agree_to_rounding(case, json.loads(json.dumps(recomputed)), f"case {k}")

@@ -90,7 +90,7 @@ fn weights_file_carries_learning_across_instances() {
     let mut ctrl = start(&ctrl_fmu, "ctrl", *C_SEED, 4, &[(*C_WEIGHTS_FILE, file_s)]);
     coupled_run(&mut plant, &mut ctrl, 4, 100_000);
     FmiInstance::terminate(&mut ctrl).unwrap();
-    let saved = adhdp::WeightsFile::load(&file).unwrap();
+    let saved = learners::WeightsFile::load(&file).unwrap();
     assert_eq!(saved.trials, 4);
     // A second instance with another seed starts from those weights, not from its own.
     let x = [0.01, 0.02, -0.01, 0.0, 0.0];
@@ -104,8 +104,8 @@ fn weights_file_carries_learning_across_instances() {
     let u_fresh = step_once(&mut start(&ctrl_fmu, "fresh", *C_SEED, 99, &[]));
     let u_loaded = step_once(&mut start(&ctrl_fmu, "loaded", *C_SEED, 99, &[(*C_WEIGHTS_FILE, file_s)]));
     let expected = {
-        let cfg = adhdp::LearnerConfig { seed: 99, ..Default::default() };
-        let mut l = adhdp::AnyLearner::new(cfg).unwrap();
+        let cfg = learners::LearnerConfig { seed: 99, ..Default::default() };
+        let mut l = learners::AnyLearner::new(cfg).unwrap();
         l.load_weights(&saved).unwrap();
         l.step(&[x[0], x[1], x[2], x[3]], 0.0).u
     };

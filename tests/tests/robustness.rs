@@ -15,7 +15,7 @@ fn weights_file_survives_sigkill_at_random_moments() {
         child.kill().unwrap(); // SIGKILL
         child.wait().unwrap();
         if path.exists() {
-            let file = adhdp::WeightsFile::load(&path).unwrap_or_else(|e| panic!("after kill {k}: {e}"));
+            let file = learners::WeightsFile::load(&path).unwrap_or_else(|e| panic!("after kill {k}: {e}"));
             assert_eq!(file.networks.map(|n| n.n_hidden), Some(16));
             seen_complete += 1;
         }
@@ -26,7 +26,7 @@ fn weights_file_survives_sigkill_at_random_moments() {
 #[test]
 fn a_read_only_directory_is_an_error_and_nothing_is_lost() {
     let dir = tempfile::tempdir().unwrap();
-    let learner = adhdp::AnyLearner::new(adhdp::LearnerConfig::default()).unwrap();
+    let learner = learners::AnyLearner::new(learners::LearnerConfig::default()).unwrap();
     let good = dir.path().join("w.json");
     learner.weights().save(&good).unwrap();
     let ro = dir.path().join("ro");
@@ -40,7 +40,7 @@ fn a_read_only_directory_is_an_error_and_nothing_is_lost() {
         Ok(()) => assert!(learner.weights().save(&dir.path().join("missing/w.json")).is_err()),
         Err(e) => assert!(e.to_string().contains("cannot write weights file")),
     }
-    assert_eq!(adhdp::WeightsFile::load(&good).unwrap(), learner.weights());
+    assert_eq!(learners::WeightsFile::load(&good).unwrap(), learner.weights());
 }
 
 #[test]

@@ -12,8 +12,8 @@
 //! A run succeeds when a trial lasts `success_steps` steps, and fails after `max_trials` failed
 //! trials.
 
-use adhdp::{AnyLearner, LearnerConfig, WeightsFile};
 use cartpole::{CartPole, CartPoleConfig};
+use learners::{AnyLearner, LearnerConfig, WeightsFile};
 use pendubot::{Plant, PlantConfig, TrialPlant};
 use serde::{Deserialize, Serialize};
 
@@ -265,7 +265,7 @@ mod tests {
         let plain =
             ExperimentConfig { learner: LearnerConfig { lambda: 0.0, ..LearnerConfig::default() }, ..pendubot.clone() };
         let tanh = ExperimentConfig {
-            learner: LearnerConfig { activation: adhdp::Activation::Tanh, ..LearnerConfig::default() },
+            learner: LearnerConfig { activation: learners::Activation::Tanh, ..LearnerConfig::default() },
             ..pendubot.clone()
         };
         let cartpole = ExperimentConfig { system: System::Cartpole, ..pendubot.clone() };

@@ -25,25 +25,113 @@ pub fn exit_with(tool: &str, result: Result<std::path::PathBuf, impl std::fmt::D
     }
 }
 
-/// Writes `entries` in their order to the archive `out`.
+/// Writes `entries` in their order to the archive `out`: into a file beside it, renamed over
+/// `out` once complete, and removed if anything fails.
 pub fn write_archive(out: &Path, entries: &[Entry]) -> Result<(), String> {
     let at = |e: &dyn std::fmt::Display| format!("{}: {e}", out.display());
+    if out.is_dir() {
+        return Err(at(&"is a directory; an archive cannot be written there"));
+    }
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| at(&e))?;
     }
     let tmp = out.with_extension("tmp");
-    let file = std::fs::File::create(&tmp).map_err(|e| at(&e))?;
+    let written = write_zip(&tmp, entries).and_then(|()| std::fs::rename(&tmp, out).map_err(|e| e.to_string()));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written.map_err(|e| at(&e))
+}
+
+fn write_zip(path: &Path, entries: &[Entry]) -> Result<(), String> {
+    let file = std::fs::File::create(path).map_err(|e| e.to_string())?;
     let mut zip = zip::ZipWriter::new(file);
     let options = SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .last_modified_time(zip::DateTime::default());
     for entry in entries {
         let options = if entry.executable { options.unix_permissions(0o755) } else { options };
-        zip.start_file(entry.name.as_str(), options).map_err(|e| at(&e))?;
-        zip.write_all(&entry.bytes).map_err(|e| at(&e))?;
+        zip.start_file(entry.name.as_str(), options).map_err(|e| e.to_string())?;
+        zip.write_all(&entry.bytes).map_err(|e| e.to_string())?;
     }
-    zip.finish().map_err(|e| at(&e))?;
-    std::fs::rename(&tmp, out).map_err(|e| at(&e))
+    zip.finish().map_err(|e| e.to_string())?.sync_all().map_err(|e| e.to_string())
+}
+
+/// Writes several archives, all or none: each into a folder of its own inside `dir` (created if
+/// missing), then moved into place, each target that existed set aside first and put back if a
+/// move fails. On failure nothing of it is left: no archive, no temporary file, and no `dir` that
+/// this call created.
+pub fn write_all(dir: &Path, archives: &[(std::path::PathBuf, Vec<Entry>)]) -> Result<(), String> {
+    let created = first_missing(dir);
+    let result = std::fs::create_dir_all(dir)
+        .map_err(|e| format!("{}: {e}", dir.display()))
+        .and_then(|()| write_all_into(dir, archives));
+    if result.is_err()
+        && let Some(created) = created
+    {
+        let _ = std::fs::remove_dir_all(created);
+    }
+    result
+}
+
+/// The outermost folder of `dir` that does not exist yet, if any.
+fn first_missing(dir: &Path) -> Option<std::path::PathBuf> {
+    let mut missing = None;
+    for ancestor in dir.ancestors().filter(|a| !a.as_os_str().is_empty()) {
+        if ancestor.exists() {
+            break;
+        }
+        missing = Some(ancestor.to_path_buf());
+    }
+    missing
+}
+
+fn write_all_into(dir: &Path, archives: &[(std::path::PathBuf, Vec<Entry>)]) -> Result<(), String> {
+    let staging = tempfile::Builder::new()
+        .prefix(".packaging-")
+        .tempdir_in(dir)
+        .map_err(|e| format!("{}: cannot make a folder to write in: {e}", dir.display()))?;
+    for (k, (target, entries)) in archives.iter().enumerate() {
+        if target.is_dir() {
+            return Err(format!("{}: is a directory; an archive cannot be written there", target.display()));
+        }
+        write_archive(&staging.path().join(format!("{k}.new")), entries)?;
+    }
+    // (target, where its former file was set aside) for each target moved into place.
+    let mut placed: Vec<(&Path, Option<std::path::PathBuf>)> = Vec::new();
+    for (k, (target, _)) in archives.iter().enumerate() {
+        match place(staging.path(), k, target) {
+            Ok(former) => placed.push((target, former)),
+            Err(e) => {
+                for (target, former) in placed.iter().rev() {
+                    let _ = match former {
+                        Some(former) => std::fs::rename(former, target),
+                        None => std::fs::remove_file(target),
+                    };
+                }
+                return Err(e);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Moves the `k`th archive written in `staging` to `target`, setting aside the file that was
+/// there; returns where it was set aside.
+fn place(staging: &Path, k: usize, target: &Path) -> Result<Option<std::path::PathBuf>, String> {
+    let at = |e: std::io::Error| format!("{}: {e}", target.display());
+    let former = staging.join(format!("{k}.former"));
+    let set_aside = target.exists();
+    if set_aside {
+        std::fs::rename(target, &former).map_err(at)?;
+    }
+    if let Err(e) = std::fs::rename(staging.join(format!("{k}.new")), target) {
+        if set_aside {
+            let _ = std::fs::rename(&former, target);
+        }
+        return Err(at(e));
+    }
+    Ok(set_aside.then_some(former))
 }
 
 /// Every file of the archive `path`, in its order (directories left out).

@@ -1,8 +1,8 @@
 //! A controller packaged for a plant interface file: its description, its signals and its
 //! learner's configuration, from the file alone.
 
-use adhdp::{Algorithm, LearnerConfig, OPTIONS};
 use fmi_layer::{ModelInfo, Unit};
+use learners::{Algorithm, LearnerConfig, OPTIONS};
 use plant_interface::{ActuatorKind, FROM_THE_INTERFACE, Failure, PlantInterface, STATE_WEIGHT_PREFIX};
 
 use crate::signals::{FailureInput, Signal, Signals};
@@ -17,6 +17,8 @@ pub struct Packaged {
     pub(crate) signals: Signals,
     /// The learner's configuration the parameters start from.
     pub config: LearnerConfig,
+    /// The interface file in its canonical form ([`PlantInterface::canonical`]), which the GUID covers.
+    pub source: String,
 }
 
 /// The model description's units: the project's, and a user's unit by its name only.
@@ -50,6 +52,7 @@ impl Packaged {
                  hold only letters, digits and '_'"
             ));
         }
+        check_texts(interface)?;
         let algorithm = config.algorithm;
         let states: Vec<Signal> = interface
             .states
@@ -117,7 +120,7 @@ impl Packaged {
         let failure = match &interface.failure {
             Failure::Reward { input } => FailureInput::Reward(input.clone().into()),
             Failure::Failure { input } => FailureInput::Flag(input.clone().into()),
-            Failure::Box => {
+            Failure::Box {} => {
                 FailureInput::Box(interface.states.iter().map(|s| s.failure_bound.unwrap_or(f64::INFINITY)).collect())
             }
         };
@@ -159,8 +162,40 @@ impl Packaged {
                 info.units.push(unit_of(u));
             }
         }
-        Ok(Self { info, signals, config })
+        Ok(Self { info, signals, config, source: interface.canonical() })
     }
+}
+
+/// What the file may say but no model description can carry, by field: a signal named as FMI 3.0's
+/// independent variable, and text outside XML's character set (fmi_layer::xml::text_problem).
+fn check_texts(interface: &PlantInterface) -> Result<(), String> {
+    let mut names: Vec<(String, &str)> = Vec::new();
+    let mut texts: Vec<(String, &str)> = vec![("plant.description".into(), &interface.plant.description)];
+    for (i, s) in interface.states.iter().enumerate() {
+        let at = format!("states[{i}] ({})", s.name);
+        names.push((format!("states[{i}]"), &s.name));
+        texts.push((format!("{at}.description"), &s.description));
+        texts.extend(s.unit.as_deref().map(|u| (format!("{at}.unit"), u)));
+    }
+    for (j, a) in interface.actuators.iter().enumerate() {
+        let at = format!("actuators[{j}] ({})", a.name);
+        names.push((format!("actuators[{j}]"), &a.name));
+        texts.push((format!("{at}.description"), &a.description));
+        texts.extend(a.unit.as_deref().map(|u| (format!("{at}.unit"), u)));
+    }
+    names.extend(interface.failure.input().map(|input| ("failure.input".to_owned(), input)));
+    if let Some((at, name)) = names.iter().find(|(_, name)| *name == fmi_layer::TIME_NAME) {
+        return Err(format!(
+            "{at}: name '{name}' is FMI 3.0's independent variable, which every FMI 3.0 FMU declares itself; \
+             rename the signal"
+        ));
+    }
+    for (at, text) in texts {
+        if let Some(problem) = fmi_layer::xml::text_problem(text) {
+            return Err(format!("{at} {problem}; write it on one line of printable characters"));
+        }
+    }
+    Ok(())
 }
 
 fn algorithm_text(algorithm: Algorithm) -> &'static str {

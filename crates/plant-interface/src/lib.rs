@@ -6,18 +6,49 @@
 //!
 //! Pure code: no FMI. Reading a file checks everything it can say on its own, naming the field;
 //! [`PlantInterface::learner_config`] turns it into the learner's configuration through the option
-//! table (`adhdp::OPTIONS`), refusing what the learners of this build cannot take, by name.
+//! table (`learners::OPTIONS`), refusing what the learners of this build cannot take, by name.
 
 #![forbid(unsafe_code)]
 
-use adhdp::{Access, Actuation, ActuatorSpec, Algorithm, Choice, LearnerConfig, PlantShape, StateSpec};
-use serde::Deserialize;
+use learners::{Access, Actuation, ActuatorSpec, Algorithm, Choice, LearnerConfig, PlantShape, StateSpec};
+use serde::{Deserialize, Serialize};
 
-pub use adhdp::{MAX_ACTUATORS, MAX_STATES};
+pub use learners::{MAX_ACTUATORS, MAX_STATES};
 
 /// The plant shape the network learners (adhdp, hdp) take: (states, actuators), the actuator
 /// within +-max. model_lqr takes any shape up to [`MAX_STATES`] and [`MAX_ACTUATORS`].
 pub const NETWORK_SHAPE: (usize, usize) = (4, 1);
+
+/// The longest name of the plant, a state, an actuator or the failure input, in characters: names
+/// become variable names and, for the plant, the FMU's model identifier, its library's and its
+/// archive's file names, which file systems bound (255 bytes).
+pub const MAX_NAME_CHARS: usize = 64;
+
+/// The longest description, in characters: descriptions become attributes of the model
+/// description, which importers read whole.
+pub const MAX_DESCRIPTION_CHARS: usize = 1000;
+
+/// The longest unit, in characters.
+pub const MAX_UNIT_CHARS: usize = 64;
+
+/// The largest interface file read, in bytes.
+pub const MAX_FILE_BYTES: usize = 1 << 20;
+
+/// The sample periods accepted, in s: a microsecond to a day. The period is the packaged FMU's
+/// communication step; outside this range a master takes more steps for a second of plant time
+/// than a run can hold, or one step for a day.
+pub const SAMPLE_PERIOD_RANGE: (f64, f64) = (1e-6, 86_400.0);
+
+/// The scales accepted, in the state's unit. The learners divide the state by its scale, and
+/// model_lqr fits and designs in the state's own unit with tolerances that are absolute: across
+/// this range a plant trains as it does in units of order one (a test rescales one to both ends);
+/// beyond it model_lqr's design loses its precision. Give a state in another unit to come inside.
+pub const SCALE_RANGE: (f64, f64) = (1e-6, 1e6);
+
+/// The magnitudes accepted for an actuator's larger limit, max(|min|, |max|), in its unit: model_lqr
+/// weighs the actuator's value in its cost without a scale (`lqr_r`), so that, as for the scales,
+/// this is the range across which a plant trains as in units of order one.
+pub const ACTUATOR_LIMIT_RANGE: (f64, f64) = (1e-6, 1e6);
 
 /// The prefix of model_lqr's per-state cost weights in `[learner.options]` and among a packaged
 /// controller's parameters: `lqr_<state name>`.
@@ -35,7 +66,7 @@ pub const FROM_THE_INTERFACE: [(&str, &str); 7] = [
     ("scale_dq2", "the scale of the fourth state"),
 ];
 
-#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlantInterface {
     pub plant: Plant,
@@ -45,7 +76,7 @@ pub struct PlantInterface {
     pub learner: Learner,
 }
 
-#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Plant {
     /// The plant's name, for the packaged controller's description.
@@ -57,7 +88,7 @@ pub struct Plant {
 }
 
 /// A measured state, an input of the controller.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct State {
     pub name: String,
@@ -73,7 +104,7 @@ pub struct State {
 }
 
 /// How an actuator acts.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ActuatorKind {
     /// `max` when the learner's action is positive, else `min`.
@@ -83,7 +114,7 @@ pub enum ActuatorKind {
 }
 
 /// An actuator, an output of the controller.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Actuator {
     pub name: String,
@@ -97,7 +128,7 @@ pub struct Actuator {
 }
 
 /// Where the controller learns that a trial has failed.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(tag = "source", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Failure {
     /// A reward input from the plant: 0, or -1 on the step that failed (eq. 22).
@@ -111,8 +142,9 @@ pub enum Failure {
         input: String,
     },
     /// The controller's own failure box: a trial fails when a state with a `failure_bound`
-    /// reaches it.
-    Box,
+    /// reaches it. A struct variant, so that a key it does not take (an `input`) is refused as in
+    /// every other table.
+    Box {},
 }
 
 fn reward_input() -> String {
@@ -128,12 +160,12 @@ impl Failure {
     pub fn input(&self) -> Option<&str> {
         match self {
             Self::Reward { input } | Self::Failure { input } => Some(input),
-            Self::Box => None,
+            Self::Box {} => None,
         }
     }
 }
 
-#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Learner {
     /// `adhdp`, `hdp` or `model_lqr`.
@@ -155,9 +187,32 @@ fn positive(what: &str, v: f64) -> Result<(), String> {
     if v.is_finite() && v > 0.0 { Ok(()) } else { Err(format!("{what} = {v} must be finite and > 0")) }
 }
 
+fn within(what: &str, v: f64, (lo, hi): (f64, f64), why: &str) -> Result<(), String> {
+    positive(what, v)?;
+    if (lo..=hi).contains(&v) {
+        Ok(())
+    } else {
+        Err(format!("{what} = {} is outside {lo:e} … {hi:e}: {why}", number(v)))
+    }
+}
+
+/// A number as a message writes it: plainly, or with an exponent where plain digits would run long.
+fn number(v: f64) -> String {
+    if v == 0.0 || (1e-4..1e15).contains(&v.abs()) { format!("{v}") } else { format!("{v:e}") }
+}
+
+/// A text of at most `max` characters; the message names the field.
+fn bounded(what: &str, text: &str, max: usize) -> Result<(), String> {
+    let chars = text.chars().count();
+    if chars <= max { Ok(()) } else { Err(format!("{what} has {chars} characters; at most {max} are taken")) }
+}
+
 impl PlantInterface {
     /// Reads and checks an interface file's text; a message names the field at fault.
     pub fn from_toml(text: &str) -> Result<Self, String> {
+        if text.len() > MAX_FILE_BYTES {
+            return Err(format!("the file has {} bytes; an interface file has at most {MAX_FILE_BYTES}", text.len()));
+        }
         let interface: Self = toml::from_str(text).map_err(|e| e.to_string())?;
         interface.check()?;
         Ok(interface)
@@ -165,13 +220,19 @@ impl PlantInterface {
 
     /// Reads and checks an interface file.
     pub fn read(path: &std::path::Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        Self::from_toml(&text).map_err(|e| format!("{}: {e}", path.display()))
+        Self::from_toml(&read_text(path)?).map_err(|e| format!("{}: {e}", path.display()))
     }
 
     /// Everything the file can say wrong on its own.
     pub fn check(&self) -> Result<(), String> {
-        positive("plant.sample_period", self.plant.sample_period)?;
+        within(
+            "plant.sample_period",
+            self.plant.sample_period,
+            SAMPLE_PERIOD_RANGE,
+            "the packaged controller's communication step, in s",
+        )?;
+        bounded("plant.name", &self.plant.name, MAX_NAME_CHARS)?;
+        bounded("plant.description", &self.plant.description, MAX_DESCRIPTION_CHARS)?;
         let (n, m) = (self.states.len(), self.actuators.len());
         if !(1..=MAX_STATES).contains(&n) {
             return Err(format!("{n} states: an interface has 1 to {MAX_STATES} [[states]]"));
@@ -182,9 +243,12 @@ impl PlantInterface {
         let mut names: Vec<(&str, String)> = Vec::new();
         for (i, s) in self.states.iter().enumerate() {
             names.push((&s.name, format!("states[{i}]")));
-            positive(&format!("states[{i}] ({}).scale", s.name), s.scale)?;
+            let at = format!("states[{i}] ({})", s.name);
+            let why = "across this range the learners train as in units of order one; give the state in another unit";
+            within(&format!("{at}.scale"), s.scale, SCALE_RANGE, why)?;
+            texts(&at, s.unit.as_deref(), &s.description)?;
             if let Some(bound) = s.failure_bound {
-                positive(&format!("states[{i}] ({}).failure_bound", s.name), bound)?;
+                positive(&format!("{at}.failure_bound"), bound)?;
             }
         }
         for (i, a) in self.actuators.iter().enumerate() {
@@ -193,11 +257,23 @@ impl PlantInterface {
             if !(a.min.is_finite() && a.max.is_finite() && a.min < a.max) {
                 return Err(format!("{at}: min = {} and max = {} must be finite with min < max", a.min, a.max));
             }
+            let (lo, hi) = ACTUATOR_LIMIT_RANGE;
+            let larger = a.min.abs().max(a.max.abs());
+            if !(lo..=hi).contains(&larger) {
+                return Err(format!(
+                    "{at}: min = {} and max = {}: the larger magnitude must be within {lo:e} … {hi:e}, across which \
+                     the learners train as in units of order one; give the actuator in another unit",
+                    number(a.min),
+                    number(a.max)
+                ));
+            }
+            texts(&at, a.unit.as_deref(), &a.description)?;
         }
         if let Some(input) = self.failure.input() {
             names.push((input, "failure.input".into()));
         }
         for (k, (name, at)) in names.iter().enumerate() {
+            bounded(&format!("{at}: name '{}…'", name.chars().take(16).collect::<String>()), name, MAX_NAME_CHARS)?;
             if !is_identifier(name) {
                 return Err(format!(
                     "{at}: name '{name}' must start with a letter or '_' and hold only letters, digits and '_'"
@@ -207,7 +283,7 @@ impl PlantInterface {
                 return Err(format!("{at}: name '{name}' is already the name of {first}"));
             }
         }
-        if self.failure == Failure::Box && self.states.iter().all(|s| s.failure_bound.is_none()) {
+        if self.failure == (Failure::Box {}) && self.states.iter().all(|s| s.failure_bound.is_none()) {
             return Err("failure.source = \"box\" needs a failure_bound on at least one state".into());
         }
         if Algorithm::from_name(&self.learner.algorithm).is_none() {
@@ -220,20 +296,27 @@ impl PlantInterface {
         Ok(())
     }
 
+    /// Everything the file says, in one canonical text: every field with its value (defaults
+    /// filled in), without the file's comments and layout. Two files that differ in anything but
+    /// those give different texts; a packaged controller's GUID covers it.
+    pub fn canonical(&self) -> String {
+        toml::to_string(self).expect("an interface read from TOML writes as TOML")
+    }
+
     /// The keys of `[learner.options]` naming options that the file's learner does not read
-    /// ([`adhdp::LearnerOption::used_by`]), in the order of their names: they have no effect, which the
+    /// ([`learners::LearnerOption::used_by`]), in the order of their names: they have no effect, which the
     /// packager says. Keys that are no option, or that [`Self::learner_config`] refuses, are not
     /// among them.
     pub fn unread_options(&self) -> Vec<&str> {
         let Some(algorithm) = Algorithm::from_name(&self.learner.algorithm) else { return Vec::new() };
-        let unread = |key: &&String| adhdp::options::option(key).is_some_and(|o| !o.used_by(algorithm));
+        let unread = |key: &&String| learners::options::option(key).is_some_and(|o| !o.used_by(algorithm));
         let set_here = |key: &&String| FROM_THE_INTERFACE.iter().any(|(name, _)| name == key);
         self.learner.options.keys().filter(|k| unread(k) && !set_here(k)).map(String::as_str).collect()
     }
 
     /// The learner's configuration: the defaults, the algorithm, the states' scales and the
     /// actuators' ranges, then `[learner.options]` through the option table, validated. model_lqr
-    /// takes the plant's shape ([`adhdp::PlantShape`]; its per-state cost weights are the options
+    /// takes the plant's shape ([`learners::PlantShape`]; its per-state cost weights are the options
     /// `lqr_<state name>`); the network learners take the pendubot's four states and one actuator
     /// with min = -max. What a learner cannot take is refused by name.
     pub fn learner_config(&self) -> Result<LearnerConfig, String> {
@@ -260,7 +343,7 @@ impl PlantInterface {
             }
             for (i, s) in self.states.iter().enumerate() {
                 let weight = format!("{STATE_WEIGHT_PREFIX}{}", s.name);
-                if adhdp::options::option(&weight).is_some_and(|o| o.state_index().is_none()) {
+                if learners::options::option(&weight).is_some_and(|o| o.state_index().is_none()) {
                     return Err(format!(
                         "states[{i}] ({}): model_lqr names this state's cost weight {weight}, which is another option; \
                          rename the state",
@@ -305,7 +388,7 @@ impl PlantInterface {
                     continue;
                 }
             }
-            let option = adhdp::options::option(key).ok_or_else(|| {
+            let option = learners::options::option(key).ok_or_else(|| {
                 format!("learner.options.{key}: no such option (the options are in docs/learners.md#options)")
             })?;
             if cfg.plant.is_some() && option.state_index().is_some() {
@@ -327,19 +410,29 @@ impl PlantInterface {
 fn real(value: &toml::Value) -> Result<f64, String> {
     match value {
         toml::Value::Float(v) => Ok(*v),
-        toml::Value::Integer(v) => Ok(*v as f64),
+        // An integer beyond 2^53 has no exact double: it would be packaged as another value.
+        toml::Value::Integer(v) if v.unsigned_abs() <= 1 << 53 => Ok(*v as f64),
+        toml::Value::Integer(v) => Err(format!("{v} has no exact double-precision value; write it as a float")),
         other => Err(format!("{other} is not a number")),
     }
 }
 
 /// Sets one option from its TOML value: a real from a float or an integer, an integer, a flag, a
 /// choice by its name or its code.
-fn set(option: &adhdp::LearnerOption, cfg: &mut LearnerConfig, value: &toml::Value) -> Result<(), String> {
+fn set(option: &learners::LearnerOption, cfg: &mut LearnerConfig, value: &toml::Value) -> Result<(), String> {
     use toml::Value as V;
     match (option.access, value) {
         (Access::Real(_, set), value) => set(cfg, real(value)?),
         (Access::Integer(_, set), V::Integer(v)) => {
             option.check_integer(*v)?;
+            // The packaged FMU declares every integer option as an Int32 parameter.
+            if i32::try_from(*v).is_err() {
+                return Err(format!(
+                    "{v} is beyond the range of the FMU's Int32 parameters ({} … {})",
+                    i32::MIN,
+                    i32::MAX
+                ));
+            }
             set(cfg, *v)
         }
         (Access::Flag(_, set), V::Boolean(v)) => set(cfg, *v),
@@ -365,4 +458,93 @@ fn set(option: &adhdp::LearnerOption, cfg: &mut LearnerConfig, value: &toml::Val
         }
     }
     Ok(())
+}
+
+/// Checks a state's or actuator's unit and description against the lengths taken.
+fn texts(at: &str, unit: Option<&str>, description: &str) -> Result<(), String> {
+    if let Some(unit) = unit {
+        if unit.is_empty() {
+            return Err(format!("{at}.unit is empty: leave the key out for a signal without a unit"));
+        }
+        bounded(&format!("{at}.unit"), unit, MAX_UNIT_CHARS)?;
+    }
+    bounded(&format!("{at}.description"), description, MAX_DESCRIPTION_CHARS)
+}
+
+/// The text of an interface file, read only up to [`MAX_FILE_BYTES`] and one byte more, so that no
+/// file (a device, a huge file) is read whole to be refused.
+pub fn read_text(path: &std::path::Path) -> Result<String, String> {
+    use std::io::Read;
+    let cannot = |e: &dyn std::fmt::Display| format!("cannot read {}: {e}", path.display());
+    if path.is_dir() {
+        return Err(cannot(&"it is a directory, not an interface file"));
+    }
+    let file = std::fs::File::open(path).map_err(|e| cannot(&e))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_FILE_BYTES as u64 + 1).read_to_end(&mut bytes).map_err(|e| cannot(&e))?;
+    if bytes.len() > MAX_FILE_BYTES {
+        return Err(format!("{}: an interface file has at most {MAX_FILE_BYTES} bytes", path.display()));
+    }
+    String::from_utf8(bytes).map_err(|e| cannot(&format!("not UTF-8 text ({e})")))
+}
+
+/// Every leaf of an interface file's TOML, each changed on its own: (its path, the file with it
+/// changed). A string gains a character, a number moves by one (a real by its least step), a flag
+/// flips; comments and layout are dropped. For checks that every field reaches what is made from
+/// the file (a packaged controller's GUID); an edit may give a file that is refused.
+pub fn field_edits(text: &str) -> Result<Vec<(String, String)>, String> {
+    use toml::Value as V;
+    #[derive(Clone)]
+    enum Step {
+        Key(String),
+        Index(usize),
+    }
+    fn leaves(value: &V, path: &mut Vec<Step>, out: &mut Vec<Vec<Step>>) {
+        match value {
+            V::Table(t) => t.iter().for_each(|(k, v)| {
+                path.push(Step::Key(k.clone()));
+                leaves(v, path, out);
+                path.pop();
+            }),
+            V::Array(a) => a.iter().enumerate().for_each(|(i, v)| {
+                path.push(Step::Index(i));
+                leaves(v, path, out);
+                path.pop();
+            }),
+            _ => out.push(path.clone()),
+        }
+    }
+    fn at<'a>(value: &'a mut V, path: &[Step]) -> &'a mut V {
+        path.iter().fold(value, |v, step| match (v, step) {
+            (V::Table(t), Step::Key(k)) => t.get_mut(k).expect("a leaf's path"),
+            (V::Array(a), Step::Index(i)) => &mut a[*i],
+            _ => unreachable!("a leaf's path"),
+        })
+    }
+    let root = V::Table(toml::from_str(text).map_err(|e| e.to_string())?);
+    let mut paths = Vec::new();
+    leaves(&root, &mut Vec::new(), &mut paths);
+    Ok(paths
+        .into_iter()
+        .map(|path| {
+            let mut changed = root.clone();
+            let leaf = at(&mut changed, &path);
+            *leaf = match &*leaf {
+                V::String(s) => V::String(format!("{s}x")),
+                V::Integer(v) => V::Integer(v.wrapping_add(1)),
+                V::Float(v) if v.is_finite() && *v != 0.0 => V::Float(f64::from_bits(v.to_bits() + 1)),
+                V::Float(v) => V::Float(v + 1.0),
+                V::Boolean(b) => V::Boolean(!b),
+                other => other.clone(),
+            };
+            let name = path
+                .iter()
+                .map(|step| match step {
+                    Step::Key(k) => format!(".{k}"),
+                    Step::Index(i) => format!("[{i}]"),
+                })
+                .collect::<String>();
+            (name[1..].to_owned(), toml::to_string(&changed).expect("a table writes as TOML"))
+        })
+        .collect())
 }

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use adhdp::{Algorithm, LearnerConfig};
+use learners::{Algorithm, LearnerConfig};
 use plant_interface::{ActuatorKind, Failure, PlantInterface};
 
 fn root() -> &'static Path {
@@ -47,9 +47,9 @@ fn each_example_names_its_fmus_variables_and_step() {
 /// The default model_lqr configuration with the plant shape its pendubot defaults amount to.
 fn default_model_lqr_as_a_shape() -> LearnerConfig {
     let d = LearnerConfig { algorithm: Algorithm::ModelLqr, ..LearnerConfig::default() };
-    let states = (0..4).map(|i| adhdp::StateSpec { scale: d.input_scale[i], weight: d.model_lqr.q[i] }).collect();
-    let actuators = vec![adhdp::ActuatorSpec { min: -d.tau_max, max: d.tau_max, actuation: d.actuation }];
-    LearnerConfig { plant: Some(adhdp::PlantShape { states, actuators }), ..d }
+    let states = (0..4).map(|i| learners::StateSpec { scale: d.input_scale[i], weight: d.model_lqr.q[i] }).collect();
+    let actuators = vec![learners::ActuatorSpec { min: -d.tau_max, max: d.tau_max, actuation: d.actuation }];
+    LearnerConfig { plant: Some(learners::PlantShape { states, actuators }), ..d }
 }
 
 #[test]
@@ -58,9 +58,10 @@ fn the_pendubot_example_is_the_default_model_lqr_controller() {
     assert_eq!(cfg, default_model_lqr_as_a_shape());
     // And it acts as the default learner, step for step, bit for bit: through trials that fail,
     // exploration, fits and designs.
-    let mut shaped = adhdp::AnyLearner::new(cfg).unwrap();
+    let mut shaped = learners::AnyLearner::new(cfg).unwrap();
     let mut default =
-        adhdp::AnyLearner::new(LearnerConfig { algorithm: Algorithm::ModelLqr, ..LearnerConfig::default() }).unwrap();
+        learners::AnyLearner::new(LearnerConfig { algorithm: Algorithm::ModelLqr, ..LearnerConfig::default() })
+            .unwrap();
     let mut x = [0.01, 0.0, -0.02, 0.0];
     for t in 0..3000 {
         let r = if t % 400 == 399 { -1.0 } else { 0.0 };
@@ -112,7 +113,7 @@ fn options_are_set_by_name_with_their_types_and_ranges() {
         with("lqr_r = 2\nlqr_every = 7\nlearning = false\nlqr_explore = \"random_surface\"\nstop_rule = 1").unwrap();
     assert_eq!(
         (cfg.model_lqr.r, cfg.model_lqr.every, cfg.learning, cfg.stop_rule),
-        (2.0, 7, false, adhdp::StopRule::Absolute)
+        (2.0, 7, false, learners::StopRule::Absolute)
     );
     assert_eq!(format!("{:?}", cfg.model_lqr.explore), "RandomSurface");
     for (options, message) in [
@@ -241,7 +242,7 @@ fn a_continuous_actuator_sets_the_learners_continuous_actuation() {
         .unwrap()
         .learner_config()
         .unwrap();
-    assert_eq!((cfg.actuation, cfg.tau_max), (adhdp::Actuation::Continuous, 0.5));
+    assert_eq!((cfg.actuation, cfg.tau_max), (learners::Actuation::Continuous, 0.5));
     let error = PlantInterface::from_toml(&base.replace("seed = 0", "actuation = \"continuous\""))
         .unwrap()
         .learner_config()
@@ -262,4 +263,120 @@ fn failure_inputs_default_to_r_and_failed_and_names_may_start_with_an_underscore
     }
     let dashed = base.replace("name = \"q1\"", "name = \"q-1\"");
     assert!(PlantInterface::from_toml(&dashed).unwrap_err().contains("name 'q-1' must start with a letter"));
+}
+
+#[test]
+fn extremes_that_cannot_work_and_keys_no_table_takes_are_refused_with_the_reason() {
+    let base = std::fs::read_to_string(root().join("interfaces/pendubot.toml")).unwrap();
+    let box_failure = base.replace("source = \"reward\"\ninput = \"r\"", "source = \"box\"");
+    let long = "x".repeat(65);
+    for (text, message) in [
+        (
+            box_failure.replace("[failure]\nsource = \"box\"", "[failure]\nsource = \"box\"\ninput = \"r\""),
+            "unknown field `input`",
+        ),
+        (
+            box_failure.replace("[failure]\nsource = \"box\"", "[failure]\nsource = \"box\"\nbound = 1.0"),
+            "unknown field `bound`",
+        ),
+        (base.replacen("scale = 0.6981317007977318 # 40 deg", "scale = 5e-324", 1), "(q1).scale = 5e-324 is outside"),
+        (
+            base.replacen("scale = 0.6981317007977318 # 40 deg", "scale = 2e6", 1),
+            "(q1).scale = 2000000 is outside 1e-6 … 1e6",
+        ),
+        (
+            base.replacen("min = -0.5\nmax = 0.5", "min = -1e308\nmax = 1e308", 1),
+            "min = -1e308 and max = 1e308: the larger magnitude must be within 1e-6 … 1e6",
+        ),
+        (base.replacen("min = -0.5\nmax = 0.5", "min = -1e-7\nmax = 1e-7", 1), "must be within 1e-6 … 1e6"),
+        (
+            base.replacen("sample_period = 0.01", "sample_period = 1e-12", 1),
+            "plant.sample_period = 1e-12 is outside 1e-6 … 8.64e4",
+        ),
+        (base.replacen("sample_period = 0.01", "sample_period = 1e9", 1), "is outside 1e-6 … 8.64e4"),
+        (
+            base.replacen("name = \"Pendubot\"", &format!("name = \"{}\"", "P".repeat(300)), 1),
+            "plant.name has 300 characters; at most 64",
+        ),
+        (
+            base.replacen("name = \"q1\"", &format!("name = \"{long}\""), 1),
+            "states[0]: name 'xxxxxxxxxxxxxxxx…' has 65 characters",
+        ),
+        (base.replacen("unit = \"rad\"", "unit = \"\"", 1), "states[0] (q1).unit is empty"),
+        (
+            base.replacen("description = \"Torque on joint 1\"", &format!("description = \"{}\"", "d".repeat(1001)), 1),
+            "actuators[0] (tau).description has 1001 characters; at most 1000",
+        ),
+        (
+            base.replacen("[plant]", &format!("# {}\n[plant]", "c".repeat(1 << 20)), 1),
+            "an interface file has at most 1048576",
+        ),
+    ] {
+        let error = PlantInterface::from_toml(&text).unwrap_err();
+        assert!(error.contains(message), "{message}: {error}");
+    }
+    // The ends of the ranges are taken.
+    for (from, to) in [
+        ("scale = 0.6981317007977318 # 40 deg", "scale = 1e-6"),
+        ("scale = 0.6981317007977318 # 40 deg", "scale = 1e6"),
+        ("min = -0.5\nmax = 0.5", "min = -1e6\nmax = 1e6"),
+        ("min = -0.5\nmax = 0.5", "min = -1e-6\nmax = 1e-6"),
+        ("sample_period = 0.01", "sample_period = 1e-6"),
+        ("sample_period = 0.01", "sample_period = 86400.0"),
+    ] {
+        PlantInterface::from_toml(&base.replacen(from, to, 1)).unwrap().learner_config().unwrap();
+    }
+    let dir = std::env::temp_dir();
+    assert!(plant_interface::read_text(&dir).unwrap_err().contains("it is a directory, not an interface file"));
+}
+
+/// The learner at the ends of the accepted scales and limits: a linear plant given in units of
+/// its states `k` times the pendubot's and of its actuator `ku` times, with the scales and limits
+/// rescaled alike, trains with finite values throughout and balances as at unit scale.
+#[test]
+fn the_ends_of_the_accepted_scales_and_limits_train_as_at_unit_scale() {
+    let base = std::fs::read_to_string(root().join("interfaces/pendubot.toml")).unwrap();
+    let failures = |k: f64, ku: f64| {
+        let text = base
+            .replace("scale = 0.6981317007977318 # 40 deg", &format!("scale = {:e}", 0.6981317007977318 * k))
+            .replace("scale = 4.1887902047863905 # 240 deg/s", &format!("scale = {:e}", 4.1887902047863905 * k))
+            .replace("scale = 0.20943951023931956 # 12 deg", &format!("scale = {:e}", 0.20943951023931956 * k))
+            .replace("scale = 4.1887902047863905\n", &format!("scale = {:e}\n", 4.1887902047863905 * k))
+            .replace("min = -0.5\nmax = 0.5", &format!("min = {:e}\nmax = {:e}", -0.5 * ku, 0.5 * ku));
+        let cfg = PlantInterface::from_toml(&text).unwrap().learner_config().unwrap();
+        let mut learner = learners::AnyLearner::new(cfg).unwrap();
+        let mut x: [f64; 4] = [0.01, 0.0, -0.02, 0.0];
+        let mut failures = 0;
+        for t in 0..4000 {
+            let r = if x.iter().any(|v| v.abs() > 0.5) { -1.0 } else { 0.0 };
+            let report = learner.step(&x.map(|v| v * k), r);
+            assert!(report.tau.is_finite() && report.j.is_finite(), "k = {k:e}, ku = {ku:e}, step {t}: {report:?}");
+            assert!(!report.diverged, "k = {k:e}, ku = {ku:e}, step {t}");
+            if r < 0.0 {
+                failures += 1;
+                x = [0.01 * (t as f64).sin(), 0.0, -0.01, 0.0];
+                continue;
+            }
+            let tau = report.tau / ku;
+            x = [
+                x[0] + 0.01 * x[1],
+                x[1] + 0.3 * x[0] - 0.2 * x[2] + 0.5 * tau,
+                x[2] + 0.01 * x[3],
+                x[3] - 0.4 * x[0] + 0.6 * x[2] - 0.7 * tau,
+            ];
+        }
+        failures
+    };
+    let at_one = failures(1.0, 1.0);
+    assert!(at_one < 5, "{at_one} failures at unit scale");
+    // The pendubot's scales run from 0.21 to 4.19: these put the smallest at the range's low end
+    // and the largest at its high end; the limits of 0.5 at either end of theirs.
+    let (lo, hi) = plant_interface::SCALE_RANGE;
+    let ends = [(lo / 0.20943951023931956, 1.0), (hi / 4.1887902047863905, 1.0)];
+    let (lo, hi) = plant_interface::ACTUATOR_LIMIT_RANGE;
+    let limits = [(1.0, lo / 0.5), (1.0, hi / 0.5)];
+    for (k, ku) in ends.into_iter().chain(limits) {
+        let got = failures(k, ku);
+        assert!(got <= at_one + 2, "k = {k:e}, ku = {ku:e}: {got} failures, {at_one} at unit scale");
+    }
 }

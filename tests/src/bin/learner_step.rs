@@ -10,7 +10,7 @@
 
 use std::io::Read;
 
-use adhdp::{AnyLearner, LearnerConfig};
+use learners::{AnyLearner, LearnerConfig};
 
 #[derive(serde::Deserialize)]
 struct Request {

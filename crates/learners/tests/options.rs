@@ -2,8 +2,8 @@
 //! serialized form and binds that field alone; validation accepts each range's bounds and refuses
 //! what lies beyond; each learner runs at every bound; docs/learners.md shows the table as it is.
 
-use adhdp::options::{Group, markdown, table_markers};
-use adhdp::{Access, AnyLearner, Bound, LearnerConfig, OPTIONS};
+use learners::options::{Group, markdown, table_markers};
+use learners::{Access, AnyLearner, Bound, LearnerConfig, OPTIONS};
 use serde_json::Value;
 
 /// The leaves of the configuration's JSON form by their last key (every option's name is one).
@@ -37,7 +37,7 @@ fn every_serialized_field_is_one_option_and_every_option_one_field() {
 }
 
 /// A value in range other than the default.
-fn other(o: &adhdp::LearnerOption, cfg: &mut LearnerConfig) {
+fn other(o: &learners::LearnerOption, cfg: &mut LearnerConfig) {
     match o.access {
         Access::Real(get, set) => {
             let d = get(cfg);
@@ -70,7 +70,7 @@ fn each_option_sets_the_field_of_its_name_and_no_other() {
 }
 
 /// The ends of each range: what validation must accept and what it must refuse next to them.
-fn ends(o: &adhdp::LearnerOption) -> Vec<(f64, bool)> {
+fn ends(o: &learners::LearnerOption) -> Vec<(f64, bool)> {
     let mut out = vec![];
     for (b, up) in [(o.min, false), (o.max, true)] {
         let beyond = |v: f64| if up { v.next_up() } else { v.next_down() };
@@ -164,7 +164,7 @@ fn every_learner_runs_at_every_bound() {
         }
     }
     for (what, base) in configs {
-        for algorithm in [adhdp::Algorithm::Adhdp, adhdp::Algorithm::Hdp, adhdp::Algorithm::ModelLqr] {
+        for algorithm in [learners::Algorithm::Adhdp, learners::Algorithm::Hdp, learners::Algorithm::ModelLqr] {
             let cfg = LearnerConfig { algorithm, ..base.clone() };
             let mut l = AnyLearner::new(cfg.clone()).unwrap_or_else(|e| panic!("{what}, {algorithm:?}: {e}"));
             let mut x = [0.05, -0.1, 0.02, 0.3];
@@ -196,9 +196,9 @@ fn an_fmu_declares_the_inclusive_bounds_only() {
     assert_eq!(Bound::Inclusive(0.25).declared(), Some(0.25));
     assert_eq!(Bound::Exclusive(0.0).declared(), None);
     assert_eq!(Bound::Unbounded.declared(), None);
-    let lambda = adhdp::options::option("lambda").unwrap();
+    let lambda = learners::options::option("lambda").unwrap();
     assert_eq!((lambda.min.declared(), lambda.max.declared()), (Some(0.0), Some(1.0)));
-    let tau_max = adhdp::options::option("tau_max").unwrap();
+    let tau_max = learners::options::option("tau_max").unwrap();
     assert_eq!((tau_max.min.declared(), tau_max.max.declared()), (None, None));
 }
 
@@ -229,10 +229,10 @@ const READ_WITHOUT_EFFECT_HERE: [&str; 7] =
 #[test]
 fn an_option_a_learner_does_not_use_changes_none_of_its_steps() {
     let mut gates_on = LearnerConfig::default();
-    for o in ["explore_sigma", "forward_view"].map(|n| adhdp::options::option(n).unwrap()) {
+    for o in ["explore_sigma", "forward_view"].map(|n| learners::options::option(n).unwrap()) {
         other(o, &mut gates_on);
     }
-    for algorithm in [adhdp::Algorithm::Adhdp, adhdp::Algorithm::Hdp, adhdp::Algorithm::ModelLqr] {
+    for algorithm in [learners::Algorithm::Adhdp, learners::Algorithm::Hdp, learners::Algorithm::ModelLqr] {
         let mut effect = vec![false; OPTIONS.len()];
         for start in [LearnerConfig::default(), gates_on.clone()] {
             let base = LearnerConfig { algorithm, ..start };
@@ -254,7 +254,7 @@ fn an_option_a_learner_does_not_use_changes_none_of_its_steps() {
             OPTIONS.iter().zip(&effect).filter(|(o, e)| o.used_by(algorithm) && !**e).map(|(o, _)| o.name).collect();
         println!("{algorithm:?}: {} of {} options used; without effect here: {idle:?}", used.len(), OPTIONS.len());
         assert!(idle.iter().all(|n| READ_WITHOUT_EFFECT_HERE.contains(n)), "{algorithm:?} declares unread {idle:?}");
-        if algorithm == adhdp::Algorithm::ModelLqr {
+        if algorithm == learners::Algorithm::ModelLqr {
             assert!(used.len() < 20, "model_lqr reads {used:?}");
         }
     }

@@ -1,9 +1,9 @@
 //! The learner's behaviour: lambda = 0 is plain ADHDP, determinism,
 //! persistence, divergence handling, the stuck rule and renormalisation.
 
-use adhdp::net::{Actor, Critic};
-use adhdp::weights::Networks;
-use adhdp::{Agent, AnyLearner, Learner, LearnerConfig, StepReport, TraceCycles, WeightsError, WeightsFile};
+use learners::net::{Actor, Critic};
+use learners::weights::Networks;
+use learners::{AdhdpLearner, Agent, AnyLearner, LearnerConfig, StepReport, TraceCycles, WeightsError, WeightsFile};
 use nalgebra::Vector4;
 use pendubot::{Plant, PlantConfig, TrialPlant};
 
@@ -42,7 +42,7 @@ struct PlainAdhdp {
 
 impl PlainAdhdp {
     fn new(cfg: LearnerConfig) -> Self {
-        let mut rng = adhdp::LearnerRng::from_seed(cfg.seed);
+        let mut rng = learners::LearnerRng::from_seed(cfg.seed);
         let actor = Actor::random(&mut rng, cfg.init_range, cfg.biases);
         let critic = Critic::random(&mut rng, cfg.init_range, cfg.biases);
         Self { lr: (cfg.schedule.lc0, cfg.schedule.la0), cfg, actor, critic, j_prev: None, steps: 0 }
@@ -105,11 +105,11 @@ fn lambda_zero_is_plain_adhdp_bit_for_bit() {
         let cfg = LearnerConfig {
             lambda: 0.0,
             trace_cycles,
-            stuck: adhdp::StuckRule { enabled: false, ..Default::default() },
+            stuck: learners::StuckRule { enabled: false, ..Default::default() },
             seed: 9,
             ..Default::default()
         };
-        let mut learner = Learner::<6>::new(cfg.clone());
+        let mut learner = AdhdpLearner::<6>::new(cfg.clone());
         let mut plain = PlainAdhdp::new(cfg);
         let mut plant = Plant::new(PlantConfig { seed: 9, ..PlantConfig::default() });
         let mut failures = 0;
@@ -131,7 +131,7 @@ fn lambda_zero_is_plain_adhdp_bit_for_bit() {
 #[test]
 fn lambda_changes_the_learning() {
     let run = |lambda| {
-        let mut l = Learner::<6>::new(LearnerConfig { lambda, seed: 4, ..Default::default() });
+        let mut l = AdhdpLearner::<6>::new(LearnerConfig { lambda, seed: 4, ..Default::default() });
         let mut us = vec![];
         drive(&mut |x, r| l.step(x, r), 4, 500, |rep| us.push(rep.u.to_bits()));
         us
@@ -160,7 +160,7 @@ fn weights_file_save_load_continue_equals_uninterrupted() {
     // exactly as the original.
     let cfg = LearnerConfig {
         seed: 12,
-        stuck: adhdp::StuckRule { enabled: false, ..Default::default() },
+        stuck: learners::StuckRule { enabled: false, ..Default::default() },
         ..Default::default()
     };
     let mut original = AnyLearner::new(cfg.clone()).unwrap();
@@ -222,7 +222,7 @@ fn corrupt_or_mismatched_weights_files_are_refused_with_reasons() {
 #[test]
 fn divergence_keeps_finite_weights_and_torque() {
     let cfg = LearnerConfig {
-        schedule: adhdp::Schedule { lc0: 1e300, la0: 1e300, every: 0, ..Default::default() },
+        schedule: learners::Schedule { lc0: 1e300, la0: 1e300, every: 0, ..Default::default() },
         critic_renorm: 0.0,
         seed: 1,
         ..Default::default()
@@ -243,7 +243,7 @@ fn divergence_keeps_finite_weights_and_torque() {
 fn stuck_rule_reinitializes_after_equal_failures() {
     let cfg = LearnerConfig {
         learning: false,
-        stuck: adhdp::StuckRule { enabled: true, ..Default::default() },
+        stuck: learners::StuckRule { enabled: true, ..Default::default() },
         ..Default::default()
     };
     let mut l = AnyLearner::new(cfg).unwrap();
@@ -272,7 +272,7 @@ fn stuck_rule_reinitializes_after_equal_failures() {
 fn no_learning_mode_changes_no_weight() {
     let mut l = AnyLearner::new(LearnerConfig {
         learning: false,
-        stuck: adhdp::StuckRule { enabled: false, ..Default::default() },
+        stuck: learners::StuckRule { enabled: false, ..Default::default() },
         ..Default::default()
     })
     .unwrap();
@@ -285,7 +285,7 @@ fn no_learning_mode_changes_no_weight() {
 
 #[test]
 fn renormalization_keeps_critic_layers_bounded() {
-    let mut l = Learner::<6>::new(LearnerConfig { seed: 3, ..Default::default() });
+    let mut l = AdhdpLearner::<6>::new(LearnerConfig { seed: 3, ..Default::default() });
     let mut plant = Plant::new(PlantConfig { seed: 3, ..PlantConfig::default() });
     for _ in 0..3000 {
         let x = *plant.state();
@@ -299,7 +299,8 @@ fn renormalization_keeps_critic_layers_bounded() {
 #[test]
 fn actor_renormalization_keeps_actor_layers_bounded_and_is_off_by_default() {
     let run = |actor_renorm: f64| {
-        let mut l = Learner::<6>::new(LearnerConfig { seed: 3, actor_renorm, init_range: 2.0, ..Default::default() });
+        let mut l =
+            AdhdpLearner::<6>::new(LearnerConfig { seed: 3, actor_renorm, init_range: 2.0, ..Default::default() });
         let mut plant = Plant::new(PlantConfig { seed: 3, ..PlantConfig::default() });
         let mut largest: f64 = 0.0;
         for k in 0..3000 {
@@ -319,7 +320,7 @@ fn actor_renormalization_keeps_actor_layers_bounded_and_is_off_by_default() {
 
 #[test]
 fn every_hidden_size_runs() {
-    for n in 1..=adhdp::MAX_HIDDEN {
+    for n in 1..=learners::MAX_HIDDEN {
         let mut l = AnyLearner::new(LearnerConfig { n_hidden: n, ..Default::default() }).unwrap();
         drive(&mut |x, r| l.step(x, r), 0, 50, |_| {});
         assert_eq!(nets(l.weights()).n_hidden, n);

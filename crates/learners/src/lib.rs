@@ -35,7 +35,7 @@ pub use config::{
     ModelNetwork, ModelTarget, PlantShape, Schedule, StateSpec, StopRule, StuckRule, TraceCycles, TraceKind,
 };
 pub use hdp::HdpLearner;
-pub use learner::Learner;
+pub use learner::AdhdpLearner;
 pub use model_lqr::{LinearDesign, ModelLqrLearner};
 pub use net::Activation;
 pub use options::{Access, Bound, LearnerOption, OPTIONS};

@@ -1,7 +1,7 @@
 //! The option table's machinery, for any configuration: a row per option (its name, where it
 //! sits, how it is read and written, its range, unit, description and notes) and the
 //! [`option_table!`] macro that declares a configuration's structs and their rows from one entry
-//! per option. `crates/adhdp/src/config.rs` declares the learner's configuration with it;
+//! per option. `crates/learners/src/config.rs` declares the learner's configuration with it;
 //! [`crate::options`] holds what the learner's rows give (validation, the docs' tables).
 
 use crate::choice::Choice;

@@ -3,8 +3,8 @@
 //! schedule at their thresholds, the choices' codes, the speed scale, the exploration noise in the
 //! applied torque, and the roll-back of a step that diverges in one network only.
 
-use adhdp::lqr::dynamic;
-use adhdp::{
+use learners::lqr::dynamic;
+use learners::{
     Algorithm, AnyLearner, Choice, CriticAction, Exploration, LearnerConfig, LinearDesign, LqrExplore, Schedule,
     StopRule, StuckRule, TraceCycles, TraceKind, WeightsFile,
 };
@@ -177,7 +177,7 @@ fn validation_takes_its_bounds_and_refuses_past_them() {
     bad(stuck(true, 1), "stuck_trials");
     bad(stuck(false, 1), "stuck_trials");
     let forgetting = |forgetting| LearnerConfig {
-        model_lqr: adhdp::ModelLqr { forgetting, ..Default::default() },
+        model_lqr: learners::ModelLqr { forgetting, ..Default::default() },
         ..Default::default()
     };
     ok(forgetting(1.0));
@@ -283,7 +283,7 @@ fn a_weights_file_records_the_actor_settled_from_settle_steps_on() {
 fn model_lqr_explores_by_its_random_surface_before_its_first_model() {
     let cfg = LearnerConfig {
         algorithm: Algorithm::ModelLqr,
-        model_lqr: adhdp::ModelLqr { explore: LqrExplore::RandomSurface, ..Default::default() },
+        model_lqr: learners::ModelLqr { explore: LqrExplore::RandomSurface, ..Default::default() },
         ..Default::default()
     };
     let mut l = learner(cfg);
@@ -345,7 +345,7 @@ fn model_lqr_redesigns_every_lqr_every_steps() {
     let every = 4;
     let cfg = LearnerConfig {
         algorithm: Algorithm::ModelLqr,
-        model_lqr: adhdp::ModelLqr { every, ..Default::default() },
+        model_lqr: learners::ModelLqr { every, ..Default::default() },
         ..Default::default()
     };
     let mut l = learner(cfg);
@@ -369,7 +369,7 @@ fn model_lqr_explores_with_both_signs_before_its_first_model() {
     let mut l = learner(LearnerConfig {
         algorithm: Algorithm::ModelLqr,
         learning: false,
-        model_lqr: adhdp::ModelLqr { explore: LqrExplore::RandomSign, ..Default::default() },
+        model_lqr: learners::ModelLqr { explore: LqrExplore::RandomSign, ..Default::default() },
         ..Default::default()
     });
     let taus: Vec<f64> = (0..50).map(|_| l.step(&X, 0.0).tau).collect();

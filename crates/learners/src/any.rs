@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use crate::agent::{Agent, Counters, Probe, StepReport};
 use crate::config::{Algorithm, LearnerConfig, MAX_HIDDEN};
 use crate::hdp::HdpLearner;
-use crate::learner::Learner;
+use crate::learner::AdhdpLearner;
 use crate::model_lqr::ModelLqrLearner;
 use crate::weights::{WeightsError, WeightsFile};
 
@@ -17,7 +17,7 @@ macro_rules! sizes {
         #[allow(clippy::large_enum_variant)]
         #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
         pub enum AnyLearner {
-            $($adhdp(Learner<$n>),)*
+            $($adhdp(AdhdpLearner<$n>),)*
             $($hdp(HdpLearner<$n>),)*
             ModelLqr(ModelLqrLearner),
         }
@@ -38,7 +38,7 @@ macro_rules! sizes {
                 cfg.validate()?;
                 match (cfg.algorithm, cfg.n_hidden) {
                     (Algorithm::ModelLqr, _) => Ok(Self::ModelLqr(ModelLqrLearner::new(cfg))),
-                    $((Algorithm::Adhdp, $n) => Ok(Self::$adhdp(Learner::new(cfg))),)*
+                    $((Algorithm::Adhdp, $n) => Ok(Self::$adhdp(AdhdpLearner::new(cfg))),)*
                     $((Algorithm::Hdp, $n) => Ok(Self::$hdp(HdpLearner::new(cfg))),)*
                     (_, n) => Err(format!("n_hidden = {n} must be in [1, {MAX_HIDDEN}]")),
                 }

@@ -27,7 +27,7 @@ use crate::training::{self, Progress, TracedCritic, fresh_networks, progress_acc
 use crate::weights::{WeightsError, WeightsFile};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Learner<const N: usize> {
+pub struct AdhdpLearner<const N: usize> {
     cfg: LearnerConfig,
     actor: Actor<N>,
     critic: TracedCritic<N, 5>,
@@ -35,7 +35,7 @@ pub struct Learner<const N: usize> {
     rng: LearnerRng,
 }
 
-impl<const N: usize> Learner<N> {
+impl<const N: usize> AdhdpLearner<N> {
     /// A learner with fresh random weights. `cfg` must be valid and have `n_hidden == N`.
     pub fn new(cfg: LearnerConfig) -> Self {
         let (rng, actor, critic) = fresh_networks(&cfg);
@@ -105,7 +105,7 @@ impl<const N: usize> Learner<N> {
     }
 }
 
-impl<const N: usize> Agent for Learner<N> {
+impl<const N: usize> Agent for AdhdpLearner<N> {
     fn step(&mut self, x: &[f64], r: f64) -> StepReport {
         let (xs, mut rep, noise) = self.progress.begin_step(&self.cfg, &mut self.rng, x, r);
         let (failure, learning, act) = (rep.failure, self.cfg.learning, self.cfg.activation);

@@ -1,6 +1,6 @@
 //! The learner's option table: every option of [`LearnerConfig`] once, with its name, the field it
 //! sets, its default, range, unit and description. The table is the configuration's declaration
-//! (`crates/adhdp/src/config.rs`, through [`crate::table::option_table!`]): each entry gives the
+//! (`crates/learners/src/config.rs`, through [`crate::table::option_table!`]): each entry gives the
 //! struct its field, its serde name and its default, and [`OPTIONS`] its row.
 //! [`LearnerConfig::validate`] checks the rows' ranges, the controller FMU declares one parameter
 //! per row (the range it declares is the range validation accepts), and docs/learners.md's option
@@ -17,7 +17,7 @@ pub type LearnerOption = crate::table::Row<LearnerConfig>;
 /// How an option of the learner's configuration is read and written.
 pub type Access = crate::table::Access<LearnerConfig>;
 
-/// Every option of [`LearnerConfig`], in the order of its declaration (`crates/adhdp/src/config.rs`),
+/// Every option of [`LearnerConfig`], in the order of its declaration (`crates/learners/src/config.rs`),
 /// which is the controller FMU's parameter order.
 pub static OPTIONS: LazyLock<Vec<LearnerOption>> = LazyLock::new(|| {
     let mut out = Vec::new();
@@ -72,7 +72,10 @@ pub fn option(name: &str) -> Option<&'static LearnerOption> {
 /// Lines that delimit a generated option table in docs/learners.md.
 pub fn table_markers(group: Group) -> (String, String) {
     (
-        format!("<!-- options:{}:begin (generated from the option table: crates/adhdp/src/config.rs) -->", group.key()),
+        format!(
+            "<!-- options:{}:begin (generated from the option table: crates/learners/src/config.rs) -->",
+            group.key()
+        ),
         format!("<!-- options:{}:end -->", group.key()),
     )
 }

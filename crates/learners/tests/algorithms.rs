@@ -2,8 +2,8 @@
 //! failed update keeping the last good gain) and `hdp` (state critic, model network, actor through
 //! the model); the weights file across algorithms; settling.
 
-use adhdp::lqr::{dlqr, dynamic, zero_order_hold};
-use adhdp::{
+use learners::lqr::{dlqr, dynamic, zero_order_hold};
+use learners::{
     Agent, Algorithm, AnyLearner, KeptReason, LearnerConfig, ModelEvent, ModelLqrLearner, StepReport, WeightsError,
     WeightsFile,
 };
@@ -73,7 +73,7 @@ fn model_lqr_with_a_delayed_torque_recovers_the_plant_and_acts_one_step_ahead() 
     let (a, b) = exact_model();
     let cfg = lqr(|c| {
         c.model_lqr.delay = 1;
-        c.actuation = adhdp::Actuation::Continuous;
+        c.actuation = learners::Actuation::Continuous;
     });
     let mut learner = ModelLqrLearner::new(cfg.clone());
     let (mut x, mut held) = (Vector4::new(0.01, 0.0, -0.01, 0.0), 0.0);
@@ -155,7 +155,7 @@ fn model_lqr_with_a_continuous_actuator_applies_the_saturated_gain_and_balances(
     for seed in 0..5 {
         let cfg = lqr(|c| {
             c.seed = seed;
-            c.actuation = adhdp::Actuation::Continuous;
+            c.actuation = learners::Actuation::Continuous;
         });
         let mut learner = AnyLearner::new(cfg.clone()).unwrap();
         let mut plant = Plant::new(PlantConfig { seed, ..PlantConfig::default() });
@@ -213,7 +213,10 @@ fn weights_files_carry_every_algorithm_and_refuse_another() {
             let before = l.clone();
             let err = l.load_weights(&file).unwrap_err();
             assert!(matches!(err, WeightsError::Algorithm { .. }), "{err}");
-            assert!(err.to_string().contains(&format!("set algorithm = {}", adhdp::Choice::name(algorithm))), "{err}");
+            assert!(
+                err.to_string().contains(&format!("set algorithm = {}", learners::Choice::name(algorithm))),
+                "{err}"
+            );
             assert_eq!(l, before, "a refused file changes nothing");
         }
     }
@@ -319,9 +322,9 @@ fn every_learner_reports_the_failures_it_is_given() {
 
 /// A plant of its own shape: `n` states, `m` actuators within +-`limit`, continuous.
 fn shaped(n: usize, m: usize, limit: f64) -> LearnerConfig {
-    let states = vec![adhdp::StateSpec { scale: 1.0, weight: 1.0 }; n];
-    let actuator = adhdp::ActuatorSpec { min: -limit, max: limit, actuation: adhdp::Actuation::Continuous };
-    lqr(|c| c.plant = Some(adhdp::PlantShape { states, actuators: vec![actuator; m] }))
+    let states = vec![learners::StateSpec { scale: 1.0, weight: 1.0 }; n];
+    let actuator = learners::ActuatorSpec { min: -limit, max: limit, actuation: learners::Actuation::Continuous };
+    lqr(|c| c.plant = Some(learners::PlantShape { states, actuators: vec![actuator; m] }))
 }
 
 /// model_lqr on plants of 2 and 6 states with 1 and 2 actuators: the model it fits is the plant's
@@ -375,8 +378,8 @@ fn model_lqr_identifies_and_stabilizes_plants_of_other_shapes() {
 /// plant shape is refused for the network learners and outside its limits, by name.
 #[test]
 fn plant_shapes_are_checked_and_their_actuators_act_within_their_ranges() {
-    let spec = |min, max, actuation| adhdp::ActuatorSpec { min, max, actuation };
-    let (bang, cont) = (adhdp::Actuation::BangBang, adhdp::Actuation::Continuous);
+    let spec = |min, max, actuation| learners::ActuatorSpec { min, max, actuation };
+    let (bang, cont) = (learners::Actuation::BangBang, learners::Actuation::Continuous);
     assert_eq!(spec(-0.2, 1.0, bang).apply(0.3), 1.0);
     assert_eq!(spec(-0.2, 1.0, bang).apply(-0.3), -0.2);
     assert_eq!(spec(-0.2, 1.0, bang).apply(0.0), -0.2);

@@ -7,7 +7,7 @@
 //! to 1e-12 (the network learners and the information sums) or 1e-9 relative (the design, which
 //! scipy solves another way).
 
-use adhdp::AnyLearner;
+use learners::AnyLearner;
 use serde_json::Value;
 
 fn close(ours: &Value, theirs: &Value, tolerance: f64, at: &str, errors: &mut Vec<String>) {
