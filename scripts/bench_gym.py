@@ -16,23 +16,25 @@ import argparse
 import json
 import statistics
 import time
+from pathlib import Path
 
 import gymnasium as gym
 import pendubot_adhdp.envs
 from pendubot_adhdp.doc import replace_block
 from pendubot_adhdp.handle import Fmu
-from pendubot_adhdp.paths import DIST, ROOT
+from pendubot_adhdp.paths import ROOT
 
 
-def fmpy_loops(spec, n):
-    fmu = Fmu(DIST / spec.fmu)
+def fmpy_loops(env, n):
+    """The fmpy loops on the plant FMU of `env` (a PlantEnv), with its parameters, step and actions."""
+    fmu = Fmu(env.fmu.path)
     auto = {"reset_on_failure": True} if "reset_on_failure" in fmu.vars else {}
-    inst = fmu.instance("bench", **auto, **spec.parameters)
-    s, h = inst.slave, spec.step_size
+    inst = fmu.instance("bench", **auto, **env.parameters)
+    s, h = inst.slave, env.step_size
     outputs, actuator = fmu.plant_io()
     outs = [fmu.vr(v) for v in outputs]
     act = [fmu.vr(actuator)]
-    torque = (-spec.magnitude, spec.magnitude)
+    torque = (float(env.low[0]), float(env.high[0]))
     clock = [0.0]  # the instance's time goes on across loops and rounds
 
     def do_step():
@@ -78,10 +80,11 @@ def main():
     ap.add_argument("--doc", action="store_true", help="write the figures into docs/gymnasium.md")
     args = ap.parse_args()
     results = {}
-    for env_id, plant in pendubot_adhdp.envs.ENV_IDS.items():
-        spec = pendubot_adhdp.envs.SPECS[plant]
-        inst, fmu, do_step, step_loop = fmpy_loops(spec, args.steps)
-        env = pendubot_adhdp.envs.PlantEnv(plant)
+    for env_id, kwargs in pendubot_adhdp.envs.ENV_IDS.items():
+        if "actuation" in kwargs:
+            continue  # the shipped plants with their files' own bang-bang actions
+        env = pendubot_adhdp.envs.PlantEnv(**kwargs)
+        inst, fmu, do_step, step_loop = fmpy_loops(env, args.steps)
         made = gym.make(env_id)
         loops = {
             "fmpy doStep": do_step,
@@ -96,7 +99,7 @@ def main():
                 times[k].append(loop())
         med = {k: statistics.median(v) * 1e6 for k, v in times.items()}
         base = med["fmpy doStep"]
-        print(f"{env_id} ({spec.fmu}), median of {args.rounds} rounds of {args.steps} steps:")
+        print(f"{env_id} ({Path(env.fmu.path).name}), median of {args.rounds} rounds of {args.steps} steps:")
         loop = med["fmpy step loop"]
         for k, us in med.items():
             print(f"  {k:16s} {us:6.2f} µs   {us / base:4.2f} × fmpy doStep   {us / loop:4.2f} × step loop")

@@ -91,12 +91,12 @@ def set_up(args):
         path = Path(args.preset) if args.preset.endswith(".toml") else PRESETS / f"{args.preset}.toml"
         preset = params.load_preset(path)
         setup.update(config=path, preset=path.stem)
-        if preset["system"] == "cartpole":
-            setup.update(plant_fmu=fmu_file("CartPole", fmi), system="cartpole")
+        plant_name, _ = params.fmu_names(preset["system"])
+        setup.update(plant_fmu=fmu_file(plant_name.removesuffix(".fmu"), fmi), system=preset["system"])
         setup["h"] = preset["protocol"].get("step_size", 0.01)
     if args.gamma is not None:
         args.sets.append(f"gamma={args.gamma}")
-    set_plant, set_ctrl, set_protocol = params.split(args.sets, cartpole=preset["system"] == "cartpole")
+    set_plant, set_ctrl, set_protocol = params.split(args.sets, preset["system"])
     protocol = {**preset["protocol"], **set_protocol}
     setup["h"] = protocol.get("step_size", setup["h"])
     args.max_trials = args.max_trials or protocol.get("max_trials", 300)

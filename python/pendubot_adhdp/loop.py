@@ -19,7 +19,7 @@ import os
 from functools import partial
 
 from .handle import HANDED, Fmu, hand_over
-from .interface_env import failure_signal, read_interface
+from .interface_file import failure_signal, read_interface
 
 
 def trial_seed(seed, k):

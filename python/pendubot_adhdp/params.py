@@ -44,8 +44,21 @@ def parse_value(text):
     return text
 
 
-def _fmus(cartpole):
-    return DIST / ("CartPole.fmu" if cartpole else "Pendubot.fmu"), DIST / "ADHDPController.fmu"
+# A preset's `system` (the native runner's plants) -> its plant FMU's file name; every system runs
+# with ADHDPController.fmu.
+SYSTEM_FMUS = {"pendubot": "Pendubot.fmu", "cartpole": "CartPole.fmu"}
+CONTROLLER_FMU = "ADHDPController.fmu"
+
+
+def fmu_names(system):
+    """(plant, controller) FMU file names of a preset's `system`."""
+    if system not in SYSTEM_FMUS:
+        raise SystemExit(f"system = {system!r}: choose one of {', '.join(SYSTEM_FMUS)}")
+    return SYSTEM_FMUS[system], CONTROLLER_FMU
+
+
+def _fmus(system):
+    return tuple(DIST / name for name in fmu_names(system))
 
 
 def fmu_value(variable, value):
@@ -58,10 +71,10 @@ def fmu_value(variable, value):
     return value
 
 
-def assign(values, cartpole=False, fmus=None):
+def assign(values, system="pendubot", fmus=None):
     """Splits {name: value} into (plant start values, controller start values) by the FMU that has
     the parameter; `fmus` = (plant, controller) paths, by default those in dist/."""
-    plant_fmu, ctrl_fmu = fmus or _fmus(cartpole)
+    plant_fmu, ctrl_fmu = fmus or _fmus(system)
     plant_params, ctrl_params = parameters(plant_fmu), parameters(ctrl_fmu)
     plant, ctrl = {}, {}
     for name, value in values.items():
@@ -76,7 +89,7 @@ def assign(values, cartpole=False, fmus=None):
     return plant, ctrl
 
 
-def split(sets, cartpole=False, fmus=None):
+def split(sets, system="pendubot", fmus=None):
     """Splits `name=value` settings into (plant start values, controller start values, protocol)."""
     values, protocol = {}, {}
     for item in sets:
@@ -85,7 +98,7 @@ def split(sets, cartpole=False, fmus=None):
             raise SystemExit(f"--set {item}: expected name=value")
         name = name.strip()
         (protocol if name in PROTOCOL else values)[name] = parse_value(raw)
-    return (*assign(values, cartpole, fmus), protocol)
+    return (*assign(values, system, fmus), protocol)
 
 
 def native_sets(plant, ctrl):
@@ -121,8 +134,7 @@ def preset_values(tree, fmus=None):
             out["protocol"][name] = value
         else:
             values[name] = value
-    cartpole = system == "cartpole"
-    out["plant"], out["controller"] = assign(values, cartpole, fmus(cartpole) if fmus else None)
+    out["plant"], out["controller"] = assign(values, system, fmus(system) if fmus else None)
     return out
 
 

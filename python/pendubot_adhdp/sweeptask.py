@@ -54,13 +54,13 @@ def run_batch(runner, config, sets, seeds, mode="native", files=None):
     from pendubot_adhdp.cosim import coupled_run
     from pendubot_adhdp.handle import Fmu
 
-    def fmus(cartpole):
-        return paths["CartPole.fmu" if cartpole else "Pendubot.fmu"], paths["ADHDPController.fmu"]
+    def fmus(system):
+        return tuple(paths[name] for name in params.fmu_names(system))
 
     try:
         preset = params.preset_values(tomllib.loads(config) if config else {}, fmus)
-        cartpole = preset["system"] == "cartpole"
-        plant_sets, ctrl_sets, protocol_sets = params.split(sets, cartpole, fmus(cartpole))
+        system = preset["system"]
+        plant_sets, ctrl_sets, protocol_sets = params.split(sets, system, fmus(system))
     except SystemExit as e:  # a bad name must fail the task, not end the worker process
         raise ValueError(str(e)) from None
     plant_start, ctrl_start = {**preset["plant"], **plant_sets}, {**preset["controller"], **ctrl_sets}
@@ -70,7 +70,7 @@ def run_batch(runner, config, sets, seeds, mode="native", files=None):
         "success_steps": protocol.get("success_steps", 6000),
         "h": protocol.get("step_size", 0.01),
     }
-    plant, ctrl = (Fmu(p) for p in fmus(cartpole))
+    plant, ctrl = (Fmu(p) for p in fmus(system))
     try:
         return [
             {**coupled_run(plant, ctrl, seed, plant_start, ctrl_start, **run), "divergences": None} for seed in seeds

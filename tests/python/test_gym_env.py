@@ -11,7 +11,7 @@ import pytest
 from conftest import fmu_file
 from gymnasium.utils.env_checker import check_env
 from pendubot_adhdp.cosim import coupled_run
-from pendubot_adhdp.envs import ENV_IDS, PlantEnv, PlantFmuError
+from pendubot_adhdp.envs import ENV_IDS, SHIPPED, PlantEnv, PlantFmuError
 from pendubot_adhdp.handle import Fmu
 
 PLANT_FMU = {"pendubot": "Pendubot", "pendubot_lab": "Pendubot", "cartpole": "CartPole"}
@@ -23,7 +23,7 @@ def make(plant, **kw):
 
 @pytest.mark.parametrize("plant", sorted(PLANT_FMU))
 def test_gymnasium_env_checker_passes_without_warnings(plant):
-    env_id = next(i for i, p in ENV_IDS.items() if p == plant)
+    env_id = next(i for i, kw in ENV_IDS.items() if kw == {"plant": plant})
     env = gym.make(env_id, fmu_path=fmu_file(PLANT_FMU[plant]))
     with warnings.catch_warnings():
         warnings.simplefilter("error")
@@ -32,11 +32,13 @@ def test_gymnasium_env_checker_passes_without_warnings(plant):
 
 
 def test_registered_ids_make_the_plants():
-    for env_id, plant in ENV_IDS.items():
-        env = gym.make(env_id, fmu_path=fmu_file(PLANT_FMU[plant]))
+    for env_id, kwargs in ENV_IDS.items():
+        env = gym.make(env_id, fmu_path=fmu_file(PLANT_FMU[kwargs["plant"]]))
         obs, info = env.reset(seed=0)
         assert obs.shape == (4,) and obs.dtype == np.float64 and info["trial"] == 1
-        assert env.unwrapped.spec_plant == env.unwrapped.spec_plant.__class__(**vars(env.unwrapped.spec_plant))
+        assert env.unwrapped.shipped is SHIPPED[kwargs["plant"]]
+        continuous = kwargs.get("actuation") == "continuous"
+        assert isinstance(env.action_space, gym.spaces.Box if continuous else gym.spaces.Discrete), env_id
         env.close()
     lab = gym.make("pendubot_adhdp/PendubotLab-v0", fmu_path=fmu_file("Pendubot"))
     assert lab.unwrapped.parameters["theta2"] == 0.0106
@@ -53,7 +55,7 @@ def play_controller(env, ctrl_fmu, seed, ctrl_start, max_trials, success_steps):
     while True:
         for name, value in zip(("q1", "dq1", "q2", "dq2", "r"), (*obs, reward), strict=True):
             ctrl.set(name, value)
-        ctrl.step(env.unwrapped.spec_plant.step_size)
+        ctrl.step(env.unwrapped.step_size)
         tau = ctrl.get("tau")
         if reward < 0.0:
             lengths.append(steps)

@@ -1,4 +1,4 @@
-"""Gymnasium environments from a plant interface file (pendubot_adhdp.interface_env.InterfaceEnv), for
+"""Gymnasium environments from a plant interface file (pendubot_adhdp.envs.PlantEnv of a file), for
 the shipped plants and for a plant the project did not write (an inverted pendulum with two
 states and a continuous torque, built with PythonFMU): Gymnasium's checker finds nothing, the
 episodes are the existing environment's for the shipped pendubot, the actions reach the FMU as
@@ -18,7 +18,6 @@ import pytest
 from conftest import DIST, ROOT
 from gymnasium.utils.env_checker import check_env
 from pendubot_adhdp.envs import PlantEnv
-from pendubot_adhdp.interface_env import InterfaceEnv
 
 PLANTS = Path(__file__).resolve().parent / "plants"
 PENDULUM_INTERFACE = (PLANTS / "pendulum.toml").read_text()
@@ -65,7 +64,7 @@ def test_gymnasiums_checker_passes_without_warnings(case, pendulum, chain):
         "chain-bang-bang": (*chain, {"actuation": "bang_bang"}),
     }
     interface, fmu, kwargs = CASES[case] if case in CASES else foreign[case]
-    env = InterfaceEnv(interface, fmu, success_steps=300, **kwargs)
+    env = PlantEnv(interface, fmu, success_steps=300, **kwargs)
     try:
         if case.startswith("chain"):
             # Six observations; two actions: a Box for the motors, or a binary choice for each.
@@ -79,7 +78,7 @@ def test_gymnasiums_checker_passes_without_warnings(case, pendulum, chain):
 
 
 def test_the_shipped_pendubots_episodes_are_the_plant_environments():
-    a = InterfaceEnv(ROOT / "interfaces/pendubot.toml", DIST / "Pendubot.fmu")
+    a = PlantEnv(ROOT / "interfaces/pendubot.toml", DIST / "Pendubot.fmu")
     b = PlantEnv("pendubot")
     rng = np.random.default_rng(5)
     try:
@@ -111,7 +110,7 @@ def test_continuous_actions_reach_the_plant_scaled_to_its_limits():
 
 def test_a_plant_that_cannot_restart_is_reset_and_replays_against_its_equations(pendulum):
     interface, fmu = pendulum
-    env = InterfaceEnv(interface, fmu, success_steps=2000)
+    env = PlantEnv(interface, fmu, success_steps=2000)
     try:
         assert not env.restarts_itself and not env.has_seed
         for episode in range(2):
@@ -154,7 +153,7 @@ def test_the_packager_refuses_the_pendulums_shape_for_a_network_learner_by_name(
 def test_the_environment_reads_the_file_through_the_packagers_reader(tmp_path):
     """What the packager refuses, the environment refuses with the same message; what the file
     leaves out comes with the reader's defaults (the failure input `r`)."""
-    from pendubot_adhdp.interface_env import read_interface
+    from pendubot_adhdp.interface_file import read_interface
 
     text = (ROOT / "interfaces/pendubot.toml").read_text()
     bare = tmp_path / "bare.toml"
@@ -165,8 +164,8 @@ def test_the_environment_reads_the_file_through_the_packagers_reader(tmp_path):
     tiny = tmp_path / "tiny.toml"
     tiny.write_text(text.replace("scale = 0.6981317007977318", "scale = 5e-324", 1))
     with pytest.raises(ValueError, match=r"tiny.toml: states\[0\] \(q1\).scale = 5e-324 is outside 1e-6 … 1e6"):
-        InterfaceEnv(tiny, DIST / "Pendubot.fmu")
+        PlantEnv(tiny, DIST / "Pendubot.fmu")
     boxed = tmp_path / "boxed.toml"
     boxed.write_text(text.replace('source = "reward"\ninput = "r"', 'source = "box"\ninput = "r"'))
     with pytest.raises(ValueError, match="unknown field `input`"):
-        InterfaceEnv(boxed, DIST / "Pendubot.fmu")
+        PlantEnv(boxed, DIST / "Pendubot.fmu")
