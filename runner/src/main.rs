@@ -25,7 +25,6 @@ macro_rules! outln {
 mod bench;
 mod diagnose;
 mod options;
-mod package;
 mod table;
 
 use std::path::PathBuf;
@@ -344,7 +343,8 @@ fn main_result() -> Result<(), String> {
             Ok(())
         }
         Command::Package { interface, from, out, force } => {
-            for path in package::run(&interface, &from, &out, force)? {
+            let warn = |w: &str| eprintln!("warning: {}: {w} (docs/learners.md#options)", interface.display());
+            for path in learning_controller::packager::write_fmus(&interface, &from, &out, force, warn)? {
                 outln!("wrote {}", path.display());
             }
             Ok(())

@@ -23,6 +23,8 @@ use learners::{AnyLearner, Choice, LearnerConfig, ModelEvent, StepReport, Weight
 use serde::{Deserialize, Serialize};
 
 mod package;
+#[cfg(feature = "packager")]
+pub mod packager;
 mod signals;
 
 pub use package::{INTERFACE_FILE, Packaged};

@@ -1,7 +1,8 @@
-//! `adhdp-run package`: a controller FMU for the plant an interface file describes, FMI 2.0 and
-//! FMI 3.0, made from the built ADHDPController FMUs without a Rust toolchain: the same library
-//! under the packaged model identifier, the model descriptions of the interface, and the file
-//! itself in resources/, which the library reads when instantiated.
+//! The packager: a controller FMU for the plant an interface file describes, FMI 2.0 and FMI 3.0,
+//! made from the built ADHDPController FMUs without a Rust toolchain: the same library under the
+//! packaged model identifier, the model descriptions of the interface ([`package`]), and the file
+//! itself in resources/, which the library reads when instantiated. `adhdp-run package` and the
+//! wheel's `pendubot-adhdp-package` run it (feature `packager`).
 //!
 //! All or nothing: both FMUs are written into a folder of their own inside `--out` and moved into
 //! place only once both are complete; a failure leaves `--out` as it was. The packager never
@@ -12,17 +13,27 @@ use std::path::{Path, PathBuf};
 
 use fmu_pack::Entry;
 
+use crate::{INTERFACE_FILE, package, read_interface};
+
 /// The built controller every package copies its library from.
 const LIBRARY_FMU: &str = "ADHDPController";
 
 /// Writes `<out>/<Id>.fmu` and `<out>/<Id>-fmi3.fmu` for `interface`, taking the library of
 /// `<from>/ADHDPController.fmu` and `<from>/ADHDPController-fmi3.fmu` (every platform they
-/// carry); returns the paths written. `force` lets it write over files it did not package.
-pub fn run(interface: &Path, from: &Path, out: &Path, force: bool) -> Result<Vec<PathBuf>, String> {
-    let text = learning_controller::read_interface(interface)?;
-    let package = learning_controller::package(&text).map_err(|e| format!("{}: {e}", interface.display()))?;
+/// carry); returns the paths written. `force` lets it write over files it did not package;
+/// `warn` hears of each option the file sets to no effect ([`crate::Package::warnings`]), before anything
+/// is written.
+pub fn write_fmus(
+    interface: &Path,
+    from: &Path,
+    out: &Path,
+    force: bool,
+    mut warn: impl FnMut(&str),
+) -> Result<Vec<PathBuf>, String> {
+    let text = read_interface(interface)?;
+    let package = package(&text).map_err(|e| format!("{}: {e}", interface.display()))?;
     for warning in &package.warnings {
-        eprintln!("warning: {}: {warning} (docs/learners.md#options)", interface.display());
+        warn(warning);
     }
     if out.exists() && !out.is_dir() {
         return Err(format!("--out {} is a file, not a directory: name the directory the FMUs go to", out.display()));
@@ -48,7 +59,7 @@ pub fn run(interface: &Path, from: &Path, out: &Path, force: bool) -> Result<Vec
             return Err(format!("{}: no binaries/<platform>/{LIBRARY_FMU}.* library", source.display()));
         }
         entries.push(Entry {
-            name: format!("resources/{}", learning_controller::INTERFACE_FILE),
+            name: format!("resources/{}", INTERFACE_FILE),
             bytes: text.clone().into_bytes(),
             executable: false,
         });
@@ -76,7 +87,7 @@ fn check_target(target: &Path, inputs: &[&Path], force: bool) -> Result<(), Stri
         ));
     }
     let packaged = fmu_pack::read_archive(target).is_ok_and(|entries| {
-        let resource = format!("resources/{}", learning_controller::INTERFACE_FILE);
+        let resource = format!("resources/{}", INTERFACE_FILE);
         entries.iter().any(|e| e.name == resource) && entries.iter().any(|e| e.name == "modelDescription.xml")
     });
     if !packaged && !force {
