@@ -13,7 +13,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests/python"))
 from conftest import learner_step_runner  # noqa: E402
 
-run = learner_step_runner()
+run = learner_step_runner(release=True)
 
 
 def timed(options, steps):

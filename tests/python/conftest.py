@@ -26,17 +26,22 @@ def pendubot_fmu() -> str:
     return fmu_file("Pendubot")
 
 
-def learner_step_runner():
+def learner_step_runner(release=False):
     """Builds learner_step and returns run(options, steps, reports=False): a learner of the default
     configuration with `options` (names as in configuration files; a nested group's options by
     their own names) steps through `steps` ([q1, dq1, q2, dq2, r] each). It answers the last step's
-    learner before and after it and its report, or with `reports` every step's report."""
-    subprocess.run(
-        ["cargo", "build", "--release", "--quiet", "-p", "importer-tests", "--bin", "learner_step"],
-        cwd=ROOT,
-        check=True,
-    )
-    tool = ROOT / "target/release/learner_step"
+    learner before and after it and its report, or with `reports` every step's report.
+
+    The tests take the build of `cargo test --workspace` (scripts/test runs it first), which holds
+    learner_step: after it this is a no-op, where a build of its own (another profile or feature
+    set) would compile the workspace again; the learners' arithmetic is IEEE, the same bits in
+    every profile. `release` builds the release profile, for timing."""
+    if release:
+        build = ["cargo", "build", "--release", "--locked", "--quiet", "-p", "importer-tests", "--bin", "learner_step"]
+    else:
+        build = ["cargo", "test", "--workspace", "--locked", "--no-run", "--quiet"]
+    subprocess.run(build, cwd=ROOT, check=True)
+    tool = ROOT / "target" / ("release" if release else "debug") / "learner_step"
     defaults = json.loads(subprocess.run([tool, "--defaults"], capture_output=True, check=True, text=True).stdout)
 
     def run(options, steps, reports=False):
