@@ -12,7 +12,7 @@ from .paths import DIST, RUNNER
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="pendubot-adhdp-package", description=__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("interface", type=Path, help="the plant interface file (TOML)")
     ap.add_argument("--out", type=Path, default=Path.cwd(), help="where the FMUs go (default: this directory)")
     ap.add_argument("--force", action="store_true", help="write over files that are not controllers it packaged")

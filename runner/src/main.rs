@@ -183,9 +183,9 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
-    /// A plant interface file as the packager reads it, checked, as JSON: every field with its
-    /// value, defaults filled in (the failure input's name among them). The Python harness reads
-    /// interface files through it.
+    /// A plant interface file as the packager reads it, checked as the packager checks it, as
+    /// JSON: every field with its value, defaults filled in (the failure input's name among them).
+    /// The Python harness reads interface files through it.
     Interface {
         /// The plant interface file (TOML).
         interface: PathBuf,
@@ -350,7 +350,12 @@ fn main_result() -> Result<(), String> {
             Ok(())
         }
         Command::Interface { interface } => {
-            let read = plant_interface::PlantInterface::read(&interface)?;
+            // Checked as the packager checks it, model descriptions and all, so that what reads a
+            // file through this command refuses exactly what the packager refuses.
+            let text = learning_controller::read_interface(&interface)?;
+            learning_controller::package(&text).map_err(|e| format!("{}: {e}", interface.display()))?;
+            let read = plant_interface::PlantInterface::from_toml(&text)
+                .map_err(|e| format!("{}: {e}", interface.display()))?;
             outln!("{}", serde_json::to_string_pretty(&read).expect("an interface writes as JSON"));
             Ok(())
         }

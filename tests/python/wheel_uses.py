@@ -81,6 +81,24 @@ with zipfile.ZipFile(fmu) as z:
     assert "binaries/linux64/CartPoleController.so" in z.namelist()
 print("packaged", fmu.name)
 
+# 6. The one command: its package subcommand is the packager's script (the same model description,
+# GUID and all), and its interface subcommand the runner's reading of the file.
+again = here / "packaged-again"
+cartpole = pendubot_adhdp.interface("cartpole")
+subprocess.run([bin_dir / "pendubot-adhdp", "package", cartpole, "--out", again], check=True)
+with zipfile.ZipFile(fmu) as a, zipfile.ZipFile(again / fmu.name) as b:
+    assert a.read("modelDescription.xml") == b.read("modelDescription.xml")
+read = subprocess.run(
+    [bin_dir / "pendubot-adhdp", "interface", pendubot_adhdp.interface("cartpole")],
+    capture_output=True,
+    text=True,
+    check=True,
+)
+assert json.loads(read.stdout)["plant"]["name"] == "CartPole", read.stdout
+version = subprocess.run([bin_dir / "pendubot-adhdp", "--version"], capture_output=True, text=True, check=True)
+assert version.stdout.strip() == f"pendubot-adhdp {pendubot_adhdp.__version__}", version.stdout
+print("pendubot-adhdp package and interface: as the packager and the runner")
+
 # Nothing came from the checkout.
 loaded = [m.__file__ for m in list(sys.modules.values()) if getattr(m, "__file__", None)]
 assert all(outside(f) for f in loaded), [f for f in loaded if not outside(f)]
