@@ -113,7 +113,8 @@ class PlantEnv(gym.Env):
         except BaseException:
             self.close()
             raise
-        self.observation_space = gym.spaces.Box(-self._bounds(), self._bounds(), dtype=np.float64)
+        bounds = self._bounds()
+        self.observation_space = gym.spaces.Box(-bounds, bounds, dtype=np.float64)
         self._seed, self._steps, self._trial, self._ended = None, 0, 0, True
 
     # -- the interface against the FMU -----------------------------------------------------------
@@ -242,6 +243,7 @@ class PlantEnv(gym.Env):
         self._time.value = self._t
         self._raw(self._do_step(self._c, self._time, self._h, self._no_prior), "DoStep")
         self._t += self._h.value
+        # _read, written out: one call fewer on the per-step path.
         self._raw(self._get_real(self._c, self._out_vrs, self._n_out, self._out), "GetReal")
 
     def _plant_trial_steps(self):

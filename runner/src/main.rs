@@ -353,10 +353,8 @@ fn main_result() -> Result<(), String> {
             // Checked as the packager checks it, model descriptions and all, so that what reads a
             // file through this command refuses exactly what the packager refuses.
             let text = learning_controller::read_interface(&interface)?;
-            learning_controller::package(&text).map_err(|e| format!("{}: {e}", interface.display()))?;
-            let read = plant_interface::PlantInterface::from_toml(&text)
-                .map_err(|e| format!("{}: {e}", interface.display()))?;
-            outln!("{}", serde_json::to_string_pretty(&read).expect("an interface writes as JSON"));
+            let package = learning_controller::package(&text).map_err(|e| format!("{}: {e}", interface.display()))?;
+            outln!("{}", serde_json::to_string_pretty(&package.interface).expect("an interface writes as JSON"));
             Ok(())
         }
         Command::Bench { steps, runs, workload_runs, workload_only, out } => {

@@ -85,9 +85,11 @@ fn declare(packaged: Packaged) -> Result<Declaration<ControllerSlave>, String> {
     Ok(Declaration { info: packaged.info, variables: vars, source: Some(packaged.source) })
 }
 
-/// What packaging an interface file gives: the controller's model identifier, its FMI 2.0 and
-/// FMI 3.0 model descriptions, and what the packager warns of.
+/// What packaging an interface file gives: the file as read, the controller's model identifier,
+/// its FMI 2.0 and FMI 3.0 model descriptions, and what the packager warns of.
 pub struct Package {
+    /// The interface file, read and checked (defaults filled in).
+    pub interface: plant_interface::PlantInterface,
     pub model_identifier: String,
     pub fmi2: String,
     pub fmi3: String,
@@ -110,6 +112,7 @@ pub fn package(interface: &str) -> Result<Package, String> {
             .into_iter()
             .map(|key| format!("learner.options.{key} has no effect: {} does not read it", file.learner.algorithm))
             .collect(),
+        interface: file,
     })
 }
 
